@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.22)
+project(hyfcq VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HYFCQ_WITH_DDS "Build the DDS runtime, IDL types, components and CLI" ON)
+option(HYFCQ_BUILD_TESTS "Build unit, bus and mission tests" ON)
+option(HYFCQ_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
+option(HYFCQ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+add_compile_options(-Wall -Wextra)
+if(HYFCQ_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+include(tools/cmake/hyfcq.cmake)
+
+if(HYFCQ_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+if(HYFCQ_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+if(HYFCQ_WITH_DDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(idl)
+endif()
+# Pure MCAP library (recording); before runtime/ so the CLI can use it.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/runtime/mcap/CMakeLists.txt AND NOT HYFCQ_SKIP_MCAP)
+  add_subdirectory(runtime/mcap)
+endif()
+if(HYFCQ_WITH_DDS)
+  add_subdirectory(runtime)
+endif()
+
+add_subdirectory(components)
+
+if(HYFCQ_BUILD_TESTS AND HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,143 @@
+#include "hyfcq/bridge/command_gate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyfcq/bridge/frames.hpp"
+
+namespace hyfcq::bridge {
+namespace {
+
+uint64_t to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
+
+}  // namespace
+
+const char* to_string(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::kNonFinite: return "non_finite";
+    case RejectReason::kThrottleOutOfRange: return "throttle_out_of_range";
+    case RejectReason::kRateOutOfRange: return "rate_out_of_range";
+    case RejectReason::kStampInFuture: return "stamp_in_future";
+    case RejectReason::kStampOutOfOrder: return "stamp_out_of_order";
+  }
+  return "unknown";
+}
+
+const char* to_string(GateStatus status) {
+  switch (status) {
+    case GateStatus::kOk: return "ok";
+    case GateStatus::kClamped: return "clamped";
+    case GateStatus::kNoCommand: return "no_command";
+    case GateStatus::kStaleOnGround: return "stale_on_ground";
+    case GateStatus::kStaleInAir: return "stale_in_air";
+  }
+  return "unknown";
+}
+
+uint64_t CommandGateStats::rejected_total() const {
+  uint64_t total = 0;
+  for (uint64_t n : rejected) total += n;
+  return total;
+}
+
+px4::VehicleCommand make_hold_command(uint64_t timestamp_us) {
+  px4::VehicleCommand cmd;
+  cmd.timestamp_us = timestamp_us;
+  cmd.command = px4::kCmdDoSetMode;
+  cmd.param1 = px4::kModeFlagCustomModeEnabled;
+  cmd.param2 = px4::kCustomMainModeAuto;
+  cmd.param3 = px4::kCustomSubModeAutoLoiter;
+  return cmd;  // target/source 1/1, from_external = true by default
+}
+
+CommandGate::CommandGate(CommandGateConfig config) : config_(config) {
+  if (!(config_.stale_timeout_ns > 0) || !(config_.crawl_throttle_max >= 0.0) ||
+      !(config_.flight_throttle_max <= 1.0) ||
+      !(config_.crawl_throttle_max <= config_.flight_throttle_max) ||
+      !(config_.max_body_rate_radps > 0.0) || config_.max_future_ns < 0 ||
+      !(config_.hold_retry_interval_ns > 0)) {
+    throw std::invalid_argument("CommandGateConfig: invalid limits");
+  }
+}
+
+std::optional<RejectReason> CommandGate::submit(const TrackerCommand& command, int64_t now_ns) {
+  std::optional<RejectReason> reason;
+  if (!std::isfinite(command.throttle) || !command.body_rates_flu_radps.allFinite() ||
+      command.stamp_ns <= 0) {
+    reason = RejectReason::kNonFinite;
+  } else if (command.throttle < 0.0 || command.throttle > 1.0) {
+    reason = RejectReason::kThrottleOutOfRange;
+  } else if (command.body_rates_flu_radps.cwiseAbs().maxCoeff() > config_.max_body_rate_radps) {
+    reason = RejectReason::kRateOutOfRange;
+  } else if (command.stamp_ns > now_ns + config_.max_future_ns) {
+    reason = RejectReason::kStampInFuture;
+  } else if (last_ && command.stamp_ns < last_->stamp_ns) {
+    reason = RejectReason::kStampOutOfOrder;
+  }
+  if (reason) {
+    ++stats_.rejected[static_cast<int>(*reason)];
+    return reason;
+  }
+  last_ = command;
+  ++stats_.accepted;
+  return std::nullopt;
+}
+
+void CommandGate::clear_hold() { hold_latched_ = false; }
+
+GateOutput CommandGate::hold_output(const VehicleCondition& vehicle, int64_t now_ns) {
+  GateOutput out;
+  out.status = GateStatus::kStaleInAir;
+  out.fault = true;
+  const bool first = !hold_latched_;
+  hold_latched_ = true;
+  if (vehicle.px4_offboard &&
+      (first || now_ns - last_hold_request_ns_ >= config_.hold_retry_interval_ns)) {
+    last_hold_request_ns_ = now_ns;
+    out.action = GateAction::kRequestHold;
+    out.hold_command = make_hold_command(to_us(now_ns));
+    ++stats_.hold_requests;
+  } else {
+    out.action = GateAction::kNone;
+  }
+  return out;
+}
+
+GateOutput CommandGate::step(const VehicleCondition& vehicle, int64_t now_ns) {
+  const bool fresh = last_ && now_ns - last_->stamp_ns <= config_.stale_timeout_ns;
+  if (!fresh) ++stats_.stale_steps;
+
+  // The hold latch survives fresh commands while airborne: once PX4 has been asked to hold,
+  // only an explicit clear_hold() (or landing) returns control to the trackers.
+  if (vehicle.in_air && (!fresh || hold_latched_)) return hold_output(vehicle, now_ns);
+  if (!vehicle.in_air && hold_latched_ && fresh) hold_latched_ = false;
+
+  GateOutput out;
+  out.action = GateAction::kSendRates;
+  out.rates.timestamp_us = to_us(now_ns);
+  out.fault = hold_latched_;
+  if (!fresh) {
+    // On the ground: zero throttle, zero rates (the default setpoint).
+    out.status = last_ ? GateStatus::kStaleOnGround : GateStatus::kNoCommand;
+    return out;
+  }
+
+  const double limit = vehicle.mode == LocomotionMode::kCrawl ? config_.crawl_throttle_max
+                                                               : config_.flight_throttle_max;
+  double throttle = last_->throttle;
+  out.status = GateStatus::kOk;
+  if (throttle > limit) {
+    throttle = limit;
+    out.status = GateStatus::kClamped;
+    ++stats_.clamped;
+  }
+  const Eigen::Vector3d rates_frd = flu_to_frd(last_->body_rates_flu_radps);
+  out.rates.roll = static_cast<float>(rates_frd.x());
+  out.rates.pitch = static_cast<float>(rates_frd.y());
+  out.rates.yaw = static_cast<float>(rates_frd.z());
+  out.rates.thrust_body = {0.0f, 0.0f, static_cast<float>(-throttle)};
+  return out;
+}
+
+}  // namespace hyfcq::bridge

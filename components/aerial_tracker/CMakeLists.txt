@@ -1,0 +1,16 @@
+# hyfcq_aerial_control: px4ctrl-style aerial tracking law with an online thrust map
+# (Sect. V-B). Pure, no DDS headers.
+add_library(hyfcq_aerial_control
+  src/aerial_controller.cpp
+  src/thrust_estimator.cpp
+)
+target_include_directories(hyfcq_aerial_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_aerial_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+
+hyfcq_add_gtest(NAME aerial_control_test SOURCES test/aerial_control_test.cpp
+  LIBS hyfcq_aerial_control)
+
+# DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
+if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+  add_subdirectory(component)
+endif()

@@ -1,0 +1,4 @@
+# hyfcq_msg_conversions: IDL message <-> Eigen / trajectory conversions for component glue.
+add_library(hyfcq_msg_conversions src/msg_conversions.cpp)
+target_include_directories(hyfcq_msg_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_msg_conversions PUBLIC hyfcq_common hyfcq_msgs)

@@ -1,0 +1,46 @@
+#pragma once
+/// @file Conversions between IDL messages and the pure libraries' Eigen types. This is the
+/// only shared place where DDS message types meet algorithm types; pure libraries never
+/// include it.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "hyfcq/common/bspline.hpp"
+#include "hyfcq_msgs/common.h"
+#include "hyfcq_msgs/planning.h"
+
+namespace hyfcq {
+
+inline Eigen::Vector3d to_eigen(const hyfcq_msgs::msg::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+inline Eigen::Quaterniond to_eigen(const hyfcq_msgs::msg::Quaternion& q) {
+  return {q.w(), q.x(), q.y(), q.z()};
+}
+inline hyfcq_msgs::msg::Vector3 to_msg(const Eigen::Vector3d& v) {
+  hyfcq_msgs::msg::Vector3 m;
+  m.x(v.x());
+  m.y(v.y());
+  m.z(v.z());
+  return m;
+}
+inline hyfcq_msgs::msg::Quaternion to_msg(const Eigen::Quaterniond& q) {
+  hyfcq_msgs::msg::Quaternion m;
+  m.w(q.w());
+  m.x(q.x());
+  m.y(q.y());
+  m.z(q.z());
+  return m;
+}
+inline bool is_finite(const hyfcq_msgs::msg::Vector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+inline bool is_finite(const hyfcq_msgs::msg::Quaternion& q) {
+  return std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z());
+}
+
+/// Message -> trajectory. @throws std::invalid_argument with the reason (fewer than 4
+/// control points, non-finite values, bad knot span, degree != 3, mode count mismatch).
+HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg);
+/// Trajectory -> message (ids, goal and timings are the caller's).
+hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& trajectory);
+
+}  // namespace hyfcq

@@ -1,0 +1,56 @@
+#include "hyfcq/common/msg_conversions.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hyfcq {
+
+HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg) {
+  if (msg.degree() != UniformBspline::kDegree) {
+    throw std::invalid_argument("trajectory degree " + std::to_string(msg.degree()) + " is not 3");
+  }
+  if (msg.control_points_m().size() < 4) {
+    throw std::invalid_argument("trajectory has " + std::to_string(msg.control_points_m().size()) +
+                                " control points (needs >= 4)");
+  }
+  if (!(msg.knot_span_s() > 0.0) || !std::isfinite(msg.knot_span_s())) {
+    throw std::invalid_argument("trajectory knot span must be finite and > 0");
+  }
+  if (!std::isfinite(msg.z_threshold_m())) throw std::invalid_argument("z_threshold is not finite");
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(msg.control_points_m().size());
+  for (const auto& p : msg.control_points_m()) {
+    if (!is_finite(p)) throw std::invalid_argument("trajectory has a non-finite control point");
+    points.push_back(to_eigen(p));
+  }
+  HybridTrajectory t;
+  t.start_time_ns = msg.start_time_ns();
+  t.spline = UniformBspline(std::move(points), msg.knot_span_s());
+  t.z_threshold_m = msg.z_threshold_m();
+  const size_t segments = static_cast<size_t>(t.spline.segment_count());
+  if (msg.segment_modes().empty()) {
+    t.classify_segments();
+  } else if (msg.segment_modes().size() != segments) {
+    throw std::invalid_argument("trajectory has " + std::to_string(msg.segment_modes().size()) +
+                                " segment modes for " + std::to_string(segments) + " segments");
+  } else {
+    for (uint8_t m : msg.segment_modes()) {
+      if (m > 1) throw std::invalid_argument("trajectory segment mode " + std::to_string(m) + " is not 0/1");
+      t.segment_modes.push_back(m == 1 ? SegmentMode::kAir : SegmentMode::kGround);
+    }
+  }
+  return t;
+}
+
+hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& t) {
+  hyfcq_msgs::msg::Trajectory msg;
+  msg.start_time_ns(t.start_time_ns);
+  msg.knot_span_s(t.spline.knot_span_s());
+  msg.degree(UniformBspline::kDegree);
+  for (const auto& p : t.spline.control_points()) msg.control_points_m().push_back(to_msg(p));
+  for (SegmentMode m : t.segment_modes) msg.segment_modes().push_back(m == SegmentMode::kAir ? 1 : 0);
+  msg.z_threshold_m(t.z_threshold_m);
+  return msg;
+}
+
+}  // namespace hyfcq

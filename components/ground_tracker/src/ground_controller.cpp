@@ -1,0 +1,137 @@
+#include "hyfcq/ground_control/ground_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyfcq/common/angles.hpp"
+
+namespace hyfcq::ground_control {
+namespace {
+
+bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
+bool unit_interval(double x) { return std::isfinite(x) && x >= 0.0 && x <= 1.0; }
+
+/// Linear ramp from 0 (x ≤ x0) to 1 (x ≥ x0 + width); a step at x0 when width is 0.
+double ramp(double x, double x0, double width) {
+  if (width <= 0.0) return x > x0 ? 1.0 : 0.0;
+  return std::clamp((x - x0) / width, 0.0, 1.0);
+}
+
+}  // namespace
+
+std::string Config::validate() const {
+  if (!finite_nonneg(yaw_gain_k_y)) return "yaw_gain_k_y must be finite and >= 0";
+  if (!finite_nonneg(position_gain_k_p)) return "position_gain_k_p must be finite and >= 0";
+  if (!finite_nonneg(throttle_gain_k_thr)) return "throttle_gain_k_thr must be finite and >= 0";
+  if (!(std::isfinite(speed_per_throttle_mps) && speed_per_throttle_mps > 0.0)) {
+    return "speed_per_throttle_mps must be finite and > 0";
+  }
+  if (!std::isfinite(speed_offset_mps)) return "speed_offset_mps must be finite";
+  if (!unit_interval(throttle_max)) return "throttle_max must be in [0, 1]";
+  if (!finite_nonneg(yaw_rate_max_radps)) return "yaw_rate_max_radps must be finite and >= 0";
+  if (!finite_nonneg(position_deadband_m)) return "position_deadband_m must be finite and >= 0";
+  if (!finite_nonneg(weight_blend_width_m)) return "weight_blend_width_m must be finite and >= 0";
+  if (!(std::isfinite(position_error_threshold_m) &&
+        position_error_threshold_m >= position_deadband_m + weight_blend_width_m)) {
+    return "position_error_threshold_m must be >= position_deadband_m + weight_blend_width_m";
+  }
+  if (!unit_interval(lambda_p_small_error)) return "lambda_p_small_error must be in [0, 1]";
+  if (!unit_interval(lambda_p_large_error)) return "lambda_p_large_error must be in [0, 1]";
+  if (!finite_nonneg(turn_throttle_full_rad) ||
+      !(std::isfinite(turn_throttle_zero_rad) &&
+        turn_throttle_zero_rad >= turn_throttle_full_rad)) {
+    return "need 0 <= turn_throttle_full_rad <= turn_throttle_zero_rad (finite)";
+  }
+  return {};
+}
+
+const char* to_string(Status status) {
+  switch (status) {
+    case Status::kOk:
+      return "ok";
+    case Status::kNonFiniteSetpoint:
+      return "non-finite setpoint";
+    case Status::kNonFiniteState:
+      return "non-finite state";
+  }
+  return "unknown";
+}
+
+GroundController::GroundController(const Config& config) : config_(config) {
+  const std::string problem = config_.validate();
+  if (!problem.empty()) throw std::invalid_argument("ground_control::Config: " + problem);
+}
+
+double GroundController::lambda_p(double position_error_m) const {
+  const double e = position_error_m;
+  const double w = config_.weight_blend_width_m;
+  const double small = config_.lambda_p_small_error;
+  const double large = config_.lambda_p_large_error;
+  return small * ramp(e, config_.position_deadband_m, w) +
+         (large - small) * ramp(e, config_.position_error_threshold_m, w);
+}
+
+Command GroundController::compute(const Setpoint& setpoint, const State& state) const {
+  Command cmd;
+  if (!setpoint.position_m.allFinite() || !setpoint.velocity_mps.allFinite() ||
+      !std::isfinite(setpoint.yaw_rad)) {
+    cmd.status = Status::kNonFiniteSetpoint;
+    return cmd;
+  }
+  if (!state.position_m.allFinite() || !state.velocity_mps.allFinite() ||
+      !std::isfinite(state.yaw_rad)) {
+    cmd.status = Status::kNonFiniteState;
+    return cmd;
+  }
+
+  // Yaw-rate law.
+  const Eigen::Vector2d p_e = (setpoint.position_m - state.position_m).head<2>();
+  const double p_e_norm = p_e.norm();
+  cmd.position_error_m = p_e_norm;
+  cmd.yaw_error_desired_rad = angle_diff(setpoint.yaw_rad, state.yaw_rad);
+  cmd.lambda_p = lambda_p(p_e_norm);
+  if (cmd.lambda_p > 0.0) {
+    cmd.yaw_error_position_rad = angle_diff(std::atan2(p_e.y(), p_e.x()), state.yaw_rad);
+    if (config_.ignore_small_error_behind && p_e_norm <= config_.position_error_threshold_m &&
+        std::abs(cmd.yaw_error_position_rad) > kPi / 2.0) {
+      cmd.small_error_behind = true;
+      cmd.lambda_p = 0.0;
+      cmd.yaw_error_position_rad = 0.0;
+    }
+  }
+  cmd.lambda_d = 1.0 - cmd.lambda_p;
+  const double yaw_rate_raw = config_.yaw_gain_k_y * (cmd.lambda_d * cmd.yaw_error_desired_rad +
+                                                      cmd.lambda_p * cmd.yaw_error_position_rad);
+  const double yaw_rate =
+      std::clamp(yaw_rate_raw, -config_.yaw_rate_max_radps, config_.yaw_rate_max_radps);
+  cmd.yaw_rate_saturated = yaw_rate != yaw_rate_raw;
+  cmd.body_rates_radps = Eigen::Vector3d(0.0, 0.0, yaw_rate);
+
+  // Adaptive throttle.
+  const Eigen::Vector2d u = setpoint.velocity_mps.head<2>() + config_.position_gain_k_p * p_e;
+  cmd.speed_target_mps = u.norm();
+  const double throttle_raw = config_.throttle_gain_k_thr *
+                              (cmd.speed_target_mps - config_.speed_offset_mps) /
+                              config_.speed_per_throttle_mps;
+
+  // Turn-around addition: scale by the heading error of the commanded velocity.
+  if (cmd.speed_target_mps > 1e-9) {
+    cmd.heading_error_rad = angle_diff(std::atan2(u.y(), u.x()), state.yaw_rad);
+    const double abs_err = std::abs(cmd.heading_error_rad);
+    const double span = config_.turn_throttle_zero_rad - config_.turn_throttle_full_rad;
+    if (abs_err <= config_.turn_throttle_full_rad) {
+      cmd.turn_scale = 1.0;
+    } else if (span <= 0.0 || abs_err >= config_.turn_throttle_zero_rad) {
+      cmd.turn_scale = 0.0;
+    } else {
+      cmd.turn_scale = 1.0 - (abs_err - config_.turn_throttle_full_rad) / span;
+    }
+  }
+  const double throttle_scaled = cmd.turn_scale * throttle_raw;
+  cmd.throttle = std::clamp(throttle_scaled, 0.0, config_.throttle_max);
+  cmd.throttle_saturated = throttle_scaled > config_.throttle_max;
+  return cmd;
+}
+
+}  // namespace hyfcq::ground_control

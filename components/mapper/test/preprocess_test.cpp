@@ -1,0 +1,85 @@
+#include "hyfcq/map/preprocess.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace hyfcq::map {
+namespace {
+
+TEST(Preprocess, DropsAndCountsNonFinitePoints) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const PointList in{{1.0f, 0.0f, 1.0f}, {nan, 0.0f, 1.0f}, {2.0f, inf, 1.0f},
+                     {0.0f, 2.0f, -inf}, {0.0f, 2.5f, 1.0f}};
+  PreprocessConfig cfg;
+  cfg.leaf_size_m = 0.0;
+  const PreprocessResult r = preprocess_cloud(in, Eigen::Vector3d(0.0, 0.0, 1.0), cfg);
+  EXPECT_EQ(r.input_count, 5u);
+  EXPECT_EQ(r.non_finite_count, 3u);
+  EXPECT_EQ(r.in_range_count, 2u);
+  ASSERT_EQ(r.points_m.size(), 2u);
+  for (const auto& p : r.points_m) EXPECT_TRUE(p.allFinite());
+}
+
+TEST(Preprocess, RangeFilterIsAroundTheSensorOrigin) {
+  const Eigen::Vector3d origin(10.0, -5.0, 1.0);
+  const Eigen::Vector3f o = origin.cast<float>();
+  const PointList in{o + Eigen::Vector3f(0.3f, 0.0f, 0.0f), o + Eigen::Vector3f(0.0f, 1.0f, 0.0f),
+                     o + Eigen::Vector3f(0.0f, 0.0f, -0.9f), o + Eigen::Vector3f(4.0f, 0.0f, 0.5f),
+                     o + Eigen::Vector3f(5.0f, 0.0f, 0.0f)};
+  PreprocessConfig cfg;  // 0.5 .. 4.5 m
+  cfg.leaf_size_m = 0.0;
+  const PreprocessResult r = preprocess_cloud(in, origin, cfg);
+  EXPECT_EQ(r.too_close_count, 1u);
+  EXPECT_EQ(r.too_far_count, 1u);
+  EXPECT_EQ(r.in_range_count, 3u);
+  EXPECT_EQ(r.points_m.size(), 3u);
+  for (const auto& p : r.points_m) {
+    const double range = (p - o).norm();
+    EXPECT_GE(range, 0.5);
+    EXPECT_LE(range, 4.5);
+  }
+}
+
+TEST(Preprocess, VoxelGridDownSamplesToOnePointPerLeaf) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.01f, 0.09f);
+  PointList in;
+  for (int i = 0; i < 500; ++i) in.emplace_back(2.0f + u(rng), u(rng), 1.0f + u(rng));   // leaf A
+  for (int i = 0; i < 300; ++i) in.emplace_back(2.0f + u(rng), 1.0f + u(rng), u(rng));   // leaf B
+  PreprocessConfig cfg;
+  cfg.leaf_size_m = 0.1;
+  const PreprocessResult r = preprocess_cloud(in, Eigen::Vector3d::Zero(), cfg);
+  EXPECT_EQ(r.in_range_count, 800u);
+  ASSERT_EQ(r.points_m.size(), 2u);
+  // Centroids stay inside their leaves.
+  for (const auto& p : r.points_m) {
+    EXPECT_GT(p.x(), 2.0f);
+    EXPECT_LT(p.x(), 2.1f);
+  }
+  // A coarser leaf merges everything in one 2 m cube.
+  cfg.leaf_size_m = 2.0;
+  EXPECT_EQ(preprocess_cloud(in, Eigen::Vector3d::Zero(), cfg).points_m.size(), 1u);
+}
+
+TEST(Preprocess, RejectsBadConfigAndOrigin) {
+  PreprocessConfig cfg;
+  cfg.max_range_m = 0.2;  // below min range
+  EXPECT_THROW(preprocess_cloud({}, Eigen::Vector3d::Zero(), cfg), std::invalid_argument);
+  cfg = {};
+  cfg.leaf_size_m = -1.0;
+  EXPECT_THROW(preprocess_cloud({}, Eigen::Vector3d::Zero(), cfg), std::invalid_argument);
+  EXPECT_THROW(preprocess_cloud({}, Eigen::Vector3d(NAN, 0, 0)), std::invalid_argument);
+}
+
+TEST(Preprocess, EmptyCloudGivesEmptyResult) {
+  const PreprocessResult r = preprocess_cloud({}, Eigen::Vector3d::Zero());
+  EXPECT_EQ(r.input_count, 0u);
+  EXPECT_TRUE(r.points_m.empty());
+}
+
+}  // namespace
+}  // namespace hyfcq::map

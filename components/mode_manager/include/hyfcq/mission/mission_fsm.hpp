@@ -1,0 +1,320 @@
+#pragma once
+/// @file The mode manager of the paper (Alg. 2, Sect. V-C) as a pure, time-driven state machine.
+/// No DDS headers, no threads, no clock of its own: the caller passes every input and the time
+/// to update(). Deterministic: the same inputs and times give the same outputs.
+///
+/// Alg. 2 per update, with setpoint i sampled from the trajectory at the current time and
+/// setpoint i+1 one lookahead_step_s later (z_thr = the trajectory's z_threshold_m):
+///   z_i < z_thr ≤ z_{i+1}   → STOP_FOR_TAKEOFF → CRAWL_TO_FLY → TAKEOFF → HOVER → REPLAN
+///   z_i ≥ z_thr > z_{i+1}   → LAND → FLY_TO_CRAWL → REPLAN
+///   z_i ≥ z_thr             → FLY_TRACKING   (aerial tracker)
+///   otherwise               → CRAWL_TRACKING (ground tracker)
+/// until the goal is within goal_tolerance_m (x-y) and goal_height_tolerance_m (z) → GOAL_REACHED.
+///
+/// Failsafes → HOLD (ground: ground setpoint at the held position with zero velocity; air: aerial
+/// setpoint at the held position; while morphing: no tracker). HOLD carries a cause and a reason:
+///   odometry older than odom_timeout_s, planner silent for plan_timeout_s or failing (both
+///   retried max_plan_retries times first), tracking error above the ground/air limit, morph not
+///   finished within morph_timeout_s, stop/takeoff/landing not finished within their timeouts.
+/// HOLDs for stale odometry and tracking error recover by themselves (REPLAN once odometry is
+/// fresh, after hold_recover_delay_s, at most max_hold_recoveries times per goal); the others
+/// wait for a new goal.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/bspline.hpp"
+
+namespace hyfcq::mission {
+
+enum class MissionState : uint8_t {
+  kIdle = 0,
+  kPlanning,        ///< first plan for a new goal requested; holding
+  kCrawlTracking,   ///< ground tracker follows the trajectory
+  kFlyTracking,     ///< aerial tracker follows the trajectory
+  kStopForTakeoff,  ///< ground→air junction ahead: stopping on the ground
+  kCrawlToFly,      ///< morph command FLY sent; waiting for the FLY configuration
+  kTakeoff,         ///< climbing to takeoff_height_m above the morph point
+  kHover,           ///< holding the takeoff point for hover_duration_s
+  kLand,            ///< descending until touchdown is detected
+  kFlyToCrawl,      ///< morph command CRAWL sent; waiting for the CRAWL configuration
+  kReplan,          ///< re-plan after a transition or recovery requested; holding
+  kGoalReached,
+  kHold,  ///< failsafe; see HoldCause and the reason string
+};
+
+enum class ActiveTracker : uint8_t { kNone = 0, kGround, kAerial };
+enum class MorphCommand : uint8_t { kNone = 0, kCrawl, kFly };
+enum class MorphConfiguration : uint8_t { kUnknown = 0, kCrawl, kMorphing, kFly };
+
+enum class GoalResult : uint8_t {
+  kNone = 0,
+  kAccepted,
+  kRefusedNonFinite,
+  kRefusedOutOfBounds,
+  kRefusedOccupied,
+  kRefusedNoOdometry,  ///< no fresh odometry to plan from
+};
+
+enum class HoldCause : uint8_t {
+  kNone = 0,
+  kOdometryStale,
+  kPlannerTimeout,
+  kPlannerFailure,
+  kInvalidTrajectory,
+  kTrackingError,
+  kStopTimeout,
+  kMorphTimeout,
+  kTakeoffTimeout,
+  kLandTimeout,
+};
+
+const char* to_string(MissionState state);
+const char* to_string(ActiveTracker tracker);
+const char* to_string(MorphCommand command);
+const char* to_string(MorphConfiguration configuration);
+const char* to_string(GoalResult result);
+const char* to_string(HoldCause cause);
+
+/// Parameters. Times in seconds, lengths in metres, world frame z up with the ground at z = 0.
+struct Config {
+  // Trajectory sampling.
+  double lookahead_step_s{0.1};        ///< time from setpoint i to i+1 (junction test) [s]
+  double min_speed_for_yaw_mps{0.05};  ///< below: the setpoint yaw is held [m/s]
+  double max_yaw_rate_radps{kPi};      ///< clamp on the setpoint yaw rate [rad/s]
+  // Goal.
+  Eigen::Vector3d bounds_min_m{-50.0, -50.0, -0.5};  ///< accepted goal box [m]
+  Eigen::Vector3d bounds_max_m{50.0, 50.0, 5.0};
+  double goal_tolerance_m{0.15};        ///< x-y distance for GOAL_REACHED [m]
+  double goal_height_tolerance_m{0.3};  ///< |dz| for GOAL_REACHED [m]
+  // Safety.
+  double odom_timeout_s{0.5};               ///< odometry age limit [s]
+  double plan_timeout_s{2.0};               ///< planner answer deadline per request [s]
+  int max_plan_retries{2};                  ///< extra requests after the first [-]
+  double max_tracking_error_ground_m{0.5};  ///< x-y error limit on the ground [m]
+  double max_tracking_error_air_m{1.0};     ///< 3-D error limit in the air [m]
+  double trajectory_end_grace_s{3.0};       ///< after the end without the goal → replan [s]
+  double hold_recover_delay_s{1.0};         ///< time in a recoverable HOLD before REPLAN [s]
+  int max_hold_recoveries{2};               ///< automatic recoveries per goal [-]
+  // Transitions.
+  double stop_speed_mps{0.05};  ///< "stopped" for STOP_FOR_TAKEOFF [m/s]
+  double stop_timeout_s{3.0};
+  double morph_timeout_s{5.0};      ///< servo fold/unfold deadline [s]
+  double takeoff_height_m{1.0};     ///< climb above the morph point [m]
+  double takeoff_speed_mps{0.3};    ///< px4ctrl's takeoff_land_speed [m/s]
+  double takeoff_tolerance_m{0.1};  ///< reached when z ≥ target - this [m]
+  double takeoff_timeout_s{15.0};
+  double hover_duration_s{1.0};       ///< HOVER before REPLAN [s]
+  double land_speed_mps{0.3};         ///< descent rate [m/s]
+  double land_ref_undershoot_m{0.3};  ///< the descent reference stops this far below z [m]
+  double touchdown_ref_gap_m{0.2};    ///< touchdown needs z - z_ref ≥ this ... [m]
+  double touchdown_speed_mps{0.1};    ///< ... and |v_z| < this ... [m/s]
+  double touchdown_hold_s{0.5};       ///< ... both held this long [s]
+  double land_timeout_s{20.0};
+  size_t max_transition_log{1000};  ///< oldest entries are dropped beyond this
+
+  /// Empty string if usable, else a description of the first problem.
+  std::string validate() const;
+};
+
+// ---- Inputs ----------------------------------------------------------------------------------
+
+struct Odometry {
+  int64_t stamp_ns{0};
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
+  Eigen::Quaterniond orientation{Eigen::Quaterniond::Identity()};  ///< body (FLU) → world
+};
+
+struct MorphState {
+  MorphConfiguration configuration{MorphConfiguration::kUnknown};
+  double progress{0.0};  ///< 0..1 while kMorphing
+};
+
+/// The planner's answer to a PlanRequest.
+struct PlannerReply {
+  uint64_t request_id{0};
+  bool success{false};
+  std::string reason;
+};
+
+/// A trajectory published by the planner for a PlanRequest.
+struct TrajectoryUpdate {
+  uint64_t request_id{0};
+  HybridTrajectory trajectory;
+};
+
+/// Everything that arrived since the previous update (one-shot events) plus the latest samples.
+struct Inputs {
+  std::optional<Eigen::Vector3d> goal_m;  ///< a new goal [m]
+  std::optional<Odometry> odometry;       ///< latest odometry sample, if any new
+  std::optional<MorphState> morph;        ///< latest morph state, if any new
+  std::optional<PlannerReply> planner_reply;
+  std::optional<TrajectoryUpdate> trajectory;
+};
+
+// ---- Outputs ---------------------------------------------------------------------------------
+
+/// For the ground tracker (paper: p_d, v_d, ψ_d).
+struct GroundSetpoint {
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
+  double yaw_rad{0.0};
+};
+
+/// For the aerial tracker (px4ctrl's PositionCommand).
+struct AerialSetpoint {
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};
+  double yaw_rad{0.0};
+  double yaw_rate_radps{0.0};
+};
+
+/// Request to the hybrid planner: plan from the start state to the goal.
+struct PlanRequest {
+  uint64_t request_id{0};
+  int64_t stamp_ns{0};
+  Eigen::Vector3d start_position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d start_velocity_mps{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d start_acceleration_mps2{Eigen::Vector3d::Zero()};
+  double start_yaw_rad{0.0};
+  bool start_in_air{false};
+  Eigen::Vector3d goal_m{Eigen::Vector3d::Zero()};
+};
+
+struct Transition {
+  int64_t stamp_ns{0};
+  MissionState from{MissionState::kIdle};
+  MissionState to{MissionState::kIdle};
+  std::string reason;
+};
+
+struct Status {
+  MissionState state{MissionState::kIdle};
+  bool has_goal{false};
+  Eigen::Vector3d goal_m{Eigen::Vector3d::Zero()};
+  double distance_to_go_m{0.0};  ///< ‖goal - p‖ (0 without goal or odometry) [m]
+  double tracking_error_m{0.0};  ///< in tracking states: setpoint vs odometry [m]
+  Transition last_transition;
+  std::string reason;  ///< why we are in this state / the last refusal
+  HoldCause hold_cause{HoldCause::kNone};
+  GoalResult last_goal_result{GoalResult::kNone};
+  uint64_t pending_request_id{0};  ///< 0 when no plan is outstanding
+  int plan_attempts{0};            ///< requests sent for the current plan
+  int hold_recoveries{0};          ///< automatic recoveries used for this goal
+  bool in_air{false};
+  MorphConfiguration morph{MorphConfiguration::kUnknown};
+  double odometry_age_s{0.0};   ///< -1 without odometry [s]
+  uint64_t rejected_inputs{0};  ///< non-finite odometry, stale/invalid trajectories, …
+};
+
+struct Outputs {
+  ActiveTracker active_tracker{ActiveTracker::kNone};
+  GroundSetpoint ground;                            ///< valid when active_tracker == kGround
+  AerialSetpoint aerial;                            ///< valid when active_tracker == kAerial
+  MorphCommand morph_command{MorphCommand::kNone};  ///< desired configuration while morphing
+  std::optional<PlanRequest> plan_request;          ///< set on the update that issues it
+  Status status;
+};
+
+/// Returns true if the point [m] is inside an obstacle (supplied by the caller, e.g. a map).
+using OccupancyCheck = std::function<bool(const Eigen::Vector3d&)>;
+
+/// Position and derivatives of a trajectory at trajectory time t [s] (clamped to its span).
+struct TrajectorySample {
+  Eigen::Vector3d position_m, velocity_mps, acceleration_mps2, jerk_mps3;
+};
+TrajectorySample sample(const HybridTrajectory& trajectory, double t_s);
+
+/// The mode manager. Not thread-safe; call from one executor.
+class MissionFsm {
+ public:
+  /// @throws std::invalid_argument if config.validate() is not empty.
+  explicit MissionFsm(const Config& config = Config{}, OccupancyCheck occupied = {});
+
+  void set_occupancy_check(OccupancyCheck occupied) { occupied_ = std::move(occupied); }
+
+  /// Consumes the inputs and advances the machine to now_ns [ns] (at most one transition per
+  /// call, apart from entry checks). Call periodically (e.g. 50-100 Hz) and on every input.
+  Outputs update(const Inputs& inputs, int64_t now_ns);
+
+  MissionState state() const { return state_; }
+  /// Transitions so far, oldest first (bounded by Config::max_transition_log).
+  const std::vector<Transition>& transitions() const { return log_; }
+  const Config& config() const { return config_; }
+
+ private:
+  void ingest(const Inputs& in, int64_t now_ns);
+  void handle_goal(const Eigen::Vector3d& goal, int64_t now_ns);
+  void handle_planner(const Inputs& in, int64_t now_ns);
+  void step(int64_t now_ns);
+  void step_tracking(int64_t now_ns);
+  void step_hold(int64_t now_ns);
+  std::string morph_timeout_reason(const char* target) const;
+
+  void enter(MissionState to, int64_t now_ns, std::string reason);
+  void hold(HoldCause cause, int64_t now_ns, std::string reason);
+  void request_plan(MissionState planning_state, int64_t now_ns, const std::string& why);
+  void send_request(int64_t now_ns);
+  void retry_or_hold(HoldCause cause, int64_t now_ns, const std::string& what);
+  void accept_trajectory(HybridTrajectory trajectory, int64_t now_ns);
+
+  bool odometry_fresh(int64_t now_ns) const;
+  bool goal_reached() const;
+  double seconds_in_state(int64_t now_ns) const;
+  double trajectory_time_s(int64_t now_ns) const;
+  void capture_hold_pose();
+  void build_trajectory_setpoints(int64_t now_ns, Outputs* out);
+  Outputs make_outputs(int64_t now_ns);
+
+  Config config_;
+  OccupancyCheck occupied_;
+
+  MissionState state_{MissionState::kIdle};
+  int64_t state_entered_ns_{0};
+  std::vector<Transition> log_;
+  Transition last_transition_;
+  std::string reason_;
+  HoldCause hold_cause_{HoldCause::kNone};
+  GoalResult last_goal_result_{GoalResult::kNone};
+  uint64_t rejected_inputs_{0};
+
+  std::optional<Odometry> odom_;
+  MorphState morph_;
+  bool in_air_{false};
+
+  std::optional<Eigen::Vector3d> goal_;
+  int hold_recoveries_{0};
+
+  // Planning.
+  MissionState planning_state_{MissionState::kPlanning};
+  uint64_t next_request_id_{1};
+  uint64_t pending_request_id_{0};
+  uint64_t first_request_id_of_cycle_{0};
+  int64_t request_sent_ns_{0};
+  int plan_attempts_{0};
+  std::optional<PlanRequest> request_to_emit_;
+
+  // Tracking.
+  std::optional<HybridTrajectory> trajectory_;
+  double yaw_hold_rad_{0.0};
+  double tracking_error_m_{0.0};
+
+  // Transition manoeuvres and holds.
+  GroundSetpoint ground_sp_;  ///< tracking setpoints of this update
+  AerialSetpoint aerial_sp_;
+  Eigen::Vector3d hold_position_m_{Eigen::Vector3d::Zero()};
+  double hold_yaw_rad_{0.0};
+  ActiveTracker hold_tracker_{ActiveTracker::kNone};
+  double takeoff_target_z_m_{0.0};
+  int64_t touchdown_since_ns_{-1};
+};
+
+}  // namespace hyfcq::mission

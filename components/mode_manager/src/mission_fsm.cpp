@@ -1,0 +1,706 @@
+#include "hyfcq/mission/mission_fsm.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "hyfcq/common/angles.hpp"
+
+namespace hyfcq::mission {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+constexpr double kMinQuaternionNorm = 0.5;
+
+double yaw_of(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+double to_s(int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
+
+std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), format, a, b, c);
+  return buf;
+}
+
+bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
+
+}  // namespace
+
+// ---- Names -----------------------------------------------------------------------------------
+
+const char* to_string(MissionState s) {
+  switch (s) {
+    case MissionState::kIdle:
+      return "IDLE";
+    case MissionState::kPlanning:
+      return "PLANNING";
+    case MissionState::kCrawlTracking:
+      return "CRAWL_TRACKING";
+    case MissionState::kFlyTracking:
+      return "FLY_TRACKING";
+    case MissionState::kStopForTakeoff:
+      return "STOP_FOR_TAKEOFF";
+    case MissionState::kCrawlToFly:
+      return "CRAWL_TO_FLY";
+    case MissionState::kTakeoff:
+      return "TAKEOFF";
+    case MissionState::kHover:
+      return "HOVER";
+    case MissionState::kLand:
+      return "LAND";
+    case MissionState::kFlyToCrawl:
+      return "FLY_TO_CRAWL";
+    case MissionState::kReplan:
+      return "REPLAN";
+    case MissionState::kGoalReached:
+      return "GOAL_REACHED";
+    case MissionState::kHold:
+      return "HOLD";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(ActiveTracker t) {
+  switch (t) {
+    case ActiveTracker::kNone:
+      return "NONE";
+    case ActiveTracker::kGround:
+      return "GROUND";
+    case ActiveTracker::kAerial:
+      return "AERIAL";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(MorphCommand c) {
+  switch (c) {
+    case MorphCommand::kNone:
+      return "NONE";
+    case MorphCommand::kCrawl:
+      return "CRAWL";
+    case MorphCommand::kFly:
+      return "FLY";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(MorphConfiguration c) {
+  switch (c) {
+    case MorphConfiguration::kUnknown:
+      return "UNKNOWN";
+    case MorphConfiguration::kCrawl:
+      return "CRAWL";
+    case MorphConfiguration::kMorphing:
+      return "MORPHING";
+    case MorphConfiguration::kFly:
+      return "FLY";
+  }
+  return "UNKNOWN";
+}
+
+const char* to_string(GoalResult r) {
+  switch (r) {
+    case GoalResult::kNone:
+      return "none";
+    case GoalResult::kAccepted:
+      return "accepted";
+    case GoalResult::kRefusedNonFinite:
+      return "refused: non-finite";
+    case GoalResult::kRefusedOutOfBounds:
+      return "refused: out of bounds";
+    case GoalResult::kRefusedOccupied:
+      return "refused: inside an obstacle";
+    case GoalResult::kRefusedNoOdometry:
+      return "refused: no fresh odometry";
+  }
+  return "unknown";
+}
+
+const char* to_string(HoldCause c) {
+  switch (c) {
+    case HoldCause::kNone:
+      return "none";
+    case HoldCause::kOdometryStale:
+      return "odometry stale";
+    case HoldCause::kPlannerTimeout:
+      return "planner timeout";
+    case HoldCause::kPlannerFailure:
+      return "planner failure";
+    case HoldCause::kInvalidTrajectory:
+      return "invalid trajectory";
+    case HoldCause::kTrackingError:
+      return "tracking error";
+    case HoldCause::kStopTimeout:
+      return "stop timeout";
+    case HoldCause::kMorphTimeout:
+      return "morph timeout";
+    case HoldCause::kTakeoffTimeout:
+      return "takeoff timeout";
+    case HoldCause::kLandTimeout:
+      return "land timeout";
+  }
+  return "unknown";
+}
+
+// ---- Config ----------------------------------------------------------------------------------
+
+std::string Config::validate() const {
+  if (!positive_finite(lookahead_step_s)) return "lookahead_step_s must be > 0";
+  if (!(std::isfinite(min_speed_for_yaw_mps) && min_speed_for_yaw_mps >= 0.0)) {
+    return "min_speed_for_yaw_mps must be >= 0";
+  }
+  if (!positive_finite(max_yaw_rate_radps)) return "max_yaw_rate_radps must be > 0";
+  if (!(bounds_min_m.allFinite() && bounds_max_m.allFinite() &&
+        (bounds_min_m.array() < bounds_max_m.array()).all())) {
+    return "bounds_min_m must be finite and below bounds_max_m on every axis";
+  }
+  for (double v : {goal_tolerance_m, goal_height_tolerance_m, odom_timeout_s, plan_timeout_s,
+                   max_tracking_error_ground_m, max_tracking_error_air_m, stop_speed_mps,
+                   stop_timeout_s, morph_timeout_s, takeoff_height_m, takeoff_speed_mps,
+                   takeoff_tolerance_m, takeoff_timeout_s, land_speed_mps, land_ref_undershoot_m,
+                   touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s}) {
+    if (!positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
+  }
+  for (double v :
+       {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s, touchdown_hold_s}) {
+    if (!(std::isfinite(v) && v >= 0.0)) return "durations must be finite and >= 0";
+  }
+  if (touchdown_ref_gap_m > land_ref_undershoot_m) {
+    return "touchdown_ref_gap_m must not exceed land_ref_undershoot_m";
+  }
+  if (max_plan_retries < 0 || max_hold_recoveries < 0) return "retry counts must be >= 0";
+  if (max_transition_log == 0) return "max_transition_log must be > 0";
+  return {};
+}
+
+// ---- Trajectory sampling ---------------------------------------------------------------------
+
+TrajectorySample sample(const HybridTrajectory& trajectory, double t_s) {
+  const UniformBspline& s = trajectory.spline;
+  return {s.position(t_s), s.velocity(t_s), s.acceleration(t_s), s.jerk(t_s)};
+}
+
+// ---- MissionFsm ------------------------------------------------------------------------------
+
+MissionFsm::MissionFsm(const Config& config, OccupancyCheck occupied)
+    : config_(config), occupied_(std::move(occupied)) {
+  const std::string problem = config_.validate();
+  if (!problem.empty()) throw std::invalid_argument("mission::Config: " + problem);
+  log_.reserve(std::min<size_t>(config_.max_transition_log, 64));
+}
+
+Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
+  request_to_emit_.reset();
+  ingest(inputs, now_ns);
+  if (inputs.goal_m) handle_goal(*inputs.goal_m, now_ns);
+  handle_planner(inputs, now_ns);
+
+  const bool active = state_ != MissionState::kIdle && state_ != MissionState::kGoalReached &&
+                      state_ != MissionState::kHold;
+  if (active && !odometry_fresh(now_ns)) {
+    hold(HoldCause::kOdometryStale, now_ns,
+         odom_ ? fmt("odometry stale: %.2f s old (limit %.2f s)", to_s(now_ns - odom_->stamp_ns),
+                     config_.odom_timeout_s)
+               : std::string("no odometry"));
+  } else {
+    step(now_ns);
+  }
+  return make_outputs(now_ns);
+}
+
+void MissionFsm::ingest(const Inputs& in, int64_t /*now_ns*/) {
+  if (in.odometry) {
+    const Odometry& o = *in.odometry;
+    const bool finite = o.position_m.allFinite() && o.velocity_mps.allFinite() &&
+                        o.orientation.coeffs().allFinite() &&
+                        o.orientation.norm() > kMinQuaternionNorm;
+    if (!finite || (odom_ && o.stamp_ns < odom_->stamp_ns)) {
+      ++rejected_inputs_;  // garbage or out of order: keep the previous sample
+    } else {
+      odom_ = o;
+      odom_->orientation.normalize();
+    }
+  }
+  if (in.morph) {
+    if (std::isfinite(in.morph->progress)) {
+      morph_ = *in.morph;
+    } else {
+      ++rejected_inputs_;
+    }
+  }
+}
+
+void MissionFsm::handle_goal(const Eigen::Vector3d& goal, int64_t now_ns) {
+  auto refuse = [&](GoalResult result, const std::string& why) {
+    last_goal_result_ = result;
+    reason_ = "goal refused: " + why;
+  };
+  if (!goal.allFinite()) return refuse(GoalResult::kRefusedNonFinite, "non-finite coordinates");
+  if ((goal.array() < config_.bounds_min_m.array()).any() ||
+      (goal.array() > config_.bounds_max_m.array()).any()) {
+    return refuse(
+        GoalResult::kRefusedOutOfBounds,
+        fmt("(%.2f, %.2f, %.2f) is outside the mission bounds", goal.x(), goal.y(), goal.z()));
+  }
+  if (occupied_ && occupied_(goal)) {
+    return refuse(GoalResult::kRefusedOccupied,
+                  fmt("(%.2f, %.2f, %.2f) is inside an obstacle", goal.x(), goal.y(), goal.z()));
+  }
+  if (!odometry_fresh(now_ns)) return refuse(GoalResult::kRefusedNoOdometry, "no fresh odometry");
+
+  goal_ = goal;
+  last_goal_result_ = GoalResult::kAccepted;
+  hold_recoveries_ = 0;
+  switch (state_) {
+    case MissionState::kStopForTakeoff:
+    case MissionState::kCrawlToFly:
+    case MissionState::kTakeoff:
+    case MissionState::kHover:
+    case MissionState::kLand:
+    case MissionState::kFlyToCrawl:
+      // Finish the transition first; its REPLAN uses the new goal.
+      reason_ = "new goal accepted; used after the current transition";
+      break;
+    default:
+      request_plan(MissionState::kPlanning, now_ns, "new goal");
+      break;
+  }
+}
+
+void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
+  const bool planning = state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
+  auto in_cycle = [&](uint64_t id) {
+    return planning && pending_request_id_ != 0 && id >= first_request_id_of_cycle_ &&
+           id <= pending_request_id_;
+  };
+  if (in.trajectory) {
+    if (!in_cycle(in.trajectory->request_id)) {
+      ++rejected_inputs_;
+    } else {
+      const HybridTrajectory& traj = in.trajectory->trajectory;
+      std::string problem;
+      if (traj.spline.empty() || !(traj.spline.duration_s() > 0.0)) {
+        problem = "empty trajectory";
+      } else if (!std::isfinite(traj.z_threshold_m)) {
+        problem = "non-finite z threshold";
+      } else if (!odom_) {
+        problem = "no odometry to check the trajectory start";
+      } else {
+        const double t = to_s(now_ns - traj.start_time_ns);
+        const Eigen::Vector3d p0 = traj.spline.position(t);
+        const double dist = (p0 - odom_->position_m).norm();
+        const double limit =
+            in_air_ ? config_.max_tracking_error_air_m : config_.max_tracking_error_ground_m;
+        if (t > traj.spline.duration_s()) {
+          problem = fmt("trajectory already ended %.2f s ago", t - traj.spline.duration_s());
+        } else if (dist > limit) {
+          problem = fmt("trajectory starts %.2f m from the robot (limit %.2f m)", dist, limit);
+        }
+      }
+      if (problem.empty()) {
+        accept_trajectory(traj, now_ns);
+        return;  // a reply in the same batch is superseded
+      }
+      ++rejected_inputs_;
+      retry_or_hold(HoldCause::kInvalidTrajectory, now_ns, "invalid trajectory: " + problem);
+    }
+  }
+  const bool still_planning = state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
+  if (in.planner_reply && still_planning) {
+    const PlannerReply& r = *in.planner_reply;
+    if (!in_cycle(r.request_id)) {
+      ++rejected_inputs_;
+    } else if (!r.success) {
+      retry_or_hold(HoldCause::kPlannerFailure, now_ns,
+                    "planner failed: " + (r.reason.empty() ? std::string("no reason") : r.reason));
+    }
+    // Success without a trajectory yet: keep waiting (still bounded by plan_timeout_s).
+  }
+}
+
+void MissionFsm::step(int64_t now_ns) {
+  const double in_state_s = seconds_in_state(now_ns);
+  switch (state_) {
+    case MissionState::kIdle:
+    case MissionState::kGoalReached:
+      break;
+    case MissionState::kPlanning:
+    case MissionState::kReplan:
+      if (to_s(now_ns - request_sent_ns_) > config_.plan_timeout_s) {
+        retry_or_hold(HoldCause::kPlannerTimeout, now_ns,
+                      fmt("planner did not answer within %.2f s", config_.plan_timeout_s));
+      }
+      break;
+    case MissionState::kCrawlTracking:
+    case MissionState::kFlyTracking:
+      step_tracking(now_ns);
+      break;
+    case MissionState::kStopForTakeoff:
+      if (odom_->velocity_mps.head<2>().norm() < config_.stop_speed_mps) {
+        enter(MissionState::kCrawlToFly, now_ns, "stopped at the ground-air junction");
+      } else if (in_state_s > config_.stop_timeout_s) {
+        hold(HoldCause::kStopTimeout, now_ns,
+             fmt("did not stop within %.2f s (speed %.2f m/s)", config_.stop_timeout_s,
+                 odom_->velocity_mps.head<2>().norm()));
+      }
+      break;
+    case MissionState::kCrawlToFly:
+      if (morph_.configuration == MorphConfiguration::kFly) {
+        enter(MissionState::kTakeoff, now_ns, "morphed to FLY");
+      } else if (in_state_s > config_.morph_timeout_s) {
+        hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("FLY"));
+      }
+      break;
+    case MissionState::kTakeoff:
+      if (odom_->position_m.z() >= takeoff_target_z_m_ - config_.takeoff_tolerance_m) {
+        enter(MissionState::kHover, now_ns,
+              fmt("reached take-off height %.2f m", takeoff_target_z_m_));
+      } else if (in_state_s > config_.takeoff_timeout_s) {
+        hold(HoldCause::kTakeoffTimeout, now_ns,
+             fmt("take-off did not reach %.2f m within %.2f s (z %.2f m)", takeoff_target_z_m_,
+                 config_.takeoff_timeout_s, odom_->position_m.z()));
+      }
+      break;
+    case MissionState::kHover:
+      if (in_state_s >= config_.hover_duration_s) {
+        request_plan(MissionState::kReplan, now_ns, "hovering after take-off");
+      }
+      break;
+    case MissionState::kLand: {
+      const double z_ref = std::max(hold_position_m_.z() - config_.land_speed_mps * in_state_s,
+                                    odom_->position_m.z() - config_.land_ref_undershoot_m);
+      const bool resting = odom_->position_m.z() - z_ref >= config_.touchdown_ref_gap_m &&
+                           std::abs(odom_->velocity_mps.z()) < config_.touchdown_speed_mps;
+      if (!resting) {
+        touchdown_since_ns_ = -1;
+      } else if (touchdown_since_ns_ < 0) {
+        touchdown_since_ns_ = now_ns;
+      }
+      if (resting && to_s(now_ns - touchdown_since_ns_) >= config_.touchdown_hold_s) {
+        in_air_ = false;
+        enter(MissionState::kFlyToCrawl, now_ns,
+              fmt("touchdown at z %.2f m", odom_->position_m.z()));
+      } else if (in_state_s > config_.land_timeout_s) {
+        hold(HoldCause::kLandTimeout, now_ns,
+             fmt("no touchdown within %.2f s (z %.2f m)", config_.land_timeout_s,
+                 odom_->position_m.z()));
+      }
+      break;
+    }
+    case MissionState::kFlyToCrawl:
+      if (morph_.configuration == MorphConfiguration::kCrawl) {
+        request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
+      } else if (in_state_s > config_.morph_timeout_s) {
+        hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("CRAWL"));
+      }
+      break;
+    case MissionState::kHold:
+      step_hold(now_ns);
+      break;
+  }
+}
+
+std::string MissionFsm::morph_timeout_reason(const char* target) const {
+  return std::string("morph to ") + target +
+         fmt(" did not finish within %.2f s (progress %.0f %%, state ", config_.morph_timeout_s,
+             100.0 * morph_.progress) +
+         to_string(morph_.configuration) + ")";
+}
+
+void MissionFsm::step_tracking(int64_t now_ns) {
+  const HybridTrajectory& traj = *trajectory_;
+  const double t = trajectory_time_s(now_ns);
+  const TrajectorySample s = sample(traj, t);
+  const double z_next = traj.spline.position(t + config_.lookahead_step_s).z();
+  const double z_thr = traj.z_threshold_m;
+
+  // Setpoint yaw from the direction of travel (held when nearly stopped).
+  const Eigen::Vector2d v_xy = s.velocity_mps.head<2>();
+  double yaw_rate = 0.0;
+  if (v_xy.norm() > config_.min_speed_for_yaw_mps) {
+    yaw_hold_rad_ = std::atan2(v_xy.y(), v_xy.x());
+    const Eigen::Vector2d a_xy = s.acceleration_mps2.head<2>();
+    yaw_rate = std::clamp((v_xy.x() * a_xy.y() - v_xy.y() * a_xy.x()) / v_xy.squaredNorm(),
+                          -config_.max_yaw_rate_radps, config_.max_yaw_rate_radps);
+  }
+  ground_sp_ = {s.position_m, s.velocity_mps, yaw_hold_rad_};
+  aerial_sp_ = {s.position_m, s.velocity_mps, s.acceleration_mps2,
+                s.jerk_mps3,  yaw_hold_rad_,  yaw_rate};
+
+  const bool ground = state_ == MissionState::kCrawlTracking;
+  const Eigen::Vector3d err = s.position_m - odom_->position_m;
+  tracking_error_m_ = ground ? err.head<2>().norm() : err.norm();
+
+  if (goal_reached()) {
+    enter(MissionState::kGoalReached, now_ns, "goal within tolerance");
+    return;
+  }
+  if (ground && z_next >= z_thr) {
+    enter(MissionState::kStopForTakeoff, now_ns,
+          fmt("ground-air junction: z_i %.2f m, z_i+1 %.2f m, threshold %.2f m", s.position_m.z(),
+              z_next, z_thr));
+    return;
+  }
+  if (!ground && z_next < z_thr) {
+    enter(MissionState::kLand, now_ns,
+          fmt("air-ground junction: z_i %.2f m, z_i+1 %.2f m, threshold %.2f m", s.position_m.z(),
+              z_next, z_thr));
+    return;
+  }
+  const double limit =
+      ground ? config_.max_tracking_error_ground_m : config_.max_tracking_error_air_m;
+  if (tracking_error_m_ > limit) {
+    hold(HoldCause::kTrackingError, now_ns,
+         fmt("tracking error %.2f m exceeds %.2f m", tracking_error_m_, limit));
+    return;
+  }
+  if (t > traj.spline.duration_s() + config_.trajectory_end_grace_s) {
+    const double dist = (*goal_ - odom_->position_m).norm();
+    if (hold_recoveries_ < config_.max_hold_recoveries) {
+      ++hold_recoveries_;
+      request_plan(MissionState::kReplan, now_ns,
+                   fmt("trajectory ended %.2f m from the goal", dist));
+    } else {
+      hold(HoldCause::kTrackingError, now_ns,
+           fmt("trajectory ended %.2f m from the goal; no retries left", dist));
+    }
+  }
+}
+
+void MissionFsm::step_hold(int64_t now_ns) {
+  const bool recoverable =
+      hold_cause_ == HoldCause::kOdometryStale || hold_cause_ == HoldCause::kTrackingError;
+  if (!recoverable || !goal_ || !odometry_fresh(now_ns) ||
+      seconds_in_state(now_ns) < config_.hold_recover_delay_s) {
+    return;
+  }
+  if (hold_recoveries_ < config_.max_hold_recoveries) {
+    ++hold_recoveries_;
+    request_plan(MissionState::kReplan, now_ns,
+                 std::string("recovering from HOLD (") + to_string(hold_cause_) + ")");
+  } else if (reason_.find("no retries left") == std::string::npos) {
+    reason_ += "; no retries left";
+  }
+}
+
+void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
+  last_transition_ = {now_ns, state_, to, reason};
+  if (log_.size() >= config_.max_transition_log) log_.erase(log_.begin());
+  log_.push_back(last_transition_);
+  state_ = to;
+  state_entered_ns_ = now_ns;
+  reason_ = std::move(reason);
+  if (to != MissionState::kHold) hold_cause_ = HoldCause::kNone;
+  if (to != MissionState::kCrawlTracking && to != MissionState::kFlyTracking) {
+    tracking_error_m_ = 0.0;
+  }
+  if (to != MissionState::kPlanning && to != MissionState::kReplan) pending_request_id_ = 0;
+
+  switch (to) {
+    case MissionState::kTakeoff:
+      in_air_ = true;
+      capture_hold_pose();
+      takeoff_target_z_m_ = hold_position_m_.z() + config_.takeoff_height_m;
+      break;
+    case MissionState::kHover:
+      hold_position_m_.z() = takeoff_target_z_m_;  // xy and yaw from the take-off point
+      hold_tracker_ = ActiveTracker::kAerial;
+      break;
+    case MissionState::kLand:
+      capture_hold_pose();
+      touchdown_since_ns_ = -1;
+      break;
+    case MissionState::kPlanning:
+    case MissionState::kReplan:
+    case MissionState::kStopForTakeoff:
+    case MissionState::kGoalReached:
+    case MissionState::kHold:
+      capture_hold_pose();
+      break;
+    default:
+      break;
+  }
+}
+
+void MissionFsm::hold(HoldCause cause, int64_t now_ns, std::string reason) {
+  enter(MissionState::kHold, now_ns, std::move(reason));
+  hold_cause_ = cause;
+}
+
+void MissionFsm::request_plan(MissionState planning_state, int64_t now_ns, const std::string& why) {
+  if (goal_reached()) {
+    enter(MissionState::kGoalReached, now_ns, "goal within tolerance (" + why + ")");
+    return;
+  }
+  planning_state_ = planning_state;
+  enter(planning_state, now_ns, why);
+  plan_attempts_ = 0;
+  first_request_id_of_cycle_ = next_request_id_;
+  send_request(now_ns);
+}
+
+void MissionFsm::send_request(int64_t now_ns) {
+  PlanRequest req;
+  req.request_id = next_request_id_++;
+  req.stamp_ns = now_ns;
+  req.start_position_m = odom_->position_m;
+  req.start_velocity_mps = odom_->velocity_mps;
+  req.start_yaw_rad = yaw_of(odom_->orientation);
+  req.start_in_air = in_air_;
+  req.goal_m = *goal_;
+  pending_request_id_ = req.request_id;
+  request_sent_ns_ = now_ns;
+  ++plan_attempts_;
+  request_to_emit_ = req;
+}
+
+void MissionFsm::retry_or_hold(HoldCause cause, int64_t now_ns, const std::string& what) {
+  if (plan_attempts_ <= config_.max_plan_retries && odometry_fresh(now_ns)) {
+    reason_ = what + fmt("; retry %.0f of %.0f", plan_attempts_, config_.max_plan_retries);
+    send_request(now_ns);
+    return;
+  }
+  hold(cause, now_ns, what + fmt(" (after %.0f attempts)", plan_attempts_));
+}
+
+void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) {
+  trajectory_ = std::move(trajectory);
+  yaw_hold_rad_ = yaw_of(odom_->orientation);
+  const double t = trajectory_time_s(now_ns);
+  const bool setpoint_in_air = trajectory_->spline.position(t).z() >= trajectory_->z_threshold_m;
+  if (setpoint_in_air) {
+    if (in_air_) {
+      enter(MissionState::kFlyTracking, now_ns, "trajectory accepted (air)");
+    } else {
+      enter(MissionState::kStopForTakeoff, now_ns, "trajectory starts in the air: take off first");
+    }
+  } else if (in_air_) {
+    enter(MissionState::kLand, now_ns, "trajectory starts on the ground: land first");
+  } else if (morph_.configuration == MorphConfiguration::kFly ||
+             morph_.configuration == MorphConfiguration::kMorphing) {
+    enter(MissionState::kFlyToCrawl, now_ns, "trajectory starts on the ground: morph to CRAWL");
+  } else {
+    enter(MissionState::kCrawlTracking, now_ns, "trajectory accepted (ground)");
+  }
+}
+
+bool MissionFsm::odometry_fresh(int64_t now_ns) const {
+  return odom_ && to_s(now_ns - odom_->stamp_ns) <= config_.odom_timeout_s;
+}
+
+bool MissionFsm::goal_reached() const {
+  if (!goal_ || !odom_) return false;
+  const Eigen::Vector3d d = *goal_ - odom_->position_m;
+  return d.head<2>().norm() <= config_.goal_tolerance_m &&
+         std::abs(d.z()) <= config_.goal_height_tolerance_m;
+}
+
+double MissionFsm::seconds_in_state(int64_t now_ns) const {
+  return to_s(now_ns - state_entered_ns_);
+}
+
+double MissionFsm::trajectory_time_s(int64_t now_ns) const {
+  return trajectory_ ? to_s(now_ns - trajectory_->start_time_ns) : 0.0;
+}
+
+void MissionFsm::capture_hold_pose() {
+  if (odom_) {
+    hold_position_m_ = odom_->position_m;
+    hold_yaw_rad_ = yaw_of(odom_->orientation);
+  }
+  if (in_air_) {
+    hold_tracker_ = ActiveTracker::kAerial;
+  } else if (morph_.configuration == MorphConfiguration::kCrawl ||
+             morph_.configuration == MorphConfiguration::kUnknown) {
+    hold_tracker_ = ActiveTracker::kGround;
+  } else {
+    hold_tracker_ = ActiveTracker::kNone;  // partly or fully unfolded on the ground: motors off
+  }
+}
+
+Outputs MissionFsm::make_outputs(int64_t now_ns) {
+  Outputs out;
+  auto hold_outputs = [&]() {
+    out.active_tracker = hold_tracker_;
+    if (hold_tracker_ == ActiveTracker::kGround) {
+      out.ground.position_m = hold_position_m_;
+      out.ground.yaw_rad = hold_yaw_rad_;
+    } else if (hold_tracker_ == ActiveTracker::kAerial) {
+      out.aerial.position_m = hold_position_m_;
+      out.aerial.yaw_rad = hold_yaw_rad_;
+    }
+  };
+  const double in_state_s = seconds_in_state(now_ns);
+  switch (state_) {
+    case MissionState::kIdle:
+      break;
+    case MissionState::kCrawlTracking:
+      out.active_tracker = ActiveTracker::kGround;
+      out.ground = ground_sp_;
+      break;
+    case MissionState::kFlyTracking:
+      out.active_tracker = ActiveTracker::kAerial;
+      out.aerial = aerial_sp_;
+      break;
+    case MissionState::kCrawlToFly:
+      out.morph_command = MorphCommand::kFly;
+      break;
+    case MissionState::kFlyToCrawl:
+      out.morph_command = MorphCommand::kCrawl;
+      break;
+    case MissionState::kTakeoff: {
+      const double z_ramp = hold_position_m_.z() + config_.takeoff_speed_mps * in_state_s;
+      const bool climbing = z_ramp < takeoff_target_z_m_;
+      out.active_tracker = ActiveTracker::kAerial;
+      out.aerial.position_m = hold_position_m_;
+      out.aerial.position_m.z() = std::min(z_ramp, takeoff_target_z_m_);
+      out.aerial.velocity_mps.z() = climbing ? config_.takeoff_speed_mps : 0.0;
+      out.aerial.yaw_rad = hold_yaw_rad_;
+      break;
+    }
+    case MissionState::kLand: {
+      const double z_ramp = hold_position_m_.z() - config_.land_speed_mps * in_state_s;
+      const double z_floor = odom_ ? odom_->position_m.z() - config_.land_ref_undershoot_m : z_ramp;
+      out.active_tracker = ActiveTracker::kAerial;
+      out.aerial.position_m = hold_position_m_;
+      out.aerial.position_m.z() = std::max(z_ramp, z_floor);
+      out.aerial.velocity_mps.z() = z_ramp > z_floor ? -config_.land_speed_mps : 0.0;
+      out.aerial.yaw_rad = hold_yaw_rad_;
+      break;
+    }
+    case MissionState::kPlanning:
+    case MissionState::kReplan:
+    case MissionState::kStopForTakeoff:
+    case MissionState::kHover:
+    case MissionState::kGoalReached:
+    case MissionState::kHold:
+      hold_outputs();
+      break;
+  }
+  out.plan_request = request_to_emit_;
+
+  Status& st = out.status;
+  st.state = state_;
+  st.has_goal = goal_.has_value();
+  if (goal_) st.goal_m = *goal_;
+  if (goal_ && odom_) st.distance_to_go_m = (*goal_ - odom_->position_m).norm();
+  st.tracking_error_m = tracking_error_m_;
+  st.last_transition = last_transition_;
+  st.reason = reason_;
+  st.hold_cause = hold_cause_;
+  st.last_goal_result = last_goal_result_;
+  st.pending_request_id = pending_request_id_;
+  st.plan_attempts = plan_attempts_;
+  st.hold_recoveries = hold_recoveries_;
+  st.in_air = in_air_;
+  st.morph = morph_.configuration;
+  st.odometry_age_s = odom_ ? to_s(now_ns - odom_->stamp_ns) : -1.0;
+  st.rejected_inputs = rejected_inputs_;
+  return out;
+}
+
+}  // namespace hyfcq::mission

@@ -1,0 +1,580 @@
+#include "hyfcq/mission/mission_fsm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+namespace hyfcq::mission {
+namespace {
+
+constexpr int64_t kNsPerS = 1'000'000'000;
+constexpr double kZThreshold = 0.2;
+
+/// Straight-line polyline through `waypoints`, resampled every spacing_m, used as B-spline
+/// control points with knot span knot_s (speed spacing/knot). The ends are repeated so the
+/// trajectory starts and ends exactly at the waypoints, at rest.
+HybridTrajectory make_trajectory(const std::vector<Eigen::Vector3d>& waypoints, int64_t start_ns,
+                                 double spacing_m = 0.1, double knot_s = 0.2) {
+  std::vector<Eigen::Vector3d> ctrl(3, waypoints.front());
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const Eigen::Vector3d a = waypoints[i - 1], b = waypoints[i];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing_m)));
+    for (int k = 1; k <= n; ++k) ctrl.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  }
+  ctrl.push_back(waypoints.back());
+  ctrl.push_back(waypoints.back());
+  HybridTrajectory traj;
+  traj.start_time_ns = start_ns;
+  traj.spline = UniformBspline(ctrl, knot_s);
+  traj.z_threshold_m = kZThreshold;
+  traj.classify_segments();
+  return traj;
+}
+
+/// A scripted world around the FSM: a perfect-follower robot (odometry = the active setpoint,
+/// ground clamped at z = 0), a morph servo that takes morph_duration_s, and a planner that
+/// answers each request after planner_delay_s with whatever `planner` returns.
+struct World {
+  using PlannerFn =
+      std::function<std::optional<TrajectoryUpdate>(const PlanRequest&, int /*index*/)>;
+
+  explicit World(Config cfg = Config{}) : fsm(cfg) {}
+
+  MissionFsm fsm;
+  int64_t now_ns{0};
+  double dt_s{0.02};
+  Odometry robot;
+  Odometry last_published;
+  bool publish_odometry{true};
+  MorphState morph{MorphConfiguration::kCrawl, 0.0};
+  MorphCommand morph_target{MorphCommand::kNone};
+  double morph_elapsed_s{0.0};
+  double morph_duration_s{1.5};
+  double morph_stuck_at{-1.0};  ///< ≥ 0: the servo stalls at this progress
+  PlannerFn planner;
+  double planner_delay_s{0.2};
+  std::deque<std::pair<int64_t, TrajectoryUpdate>> pending_trajectories;
+  std::deque<std::pair<int64_t, PlannerReply>> pending_replies;
+  std::vector<PlanRequest> requests;
+  Outputs out;
+  std::vector<ActiveTracker> trackers_seen;
+
+  Outputs step(std::optional<Eigen::Vector3d> goal = std::nullopt) {
+    now_ns += static_cast<int64_t>(dt_s * kNsPerS);
+    Inputs in;
+    in.goal_m = goal;
+    if (publish_odometry) {
+      robot.stamp_ns = now_ns;
+      in.odometry = robot;
+      last_published = robot;
+    }
+    in.morph = morph;
+    if (!pending_trajectories.empty() && pending_trajectories.front().first <= now_ns) {
+      in.trajectory = pending_trajectories.front().second;
+      pending_trajectories.pop_front();
+    }
+    if (!pending_replies.empty() && pending_replies.front().first <= now_ns) {
+      in.planner_reply = pending_replies.front().second;
+      pending_replies.pop_front();
+    }
+    out = fsm.update(in, now_ns);
+    apply(out);
+    return out;
+  }
+
+  void apply(const Outputs& o) {
+    if (trackers_seen.empty() || trackers_seen.back() != o.active_tracker) {
+      trackers_seen.push_back(o.active_tracker);
+    }
+    if (o.active_tracker == ActiveTracker::kGround) {
+      robot.position_m = {o.ground.position_m.x(), o.ground.position_m.y(), 0.0};
+      robot.velocity_mps = {o.ground.velocity_mps.x(), o.ground.velocity_mps.y(), 0.0};
+      robot.orientation = Eigen::AngleAxisd(o.ground.yaw_rad, Eigen::Vector3d::UnitZ());
+    } else if (o.active_tracker == ActiveTracker::kAerial) {
+      robot.position_m = o.aerial.position_m;
+      robot.velocity_mps = o.aerial.velocity_mps;
+      if (robot.position_m.z() <= 0.0) {
+        robot.position_m.z() = 0.0;
+        robot.velocity_mps.z() = 0.0;
+      }
+      robot.orientation = Eigen::AngleAxisd(o.aerial.yaw_rad, Eigen::Vector3d::UnitZ());
+    } else {
+      robot.velocity_mps.setZero();
+    }
+    // Morph servo.
+    if (o.morph_command != MorphCommand::kNone && o.morph_command != morph_target) {
+      morph_target = o.morph_command;
+      morph_elapsed_s = 0.0;
+    }
+    const bool done =
+        (morph_target == MorphCommand::kFly && morph.configuration == MorphConfiguration::kFly) ||
+        (morph_target == MorphCommand::kCrawl && morph.configuration == MorphConfiguration::kCrawl);
+    if (morph_target != MorphCommand::kNone && !done) {
+      morph_elapsed_s += dt_s;
+      double progress = std::min(1.0, morph_elapsed_s / morph_duration_s);
+      if (morph_stuck_at >= 0.0) progress = std::min(progress, morph_stuck_at);
+      if (progress >= 1.0) {
+        morph = {morph_target == MorphCommand::kFly ? MorphConfiguration::kFly
+                                                    : MorphConfiguration::kCrawl,
+                 1.0};
+      } else {
+        morph = {MorphConfiguration::kMorphing, progress};
+      }
+    }
+    // Planner.
+    if (o.plan_request) {
+      requests.push_back(*o.plan_request);
+      if (planner) {
+        const int64_t due = now_ns + static_cast<int64_t>(planner_delay_s * kNsPerS);
+        if (auto traj = planner(*o.plan_request, static_cast<int>(requests.size()) - 1)) {
+          pending_replies.push_back({due, {o.plan_request->request_id, true, ""}});
+          pending_trajectories.push_back({due, std::move(*traj)});
+        } else {
+          pending_replies.push_back({due, {o.plan_request->request_id, false, "no path found"}});
+        }
+      }
+    }
+  }
+
+  /// Steps until the predicate holds or max_s elapses; returns whether it held.
+  bool run_until(const std::function<bool()>& done, double max_s) {
+    const int64_t end = now_ns + static_cast<int64_t>(max_s * kNsPerS);
+    while (now_ns < end) {
+      step();
+      if (done()) return true;
+    }
+    return false;
+  }
+  bool run_until_state(MissionState s, double max_s) {
+    return run_until([&] { return fsm.state() == s; }, max_s);
+  }
+  void run_for(double s) {
+    run_until([] { return false; }, s);
+  }
+
+  std::vector<MissionState> visited() const {
+    std::vector<MissionState> v;
+    for (const Transition& t : fsm.transitions()) v.push_back(t.to);
+    return v;
+  }
+};
+
+/// Planner that returns a straight ground line from the request start to the goal.
+std::optional<TrajectoryUpdate> straight_planner(const PlanRequest& r, int) {
+  return TrajectoryUpdate{r.request_id,
+                          make_trajectory({r.start_position_m, r.goal_m}, r.stamp_ns)};
+}
+
+bool contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+// ---- Config and goals ------------------------------------------------------------------------
+
+TEST(MissionFsm, RejectsInvalidConfig) {
+  Config c;
+  c.odom_timeout_s = 0.0;
+  EXPECT_THROW(MissionFsm{c}, std::invalid_argument);
+  c = Config{};
+  c.bounds_min_m.x() = 100.0;
+  EXPECT_THROW(MissionFsm{c}, std::invalid_argument);
+  EXPECT_TRUE(Config{}.validate().empty());
+}
+
+TEST(MissionFsm, StartsIdleWithNoTracker) {
+  World w;
+  w.step();
+  EXPECT_EQ(w.out.status.state, MissionState::kIdle);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kNone);
+  EXPECT_EQ(w.out.morph_command, MorphCommand::kNone);
+  EXPECT_FALSE(w.out.plan_request.has_value());
+}
+
+TEST(MissionFsm, NanGoalIsRefused) {
+  World w;
+  w.step();
+  w.step(Eigen::Vector3d(1.0, std::numeric_limits<double>::quiet_NaN(), 0.0));
+  EXPECT_EQ(w.out.status.state, MissionState::kIdle);
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedNonFinite);
+  EXPECT_TRUE(contains(w.out.status.reason, "goal refused"));
+  EXPECT_FALSE(w.out.status.has_goal);
+  EXPECT_FALSE(w.out.plan_request.has_value());
+  EXPECT_TRUE(w.fsm.transitions().empty());
+}
+
+TEST(MissionFsm, GoalOutsideBoundsOrInObstacleIsRefused) {
+  World w;
+  w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {
+    return (p - Eigen::Vector3d(5.0, 5.0, 0.0)).cwiseAbs().maxCoeff() < 0.5;  // a 1 m box
+  });
+  w.step();
+  w.step(Eigen::Vector3d(100.0, 0.0, 0.0));
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedOutOfBounds);
+  EXPECT_TRUE(contains(w.out.status.reason, "outside the mission bounds"));
+  w.step(Eigen::Vector3d(5.2, 4.9, 0.0));
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedOccupied);
+  EXPECT_TRUE(contains(w.out.status.reason, "inside an obstacle"));
+  EXPECT_EQ(w.out.status.state, MissionState::kIdle);
+  EXPECT_TRUE(w.requests.empty());
+  w.step(Eigen::Vector3d(6.0, 5.0, 0.0));  // just beside the box: accepted
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kAccepted);
+  EXPECT_EQ(w.out.status.state, MissionState::kPlanning);
+}
+
+TEST(MissionFsm, GoalWithoutOdometryIsRefused) {
+  World w;
+  w.publish_odometry = false;
+  w.step(Eigen::Vector3d(1.0, 0.0, 0.0));
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedNoOdometry);
+  EXPECT_EQ(w.out.status.state, MissionState::kIdle);
+  EXPECT_DOUBLE_EQ(w.out.status.odometry_age_s, -1.0);
+}
+
+// ---- Nominal runs ----------------------------------------------------------------------------
+
+TEST(MissionFsm, GroundOnlyRunReachesGoal) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_EQ(w.out.status.state, MissionState::kPlanning);
+  ASSERT_TRUE(w.out.plan_request.has_value());
+  const PlanRequest req = *w.out.plan_request;
+  EXPECT_EQ(req.request_id, 1u);
+  EXPECT_TRUE(req.goal_m.isApprox(Eigen::Vector3d(3.0, 0.0, 0.0)));
+  EXPECT_TRUE(req.start_position_m.isZero());
+  EXPECT_FALSE(req.start_in_air);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);  // holding while planning
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.run_for(2.0);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_NEAR(w.out.ground.velocity_mps.x(), 0.5, 0.05);  // 0.1 m per 0.2 s knot
+  EXPECT_NEAR(w.out.ground.yaw_rad, 0.0, 1e-9);
+  EXPECT_LT(w.out.status.distance_to_go_m, 3.0);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 10.0));
+  EXPECT_EQ(w.visited(),
+            (std::vector<MissionState>{MissionState::kPlanning, MissionState::kCrawlTracking,
+                                       MissionState::kGoalReached}));
+  EXPECT_LT(w.out.status.distance_to_go_m, w.fsm.config().goal_tolerance_m);
+  w.step();
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);  // parked with zero velocity
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+  EXPECT_EQ(w.requests.size(), 1u);
+  for (ActiveTracker t : w.trackers_seen) EXPECT_NE(t, ActiveTracker::kAerial);
+}
+
+/// Route over a wall: ground to x = 2, climb to 1 m, fly to x = 4, descend, ground to x = 6.
+/// Each request gets the remaining part of the route from its start state.
+std::optional<TrajectoryUpdate> hybrid_planner(const PlanRequest& r, int index) {
+  const Eigen::Vector3d s = r.start_position_m;
+  std::vector<Eigen::Vector3d> pts{s};
+  if (index == 0) {
+    pts.insert(pts.end(),
+               {{2.0, 0.0, 0.0}, {2.5, 0.0, 1.0}, {4.0, 0.0, 1.0}, {4.5, 0.0, 0.0}, r.goal_m});
+  } else if (r.start_in_air) {
+    pts.insert(pts.end(), {{s.x() + 0.5, 0.0, 1.0}, {4.0, 0.0, 1.0}, {4.5, 0.0, 0.0}, r.goal_m});
+  } else {
+    pts.push_back(r.goal_m);
+  }
+  return TrajectoryUpdate{r.request_id, make_trajectory(pts, r.stamp_ns)};
+}
+
+TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  std::vector<MissionState> states_with_aerial;
+  bool saw_fly_command = false, saw_crawl_command = false, saw_takeoff_climb = false;
+  double max_z = 0.0;
+  const bool reached = w.run_until(
+      [&] {
+        if (w.out.morph_command == MorphCommand::kFly) saw_fly_command = true;
+        if (w.out.morph_command == MorphCommand::kCrawl) saw_crawl_command = true;
+        if (w.out.status.state == MissionState::kTakeoff && w.out.aerial.velocity_mps.z() > 0.0) {
+          saw_takeoff_climb = true;
+        }
+        if (w.out.active_tracker == ActiveTracker::kAerial) {
+          EXPECT_GE(w.out.aerial.position_m.z(), -0.31);
+        }
+        max_z = std::max(max_z, w.robot.position_m.z());
+        return w.fsm.state() == MissionState::kGoalReached;
+      },
+      60.0);
+  ASSERT_TRUE(reached) << "stuck in " << to_string(w.fsm.state()) << ": " << w.out.status.reason;
+  const std::vector<MissionState> expected{
+      MissionState::kPlanning,   MissionState::kCrawlTracking, MissionState::kStopForTakeoff,
+      MissionState::kCrawlToFly, MissionState::kTakeoff,       MissionState::kHover,
+      MissionState::kReplan,     MissionState::kFlyTracking,   MissionState::kLand,
+      MissionState::kFlyToCrawl, MissionState::kReplan,        MissionState::kCrawlTracking,
+      MissionState::kGoalReached};
+  std::vector<std::string> names;
+  for (MissionState s : w.visited()) names.push_back(to_string(s));
+  EXPECT_EQ(w.visited(), expected) << ::testing::PrintToString(names);
+  EXPECT_TRUE(saw_fly_command);
+  EXPECT_TRUE(saw_crawl_command);
+  EXPECT_TRUE(saw_takeoff_climb);
+  EXPECT_NEAR(max_z, 1.0, 0.05);  // take-off height above the ground
+  EXPECT_EQ(w.trackers_seen,
+            (std::vector<ActiveTracker>{ActiveTracker::kNone, ActiveTracker::kGround,
+                                        ActiveTracker::kNone,    // CRAWL_TO_FLY
+                                        ActiveTracker::kAerial,  // TAKEOFF … LAND
+                                        ActiveTracker::kNone,    // FLY_TO_CRAWL
+                                        ActiveTracker::kGround}));
+  ASSERT_EQ(w.requests.size(), 3u);
+  EXPECT_FALSE(w.requests[0].start_in_air);
+  EXPECT_TRUE(w.requests[1].start_in_air);
+  EXPECT_NEAR(w.requests[1].start_position_m.z(), 1.0, 0.1);
+  EXPECT_FALSE(w.requests[2].start_in_air);
+  EXPECT_LT(w.requests[0].request_id, w.requests[1].request_id);
+  EXPECT_FALSE(w.out.status.in_air);
+  // The ground→air junction was detected on the ground, before the climb.
+  for (const Transition& t : w.fsm.transitions()) {
+    if (t.to == MissionState::kStopForTakeoff) {
+      EXPECT_TRUE(contains(t.reason, "ground-air junction"));
+    }
+    if (t.to == MissionState::kLand) {
+      EXPECT_TRUE(contains(t.reason, "air-ground junction"));
+    }
+    if (t.to == MissionState::kFlyToCrawl) {
+      EXPECT_TRUE(contains(t.reason, "touchdown"));
+    }
+  }
+}
+
+TEST(MissionFsm, TrackerFollowsSetpointHeightDuringFlight) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
+  w.run_for(0.5);
+  ASSERT_EQ(w.fsm.state(), MissionState::kFlyTracking);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
+  EXPECT_GE(w.out.aerial.position_m.z(), kZThreshold);
+  EXPECT_TRUE(w.out.status.in_air);
+}
+
+// ---- Failsafes -------------------------------------------------------------------------------
+
+TEST(MissionFsm, StaleOdometryHoldsThenRecovers) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.run_for(1.0);
+  w.publish_odometry = false;
+  const Eigen::Vector3d last_position = w.last_published.position_m;
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 1.0));
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kOdometryStale);
+  EXPECT_TRUE(contains(w.out.status.reason, "odometry stale"));
+  EXPECT_GT(w.out.status.odometry_age_s, 0.5);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());  // stop on the ground
+  EXPECT_TRUE(w.out.ground.position_m.isApprox(last_position));
+  w.run_for(2.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);  // no recovery while blind
+  w.publish_odometry = true;
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, 2.0));
+  EXPECT_EQ(w.out.status.hold_recoveries, 1);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 15.0));
+  EXPECT_EQ(w.requests.size(), 2u);
+}
+
+TEST(MissionFsm, StaleOdometryInAirHovers) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
+  w.run_for(0.3);
+  w.publish_odometry = false;
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 1.0));
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
+  EXPECT_GE(w.out.aerial.position_m.z(), kZThreshold);
+  EXPECT_TRUE(w.out.aerial.velocity_mps.isZero());
+}
+
+TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {
+  World w;  // no planner: requests are never answered
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0));
+  const Config& c = w.fsm.config();
+  ASSERT_EQ(w.requests.size(), static_cast<size_t>(1 + c.max_plan_retries));
+  for (size_t i = 1; i < w.requests.size(); ++i) {
+    EXPECT_GT(w.requests[i].request_id, w.requests[i - 1].request_id);
+    const double gap_s =
+        static_cast<double>(w.requests[i].stamp_ns - w.requests[i - 1].stamp_ns) / kNsPerS;
+    EXPECT_NEAR(gap_s, c.plan_timeout_s, 2.0 * w.dt_s);
+  }
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerTimeout);
+  EXPECT_TRUE(contains(w.out.status.reason, "did not answer"));
+  EXPECT_TRUE(contains(w.out.status.reason, "after 3 attempts"));
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+  w.run_for(5.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);  // final: waits for a new goal
+  EXPECT_EQ(w.requests.size(), 3u);
+  w.planner = straight_planner;
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  EXPECT_EQ(w.fsm.state(), MissionState::kPlanning);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 15.0));
+}
+
+TEST(MissionFsm, PlannerFailureRetriesThenHoldsWithReason) {
+  World w;
+  w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
+  EXPECT_EQ(w.requests.size(), 3u);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+  EXPECT_TRUE(contains(w.out.status.reason, "no path found"));
+}
+
+TEST(MissionFsm, PlannerFailureThenSuccessTracks) {
+  World w;
+  w.planner = [](const PlanRequest& r, int index) {
+    return index == 0 ? std::optional<TrajectoryUpdate>{} : straight_planner(r, index);
+  };
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 2.0));
+  EXPECT_EQ(w.requests.size(), 2u);
+}
+
+TEST(MissionFsm, ForeignTrajectoryIsIgnored) {
+  World w;
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.pending_trajectories.push_back(
+      {w.now_ns, {999, make_trajectory({{0, 0, 0}, {3, 0, 0}}, w.now_ns)}});
+  w.step();
+  EXPECT_EQ(w.fsm.state(), MissionState::kPlanning);
+  EXPECT_EQ(w.out.status.rejected_inputs, 1u);
+}
+
+TEST(MissionFsm, TrajectoryFarFromRobotIsRejectedAndRetried) {
+  World w;
+  w.planner = [](const PlanRequest& r, int index) {
+    if (index == 0) {  // starts 2 m away from the robot
+      return std::optional<TrajectoryUpdate>{
+          TrajectoryUpdate{r.request_id, make_trajectory({{2, 2, 0}, r.goal_m}, r.stamp_ns)}};
+    }
+    return straight_planner(r, index);
+  };
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 2.0));
+  EXPECT_EQ(w.requests.size(), 2u);
+  EXPECT_EQ(w.out.status.rejected_inputs, 1u);
+}
+
+TEST(MissionFsm, MorphThatNeverFinishesHoldsWithReason) {
+  World w;
+  w.planner = hybrid_planner;
+  w.morph_stuck_at = 0.4;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlToFly, 20.0));
+  const int64_t morph_start = w.now_ns;
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0));
+  const double waited_s = static_cast<double>(w.now_ns - morph_start) / kNsPerS;
+  EXPECT_NEAR(waited_s, w.fsm.config().morph_timeout_s, 2.0 * w.dt_s);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kMorphTimeout);
+  EXPECT_TRUE(contains(w.out.status.reason, "morph to FLY did not finish"));
+  EXPECT_TRUE(contains(w.out.status.reason, "40 %"));
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kNone);  // half-unfolded: no tracker
+  EXPECT_EQ(w.out.morph_command, MorphCommand::kNone);
+  EXPECT_FALSE(w.out.status.in_air);
+  w.run_for(3.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);  // not recovered automatically
+}
+
+TEST(MissionFsm, LargeTrackingErrorHoldsThenReplans) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.run_for(1.0);
+  w.robot.position_m.y() += 0.8;  // pushed sideways
+  w.step();
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kTrackingError);
+  EXPECT_TRUE(contains(w.out.status.reason, "tracking error"));
+  EXPECT_NEAR(w.out.ground.position_m.y(), 0.8, 1e-9);  // holds where it is
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, 2.0));
+  EXPECT_TRUE(w.requests.back().start_position_m.isApprox(w.robot.position_m));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 15.0));
+}
+
+TEST(MissionFsm, RecoveriesAreBounded) {
+  Config c;
+  c.max_hold_recoveries = 1;
+  World w(c);
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  for (int round = 0; round < 2; ++round) {
+    ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 3.0));
+    w.run_for(0.5);
+    w.robot.position_m.y() += 0.8;
+    w.step();
+    ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  }
+  w.run_for(3.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_TRUE(contains(w.out.status.reason, "no retries left"));
+  EXPECT_EQ(w.requests.size(), 2u);
+}
+
+TEST(MissionFsm, NewGoalDuringTrackingReplans) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.run_for(1.0);
+  w.step(Eigen::Vector3d(1.0, 2.0, 0.0));
+  EXPECT_EQ(w.fsm.state(), MissionState::kPlanning);
+  ASSERT_TRUE(w.out.plan_request.has_value());
+  EXPECT_TRUE(w.out.plan_request->goal_m.isApprox(Eigen::Vector3d(1.0, 2.0, 0.0)));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 15.0));
+  EXPECT_LT((w.robot.position_m - Eigen::Vector3d(1.0, 2.0, 0.0)).head<2>().norm(), 0.15);
+}
+
+TEST(MissionFsm, TransitionLogIsBounded) {
+  Config c;
+  c.max_transition_log = 2;
+  World w(c);
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(1.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 10.0));
+  ASSERT_EQ(w.fsm.transitions().size(), 2u);
+  EXPECT_EQ(w.fsm.transitions().back().to, MissionState::kGoalReached);
+  EXPECT_EQ(w.out.status.last_transition.from, MissionState::kCrawlTracking);
+}
+
+TEST(TrajectorySampling, MatchesSpline) {
+  const HybridTrajectory traj = make_trajectory({{0, 0, 0}, {1, 0, 0}, {1, 0, 1}}, 0);
+  const TrajectorySample s = sample(traj, 0.7);
+  EXPECT_TRUE(s.position_m.isApprox(traj.spline.position(0.7)));
+  EXPECT_TRUE(s.velocity_mps.isApprox(traj.spline.velocity(0.7)));
+  EXPECT_EQ(traj.mode_at(0.0), SegmentMode::kGround);
+  EXPECT_EQ(traj.mode_at(traj.end_time_s()), SegmentMode::kAir);
+}
+
+}  // namespace
+}  // namespace hyfcq::mission

@@ -1,0 +1,142 @@
+#pragma once
+/// @file Configuration of the vehicle simulator. Every default names its source; "(est.)" marks
+/// an estimate (notes/control-anchors.md §3 "Platform, 1.6 kg / 5 in / 4S (est.)" unless stated).
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "hyfcq/sim/sim_types.hpp"
+
+namespace hyfcq::sim {
+
+/// 6-DoF flight model.
+struct FlightConfig {
+  double mass_kg{1.6};  ///< paper, Fig. "detailed components": total weight 1.6 kg
+  double gravity_mps2{9.81};
+  /// Normalized throttle that hovers the vehicle (est.: 1.6 kg, 4S, 5" with K3 = 0.68 gives
+  /// about 0.45; control-anchors §3).
+  double hover_throttle{0.45};
+  /// Thrust curve F = F_max (K3 u^2 + (1 - K3) u), K3 like PX4 THR_MDL_FAC (px4ctrl K3 0.6786).
+  double thrust_curve_k3{0.68};
+  /// First-order response of the body rates to the rate setpoint: the PX4 rate loop (est. 25 ms).
+  double rate_time_constant_s{0.025};
+  /// First-order motor (collective thrust) lag (est.; sims use 0.02-0.05 s, control-anchors §3).
+  double motor_time_constant_s{0.03};
+  /// Rate setpoints are clamped to this magnitude per axis (est.; flightmare clamps at 6 rad/s).
+  double max_body_rate_radps{8.0};
+  /// Linear drag per unit mass in body FLU axes [1/s] (est.; ZJU 7" rotor drag ≈ 0.23 s^-1).
+  Eigen::Vector3d linear_drag_per_s{0.25, 0.25, 0.10};
+  /// Coulomb friction coefficient on the ground in FLY configuration (est.).
+  double ground_friction_coeff{0.6};
+  /// Lift-off needs vertical thrust above weight * (1 + margin) (est.; avoids chatter).
+  double liftoff_margin{0.02};
+};
+
+/// Crawler model in CRAWL configuration.
+struct CrawlConfig {
+  /// Steady forward speed V = gain * F + offset for 0 < F <= linear_throttle_limit (paper eq.,
+  /// "V = 6.838 F_thr + 0.0016", linear regression on the real platform).
+  double speed_gain_mps{6.838};
+  double speed_offset_mps{0.0016};
+  /// Above this throttle the speed saturates (paper: "when F_thr exceeds 0.28, the linearity
+  /// ... decreases"); the curve keeps the slope at the limit and tends to max_speed_mps.
+  double linear_throttle_limit{0.28};
+  double max_speed_mps{2.5};              ///< saturation speed (est.)
+  double speed_time_constant_s{0.2};      ///< est., 0.15-0.3 s (control-anchors §3 crawler)
+  double yaw_rate_time_constant_s{0.15};  ///< est., 0.1-0.2 s
+  double max_yaw_rate_radps{1.5};         ///< est.; differential of coupled motors is limited
+  /// |yaw rate| <= |speed| / radius: the motors cannot be set independently so the robot cannot
+  /// pivot (paper §I; est. value, about 1.2 x the 0.26 m crawl track).
+  double min_turn_radius_m{0.3};
+  /// Wheel slip as a speed factor (1 = none beyond what the paper's measured remap contains).
+  double slip_speed_factor{1.0};
+  /// Lateral drift [m/s per unit throttle] along body +y (left) caused by the propeller thrust
+  /// (paper: "propellers generate thrust in both the y-axis and z-axis"; value est.).
+  double lateral_drift_mps_per_throttle{0.1};
+};
+
+/// Servo morphing.
+struct MorphConfig {
+  double travel_time_s{1.5};  ///< est. from the paper's "a second or two" (DS3230 servo)
+  MorphConfiguration initial{MorphConfiguration::kCrawl};
+};
+
+/// PX4 emulation (commander + offboard + a simple internal position hold).
+struct Px4Config {
+  /// OffboardControlMode must arrive faster than this [Hz] (PX4 docs: "> 2 Hz").
+  double offboard_min_rate_hz{2.0};
+  /// ... continuously for this long before OFFBOARD is accepted (PX4 docs: about 1 s).
+  double offboard_warmup_s{1.0};
+  /// COM_OF_LOSS_T: offboard loss -> failsafe (hold) after this [s] (PX4 default 1.0).
+  double offboard_loss_timeout_s{1.0};
+  /// Internal position hold (AUTO_LOITER / land), est. gains in the px4ctrl range.
+  double hold_kp_per_s2{2.0};
+  double hold_kv_per_s{2.5};
+  double hold_attitude_gain_per_s{8.0};
+  double hold_max_accel_mps2{4.0};
+  double hold_max_tilt_rad{0.6};
+  double hold_max_rate_radps{3.0};
+  double land_speed_mps{0.5};  ///< MPC_LAND_SPEED default 0.7; slower here (est.)
+};
+
+/// Odometry (VIO / EKF output) noise and latency.
+struct OdometryConfig {
+  double rate_hz{100.0};            ///< PX4 vehicle_odometry limit 100 Hz
+  double latency_s{0.015};          ///< brief: 15 ms
+  double sigma_position_m{0.01};    ///< brief: about 1 cm
+  double sigma_velocity_mps{0.02};  ///< est.
+  double sigma_yaw_rad{0.005};      ///< est.
+  double sigma_tilt_rad{0.002};     ///< roll / pitch (est.)
+  double sigma_rate_radps{0.005};   ///< est.
+};
+
+/// IMU noise (white).
+struct ImuConfig {
+  double rate_hz{200.0};
+  double sigma_accel_mps2{0.05};   ///< est., MEMS class
+  double sigma_gyro_radps{0.003};  ///< est.
+};
+
+/// Intel RealSense D435i-like depth camera (paper: "Range: 0.3-3 m").
+struct DepthCameraConfig {
+  bool enabled{false};
+  double rate_hz{30.0};
+  /// Default resolution is reduced from 640x480 to keep the simulation fast; any size works.
+  int width_px{160};
+  int height_px{120};
+  double horizontal_fov_rad{87.0 * 3.14159265358979323846 / 180.0};  ///< D435i depth FOV
+  double vertical_fov_rad{58.0 * 3.14159265358979323846 / 180.0};
+  double min_depth_m{0.3};
+  double max_depth_m{3.0};
+  /// Depth noise sigma = coeff * z^2 (est.; spec < 2 % at 2 m; control-anchors §5).
+  double noise_coeff_per_m{0.01};
+  /// Camera mount on the body (FLU) and its pitch (positive = looking down) (est.).
+  Eigen::Vector3d mount_position_m{0.12, 0.0, 0.05};
+  double mount_pitch_rad{0.0};
+  bool include_ground_points{true};  ///< returns from the floor plane z = 0
+};
+
+/// Robot-obstacle contact model.
+struct CollisionConfig {
+  /// Collision sphere radius (paper: 34 x 32 x 11 cm in FLY, 34 x 26 x 11 cm in CRAWL).
+  double radius_m{0.17};
+  /// Height of the sphere centre above the vehicle reference point (half of 11 cm).
+  double center_height_m{0.055};
+  /// Keep the robot out of obstacles (a step into contact is undone and velocity zeroed).
+  bool block_motion{true};
+};
+
+/// Whole simulator.
+struct VehicleSimConfig {
+  uint64_t seed{1};                 ///< seeds every noise source (same seed => same run)
+  double dynamics_rate_hz{1000.0};  ///< fixed RK4 step, >= 500 Hz
+  FlightConfig flight;
+  CrawlConfig crawl;
+  MorphConfig morph;
+  Px4Config px4;
+  OdometryConfig odometry;
+  ImuConfig imu;
+  DepthCameraConfig camera;
+  CollisionConfig collision;
+};
+
+}  // namespace hyfcq::sim

@@ -1,0 +1,231 @@
+#include "hyfcq/sim/sensors.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "hyfcq/common/angles.hpp"
+
+namespace hyfcq::sim {
+namespace {
+
+constexpr double kNsPerS = 1e9;
+constexpr uint64_t kTwoTo53 = uint64_t{1} << 53;
+
+int64_t period_from_rate(double rate_hz, const char* what) {
+  if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
+    throw std::invalid_argument(std::string(what) + ": rate_hz must be finite and > 0");
+  }
+  return std::max<int64_t>(1, std::llround(kNsPerS / rate_hz));
+}
+
+/// Small rotation exp(delta) as a quaternion.
+Eigen::Quaterniond small_rotation(const Eigen::Vector3d& delta_rad) {
+  const double angle = delta_rad.norm();
+  if (angle < 1e-15) return Eigen::Quaterniond::Identity();
+  return Eigen::Quaterniond(Eigen::AngleAxisd(angle, delta_rad / angle));
+}
+
+}  // namespace
+
+uint64_t derive_seed(uint64_t master_seed, uint64_t stream_id) {
+  uint64_t z = master_seed + 0x9E3779B97F4A7C15ull * (stream_id + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double NoiseSource::uniform01() {
+  return static_cast<double>(engine_() >> 11) / static_cast<double>(kTwoTo53);
+}
+
+double NoiseSource::gaussian(double sigma) {
+  if (sigma == 0.0) return 0.0;
+  if (has_spare_) {
+    has_spare_ = false;
+    return sigma * spare_;
+  }
+  // Box-Muller; u1 in (0, 1] avoids log(0).
+  const double u1 = 1.0 - uniform01();
+  const double u2 = uniform01();
+  const double r = std::sqrt(-2.0 * std::log(u1));
+  const double a = 2.0 * kPi * u2;
+  spare_ = r * std::sin(a);
+  has_spare_ = true;
+  return sigma * r * std::cos(a);
+}
+
+// ------------------------------------------------------------------------------- odometry
+
+OdometrySensor::OdometrySensor(const OdometryConfig& config, uint64_t seed)
+    : config_(config),
+      period_ns_(period_from_rate(config.rate_hz, "OdometryConfig")),
+      latency_ns_(std::llround(config.latency_s * kNsPerS)),
+      noise_(seed) {
+  if (!(config.latency_s >= 0.0) || !(config.sigma_position_m >= 0.0) ||
+      !(config.sigma_velocity_mps >= 0.0) || !(config.sigma_yaw_rad >= 0.0) ||
+      !(config.sigma_tilt_rad >= 0.0) || !(config.sigma_rate_radps >= 0.0)) {
+    throw std::invalid_argument("OdometryConfig: latency and sigmas must be >= 0");
+  }
+}
+
+void OdometrySensor::sample(const TruthState& truth, int64_t t_ns) {
+  OdometrySample s;
+  s.timestamp_sample_ns = t_ns;
+  s.timestamp_ns = t_ns + latency_ns_;
+  s.position_m = truth.position_m + noise_.gaussian3(config_.sigma_position_m);
+  const Eigen::Vector3d delta(noise_.gaussian(config_.sigma_tilt_rad),
+                              noise_.gaussian(config_.sigma_tilt_rad),
+                              noise_.gaussian(config_.sigma_yaw_rad));
+  s.attitude = (truth.attitude * small_rotation(delta)).normalized();
+  s.velocity_mps = truth.velocity_mps + noise_.gaussian3(config_.sigma_velocity_mps);
+  s.body_rates_radps = truth.body_rates_radps + noise_.gaussian3(config_.sigma_rate_radps);
+  s.position_variance_m2.setConstant(config_.sigma_position_m * config_.sigma_position_m);
+  s.orientation_variance_rad2 = Eigen::Vector3d(config_.sigma_tilt_rad * config_.sigma_tilt_rad,
+                                                config_.sigma_tilt_rad * config_.sigma_tilt_rad,
+                                                config_.sigma_yaw_rad * config_.sigma_yaw_rad);
+  s.velocity_variance_m2ps2.setConstant(config_.sigma_velocity_mps * config_.sigma_velocity_mps);
+  in_flight_.push_back(s);
+}
+
+void OdometrySensor::collect(int64_t now_ns, std::vector<OdometrySample>& out) {
+  while (!in_flight_.empty() && in_flight_.front().timestamp_ns <= now_ns) {
+    out.push_back(in_flight_.front());
+    in_flight_.pop_front();
+  }
+}
+
+// ------------------------------------------------------------------------------- IMU
+
+ImuSensor::ImuSensor(const ImuConfig& config, uint64_t seed)
+    : config_(config), period_ns_(period_from_rate(config.rate_hz, "ImuConfig")), noise_(seed) {
+  if (!(config.sigma_accel_mps2 >= 0.0) || !(config.sigma_gyro_radps >= 0.0)) {
+    throw std::invalid_argument("ImuConfig: sigmas must be >= 0");
+  }
+}
+
+ImuSample ImuSensor::sample(const TruthState& truth, int64_t t_ns, double gravity_mps2) {
+  ImuSample s;
+  s.timestamp_ns = t_ns;
+  const Eigen::Vector3d specific_world =
+      truth.acceleration_mps2 + Eigen::Vector3d(0.0, 0.0, gravity_mps2);
+  s.specific_force_mps2 =
+      truth.attitude.conjugate() * specific_world + noise_.gaussian3(config_.sigma_accel_mps2);
+  s.angular_velocity_radps = truth.body_rates_radps + noise_.gaussian3(config_.sigma_gyro_radps);
+  return s;
+}
+
+// ------------------------------------------------------------------------------- depth camera
+
+DepthCamera::DepthCamera(const DepthCameraConfig& config, uint64_t seed)
+    : config_(config),
+      period_ns_(period_from_rate(config.rate_hz, "DepthCameraConfig")),
+      noise_(seed) {
+  if (config.width_px <= 0 || config.height_px <= 0 || config.width_px > 4096 ||
+      config.height_px > 4096) {
+    throw std::invalid_argument("DepthCameraConfig: resolution must be in 1..4096");
+  }
+  if (!(config.horizontal_fov_rad > 0.0 && config.horizontal_fov_rad < kPi) ||
+      !(config.vertical_fov_rad > 0.0 && config.vertical_fov_rad < kPi)) {
+    throw std::invalid_argument("DepthCameraConfig: FOV must be in (0, pi)");
+  }
+  if (!(config.min_depth_m >= 0.0) || !(config.max_depth_m > config.min_depth_m) ||
+      !(config.noise_coeff_per_m >= 0.0)) {
+    throw std::invalid_argument("DepthCameraConfig: need 0 <= min_depth < max_depth, coeff >= 0");
+  }
+  const double fx = 0.5 * config.width_px / std::tan(0.5 * config.horizontal_fov_rad);
+  const double fy = 0.5 * config.height_px / std::tan(0.5 * config.vertical_fov_rad);
+  const double cx = 0.5 * config.width_px;
+  const double cy = 0.5 * config.height_px;
+  rays_sensor_.reserve(static_cast<size_t>(config.width_px) * config.height_px);
+  double min_axis_cos = 1.0;
+  for (int v = 0; v < config.height_px; ++v) {
+    for (int u = 0; u < config.width_px; ++u) {
+      // Image u to the right = sensor -y; image v down = sensor -z.
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(1.0, -(u + 0.5 - cx) / fx, -(v + 0.5 - cy) / fy).normalized();
+      rays_sensor_.push_back(d);
+      min_axis_cos = std::min(min_axis_cos, d.x());
+    }
+  }
+  max_ray_length_m_ = config.max_depth_m / min_axis_cos;
+  // Inward normals (sensor frame) of the frustum side planes, slightly widened, and the plane
+  // through the optical centre facing forward.
+  constexpr double kCullMargin_rad = 0.02;
+  const double a = 0.5 * config.horizontal_fov_rad + kCullMargin_rad;
+  const double b = 0.5 * config.vertical_fov_rad + kCullMargin_rad;
+  frustum_normals_sensor_ = {Eigen::Vector3d(std::sin(a), -std::cos(a), 0.0),
+                             Eigen::Vector3d(std::sin(a), std::cos(a), 0.0),
+                             Eigen::Vector3d(std::sin(b), 0.0, -std::cos(b)),
+                             Eigen::Vector3d(std::sin(b), 0.0, std::cos(b)),
+                             Eigen::Vector3d(1.0, 0.0, 0.0)};
+  mount_attitude_ =
+      Eigen::Quaterniond(Eigen::AngleAxisd(config.mount_pitch_rad, Eigen::Vector3d::UnitY()));
+}
+
+void DepthCamera::sensor_pose(const TruthState& truth, Eigen::Vector3d& position_m,
+                              Eigen::Quaterniond& attitude) const {
+  position_m = truth.position_m + truth.attitude * config_.mount_position_m;
+  attitude = (truth.attitude * mount_attitude_).normalized();
+}
+
+DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& truth, int64_t t_ns) {
+  DepthFrame frame;
+  frame.timestamp_ns = t_ns;
+  frame.width_px = config_.width_px;
+  frame.height_px = config_.height_px;
+  sensor_pose(truth, frame.sensor_position_m, frame.sensor_attitude);
+  const Eigen::Vector3d origin = frame.sensor_position_m;
+
+  // Only obstacles within reach and inside the view frustum can be hit: cast against a culled
+  // copy of the scene (bounding spheres against the four side planes and the image plane).
+  const Eigen::Matrix3d R = frame.sensor_attitude.toRotationMatrix();
+  std::array<Eigen::Vector3d, 5> inward;  // world-frame inward normals of planes through origin
+  for (size_t i = 0; i < frustum_normals_sensor_.size(); ++i) {
+    inward[i] = R * frustum_normals_sensor_[i];
+  }
+  const auto visible = [&](const Eigen::Vector3d& center, double radius, double distance) {
+    if (distance > max_ray_length_m_) return false;
+    const Eigen::Vector3d rel = center - origin;
+    for (const auto& n : inward) {
+      if (n.dot(rel) < -radius) return false;
+    }
+    return true;
+  };
+  Scenario local;
+  for (const auto& b : scenario.boxes) {
+    const Eigen::Vector3d nearest = origin.cwiseMax(b.min_corner_m).cwiseMin(b.max_corner_m);
+    const Eigen::Vector3d center = 0.5 * (b.min_corner_m + b.max_corner_m);
+    const double radius = 0.5 * (b.max_corner_m - b.min_corner_m).norm();
+    if (visible(center, radius, (origin - nearest).norm())) local.boxes.push_back(b);
+  }
+  for (const auto& c : scenario.cylinders) {
+    const double dr = std::max(0.0, (origin.head<2>() - c.center_xy_m).norm() - c.radius_m);
+    const double dz = std::max({0.0, c.z_min_m - origin.z(), origin.z() - c.z_max_m});
+    const double half_h = 0.5 * (c.z_max_m - c.z_min_m);
+    const Eigen::Vector3d center(c.center_xy_m.x(), c.center_xy_m.y(), c.z_min_m + half_h);
+    if (visible(center, std::hypot(c.radius_m, half_h), std::hypot(dr, dz))) {
+      local.cylinders.push_back(c);
+    }
+  }
+
+  frame.points_world_m.reserve(rays_sensor_.size() / 2);
+  for (const Eigen::Vector3d& ray : rays_sensor_) {
+    const Eigen::Vector3d dir = R * ray;
+    const double reach = config_.max_depth_m / ray.x();
+    const auto range = local.ray_cast(origin, dir, reach);
+    if (!range) continue;
+    const Eigen::Vector3d hit = origin + *range * dir;
+    if (!config_.include_ground_points && hit.z() <= 1e-6 && local.obstacle_distance(hit) > 1e-6) {
+      continue;
+    }
+    const double depth = *range * ray.x();
+    const double noisy = depth + noise_.gaussian(config_.noise_coeff_per_m * depth * depth);
+    if (noisy < config_.min_depth_m || noisy > config_.max_depth_m) continue;
+    frame.points_world_m.push_back((origin + (noisy / ray.x()) * dir).cast<float>());
+  }
+  return frame;
+}
+
+}  // namespace hyfcq::sim

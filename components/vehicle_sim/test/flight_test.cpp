@@ -1,0 +1,161 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hyfcq/sim/flight_dynamics.hpp"
+
+namespace hyfcq::sim {
+namespace {
+
+constexpr double kDt_s = 0.001;
+
+FlightState hovering_at(double z_m, const FlightConfig& config) {
+  FlightState s;
+  s.position_m = Eigen::Vector3d(0.0, 0.0, z_m);
+  s.landed = false;
+  s.motor_throttle = config.hover_throttle;
+  return s;
+}
+
+TEST(ThrustCurve, HoverThrottleLiftsTheMassAndInverts) {
+  const FlightConfig config;
+  const ThrustCurve curve(config);
+  EXPECT_NEAR(curve.thrust_n(config.hover_throttle), config.mass_kg * config.gravity_mps2, 1e-9);
+  // 1.6 kg at 0.45 hover with K3 0.68: about 56 N total, i.e. T/W about 3.5 (5" on 4S).
+  EXPECT_GT(curve.max_thrust_n() / (config.mass_kg * config.gravity_mps2), 3.0);
+  EXPECT_LT(curve.max_thrust_n() / (config.mass_kg * config.gravity_mps2), 4.0);
+  for (double u : {0.0, 0.1, 0.45, 0.8, 1.0}) {
+    EXPECT_NEAR(curve.throttle_for(curve.thrust_n(u)), u, 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(curve.throttle_for(1e6), 1.0);
+}
+
+TEST(FlightDynamics, HoverThrottleHoldsAltitudeFor10s) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s = hovering_at(1.5, config);
+  FlightCommand c;
+  c.throttle = config.hover_throttle;
+  for (int i = 0; i < 10000; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_NEAR(s.position_m.z(), 1.5, 0.005);
+  EXPECT_LT(s.position_m.head<2>().norm(), 1e-6);
+  EXPECT_LT(s.velocity_mps.norm(), 1e-3);
+  EXPECT_FALSE(s.landed);
+  EXPECT_NEAR(s.attitude.norm(), 1.0, 1e-12);
+}
+
+TEST(FlightDynamics, ClimbsAboveAndFallsBelowHoverThenTouchesDown) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s = hovering_at(1.0, config);
+  FlightCommand c;
+  c.throttle = 0.55;
+  for (int i = 0; i < 1000; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_GT(s.position_m.z(), 1.3);
+  EXPECT_GT(s.velocity_mps.z(), 0.5);
+  c.throttle = 0.2;
+  bool touched = false;
+  double impact_speed = 0.0;
+  for (int i = 0; i < 5000 && !touched; ++i) {
+    const FlightStepResult r = dynamics.step(s, c, kDt_s, true);
+    touched = r.touched_down;
+    impact_speed = r.touchdown_vertical_speed_mps;
+  }
+  ASSERT_TRUE(touched);
+  EXPECT_LT(impact_speed, -0.5);
+  EXPECT_TRUE(s.landed);
+  EXPECT_DOUBLE_EQ(s.position_m.z(), 0.0);
+  EXPECT_DOUBLE_EQ(s.velocity_mps.z(), 0.0);
+  // Stays on the ground below hover throttle.
+  for (int i = 0; i < 1000; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_DOUBLE_EQ(s.position_m.z(), 0.0);
+}
+
+TEST(FlightDynamics, BodyRateIsFirstOrderWithTau) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s = hovering_at(2.0, config);
+  FlightCommand c;
+  c.throttle = config.hover_throttle;
+  c.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 1.0);
+  const int steps = static_cast<int>(std::lround(config.rate_time_constant_s / kDt_s));
+  for (int i = 0; i < steps; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_NEAR(s.body_rates_radps.z(), 1.0 - std::exp(-1.0), 1e-3);
+  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_NEAR(s.body_rates_radps.z(), 1.0, 1e-6);
+  EXPECT_GT(yaw_of(s.attitude), 0.4);  // ~0.525 - tau
+  // Commanded rates are clamped.
+  c.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 100.0);
+  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_NEAR(s.body_rates_radps.z(), config.max_body_rate_radps, 1e-3);
+}
+
+TEST(FlightDynamics, RollRateTiltsAndAcceleratesSideways) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s = hovering_at(2.0, config);
+  FlightCommand c;
+  c.throttle = config.hover_throttle;
+  c.body_rates_radps = Eigen::Vector3d(0.5, 0.0, 0.0);  // roll right-side up -> thrust to -y
+  for (int i = 0; i < 300; ++i) dynamics.step(s, c, kDt_s, true);
+  c.body_rates_radps.setZero();
+  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_LT(s.velocity_mps.y(), -0.1);
+  EXPECT_NEAR(s.velocity_mps.x(), 0.0, 1e-9);
+}
+
+TEST(FlightDynamics, LiftOffOnlyWhenAllowedAndAboveWeight) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s;  // landed at the origin
+  FlightCommand c;
+  c.throttle = 0.9;
+  for (int i = 0; i < 1000; ++i) dynamics.step(s, c, kDt_s, /*liftoff_allowed=*/false);
+  EXPECT_TRUE(s.landed);
+  EXPECT_DOUBLE_EQ(s.position_m.z(), 0.0);
+  bool lifted = false;
+  for (int i = 0; i < 1000; ++i) lifted = dynamics.step(s, c, kDt_s, true).lifted_off || lifted;
+  EXPECT_TRUE(lifted);
+  EXPECT_FALSE(s.landed);
+  EXPECT_GT(s.position_m.z(), 1.0);
+  // At exactly hover throttle the landed vehicle does not lift off.
+  FlightState g;
+  g.motor_throttle = config.hover_throttle;
+  c.throttle = config.hover_throttle;
+  for (int i = 0; i < 1000; ++i) dynamics.step(g, c, kDt_s, true);
+  EXPECT_TRUE(g.landed);
+}
+
+TEST(FlightDynamics, GroundFrictionStopsSliding) {
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s;
+  s.velocity_mps = Eigen::Vector3d(1.0, 0.0, 0.0);
+  FlightCommand c;
+  for (int i = 0; i < 1000; ++i) dynamics.step(s, c, kDt_s, true);
+  EXPECT_DOUBLE_EQ(s.velocity_mps.norm(), 0.0);
+  // v^2 / (2 mu g)
+  EXPECT_NEAR(s.position_m.x(), 1.0 / (2.0 * config.ground_friction_coeff * config.gravity_mps2),
+              0.01);
+}
+
+TEST(FlightDynamics, RejectsBadConfigAndSanitizesCommands) {
+  FlightConfig bad;
+  bad.mass_kg = 0.0;
+  EXPECT_THROW(FlightDynamics{bad}, std::invalid_argument);
+  bad = FlightConfig{};
+  bad.hover_throttle = 1.2;
+  EXPECT_THROW(FlightDynamics{bad}, std::invalid_argument);
+  const FlightConfig config;
+  const FlightDynamics dynamics(config);
+  FlightState s = hovering_at(1.0, config);
+  FlightCommand c;
+  c.throttle = std::nan("");
+  c.body_rates_radps = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
+  dynamics.step(s, c, kDt_s, true);
+  EXPECT_TRUE(s.position_m.allFinite());
+  EXPECT_TRUE(s.body_rates_radps.allFinite());
+}
+
+}  // namespace
+}  // namespace hyfcq::sim

@@ -1,0 +1,190 @@
+#include "hyfcq/sim/sensors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "hyfcq/sim/flight_dynamics.hpp"
+
+namespace hyfcq::sim {
+namespace {
+
+constexpr int64_t kMs = 1000000;
+constexpr double kPiForTest() { return 3.14159265358979323846; }
+
+Scenario wall_scene(double wall_x_m) {
+  Scenario s;
+  s.name = "wall";
+  BoxObstacle wall;
+  wall.min_corner_m = Eigen::Vector3d(wall_x_m, -10.0, 0.0);
+  wall.max_corner_m = Eigen::Vector3d(wall_x_m + 0.2, 10.0, 3.0);
+  s.boxes.push_back(wall);
+  BoxObstacle behind;  // hidden behind the wall
+  behind.min_corner_m = Eigen::Vector3d(wall_x_m + 0.5, -1.0, 0.0);
+  behind.max_corner_m = Eigen::Vector3d(wall_x_m + 1.0, 1.0, 1.0);
+  s.boxes.push_back(behind);
+  return s;
+}
+
+TruthState at(const Eigen::Vector3d& p, double yaw = 0.0) {
+  TruthState t;
+  t.position_m = p;
+  t.attitude = level_attitude(yaw);
+  return t;
+}
+
+double stddev(const std::vector<double>& v) {
+  const double mean = std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  double acc = 0.0;
+  for (double x : v) acc += (x - mean) * (x - mean);
+  return std::sqrt(acc / (v.size() - 1));
+}
+
+TEST(NoiseSource, SeededMomentsAndReproducible) {
+  NoiseSource a(5);
+  NoiseSource b(5);
+  NoiseSource c(6);
+  std::vector<double> xs;
+  bool differs = false;
+  for (int i = 0; i < 20000; ++i) {
+    const double x = a.gaussian(2.0);
+    EXPECT_EQ(x, b.gaussian(2.0));
+    differs = differs || x != c.gaussian(2.0);
+    xs.push_back(x);
+  }
+  EXPECT_TRUE(differs);
+  EXPECT_NEAR(std::accumulate(xs.begin(), xs.end(), 0.0) / xs.size(), 0.0, 0.05);
+  EXPECT_NEAR(stddev(xs), 2.0, 0.05);
+  EXPECT_NE(derive_seed(1, 1), derive_seed(1, 2));
+  EXPECT_NE(derive_seed(1, 1), derive_seed(2, 1));
+}
+
+TEST(DepthCamera, SeesTheWallAtTheRightDistanceAndNothingBehindIt) {
+  DepthCameraConfig config;
+  config.enabled = true;
+  config.include_ground_points = false;
+  DepthCamera camera(config, 1);
+  const Scenario scene = wall_scene(2.0);
+  // Hovering at 1.2 m, 1.88 m from the wall: the whole 87 x 58 deg image sees the wall.
+  const DepthFrame frame = camera.capture(scene, at({0.0, 0.0, 1.2}), 7 * kMs);
+  EXPECT_EQ(frame.timestamp_ns, 7 * kMs);
+  EXPECT_EQ(frame.width_px, 160);
+  EXPECT_TRUE(frame.sensor_position_m.isApprox(Eigen::Vector3d(0.12, 0.0, 1.25)));
+  EXPECT_EQ(frame.points_world_m.size(), 160u * 120u);
+  std::vector<double> xs;
+  for (const auto& p : frame.points_world_m) {
+    EXPECT_LT(p.x(), 2.2f) << "point behind the wall";
+    xs.push_back(p.x());
+  }
+  std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
+  EXPECT_NEAR(xs[xs.size() / 2], 2.0, 0.005);
+  // Depth noise sigma = 0.01 z^2 at z = 1.88 m: about 3.5 cm.
+  EXPECT_NEAR(stddev(xs), 0.01 * 1.88 * 1.88, 0.006);
+}
+
+TEST(DepthCamera, RangeLimitsAndGroundReturns) {
+  DepthCameraConfig config;
+  config.enabled = true;
+  config.include_ground_points = false;
+  DepthCamera camera(config, 2);
+  // Wall 3.5 m away: beyond the 3 m range.
+  EXPECT_TRUE(camera.capture(wall_scene(3.6), at({0.0, 0.0, 0.5}), 0).points_world_m.empty());
+  // With ground returns, the floor shows up, within range and on z = 0.
+  config.include_ground_points = true;
+  DepthCamera with_ground(config, 2);
+  const DepthFrame frame = with_ground.capture(Scenario{}, at({0.0, 0.0, 0.5}), 0);
+  ASSERT_FALSE(frame.points_world_m.empty());
+  for (const auto& p : frame.points_world_m) {
+    EXPECT_NEAR(p.z(), 0.0, 0.1);
+    const double depth = p.x() - 0.12;
+    EXPECT_GT(depth, 0.3 - 0.05);
+    EXPECT_LT(depth, 3.0 + 1e-6);
+  }
+  // Too close (< 0.3 m): nothing.
+  EXPECT_TRUE(camera.capture(wall_scene(0.3), at({0.0, 0.0, 0.5}), 0).points_world_m.empty());
+}
+
+TEST(DepthCamera, FollowsVehicleYawAndOcclusionByNearObstacle) {
+  DepthCameraConfig config;
+  config.enabled = true;
+  config.include_ground_points = false;
+  config.noise_coeff_per_m = 0.0;
+  DepthCamera camera(config, 3);
+  Scenario scene = wall_scene(2.0);
+  // Turn the vehicle around: the wall (at +x) is behind the camera.
+  EXPECT_TRUE(camera.capture(scene, at({0.0, 0.0, 0.5}, kPiForTest()), 0).points_world_m.size() ==
+              0u);
+  // A pillar in front hides part of the wall.
+  CylinderObstacle pillar;
+  pillar.center_xy_m = Eigen::Vector2d(1.0, 0.0);
+  pillar.radius_m = 0.2;
+  pillar.z_max_m = 3.0;
+  scene.cylinders.push_back(pillar);
+  const DepthFrame frame = camera.capture(scene, at({0.0, 0.0, 0.5}), 0);
+  int on_pillar = 0;
+  for (const auto& p : frame.points_world_m) {
+    const bool pillar_hit = std::abs(std::hypot(p.x() - 1.0, p.y()) - 0.2) < 1e-4;
+    const bool wall_hit = std::abs(p.x() - 2.0) < 1e-4;
+    EXPECT_TRUE(pillar_hit || wall_hit);
+    if (pillar_hit) ++on_pillar;
+    // Nothing on the wall in the pillar's shadow (|y| < 0.2 * 1.88 / 0.88 ~ 0.42 near centre).
+    if (wall_hit) {
+      EXPECT_GT(std::abs(p.y()), 0.2 * (2.0 - 0.12) / (1.0 - 0.12) - 0.1);
+    }
+  }
+  EXPECT_GT(on_pillar, 100);
+}
+
+TEST(OdometrySensor, LatencyAndNoise) {
+  OdometryConfig config;
+  OdometrySensor odom(config, 11);
+  TruthState truth = at({1.0, 2.0, 0.0}, 0.5);
+  std::vector<OdometrySample> out;
+  odom.sample(truth, 100 * kMs);
+  odom.collect(114 * kMs, out);
+  EXPECT_TRUE(out.empty());
+  odom.collect(115 * kMs, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].timestamp_sample_ns, 100 * kMs);
+  EXPECT_EQ(out[0].timestamp_ns, 115 * kMs);
+  std::vector<double> ex;
+  std::vector<double> eyaw;
+  for (int i = 0; i < 5000; ++i) {
+    odom.sample(truth, (200 + i) * kMs);
+  }
+  out.clear();
+  odom.collect(10000 * kMs, out);
+  ASSERT_EQ(out.size(), 5000u);
+  for (const auto& s : out) {
+    ex.push_back(s.position_m.x() - 1.0);
+    eyaw.push_back(yaw_of(s.attitude) - 0.5);
+  }
+  EXPECT_NEAR(stddev(ex), config.sigma_position_m, 0.001);
+  EXPECT_NEAR(stddev(eyaw), config.sigma_yaw_rad, 0.0005);
+  EXPECT_NEAR(out[0].position_variance_m2.x(), 1e-4, 1e-12);
+}
+
+TEST(ImuSensor, RestReadsGravityAndFreeFallReadsZero) {
+  ImuConfig config;
+  config.sigma_accel_mps2 = 0.0;
+  config.sigma_gyro_radps = 0.0;
+  ImuSensor imu(config, 4);
+  TruthState rest = at({0.0, 0.0, 0.0}, 1.0);
+  ImuSample s = imu.sample(rest, 0, 9.81);
+  EXPECT_TRUE(s.specific_force_mps2.isApprox(Eigen::Vector3d(0.0, 0.0, 9.81)));
+  TruthState falling = rest;
+  falling.acceleration_mps2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+  s = imu.sample(falling, 0, 9.81);
+  EXPECT_LT(s.specific_force_mps2.norm(), 1e-9);
+  // Rolled 90 deg (left side down): gravity reaction along body +y.
+  TruthState rolled = rest;
+  rolled.attitude =
+      Eigen::Quaterniond(Eigen::AngleAxisd(kPiForTest() / 2, Eigen::Vector3d::UnitX()));
+  s = imu.sample(rolled, 0, 9.81);
+  EXPECT_NEAR(s.specific_force_mps2.y(), 9.81, 1e-9);
+}
+
+}  // namespace
+}  // namespace hyfcq::sim

@@ -1,0 +1,8 @@
+# The component runtime: participant factory, topic table, executors, clock, parameters,
+# logging, fault hooks, component registry, container and launcher; plus the hyfcq CLI.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/introspection/CMakeLists.txt AND NOT HYFCQ_SKIP_INTROSPECTION)
+  add_subdirectory(introspection)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
+endif()

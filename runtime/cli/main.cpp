@@ -1,0 +1,154 @@
+// hyfcq: the project's command line. `hyfcq --help` lists the subcommands.
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/launcher.hpp"
+
+namespace hyfcq::cli {
+
+namespace rt = hyfcq::runtime;
+namespace fs = std::filesystem;
+
+std::string bin_dir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
+}
+
+namespace {
+
+void add_run_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("run", "Compose the components of a system file into this process");
+  auto file = std::make_shared<std::string>();
+  auto duration = std::make_shared<double>(-1.0);
+  auto rate = std::make_shared<double>(-1.0);
+  auto domain = std::make_shared<int>(-2);
+  auto faults = std::make_shared<std::vector<std::string>>();
+  auto level = std::make_shared<std::string>();
+  cmd->add_option("system", *file, "system YAML (e.g. config/systems/sim.yaml)")->required();
+  cmd->add_option("--duration", *duration, "stop after S seconds (sim or wall time); overrides the file");
+  cmd->add_option("--rate", *rate, "lockstep real-time factor (0 = as fast as possible)");
+  cmd->add_option("-d,--domain", *domain, "DDS domain id (default: file, $HYFCQ_DOMAIN_ID, 0)");
+  cmd->add_option("--fault", *faults, "fault hook TOPIC[@COMPONENT]:drop=P,delay_ms=D,jitter_ms=J,duplicate=P,corrupt=P,seed=N");
+  cmd->add_option("-l,--log-level", *level, "log level for every component");
+  cmd->callback([=, &action] {
+    action = [=]() -> int {
+      rt::SystemConfig sys = rt::load_system_file(*file);
+      if (*duration >= 0) sys.duration_s = *duration;
+      if (*rate >= 0) sys.real_time_factor = *rate;
+      if (*domain >= -1) sys.domain_id = *domain;
+      for (const auto& f : *faults) sys.faults.specs.push_back(rt::parse_fault_flag(f));
+      if (!level->empty()) {
+        for (auto& c : sys.components) c.log_level = *level;
+      }
+      std::atomic<rt::Container*> target{nullptr};
+      rt::watch_termination_signals([&target](int) {
+        if (auto* c = target.load()) c->stop(0);
+      });
+      rt::Container container(sys);
+      target.store(&container);
+      std::cerr << "hyfcq run: " << sys.components.size() << " component(s) from " << *file
+                << " on domain " << container.participant().domain_id() << "\n";
+      const int code = container.run();
+      target.store(nullptr);
+      return code;
+    };
+  });
+}
+
+rt::Launcher* g_launcher = nullptr;
+
+void add_launch_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("launch", "Start and supervise a multi-process deployment file");
+  auto file = std::make_shared<std::string>();
+  auto domain = std::make_shared<int>(-2);
+  cmd->add_option("deployment", *file, "deployment YAML (e.g. deploy/sim.yaml)")->required();
+  cmd->add_option("-d,--domain", *domain, "DDS domain id exported to every process");
+  cmd->callback([=, &action] {
+    action = [=]() -> int {
+      rt::DeploymentConfig config = rt::load_deployment_file(*file, bin_dir());
+      if (*domain >= -1) config.domain_id = *domain;
+      rt::Launcher launcher(config);
+      g_launcher = &launcher;
+      struct sigaction sa {};
+      sa.sa_handler = [](int) {
+        if (g_launcher) g_launcher->request_stop();
+      };
+      sigemptyset(&sa.sa_mask);
+      sigaction(SIGINT, &sa, nullptr);
+      sigaction(SIGTERM, &sa, nullptr);
+      const int code = launcher.run();
+      g_launcher = nullptr;
+      return code;
+    };
+  });
+}
+
+void add_component_commands(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("component", "List installed component plugins, describe parameters");
+  cmd->require_subcommand(1);
+  auto* list = cmd->add_subcommand("list", "Component plugins found beside this executable");
+  list->callback([&action] {
+    action = [] {
+      const fs::path lib = fs::path(bin_dir()).parent_path() / "lib";
+      std::vector<std::string> names;
+      for (const auto& entry : fs::directory_iterator(lib)) {
+        const std::string f = entry.path().filename().string();
+        const std::string prefix = "libhyfcq_component_";
+        if (f.rfind(prefix, 0) == 0 && entry.path().extension() == ".so") {
+          names.push_back(f.substr(prefix.size(), f.size() - prefix.size() - 3));
+        }
+      }
+      std::sort(names.begin(), names.end());
+      for (const auto& n : names) std::cout << n << "\n";
+      return 0;
+    };
+  });
+  auto* describe = cmd->add_subcommand("describe", "Print a component's parameters (name, type, default, range, unit)");
+  auto name = std::make_shared<std::string>();
+  describe->add_option("component", *name, "component plugin name")->required();
+  describe->callback([=, &action] {
+    action = [=] {
+      const std::string exe = bin_dir() + "/hyfcq-" + *name;
+      if (!fs::exists(exe)) {
+        std::cerr << "hyfcq: unknown component '" << *name << "' (" << exe << " not found)\n";
+        return 1;
+      }
+      execl(exe.c_str(), exe.c_str(), "--describe", static_cast<char*>(nullptr));
+      std::cerr << "hyfcq: cannot run " << exe << "\n";
+      return 1;
+    };
+  });
+}
+
+}  // namespace
+}  // namespace hyfcq::cli
+
+int main(int argc, char** argv) {
+  using namespace hyfcq::cli;
+  CLI::App app{"hyfcq: autonomy stack for hybrid flying-crawling quadrotors (DDS, no ROS 2)"};
+  app.require_subcommand(1);
+  Action action;
+  add_run_command(app, action);
+  add_launch_command(app, action);
+  add_topic_commands(app, action);
+  add_component_commands(app, action);
+  add_bench_commands(app, action);
+#if HYFCQ_HAVE_RECORD
+  add_record_commands(app, action);
+#endif
+  CLI11_PARSE(app, argc, argv);
+  if (!action) return 0;
+  try {
+    return action();
+  } catch (const std::exception& e) {
+    std::cerr << "hyfcq: error: " << e.what() << "\n";
+    return 1;
+  }
+}

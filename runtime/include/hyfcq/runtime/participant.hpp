@@ -1,0 +1,139 @@
+#pragma once
+/// @file The process's DDS participant (one per process), built localhost-only by default,
+/// plus the in-process bus that delivers messages between components of the same process
+/// without going through DDS.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "hyfcq/runtime/qos.hpp"
+#include "hyfcq/runtime/topics.hpp"
+
+namespace hyfcq::runtime {
+
+/// How the participant reaches others.
+struct TransportConfig {
+  enum class Kind {
+    kLocalhost,  ///< default: SHM + UDPv4 on 127.0.0.1 only, initial peers 127.0.0.1, no multicast
+    kXmlProfile,  ///< opt-in: a Fast DDS XML profile (LAN, Discovery Server) from deploy/
+    /// Fast DDS's own defaults (multicast on every interface). Never use it on these machines:
+    /// it exists only as the positive control of the loopback-only packet-capture test.
+    kUnsafeFastDdsDefaults
+  };
+  Kind kind{Kind::kLocalhost};
+  std::string xml_file;      ///< for kXmlProfile
+  std::string xml_profile;   ///< participant profile name in that file
+  uint32_t shm_segment_bytes{16u * 1024u * 1024u};  ///< SHM segment; large samples need > 512 KiB
+  uint32_t max_initial_peers{32};  ///< participant ids probed on 127.0.0.1 (>= 16 processes)
+};
+
+/// Participant settings. domain_id < 0 means: HYFCQ_DOMAIN_ID from the environment, else 0.
+struct ParticipantConfig {
+  std::string name{"hyfcq"};
+  int domain_id{-1};
+  TransportConfig transport;
+};
+
+/// Resolves the domain id (explicit, else HYFCQ_DOMAIN_ID, else 0). Throws on a bad value.
+int resolve_domain_id(int requested);
+
+/// The localhost-only participant QoS this project uses by default (pure function, tested).
+eprosima::fastdds::dds::DomainParticipantQos make_localhost_participant_qos(
+    const std::string& name, const TransportConfig& transport);
+eprosima::fastdds::dds::DataWriterQos make_writer_qos(const QosProfile& profile);
+eprosima::fastdds::dds::DataReaderQos make_reader_qos(const QosProfile& profile);
+
+/// Receives messages delivered in-process (same participant) for one topic.
+class LocalSubscriber {
+ public:
+  virtual ~LocalSubscriber() = default;
+  /// Called with a pointer to a message of the topic's type.
+  virtual void deliver_local(const std::shared_ptr<const void>& message) = 0;
+};
+
+/// Delivers messages between the components of one process without serialization.
+/// Keeps the last `depth` messages of transient-local topics for late local subscribers.
+class InProcessBus {
+ public:
+  void attach(const TopicInfo& topic, LocalSubscriber* subscriber);
+  void detach(const TopicInfo& topic, LocalSubscriber* subscriber);
+  /// Delivers to every local subscriber of the topic; returns how many got it.
+  size_t deliver(const TopicInfo& topic, const std::shared_ptr<const void>& message);
+  size_t subscriber_count(const std::string& dds_name) const;
+
+ private:
+  struct Entry {
+    std::vector<LocalSubscriber*> subscribers;
+    std::vector<std::shared_ptr<const void>> latched;  // transient-local history
+  };
+  mutable std::shared_mutex mutex_;
+  std::map<std::string, Entry> topics_;
+};
+
+/// Observer of DDS discovery (for `hyfcq topic list` and the recorder).
+struct DiscoveryEvent {
+  enum class Kind { kWriterDiscovered, kWriterRemoved, kReaderDiscovered, kReaderRemoved,
+                    kParticipantDiscovered, kParticipantRemoved };
+  Kind kind;
+  std::string topic_name;
+  std::string type_name;
+  std::string participant_name;  ///< for participant events
+  bool reliable{false};
+  bool transient_local{false};
+  std::string guid;
+};
+using DiscoveryCallback = std::function<void(const DiscoveryEvent&)>;
+
+/// RAII owner of the process's DomainParticipant, its Publisher/Subscriber, topics and types.
+class Participant {
+ public:
+  /// @throws std::runtime_error if the participant cannot be created (message says why).
+  explicit Participant(const ParticipantConfig& config, DiscoveryCallback on_discovery = {});
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  eprosima::fastdds::dds::DomainParticipant* dds() { return participant_; }
+  eprosima::fastdds::dds::Publisher* publisher() { return publisher_; }
+  eprosima::fastdds::dds::Subscriber* subscriber() { return subscriber_; }
+  InProcessBus& bus() { return bus_; }
+  int domain_id() const { return domain_id_; }
+  const std::string& name() const { return name_; }
+  /// The 12-byte GUID prefix of this participant (samples from it are "local").
+  const eprosima::fastrtps::rtps::GuidPrefix_t& guid_prefix() const { return prefix_; }
+
+  /// Registers `type` (once per name) and returns the topic (created once per name).
+  /// @throws std::runtime_error on a type mismatch with an existing topic.
+  eprosima::fastdds::dds::Topic* topic(const std::string& dds_name,
+                                       eprosima::fastdds::dds::TypeSupport type);
+
+ private:
+  class Listener;
+  std::string name_;
+  int domain_id_{0};
+  std::unique_ptr<Listener> listener_;
+  eprosima::fastdds::dds::DomainParticipant* participant_{nullptr};
+  eprosima::fastdds::dds::Publisher* publisher_{nullptr};
+  eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
+  eprosima::fastrtps::rtps::GuidPrefix_t prefix_;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  InProcessBus bus_;
+};
+
+}  // namespace hyfcq::runtime

@@ -1,0 +1,725 @@
+#include "hyfcq/mcap/reader.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <system_error>
+
+#include "codec.hpp"
+
+namespace hyfcq::mcap {
+
+using detail::Decoder;
+using detail::kRecordPrefixSize;
+
+namespace detail {
+
+std::string hex32(uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "0x%08x", v);
+  return buf;
+}
+
+}  // namespace detail
+
+std::string opcode_name(uint8_t opcode) {
+  switch (static_cast<Opcode>(opcode)) {
+    case Opcode::kHeader: return "Header";
+    case Opcode::kFooter: return "Footer";
+    case Opcode::kSchema: return "Schema";
+    case Opcode::kChannel: return "Channel";
+    case Opcode::kMessage: return "Message";
+    case Opcode::kChunk: return "Chunk";
+    case Opcode::kMessageIndex: return "MessageIndex";
+    case Opcode::kChunkIndex: return "ChunkIndex";
+    case Opcode::kAttachment: return "Attachment";
+    case Opcode::kAttachmentIndex: return "AttachmentIndex";
+    case Opcode::kStatistics: return "Statistics";
+    case Opcode::kMetadata: return "Metadata";
+    case Opcode::kMetadataIndex: return "MetadataIndex";
+    case Opcode::kSummaryOffset: return "SummaryOffset";
+    case Opcode::kDataEnd: return "DataEnd";
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof(buf), "opcode 0x%02x", static_cast<unsigned>(opcode));
+  return buf;
+}
+
+namespace {
+
+/// Upper bound on a chunk's uncompressed size we are willing to allocate.
+constexpr uint64_t kMaxChunkUncompressedBytes = uint64_t{4} << 30;
+
+std::string at(uint64_t offset) { return " at offset " + std::to_string(offset); }
+
+/// Read-only file with positional reads.
+class File {
+ public:
+  explicit File(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) {
+      throw std::system_error(errno, std::generic_category(), "cannot open MCAP file " + path);
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      throw std::system_error(err, std::generic_category(), "cannot stat MCAP file " + path);
+    }
+    size_ = static_cast<uint64_t>(st.st_size);
+  }
+  ~File() { ::close(fd_); }
+  File(const File&) = delete;
+  File& operator=(const File&) = delete;
+
+  uint64_t size() const { return size_; }
+
+  void read(uint64_t offset, size_t n, uint8_t* out) const {
+    size_t done = 0;
+    while (done < n) {
+      const ssize_t r = ::pread(fd_, out + done, n - done, static_cast<off_t>(offset + done));
+      if (r < 0) {
+        if (errno == EINTR) continue;
+        throw std::system_error(errno, std::generic_category(),
+                                "cannot read MCAP file " + path_ + at(offset + done));
+      }
+      if (r == 0) {
+        throw McapError("unexpected end of file " + path_ + at(offset + done), offset + done,
+                        "file");
+      }
+      done += static_cast<size_t>(r);
+    }
+  }
+  std::vector<uint8_t> read(uint64_t offset, size_t n) const {
+    std::vector<uint8_t> v(n);
+    read(offset, n, v.data());
+    return v;
+  }
+
+ private:
+  std::string path_;
+  int fd_{-1};
+  uint64_t size_{0};
+};
+
+Schema parse_schema(Decoder& d) {
+  Schema s;
+  s.id = d.u16();
+  s.name = d.string();
+  s.encoding = d.string();
+  const uint32_t n = d.u32();
+  s.data = d.bytes(n);
+  return s;
+}
+
+Channel parse_channel(Decoder& d) {
+  Channel c;
+  c.id = d.u16();
+  c.schema_id = d.u16();
+  c.topic = d.string();
+  c.message_encoding = d.string();
+  c.metadata = d.string_map();
+  return c;
+}
+
+Statistics parse_statistics(Decoder& d) {
+  Statistics s;
+  s.message_count = d.u64();
+  s.schema_count = d.u16();
+  s.channel_count = d.u32();
+  s.attachment_count = d.u32();
+  s.metadata_count = d.u32();
+  s.chunk_count = d.u32();
+  s.message_start_time_ns = d.u64();
+  s.message_end_time_ns = d.u64();
+  s.channel_message_counts = d.int_map<uint16_t>();
+  return s;
+}
+
+ChunkIndex parse_chunk_index(Decoder& d) {
+  ChunkIndex c;
+  c.message_start_time_ns = d.u64();
+  c.message_end_time_ns = d.u64();
+  c.chunk_start_offset = d.u64();
+  c.chunk_length = d.u64();
+  c.message_index_offsets = d.int_map<uint16_t>();
+  c.message_index_length = d.u64();
+  c.compression = d.string();
+  c.compressed_size = d.u64();
+  c.uncompressed_size = d.u64();
+  return c;
+}
+
+}  // namespace
+
+/// Everything one pass over the data section produces.
+struct McapReader::ScanState {
+  Header header;
+  std::map<uint16_t, Schema> schemas;
+  std::map<uint16_t, Channel> channels;
+  std::vector<Metadata> metadata;
+  std::vector<ChunkInfo> chunks;
+  Statistics stats;
+  std::map<uint16_t, ChannelStats> channel_stats;
+  bool truncated{false};
+  uint64_t truncation_offset{0};
+  std::string truncation_reason;
+  uint64_t data_end_offset{0};
+};
+
+McapReader::McapReader(const std::string& path, McapReaderOptions options)
+    : path_(path), options_(options) {
+  {
+    File file(path_);
+    file_size_ = file.size();
+    if (file_size_ < kMagic.size()) {
+      throw McapError("not an MCAP file: bad magic at offset 0 (" + path_ + " is only " +
+                          std::to_string(file_size_) + " bytes)",
+                      0, "magic");
+    }
+    uint8_t magic[8];
+    file.read(0, sizeof(magic), magic);
+    if (std::memcmp(magic, kMagic.data(), kMagic.size()) != 0) {
+      throw McapError("not an MCAP file: bad magic at offset 0 (" + path_ + ")", 0, "magic");
+    }
+  }
+  read_footer_and_summary();
+  ScanState st;
+  scan(&st, nullptr);
+  header_ = std::move(st.header);
+  schemas_ = std::move(st.schemas);
+  channels_ = std::move(st.channels);
+  metadata_ = std::move(st.metadata);
+  chunks_ = std::move(st.chunks);
+  scanned_stats_ = st.stats;
+  channel_stats_ = std::move(st.channel_stats);
+  truncated_ = st.truncated;
+  truncation_offset_ = st.truncation_offset;
+  truncation_reason_ = std::move(st.truncation_reason);
+  data_end_offset_ = st.data_end_offset;
+  check_summary_against_data();
+}
+
+void McapReader::read_footer_and_summary() {
+  File file(path_);
+  const uint64_t size = file.size();
+  const uint64_t tail = detail::kFooterRecordSize + kMagic.size();
+  if (size < kMagic.size() + tail) return;
+  const std::vector<uint8_t> buf = file.read(size - tail, tail);
+  if (std::memcmp(buf.data() + detail::kFooterRecordSize, kMagic.data(), kMagic.size()) != 0) {
+    return;  // no trailing magic: cut short, the scan finds where
+  }
+  const uint64_t footer_offset = size - tail;
+  if (buf[0] != static_cast<uint8_t>(Opcode::kFooter) ||
+      detail::load_u64(buf.data() + 1) != detail::kFooterRecordSize - kRecordPrefixSize) {
+    throw McapError("malformed Footer" + at(footer_offset) +
+                        ": trailing magic present but no 20-byte Footer record before it",
+                    footer_offset, "Footer");
+  }
+  has_footer_ = true;
+  footer_offset_ = footer_offset;
+  summary_start_ = detail::load_u64(buf.data() + 9);
+  summary_offset_start_ = detail::load_u64(buf.data() + 17);
+  const uint32_t summary_crc = detail::load_u32(buf.data() + 25);
+  if (summary_start_ == 0) {
+    if (summary_offset_start_ != 0) {
+      throw McapError("malformed Footer" + at(footer_offset) +
+                          ": summary_offset_start set without summary_start",
+                      footer_offset, "Footer");
+    }
+    return;
+  }
+  if (summary_start_ < kMagic.size() || summary_start_ > footer_offset ||
+      (summary_offset_start_ != 0 &&
+       (summary_offset_start_ < summary_start_ || summary_offset_start_ > footer_offset))) {
+    throw McapError("malformed Footer" + at(footer_offset) + ": summary_start " +
+                        std::to_string(summary_start_) + " / summary_offset_start " +
+                        std::to_string(summary_offset_start_) + " outside the file",
+                    footer_offset, "Footer");
+  }
+
+  const std::vector<uint8_t> summary =
+      file.read(summary_start_, footer_offset - summary_start_);
+  if (options_.verify_crcs && summary_crc != 0) {
+    uint32_t crc = detail::crc32_update(0, summary.data(), summary.size());
+    crc = detail::crc32_update(crc, buf.data(), 1 + 8 + 8 + 8);
+    if (crc != summary_crc) {
+      throw McapError("CRC mismatch in summary section" + at(summary_start_) + " (Footer" +
+                          at(footer_offset) + " stores " + detail::hex32(summary_crc) +
+                          ", computed " + detail::hex32(crc) + ")",
+                      summary_start_, "Summary");
+    }
+  }
+
+  uint64_t pos = 0;
+  while (pos < summary.size()) {
+    const uint64_t file_pos = summary_start_ + pos;
+    if (summary.size() - pos < kRecordPrefixSize) {
+      throw McapError("truncated record header in summary section" + at(file_pos), file_pos,
+                      "record");
+    }
+    const uint8_t op = summary[pos];
+    const uint64_t len = detail::load_u64(summary.data() + pos + 1);
+    const std::string name = opcode_name(op);
+    if (len > summary.size() - pos - kRecordPrefixSize) {
+      throw McapError("truncated " + name + at(file_pos) + " (length " + std::to_string(len) +
+                          " overruns the summary section)",
+                      file_pos, name);
+    }
+    Decoder d(summary.data() + pos + kRecordPrefixSize, len, file_pos, name);
+    switch (static_cast<Opcode>(op)) {
+      case Opcode::kSchema: {
+        Schema s = parse_schema(d);
+        if (s.id != 0) summary_schemas_[s.id] = std::move(s);
+        break;
+      }
+      case Opcode::kChannel: {
+        Channel c = parse_channel(d);
+        summary_channels_[c.id] = std::move(c);
+        break;
+      }
+      case Opcode::kStatistics:
+        if (summary_stats_) throw McapError("second Statistics record" + at(file_pos), file_pos, name);
+        summary_stats_ = parse_statistics(d);
+        summary_statistics_offset_ = file_pos;
+        break;
+      case Opcode::kChunkIndex:
+        chunk_indexes_.push_back(parse_chunk_index(d));
+        break;
+      case Opcode::kMetadataIndex: {
+        MetadataIndex mi;
+        mi.offset = d.u64();
+        mi.length = d.u64();
+        mi.name = d.string();
+        metadata_indexes_.push_back(std::move(mi));
+        break;
+      }
+      case Opcode::kSummaryOffset: {
+        const uint8_t group_op = d.u8();
+        const uint64_t group_start = d.u64();
+        const uint64_t group_length = d.u64();
+        if (group_start < summary_start_ || group_start + group_length > footer_offset ||
+            (group_length > 0 && summary[group_start - summary_start_] != group_op)) {
+          throw McapError("SummaryOffset" + at(file_pos) + " for " + opcode_name(group_op) +
+                              " points to offset " + std::to_string(group_start) +
+                              ", which does not start that group",
+                          file_pos, name);
+        }
+        break;
+      }
+      case Opcode::kAttachmentIndex:
+        break;
+      default:
+        if (op < 0x80) {
+          throw McapError("unexpected " + name + " in summary section" + at(file_pos), file_pos,
+                          name);
+        }
+        break;  // application extension: ignored
+    }
+    pos += kRecordPrefixSize + len;
+  }
+  has_summary_ = true;
+}
+
+void McapReader::scan(ScanState* st, const std::function<void(const MessageView&)>* fn) const {
+  File file(path_);
+  const uint64_t size = file.size();
+  // Where the data section must end.
+  const uint64_t limit = has_footer_ ? (summary_start_ != 0 ? summary_start_ : footer_offset_)
+                                     : size;
+  uint32_t data_crc = detail::crc32_update(0, kMagic.data(), kMagic.size());
+
+  auto truncate = [&](const std::string& what, uint64_t offset) {
+    const std::string msg = "truncated " + what + at(offset) + " (" + path_ + " ends at " +
+                            std::to_string(size) + ")";
+    if (has_footer_) {
+      throw McapError(what + at(offset) + " overruns the data section, which ends at " +
+                          std::to_string(limit),
+                      offset, what);
+    }
+    if (!options_.allow_truncated) throw McapError(msg, offset, what);
+    st->truncated = true;
+    st->truncation_offset = offset;
+    st->truncation_reason = msg;
+  };
+
+  // Record handlers (shared by the data section and chunk contents).
+  auto on_schema = [&](Decoder& d, uint64_t offset) {
+    Schema s = parse_schema(d);
+    if (s.id == 0) return;  // invalid per spec; ignored
+    auto it = st->schemas.find(s.id);
+    if (it == st->schemas.end()) {
+      st->schemas.emplace(s.id, std::move(s));
+    } else if (!(it->second == s)) {
+      throw McapError("Schema " + std::to_string(s.id) + at(offset) +
+                          " differs from an earlier Schema with the same id",
+                      offset, "Schema");
+    }
+  };
+  auto on_channel = [&](Decoder& d, uint64_t offset) {
+    Channel c = parse_channel(d);
+    if (c.schema_id != 0 && st->schemas.count(c.schema_id) == 0) {
+      throw McapError("Channel " + std::to_string(c.id) + at(offset) +
+                          " refers to unknown schema " + std::to_string(c.schema_id),
+                      offset, "Channel");
+    }
+    auto it = st->channels.find(c.id);
+    if (it == st->channels.end()) {
+      st->channels.emplace(c.id, std::move(c));
+    } else if (!(it->second == c)) {
+      throw McapError("Channel " + std::to_string(c.id) + at(offset) +
+                          " differs from an earlier Channel with the same id",
+                      offset, "Channel");
+    }
+  };
+  auto on_message = [&](Decoder& d, uint64_t offset, ChunkInfo* chunk) {
+    Message m;
+    m.channel_id = d.u16();
+    m.sequence = d.u32();
+    m.log_time_ns = d.u64();
+    m.publish_time_ns = d.u64();
+    auto ch = st->channels.find(m.channel_id);
+    if (ch == st->channels.end()) {
+      throw McapError("Message" + at(offset) + " refers to unknown channel " +
+                          std::to_string(m.channel_id),
+                      offset, "Message");
+    }
+    Statistics& s = st->stats;
+    if (s.message_count == 0) {
+      s.message_start_time_ns = s.message_end_time_ns = m.log_time_ns;
+    } else {
+      s.message_start_time_ns = std::min(s.message_start_time_ns, m.log_time_ns);
+      s.message_end_time_ns = std::max(s.message_end_time_ns, m.log_time_ns);
+    }
+    ++s.message_count;
+    ++s.channel_message_counts[m.channel_id];
+    ChannelStats& cs = st->channel_stats[m.channel_id];
+    if (cs.message_count == 0) {
+      cs.first_log_time_ns = cs.last_log_time_ns = m.log_time_ns;
+    } else {
+      cs.first_log_time_ns = std::min(cs.first_log_time_ns, m.log_time_ns);
+      cs.last_log_time_ns = std::max(cs.last_log_time_ns, m.log_time_ns);
+    }
+    ++cs.message_count;
+    if (chunk) ++chunk->message_count;
+    if (fn) {
+      m.data = d.bytes(d.remaining());
+      const Schema* schema = nullptr;
+      if (ch->second.schema_id != 0) schema = &st->schemas.at(ch->second.schema_id);
+      (*fn)(MessageView{m, ch->second, schema});
+    }
+  };
+  auto on_chunk = [&](const std::vector<uint8_t>& content, uint64_t offset) {
+    Decoder d(content.data(), content.size(), offset, "Chunk");
+    ChunkInfo info;
+    info.offset = offset;
+    info.length = kRecordPrefixSize + content.size();
+    info.message_start_time_ns = d.u64();
+    info.message_end_time_ns = d.u64();
+    info.uncompressed_size = d.u64();
+    const uint32_t stored_crc = d.u32();
+    info.compression = d.string();
+    info.compressed_size = d.u64();
+    const uint8_t* payload = d.view(info.compressed_size);
+
+    std::vector<uint8_t> decompressed;
+    const uint8_t* records = payload;
+    if (info.compression.empty()) {
+      if (info.compressed_size != info.uncompressed_size) {
+        throw McapError("malformed Chunk" + at(offset) + ": uncompressed records are " +
+                            std::to_string(info.compressed_size) +
+                            " bytes but uncompressed_size says " +
+                            std::to_string(info.uncompressed_size),
+                        offset, "Chunk");
+      }
+    } else if (info.compression == "zstd") {
+      if (info.uncompressed_size > kMaxChunkUncompressedBytes) {
+        throw McapError("malformed Chunk" + at(offset) + ": uncompressed_size " +
+                            std::to_string(info.uncompressed_size) + " is implausible",
+                        offset, "Chunk");
+      }
+      // Check the frame's declared size before allocating (a corrupt header must not make us
+      // allocate gigabytes).
+      const unsigned long long declared =
+          ZSTD_getFrameContentSize(payload, info.compressed_size);
+      if (declared == ZSTD_CONTENTSIZE_ERROR) {
+        throw McapError("zstd error in Chunk" + at(offset) + ": not a zstd frame", offset,
+                        "Chunk");
+      }
+      if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != info.uncompressed_size) {
+        throw McapError("malformed Chunk" + at(offset) + ": zstd frame holds " +
+                            std::to_string(declared) + " bytes, uncompressed_size says " +
+                            std::to_string(info.uncompressed_size),
+                        offset, "Chunk");
+      }
+      decompressed.resize(info.uncompressed_size);
+      const size_t n = ZSTD_decompress(decompressed.data(), decompressed.size(), payload,
+                                       info.compressed_size);
+      if (ZSTD_isError(n)) {
+        throw McapError("zstd error in Chunk" + at(offset) + ": " + ZSTD_getErrorName(n), offset,
+                        "Chunk");
+      }
+      if (n != info.uncompressed_size) {
+        throw McapError("malformed Chunk" + at(offset) + ": decompressed to " +
+                            std::to_string(n) + " bytes, uncompressed_size says " +
+                            std::to_string(info.uncompressed_size),
+                        offset, "Chunk");
+      }
+      records = decompressed.data();
+    } else {
+      throw McapError("unsupported compression '" + info.compression + "' in Chunk" + at(offset),
+                      offset, "Chunk");
+    }
+    if (options_.verify_crcs && stored_crc != 0) {
+      const uint32_t crc = detail::crc32_update(0, records, info.uncompressed_size);
+      if (crc != stored_crc) {
+        throw McapError("CRC mismatch in Chunk" + at(offset) + " (stored " +
+                            detail::hex32(stored_crc) + ", computed " + detail::hex32(crc) + ")",
+                        offset, "Chunk");
+      }
+    }
+    uint64_t pos = 0;
+    while (pos < info.uncompressed_size) {
+      if (info.uncompressed_size - pos < kRecordPrefixSize) {
+        throw McapError("malformed Chunk" + at(offset) + ": partial record header at inner offset " +
+                            std::to_string(pos),
+                        offset, "Chunk");
+      }
+      const uint8_t op = records[pos];
+      const uint64_t len = detail::load_u64(records + pos + 1);
+      if (len > info.uncompressed_size - pos - kRecordPrefixSize) {
+        throw McapError("malformed Chunk" + at(offset) + ": " + opcode_name(op) +
+                            " at inner offset " + std::to_string(pos) + " overruns the chunk",
+                        offset, "Chunk");
+      }
+      Decoder inner(records + pos + kRecordPrefixSize, len, offset,
+                    opcode_name(op) + " in Chunk");
+      switch (static_cast<Opcode>(op)) {
+        case Opcode::kSchema: on_schema(inner, offset); break;
+        case Opcode::kChannel: on_channel(inner, offset); break;
+        case Opcode::kMessage: on_message(inner, offset, &info); break;
+        default:
+          throw McapError("unexpected " + opcode_name(op) + " record inside Chunk" + at(offset) +
+                              " (inner offset " + std::to_string(pos) + ")",
+                          offset, "Chunk");
+      }
+      pos += kRecordPrefixSize + len;
+    }
+    ++st->stats.chunk_count;
+    st->chunks.push_back(std::move(info));
+  };
+
+  // Header.
+  uint64_t pos = kMagic.size();
+  bool data_end_seen = false;
+  {
+    if (limit - pos < kRecordPrefixSize) {
+      truncate("Header", pos);
+      return;
+    }
+    uint8_t prefix[kRecordPrefixSize];
+    file.read(pos, sizeof(prefix), prefix);
+    if (prefix[0] != static_cast<uint8_t>(Opcode::kHeader)) {
+      throw McapError("expected Header" + at(pos) + ", found " + opcode_name(prefix[0]), pos,
+                      "Header");
+    }
+    const uint64_t len = detail::load_u64(prefix + 1);
+    if (len > limit - pos - kRecordPrefixSize) {
+      truncate("Header", pos);
+      return;
+    }
+    const std::vector<uint8_t> content = file.read(pos + kRecordPrefixSize, len);
+    Decoder d(content.data(), content.size(), pos, "Header");
+    st->header.profile = d.string();
+    st->header.library = d.string();
+    data_crc = detail::crc32_update(data_crc, prefix, sizeof(prefix));
+    data_crc = detail::crc32_update(data_crc, content.data(), content.size());
+    pos += kRecordPrefixSize + len;
+  }
+
+  std::vector<uint8_t> content;
+  while (pos < limit) {
+    if (limit - pos < kRecordPrefixSize) {
+      truncate("record header", pos);
+      return;
+    }
+    uint8_t prefix[kRecordPrefixSize];
+    file.read(pos, sizeof(prefix), prefix);
+    const uint8_t op = prefix[0];
+    const uint64_t len = detail::load_u64(prefix + 1);
+    const std::string name = opcode_name(op);
+    if (op == 0 && !has_footer_) {
+      // A crash can leave a zero-filled tail (file extended, data never written).
+      truncate("record (zero-filled tail)", pos);
+      return;
+    }
+    if (len > limit - pos - kRecordPrefixSize) {
+      truncate(name, pos);
+      return;
+    }
+    content.resize(len);
+    file.read(pos + kRecordPrefixSize, len, content.data());
+    Decoder d(content.data(), content.size(), pos, name);
+
+    if (static_cast<Opcode>(op) == Opcode::kDataEnd) {
+      const uint32_t stored = d.u32();
+      if (options_.verify_crcs && stored != 0 && stored != data_crc) {
+        throw McapError("CRC mismatch in data section: DataEnd" + at(pos) + " stores " +
+                            detail::hex32(stored) + ", computed " + detail::hex32(data_crc),
+                        pos, name);
+      }
+      st->data_end_offset = pos;
+      data_end_seen = true;
+      pos += kRecordPrefixSize + len;
+      break;
+    }
+    data_crc = detail::crc32_update(data_crc, prefix, sizeof(prefix));
+    data_crc = detail::crc32_update(data_crc, content.data(), content.size());
+
+    switch (static_cast<Opcode>(op)) {
+      case Opcode::kSchema: on_schema(d, pos); break;
+      case Opcode::kChannel: on_channel(d, pos); break;
+      case Opcode::kMessage: on_message(d, pos, nullptr); break;
+      case Opcode::kChunk: on_chunk(content, pos); break;
+      case Opcode::kMessageIndex: {
+        const uint16_t channel_id = d.u16();
+        const uint32_t n = d.u32();
+        if (n % 16 != 0 || n != d.remaining()) {
+          throw McapError("malformed MessageIndex" + at(pos) + " for channel " +
+                              std::to_string(channel_id) + ": array of " + std::to_string(n) +
+                              " bytes",
+                          pos, name);
+        }
+        break;
+      }
+      case Opcode::kAttachment: {
+        d.u64();  // log_time
+        d.u64();  // create_time
+        d.string();
+        d.string();
+        const uint64_t n = d.u64();
+        d.view(n);
+        const size_t covered = d.position();
+        const uint32_t stored = d.u32();
+        if (options_.verify_crcs && stored != 0) {
+          const uint32_t crc = detail::crc32_update(0, content.data(), covered);
+          if (crc != stored) {
+            throw McapError("CRC mismatch in Attachment" + at(pos) + " (stored " +
+                                detail::hex32(stored) + ", computed " + detail::hex32(crc) + ")",
+                            pos, name);
+          }
+        }
+        ++st->stats.attachment_count;
+        break;
+      }
+      case Opcode::kMetadata: {
+        Metadata m;
+        m.name = d.string();
+        m.entries = d.string_map();
+        st->metadata.push_back(std::move(m));
+        ++st->stats.metadata_count;
+        break;
+      }
+      case Opcode::kHeader:
+      case Opcode::kFooter:
+      case Opcode::kChunkIndex:
+      case Opcode::kAttachmentIndex:
+      case Opcode::kStatistics:
+      case Opcode::kMetadataIndex:
+      case Opcode::kSummaryOffset:
+        throw McapError("unexpected " + name + " in the data section" + at(pos), pos, name);
+      default:
+        if (op < 0x80) {
+          throw McapError("invalid record " + name + at(pos), pos, name);
+        }
+        break;  // application extension: ignored
+    }
+    pos += kRecordPrefixSize + len;
+  }
+  if (!has_footer_) {
+    if (data_end_seen) {
+      // The data section is complete; the file was cut in the summary or footer.
+      truncate("summary section (no Footer)", pos);
+    } else {
+      truncate("file (no DataEnd/Footer)", pos);
+    }
+  }
+  st->stats.schema_count = static_cast<uint16_t>(st->schemas.size());
+  st->stats.channel_count = static_cast<uint32_t>(st->channels.size());
+}
+
+void McapReader::check_summary_against_data() {
+  if (!has_summary_) return;
+  for (const auto& [id, s] : summary_schemas_) {
+    auto it = schemas_.find(id);
+    if (it == schemas_.end()) {
+      schemas_.emplace(id, s);
+    } else if (!(it->second == s)) {
+      throw McapError("Schema " + std::to_string(id) + " in the summary" + at(summary_start_) +
+                          " differs from the data section",
+                      summary_start_, "Schema");
+    }
+  }
+  for (const auto& [id, c] : summary_channels_) {
+    auto it = channels_.find(id);
+    if (it == channels_.end()) {
+      channels_.emplace(id, c);
+    } else if (!(it->second == c)) {
+      throw McapError("Channel " + std::to_string(id) + " in the summary" + at(summary_start_) +
+                          " differs from the data section",
+                      summary_start_, "Channel");
+    }
+  }
+  if (summary_stats_) {
+    const Statistics& s = *summary_stats_;
+    const Statistics& d = scanned_stats_;
+    auto mismatch = [&](const char* field, uint64_t summary, uint64_t data) {
+      throw McapError("Statistics" + at(summary_statistics_offset_) + ": " + field + " is " +
+                          std::to_string(summary) + " but the data section has " +
+                          std::to_string(data),
+                      summary_statistics_offset_, "Statistics");
+    };
+    if (s.message_count != d.message_count) {
+      mismatch("message_count", s.message_count, d.message_count);
+    }
+    if (s.chunk_count != d.chunk_count) mismatch("chunk_count", s.chunk_count, d.chunk_count);
+    if (s.metadata_count != d.metadata_count) {
+      mismatch("metadata_count", s.metadata_count, d.metadata_count);
+    }
+    if (!s.channel_message_counts.empty() && s.channel_message_counts != d.channel_message_counts) {
+      mismatch("a channel_message_counts entry", s.channel_message_counts.size(),
+               d.channel_message_counts.size());
+    }
+  }
+  for (const ChunkIndex& ci : chunk_indexes_) {
+    const auto it = std::find_if(chunks_.begin(), chunks_.end(), [&](const ChunkInfo& c) {
+      return c.offset == ci.chunk_start_offset;
+    });
+    if (it == chunks_.end() || it->length != ci.chunk_length) {
+      throw McapError("ChunkIndex points to offset " + std::to_string(ci.chunk_start_offset) +
+                          ", which is not a Chunk record of length " +
+                          std::to_string(ci.chunk_length),
+                      ci.chunk_start_offset, "ChunkIndex");
+    }
+  }
+}
+
+void McapReader::for_each_message(const std::function<void(const MessageView&)>& fn) const {
+  ScanState st;
+  scan(&st, &fn);
+}
+
+std::vector<Message> McapReader::read_messages() const {
+  std::vector<Message> out;
+  out.reserve(scanned_stats_.message_count);
+  for_each_message([&](const MessageView& v) { out.push_back(v.message); });
+  return out;
+}
+
+}  // namespace hyfcq::mcap

@@ -1,0 +1,361 @@
+#include "hyfcq/runtime/container.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+namespace hyfcq::runtime {
+
+namespace fs = std::filesystem;
+
+namespace {
+[[noreturn]] void fail(const std::string& origin, const std::string& what) {
+  throw std::runtime_error(origin + ": " + what);
+}
+
+void check_keys(const YAML::Node& node, const std::string& origin, const std::string& where,
+                const std::set<std::string>& allowed) {
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    if (!allowed.count(key)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(origin, "unknown key '" + key + "' in " + where + " (allowed: " + list + ")");
+    }
+  }
+}
+
+std::string resolve(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || fs::path(path).is_absolute()) return path;
+  return (fs::path(base_dir) / path).lexically_normal().string();
+}
+}  // namespace
+
+ExecutorKind parse_executor_kind(const std::string& text) {
+  if (text == "isolated") return ExecutorKind::kIsolated;
+  if (text == "single") return ExecutorKind::kSingle;
+  if (text == "lockstep") return ExecutorKind::kLockstep;
+  throw std::invalid_argument("executor '" + text + "' is not one of lockstep, isolated, single");
+}
+
+TransportConfig parse_transport(const YAML::Node& node, const std::string& origin,
+                                const std::string& base_dir) {
+  TransportConfig t;
+  if (!node || node.IsNull()) return t;
+  if (node.IsScalar()) {
+    if (node.as<std::string>() == "localhost") return t;
+    fail(origin, "transport '" + node.as<std::string>() +
+                     "' is not 'localhost' (other transports: {xml: FILE, profile: NAME})");
+  }
+  check_keys(node, origin, "transport", {"xml", "profile", "shm_segment_bytes"});
+  if (node["xml"]) {
+    t.kind = TransportConfig::Kind::kXmlProfile;
+    t.xml_file = resolve(base_dir, node["xml"].as<std::string>());
+    if (!node["profile"]) fail(origin, "transport.xml needs transport.profile");
+    t.xml_profile = node["profile"].as<std::string>();
+    if (!fs::exists(t.xml_file)) fail(origin, "transport XML file '" + t.xml_file + "' not found");
+  }
+  if (node["shm_segment_bytes"]) t.shm_segment_bytes = node["shm_segment_bytes"].as<uint32_t>();
+  return t;
+}
+
+SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
+                          const std::string& base_dir) {
+  if (!root.IsMap()) fail(origin, "a system file must be a YAML map");
+  check_keys(root, origin, "the system file",
+             {"executor", "rate", "duration_s", "domain_id", "transport", "log_level", "faults",
+              "components", "name", "description"});
+  SystemConfig c;
+  c.source = origin;
+  try {
+    if (root["executor"]) c.executor = parse_executor_kind(root["executor"].as<std::string>());
+    if (root["rate"]) c.real_time_factor = root["rate"].as<double>();
+    if (root["duration_s"]) c.duration_s = root["duration_s"].as<double>();
+    if (root["domain_id"]) c.domain_id = root["domain_id"].as<int>();
+    if (root["log_level"]) c.log_level = root["log_level"].as<std::string>();
+    if (root["name"]) c.participant_name = root["name"].as<std::string>();
+  } catch (const YAML::Exception& e) {
+    fail(origin, std::string("bad value: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    fail(origin, e.what());
+  }
+  if (c.real_time_factor < 0) fail(origin, "rate must be >= 0");
+  if (c.duration_s < 0) fail(origin, "duration_s must be >= 0");
+  c.transport = parse_transport(root["transport"], origin, base_dir);
+  if (const YAML::Node faults = root["faults"]) {
+    if (!faults.IsSequence()) fail(origin, "faults must be a list");
+    for (size_t i = 0; i < faults.size(); ++i) {
+      try {
+        c.faults.specs.push_back(parse_fault_yaml(faults[i], origin + " faults[" + std::to_string(i) + "]"));
+      } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(e.what());
+      }
+    }
+  }
+  const YAML::Node comps = root["components"];
+  if (!comps || !comps.IsSequence() || comps.size() == 0) {
+    fail(origin, "'components' must be a non-empty list");
+  }
+  std::set<std::string> names;
+  for (size_t i = 0; i < comps.size(); ++i) {
+    const YAML::Node n = comps[i];
+    const std::string where = "components[" + std::to_string(i) + "]";
+    if (!n.IsMap()) fail(origin, where + " must be a map");
+    check_keys(n, origin, where, {"name", "plugin", "params", "log_level"});
+    ComponentEntry e;
+    if (!n["plugin"]) fail(origin, where + " needs 'plugin'");
+    e.plugin = n["plugin"].as<std::string>();
+    e.name = n["name"] ? n["name"].as<std::string>() : e.plugin;
+    if (!names.insert(e.name).second) fail(origin, "component name '" + e.name + "' used twice");
+    e.log_level = n["log_level"] ? n["log_level"].as<std::string>() : c.log_level;
+    if (const YAML::Node p = n["params"]) {
+      if (p.IsScalar()) {
+        const std::string file = resolve(base_dir, p.as<std::string>());
+        if (!fs::exists(file)) fail(origin, where + " params file '" + file + "' not found");
+        try {
+          e.params = YAML::LoadFile(file);
+        } catch (const YAML::Exception& ex) {
+          fail(file, std::string("invalid YAML: ") + ex.what());
+        }
+        e.params_source = file;
+      } else if (p.IsMap()) {
+        e.params = p;
+        e.params_source = origin + " (" + where + ".params)";
+      } else if (!p.IsNull()) {
+        fail(origin, where + ".params must be a file name or a map");
+      }
+    }
+    if (e.params_source.empty()) e.params_source = "defaults";
+    c.components.push_back(std::move(e));
+  }
+  return c;
+}
+
+SystemConfig load_system_file(const std::string& path) {
+  if (!fs::exists(path)) throw std::runtime_error("system file '" + path + "' not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": invalid YAML: " + e.what());
+  }
+  return parse_system(root, path, fs::path(path).parent_path().string());
+}
+
+// ---------------------------------------------------------------- Container
+
+Container::Container(SystemConfig config) : config_(std::move(config)) {
+  // Check every plugin and log level before touching DDS, so config errors come first.
+  for (const auto& e : config_.components) {
+    parse_log_level(e.log_level);
+    load_component_plugin(e.plugin);
+  }
+  ParticipantConfig pc;
+  pc.name = config_.participant_name;
+  pc.domain_id = config_.domain_id;
+  pc.transport = config_.transport;
+  participant_ = std::make_unique<Participant>(pc);
+  switch (config_.executor) {
+    case ExecutorKind::kLockstep: {
+      auto ls = std::make_unique<LockstepExecutor>(config_.real_time_factor);
+      lockstep_ = ls.get();
+      executor_ = std::move(ls);
+      break;
+    }
+    case ExecutorKind::kSingle:
+      executor_ = std::make_unique<ThreadedExecutor>(ThreadedExecutor::Mode::kSingle);
+      break;
+    case ExecutorKind::kIsolated:
+      executor_ = std::make_unique<ThreadedExecutor>(ThreadedExecutor::Mode::kIsolated);
+      break;
+  }
+  for (const auto& e : config_.components) {
+    NodeContext ctx;
+    ctx.name = e.name;
+    ctx.participant = participant_.get();
+    ctx.executor = executor_.get();
+    ctx.group = std::make_shared<CallbackGroup>(e.name);
+    ctx.logger = make_logger(e.name, e.log_level);
+    ctx.params = std::make_unique<Parameters>(e.name, e.params, e.params_source);
+    ctx.faults = &config_.faults;
+    ctx.request_shutdown = [this](const std::string&, int code) { stop(code); };
+    executor_->add_group(ctx.group);
+    Hosted h;
+    h.name = e.name;
+    h.node = std::make_unique<Node>(std::move(ctx));
+    const ComponentFactory* factory = ComponentRegistry::instance().find(e.plugin);
+    try {
+      h.component = (*factory)(*h.node);
+    } catch (const ParameterError&) {
+      throw;
+    } catch (const std::exception& ex) {
+      throw std::runtime_error("component '" + e.name + "' (" + e.plugin +
+                               ") failed to start: " + ex.what());
+    }
+    h.node->params().check_unknown_keys();
+    hosted_.push_back(std::move(h));
+  }
+}
+
+Container::~Container() {
+  stop(exit_code_.load());
+  // Stop running callbacks first, then destroy components (their DDS entities), then DDS.
+  if (auto* threaded = dynamic_cast<ThreadedExecutor*>(executor_.get())) {
+    (void)threaded;
+  }
+  std::unique_ptr<Executor> executor = std::move(executor_);
+  executor.reset();  // joins worker threads
+  for (auto it = hosted_.rbegin(); it != hosted_.rend(); ++it) {
+    it->component.reset();
+  }
+  hosted_.clear();
+  participant_.reset();
+}
+
+int Container::run() {
+  if (lockstep_ != nullptr) {
+    if (config_.duration_s > 0) {
+      lockstep_->run_until(static_cast<int64_t>(config_.duration_s * 1e9));
+    } else {
+      lockstep_->spin();
+    }
+  } else {
+    std::thread timer;
+    if (config_.duration_s > 0) {
+      timer = std::thread([this] {
+        const int64_t end = steady_now_ns() + static_cast<int64_t>(config_.duration_s * 1e9);
+        while (!stopped_.load() && steady_now_ns() < end) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        stop(exit_code_.load());
+      });
+    }
+    executor_->spin();
+    if (timer.joinable()) timer.join();
+  }
+  return exit_code_.load();
+}
+
+void Container::stop(int exit_code) {
+  if (stopped_.exchange(true)) return;
+  exit_code_.store(exit_code);
+  if (executor_) executor_->stop();
+}
+
+Node* Container::node(const std::string& name) {
+  for (auto& h : hosted_) {
+    if (h.name == name) return h.node.get();
+  }
+  return nullptr;
+}
+
+Component* Container::component(const std::string& name) {
+  for (auto& h : hosted_) {
+    if (h.name == name) return h.component.get();
+  }
+  return nullptr;
+}
+
+// ---------------------------------------------------------------- signals
+
+void watch_termination_signals(std::function<void(int)> on_signal) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread([set, on_signal = std::move(on_signal)]() mutable {
+    for (;;) {
+      int signo = 0;
+      if (sigwait(&set, &signo) == 0) on_signal(signo);
+    }
+  }).detach();
+}
+
+// ---------------------------------------------------------------- standalone main
+
+int standalone_main(int argc, char** argv, const char* component) {
+  CLI::App app{std::string("hyfcq component '") + component +
+               "' as its own process (discovers the others over DDS)."};
+  std::string params_file, name = component, log_level = "info", executor = "isolated";
+  std::string transport_xml, transport_profile;
+  int domain = -1;
+  double duration = 0.0;
+  std::vector<std::string> faults;
+  bool describe = false;
+  bool unsafe_defaults = false;
+  app.add_option("-p,--params", params_file, "YAML parameter file of this component");
+  app.add_option("-n,--name", name, "instance name (log prefix, fault targeting)");
+  app.add_option("-d,--domain", domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
+  app.add_option("-l,--log-level", log_level, "trace|debug|info|warn|error|off");
+  app.add_option("--duration", duration, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
+  app.add_option("--fault", faults, "fault hook TOPIC[@COMPONENT]:drop=P,delay_ms=D,... (repeatable)");
+  app.add_option("--transport-xml", transport_xml, "opt-in Fast DDS XML profile file (deploy/)");
+  app.add_option("--transport-profile", transport_profile, "participant profile name in that file");
+  app.add_flag("--describe", describe, "print the component's parameters and exit");
+  app.add_flag("--unsafe-fastdds-default-transport", unsafe_defaults,
+               "use Fast DDS's default transports (multicast on every interface); only for the "
+               "packet-capture test's positive control inside a private namespace")
+      ->group("");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    SystemConfig sys;
+    sys.source = std::string("hyfcq-") + component;
+    sys.participant_name = name;
+    sys.executor = ExecutorKind::kIsolated;
+    sys.duration_s = duration;
+    sys.domain_id = domain;
+    sys.log_level = log_level;
+    if (!transport_xml.empty()) {
+      sys.transport.kind = TransportConfig::Kind::kXmlProfile;
+      sys.transport.xml_file = transport_xml;
+      sys.transport.xml_profile = transport_profile;
+    }
+    if (unsafe_defaults) sys.transport.kind = TransportConfig::Kind::kUnsafeFastDdsDefaults;
+    for (const auto& f : faults) sys.faults.specs.push_back(parse_fault_flag(f));
+    ComponentEntry e;
+    e.name = name;
+    e.plugin = component;
+    e.log_level = log_level;
+    e.params_source = "defaults";
+    if (!params_file.empty()) {
+      if (!fs::exists(params_file)) {
+        std::cerr << "error: params file '" << params_file << "' not found\n";
+        return 2;
+      }
+      e.params = YAML::LoadFile(params_file);
+      e.params_source = params_file;
+    }
+    sys.components.push_back(e);
+    if (describe) {
+      // Construct the component on an isolated executor to collect its declarations.
+      sys.duration_s = 0;
+      Container container(sys);
+      std::cout << container.node(name)->params().describe();
+      return 0;
+    }
+    Container* active = nullptr;
+    std::atomic<Container*> target{nullptr};
+    watch_termination_signals([&target](int) {
+      if (Container* c = target.load()) c->stop(0);
+    });
+    Container container(sys);
+    active = &container;
+    target.store(active);
+    const int code = container.run();
+    target.store(nullptr);
+    return code;
+  } catch (const std::exception& ex) {
+    std::cerr << "hyfcq-" << component << ": error: " << ex.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace hyfcq::runtime

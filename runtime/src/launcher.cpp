@@ -1,0 +1,337 @@
+#include "hyfcq/runtime/launcher.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <stdexcept>
+
+#include "hyfcq/runtime/clock.hpp"
+
+namespace hyfcq::runtime {
+
+namespace fs = std::filesystem;
+
+RestartPolicy parse_restart_policy(const std::string& text) {
+  if (text == "never") return RestartPolicy::kNever;
+  if (text == "on-failure") return RestartPolicy::kOnFailure;
+  if (text == "always") return RestartPolicy::kAlways;
+  throw std::invalid_argument("restart policy '" + text + "' is not never, on-failure or always");
+}
+
+namespace {
+[[noreturn]] void fail(const std::string& origin, const std::string& what) {
+  throw std::runtime_error(origin + ": " + what);
+}
+
+int parse_signal(const std::string& origin, const std::string& name) {
+  static const std::map<std::string, int> kSignals = {
+      {"KILL", SIGKILL}, {"TERM", SIGTERM}, {"INT", SIGINT}, {"STOP", SIGSTOP}, {"CONT", SIGCONT}};
+  auto it = kSignals.find(name);
+  if (it == kSignals.end()) fail(origin, "signal '" + name + "' is not KILL, TERM, INT, STOP or CONT");
+  return it->second;
+}
+
+std::string resolve(const std::string& base, const std::string& p) {
+  if (fs::path(p).is_absolute()) return p;
+  return (fs::path(base) / p).lexically_normal().string();
+}
+}  // namespace
+
+DeploymentConfig load_deployment_file(const std::string& path, const std::string& bin_dir) {
+  if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    fail(path, std::string("invalid YAML: ") + e.what());
+  }
+  const std::string base = fs::path(path).parent_path().string();
+  DeploymentConfig c;
+  c.source = path;
+  const std::set<std::string> top = {"domain_id", "stop_timeout_s", "processes", "signals",
+                                     "name", "description"};
+  for (const auto& kv : root) {
+    if (!top.count(kv.first.as<std::string>())) {
+      fail(path, "unknown key '" + kv.first.as<std::string>() +
+                     "' (allowed: domain_id, stop_timeout_s, processes, signals)");
+    }
+  }
+  if (root["domain_id"]) c.domain_id = root["domain_id"].as<int>();
+  if (root["stop_timeout_s"]) c.stop_timeout_s = root["stop_timeout_s"].as<double>();
+  const YAML::Node procs = root["processes"];
+  if (!procs || !procs.IsSequence() || procs.size() == 0) fail(path, "'processes' must be a non-empty list");
+  std::set<std::string> names;
+  const std::set<std::string> keys = {"name", "component", "system", "command", "args", "params",
+                                      "restart", "restart_backoff_s", "max_restarts",
+                                      "start_delay_s", "log_level"};
+  for (size_t i = 0; i < procs.size(); ++i) {
+    const YAML::Node n = procs[i];
+    const std::string where = "processes[" + std::to_string(i) + "]";
+    for (const auto& kv : n) {
+      if (!keys.count(kv.first.as<std::string>())) {
+        fail(path, "unknown key '" + kv.first.as<std::string>() + "' in " + where);
+      }
+    }
+    ProcessSpec p;
+    const int kinds = (n["component"] ? 1 : 0) + (n["system"] ? 1 : 0) + (n["command"] ? 1 : 0);
+    if (kinds != 1) fail(path, where + " needs exactly one of component, system, command");
+    if (n["component"]) {
+      const std::string comp = n["component"].as<std::string>();
+      p.name = n["name"] ? n["name"].as<std::string>() : comp;
+      p.argv = {(fs::path(bin_dir) / ("hyfcq-" + comp)).string(), "--name", p.name};
+      if (n["params"]) {
+        const std::string file = resolve(base, n["params"].as<std::string>());
+        if (!fs::exists(file)) fail(path, where + " params file '" + file + "' not found");
+        p.argv.insert(p.argv.end(), {"--params", file});
+      }
+      if (n["log_level"]) p.argv.insert(p.argv.end(), {"--log-level", n["log_level"].as<std::string>()});
+    } else if (n["system"]) {
+      const std::string file = resolve(base, n["system"].as<std::string>());
+      if (!fs::exists(file)) fail(path, where + " system file '" + file + "' not found");
+      p.name = n["name"] ? n["name"].as<std::string>() : fs::path(file).stem().string();
+      p.argv = {(fs::path(bin_dir) / "hyfcq").string(), "run", file};
+    } else {
+      p.argv = n["command"].as<std::vector<std::string>>();
+      if (p.argv.empty()) fail(path, where + ".command is empty");
+      p.name = n["name"] ? n["name"].as<std::string>() : fs::path(p.argv[0]).filename().string();
+    }
+    if (n["args"]) {
+      for (const auto& a : n["args"].as<std::vector<std::string>>()) p.argv.push_back(a);
+    }
+    try {
+      if (n["restart"]) p.restart = parse_restart_policy(n["restart"].as<std::string>());
+    } catch (const std::invalid_argument& e) {
+      fail(path, where + ": " + e.what());
+    }
+    if (n["restart_backoff_s"]) p.restart_backoff_s = n["restart_backoff_s"].as<double>();
+    if (n["max_restarts"]) p.max_restarts = n["max_restarts"].as<int>();
+    if (n["start_delay_s"]) p.start_delay_s = n["start_delay_s"].as<double>();
+    if (!names.insert(p.name).second) fail(path, "process name '" + p.name + "' used twice");
+    c.processes.push_back(std::move(p));
+  }
+  if (const YAML::Node sigs = root["signals"]) {
+    for (size_t i = 0; i < sigs.size(); ++i) {
+      ScheduledSignal s;
+      s.process = sigs[i]["process"].as<std::string>();
+      if (!names.count(s.process)) fail(path, "signals[" + std::to_string(i) + "] names unknown process '" + s.process + "'");
+      s.at_s = sigs[i]["at_s"].as<double>();
+      s.signal = parse_signal(path, sigs[i]["signal"].as<std::string>());
+      c.signals.push_back(s);
+    }
+  }
+  return c;
+}
+
+Launcher::Launcher(DeploymentConfig config) : config_(std::move(config)) {}
+
+void Launcher::request_stop() { stop_requested_ = 1; }
+
+namespace {
+struct Child {
+  const ProcessSpec* spec;
+  pid_t pid{-1};
+  int out_fd{-1};
+  std::string buffer;
+  int restarts{0};
+  int64_t start_at_ns{0};  // when to (re)start; -1 = never again
+  bool finished{false};
+  bool failed{false};
+};
+
+void log_line(const std::string& name, const std::string& line) {
+  std::cout << "[" << name << "] " << line << "\n" << std::flush;
+}
+
+pid_t spawn(Child& c, int domain_id) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + strerror(errno));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
+  if (pid == 0) {
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // no orphans if the launcher dies
+    if (getppid() != parent) _exit(127);
+    dup2(fds[1], STDOUT_FILENO);
+    dup2(fds[1], STDERR_FILENO);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    if (domain_id >= 0) setenv("HYFCQ_DOMAIN_ID", std::to_string(domain_id).c_str(), 1);
+    std::vector<char*> argv;
+    for (const auto& a : c.spec->argv) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    dprintf(STDERR_FILENO, "cannot exec %s: %s\n", argv[0], strerror(errno));
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  close(fds[1]);
+  fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  c.pid = pid;
+  c.out_fd = fds[0];
+  return pid;
+}
+
+void drain(Child& c, bool flush_partial) {
+  if (c.out_fd < 0) return;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(c.out_fd, buf, sizeof(buf));
+    if (n > 0) {
+      c.buffer.append(buf, static_cast<size_t>(n));
+      continue;
+    }
+    if (n == 0) {
+      close(c.out_fd);
+      c.out_fd = -1;
+    }
+    break;
+  }
+  size_t pos;
+  while ((pos = c.buffer.find('\n')) != std::string::npos) {
+    log_line(c.spec->name, c.buffer.substr(0, pos));
+    c.buffer.erase(0, pos + 1);
+  }
+  if (flush_partial && !c.buffer.empty()) {
+    log_line(c.spec->name, c.buffer);
+    c.buffer.clear();
+  }
+}
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  return "ended";
+}
+}  // namespace
+
+int Launcher::run() {
+  std::vector<Child> children;
+  const int64_t t0 = steady_now_ns();
+  double delay = 0.0;
+  for (const auto& p : config_.processes) {
+    delay += p.start_delay_s;
+    Child c;
+    c.spec = &p;
+    c.start_at_ns = t0 + static_cast<int64_t>(delay * 1e9);
+    children.push_back(std::move(c));
+  }
+  std::vector<bool> signal_sent(config_.signals.size(), false);
+  bool any_failed = false;
+  bool stopping = false;
+  int64_t stop_deadline = 0;
+
+  for (;;) {
+    const int64_t now = steady_now_ns();
+    if (stop_requested_ && !stopping) {
+      stopping = true;
+      stop_deadline = now + static_cast<int64_t>(config_.stop_timeout_s * 1e9);
+      log_line("launch", "stopping all processes");
+      for (auto& c : children) {
+        c.start_at_ns = -1;
+        if (c.pid > 0) kill(-c.pid, SIGTERM);
+      }
+    }
+    if (stopping && now > stop_deadline) {
+      for (auto& c : children) {
+        if (c.pid > 0) {
+          log_line("launch", c.spec->name + " did not stop in time: SIGKILL");
+          kill(-c.pid, SIGKILL);
+        }
+      }
+      stop_deadline = now + 10 * kNsPerS;
+    }
+    // Start due processes.
+    for (auto& c : children) {
+      if (!stopping && c.pid < 0 && c.start_at_ns >= 0 && now >= c.start_at_ns && !c.finished) {
+        try {
+          spawn(c, config_.domain_id);
+          log_line("launch", "started " + c.spec->name + " (pid " + std::to_string(c.pid) + ")");
+        } catch (const std::exception& e) {
+          log_line("launch", "cannot start " + c.spec->name + ": " + e.what());
+          c.finished = true;
+          c.failed = true;
+          any_failed = true;
+        }
+      }
+    }
+    // Scheduled signals (fault injection).
+    for (size_t i = 0; i < config_.signals.size(); ++i) {
+      const auto& s = config_.signals[i];
+      if (signal_sent[i] || now - t0 < static_cast<int64_t>(s.at_s * 1e9)) continue;
+      signal_sent[i] = true;
+      for (auto& c : children) {
+        if (c.spec->name == s.process && c.pid > 0) {
+          log_line("launch", std::string("sending SIG") + sigabbrev_np(s.signal) + " to " + s.process);
+          kill(-c.pid, s.signal);
+        }
+      }
+    }
+    // Output.
+    std::vector<pollfd> fds;
+    for (auto& c : children) {
+      if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+    }
+    poll(fds.data(), fds.size(), 20);
+    for (auto& c : children) drain(c, false);
+    // Reap.
+    for (auto& c : children) {
+      if (c.pid <= 0) continue;
+      int status = 0;
+      const pid_t r = waitpid(c.pid, &status, WNOHANG);
+      if (r != c.pid) continue;
+      drain(c, true);
+      if (c.out_fd >= 0) {
+        close(c.out_fd);
+        c.out_fd = -1;
+      }
+      kill(-c.pid, SIGKILL);  // anything the process left in its group
+      c.pid = -1;
+      const bool success = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+      log_line("launch", c.spec->name + " " + describe_status(status));
+      if (stopping) {
+        c.finished = true;
+        continue;
+      }
+      const bool restart = c.spec->restart == RestartPolicy::kAlways ||
+                           (c.spec->restart == RestartPolicy::kOnFailure && !success);
+      if (restart && c.restarts < c.spec->max_restarts) {
+        const double backoff = std::min(8.0, c.spec->restart_backoff_s * std::pow(2.0, c.restarts));
+        ++c.restarts;
+        c.start_at_ns = steady_now_ns() + static_cast<int64_t>(backoff * 1e9);
+        log_line("launch", "restarting " + c.spec->name + " in " + std::to_string(backoff).substr(0, 4) +
+                               " s (restart " + std::to_string(c.restarts) + "/" +
+                               std::to_string(c.spec->max_restarts) + ")");
+      } else {
+        c.finished = true;
+        if (!success) {
+          c.failed = true;
+          any_failed = true;
+          if (restart) log_line("launch", c.spec->name + " reached its restart limit");
+          log_line("launch", c.spec->name + " failed: stopping the deployment");
+          request_stop();
+        }
+      }
+    }
+    const bool all_done = std::all_of(children.begin(), children.end(), [](const Child& c) {
+      return c.pid < 0 && (c.finished || c.start_at_ns < 0);
+    });
+    if (all_done) break;
+  }
+  return any_failed ? 1 : 0;
+}
+
+}  // namespace hyfcq::runtime

@@ -1,0 +1,174 @@
+#include "hyfcq/runtime/params.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace hyfcq::runtime {
+namespace {
+std::string format_number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+std::string format_range(Range r) {
+  return "[" + format_number(r.min) + ", " + format_number(r.max) + "]";
+}
+}  // namespace
+
+Parameters::Parameters(std::string owner, YAML::Node values, std::string source)
+    : owner_(std::move(owner)), values_(std::move(values)), source_(std::move(source)) {
+  if (values_ && !values_.IsNull() && !values_.IsMap()) {
+    throw ParameterError("component '" + owner_ + "': parameters in " + source_ +
+                         " must be a YAML map of key: value");
+  }
+}
+
+void Parameters::fail(const std::string& name, const std::string& what) const {
+  throw ParameterError("component '" + owner_ + "': parameter '" + name + "' " + what + " (" +
+                       source_ + ")");
+}
+
+YAML::Node Parameters::lookup(const std::string& name) {
+  if (std::any_of(declared_.begin(), declared_.end(),
+                  [&](const ParameterDescriptor& d) { return d.name == name; })) {
+    fail(name, "declared twice");
+  }
+  if (!values_ || !values_.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  YAML::Node node = values_[name];
+  if (node && node.IsNull()) fail(name, "has no value");
+  return node;
+}
+
+void Parameters::check_range(const std::string& name, double value, Range range) const {
+  if (!std::isfinite(value)) fail(name, "must be finite, got " + format_number(value));
+  if (value < range.min || value > range.max) {
+    fail(name, "= " + format_number(value) + " is out of range " + format_range(range));
+  }
+}
+
+double Parameters::declare_double(const std::string& name, double default_value, Range range,
+                                  const std::string& unit, const std::string& description) {
+  YAML::Node node = lookup(name);
+  double value = default_value;
+  if (node) {
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(name, "must be a number, got '" + YAML::Dump(node) + "'");
+    }
+  }
+  check_range(name, value, range);
+  declared_.push_back({name, "double", format_number(default_value), format_number(value), range,
+                       unit, description});
+  return value;
+}
+
+int64_t Parameters::declare_int(const std::string& name, int64_t default_value, Range range,
+                                const std::string& unit, const std::string& description) {
+  YAML::Node node = lookup(name);
+  int64_t value = default_value;
+  if (node) {
+    try {
+      value = node.as<int64_t>();
+    } catch (const YAML::Exception&) {
+      fail(name, "must be an integer, got '" + YAML::Dump(node) + "'");
+    }
+  }
+  check_range(name, static_cast<double>(value), range);
+  declared_.push_back({name, "int", std::to_string(default_value), std::to_string(value), range,
+                       unit, description});
+  return value;
+}
+
+bool Parameters::declare_bool(const std::string& name, bool default_value,
+                              const std::string& description) {
+  YAML::Node node = lookup(name);
+  bool value = default_value;
+  if (node) {
+    try {
+      value = node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(name, "must be true or false, got '" + YAML::Dump(node) + "'");
+    }
+  }
+  declared_.push_back({name, "bool", default_value ? "true" : "false", value ? "true" : "false",
+                       Range{}, "", description});
+  return value;
+}
+
+std::string Parameters::declare_string(const std::string& name, const std::string& default_value,
+                                       const std::string& description,
+                                       const std::vector<std::string>& allowed) {
+  YAML::Node node = lookup(name);
+  std::string value = default_value;
+  if (node) {
+    if (!node.IsScalar()) fail(name, "must be a string");
+    value = node.as<std::string>();
+  }
+  if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    fail(name, "= '" + value + "' is not one of {" + list + "}");
+  }
+  declared_.push_back({name, "string", default_value, value, Range{}, "", description});
+  return value;
+}
+
+std::vector<double> Parameters::declare_doubles(const std::string& name,
+                                                const std::vector<double>& default_value,
+                                                Range range, const std::string& unit,
+                                                const std::string& description) {
+  YAML::Node node = lookup(name);
+  std::vector<double> value = default_value;
+  if (node) {
+    if (!node.IsSequence()) fail(name, "must be a list of numbers");
+    try {
+      value = node.as<std::vector<double>>();
+    } catch (const YAML::Exception&) {
+      fail(name, "must be a list of numbers, got '" + YAML::Dump(node) + "'");
+    }
+  }
+  for (double v : value) check_range(name, v, range);
+  auto text = [](const std::vector<double>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v[i]);
+    return s + "]";
+  };
+  declared_.push_back({name, "double[]", text(default_value), text(value), range, unit,
+                       description});
+  return value;
+}
+
+void Parameters::check_unknown_keys() const {
+  if (!values_ || !values_.IsMap()) return;
+  for (const auto& kv : values_) {
+    const std::string key = kv.first.as<std::string>();
+    const bool known = std::any_of(declared_.begin(), declared_.end(),
+                                   [&](const ParameterDescriptor& d) { return d.name == key; });
+    if (!known) {
+      std::string names;
+      for (const auto& d : declared_) names += (names.empty() ? "" : ", ") + d.name;
+      throw ParameterError("component '" + owner_ + "': unknown parameter '" + key + "' (" +
+                           source_ + "); known parameters: " + (names.empty() ? "none" : names));
+    }
+  }
+}
+
+std::string Parameters::describe() const {
+  std::ostringstream out;
+  out << std::left << std::setw(28) << "parameter" << std::setw(10) << "type" << std::setw(14)
+      << "default" << std::setw(22) << "range" << std::setw(10) << "unit"
+      << "description\n";
+  for (const auto& d : declared_) {
+    const bool numeric = d.type == "double" || d.type == "int" || d.type == "double[]";
+    out << std::left << std::setw(28) << d.name << std::setw(10) << d.type << std::setw(14)
+        << d.default_text << std::setw(22) << (numeric ? format_range(d.range) : "") << std::setw(10)
+        << d.unit << d.description << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace hyfcq::runtime

@@ -1,0 +1,133 @@
+#include "hyfcq/runtime/topics.hpp"
+
+#include <sstream>
+
+#include "hyfcq/runtime/clock.hpp"
+
+namespace hyfcq::runtime {
+
+std::string project_dds_name(std::string_view logical) {
+  return "rt/hyfcq/" + std::string(logical);
+}
+
+std::string dds_type_name(std::string_view package, std::string_view type) {
+  return std::string(package) + "::msg::dds_::" + std::string(type) + "_";
+}
+
+std::string QosProfile::describe() const {
+  std::ostringstream out;
+  out << (reliability == Reliability::kReliable ? "reliable" : "best_effort") << ", "
+      << (durability == Durability::kTransientLocal ? "transient_local" : "volatile")
+      << ", depth " << history_depth;
+  if (deadline_ns > 0) out << ", deadline " << deadline_ns / 1e6 << " ms";
+  if (liveliness_lease_ns > 0) out << ", lease " << liveliness_lease_ns / 1e6 << " ms";
+  if (large_data) out << ", large";
+  return out.str();
+}
+
+namespace topics {
+namespace {
+TopicInfo project(const char* name, const char* type, QosProfile qos, const char* description) {
+  return TopicInfo{name, project_dds_name(name), dds_type_name("hyfcq_msgs", type), qos,
+                   description};
+}
+TopicInfo px4_topic(const char* name, const char* type, QosProfile qos, const char* description) {
+  return TopicInfo{name, std::string("rt/") + name, dds_type_name("px4_msgs", type), qos,
+                   description};
+}
+QosProfile large(QosProfile q) {
+  q.large_data = true;
+  return q;
+}
+// PX4's uXRCE-DDS writers are BEST_EFFORT + TRANSIENT_LOCAL, its readers BEST_EFFORT +
+// VOLATILE. Our endpoints: best effort, volatile (matches both directions).
+const QosProfile kPx4Qos{Reliability::kBestEffort, Durability::kVolatile, 5, 0, 0, false};
+constexpr int64_t kPlannerLeaseNs = 500 * kNsPerMs;  // fault issue: detect a dead planner <= 0.5 s
+constexpr int64_t kOdometryDeadlineNs = 100 * kNsPerMs;
+}  // namespace
+
+const TopicInfo kGoal_info = project("goal", "Goal", qos::latched(), "navigation goal (world frame)");
+const TopicInfo kMissionStatus_info =
+    project("mission_status", "MissionStatus", qos::events(5), "mode manager state and reasons");
+const TopicInfo kPlanRequest_info =
+    project("plan_request", "PlanRequest", qos::events(5), "start state + goal for the planner");
+const TopicInfo kTrajectory_info =
+    project("trajectory", "Trajectory", qos::latched(kPlannerLeaseNs), "hybrid B-spline trajectory");
+const TopicInfo kPlannerStatus_info = project("planner_status", "PlannerStatus",
+                                              qos::events(10, kPlannerLeaseNs),
+                                              "outcome of each plan request; planner liveliness");
+const TopicInfo kMap_info =
+    project("map", "OccupancyMap", large(qos::latched()), "versioned OctoMap (binary)");
+const TopicInfo kObstacleCloud_info =
+    project("obstacle_cloud", "PointCloud", large(qos::latched()), "occupied voxels for viewing");
+const TopicInfo kDepthPoints_info =
+    project("depth_points", "PointCloud", large(qos::sensor(2)), "depth camera points + pose");
+const TopicInfo kOdometry_info = project("odometry", "Odometry", qos::sensor(5, kOdometryDeadlineNs),
+                                         "vehicle odometry, ENU/FLU");
+const TopicInfo kImu_info = project("imu", "Imu", qos::sensor(10), "IMU, body FLU");
+const TopicInfo kAutopilotState_info =
+    project("autopilot_state", "AutopilotState", qos::latched(), "PX4 arming/offboard state");
+const TopicInfo kGroundSetpoint_info =
+    project("ground_setpoint", "GroundSetpoint", qos::command(), "setpoint for the ground tracker");
+const TopicInfo kAerialSetpoint_info =
+    project("aerial_setpoint", "AerialSetpoint", qos::command(), "setpoint for the aerial tracker");
+const TopicInfo kGroundCommand_info =
+    project("ground_command", "ActuatorCommand", qos::command(), "ground tracker throttle + rates");
+const TopicInfo kAerialCommand_info =
+    project("aerial_command", "ActuatorCommand", qos::command(), "aerial tracker throttle + rates");
+const TopicInfo kActiveTracker_info =
+    project("active_tracker", "ActiveTracker", qos::latched(), "which tracker drives the motors");
+const TopicInfo kMorphCommand_info =
+    project("morph_command", "MorphCommand", qos::latched(), "requested configuration");
+const TopicInfo kMorphState_info =
+    project("morph_state", "MorphState", qos::latched(), "crawl / morphing / fly");
+const TopicInfo kServoCommand_info =
+    project("servo_command", "ServoCommand", qos::latched(), "servo angle to vehicle_sim");
+const TopicInfo kBridgeStatus_info =
+    project("bridge_status", "BridgeStatus", qos::events(5), "actuator bridge counters");
+const TopicInfo kSimStatus_info =
+    project("sim_status", "SimStatus", qos::events(10), "vehicle_sim ground truth + collisions");
+const TopicInfo kComponentStatus_info =
+    project("component_status", "ComponentStatus", qos::events(20), "component health");
+const TopicInfo kPing_info = project("ping", "Ping", qos::events(10), "latency benchmark, request");
+const TopicInfo kPong_info = project("pong", "Ping", qos::events(10), "latency benchmark, reply");
+const TopicInfo kPx4OffboardControlMode_info = px4_topic(
+    "fmu/in/offboard_control_mode", "OffboardControlMode", kPx4Qos, "PX4 offboard heartbeat");
+const TopicInfo kPx4RatesSetpoint_info = px4_topic(
+    "fmu/in/vehicle_rates_setpoint", "VehicleRatesSetpoint", kPx4Qos, "PX4 rates + thrust (FRD)");
+const TopicInfo kPx4VehicleCommand_info =
+    px4_topic("fmu/in/vehicle_command", "VehicleCommand", kPx4Qos, "PX4 vehicle command");
+const TopicInfo kPx4Odometry_info =
+    px4_topic("fmu/out/vehicle_odometry", "VehicleOdometry", kPx4Qos, "PX4 odometry (NED/FRD)");
+const TopicInfo kPx4Status_info =
+    px4_topic("fmu/out/vehicle_status", "VehicleStatus", kPx4Qos, "PX4 vehicle status");
+const TopicInfo kPx4SensorCombined_info =
+    px4_topic("fmu/out/sensor_combined", "SensorCombined", kPx4Qos, "PX4 IMU (FRD)");
+}  // namespace topics
+
+const std::vector<const TopicInfo*>& all_topics() {
+  using namespace topics;
+  static const std::vector<const TopicInfo*> table = {
+      &kGoal_info, &kMissionStatus_info, &kPlanRequest_info, &kTrajectory_info,
+      &kPlannerStatus_info, &kMap_info, &kObstacleCloud_info, &kDepthPoints_info,
+      &kOdometry_info, &kImu_info, &kAutopilotState_info, &kGroundSetpoint_info,
+      &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
+      &kMorphCommand_info, &kMorphState_info, &kServoCommand_info, &kBridgeStatus_info,
+      &kSimStatus_info, &kComponentStatus_info, &kPing_info, &kPong_info,
+      &kPx4OffboardControlMode_info, &kPx4RatesSetpoint_info, &kPx4VehicleCommand_info,
+      &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info};
+  return table;
+}
+
+const TopicInfo* find_topic(std::string_view name) {
+  std::string_view bare = name;
+  if (bare.substr(0, 1) == "/") bare.remove_prefix(1);
+  for (const TopicInfo* t : all_topics()) {
+    if (t->name == bare || t->dds_name == bare || t->dds_name == "rt/" + std::string(bare)) {
+      return t;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace hyfcq::runtime

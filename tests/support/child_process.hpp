@@ -1,0 +1,86 @@
+#pragma once
+/// @file Test helper: a child process with its combined stdout/stderr captured.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace hyfcq::testing {
+
+/// Path of an executable in the build's bin/ (HYFCQ_BINARY_DIR is set by CTest).
+inline std::string bin(const std::string& name) {
+  const char* dir = std::getenv("HYFCQ_BINARY_DIR");
+  return (std::filesystem::path(dir ? dir : ".") / "bin" / name).string();
+}
+
+/// Forks and execs `args`; SIGKILLs the process on destruction if it is still running.
+struct Child {
+  pid_t pid{-1};
+  int fd{-1};
+  std::string output;
+
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(fds[1], 1);
+      dup2(fds[1], 2);
+      close(fds[0]);
+      std::vector<char*> argv;
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    fd = fds[0];
+    fcntl(fd, F_SETFL, O_NONBLOCK);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    if (fd >= 0) close(fd);
+  }
+  /// Reads what the child printed, waiting up to `timeout_ms` for something.
+  void pump(int timeout_ms = 10) {
+    pollfd p{fd, POLLIN, 0};
+    poll(&p, 1, timeout_ms);
+    char buf[4096];
+    ssize_t n;
+    while ((n = read(fd, buf, sizeof(buf))) > 0) output.append(buf, static_cast<size_t>(n));
+  }
+  /// Waits for the exit; returns the exit code (128 + signal if killed) or -1 on timeout.
+  int wait_exit(int timeout_ms) {
+    for (int waited = 0; waited < timeout_ms; waited += 10) {
+      pump(10);
+      int status = 0;
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        pump(0);
+        pid = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+    }
+    return -1;
+  }
+  /// Waits until the output contains `needle`.
+  bool wait_output(const std::string& needle, int timeout_ms) {
+    for (int waited = 0; waited < timeout_ms; waited += 10) {
+      pump(10);
+      if (output.find(needle) != std::string::npos) return true;
+    }
+    return false;
+  }
+};
+
+}  // namespace hyfcq::testing

@@ -1,0 +1,58 @@
+# Project-wide CMake helpers.
+#
+# hyfcq_add_gtest(NAME name SOURCES ... [LIBS ...] [NETNS] [TIMEOUT s] [LABELS ...])
+#   Builds a GoogleTest executable and registers it with CTest. NETNS runs it inside a
+#   private network namespace (tools/netns-run) so nothing it opens can leave loopback; such
+#   tests also get a unique DDS domain id through HYFCQ_DOMAIN_ID.
+# hyfcq_add_benchmark(NAME name SOURCES ... [LIBS ...])
+#   Builds a Google Benchmark executable into bin/ (not a test).
+
+set(HYFCQ_NETNS_RUN ${CMAKE_CURRENT_LIST_DIR}/../netns-run CACHE INTERNAL "")
+set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID 10)
+
+function(hyfcq_next_domain_id out_var)
+  get_property(id GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID)
+  math(EXPR next "${id} + 1")
+  if(next GREATER 230)
+    set(next 10)
+  endif()
+  set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID ${next})
+  set(${out_var} ${id} PARENT_SCOPE)
+endfunction()
+
+function(hyfcq_add_gtest)
+  if(NOT HYFCQ_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "NETNS" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  if(T_NETNS)
+    add_test(NAME ${T_NAME} COMMAND ${HYFCQ_NETNS_RUN} $<TARGET_FILE:${T_NAME}> ${T_ARGS})
+    hyfcq_next_domain_id(domain)
+    set_property(TEST ${T_NAME} APPEND PROPERTY ENVIRONMENT "HYFCQ_DOMAIN_ID=${domain}")
+    set_property(TEST ${T_NAME} APPEND PROPERTY LABELS netns)
+  else()
+    add_test(NAME ${T_NAME} COMMAND ${T_NAME} ${T_ARGS})
+  endif()
+  set_property(TEST ${T_NAME} APPEND PROPERTY ENVIRONMENT
+    "HYFCQ_SOURCE_DIR=${CMAKE_SOURCE_DIR}" "HYFCQ_BINARY_DIR=${CMAKE_BINARY_DIR}")
+  if(T_TIMEOUT)
+    set_tests_properties(${T_NAME} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  else()
+    set_tests_properties(${T_NAME} PROPERTIES TIMEOUT 300)
+  endif()
+  if(T_LABELS)
+    set_property(TEST ${T_NAME} APPEND PROPERTY LABELS ${T_LABELS})
+  endif()
+endfunction()
+
+function(hyfcq_add_benchmark)
+  if(NOT HYFCQ_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
+endfunction()
