@@ -19,3 +19,19 @@ set_tests_properties(runtime_loopback_only_test PROPERTIES LABELS netns TIMEOUT 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record/CMakeLists.txt)
   add_subdirectory(record)
 endif()
+
+# Composed lockstep missions of the full stack.
+if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
+  hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp LIBS hyfcq_runtime)
+  add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
+    hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
+    hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
+    hyfcq_component_mission_monitor)
+endif()
+if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
+  hyfcq_add_gtest(NAME launch_mission_test NETNS TIMEOUT 300 SOURCES mission/launch_mission_test.cpp)
+  target_include_directories(launch_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(launch_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge hyfcq-mapper
+    hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
+    hyfcq-goal_sequencer hyfcq-mission_monitor)
+endif()

@@ -107,7 +107,7 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
     const YAML::Node n = comps[i];
     const std::string where = "components[" + std::to_string(i) + "]";
     if (!n.IsMap()) fail(origin, where + " must be a map");
-    check_keys(n, origin, where, {"name", "plugin", "params", "log_level"});
+    check_keys(n, origin, where, {"name", "plugin", "params", "set", "log_level"});
     ComponentEntry e;
     if (!n["plugin"]) fail(origin, where + " needs 'plugin'");
     e.plugin = n["plugin"].as<std::string>();
@@ -130,6 +130,15 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
       } else if (!p.IsNull()) {
         fail(origin, where + ".params must be a file name or a map");
       }
+    }
+    if (const YAML::Node overrides = n["set"]) {
+      // `set:` overrides single keys of the params file (e.g. the scenario of every component).
+      if (!overrides.IsMap()) fail(origin, where + ".set must be a map");
+      YAML::Node merged = e.params ? YAML::Clone(e.params) : YAML::Node(YAML::NodeType::Map);
+      for (const auto& kv : overrides) merged[kv.first.as<std::string>()] = kv.second;
+      e.params = merged;
+      e.params_source = (e.params_source.empty() ? std::string("defaults") : e.params_source) +
+                        " + " + origin + " (" + where + ".set)";
     }
     if (e.params_source.empty()) e.params_source = "defaults";
     c.components.push_back(std::move(e));
@@ -205,16 +214,12 @@ Container::Container(SystemConfig config) : config_(std::move(config)) {
 
 Container::~Container() {
   stop(exit_code_.load());
-  // Stop running callbacks first, then destroy components (their DDS entities), then DDS.
-  if (auto* threaded = dynamic_cast<ThreadedExecutor*>(executor_.get())) {
-    (void)threaded;
-  }
-  std::unique_ptr<Executor> executor = std::move(executor_);
-  executor.reset();  // joins worker threads
-  for (auto it = hosted_.rbegin(); it != hosted_.rend(); ++it) {
-    it->component.reset();
-  }
+  // No callback may run while components are destroyed; the executor (and its clock) stays
+  // alive until they are gone, then DDS goes.
+  if (executor_) executor_->shutdown();
+  for (auto it = hosted_.rbegin(); it != hosted_.rend(); ++it) it->component.reset();
   hosted_.clear();
+  executor_.reset();
   participant_.reset();
 }
 
@@ -288,6 +293,7 @@ int standalone_main(int argc, char** argv, const char* component) {
   int domain = -1;
   double duration = 0.0;
   std::vector<std::string> faults;
+  std::vector<std::string> overrides;
   bool describe = false;
   bool unsafe_defaults = false;
   app.add_option("-p,--params", params_file, "YAML parameter file of this component");
@@ -296,6 +302,7 @@ int standalone_main(int argc, char** argv, const char* component) {
   app.add_option("-l,--log-level", log_level, "trace|debug|info|warn|error|off");
   app.add_option("--duration", duration, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
   app.add_option("--fault", faults, "fault hook TOPIC[@COMPONENT]:drop=P,delay_ms=D,... (repeatable)");
+  app.add_option("--set", overrides, "override one parameter: KEY=VALUE (YAML value; repeatable)");
   app.add_option("--transport-xml", transport_xml, "opt-in Fast DDS XML profile file (deploy/)");
   app.add_option("--transport-profile", transport_profile, "participant profile name in that file");
   app.add_flag("--describe", describe, "print the component's parameters and exit");
@@ -332,6 +339,16 @@ int standalone_main(int argc, char** argv, const char* component) {
       }
       e.params = YAML::LoadFile(params_file);
       e.params_source = params_file;
+    }
+    for (const auto& o : overrides) {
+      const size_t eq = o.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        std::cerr << "error: --set '" << o << "' must be KEY=VALUE\n";
+        return 2;
+      }
+      if (!e.params || !e.params.IsMap()) e.params = YAML::Node(YAML::NodeType::Map);
+      e.params[o.substr(0, eq)] = YAML::Load(o.substr(eq + 1));
+      e.params_source += " + --set " + o.substr(0, eq);
     }
     sys.components.push_back(e);
     if (describe) {

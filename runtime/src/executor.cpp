@@ -77,15 +77,22 @@ struct ThreadedExecutor::Worker {
 
 ThreadedExecutor::ThreadedExecutor(Mode mode) : mode_(mode) {}
 
-ThreadedExecutor::~ThreadedExecutor() {
+ThreadedExecutor::~ThreadedExecutor() { shutdown(); }
+
+void ThreadedExecutor::shutdown() {
   stop();
-  for (auto& w : workers_) {
+  std::vector<Worker*> workers;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);  // not held while joining: callbacks may post
+    for (auto& w : workers_) workers.push_back(w.get());
+  }
+  for (Worker* w : workers) {
     {
       std::lock_guard<std::mutex> lock(w->mutex);
       w->stop = true;
     }
     w->cv.notify_all();
-    if (w->thread.joinable()) w->thread.join();
+    if (w->thread.joinable() && w->thread.get_id() != std::this_thread::get_id()) w->thread.join();
   }
 }
 

@@ -75,7 +75,7 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
   std::set<std::string> names;
   const std::set<std::string> keys = {"name", "component", "system", "command", "args", "params",
                                       "restart", "restart_backoff_s", "max_restarts",
-                                      "start_delay_s", "log_level"};
+                                      "start_delay_s", "log_level", "stop_all_on_exit"};
   for (size_t i = 0; i < procs.size(); ++i) {
     const YAML::Node n = procs[i];
     const std::string where = "processes[" + std::to_string(i) + "]";
@@ -118,6 +118,7 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
     if (n["restart_backoff_s"]) p.restart_backoff_s = n["restart_backoff_s"].as<double>();
     if (n["max_restarts"]) p.max_restarts = n["max_restarts"].as<int>();
     if (n["start_delay_s"]) p.start_delay_s = n["start_delay_s"].as<double>();
+    if (n["stop_all_on_exit"]) p.stop_all_on_exit = n["stop_all_on_exit"].as<bool>();
     if (!names.insert(p.name).second) fail(path, "process name '" + p.name + "' used twice");
     c.processes.push_back(std::move(p));
   }
@@ -304,6 +305,14 @@ int Launcher::run() {
       log_line("launch", c.spec->name + " " + describe_status(status));
       if (stopping) {
         c.finished = true;
+        continue;
+      }
+      if (c.spec->stop_all_on_exit) {
+        c.finished = true;
+        c.failed = !success;
+        any_failed = any_failed || !success;
+        log_line("launch", c.spec->name + " ended: stopping the deployment");
+        request_stop();
         continue;
       }
       const bool restart = c.spec->restart == RestartPolicy::kAlways ||

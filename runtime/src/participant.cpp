@@ -156,6 +156,23 @@ size_t InProcessBus::subscriber_count(const std::string& dds_name) const {
   return it == topics_.end() ? 0 : it->second.subscribers.size();
 }
 
+void InProcessBus::add_publisher(const std::string& dds_name) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  ++topics_[dds_name].publishers;
+}
+
+void InProcessBus::remove_publisher(const std::string& dds_name) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  auto it = topics_.find(dds_name);
+  if (it != topics_.end() && it->second.publishers > 0) --it->second.publishers;
+}
+
+size_t InProcessBus::publisher_count(const std::string& dds_name) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  auto it = topics_.find(dds_name);
+  return it == topics_.end() ? 0 : it->second.publishers;
+}
+
 // ---------------------------------------------------------------- Participant
 
 namespace {

@@ -57,9 +57,11 @@ WriterCore::WriterCore(Participant& participant, const TopicInfo& topic, dds::Ty
   if (writer_ == nullptr) {
     throw std::runtime_error("cannot create DataWriter for topic '" + topic.dds_name + "'");
   }
+  participant_.bus().add_publisher(topic.dds_name);
 }
 
 WriterCore::~WriterCore() {
+  participant_.bus().remove_publisher(topic_.dds_name);
   if (writer_ != nullptr) {
     writer_->set_listener(nullptr);
     participant_.publisher()->delete_datawriter(writer_);

@@ -99,3 +99,17 @@ TEST(Container, UnknownPluginIsAClearError) {
 
 }  // namespace
 }  // namespace hyfcq::runtime
+
+namespace hyfcq::runtime {
+namespace {
+TEST(SystemFile, SetOverridesKeysOfTheParamsMap) {
+  const SystemConfig c = parse_system(
+      YAML::Load("components: [{plugin: talker, params: {rate_hz: 5, count: 2}, set: {rate_hz: 50}}]\n"),
+      "sys.yaml", ".");
+  ASSERT_EQ(c.components.size(), 1u);
+  EXPECT_EQ(c.components[0].params["rate_hz"].as<double>(), 50.0);
+  EXPECT_EQ(c.components[0].params["count"].as<int>(), 2);
+  EXPECT_NE(c.components[0].params_source.find(".set"), std::string::npos);
+}
+}  // namespace
+}  // namespace hyfcq::runtime

@@ -12,6 +12,7 @@
 ///   components:
 ///     - {name: mapper, plugin: mapper, params: ../mapper.yaml, log_level: debug}
 ///     - {name: tracker, plugin: ground_tracker, params: {k_y: 1.5}}
+///     - {name: sim, plugin: vehicle_sim, params: ../vehicle_sim.yaml, set: {seed: 7}}
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>

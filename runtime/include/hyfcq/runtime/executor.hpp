@@ -81,6 +81,9 @@ class Executor {
   virtual void spin() = 0;
   /// Makes spin() return (thread-safe, async-signal-unsafe).
   virtual void stop() = 0;
+  /// stop(), then waits until no callback runs any more; later posts are dropped. The clock
+  /// stays usable (components may read it while they are destroyed).
+  virtual void shutdown() { stop(); }
   virtual const Clock& clock() const = 0;
 };
 
@@ -99,6 +102,8 @@ class ThreadedExecutor final : public Executor {
                         std::function<void()> callback) override;
   void spin() override;
   void stop() override;
+  /// Joins every worker thread.
+  void shutdown() override;
   const Clock& clock() const override { return clock_; }
 
  private:

@@ -13,6 +13,7 @@
 ///       restart_backoff_s: 0.5     # doubles after each restart, capped at 8 s
 ///       max_restarts: 5
 ///       start_delay_s: 0.0         # wait before starting (ordered start)
+///       stop_all_on_exit: false    # true: when it ends, stop everything (exit status = its own)
 ///     - name: sim
 ///       system: ../config/systems/sim_only.yaml   # runs bin/hyfcq run FILE
 ///     - name: tool
@@ -36,6 +37,7 @@ struct ProcessSpec {
   double restart_backoff_s{0.5};
   int max_restarts{5};
   double start_delay_s{0.0};
+  bool stop_all_on_exit{false};  ///< when this process ends, stop the deployment (mission done)
 };
 
 struct ScheduledSignal {

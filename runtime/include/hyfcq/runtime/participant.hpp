@@ -75,9 +75,15 @@ class InProcessBus {
   /// Delivers to every local subscriber of the topic; returns how many got it.
   size_t deliver(const TopicInfo& topic, const std::shared_ptr<const void>& message);
   size_t subscriber_count(const std::string& dds_name) const;
+  /// Local publishers of a topic: a writer in this process is alive while it exists, whatever
+  /// DDS liveliness (asserted only by DDS writes) says.
+  void add_publisher(const std::string& dds_name);
+  void remove_publisher(const std::string& dds_name);
+  size_t publisher_count(const std::string& dds_name) const;
 
  private:
   struct Entry {
+    size_t publishers{0};
     std::vector<LocalSubscriber*> subscribers;
     std::vector<std::shared_ptr<const void>> latched;  // transient-local history
   };

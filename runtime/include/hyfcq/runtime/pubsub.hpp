@@ -199,6 +199,9 @@ class Subscription final : public LocalSubscriber, public detail::SampleSink {
 
   void on_liveliness(bool alive) override {
     if (!state_->options.on_liveliness_changed) return;
+    // DDS asserts AUTOMATIC liveliness of a writer only while it writes; writers of this
+    // process deliver through the in-process bus and are alive as long as they exist.
+    if (!alive && ctx_.participant->bus().publisher_count(topic_.dds_name) > 0) return;
     std::shared_ptr<State> s = state_;
     ctx_.executor->post(ctx_.group, [s, alive] { s->options.on_liveliness_changed(alive); });
   }

@@ -1,0 +1,19 @@
+# actuator_bridge component: DDS glue around hyfcq_bridge_logic (PX4 uXRCE-DDS topics, morph
+# servo backends `sim` and `pca9685`).
+hyfcq_add_component(NAME actuator_bridge SOURCES actuator_bridge_component.cpp
+  LIBS hyfcq_bridge_logic hyfcq_msg_conversions)
+
+# Bus test: vehicle_sim + actuator_bridge composed in a lockstep container (plugins loaded
+# from lib/), with a scripted tracker. Runs in a private network namespace.
+if(TARGET hyfcq_component_vehicle_sim)
+  hyfcq_add_gtest(NAME bridge_sim_bus_test NETNS SOURCES test/bridge_sim_bus_test.cpp
+    LIBS hyfcq_runtime hyfcq_msg_conversions TIMEOUT 300)
+  if(TARGET bridge_sim_bus_test)
+    add_dependencies(bridge_sim_bus_test hyfcq_component_actuator_bridge
+      hyfcq_component_vehicle_sim)
+  endif()
+endif()
+if(TARGET bridge_sim_bus_test)
+  target_compile_definitions(bridge_sim_bus_test PRIVATE
+    HYFCQ_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

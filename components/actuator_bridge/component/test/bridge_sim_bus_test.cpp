@@ -1,0 +1,355 @@
+// Bus tests of actuator_bridge + vehicle_sim composed in a lockstep container on
+// config/scenarios/open_floor.yaml, driven by a scripted tracker component. Runs inside a
+// private network namespace (NETNS). Everything runs on the test thread (lockstep executor), so
+// the script and the recordings need no locks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+
+// ---- the scripted tracker: what to send, and what was seen
+
+struct Script {
+  uint8_t active_tracker{1};        ///< published on active_tracker every tick
+  bool send{false};                 ///< publish a command every tick (50 Hz)
+  bool aerial{false};               ///< on aerial_command instead of ground_command
+  double throttle{0.0};
+  Eigen::Vector3d rates_flu_radps{Eigen::Vector3d::Zero()};
+  std::optional<uint8_t> morph_target;  ///< published once when set
+
+  std::vector<m::SimStatus> sim;
+  std::vector<m::Odometry> odometry;
+  std::optional<m::BridgeStatus> bridge;
+  std::optional<m::AutopilotState> autopilot;
+  std::optional<m::MorphState> morph;
+  uint64_t imu_count{0};
+  std::optional<m::Imu> imu;
+};
+Script g;
+
+class ScriptedTracker final : public rt::Component {
+ public:
+  explicit ScriptedTracker(rt::Node& node)
+      : node_(node),
+        active_pub_(node.create_publisher(rt::topics::kActiveTracker)),
+        ground_pub_(node.create_publisher(rt::topics::kGroundCommand)),
+        aerial_pub_(node.create_publisher(rt::topics::kAerialCommand)),
+        morph_pub_(node.create_publisher(rt::topics::kMorphCommand)),
+        sim_sub_(node.create_subscription(rt::topics::kSimStatus,
+                                          [](const m::SimStatus& s) { g.sim.push_back(s); })),
+        odom_sub_(node.create_subscription(
+            rt::topics::kOdometry, [](const m::Odometry& o) { g.odometry.push_back(o); })),
+        bridge_sub_(node.create_subscription(rt::topics::kBridgeStatus,
+                                             [](const m::BridgeStatus& b) { g.bridge = b; })),
+        autopilot_sub_(node.create_subscription(
+            rt::topics::kAutopilotState, [](const m::AutopilotState& a) { g.autopilot = a; })),
+        morph_sub_(node.create_subscription(rt::topics::kMorphState,
+                                            [](const m::MorphState& s) { g.morph = s; })),
+        imu_sub_(node.create_subscription(rt::topics::kImu, [](const m::Imu& i) {
+          ++g.imu_count;
+          g.imu = i;
+        })) {
+    timer_ = node.create_timer(20 * rt::kNsPerMs, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    m::ActiveTracker a;
+    a.header().stamp_ns(node_.now_ns());
+    a.tracker(g.active_tracker);
+    active_pub_.publish(a);
+    if (g.morph_target && g.morph_target != sent_morph_) {
+      m::MorphCommand mc;
+      mc.header().stamp_ns(node_.now_ns());
+      mc.target(*g.morph_target);
+      morph_pub_.publish(mc);
+      sent_morph_ = g.morph_target;
+    }
+    if (!g.send) return;
+    m::ActuatorCommand c;
+    c.header().stamp_ns(node_.now_ns());
+    c.source(g.aerial ? 2 : 1);
+    c.throttle(g.throttle);
+    c.body_rates_radps(to_msg(g.rates_flu_radps));
+    (g.aerial ? aerial_pub_ : ground_pub_).publish(c);
+  }
+
+  rt::Node& node_;
+  rt::Publisher<m::ActiveTracker> active_pub_;
+  rt::Publisher<m::ActuatorCommand> ground_pub_;
+  rt::Publisher<m::ActuatorCommand> aerial_pub_;
+  rt::Publisher<m::MorphCommand> morph_pub_;
+  rt::SubscriptionPtr<m::SimStatus> sim_sub_;
+  rt::SubscriptionPtr<m::Odometry> odom_sub_;
+  rt::SubscriptionPtr<m::BridgeStatus> bridge_sub_;
+  rt::SubscriptionPtr<m::AutopilotState> autopilot_sub_;
+  rt::SubscriptionPtr<m::MorphState> morph_sub_;
+  rt::SubscriptionPtr<m::Imu> imu_sub_;
+  rt::TimerHandle timer_;
+  std::optional<uint8_t> sent_morph_;
+};
+HYFCQ_REGISTER_COMPONENT(ScriptedTracker, "test_scripted_tracker")
+
+// ---- the rig
+
+std::string source_dir() {
+  if (const char* dir = std::getenv("HYFCQ_SOURCE_DIR")) return dir;
+  return HYFCQ_TEST_SOURCE_DIR;
+}
+
+/// vehicle_sim (config/vehicle_sim.yaml, scenario open_floor) + actuator_bridge
+/// (config/actuator_bridge.yaml) + the scripted tracker, lockstep.
+class Rig {
+ public:
+  Rig() {
+    g = Script{};
+    const std::string src = source_dir();
+    YAML::Node sim_params = YAML::LoadFile(src + "/config/vehicle_sim.yaml");
+    sim_params["scenario_file"] = src + "/config/scenarios/open_floor.yaml";
+    YAML::Node root;
+    root["executor"] = "lockstep";
+    root["name"] = "bridge_sim_bus_test";
+    YAML::Node sim;
+    sim["name"] = "vehicle_sim";
+    sim["plugin"] = "vehicle_sim";
+    sim["params"] = sim_params;
+    YAML::Node bridge;
+    bridge["name"] = "actuator_bridge";
+    bridge["plugin"] = "actuator_bridge";
+    bridge["params"] = src + "/config/actuator_bridge.yaml";
+    YAML::Node tracker;
+    tracker["name"] = "tracker";
+    tracker["plugin"] = "test_scripted_tracker";
+    root["components"].push_back(sim);
+    root["components"].push_back(bridge);
+    root["components"].push_back(tracker);
+    container_ = std::make_unique<rt::Container>(rt::parse_system(root, "bridge_sim_bus_test", src));
+  }
+
+  /// Advances simulated time by `seconds`.
+  void run_for(double seconds) {
+    auto* ls = container_->lockstep();
+    ASSERT_NE(ls, nullptr);
+    ls->run_until(ls->now_ns() + static_cast<int64_t>(std::llround(seconds * 1e9)));
+  }
+  double now_s() const { return container_->lockstep()->now_ns() * 1e-9; }
+  rt::Node& node(const std::string& name) { return *container_->node(name); }
+
+  /// Runs up to 3 s of sim time; returns true once the bridge reports armed + offboard.
+  bool wait_for_offboard() {
+    for (int i = 0; i < 30; ++i) {
+      run_for(0.1);
+      if (g.autopilot && g.autopilot->connected() && g.autopilot->armed() &&
+          g.autopilot->offboard()) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::unique_ptr<rt::Container> container_;
+};
+
+const m::SimStatus& last_sim() {
+  EXPECT_FALSE(g.sim.empty());
+  static const m::SimStatus empty;
+  return g.sim.empty() ? empty : g.sim.back();
+}
+
+double yaw_of(const m::Quaternion& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+double forward_speed(const m::SimStatus& s) {
+  const double yaw = yaw_of(s.true_orientation());
+  return std::cos(yaw) * s.true_velocity_mps().x() + std::sin(yaw) * s.true_velocity_mps().y();
+}
+
+double planar_speed(const m::SimStatus& s) {
+  return std::hypot(s.true_velocity_mps().x(), s.true_velocity_mps().y());
+}
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+// ---- tests
+
+TEST(BridgeSim, ArmsAndEntersOffboardWithinThreeSeconds) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard()) << "after " << rig.now_s() << " s sim time";
+  EXPECT_FALSE(g.autopilot->failsafe());
+  EXPECT_EQ(g.autopilot->px4_nav_state(), 14);
+  EXPECT_EQ(g.autopilot->px4_arming_state(), 2);
+  EXPECT_TRUE(g.autopilot->landed());
+  rig.run_for(0.1);
+  EXPECT_TRUE(last_sim().armed());
+  EXPECT_TRUE(last_sim().offboard());
+  EXPECT_TRUE(last_sim().on_ground());
+  ASSERT_TRUE(g.bridge);
+  EXPECT_EQ(g.bridge->forwarded_commands(), 0u);
+  EXPECT_TRUE(g.bridge->watchdog_active());  // no command yet: zero output
+  // The bridge republishes PX4's IMU in FLU: at rest the specific force points up.
+  ASSERT_TRUE(g.imu);
+  EXPECT_GT(g.imu_count, 100u);
+  EXPECT_NEAR(g.imu->linear_acceleration_mps2().z(), 9.81, 0.3);
+  // No morph command yet: the sim reports CRAWL and the bridge follows it.
+  ASSERT_TRUE(g.morph);
+  EXPECT_EQ(g.morph->state(), 0);
+}
+
+TEST(BridgeSim, WatchdogZeroesThrottleWhenCommandsStop) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard());
+  g.send = true;
+  g.throttle = 0.15;
+  rig.run_for(2.0);
+  EXPECT_GT(forward_speed(last_sim()), 0.8);  // 6.838 * 0.15 = 1.03 m/s
+  ASSERT_TRUE(g.bridge);
+  EXPECT_FALSE(g.bridge->watchdog_active());
+  EXPECT_GT(g.bridge->forwarded_commands(), 80u);
+  const uint64_t trips_before = g.bridge->watchdog_trips();
+
+  g.send = false;  // the tracker dies
+  rig.run_for(0.5);
+  EXPECT_TRUE(g.bridge->watchdog_active());
+  EXPECT_EQ(g.bridge->watchdog_trips(), trips_before + 1);
+  EXPECT_NE(g.bridge->last_fault().find("watchdog"), std::string::npos) << g.bridge->last_fault();
+  rig.run_for(1.5);
+  EXPECT_LT(planar_speed(last_sim()), 0.02);
+  const m::Vector3 stopped = last_sim().true_position_m();
+  rig.run_for(1.0);
+  EXPECT_NEAR(last_sim().true_position_m().x(), stopped.x(), 0.005);
+  EXPECT_NEAR(last_sim().true_position_m().y(), stopped.y(), 0.005);
+  EXPECT_TRUE(last_sim().offboard());  // the stream goes on; only the setpoint is zero
+}
+
+TEST(BridgeSim, NonFiniteCommandsAreRejectedAndNeverReachTheSim) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard());
+  rig.run_for(0.2);
+  const m::Vector3 start = last_sim().true_position_m();
+  g.send = true;
+  g.throttle = std::numeric_limits<double>::quiet_NaN();
+  rig.run_for(1.0);
+  g.throttle = 0.15;
+  g.rates_flu_radps = {0.0, 0.0, std::numeric_limits<double>::infinity()};
+  rig.run_for(1.0);
+  ASSERT_TRUE(g.bridge);
+  EXPECT_GE(g.bridge->rejected_non_finite(), 90u);  // 50 Hz for 2 s
+  EXPECT_EQ(g.bridge->forwarded_commands(), 0u);
+  EXPECT_TRUE(g.bridge->watchdog_active());
+  EXPECT_NE(g.bridge->last_fault().find("non_finite"), std::string::npos) << g.bridge->last_fault();
+  EXPECT_NEAR(last_sim().true_position_m().x(), start.x(), 1e-6);
+  EXPECT_NEAR(last_sim().true_position_m().y(), start.y(), 1e-6);
+  EXPECT_LT(planar_speed(last_sim()), 1e-6);
+  // An inactive source is ignored and counted as well.
+  g.throttle = 0.15;
+  g.rates_flu_radps.setZero();
+  g.aerial = true;
+  rig.run_for(0.5);
+  EXPECT_GT(g.bridge->rejected_inactive_source(), 10u);
+  EXPECT_EQ(g.bridge->forwarded_commands(), 0u);
+  EXPECT_NEAR(last_sim().true_position_m().x(), start.x(), 1e-6);
+}
+
+TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard());
+  g.send = true;
+  g.throttle = 0.15;
+  rig.run_for(1.0);
+  EXPECT_GT(forward_speed(last_sim()), 0.5);
+  rig.node("actuator_bridge").callback_group().set_frozen(true);  // stream and setpoints stop
+  rig.run_for(0.5);
+  EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 1 s";
+  rig.run_for(1.0);
+  EXPECT_FALSE(last_sim().offboard());
+  EXPECT_TRUE(last_sim().armed());  // failsafe hold, not a disarm
+  rig.run_for(1.5);
+  EXPECT_LT(planar_speed(last_sim()), 0.02);  // hold on the ground = stop
+  EXPECT_GT(rig.node("actuator_bridge").callback_group().dropped_while_frozen(), 0u);
+}
+
+TEST(BridgeSim, CrawlThrottleIsClampedToPointTwo) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard());
+  g.send = true;
+  g.throttle = 0.5;  // unclamped: beyond the linear range, ~2.5 m/s saturation (3.4 linear)
+  rig.run_for(3.0);
+  const size_t from = g.sim.size();
+  rig.run_for(1.0);
+  ASSERT_GT(g.sim.size(), from + 10);
+  double sum = 0.0;
+  for (size_t i = from; i < g.sim.size(); ++i) sum += forward_speed(g.sim[i]);
+  const double mean = sum / static_cast<double>(g.sim.size() - from);
+  EXPECT_NEAR(mean, 6.838 * 0.2 + 0.0016, 0.03);
+  EXPECT_EQ(g.bridge->rejected_non_finite(), 0u);
+  EXPECT_EQ(last_sim().collision_count(), 0u);
+}
+
+TEST(BridgeSim, OdometryInEnuMatchesGroundTruth) {
+  Rig rig;
+  ASSERT_TRUE(rig.wait_for_offboard());
+  g.send = true;
+  g.throttle = 0.15;
+  g.rates_flu_radps = {0.0, 0.0, 0.5};  // turn left (counter-clockwise seen from above)
+  rig.run_for(3.0);
+  // Really moved left and turned: a frame mistake (NED vs ENU, FRD vs FLU) cannot pass below.
+  EXPECT_GT(last_sim().true_position_m().y(), 0.3);
+  EXPECT_GT(yaw_of(last_sim().true_orientation()), 0.5);
+
+  size_t matched = 0;
+  size_t j = 0;
+  for (const m::SimStatus& s : g.sim) {
+    const int64_t t = s.header().stamp_ns();
+    while (j < g.odometry.size() && g.odometry[j].header().stamp_ns() < t) ++j;
+    if (j >= g.odometry.size()) break;
+    const m::Odometry& o = g.odometry[j];
+    if (o.header().stamp_ns() != t) continue;
+    ++matched;
+    const Eigen::Vector3d dp = to_eigen(o.position_m()) - to_eigen(s.true_position_m());
+    const Eigen::Vector3d dv = to_eigen(o.velocity_mps()) - to_eigen(s.true_velocity_mps());
+    EXPECT_LT(dp.norm(), 0.06) << "t = " << t * 1e-9;  // sigma 1 cm per axis
+    EXPECT_LT(dv.norm(), 0.12) << "t = " << t * 1e-9;  // sigma 2 cm/s per axis
+    EXPECT_LT(std::abs(wrap(yaw_of(o.orientation()) - yaw_of(s.true_orientation()))), 0.03)
+        << "t = " << t * 1e-9;
+    EXPECT_EQ(o.header().frame_id(), "world");
+  }
+  EXPECT_GT(matched, 50u);
+  EXPECT_GT(g.odometry.size(), 300u);  // 100 Hz
+  const m::Odometry& last = g.odometry.back();
+  EXPECT_NEAR(last.angular_velocity_radps().z(), 0.5, 0.1);  // body FLU: + = left turn
+  EXPECT_GT(last.position_variance_m2()[0], 0.0);
+}
+
+TEST(BridgeSim, MorphCommandGoesThroughTheSimServo) {
+  Rig rig;
+  rig.run_for(0.5);
+  g.morph_target = 1;
+  rig.run_for(0.5);
+  ASSERT_TRUE(g.morph);
+  EXPECT_EQ(g.morph->state(), 1);  // morphing (1.5 s travel)
+  EXPECT_EQ(g.morph->target(), 1);
+  EXPECT_GT(g.morph->progress(), 0.0);
+  EXPECT_LT(g.morph->progress(), 1.0);
+  EXPECT_EQ(last_sim().morph_state(), 1);
+  rig.run_for(1.5);
+  EXPECT_EQ(last_sim().morph_state(), 2);
+  EXPECT_EQ(g.morph->state(), 2);
+}
+
+}  // namespace
+}  // namespace hyfcq

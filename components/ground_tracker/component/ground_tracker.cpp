@@ -1,0 +1,309 @@
+// ground_tracker: DDS glue around hyfcq::ground_control::GroundController (paper Sect. V-A).
+//
+// Inputs:  ground_setpoint (GroundSetpoint), odometry (Odometry), active_tracker (ActiveTracker)
+// Outputs: ground_command (ActuatorCommand, source 1), component_status (ComponentStatus)
+//
+// Behaviour at the boundary (every tick of the fixed-rate timer):
+//  - active tracker != 1 (ground): nothing is published; the tick is counted (inactive_ticks);
+//  - a setpoint or odometry message with a NaN/Inf field is rejected on arrival (the last good
+//    message is kept, so it ages out) and counted (rejected_non_finite); odometry with a
+//    degenerate quaternion (norm < 0.5) is rejected the same way;
+//  - no setpoint yet, or |now - setpoint stamp| > setpoint_timeout_s → safe zero command
+//    (throttle 0, rates 0), counted per tick (stale_setpoint); the same for odometry against
+//    odometry_timeout_s (stale_odometry). Stamps from the future by more than the limit are
+//    treated as stale too (inconsistent clocks);
+//  - setpoint.hold → zero command (counted in hold_ticks);
+//  - otherwise the pure law's command: throttle in [0, throttle_max ≤ 0.2], rates (0, 0, ψ̇).
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/ground_control/ground_controller.hpp"
+#include "hyfcq/runtime/component.hpp"
+
+namespace hyfcq::ground_tracker {
+
+namespace rt = hyfcq::runtime;
+namespace msg = hyfcq_msgs::msg;
+namespace gc = hyfcq::ground_control;
+
+/// Tracker id of the ground tracker in ActiveTracker / ActuatorCommand.source.
+constexpr uint8_t kGroundTrackerId = 1;
+/// Odometry quaternions with a smaller norm are rejected as garbage.
+constexpr double kMinQuaternionNorm = 0.5;
+
+/// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
+inline double yaw_of(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+/// Reads the law's Config from the component's parameters (the paper's names in the docs).
+gc::Config declare_config(rt::Parameters& p) {
+  gc::Config c;
+  c.yaw_gain_k_y = p.declare_double("k_y", c.yaw_gain_k_y, {0.0, 50.0}, "1/s",
+                                    "K_y: yaw-rate gain, psi_dot = K_y (l_d e_psi_d + l_p e_psi_p)");
+  c.position_gain_k_p = p.declare_double("k_p", c.position_gain_k_p, {0.0, 50.0}, "1/s",
+                                         "K_p: position gain in V_t = |v_d + K_p p_e|");
+  c.throttle_gain_k_thr = p.declare_double("k_thr", c.throttle_gain_k_thr, {0.0, 10.0}, "-",
+                                           "K_thr: F_thr = K_thr (V_t - b) / a");
+  c.speed_per_throttle_mps = p.declare_double(
+      "speed_per_throttle_mps", c.speed_per_throttle_mps, {1e-3, 100.0}, "m/s",
+      "a of the crawl map V = a F_thr + b (paper: 6.838)");
+  c.speed_offset_mps = p.declare_double("speed_offset_mps", c.speed_offset_mps, {-1.0, 1.0}, "m/s",
+                                        "b of the crawl map V = a F_thr + b (paper: 0.0016)");
+  c.throttle_max = p.declare_double("throttle_max", c.throttle_max, {0.0, 0.2}, "-",
+                                    "cap on the crawl throttle F_thr (paper: 0.2)");
+  c.yaw_rate_max_radps = p.declare_double("yaw_rate_max_radps", c.yaw_rate_max_radps,
+                                          {0.0, 10.0}, "rad/s", "limit on |psi_dot|");
+  c.position_deadband_m = p.declare_double("position_deadband_m", c.position_deadband_m,
+                                           {0.0, 10.0}, "m", "|p_e| below: lambda_p = 0");
+  c.position_error_threshold_m =
+      p.declare_double("position_error_threshold_m", c.position_error_threshold_m, {0.0, 10.0},
+                       "m", "|p_e| above: lambda_p = lambda_p_large_error");
+  c.lambda_p_small_error = p.declare_double("lambda_p_small_error", c.lambda_p_small_error,
+                                            {0.0, 1.0}, "-", "lambda_p between deadband and threshold");
+  c.lambda_p_large_error = p.declare_double("lambda_p_large_error", c.lambda_p_large_error,
+                                            {0.0, 1.0}, "-", "lambda_p above the threshold");
+  c.weight_blend_width_m = p.declare_double("weight_blend_width_m", c.weight_blend_width_m,
+                                            {0.0, 10.0}, "m",
+                                            "linear ramp width at each weight switch; 0 = hard");
+  c.ignore_small_error_behind = p.declare_bool(
+      "ignore_small_error_behind", c.ignore_small_error_behind,
+      "small position errors behind the robot do not turn it around (not in the paper)");
+  c.turn_throttle_full_rad = p.declare_double("turn_throttle_full_rad", c.turn_throttle_full_rad,
+                                              {0.0, 4.0}, "rad",
+                                              "heading error up to which the throttle is unscaled");
+  c.turn_throttle_zero_rad = p.declare_double("turn_throttle_zero_rad", c.turn_throttle_zero_rad,
+                                              {0.0, 4.0}, "rad",
+                                              "heading error from which the throttle is 0");
+  return c;
+}
+
+/// The ground tracker component (see the file comment).
+class GroundTracker final : public rt::Component {
+ public:
+  explicit GroundTracker(rt::Node& node)
+      : node_(node),
+        rate_hz_(node.params().declare_double("rate_hz", 100.0, {1.0, 1000.0}, "Hz",
+                                              "control loop rate")),
+        status_period_s_(node.params().declare_double("status_period_s", 0.5, {0.01, 60.0}, "s",
+                                                      "component_status publish period")),
+        setpoint_timeout_ns_(seconds_to_ns(node.params().declare_double(
+            "setpoint_timeout_s", 0.2, {0.001, 10.0}, "s",
+            "setpoint older than this (stamp vs now) -> zero command"))),
+        odometry_timeout_ns_(seconds_to_ns(node.params().declare_double(
+            "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
+            "odometry older than this (stamp vs now) -> zero command"))),
+        controller_(make_controller(node.params())),
+        command_pub_(node.create_publisher(rt::topics::kGroundCommand)),
+        status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
+        setpoint_sub_(node.create_subscription(
+            rt::topics::kGroundSetpoint,
+            [this](const msg::GroundSetpoint& m) { on_setpoint(m); })),
+        odometry_sub_(node.create_subscription(
+            rt::topics::kOdometry, [this](const msg::Odometry& m) { on_odometry(m); })),
+        active_sub_(node.create_subscription(
+            rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); })) {
+    control_timer_ = node.create_timer(seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
+    status_timer_ = node.create_timer(seconds_to_ns(status_period_s_), [this] { report(); });
+    node.logger().info("ground tracker at {} Hz, K_y {}, K_p {}, K_thr {}, throttle cap {}",
+                       rate_hz_, controller_.config().yaw_gain_k_y,
+                       controller_.config().position_gain_k_p,
+                       controller_.config().throttle_gain_k_thr, controller_.config().throttle_max);
+  }
+
+ private:
+  /// Why the last tick produced what it did (for the status message).
+  enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
+
+  static int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+  static gc::GroundController make_controller(rt::Parameters& params) {
+    const gc::Config config = declare_config(params);
+    const std::string problem = config.validate();
+    if (!problem.empty()) {
+      throw rt::ParameterError("component '" + params.owner() +
+                               "': inconsistent control parameters: " + problem + " (" +
+                               params.source() + ")");
+    }
+    return gc::GroundController(config);
+  }
+
+  void on_setpoint(const msg::GroundSetpoint& m) {
+    if (!is_finite(m.position_m()) || !is_finite(m.velocity_mps()) || !std::isfinite(m.yaw_rad())) {
+      reject("ground setpoint has a non-finite field");
+      return;
+    }
+    setpoint_ = m;
+  }
+
+  void on_odometry(const msg::Odometry& m) {
+    if (!is_finite(m.position_m()) || !is_finite(m.orientation()) ||
+        !is_finite(m.velocity_mps()) || !is_finite(m.angular_velocity_radps())) {
+      reject("odometry has a non-finite field");
+      return;
+    }
+    if (to_eigen(m.orientation()).norm() < kMinQuaternionNorm) {
+      reject("odometry has a degenerate orientation quaternion");
+      return;
+    }
+    odometry_ = m;
+  }
+
+  void on_active(const msg::ActiveTracker& m) {
+    const bool active = m.tracker() == kGroundTrackerId;
+    if (active != active_) {
+      node_.logger().info("ground tracker {}", active ? "active" : "inactive");
+    }
+    active_ = active;
+  }
+
+  void reject(const char* what) {
+    ++rejected_non_finite_;
+    if (rejected_non_finite_ == 1 || rejected_non_finite_ % 100 == 0) {
+      node_.logger().warn("{}: rejected ({} so far)", what, rejected_non_finite_);
+    }
+  }
+
+  /// True if `stamp_ns` is within `limit_ns` of now (either direction).
+  bool fresh(int64_t stamp_ns, int64_t limit_ns) const {
+    const int64_t age_ns = node_.now_ns() - stamp_ns;
+    return age_ns <= limit_ns && age_ns >= -limit_ns;
+  }
+
+  void tick() {
+    if (!active_) {
+      ++inactive_ticks_;
+      set_output(Output::kNone);
+      return;
+    }
+    msg::ActuatorCommand command;
+    command.source(kGroundTrackerId);
+    command.throttle(0.0);
+    command.body_rates_radps(to_msg(Eigen::Vector3d::Zero()));
+
+    if (!setpoint_ || !fresh(setpoint_->header().stamp_ns(), setpoint_timeout_ns_)) {
+      ++stale_setpoint_;
+      set_output(Output::kStaleSetpoint);
+    } else if (!odometry_ || !fresh(odometry_->header().stamp_ns(), odometry_timeout_ns_)) {
+      ++stale_odometry_;
+      set_output(Output::kStaleOdometry);
+    } else if (setpoint_->hold()) {
+      ++hold_ticks_;
+      set_output(Output::kHold);
+    } else {
+      gc::Setpoint sp;
+      sp.position_m = to_eigen(setpoint_->position_m());
+      sp.velocity_mps = to_eigen(setpoint_->velocity_mps());
+      sp.yaw_rad = setpoint_->yaw_rad();
+      gc::State state;
+      state.position_m = to_eigen(odometry_->position_m());
+      state.velocity_mps = to_eigen(odometry_->velocity_mps());
+      state.yaw_rad = yaw_of(to_eigen(odometry_->orientation()).normalized());
+      const gc::Command law = controller_.compute(sp, state);
+      if (law.status == gc::Status::kOk) {
+        command.throttle(law.throttle);
+        command.body_rates_radps(to_msg(Eigen::Vector3d(0.0, 0.0, law.body_rates_radps.z())));
+      }  // else: the law returns zero output; inputs were checked above, so this is defensive
+      set_output(Output::kTracking);
+    }
+    command.header().stamp_ns(node_.now_ns());
+    command.header().seq(static_cast<uint32_t>(command_pub_.published()));
+    command.header().frame_id("body");
+    command_pub_.publish(std::move(command));
+  }
+
+  /// Records the output kind and logs transitions into and out of safe outputs.
+  void set_output(Output output) {
+    if (output == output_) return;
+    switch (output) {
+      case Output::kStaleSetpoint:
+        node_.logger().warn(setpoint_ ? "ground setpoint stale (> {} ms): zero command"
+                                      : "no ground setpoint yet (limit {} ms): zero command",
+                            setpoint_timeout_ns_ / rt::kNsPerMs);
+        break;
+      case Output::kStaleOdometry:
+        node_.logger().warn(odometry_ ? "odometry stale (> {} ms): zero command"
+                                      : "no odometry yet (limit {} ms): zero command",
+                            odometry_timeout_ns_ / rt::kNsPerMs);
+        break;
+      case Output::kTracking:
+        node_.logger().info("tracking");
+        break;
+      case Output::kHold:
+        node_.logger().info("setpoint says hold: zero command");
+        break;
+      case Output::kNone:
+        break;
+    }
+    output_ = output;
+  }
+
+  void report() {
+    msg::ComponentStatus status;
+    status.header().stamp_ns(node_.now_ns());
+    status.header().seq(static_cast<uint32_t>(status_pub_.published()));
+    status.component_name(node_.name());
+    switch (output_) {
+      case Output::kNone:
+        status.level(0);
+        status.message("inactive");
+        break;
+      case Output::kTracking:
+        status.level(0);
+        status.message("tracking");
+        break;
+      case Output::kHold:
+        status.level(0);
+        status.message("hold: zero command");
+        break;
+      case Output::kStaleSetpoint:
+        status.level(1);
+        status.message(setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command");
+        break;
+      case Output::kStaleOdometry:
+        status.level(1);
+        status.message(odometry_ ? "stale odometry: zero command" : "no odometry: zero command");
+        break;
+    }
+    status.counter_names({"commands_published", "rejected_non_finite", "stale_setpoint",
+                          "stale_odometry", "inactive_ticks", "hold_ticks"});
+    status.counter_values({command_pub_.published(), rejected_non_finite_, stale_setpoint_,
+                           stale_odometry_, inactive_ticks_, hold_ticks_});
+    status_pub_.publish(std::move(status));
+  }
+
+  rt::Node& node_;
+  double rate_hz_;
+  double status_period_s_;
+  int64_t setpoint_timeout_ns_;
+  int64_t odometry_timeout_ns_;
+  gc::GroundController controller_;
+
+  std::optional<msg::GroundSetpoint> setpoint_;  ///< last finite setpoint
+  std::optional<msg::Odometry> odometry_;        ///< last finite odometry
+  bool active_{false};
+  Output output_{Output::kNone};
+
+  uint64_t rejected_non_finite_{0};
+  uint64_t stale_setpoint_{0};  ///< ticks with a missing/stale setpoint
+  uint64_t stale_odometry_{0};  ///< ticks with missing/stale odometry
+  uint64_t inactive_ticks_{0};
+  uint64_t hold_ticks_{0};
+
+  rt::Publisher<msg::ActuatorCommand> command_pub_;
+  rt::Publisher<msg::ComponentStatus> status_pub_;
+  rt::SubscriptionPtr<msg::GroundSetpoint> setpoint_sub_;
+  rt::SubscriptionPtr<msg::Odometry> odometry_sub_;
+  rt::SubscriptionPtr<msg::ActiveTracker> active_sub_;
+  rt::TimerHandle control_timer_;
+  rt::TimerHandle status_timer_;
+};
+
+}  // namespace hyfcq::ground_tracker
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::ground_tracker::GroundTracker, "ground_tracker")

@@ -1,0 +1,379 @@
+// Bus tests of the ground_tracker component: a scripted publisher and a recorder component
+// around the real plugin, composed in a lockstep Container (simulated time; run by CTest inside
+// a private network namespace).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/ground_control/ground_controller.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq::ground_tracker {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+namespace gc = hyfcq::ground_control;
+
+constexpr int64_t kMs = rt::kNsPerMs;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---- scripted inputs (the lockstep executor runs on the test thread: no locks needed)
+
+struct Script {
+  uint8_t tracker{1};
+  bool publish_setpoint{true};
+  bool publish_odometry{true};
+  m::GroundSetpoint setpoint;
+  m::Odometry odometry;
+  uint64_t setpoints_published{0};
+  uint64_t odometries_published{0};
+};
+Script g_script;
+
+struct Recorded {
+  std::vector<std::pair<int64_t, m::ActuatorCommand>> commands;  // (receive time, command)
+  std::vector<m::ComponentStatus> statuses;                      // of "ground_tracker" only
+  void clear() {
+    commands.clear();
+    statuses.clear();
+  }
+};
+Recorded g_recorded;
+
+/// Publishes g_script every 10 ms (stamped with now), the active tracker when it changes.
+class ScriptPublisher final : public rt::Component {
+ public:
+  explicit ScriptPublisher(rt::Node& node)
+      : node_(node),
+        setpoint_pub_(node.create_publisher(rt::topics::kGroundSetpoint)),
+        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
+        active_pub_(node.create_publisher(rt::topics::kActiveTracker)) {
+    timer_ = node.create_timer(10 * kMs, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    if (g_script.tracker != last_tracker_) {
+      m::ActiveTracker a;
+      a.header().stamp_ns(node_.now_ns());
+      a.tracker(g_script.tracker);
+      active_pub_.publish(a);
+      last_tracker_ = g_script.tracker;
+    }
+    if (g_script.publish_setpoint) {
+      m::GroundSetpoint sp = g_script.setpoint;
+      sp.header().stamp_ns(node_.now_ns());
+      setpoint_pub_.publish(sp);
+      ++g_script.setpoints_published;
+    }
+    if (g_script.publish_odometry) {
+      m::Odometry odom = g_script.odometry;
+      odom.header().stamp_ns(node_.now_ns());
+      odometry_pub_.publish(odom);
+      ++g_script.odometries_published;
+    }
+  }
+
+  rt::Node& node_;
+  int last_tracker_{-1};
+  rt::Publisher<m::GroundSetpoint> setpoint_pub_;
+  rt::Publisher<m::Odometry> odometry_pub_;
+  rt::Publisher<m::ActiveTracker> active_pub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(ScriptPublisher, "test_ground_script")
+
+/// Records ground commands and the tracker's status.
+class Recorder final : public rt::Component {
+ public:
+  explicit Recorder(rt::Node& node)
+      : node_(node),
+        command_sub_(node.create_subscription(
+            rt::topics::kGroundCommand,
+            [this](const m::ActuatorCommand& c) {
+              g_recorded.commands.emplace_back(node_.now_ns(), c);
+            })),
+        status_sub_(node.create_subscription(rt::topics::kComponentStatus,
+                                             [](const m::ComponentStatus& s) {
+                                               if (s.component_name() == "ground_tracker") {
+                                                 g_recorded.statuses.push_back(s);
+                                               }
+                                             })) {}
+
+ private:
+  rt::Node& node_;
+  rt::SubscriptionPtr<m::ActuatorCommand> command_sub_;
+  rt::SubscriptionPtr<m::ComponentStatus> status_sub_;
+};
+HYFCQ_REGISTER_COMPONENT(Recorder, "test_ground_recorder")
+
+// ---- helpers
+
+m::Quaternion yaw_quaternion(double yaw_rad) {
+  return to_msg(Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ())));
+}
+
+/// A setpoint ahead and to the left of an odometry at the origin (nothing saturates).
+void script_known_error() {
+  g_script = Script{};
+  g_script.setpoint.position_m(to_msg(Eigen::Vector3d(0.30, 0.10, 0.0)));
+  g_script.setpoint.velocity_mps(to_msg(Eigen::Vector3d(0.40, 0.0, 0.0)));
+  g_script.setpoint.yaw_rad(0.2);
+  g_script.setpoint.hold(false);
+  g_script.odometry.position_m(to_msg(Eigen::Vector3d(0.0, 0.0, 0.0)));
+  g_script.odometry.orientation(yaw_quaternion(0.1));
+  g_script.odometry.velocity_mps(to_msg(Eigen::Vector3d(0.2, 0.0, 0.0)));
+  g_script.odometry.angular_velocity_radps(to_msg(Eigen::Vector3d::Zero()));
+  g_script.odometry.position_variance_m2({kNaN, kNaN, kNaN});  // NaN = unknown: allowed
+}
+
+/// The law's command for g_script with `config`.
+gc::Command expected_command(const gc::Config& config) {
+  gc::Setpoint sp;
+  sp.position_m = to_eigen(g_script.setpoint.position_m());
+  sp.velocity_mps = to_eigen(g_script.setpoint.velocity_mps());
+  sp.yaw_rad = g_script.setpoint.yaw_rad();
+  gc::State state;
+  state.position_m = to_eigen(g_script.odometry.position_m());
+  state.velocity_mps = to_eigen(g_script.odometry.velocity_mps());
+  state.yaw_rad = 0.1;
+  return gc::GroundController(config).compute(sp, state);
+}
+
+std::unique_ptr<rt::Container> make_container(const std::string& tracker_params = "{}") {
+  g_recorded.clear();
+  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
+executor: lockstep
+components:
+  - {name: script, plugin: test_ground_script}
+  - {name: ground_tracker, plugin: ground_tracker, params: )" + tracker_params + R"(}
+  - {name: recorder, plugin: test_ground_recorder}
+)"),
+                                                          "ground_tracker_bus_test", "."));
+}
+
+void run_until_s(rt::Container& c, double t_s) {
+  ASSERT_TRUE(c.lockstep()->run_until(static_cast<int64_t>(std::llround(t_s * 1e9))));
+}
+
+/// Counters of the latest status of the tracker.
+std::map<std::string, uint64_t> latest_counters() {
+  std::map<std::string, uint64_t> out;
+  if (g_recorded.statuses.empty()) return out;
+  const m::ComponentStatus& s = g_recorded.statuses.back();
+  for (size_t i = 0; i < s.counter_names().size() && i < s.counter_values().size(); ++i) {
+    out[s.counter_names()[i]] = s.counter_values()[i];
+  }
+  return out;
+}
+
+bool is_zero(const m::ActuatorCommand& c) {
+  return c.throttle() == 0.0 && c.body_rates_radps().x() == 0.0 &&
+         c.body_rates_radps().y() == 0.0 && c.body_rates_radps().z() == 0.0;
+}
+
+/// Commands received in (from_s, to_s].
+std::vector<m::ActuatorCommand> commands_between(double from_s, double to_s) {
+  std::vector<m::ActuatorCommand> out;
+  for (const auto& [t, c] : g_recorded.commands) {
+    if (t > from_s * 1e9 && t <= to_s * 1e9) out.push_back(c);
+  }
+  return out;
+}
+
+// ---- tests
+
+TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
+  script_known_error();
+  auto c = make_container("{k_y: 1.5, k_thr: 1.2, rate_hz: 50}");
+  run_until_s(*c, 1.0);
+
+  gc::Config config;
+  config.yaw_gain_k_y = 1.5;
+  config.throttle_gain_k_thr = 1.2;
+  const gc::Command expected = expected_command(config);
+  ASSERT_EQ(expected.status, gc::Status::kOk);
+  // The case is not trivial: both outputs are non-zero and unsaturated.
+  ASSERT_GT(expected.throttle, 0.05);
+  ASSERT_LT(expected.throttle, 0.2);
+  ASSERT_GT(std::abs(expected.body_rates_radps.z()), 0.1);
+  ASSERT_FALSE(expected.yaw_rate_saturated);
+
+  // 50 Hz for 1 s; inputs published at 10 ms arrive before the first tick at 20 ms.
+  ASSERT_EQ(g_recorded.commands.size(), 50u);
+  const auto tracking = commands_between(0.0, 1.0);
+  ASSERT_FALSE(tracking.empty());
+  for (const auto& cmd : tracking) {
+    EXPECT_EQ(cmd.source(), 1);
+    EXPECT_NEAR(cmd.throttle(), expected.throttle, 1e-12);
+    EXPECT_LE(cmd.throttle(), 0.2);
+    EXPECT_EQ(cmd.body_rates_radps().x(), 0.0);
+    EXPECT_EQ(cmd.body_rates_radps().y(), 0.0);
+    EXPECT_NEAR(cmd.body_rates_radps().z(), expected.body_rates_radps.z(), 1e-12);
+  }
+  const auto counters = latest_counters();
+  // Lockstep order at 1.0 s: script tick, its deliveries, control tick, then status.
+  EXPECT_EQ(counters.at("commands_published"), g_recorded.commands.size());
+  EXPECT_EQ(counters.at("stale_setpoint"), 0u);
+  EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
+  EXPECT_EQ(counters.at("stale_odometry"), 0u);
+  EXPECT_EQ(g_recorded.statuses.back().level(), 0);
+}
+
+TEST(GroundTrackerBus, ThrottleNeverExceedsTheCap) {
+  script_known_error();
+  g_script.setpoint.position_m(to_msg(Eigen::Vector3d(5.0, 0.0, 0.0)));  // far ahead
+  g_script.setpoint.velocity_mps(to_msg(Eigen::Vector3d(1.5, 0.0, 0.0)));
+  g_script.setpoint.yaw_rad(0.1);
+  auto c = make_container("{throttle_max: 0.15}");
+  run_until_s(*c, 0.5);
+  const auto tracking = commands_between(0.05, 0.5);
+  ASSERT_FALSE(tracking.empty());
+  for (const auto& cmd : tracking) EXPECT_DOUBLE_EQ(cmd.throttle(), 0.15);
+}
+
+TEST(GroundTrackerBus, InactiveTrackerPublishesNoCommands) {
+  script_known_error();
+  g_script.tracker = 0;  // none
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  g_script.tracker = 2;  // aerial
+  run_until_s(*c, 1.0);
+  EXPECT_TRUE(g_recorded.commands.empty());
+  auto counters = latest_counters();
+  EXPECT_EQ(counters.at("commands_published"), 0u);
+  EXPECT_GE(counters.at("inactive_ticks"), 90u);  // 100 Hz for ~1 s
+  EXPECT_EQ(g_recorded.statuses.back().message(), "inactive");
+
+  g_script.tracker = 1;  // ground: commands start
+  run_until_s(*c, 1.5);
+  EXPECT_GE(g_recorded.commands.size(), 45u);
+  for (const auto& [t, cmd] : g_recorded.commands) EXPECT_GT(t, 1'000 * kMs);
+}
+
+TEST(GroundTrackerBus, StaleSetpointGivesZeroCommand) {
+  script_known_error();
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  ASSERT_FALSE(g_recorded.commands.empty());
+  EXPECT_GT(g_recorded.commands.back().second.throttle(), 0.0);
+  EXPECT_EQ(latest_counters().at("stale_setpoint"), 0u);
+
+  g_script.publish_setpoint = false;  // last setpoint stamped 0.5 s
+  run_until_s(*c, 1.0);
+  for (const auto& cmd : commands_between(0.5, 0.7)) EXPECT_FALSE(is_zero(cmd));  // still fresh
+  const auto stale = commands_between(0.71, 1.0);
+  ASSERT_GE(stale.size(), 25u);
+  for (const auto& cmd : stale) {
+    EXPECT_TRUE(is_zero(cmd)) << cmd.throttle() << " " << cmd.body_rates_radps().z();
+    EXPECT_EQ(cmd.source(), 1);
+  }
+  EXPECT_GE(latest_counters().at("stale_setpoint"), 25u);
+  EXPECT_EQ(g_recorded.statuses.back().level(), 1);
+
+  g_script.publish_setpoint = true;  // recovers
+  run_until_s(*c, 1.2);
+  for (const auto& cmd : commands_between(1.02, 1.2)) EXPECT_FALSE(is_zero(cmd));
+}
+
+TEST(GroundTrackerBus, StaleOdometryGivesZeroCommand) {
+  script_known_error();
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  g_script.publish_odometry = false;  // last odometry stamped 0.5 s
+  run_until_s(*c, 1.0);
+  for (const auto& cmd : commands_between(0.5, 0.6)) EXPECT_FALSE(is_zero(cmd));
+  const auto stale = commands_between(0.61, 1.0);
+  ASSERT_GE(stale.size(), 35u);
+  for (const auto& cmd : stale) EXPECT_TRUE(is_zero(cmd));
+  const auto counters = latest_counters();
+  EXPECT_GE(counters.at("stale_odometry"), 35u);
+  EXPECT_EQ(counters.at("stale_setpoint"), 0u);
+}
+
+TEST(GroundTrackerBus, NonFiniteInputsAreRejectedAndCounted) {
+  script_known_error();
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  ASSERT_EQ(latest_counters().at("rejected_non_finite"), 0u);
+
+  // NaN odometry: rejected, the last good one ages out → zero command.
+  const m::Odometry good_odometry = g_script.odometry;
+  g_script.odometry.position_m().x(kNaN);
+  const uint64_t before = g_script.odometries_published;
+  run_until_s(*c, 1.0);
+  const uint64_t nan_odometries = g_script.odometries_published - before;
+  ASSERT_EQ(nan_odometries, 50u);
+  g_script.odometry = good_odometry;
+  run_until_s(*c, 1.2);
+  for (const auto& [t, cmd] : g_recorded.commands) {
+    EXPECT_TRUE(std::isfinite(cmd.throttle()) && is_finite(cmd.body_rates_radps()));
+  }
+  const auto blind = commands_between(0.61, 1.0);
+  ASSERT_GE(blind.size(), 35u);
+  for (const auto& cmd : blind) EXPECT_TRUE(is_zero(cmd));
+  auto counters = latest_counters();  // status at 1.0 s counts every NaN sample
+  EXPECT_EQ(counters.at("rejected_non_finite"), nan_odometries);
+  EXPECT_GE(counters.at("stale_odometry"), 35u);
+  for (const auto& cmd : commands_between(1.02, 1.2)) EXPECT_FALSE(is_zero(cmd));  // recovered
+
+  // A setpoint with an infinite yaw and a quaternion of zero norm are rejected too.
+  g_script.setpoint.yaw_rad(std::numeric_limits<double>::infinity());
+  g_script.odometry.orientation(m::Quaternion{});  // (0, 0, 0, 0)
+  run_until_s(*c, 1.5);
+  counters = latest_counters();  // status at 1.5 s
+  EXPECT_EQ(counters.at("rejected_non_finite"), nan_odometries + 2 * 30u);
+}
+
+TEST(GroundTrackerBus, HoldFlagGivesZeroCommand) {
+  script_known_error();
+  g_script.setpoint.hold(true);
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  ASSERT_GE(g_recorded.commands.size(), 45u);
+  for (const auto& [t, cmd] : g_recorded.commands) EXPECT_TRUE(is_zero(cmd));
+  EXPECT_GE(latest_counters().at("hold_ticks"), 40u);
+}
+
+TEST(GroundTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
+  const char* source_dir = std::getenv("HYFCQ_SOURCE_DIR");
+  ASSERT_NE(source_dir, nullptr) << "CTest sets HYFCQ_SOURCE_DIR";
+  const std::string file = std::string(source_dir) + "/config/ground_tracker.yaml";
+  auto c = make_container("\"" + file + "\"");
+  const YAML::Node yaml = YAML::LoadFile(file);
+  const auto& declared = c->node("ground_tracker")->params().declared();
+  ASSERT_GE(declared.size(), 19u);
+  for (const auto& d : declared) {
+    EXPECT_TRUE(yaml[d.name]) << d.name << " is not written out in " << file;
+    EXPECT_EQ(d.value_text, d.default_text) << d.name << " in " << file << " is not the default";
+  }
+}
+
+TEST(GroundTrackerBus, BadParametersFailStartWithTheKeyNamed) {
+  try {
+    make_container("{throttle_max: 0.5}");
+    FAIL() << "throttle_max above the crawl cap was accepted";
+  } catch (const rt::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("throttle_max"), std::string::npos) << e.what();
+  }
+  try {
+    make_container("{position_error_threshold_m: 0.01}");  // below the 0.02 m deadband
+    FAIL() << "inconsistent weight schedule was accepted";
+  } catch (const rt::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("position_error_threshold_m"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(make_container("{k_yy: 1.0}"), rt::ParameterError);  // unknown key
+}
+
+}  // namespace
+}  // namespace hyfcq::ground_tracker

@@ -1,0 +1,41 @@
+# hyfcq_planning: terrestrial-aerial kinodynamic search (Alg. 1 of the HyFCQ paper), the TAN
+# ("tabv") baseline and the B-spline back end. Pure library: no DDS headers. The DDS glue will
+# live in component/ and is added only when HYFCQ_WITH_DDS is on.
+find_package(NLopt REQUIRED)
+
+add_library(hyfcq_planning
+  src/environment.cpp
+  src/obvp.cpp
+  src/kinodynamic_search.cpp
+  src/bspline_optimizer.cpp
+  src/trajectory_checks.cpp
+  src/hybrid_planner.cpp
+)
+target_include_directories(hyfcq_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_planning PUBLIC hyfcq_common Eigen3::Eigen PRIVATE NLopt::nlopt)
+
+hyfcq_add_gtest(NAME planning_environment_test SOURCES test/environment_test.cpp
+                LIBS hyfcq_planning)
+hyfcq_add_gtest(NAME planning_obvp_test SOURCES test/obvp_test.cpp LIBS hyfcq_planning)
+hyfcq_add_gtest(NAME planning_search_test SOURCES test/search_test.cpp LIBS hyfcq_planning)
+hyfcq_add_gtest(NAME planning_planner_test SOURCES test/planner_test.cpp LIBS hyfcq_planning)
+
+# Benchmark: a small CLI (no Google Benchmark fixtures needed) printing median/p95 tables.
+if(HYFCQ_BUILD_BENCHMARKS)
+  add_executable(planner_bench bench/planner_bench.cpp)
+  target_link_libraries(planner_bench PRIVATE hyfcq_planning)
+  target_compile_definitions(planner_bench PRIVATE HYFCQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  if(EXISTS ${CMAKE_SOURCE_DIR}/components/common/src/scenario.cpp)
+    target_compile_definitions(planner_bench PRIVATE HYFCQ_HAVE_SCENARIO_LOADER)
+  endif()
+endif()
+
+# The paper scenes from config/scenarios (needs the scenario loader in hyfcq_common).
+if(EXISTS ${CMAKE_SOURCE_DIR}/components/common/src/scenario.cpp)
+  hyfcq_add_gtest(NAME planning_scenarios_test SOURCES test/scenarios_test.cpp
+                  LIBS hyfcq_planning)
+endif()
+
+if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+  add_subdirectory(component)
+endif()

@@ -1,0 +1,2 @@
+hyfcq_add_component(NAME hybrid_planner SOURCES hybrid_planner_component.cpp
+  LIBS hyfcq_planning hyfcq_map hyfcq_msg_conversions)

@@ -1,0 +1,242 @@
+// hybrid_planner: plans on PlanRequests from the latest map (Alg. 1 + B-spline optimization in
+// hyfcq_planning) and publishes the trajectory or a failure status with the reason. Re-plans
+// when a new map makes the current trajectory collide. Thin glue: the ESDF comes from
+// hyfcq_map, the algorithm from hyfcq_planning.
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/map/esdf_map.hpp"
+#include "hyfcq/map/occupancy_map.hpp"
+#include "hyfcq/planning/environment.hpp"
+#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/runtime/component.hpp"
+
+namespace hyfcq::planner_component {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+
+/// PlannerStatus.status codes (planning.idl).
+enum class StatusCode : uint8_t { kSolved = 0, kNoPath, kStartInvalid, kGoalInvalid, kTimeout, kNoMap, kRejected };
+
+/// The mapper's ESDF seen through the planner's environment interface.
+class EsdfEnvironment final : public planning::EnvironmentQuery {
+ public:
+  explicit EsdfEnvironment(std::shared_ptr<const map::EsdfMap> esdf) : esdf_(std::move(esdf)) {}
+  double distance_m(const Eigen::Vector3d& p) const override { return esdf_->distance(p); }
+  double distance_and_gradient(const Eigen::Vector3d& p, Eigen::Vector3d& g) const override {
+    return esdf_->distance_and_gradient(p, g);
+  }
+  bool is_occupied(const Eigen::Vector3d& p) const override { return esdf_->is_occupied(p); }
+  bool inside(const Eigen::Vector3d& p) const override { return esdf_->inside(p); }
+  Eigen::Vector3d bounds_min_m() const override { return esdf_->config().origin_m; }
+  Eigen::Vector3d bounds_max_m() const override { return esdf_->config().origin_m + esdf_->config().size_m; }
+  double resolution_m() const override { return esdf_->config().resolution_m; }
+  double inflation_m() const override { return esdf_->config().robot_radius_m; }
+  double truncation_m() const override { return esdf_->config().max_distance_m; }
+
+ private:
+  std::shared_ptr<const map::EsdfMap> esdf_;
+};
+
+class HybridPlannerComponent final : public rt::Component {
+ public:
+  explicit HybridPlannerComponent(rt::Node& node)
+      : node_(node),
+        variant_(node.params().declare_string("variant", "proposed",
+                                              "proposed (crawl-limited, paper) or tabv (Zhang et al.)",
+                                              {"proposed", "tabv"})),
+        planner_(make_config(node, variant_)),
+        robot_radius_m_(node.params().declare_double("robot_radius_m", 0.2, {0.0, 1.0}, "m",
+                                                     "obstacle inflation for collision checks")),
+        esdf_max_distance_m_(node.params().declare_double("esdf_max_distance_m", 2.0, {0.2, 10.0}, "m",
+                                                          "ESDF truncation")),
+        replan_check_period_s_(node.params().declare_double("replan_check_period_s", 0.5, {0.05, 10.0}, "s",
+                                                            "how often the current trajectory is checked against the map")),
+        traj_pub_(node.create_publisher(rt::topics::kTrajectory)),
+        status_pub_(node.create_publisher(rt::topics::kPlannerStatus)),
+        request_sub_(node.create_subscription(rt::topics::kPlanRequest,
+                                              [this](const m::PlanRequest& r) { on_request(r); })),
+        map_sub_(node.create_subscription(rt::topics::kMap, [this](const m::OccupancyMap& msg) { on_map(msg); })) {
+    check_timer_ = node.create_timer(static_cast<int64_t>(replan_check_period_s_ * 1e9), [this] { check_current(); });
+  }
+
+ private:
+  static planning::PlannerConfig make_config(rt::Node& node, const std::string& variant) {
+    auto& p = node.params();
+    planning::PlannerConfig c;
+    c.search.variant = variant == "tabv" ? planning::PlannerVariant::kTabv : planning::PlannerVariant::kHyfcq;
+    c.search.max_velocity_mps = p.declare_double("max_velocity_mps", c.search.max_velocity_mps, {0.1, 5.0}, "m/s", "v_max");
+    c.search.max_acceleration_mps2 =
+        p.declare_double("max_acceleration_mps2", c.search.max_acceleration_mps2, {0.1, 5.0}, "m/s^2", "a_max = u_max");
+    c.search.z_threshold_m = p.declare_double("z_threshold_m", c.search.z_threshold_m, {0.05, 2.0}, "m",
+                                              "ground/air height threshold (Alg. 1)");
+    c.search.input_resolution = static_cast<int>(p.declare_int("input_resolution", c.search.input_resolution, {1, 10}, "",
+                                                               "r: input discretization steps"));
+    c.search.min_forward_input_steps = static_cast<int>(
+        p.declare_int("alpha", c.search.min_forward_input_steps, {0, 10}, "", "alpha: min forward input u_x >= alpha/r u_max"));
+    c.search.air_cost = p.declare_double("air_cost", c.search.air_cost, {0.0, 1e4}, "", "g_air per airborne node");
+    c.search.min_turning_radius_m =
+        p.declare_double("min_turning_radius_m", c.search.min_turning_radius_m, {0.0, 5.0}, "m", "R_min of the crawler");
+    c.search.max_expansions = static_cast<int>(
+        p.declare_int("max_expansions", c.search.max_expansions, {100, 10000000}, "", "deterministic search budget"));
+    c.search.max_wall_time_s = p.declare_double("max_wall_time_s", c.search.max_wall_time_s, {0.0, 60.0}, "s",
+                                                "optional wall-clock search budget; 0 = off (deterministic)");
+    c.optimizer.clearance_m =
+        p.declare_double("clearance_m", c.optimizer.clearance_m, {0.0, 3.0}, "m", "optimizer clearance d0");
+    return c;
+  }
+
+  void publish_status(uint32_t request_id, StatusCode code, const std::string& reason, double search_ms = 0,
+                      double opt_ms = 0) {
+    m::PlannerStatus s;
+    s.header().stamp_ns(node_.now_ns());
+    s.request_id(request_id);
+    s.status(static_cast<uint8_t>(code));
+    s.reason(reason);
+    s.search_time_ms(search_ms);
+    s.optimization_time_ms(opt_ms);
+    s.map_version(map_version_);
+    status_pub_.publish(s);
+    if (code != StatusCode::kSolved) node_.logger().warn("request {}: {}", request_id, reason);
+  }
+
+  void on_map(const m::OccupancyMap& msg) {
+    if (msg.version() == map_version_ && esdf_) return;
+    if (!is_finite(msg.bounds_min_m()) || !is_finite(msg.bounds_max_m()) || !(msg.resolution_m() > 0.0)) {
+      ++rejected_maps_;
+      node_.logger().warn("rejected a map with non-finite bounds or resolution");
+      return;
+    }
+    try {
+      map::OccupancyMapConfig oc;
+      oc.resolution_m = msg.resolution_m();
+      map::OccupancyMap occupancy(oc);
+      occupancy.deserialize(std::vector<uint8_t>(msg.octomap_binary().begin(), msg.octomap_binary().end()),
+                            "map version " + std::to_string(msg.version()));
+      map::EsdfConfig ec;
+      ec.origin_m = to_eigen(msg.bounds_min_m());
+      ec.size_m = to_eigen(msg.bounds_max_m()) - ec.origin_m;
+      ec.resolution_m = msg.resolution_m();
+      ec.robot_radius_m = robot_radius_m_;
+      ec.max_distance_m = esdf_max_distance_m_;
+      auto esdf = std::make_shared<map::EsdfMap>(ec);
+      esdf->build(occupancy);
+      esdf_ = std::move(esdf);
+      map_version_ = msg.version();
+      node_.logger().info("map version {} ({} occupied leaves, {} bytes)", msg.version(), msg.occupied_leaf_count(),
+                          msg.octomap_binary().size());
+      check_current();
+    } catch (const std::exception& e) {
+      ++rejected_maps_;
+      node_.logger().error("rejected map version {}: {}", msg.version(), e.what());
+    }
+  }
+
+  static bool finite(const m::PlanRequest& r) {
+    return is_finite(r.start_position_m()) && is_finite(r.start_velocity_mps()) &&
+           is_finite(r.start_acceleration_mps2()) && std::isfinite(r.start_yaw_rad()) && is_finite(r.goal_position_m());
+  }
+
+  void on_request(const m::PlanRequest& r) {
+    if (!finite(r)) {
+      publish_status(r.request_id(), StatusCode::kRejected, "plan request with NaN/inf values");
+      return;
+    }
+    if (!esdf_) {
+      publish_status(r.request_id(), StatusCode::kNoMap, "no map received yet");
+      return;
+    }
+    last_request_ = r;
+    plan(r, r.start_time_ns());
+  }
+
+  void plan(const m::PlanRequest& r, int64_t start_time_ns) {
+    planning::StartState start;
+    start.position_m = to_eigen(r.start_position_m());
+    start.velocity_mps = to_eigen(r.start_velocity_mps());
+    start.acceleration_mps2 = to_eigen(r.start_acceleration_mps2());
+    start.yaw_rad = r.start_yaw_rad();
+    const Eigen::Vector3d goal = to_eigen(r.goal_position_m());
+    const EsdfEnvironment env(esdf_);
+    const planning::PlanResult result = planner_.plan(start, goal, env, start_time_ns);
+    if (!result.ok()) {
+      StatusCode code = StatusCode::kNoPath;
+      switch (result.status) {
+        case planning::PlanStatus::kStartInvalid: code = StatusCode::kStartInvalid; break;
+        case planning::PlanStatus::kGoalInvalid: code = StatusCode::kGoalInvalid; break;
+        case planning::PlanStatus::kTimeout: code = StatusCode::kTimeout; break;
+        default: code = StatusCode::kNoPath; break;
+      }
+      publish_status(r.request_id(), code, std::string(planning::to_string(result.status)) + ": " + result.reason,
+                     result.search_time_ms, result.optimize_time_ms);
+      return;
+    }
+    m::Trajectory msg = trajectory_to_msg(result.trajectory);
+    msg.header().stamp_ns(node_.now_ns());
+    msg.header().frame_id("world");
+    msg.request_id(r.request_id());
+    msg.trajectory_id(++trajectory_id_);
+    msg.goal_position_m(r.goal_position_m());
+    msg.search_time_ms(result.search_time_ms);
+    msg.optimization_time_ms(result.optimize_time_ms);
+    current_ = result.trajectory;
+    traj_pub_.publish(msg);
+    publish_status(r.request_id(), StatusCode::kSolved, "solved", result.search_time_ms, result.optimize_time_ms);
+    node_.logger().info("request {}: trajectory {} ({:.1f} s, {} segments), search {:.1f} ms, optimization {:.1f} ms",
+                        r.request_id(), trajectory_id_, result.trajectory.spline.duration_s(),
+                        result.trajectory.spline.segment_count(), result.search_time_ms, result.optimize_time_ms);
+  }
+
+  /// Re-plans from the current reference state when a new map makes the rest of the current
+  /// trajectory collide.
+  void check_current() {
+    if (!current_ || !esdf_ || !last_request_) return;
+    const double t0 = (node_.now_ns() - current_->start_time_ns) / 1e9;
+    const double duration = current_->spline.duration_s();
+    if (t0 >= duration) return;
+    const EsdfEnvironment env(esdf_);
+    for (double t = std::max(0.0, t0); t <= duration; t += 0.02) {
+      if (env.is_occupied(current_->spline.position(t))) {
+        node_.logger().warn("map version {} makes the current trajectory collide at t = {:.2f} s: re-planning",
+                            map_version_, t);
+        const double lead_s = 0.2;
+        const double ts = std::min(duration, std::max(0.0, t0) + lead_s);
+        m::PlanRequest r = *last_request_;
+        r.start_position_m(to_msg(current_->spline.position(ts)));
+        r.start_velocity_mps(to_msg(current_->spline.velocity(ts)));
+        r.start_acceleration_mps2(to_msg(current_->spline.acceleration(ts)));
+        const Eigen::Vector3d v = current_->spline.velocity(ts);
+        if (v.head<2>().norm() > 0.05) r.start_yaw_rad(std::atan2(v.y(), v.x()));
+        current_.reset();
+        plan(r, node_.now_ns() + static_cast<int64_t>(lead_s * 1e9));
+        return;
+      }
+    }
+  }
+
+  rt::Node& node_;
+  std::string variant_;
+  planning::HybridPlanner planner_;
+  double robot_radius_m_;
+  double esdf_max_distance_m_;
+  double replan_check_period_s_;
+  std::shared_ptr<const map::EsdfMap> esdf_;
+  uint64_t map_version_{0};
+  uint64_t rejected_maps_{0};
+  uint32_t trajectory_id_{0};
+  std::optional<m::PlanRequest> last_request_;
+  std::optional<HybridTrajectory> current_;
+  rt::Publisher<m::Trajectory> traj_pub_;
+  rt::Publisher<m::PlannerStatus> status_pub_;
+  rt::SubscriptionPtr<m::PlanRequest> request_sub_;
+  rt::SubscriptionPtr<m::OccupancyMap> map_sub_;
+  rt::TimerHandle check_timer_;
+};
+
+}  // namespace hyfcq::planner_component
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::planner_component::HybridPlannerComponent, "hybrid_planner")

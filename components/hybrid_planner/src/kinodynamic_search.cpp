@@ -1,0 +1,486 @@
+#include "hyfcq/planning/kinodynamic_search.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <queue>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "hyfcq/common/angles.hpp"
+
+namespace hyfcq::planning {
+namespace {
+
+constexpr double kMinChordM = 0.02;          ///< crawl check: chords shorter than this merge
+constexpr double kCrawlToleranceRad = 1e-3;  ///< numerical slack of the crawl check
+constexpr double kGroundToleranceM = 1e-6;   ///< "not below ground"
+constexpr double kHeadingFromVelocityMps = 0.05;
+constexpr double kYawFromDisplacementM = 1e-6;
+constexpr std::array<double, 3> kShotDurationScales{1.0, 1.5, 2.0};
+constexpr int kWallClockCheckPeriod = 32;
+constexpr int kVoxelBits = 18;
+constexpr int64_t kVoxelLimit = int64_t{1} << kVoxelBits;
+
+/// A search node (Alg. 1): primitive (input, duration) that ends here, end voxel key, state,
+/// yaw (eq. 16D), crawl tangent, costs and parent.
+struct Node {
+  Eigen::Vector3d position_m;
+  Eigen::Vector3d velocity_mps;
+  Eigen::Vector3d input_mps2;  ///< world frame
+  double duration_s{0.0};
+  double yaw_rad{0.0};         ///< psi_t0 of the children (eq. 16D)
+  std::optional<double> heading_rad;  ///< crawl tangent at the end of the primitive
+  double g_c{0.0};
+  double g_air{0.0};
+  double f_c{0.0};
+  int32_t parent{-1};
+  uint64_t key{0};
+  bool airborne{false};
+  bool closed{false};
+};
+
+/// Open-set entry; stale entries (node since improved or closed) are skipped on pop.
+struct OpenEntry {
+  double f_c;
+  uint64_t sequence;
+  int32_t node;
+  bool operator>(const OpenEntry& o) const {
+    return f_c > o.f_c || (f_c == o.f_c && sequence > o.sequence);
+  }
+};
+
+double tan_penalty(const SearchConfig& c, const Node& n) {
+  if (!n.airborne) return 0.0;
+  return c.tan_flying_cost * n.position_m.z() / c.tan_barrier_max_m + c.tan_flying_cost_base;
+}
+
+}  // namespace
+
+const char* to_string(SearchStatus status) {
+  switch (status) {
+    case SearchStatus::kSolved: return "solved";
+    case SearchStatus::kNoPath: return "no_path";
+    case SearchStatus::kStartInvalid: return "start_invalid";
+    case SearchStatus::kGoalInvalid: return "goal_invalid";
+    case SearchStatus::kTimeout: return "timeout";
+  }
+  return "unknown";
+}
+
+double SearchPath::duration_s() const {
+  double t = 0.0;
+  for (const auto& prim : primitives) t += prim.duration_s;
+  if (shot) t += shot->duration_s;
+  return t;
+}
+
+void SearchPath::state_at(double t_s, Eigen::Vector3d* p, Eigen::Vector3d* v,
+                          Eigen::Vector3d* a) const {
+  double t = std::clamp(t_s, 0.0, duration_s());
+  for (size_t i = 0; i < primitives.size(); ++i) {
+    const auto& prim = primitives[i];
+    const bool last = (i + 1 == primitives.size()) && !shot;
+    if (t <= prim.duration_s || last) {
+      t = std::min(t, prim.duration_s);
+      if (p) *p = prim.start_position_m + prim.start_velocity_mps * t + 0.5 * prim.input_mps2 * t * t;
+      if (v) *v = prim.start_velocity_mps + prim.input_mps2 * t;
+      if (a) *a = prim.input_mps2;
+      return;
+    }
+    t -= prim.duration_s;
+  }
+  if (shot) {
+    t = std::min(t, shot->duration_s);
+    if (p) *p = shot->position(t);
+    if (v) *v = shot->velocity(t);
+    if (a) *a = shot->acceleration(t);
+    return;
+  }
+  if (p) p->setConstant(std::nan(""));
+  if (v) v->setZero();
+  if (a) a->setZero();
+}
+
+bool crawl_limit_ok(const std::vector<Eigen::Vector3d>& samples, double z_threshold_m,
+                    double r_min_m, std::optional<double>& heading_rad) {
+  if (samples.empty()) return true;
+  Eigen::Vector3d anchor = samples.front();
+  double previous_chord_m = 0.0;  // 0: heading is a tangent, not a chord
+  for (size_t k = 1; k < samples.size(); ++k) {
+    const Eigen::Vector3d& q = samples[k];
+    if (q.z() >= z_threshold_m || anchor.z() >= z_threshold_m) {
+      anchor = q;
+      heading_rad.reset();
+      previous_chord_m = 0.0;
+      continue;
+    }
+    const Eigen::Vector2d chord = (q - anchor).head<2>();
+    const double d = chord.norm();
+    if (d < kMinChordM) continue;
+    const double theta = std::atan2(chord.y(), chord.x());
+    if (heading_rad) {
+      const double reach = previous_chord_m > 0.0 ? 0.5 * (previous_chord_m + d) : d;
+      if (std::abs(angle_diff(theta, *heading_rad)) > reach / r_min_m + kCrawlToleranceRad) {
+        return false;
+      }
+    }
+    heading_rad = theta;
+    previous_chord_m = d;
+    anchor = q;
+  }
+  return true;
+}
+
+KinodynamicHybridSearch::KinodynamicHybridSearch(const SearchConfig& config) : config_(config) {
+  const auto& c = config_;
+  if (c.input_resolution < 1) throw std::invalid_argument("SearchConfig: input_resolution < 1");
+  if (c.min_forward_input_steps < 0 || c.min_forward_input_steps > c.input_resolution) {
+    throw std::invalid_argument("SearchConfig: min_forward_input_steps (alpha) not in [0, r]");
+  }
+  if (!(c.max_velocity_mps > 0.0) || !(c.max_acceleration_mps2 > 0.0) ||
+      !(c.primitive_duration_s > 0.0) || !(c.resolution_m > 0.0) ||
+      !(c.min_turning_radius_m > 0.0) || !(c.collision_step_m > 0.0) || c.yaw_bin_count < 1 ||
+      !(c.time_weight > 0.0) || !(c.heuristic_weight >= 0.0) || !(c.air_cost >= 0.0) || !(c.transition_cost >= 0.0) ||
+      c.max_expansions < 1 || !(c.min_time_speed_fraction > 0.0) ||
+      !(c.tan_barrier_max_m > 0.0) || !(c.clearance_margin_m >= 0.0) || !(c.velocity_margin_mps >= 0.0)) {
+    throw std::invalid_argument("SearchConfig: a limit, weight, step or budget is not positive");
+  }
+  const int r = c.input_resolution;
+  const double u_max = c.max_acceleration_mps2;
+  const double norm_limit = u_max * (1.0 + 1e-9);
+  for (int ix = -r; ix <= r; ++ix) {
+    for (int iy = -r; iy <= r; ++iy) {
+      for (int iz = -r; iz <= r; ++iz) {
+        const Eigen::Vector3d u = Eigen::Vector3d(ix, iy, iz) * (u_max / r);
+        if (u.norm() > norm_limit) continue;
+        aerial_inputs_.push_back(u);
+        const bool literal_ok = ix >= c.min_forward_input_steps;
+        if (c.variant == PlannerVariant::kTabv || !c.literal_forward_inputs || literal_ok) {
+          terrestrial_inputs_.push_back(u);
+        }
+      }
+    }
+  }
+}
+
+SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eigen::Vector3d& goal,
+                                             const EnvironmentQuery& env) const {
+  const auto& c = config_;
+  const auto wall_start = std::chrono::steady_clock::now();
+  SearchResult result;
+  auto fail = [&result](SearchStatus status, std::string reason) {
+    result.status = status;
+    result.reason = std::move(reason);
+    return result;
+  };
+
+  // --- Initialize(): validate the query.
+  if (!start.position_m.allFinite() || !start.velocity_mps.allFinite() ||
+      !start.acceleration_mps2.allFinite() || !std::isfinite(start.yaw_rad)) {
+    return fail(SearchStatus::kStartInvalid, "start state is not finite");
+  }
+  if (!goal.allFinite()) return fail(SearchStatus::kGoalInvalid, "goal is not finite");
+  if (!env.inside(start.position_m)) return fail(SearchStatus::kStartInvalid, "start outside the map");
+  if (start.position_m.z() < -kGroundToleranceM) {
+    return fail(SearchStatus::kStartInvalid, "start below the ground");
+  }
+  if (env.is_occupied(start.position_m)) {
+    return fail(SearchStatus::kStartInvalid, "start in an (inflated) obstacle");
+  }
+  if (!env.inside(goal)) return fail(SearchStatus::kGoalInvalid, "goal outside the map");
+  if (goal.z() < -kGroundToleranceM) return fail(SearchStatus::kGoalInvalid, "goal below the ground");
+  if (env.is_occupied(goal)) return fail(SearchStatus::kGoalInvalid, "goal in an (inflated) obstacle");
+
+  const bool hyfcq = c.variant == PlannerVariant::kHyfcq;
+  const bool goal_airborne = goal.z() >= c.z_threshold_m;
+  const double tau = c.primitive_duration_s;
+  const double v_limit = c.max_velocity_mps + c.velocity_margin_mps;
+  const double min_speed = c.min_time_speed_fraction * c.max_velocity_mps;
+  const Eigen::Vector3d origin = env.bounds_min_m();
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+
+  auto key_of = [&](const Eigen::Vector3d& p, bool airborne, double yaw, uint64_t* key) {
+    const Eigen::Vector3d idx = ((p - origin) / c.resolution_m).array().floor();
+    if ((idx.array() < 0.0).any() || (idx.array() >= static_cast<double>(kVoxelLimit)).any()) {
+      return false;
+    }
+    uint64_t yaw_bin = 0;
+    if (!airborne && c.yaw_bin_count > 1) {
+      const double frac = (wrap_angle(yaw) + kPi) / (2.0 * kPi);
+      yaw_bin = static_cast<uint64_t>(std::floor(frac * c.yaw_bin_count)) %
+                static_cast<uint64_t>(c.yaw_bin_count);
+    }
+    *key = static_cast<uint64_t>(idx.x()) | (static_cast<uint64_t>(idx.y()) << kVoxelBits) |
+           (static_cast<uint64_t>(idx.z()) << (2 * kVoxelBits)) |
+           (static_cast<uint64_t>(airborne) << (3 * kVoxelBits)) |
+           (yaw_bin << (3 * kVoxelBits + 1));
+    return true;
+  };
+  auto heuristic = [&](const Node& n) {
+    const double t_min = (goal - n.position_m).norm() / min_speed;
+    return c.heuristic_weight *
+           obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, t_min, nullptr);
+  };
+
+  std::vector<Node> nodes;
+  nodes.reserve(4096);
+  std::unordered_map<uint64_t, int32_t> table;  // P and C: one node per key
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
+  uint64_t sequence = 0;
+
+  {
+    Node root;
+    root.position_m = start.position_m;
+    root.velocity_mps = start.velocity_mps;
+    root.input_mps2 = start.acceleration_mps2;
+    root.yaw_rad = wrap_angle(start.yaw_rad);
+    root.airborne = root.position_m.z() >= c.z_threshold_m;
+    if (!root.airborne) {
+      const Eigen::Vector2d vxy = start.velocity_mps.head<2>();
+      root.heading_rad = vxy.norm() >= 2.0 * kHeadingFromVelocityMps
+                             ? std::atan2(vxy.y(), vxy.x())
+                             : root.yaw_rad;
+    }
+    if (!key_of(root.position_m, root.airborne, root.yaw_rad, &root.key)) {
+      return fail(SearchStatus::kStartInvalid, "start outside the search grid");
+    }
+    root.f_c = heuristic(root);
+    nodes.push_back(root);
+    table.emplace(root.key, 0);
+    open.push({root.f_c, sequence++, 0});
+    result.nodes_generated = 1;
+  }
+
+  const double blocked_below_m = env.inflation_m() + c.clearance_margin_m;
+  auto blocked = [&](const Eigen::Vector3d& q) {
+    if (c.clearance_margin_m > 0.0) return !env.inside(q) || env.distance_m(q) < blocked_below_m;
+    return env.is_occupied(q);
+  };
+
+  std::vector<Eigen::Vector3d> samples;
+  // CheckFeasible(): limits, ground, collision (ends first), crawl limit on ground parts.
+  auto check_feasible = [&](const Node& parent, Node& child) {
+    if (child.velocity_mps.norm() > v_limit) return false;
+    if (child.position_m.z() < -kGroundToleranceM || blocked(child.position_m)) return false;
+    const double length_bound = parent.velocity_mps.norm() * child.duration_s +
+                                0.5 * child.input_mps2.norm() * child.duration_s * child.duration_s;
+    const int n = std::max(2, static_cast<int>(std::ceil(length_bound / c.collision_step_m)));
+    samples.clear();
+    samples.push_back(parent.position_m);
+    for (int k = 1; k < n; ++k) {
+      const double t = child.duration_s * k / n;
+      const Eigen::Vector3d q =
+          parent.position_m + parent.velocity_mps * t + 0.5 * child.input_mps2 * t * t;
+      if (q.z() < -kGroundToleranceM || blocked(q)) return false;
+      samples.push_back(q);
+    }
+    samples.push_back(child.position_m);
+    if (hyfcq && !(parent.airborne && child.airborne)) {
+      std::optional<double> heading = parent.airborne ? std::nullopt : parent.heading_rad;
+      if (!crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) return false;
+      const Eigen::Vector2d vxy = child.velocity_mps.head<2>();
+      if (!child.airborne && vxy.norm() >= kHeadingFromVelocityMps) {
+        child.heading_rad = std::atan2(vxy.y(), vxy.x());
+      } else {
+        child.heading_rad = child.airborne ? std::nullopt : heading;
+      }
+    }
+    return true;
+  };
+
+  // AnalyticExpand(): the minimum-effort shot to (goal, v = 0), checked like a primitive.
+  std::optional<CubicShot> found_shot;
+  auto analytic_expand = [&](const Node& n, bool is_root) {
+    const double distance = (goal - n.position_m).norm();
+    if (!is_root && distance > c.shot_trigger_distance_m) return false;
+    double t_star = 0.0;
+    obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, distance / min_speed,
+                  &t_star);
+    for (const double scale : kShotDurationScales) {
+      const CubicShot shot = make_cubic_shot(n.position_m, n.velocity_mps, goal, zero, t_star * scale);
+      const double T = shot.duration_s;
+      const double a_limit = c.max_acceleration_mps2 * (1.0 + 1e-6);
+      if (shot.acceleration(0.0).norm() > a_limit || shot.acceleration(T).norm() > a_limit) continue;
+      // Conservative path-length bound from sampled speeds (speed is a quadratic in t).
+      double max_speed = 0.0;
+      constexpr int kSpeedSamples = 16;
+      for (int k = 0; k <= kSpeedSamples; ++k) {
+        max_speed = std::max(max_speed, shot.velocity(T * k / kSpeedSamples).norm());
+      }
+      if (max_speed > v_limit) continue;
+      const int count = std::max(kSpeedSamples, static_cast<int>(std::ceil(max_speed * T / c.collision_step_m)));
+      samples.clear();
+      bool ok = true;
+      for (int k = 0; k <= count && ok; ++k) {
+        const double t = T * k / count;
+        const Eigen::Vector3d q = shot.position(t);
+        if (q.z() < -kGroundToleranceM || shot.velocity(t).norm() > v_limit) ok = false;
+        samples.push_back(q);
+      }
+      if (!ok) continue;
+      if (hyfcq) {
+        // The shot pays no g_air, so it may not take off on its own (a "hop" over the crawl
+        // limit): at most one mode change, and ground -> air only towards an airborne goal.
+        bool airborne = n.airborne;
+        int changes = 0;
+        for (const auto& q : samples) {
+          const bool now = q.z() >= c.z_threshold_m;
+          if (now != airborne) {
+            ++changes;
+            if (now && !goal_airborne) ok = false;
+            airborne = now;
+          }
+        }
+        if (!ok || changes > 1) continue;
+      }
+      for (size_t k = 0; k < samples.size(); ++k) {
+        // The goal may sit closer than the margin; only the last stretch is exempt from it.
+        const bool near_goal = (samples[k] - goal).norm() < c.clearance_margin_m + c.resolution_m;
+        if (near_goal ? env.is_occupied(samples[k]) : blocked(samples[k])) {
+          ok = false;
+          break;
+        }
+      }
+      if (!ok) continue;
+      if (hyfcq) {
+        std::optional<double> heading = n.airborne ? std::nullopt : n.heading_rad;
+        if (!crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) continue;
+      }
+      found_shot = shot;
+      return true;
+    }
+    return false;
+  };
+
+  auto retrieve = [&](int32_t last) {
+    std::vector<int32_t> chain;
+    for (int32_t i = last; i >= 0; i = nodes[i].parent) chain.push_back(i);
+    std::reverse(chain.begin(), chain.end());
+    for (size_t k = 1; k < chain.size(); ++k) {
+      const Node& parent = nodes[nodes[chain[k]].parent];
+      const Node& node = nodes[chain[k]];
+      result.path.primitives.push_back(
+          {parent.position_m, parent.velocity_mps, node.input_mps2, node.duration_s});
+    }
+    result.path.shot = found_shot;
+    result.reached_by_shot = found_shot.has_value();
+    result.status = SearchStatus::kSolved;
+    result.reason = found_shot ? "reached by analytic expansion" : "reached goal voxel";
+    return result;
+  };
+
+  std::vector<Node> candidates;  // generated children of the current node, in input order
+  std::vector<int32_t> order;
+  std::vector<int32_t> survivors;
+  while (!open.empty()) {
+    const OpenEntry entry = open.top();
+    open.pop();
+    Node& current_ref = nodes[entry.node];
+    if (current_ref.closed || entry.f_c != current_ref.f_c) continue;  // stale
+    if (result.expansions >= c.max_expansions) {
+      return fail(SearchStatus::kTimeout,
+                  "expansion budget of " + std::to_string(c.max_expansions) + " exhausted");
+    }
+    current_ref.closed = true;  // C.insert(n_c)
+    ++result.expansions;
+    if (c.max_wall_time_s > 0.0 && result.expansions % kWallClockCheckPeriod == 0) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      if (elapsed > c.max_wall_time_s) return fail(SearchStatus::kTimeout, "wall-time budget exhausted");
+    }
+    const int32_t current_index = entry.node;
+    const Node current = current_ref;  // copy: nodes may reallocate below
+
+    if ((current.position_m - goal).norm() <= c.goal_tolerance_m ||
+        analytic_expand(current, current_index == 0)) {
+      return retrieve(current_index);
+    }
+
+    // AerialExpand() / TerrestrialExpand(): children states, costs and keys.
+    candidates.clear();
+    const bool aerial = current.position_m.z() >= c.z_threshold_m;
+    const auto& inputs = aerial ? aerial_inputs_ : terrestrial_inputs_;
+    const double cy = std::cos(current.yaw_rad);
+    const double sy = std::sin(current.yaw_rad);
+    const bool body_frame = !aerial && hyfcq;
+    const double forward_speed = cy * current.velocity_mps.x() + sy * current.velocity_mps.y();
+    const double min_forward_m = 0.5 * c.min_forward_input_steps * c.max_acceleration_mps2 /
+                                 c.input_resolution * tau * tau;
+    const double parent_penalty = tan_penalty(c, current);
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      const Eigen::Vector3d& u_in = inputs[i];
+      Eigen::Vector3d u = u_in;
+      if (body_frame) {
+        if (!c.literal_forward_inputs &&
+            forward_speed * tau + 0.5 * u_in.x() * tau * tau < min_forward_m - 1e-12) {
+          continue;  // body-frame forward displacement below the alpha minimum
+        }
+        u = Eigen::Vector3d(cy * u_in.x() - sy * u_in.y(), sy * u_in.x() + cy * u_in.y(), u_in.z());
+      }
+      Node n;
+      n.input_mps2 = u;
+      n.duration_s = tau;
+      n.position_m = current.position_m + current.velocity_mps * tau + 0.5 * u * tau * tau;
+      n.velocity_mps = current.velocity_mps + u * tau;
+      // Children no choice could make feasible (over v_max, end below the ground) are dropped
+      // here, before Prune(), so they cannot shadow a feasible sibling in the same key.
+      if (n.velocity_mps.norm() > v_limit || n.position_m.z() < -kGroundToleranceM) continue;
+      n.airborne = n.position_m.z() >= c.z_threshold_m;
+      const Eigen::Vector2d disp = (n.position_m - current.position_m).head<2>();
+      n.yaw_rad = disp.norm() > kYawFromDisplacementM ? std::atan2(disp.y(), disp.x())
+                                                      : current.yaw_rad;  // eq. 16D
+      if (!key_of(n.position_m, n.airborne, n.yaw_rad, &n.key)) continue;
+      if (n.key == current.key) continue;  // same voxel as the parent
+      const double edge = (u.squaredNorm() + c.time_weight) * tau;
+      if (hyfcq) {
+        n.g_air = n.airborne ? c.air_cost : 0.0;
+        n.g_c = n.g_air + current.g_c + edge;
+        if (n.airborne != current.airborne) n.g_c += c.transition_cost;
+      } else {
+        n.g_c = current.g_c + edge - parent_penalty + tan_penalty(c, n);
+      }
+      n.parent = current_index;
+      n.f_c = n.g_c + heuristic(n);
+      candidates.push_back(n);
+    }
+    // Prune(): one candidate per key, the least f_c (ties by input order).
+    order.resize(candidates.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int32_t>(i);
+    std::sort(order.begin(), order.end(), [&candidates](int32_t a, int32_t b) {
+      const Node& na = candidates[a];
+      const Node& nb = candidates[b];
+      if (na.key != nb.key) return na.key < nb.key;
+      if (na.f_c != nb.f_c) return na.f_c < nb.f_c;
+      return a < b;
+    });
+    survivors.clear();
+    for (size_t i = 0; i < order.size(); ++i) {
+      if (i == 0 || candidates[order[i]].key != candidates[order[i - 1]].key) {
+        survivors.push_back(order[i]);
+      }
+    }
+    std::sort(survivors.begin(), survivors.end());
+
+    for (const int32_t survivor : survivors) {
+      Node& n = candidates[survivor];
+      const auto it = table.find(n.key);
+      if (it != table.end() && nodes[it->second].closed) continue;  // C.contain(n_i)
+      if (!check_feasible(current, n)) continue;
+      if (it == table.end()) {  // P.add(n_i)
+        nodes.push_back(n);
+        const int32_t index = static_cast<int32_t>(nodes.size() - 1);
+        table.emplace(n.key, index);
+        open.push({n.f_c, sequence++, index});
+        ++result.nodes_generated;
+      } else if (n.g_c < nodes[it->second].g_c) {  // better path to an open node
+        nodes[it->second] = n;
+        open.push({n.f_c, sequence++, it->second});
+      }
+    }
+  }
+  return fail(SearchStatus::kNoPath, "open set exhausted after " +
+                                         std::to_string(result.expansions) + " expansions");
+}
+
+}  // namespace hyfcq::planning

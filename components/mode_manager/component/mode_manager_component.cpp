@@ -1,0 +1,747 @@
+// mode_manager: DDS glue around hyfcq::mission::MissionFsm (paper Alg. 2, Sect. V-C).
+//
+// Inputs:  goal (Goal), trajectory (Trajectory), planner_status (PlannerStatus, liveliness),
+//          odometry (Odometry), morph_state (MorphState), map (OccupancyMap)
+// Outputs: ground_setpoint / aerial_setpoint (per active tracker), active_tracker, morph_command,
+//          plan_request, mission_status
+//
+// A fixed-rate timer (rate_hz) passes everything that arrived since the previous tick to
+// MissionFsm::update() exactly once (latest sample of each kind) and publishes:
+//  - the setpoint of the active tracker every tick (`hold` set in the holding states PLANNING,
+//    REPLAN, STOP_FOR_TAKEOFF, HOVER, GOAL_REACHED, HOLD); nothing while no tracker is active;
+//  - active_tracker on change and at active_tracker_rate_hz;
+//  - morph_command when the FSM starts asking for a (new) configuration;
+//  - plan_request on the tick the FSM issues one;
+//  - mission_status at status_rate_hz, on every transition and on every refusal.
+//
+// Validation at the boundary (refused inputs are counted in MissionStatus.rejected_inputs and
+// their reason is shown on MissionStatus.reason until the FSM's own reason changes):
+//  - odometry with a non-finite field or a stamp from the future (beyond odom_timeout_s);
+//  - goals outside the received map's bounds (the FSM itself refuses non-finite goals, goals
+//    outside bounds_min_m/bounds_max_m and goals inside an obstacle of the map);
+//  - trajectories that do not convert (fewer than 4 control points, non-finite values, bad
+//    degree/knot span/modes) or whose start time is more than trajectory_start_tolerance_s away
+//    from now. A refused trajectory for the pending request is reported to the FSM as a failed
+//    planner answer, so the FSM retries and finally holds.
+//  - a planner whose planner_status liveliness is lost: a plan request still unanswered
+//    planner_lost_grace_s after it was sent is reported to the FSM as failed with "planner lost"
+//    (→ retries → HOLD, non-recoverable until a new goal). Any planner_status sample marks the
+//    planner alive again. The grace exists because Fast DDS reports a writer in the *same*
+//    participant (composed system) as not alive 0.5 s after its last DDS write, although the
+//    in-process planner is fine; across processes liveliness is asserted automatically.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <spdlog/fmt/fmt.h>
+
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/map/occupancy_map.hpp"
+#include "hyfcq/mission/mission_fsm.hpp"
+#include "hyfcq/runtime/component.hpp"
+
+namespace hyfcq::mode_manager {
+
+namespace rt = hyfcq::runtime;
+namespace msg = hyfcq_msgs::msg;
+namespace ms = hyfcq::mission;
+
+namespace {
+
+constexpr double kNsPerS = 1e9;
+/// PlannerStatus.status of a solved request.
+constexpr uint8_t kPlannerSolved = 0;
+/// MorphState.state values.
+constexpr uint8_t kMorphStateCrawl = 0;
+constexpr uint8_t kMorphStateMorphing = 1;
+constexpr uint8_t kMorphStateFly = 2;
+/// MorphCommand.target values.
+constexpr uint8_t kMorphTargetCrawl = 0;
+constexpr uint8_t kMorphTargetFly = 1;
+/// Odometry quaternions with a smaller norm are refused as garbage.
+constexpr double kMinQuaternionNorm = 0.5;
+/// Minimum time between two warnings about the same kind of refused input [s].
+constexpr double kRefusalLogPeriodS = 1.0;
+
+int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * kNsPerS)); }
+
+Eigen::Vector3d vector_param(rt::Parameters& p, const std::string& name,
+                             const Eigen::Vector3d& default_value, const std::string& description) {
+  const std::vector<double> v =
+      p.declare_doubles(name, {default_value.x(), default_value.y(), default_value.z()},
+                        {-1e4, 1e4}, "m", description);
+  if (v.size() != 3) {
+    throw rt::ParameterError("component '" + p.owner() + "': parameter '" + name +
+                             "' needs 3 values [x, y, z], got " + std::to_string(v.size()) + " (" +
+                             p.source() + ")");
+  }
+  return {v[0], v[1], v[2]};
+}
+
+int int_param(rt::Parameters& p, const std::string& name, int default_value, double max,
+              const std::string& description) {
+  return static_cast<int>(p.declare_int(name, default_value, {0.0, max}, "", description));
+}
+
+/// Reads the FSM's Config from the parameters (same names as the Config fields).
+ms::Config declare_config(rt::Parameters& p) {
+  ms::Config c;
+  const rt::Range positive{1e-6, 1e6};
+  const rt::Range non_negative{0.0, 1e6};
+  // Trajectory sampling.
+  c.lookahead_step_s = p.declare_double("lookahead_step_s", c.lookahead_step_s, positive, "s",
+                                        "time from setpoint i to i+1 for the junction test");
+  c.min_speed_for_yaw_mps = p.declare_double("min_speed_for_yaw_mps", c.min_speed_for_yaw_mps,
+                                             non_negative, "m/s",
+                                             "below this setpoint speed the yaw is held");
+  c.max_yaw_rate_radps = p.declare_double("max_yaw_rate_radps", c.max_yaw_rate_radps, positive,
+                                          "rad/s", "clamp on the setpoint yaw rate");
+  // Goal.
+  c.bounds_min_m = vector_param(p, "bounds_min_m", c.bounds_min_m, "accepted goal box, min corner");
+  c.bounds_max_m = vector_param(p, "bounds_max_m", c.bounds_max_m, "accepted goal box, max corner");
+  c.goal_tolerance_m = p.declare_double("goal_tolerance_m", c.goal_tolerance_m, positive, "m",
+                                        "x-y distance for GOAL_REACHED");
+  c.goal_height_tolerance_m = p.declare_double("goal_height_tolerance_m",
+                                               c.goal_height_tolerance_m, positive, "m",
+                                               "|dz| for GOAL_REACHED");
+  // Safety.
+  c.odom_timeout_s = p.declare_double("odom_timeout_s", c.odom_timeout_s, positive, "s",
+                                      "odometry older than this -> HOLD");
+  c.plan_timeout_s = p.declare_double("plan_timeout_s", c.plan_timeout_s, positive, "s",
+                                      "planner answer deadline per request");
+  c.max_plan_retries = int_param(p, "max_plan_retries", c.max_plan_retries, 100,
+                                 "extra plan requests after the first before HOLD");
+  c.max_tracking_error_ground_m =
+      p.declare_double("max_tracking_error_ground_m", c.max_tracking_error_ground_m, positive, "m",
+                       "x-y tracking error limit on the ground -> HOLD");
+  c.max_tracking_error_air_m =
+      p.declare_double("max_tracking_error_air_m", c.max_tracking_error_air_m, positive, "m",
+                       "3-D tracking error limit in the air -> HOLD");
+  c.trajectory_end_grace_s =
+      p.declare_double("trajectory_end_grace_s", c.trajectory_end_grace_s, non_negative, "s",
+                       "after the trajectory end without the goal -> replan");
+  c.hold_recover_delay_s = p.declare_double("hold_recover_delay_s", c.hold_recover_delay_s,
+                                            non_negative, "s",
+                                            "time in a recoverable HOLD before REPLAN");
+  c.max_hold_recoveries = int_param(p, "max_hold_recoveries", c.max_hold_recoveries, 100,
+                                    "automatic HOLD recoveries per goal");
+  // Transitions.
+  c.stop_speed_mps = p.declare_double("stop_speed_mps", c.stop_speed_mps, positive, "m/s",
+                                      "'stopped' for STOP_FOR_TAKEOFF");
+  c.stop_timeout_s = p.declare_double("stop_timeout_s", c.stop_timeout_s, positive, "s",
+                                      "STOP_FOR_TAKEOFF deadline");
+  c.morph_timeout_s = p.declare_double("morph_timeout_s", c.morph_timeout_s, positive, "s",
+                                       "servo fold/unfold deadline");
+  c.takeoff_height_m = p.declare_double("takeoff_height_m", c.takeoff_height_m, positive, "m",
+                                        "climb above the morph point");
+  c.takeoff_speed_mps = p.declare_double("takeoff_speed_mps", c.takeoff_speed_mps, positive,
+                                         "m/s", "take-off climb rate");
+  c.takeoff_tolerance_m = p.declare_double("takeoff_tolerance_m", c.takeoff_tolerance_m, positive,
+                                           "m", "take-off reached when z >= target - this");
+  c.takeoff_timeout_s = p.declare_double("takeoff_timeout_s", c.takeoff_timeout_s, positive, "s",
+                                         "TAKEOFF deadline");
+  c.hover_duration_s = p.declare_double("hover_duration_s", c.hover_duration_s, non_negative, "s",
+                                        "HOVER before REPLAN");
+  c.land_speed_mps = p.declare_double("land_speed_mps", c.land_speed_mps, positive, "m/s",
+                                      "descent rate");
+  c.land_ref_undershoot_m = p.declare_double("land_ref_undershoot_m", c.land_ref_undershoot_m,
+                                             positive, "m",
+                                             "the descent reference stops this far below z");
+  c.touchdown_ref_gap_m = p.declare_double("touchdown_ref_gap_m", c.touchdown_ref_gap_m, positive,
+                                           "m", "touchdown needs z - z_ref >= this");
+  c.touchdown_speed_mps = p.declare_double("touchdown_speed_mps", c.touchdown_speed_mps, positive,
+                                           "m/s", "touchdown needs |v_z| < this");
+  c.touchdown_hold_s = p.declare_double("touchdown_hold_s", c.touchdown_hold_s, non_negative, "s",
+                                        "touchdown conditions held this long");
+  c.land_timeout_s = p.declare_double("land_timeout_s", c.land_timeout_s, positive, "s",
+                                      "LAND deadline");
+  c.max_transition_log = static_cast<size_t>(
+      p.declare_int("max_transition_log", static_cast<int64_t>(c.max_transition_log), {1, 1e6}, "",
+                    "transitions kept in memory"));
+  const std::string problem = c.validate();
+  if (!problem.empty()) {
+    throw rt::ParameterError("component '" + p.owner() + "': inconsistent mission parameters: " +
+                             problem + " (" + p.source() + ")");
+  }
+  return c;
+}
+
+bool is_hold_state(ms::MissionState s) {
+  switch (s) {
+    case ms::MissionState::kPlanning:
+    case ms::MissionState::kReplan:
+    case ms::MissionState::kStopForTakeoff:
+    case ms::MissionState::kHover:
+    case ms::MissionState::kGoalReached:
+    case ms::MissionState::kHold:
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool same_transition(const ms::Transition& a, const ms::Transition& b) {
+  return a.stamp_ns == b.stamp_ns && a.from == b.from && a.to == b.to && a.reason == b.reason;
+}
+
+std::string format_vector(const Eigen::Vector3d& v) {
+  return fmt::format("({:.2f}, {:.2f}, {:.2f})", v.x(), v.y(), v.z());
+}
+
+}  // namespace
+
+/// The mode manager component (see the file comment).
+class ModeManager final : public rt::Component {
+ public:
+  explicit ModeManager(rt::Node& node)
+      : node_(node),
+        fsm_(declare_config(node.params())),
+        rate_hz_(node.params().declare_double("rate_hz", 50.0, {1.0, 1000.0}, "Hz",
+                                              "state machine update rate")),
+        status_rate_hz_(node.params().declare_double("status_rate_hz", 5.0, {0.1, 100.0}, "Hz",
+                                                     "mission_status publish rate")),
+        active_tracker_rate_hz_(node.params().declare_double(
+            "active_tracker_rate_hz", 2.0, {0.1, 100.0}, "Hz",
+            "active_tracker republish rate (also published on change)")),
+        trajectory_start_tolerance_ns_(seconds_to_ns(node.params().declare_double(
+            "trajectory_start_tolerance_s", 5.0, {0.01, 3600.0}, "s",
+            "trajectories starting further than this in the past/future are refused"))),
+        plan_start_delay_ns_(seconds_to_ns(node.params().declare_double(
+            "plan_start_delay_s", 0.0, {0.0, 10.0}, "s",
+            "PlanRequest.start_time_ns = request time + this"))),
+        planner_lost_grace_ns_(seconds_to_ns(node.params().declare_double(
+            "planner_lost_grace_s", 1.0, {0.0, 60.0}, "s",
+            "a request unanswered this long while planner_status liveliness is lost fails with "
+            "'planner lost'"))),
+        goal_clearance_m_(node.params().declare_double(
+            "goal_clearance_m", 0.0, {0.0, 5.0}, "m",
+            "goals with an occupied voxel within this distance (box) are refused")),
+        exit_on_goal_reached_(node.params().declare_bool(
+            "exit_on_goal_reached", false,
+            "request process shutdown (exit code 0) when the last goal is reached")),
+        mission_timeout_ns_(seconds_to_ns(node.params().declare_double(
+            "mission_timeout_s", 0.0, {0.0, 1e6}, "s",
+            "request shutdown (exit code 3) this long after start; 0 = never"))),
+        ground_pub_(node.create_publisher(rt::topics::kGroundSetpoint)),
+        aerial_pub_(node.create_publisher(rt::topics::kAerialSetpoint)),
+        active_pub_(node.create_publisher(rt::topics::kActiveTracker)),
+        morph_pub_(node.create_publisher(rt::topics::kMorphCommand)),
+        plan_pub_(node.create_publisher(rt::topics::kPlanRequest)),
+        status_pub_(node.create_publisher(rt::topics::kMissionStatus)) {
+    fsm_.set_occupancy_check([this](const Eigen::Vector3d& p) { return goal_occupied(p); });
+    start_ns_ = node.now_ns();
+
+    goal_sub_ = node.create_subscription(rt::topics::kGoal,
+                                         [this](const msg::Goal& m) { pending_goal_ = m; });
+    trajectory_sub_ = node.create_subscription(
+        rt::topics::kTrajectory, [this](const msg::Trajectory& m) { on_trajectory(m); });
+    rt::SubscriptionOptions planner_options;
+    planner_options.on_liveliness_changed = [this](bool alive) { on_planner_liveliness(alive); };
+    planner_sub_ = node.create_subscription(
+        rt::topics::kPlannerStatus, [this](const msg::PlannerStatus& m) { on_planner_status(m); },
+        std::move(planner_options));
+    rt::SubscriptionOptions odometry_options;
+    odometry_options.on_deadline_missed = [this](uint64_t) { on_odometry_deadline_missed(); };
+    odometry_sub_ = node.create_subscription(
+        rt::topics::kOdometry, [this](const msg::Odometry& m) { on_odometry(m); },
+        std::move(odometry_options));
+    morph_sub_ = node.create_subscription(
+        rt::topics::kMorphState, [this](const msg::MorphState& m) { on_morph_state(m); });
+    map_sub_ = node.create_subscription(rt::topics::kMap, [this](const msg::OccupancyMap& m) {
+      pending_map_ = std::make_shared<const msg::OccupancyMap>(m);
+    });
+
+    update_timer_ = node.create_timer(seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
+    status_timer_ =
+        node.create_timer(seconds_to_ns(1.0 / status_rate_hz_), [this] { publish_status(); });
+    active_timer_ = node.create_timer(seconds_to_ns(1.0 / active_tracker_rate_hz_),
+                                      [this] { publish_active_tracker(); });
+    node.logger().info(
+        "mode manager at {} Hz: goal tolerance {} m, odometry timeout {} s, plan timeout {} s x {} "
+        "retries, exit_on_goal_reached {}, mission timeout {} s",
+        rate_hz_, fsm_.config().goal_tolerance_m, fsm_.config().odom_timeout_s,
+        fsm_.config().plan_timeout_s, fsm_.config().max_plan_retries, exit_on_goal_reached_,
+        static_cast<double>(mission_timeout_ns_) / kNsPerS);
+  }
+
+ private:
+  /// Kinds of refused inputs (for rate-limited warnings).
+  enum RefusalKind { kRefusedOdometry = 0, kRefusedGoal, kRefusedTrajectory, kRefusedMorph, kKinds };
+
+  // ---- input callbacks (store; the timer passes them to the FSM) ----------------------------
+
+  void on_odometry(const msg::Odometry& m) {
+    odometry_deadline_warned_ = false;
+    if (!is_finite(m.position_m()) || !is_finite(m.velocity_mps()) || !is_finite(m.orientation())) {
+      refuse(kRefusedOdometry, "odometry refused: non-finite field");
+      return;
+    }
+    const Eigen::Quaterniond q = to_eigen(m.orientation());
+    if (q.norm() < kMinQuaternionNorm) {
+      refuse(kRefusedOdometry, fmt::format("odometry refused: quaternion norm {:.3f}", q.norm()));
+      return;
+    }
+    const int64_t future_ns = m.header().stamp_ns() - node_.now_ns();
+    if (future_ns > seconds_to_ns(fsm_.config().odom_timeout_s)) {
+      refuse(kRefusedOdometry, fmt::format("odometry refused: stamp {:.3f} s in the future",
+                                           static_cast<double>(future_ns) / kNsPerS));
+      return;
+    }
+    ms::Odometry o;
+    o.stamp_ns = m.header().stamp_ns();
+    o.position_m = to_eigen(m.position_m());
+    o.velocity_mps = to_eigen(m.velocity_mps());
+    o.orientation = q.normalized();
+    pending_odometry_ = o;
+  }
+
+  void on_odometry_deadline_missed() {
+    if (odometry_deadline_warned_) return;
+    odometry_deadline_warned_ = true;
+    node_.logger().warn("odometry deadline missed (no sample for {} ms)",
+                        rt::topics::kOdometry.info->qos.deadline_ns / 1'000'000);
+  }
+
+  void on_morph_state(const msg::MorphState& m) {
+    ms::MorphState s;
+    switch (m.state()) {
+      case kMorphStateCrawl:
+        s.configuration = ms::MorphConfiguration::kCrawl;
+        break;
+      case kMorphStateMorphing:
+        s.configuration = ms::MorphConfiguration::kMorphing;
+        break;
+      case kMorphStateFly:
+        s.configuration = ms::MorphConfiguration::kFly;
+        break;
+      default:
+        refuse(kRefusedMorph, fmt::format("morph state refused: unknown state {}", m.state()));
+        return;
+    }
+    if (!std::isfinite(m.progress())) {
+      refuse(kRefusedMorph, "morph state refused: non-finite progress");
+      return;
+    }
+    s.progress = m.progress();
+    pending_morph_ = s;
+  }
+
+  void on_planner_status(const msg::PlannerStatus& m) {
+    if (!planner_alive_) {
+      planner_alive_ = true;  // a sample proves it (see planner_lost_grace_s)
+      node_.logger().info("planner alive (planner_status received)");
+    }
+    if (m.request_id() == 0) return;  // heartbeat / not an answer
+    ms::PlannerReply r;
+    r.request_id = m.request_id();
+    r.success = m.status() == kPlannerSolved;
+    r.reason = m.reason().empty() && !r.success ? fmt::format("status {}", m.status()) : m.reason();
+    // A refusal of this request's trajectory (injected below) takes precedence.
+    if (!pending_reply_ || pending_reply_->success) pending_reply_ = r;
+  }
+
+  void on_planner_liveliness(bool alive) {
+    if (alive == planner_alive_) return;
+    planner_alive_ = alive;
+    if (alive) {
+      node_.logger().info("planner alive (planner_status liveliness regained)");
+    } else {
+      node_.logger().warn(
+          "planner_status liveliness lost: plan requests unanswered for {:.2f} s now fail with "
+          "'planner lost'",
+          static_cast<double>(planner_lost_grace_ns_) / kNsPerS);
+    }
+  }
+
+  void on_trajectory(const msg::Trajectory& m) {
+    const int64_t now = node_.now_ns();
+    std::string problem;
+    std::optional<HybridTrajectory> trajectory;
+    try {
+      trajectory = trajectory_from_msg(m);
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+    if (problem.empty()) {
+      const int64_t offset_ns = m.start_time_ns() - now;
+      if (std::llabs(offset_ns) > trajectory_start_tolerance_ns_) {
+        problem = fmt::format("start time {:.2f} s in the {} (limit {:.2f} s)",
+                              std::abs(static_cast<double>(offset_ns)) / kNsPerS,
+                              offset_ns < 0 ? "past" : "future",
+                              static_cast<double>(trajectory_start_tolerance_ns_) / kNsPerS);
+      }
+    }
+    if (!problem.empty()) {
+      const std::string reason =
+          fmt::format("trajectory {} for request {} refused: {}", m.trajectory_id(),
+                      m.request_id(), problem);
+      refuse(kRefusedTrajectory, reason);
+      // Tell the FSM that this request failed, so it retries (and finally holds).
+      if (m.request_id() != 0 && m.request_id() == last_status_.pending_request_id) {
+        pending_reply_ = ms::PlannerReply{m.request_id(), false, reason};
+      }
+      return;
+    }
+    pending_trajectory_ = ms::TrajectoryUpdate{m.request_id(), std::move(*trajectory)};
+  }
+
+  /// Counts a refused input; its reason shows on MissionStatus until the FSM's reason changes.
+  void refuse(RefusalKind kind, const std::string& reason) {
+    ++boundary_rejected_;
+    refusal_reason_ = reason;
+    refusal_fsm_reason_ = last_status_.reason;
+    refusal_pending_publish_ = true;
+    const int64_t now = node_.now_ns();
+    if (last_refusal_log_ns_[kind] < 0 ||
+        now - last_refusal_log_ns_[kind] >= seconds_to_ns(kRefusalLogPeriodS)) {
+      node_.logger().warn("{} (inputs refused at the boundary so far: {})", reason,
+                          boundary_rejected_);
+      last_refusal_log_ns_[kind] = now;
+    }
+  }
+
+  // ---- map -----------------------------------------------------------------------------------
+
+  /// Deserializes the latest map message if a newer one arrived. False if no usable map.
+  bool ensure_map() {
+    if (pending_map_) {
+      std::shared_ptr<const msg::OccupancyMap> m = std::move(pending_map_);
+      pending_map_.reset();
+      try {
+        auto fresh = std::make_unique<map::OccupancyMap>();
+        fresh->deserialize(
+            std::vector<uint8_t>(m->octomap_binary().begin(), m->octomap_binary().end()),
+            fmt::format("map message version {}", m->version()));
+        map_ = std::move(fresh);
+        map_bounds_.min_m = to_eigen(m->bounds_min_m());
+        map_bounds_.max_m = to_eigen(m->bounds_max_m());
+        map_version_ = m->version();
+        node_.logger().debug("map version {} ({} occupied leaves)", map_version_,
+                             map_->occupied_leaf_count());
+      } catch (const std::exception& e) {
+        node_.logger().error("map version {} unusable, keeping the previous one: {}",
+                             m->version(), e.what());
+      }
+    }
+    return map_ != nullptr;
+  }
+
+  /// OccupancyCheck of the FSM: true if the goal (or a voxel within goal_clearance_m) is occupied.
+  bool goal_occupied(const Eigen::Vector3d& p) {
+    if (!ensure_map()) return false;
+    if (goal_clearance_m_ <= 0.0) return map_->is_occupied(p);
+    const double step = map_->resolution_m();
+    const int n = static_cast<int>(std::ceil(goal_clearance_m_ / step));
+    auto offset = [&](int i) { return std::clamp(i * step, -goal_clearance_m_, goal_clearance_m_); };
+    for (int i = -n; i <= n; ++i) {
+      for (int j = -n; j <= n; ++j) {
+        for (int k = -n; k <= n; ++k) {
+          if (map_->is_occupied(p + Eigen::Vector3d(offset(i), offset(j), offset(k)))) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  /// Boundary check of a goal against the map's planning region; empty if fine.
+  std::string goal_outside_map(const Eigen::Vector3d& goal) {
+    if (!goal.allFinite() || !ensure_map() || map_bounds_.empty()) return {};
+    if (map_bounds_.contains(goal)) return {};
+    return fmt::format("goal refused: {} is outside the map bounds {} .. {}", format_vector(goal),
+                       format_vector(map_bounds_.min_m), format_vector(map_bounds_.max_m));
+  }
+
+  // ---- the update tick -----------------------------------------------------------------------
+
+  void tick() {
+    const int64_t now = node_.now_ns();
+    ms::Inputs in;
+    std::optional<uint32_t> goal_id;
+    if (pending_goal_) {
+      const Eigen::Vector3d goal = to_eigen(pending_goal_->position_m());
+      const std::string outside = goal_outside_map(goal);
+      if (!outside.empty()) {
+        refuse(kRefusedGoal, fmt::format("{} (goal id {})", outside, pending_goal_->goal_id()));
+      } else {
+        in.goal_m = goal;
+        goal_id = pending_goal_->goal_id();
+      }
+      pending_goal_.reset();
+    }
+    in.odometry = std::exchange(pending_odometry_, std::nullopt);
+    in.morph = std::exchange(pending_morph_, std::nullopt);
+    in.trajectory = std::exchange(pending_trajectory_, std::nullopt);
+    in.planner_reply = std::exchange(pending_reply_, std::nullopt);
+    const bool planning = last_status_.state == ms::MissionState::kPlanning ||
+                          last_status_.state == ms::MissionState::kReplan;
+    const uint64_t pending = last_status_.pending_request_id;
+    if (!planner_alive_ && planning && pending != 0 && pending == last_request_id_ &&
+        pending != planner_lost_reported_id_ && !in.trajectory && !in.planner_reply &&
+        now - last_request_ns_ >= planner_lost_grace_ns_) {
+      in.planner_reply = ms::PlannerReply{pending, false,
+                                          "planner lost (planner_status liveliness expired)"};
+      planner_lost_reported_id_ = pending;
+    }
+
+    const ms::Outputs out = fsm_.update(in, now);
+    last_status_ = out.status;
+
+    if (in.goal_m) {
+      if (out.status.last_goal_result == ms::GoalResult::kAccepted) {
+        goal_id_ = *goal_id;
+        node_.logger().info("goal {} accepted: {}", goal_id_, format_vector(*in.goal_m));
+      } else {
+        ++goals_refused_;
+        node_.logger().warn("goal {}: {}", *goal_id, out.status.reason);
+        refusal_pending_publish_ = true;
+      }
+    }
+
+    const bool transitioned = log_new_transitions();
+    publish_setpoints(out, now);
+    if (out.active_tracker != active_tracker_) {
+      active_tracker_ = out.active_tracker;
+      publish_active_tracker();
+    }
+    publish_morph_command(out.morph_command, now);
+    if (out.plan_request) {
+      last_request_id_ = out.plan_request->request_id;
+      last_request_ns_ = now;
+      publish_plan_request(*out.plan_request);
+    }
+    if (transitioned || refusal_pending_publish_) publish_status();
+    refusal_pending_publish_ = false;
+
+    check_exit(now);
+  }
+
+  /// Logs the FSM transitions since the previous tick; true if there was at least one.
+  bool log_new_transitions() {
+    const std::vector<ms::Transition>& log = fsm_.transitions();
+    size_t first_new = 0;
+    if (has_seen_transition_) {
+      first_new = log.size();
+      for (size_t i = log.size(); i-- > 0;) {
+        if (same_transition(log[i], last_seen_transition_)) {
+          first_new = i + 1;
+          break;
+        }
+        if (log[i].stamp_ns < last_seen_transition_.stamp_ns) {
+          first_new = i + 1;  // the seen entry fell out of the bounded log
+          break;
+        }
+      }
+    }
+    for (size_t i = first_new; i < log.size(); ++i) {
+      const ms::Transition& t = log[i];
+      ++transitions_;
+      node_.logger().info("{} -> {}: {}", ms::to_string(t.from), ms::to_string(t.to), t.reason);
+      if (t.to == ms::MissionState::kGoalReached) reached_goal_in_this_tick_ = true;
+    }
+    if (first_new < log.size()) {
+      last_seen_transition_ = log.back();
+      has_seen_transition_ = true;
+      return true;
+    }
+    return false;
+  }
+
+  void check_exit(int64_t now) {
+    if (shutdown_requested_) return;
+    if (exit_on_goal_reached_ && reached_goal_in_this_tick_ &&
+        fsm_.state() == ms::MissionState::kGoalReached) {
+      shutdown_requested_ = true;
+      node_.request_shutdown(fmt::format("goal reached (goal {}, {} transitions)", goal_id_,
+                                         transitions_),
+                             0);
+    } else if (mission_timeout_ns_ > 0 && now - start_ns_ > mission_timeout_ns_) {
+      shutdown_requested_ = true;
+      const std::string why = fmt::format(
+          "mission timeout: {:.1f} s exceeded in state {} (distance to go {:.2f} m)",
+          static_cast<double>(mission_timeout_ns_) / kNsPerS, ms::to_string(last_status_.state),
+          last_status_.distance_to_go_m);
+      node_.logger().error("{}", why);
+      node_.request_shutdown(why, 3);
+    }
+    reached_goal_in_this_tick_ = false;
+  }
+
+  // ---- outputs -------------------------------------------------------------------------------
+
+  void publish_setpoints(const ms::Outputs& out, int64_t now) {
+    const bool hold = is_hold_state(out.status.state);
+    if (out.active_tracker == ms::ActiveTracker::kGround) {
+      msg::GroundSetpoint sp;
+      sp.header().stamp_ns(now);
+      sp.header().seq(ground_seq_++);
+      sp.header().frame_id("world");
+      sp.position_m(to_msg(out.ground.position_m));
+      sp.velocity_mps(to_msg(out.ground.velocity_mps));
+      sp.yaw_rad(out.ground.yaw_rad);
+      sp.hold(hold);
+      ground_pub_.publish(std::move(sp));
+    } else if (out.active_tracker == ms::ActiveTracker::kAerial) {
+      msg::AerialSetpoint sp;
+      sp.header().stamp_ns(now);
+      sp.header().seq(aerial_seq_++);
+      sp.header().frame_id("world");
+      sp.position_m(to_msg(out.aerial.position_m));
+      sp.velocity_mps(to_msg(out.aerial.velocity_mps));
+      sp.acceleration_mps2(to_msg(out.aerial.acceleration_mps2));
+      sp.jerk_mps3(to_msg(out.aerial.jerk_mps3));
+      sp.yaw_rad(out.aerial.yaw_rad);
+      sp.yaw_rate_radps(out.aerial.yaw_rate_radps);
+      sp.hold(hold);
+      aerial_pub_.publish(std::move(sp));
+    }
+  }
+
+  void publish_active_tracker() {
+    msg::ActiveTracker m;
+    m.header().stamp_ns(node_.now_ns());
+    m.header().seq(active_seq_++);
+    m.tracker(static_cast<uint8_t>(active_tracker_));  // 0 none, 1 ground, 2 aerial
+    active_pub_.publish(std::move(m));
+  }
+
+  void publish_morph_command(ms::MorphCommand command, int64_t now) {
+    if (command == ms::MorphCommand::kNone) {
+      last_morph_command_ = command;  // the next request is a new morph
+      return;
+    }
+    if (command == last_morph_command_) return;
+    last_morph_command_ = command;
+    msg::MorphCommand m;
+    m.header().stamp_ns(now);
+    m.header().seq(morph_seq_++);
+    m.target(command == ms::MorphCommand::kFly ? kMorphTargetFly : kMorphTargetCrawl);
+    morph_pub_.publish(std::move(m));
+    node_.logger().info("morph command: {}", ms::to_string(command));
+  }
+
+  void publish_plan_request(const ms::PlanRequest& r) {
+    msg::PlanRequest m;
+    m.header().stamp_ns(r.stamp_ns);
+    m.header().seq(plan_seq_++);
+    m.header().frame_id("world");
+    m.request_id(static_cast<uint32_t>(r.request_id));
+    m.start_position_m(to_msg(r.start_position_m));
+    m.start_velocity_mps(to_msg(r.start_velocity_mps));
+    m.start_acceleration_mps2(to_msg(r.start_acceleration_mps2));
+    m.start_yaw_rad(r.start_yaw_rad);
+    m.goal_position_m(to_msg(r.goal_m));
+    m.start_time_ns(r.stamp_ns + plan_start_delay_ns_);
+    plan_pub_.publish(std::move(m));
+    node_.logger().info("plan request {}: {} -> {}{}", r.request_id,
+                        format_vector(r.start_position_m), format_vector(r.goal_m),
+                        planner_alive_ ? "" : " (planner lost)");
+  }
+
+  void publish_status() {
+    const ms::Status& s = last_status_;
+    msg::MissionStatus m;
+    m.header().stamp_ns(node_.now_ns());
+    m.header().seq(status_seq_++);
+    m.header().frame_id("world");
+    m.state(ms::to_string(s.state));
+    m.goal_id(goal_id_);
+    m.goal_m(to_msg(s.goal_m));
+    m.has_goal(s.has_goal);
+    m.distance_to_goal_m(s.distance_to_go_m);
+    m.tracking_error_m(s.tracking_error_m);
+    if (has_seen_transition_) {
+      m.last_transition(std::string(ms::to_string(s.last_transition.from)) + " -> " +
+                        ms::to_string(s.last_transition.to));
+    }
+    // A boundary refusal is shown until the FSM's own reason changes.
+    const bool show_refusal = !refusal_reason_.empty() && s.reason == refusal_fsm_reason_;
+    if (!show_refusal) {
+      m.reason(s.reason);
+    } else if (s.reason.empty()) {
+      m.reason(refusal_reason_);
+    } else {
+      m.reason(refusal_reason_ + "; " + s.reason);
+    }
+    m.active_tracker(static_cast<uint8_t>(active_tracker_));
+    m.transitions(transitions_);
+    m.rejected_inputs(s.rejected_inputs + boundary_rejected_ + goals_refused_);
+    status_pub_.publish(std::move(m));
+  }
+
+  rt::Node& node_;
+  ms::MissionFsm fsm_;
+  double rate_hz_;
+  double status_rate_hz_;
+  double active_tracker_rate_hz_;
+  int64_t trajectory_start_tolerance_ns_;
+  int64_t plan_start_delay_ns_;
+  int64_t planner_lost_grace_ns_;
+  double goal_clearance_m_;
+  bool exit_on_goal_reached_;
+  int64_t mission_timeout_ns_;
+  int64_t start_ns_{0};
+
+  // Inputs since the last tick.
+  std::optional<msg::Goal> pending_goal_;
+  std::optional<ms::Odometry> pending_odometry_;
+  std::optional<ms::MorphState> pending_morph_;
+  std::optional<ms::TrajectoryUpdate> pending_trajectory_;
+  std::optional<ms::PlannerReply> pending_reply_;
+  std::shared_ptr<const msg::OccupancyMap> pending_map_;
+  bool planner_alive_{true};  ///< until a liveliness loss is reported
+  uint64_t last_request_id_{0};           ///< last PlanRequest published
+  int64_t last_request_ns_{0};
+  uint64_t planner_lost_reported_id_{0};  ///< request already failed as "planner lost"
+  bool odometry_deadline_warned_{false};
+
+  // Map for goal checks.
+  std::unique_ptr<map::OccupancyMap> map_;
+  map::Aabb map_bounds_;
+  uint64_t map_version_{0};
+
+  // State of the outputs.
+  ms::Status last_status_;
+  ms::ActiveTracker active_tracker_{ms::ActiveTracker::kNone};
+  ms::MorphCommand last_morph_command_{ms::MorphCommand::kNone};
+  uint32_t goal_id_{0};
+  ms::Transition last_seen_transition_;
+  bool has_seen_transition_{false};
+  bool reached_goal_in_this_tick_{false};
+  bool shutdown_requested_{false};
+  uint32_t transitions_{0};
+  uint64_t goals_refused_{0};
+  uint64_t boundary_rejected_{0};
+  std::string refusal_reason_;
+  std::string refusal_fsm_reason_;
+  bool refusal_pending_publish_{false};
+  int64_t last_refusal_log_ns_[kKinds]{-1, -1, -1, -1};
+  uint32_t ground_seq_{0}, aerial_seq_{0}, active_seq_{0}, morph_seq_{0}, plan_seq_{0},
+      status_seq_{0};
+
+  rt::Publisher<msg::GroundSetpoint> ground_pub_;
+  rt::Publisher<msg::AerialSetpoint> aerial_pub_;
+  rt::Publisher<msg::ActiveTracker> active_pub_;
+  rt::Publisher<msg::MorphCommand> morph_pub_;
+  rt::Publisher<msg::PlanRequest> plan_pub_;
+  rt::Publisher<msg::MissionStatus> status_pub_;
+  rt::SubscriptionPtr<msg::Goal> goal_sub_;
+  rt::SubscriptionPtr<msg::Trajectory> trajectory_sub_;
+  rt::SubscriptionPtr<msg::PlannerStatus> planner_sub_;
+  rt::SubscriptionPtr<msg::Odometry> odometry_sub_;
+  rt::SubscriptionPtr<msg::MorphState> morph_sub_;
+  rt::SubscriptionPtr<msg::OccupancyMap> map_sub_;
+  rt::TimerHandle update_timer_;
+  rt::TimerHandle status_timer_;
+  rt::TimerHandle active_timer_;
+};
+
+}  // namespace hyfcq::mode_manager
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::mode_manager::ModeManager, "mode_manager")

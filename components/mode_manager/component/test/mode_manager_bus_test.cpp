@@ -1,0 +1,743 @@
+// Bus tests of the mode_manager component: the real plugin composed in a lockstep Container with
+// scripted test components (a fake planner answering PlanRequests, a fake vehicle whose odometry
+// follows the active setpoint perfectly, a fake morphing mechanism) and a recorder. CTest runs it
+// inside a private network namespace.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hyfcq/common/bspline.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/map/occupancy_map.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq::mode_manager {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+
+constexpr int64_t kMs = rt::kNsPerMs;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kZThresholdM = 0.2;
+
+// ---- scripted world (the lockstep executor runs on the test thread: no locks needed, except in
+// the multi-container liveliness test, which only uses the atomics below)
+
+struct VehicleScript {
+  bool publish_odometry{true};
+  bool nan_odometry{false};
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
+  double yaw_rad{0.0};
+  uint8_t tracker{0};
+  std::optional<m::GroundSetpoint> ground;
+  std::optional<m::AerialSetpoint> aerial;
+  std::optional<m::Goal> goal_to_send;
+};
+VehicleScript g_vehicle;
+
+enum class PlannerMode { kHybrid, kSilent, kTwoControlPoints, kStartInThePast };
+
+struct PlannerScript {
+  PlannerMode mode{PlannerMode::kHybrid};
+  double speed_mps{0.5};
+  std::vector<m::PlanRequest> requests;
+  uint32_t trajectories_sent{0};
+};
+PlannerScript g_planner;
+
+struct MorphScript {
+  uint8_t state{0};   // 0 crawl, 1 morphing, 2 fly
+  uint8_t target{0};  // 0 crawl, 1 fly
+  int64_t morph_started_ns{-1};
+  double morph_duration_s{0.4};
+  std::vector<m::MorphCommand> commands;
+};
+MorphScript g_morph;
+
+struct Recorded {
+  std::vector<m::MissionStatus> statuses;
+  std::vector<m::GroundSetpoint> ground;
+  std::vector<m::AerialSetpoint> aerial;
+  std::vector<uint8_t> trackers;
+};
+Recorded g_recorded;
+
+/// For the multi-container test (written by the lockstep thread, read by the test thread).
+std::atomic<bool> g_planner_lost_hold{false};
+std::atomic<bool> g_planning_seen{false};
+std::mutex g_reason_mutex;
+std::string g_last_reason;
+
+void reset_world() {
+  g_vehicle = VehicleScript{};
+  g_planner = PlannerScript{};
+  g_morph = MorphScript{};
+  g_recorded = Recorded{};
+  g_planner_lost_hold = false;
+  g_planning_seen = false;
+}
+
+// ---- test components
+
+/// Odometry at 100 Hz that follows the active tracker's setpoint exactly; sends scripted goals.
+class FakeVehicle final : public rt::Component {
+ public:
+  explicit FakeVehicle(rt::Node& node)
+      : node_(node),
+        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
+        goal_pub_(node.create_publisher(rt::topics::kGoal)),
+        ground_sub_(node.create_subscription(
+            rt::topics::kGroundSetpoint, [](const m::GroundSetpoint& s) { g_vehicle.ground = s; })),
+        aerial_sub_(node.create_subscription(
+            rt::topics::kAerialSetpoint, [](const m::AerialSetpoint& s) { g_vehicle.aerial = s; })),
+        tracker_sub_(node.create_subscription(
+            rt::topics::kActiveTracker,
+            [](const m::ActiveTracker& a) { g_vehicle.tracker = a.tracker(); })) {
+    timer_ = node.create_timer(10 * kMs, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    VehicleScript& v = g_vehicle;
+    if (v.tracker == 1 && v.ground) {
+      v.position_m = to_eigen(v.ground->position_m());
+      v.velocity_mps = v.ground->hold() ? Eigen::Vector3d::Zero() : to_eigen(v.ground->velocity_mps());
+      v.yaw_rad = v.ground->yaw_rad();
+    } else if (v.tracker == 2 && v.aerial) {
+      v.position_m = to_eigen(v.aerial->position_m());
+      v.velocity_mps = v.aerial->hold() ? Eigen::Vector3d::Zero() : to_eigen(v.aerial->velocity_mps());
+      v.yaw_rad = v.aerial->yaw_rad();
+    } else {
+      v.velocity_mps.setZero();
+    }
+    if (v.goal_to_send) {
+      m::Goal g = *v.goal_to_send;
+      g.header().stamp_ns(node_.now_ns());
+      goal_pub_.publish(g);
+      v.goal_to_send.reset();
+    }
+    if (!v.publish_odometry) return;
+    m::Odometry o;
+    o.header().stamp_ns(node_.now_ns());
+    o.header().frame_id("world");
+    o.position_m(to_msg(v.position_m));
+    if (v.nan_odometry) o.position_m().x(kNaN);
+    o.velocity_mps(to_msg(v.velocity_mps));
+    o.orientation(to_msg(Eigen::Quaterniond(Eigen::AngleAxisd(v.yaw_rad, Eigen::Vector3d::UnitZ()))));
+    odometry_pub_.publish(o);
+  }
+
+  rt::Node& node_;
+  rt::Publisher<m::Odometry> odometry_pub_;
+  rt::Publisher<m::Goal> goal_pub_;
+  rt::SubscriptionPtr<m::GroundSetpoint> ground_sub_;
+  rt::SubscriptionPtr<m::AerialSetpoint> aerial_sub_;
+  rt::SubscriptionPtr<m::ActiveTracker> tracker_sub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(FakeVehicle, "test_mm_vehicle")
+
+/// Morph state at 50 Hz; a MorphCommand starts a morph that ends after morph_duration_s.
+class FakeMorph final : public rt::Component {
+ public:
+  explicit FakeMorph(rt::Node& node)
+      : node_(node),
+        state_pub_(node.create_publisher(rt::topics::kMorphState)),
+        command_sub_(node.create_subscription(rt::topics::kMorphCommand,
+                                              [this](const m::MorphCommand& c) {
+                                                g_morph.commands.push_back(c);
+                                                g_morph.target = c.target();
+                                                g_morph.state = 1;
+                                                g_morph.morph_started_ns = node_.now_ns();
+                                              })) {
+    timer_ = node.create_timer(20 * kMs, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    MorphScript& s = g_morph;
+    const double elapsed_s = static_cast<double>(node_.now_ns() - s.morph_started_ns) / 1e9;
+    if (s.state == 1 && elapsed_s >= s.morph_duration_s) s.state = s.target == 1 ? 2 : 0;
+    m::MorphState msg;
+    msg.header().stamp_ns(node_.now_ns());
+    msg.state(s.state);
+    msg.target(s.target);
+    msg.progress(s.state == 1 ? std::min(1.0, elapsed_s / s.morph_duration_s) : 0.0);
+    state_pub_.publish(msg);
+  }
+
+  rt::Node& node_;
+  rt::Publisher<m::MorphState> state_pub_;
+  rt::SubscriptionPtr<m::MorphCommand> command_sub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(FakeMorph, "test_mm_morph")
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+/// Rest-to-rest trajectory from start to goal (UniformBspline::fit through sampled points). From
+/// the ground to a goal in the air: crawl the first 40 %, then climb (an air segment).
+HybridTrajectory plan_trajectory(const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                 int64_t start_time_ns, double speed_mps) {
+  constexpr double kDt = 0.1;
+  const double distance = (goal - start).norm();
+  const double duration_s = std::max(1.0, 1.5 * distance / speed_mps);
+  const int n = static_cast<int>(std::ceil(duration_s / kDt)) + 1;
+  const bool climb = start.z() < kZThresholdM && goal.z() >= kZThresholdM;
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < n; ++k) {
+    const double tau = static_cast<double>(k) / (n - 1);
+    Eigen::Vector3d p = start + smoothstep(tau) * (goal - start);
+    if (climb) p.z() = start.z() + smoothstep((tau - 0.4) / 0.3) * (goal.z() - start.z());
+    points.push_back(p);
+  }
+  HybridTrajectory t;
+  t.start_time_ns = start_time_ns;
+  t.z_threshold_m = kZThresholdM;
+  t.spline = UniformBspline::fit(points, kDt, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                 Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  t.classify_segments();
+  return t;
+}
+
+/// Answers every PlanRequest at once (PlannerStatus + Trajectory), as g_planner.mode says.
+class FakePlanner final : public rt::Component {
+ public:
+  explicit FakePlanner(rt::Node& node)
+      : node_(node),
+        status_pub_(node.create_publisher(rt::topics::kPlannerStatus)),
+        trajectory_pub_(node.create_publisher(rt::topics::kTrajectory)),
+        request_sub_(node.create_subscription(
+            rt::topics::kPlanRequest, [this](const m::PlanRequest& r) { answer(r); })) {}
+
+ private:
+  void answer(const m::PlanRequest& r) {
+    g_planner.requests.push_back(r);
+    if (g_planner.mode == PlannerMode::kSilent) return;
+    m::Trajectory msg;
+    if (g_planner.mode == PlannerMode::kTwoControlPoints) {
+      msg.degree(3);
+      msg.knot_span_s(0.1);
+      msg.z_threshold_m(kZThresholdM);
+      msg.control_points_m().push_back(r.start_position_m());
+      msg.control_points_m().push_back(r.goal_position_m());
+      msg.start_time_ns(r.start_time_ns());
+    } else {
+      int64_t start_ns = r.start_time_ns();
+      if (g_planner.mode == PlannerMode::kStartInThePast) start_ns -= 30'000 * kMs;
+      msg = trajectory_to_msg(plan_trajectory(to_eigen(r.start_position_m()),
+                                              to_eigen(r.goal_position_m()), start_ns,
+                                              g_planner.speed_mps));
+    }
+    msg.header().stamp_ns(node_.now_ns());
+    msg.request_id(r.request_id());
+    msg.trajectory_id(++g_planner.trajectories_sent);
+    msg.goal_position_m(r.goal_position_m());
+    m::PlannerStatus status;
+    status.header().stamp_ns(node_.now_ns());
+    status.request_id(r.request_id());
+    status.status(0);
+    status.reason("solved");
+    status_pub_.publish(status);
+    trajectory_pub_.publish(msg);
+  }
+
+  rt::Node& node_;
+  rt::Publisher<m::PlannerStatus> status_pub_;
+  rt::Publisher<m::Trajectory> trajectory_pub_;
+  rt::SubscriptionPtr<m::PlanRequest> request_sub_;
+};
+HYFCQ_REGISTER_COMPONENT(FakePlanner, "test_mm_planner")
+
+/// Records the mode manager's outputs.
+class Recorder final : public rt::Component {
+ public:
+  explicit Recorder(rt::Node& node)
+      : status_sub_(node.create_subscription(rt::topics::kMissionStatus,
+                                             [](const m::MissionStatus& s) {
+                                               g_recorded.statuses.push_back(s);
+                                             })),
+        ground_sub_(node.create_subscription(
+            rt::topics::kGroundSetpoint,
+            [](const m::GroundSetpoint& s) { g_recorded.ground.push_back(s); })),
+        aerial_sub_(node.create_subscription(
+            rt::topics::kAerialSetpoint,
+            [](const m::AerialSetpoint& s) { g_recorded.aerial.push_back(s); })),
+        tracker_sub_(node.create_subscription(
+            rt::topics::kActiveTracker,
+            [](const m::ActiveTracker& a) { g_recorded.trackers.push_back(a.tracker()); })) {}
+
+ private:
+  rt::SubscriptionPtr<m::MissionStatus> status_sub_;
+  rt::SubscriptionPtr<m::GroundSetpoint> ground_sub_;
+  rt::SubscriptionPtr<m::AerialSetpoint> aerial_sub_;
+  rt::SubscriptionPtr<m::ActiveTracker> tracker_sub_;
+};
+HYFCQ_REGISTER_COMPONENT(Recorder, "test_mm_recorder")
+
+/// Watches mission_status for the multi-container test (thread-safe flags only).
+class StatusWatcher final : public rt::Component {
+ public:
+  explicit StatusWatcher(rt::Node& node)
+      : sub_(node.create_subscription(rt::topics::kMissionStatus, [](const m::MissionStatus& s) {
+          if (s.state() == "PLANNING") g_planning_seen = true;
+          if (s.state() == "HOLD" && s.reason().find("planner lost") != std::string::npos) {
+            g_planner_lost_hold = true;
+          }
+          std::lock_guard<std::mutex> lock(g_reason_mutex);
+          g_last_reason = s.state() + ": " + s.reason();
+        })) {}
+
+ private:
+  rt::SubscriptionPtr<m::MissionStatus> sub_;
+};
+HYFCQ_REGISTER_COMPONENT(StatusWatcher, "test_mm_status_watcher")
+
+/// Publishes one OccupancyMap (a 0.4 m cube of obstacle around (2, 0, 0.2)) at start.
+class FakeMapper final : public rt::Component {
+ public:
+  explicit FakeMapper(rt::Node& node) : pub_(node.create_publisher(rt::topics::kMap)) {
+    map::OccupancyMap grid;
+    map::PointList obstacle;
+    for (double x = 1.8; x <= 2.2; x += 0.05) {
+      for (double y = -0.2; y <= 0.2; y += 0.05) {
+        for (double z = 0.0; z <= 0.4; z += 0.05) obstacle.emplace_back(x, y, z);
+      }
+    }
+    grid.insert_obstacles(obstacle);
+    const std::vector<uint8_t> bytes = grid.serialize();
+    m::OccupancyMap msg;
+    msg.version(grid.version());
+    msg.resolution_m(grid.resolution_m());
+    msg.bounds_min_m(to_msg(Eigen::Vector3d(-5.0, -5.0, -0.5)));
+    msg.bounds_max_m(to_msg(Eigen::Vector3d(5.0, 5.0, 3.0)));
+    msg.occupied_leaf_count(static_cast<uint32_t>(grid.occupied_leaf_count()));
+    msg.octomap_binary().assign(bytes.begin(), bytes.end());
+    pub_.publish(msg);
+  }
+
+ private:
+  rt::Publisher<m::OccupancyMap> pub_;
+};
+HYFCQ_REGISTER_COMPONENT(FakeMapper, "test_mm_mapper")
+
+// ---- helpers
+
+std::unique_ptr<rt::Container> make_container(const std::string& mode_manager_params = "{}",
+                                              const std::string& extra = "") {
+  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
+executor: lockstep
+)" + extra + R"(
+components:
+  - {name: vehicle, plugin: test_mm_vehicle}
+  - {name: morph, plugin: test_mm_morph}
+  - {name: planner, plugin: test_mm_planner}
+  - {name: mode_manager, plugin: mode_manager, params: )" + mode_manager_params + R"(}
+  - {name: recorder, plugin: test_mm_recorder}
+)"),
+                                                          "mode_manager_bus_test", "."));
+}
+
+std::unique_ptr<rt::Container> make_container_with_map() {
+  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
+executor: lockstep
+components:
+  - {name: mapper, plugin: test_mm_mapper}
+  - {name: vehicle, plugin: test_mm_vehicle}
+  - {name: morph, plugin: test_mm_morph}
+  - {name: planner, plugin: test_mm_planner}
+  - {name: mode_manager, plugin: mode_manager}
+  - {name: recorder, plugin: test_mm_recorder}
+)"),
+                                                          "mode_manager_bus_test", "."));
+}
+
+void run_until_s(rt::Container& c, double t_s) {
+  ASSERT_TRUE(c.lockstep()->run_until(static_cast<int64_t>(std::llround(t_s * 1e9))));
+}
+
+void send_goal(const Eigen::Vector3d& p, uint32_t id = 7) {
+  m::Goal g;
+  g.goal_id(id);
+  g.position_m(to_msg(p));
+  g_vehicle.goal_to_send = g;
+}
+
+const m::MissionStatus& last_status() {
+  static const m::MissionStatus kEmpty;
+  return g_recorded.statuses.empty() ? kEmpty : g_recorded.statuses.back();
+}
+
+/// The state names of the recorded statuses, consecutive duplicates removed.
+std::vector<std::string> state_sequence() {
+  std::vector<std::string> out;
+  for (const auto& s : g_recorded.statuses) {
+    if (out.empty() || out.back() != s.state()) out.push_back(s.state());
+  }
+  return out;
+}
+
+/// True if `expected` appears in `seq` in this order (not necessarily adjacent).
+bool contains_in_order(const std::vector<std::string>& seq, const std::vector<std::string>& expected) {
+  size_t i = 0;
+  for (const auto& s : seq) {
+    if (i < expected.size() && s == expected[i]) ++i;
+  }
+  return i == expected.size();
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : " ") + s;
+  return out;
+}
+
+bool seen_state(const std::string& state) {
+  const auto seq = state_sequence();
+  return std::find(seq.begin(), seq.end(), state) != seq.end();
+}
+
+// ---- tests
+
+TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
+  reset_world();
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  EXPECT_EQ(last_status().state(), "IDLE");
+  const Eigen::Vector3d goal(2.0, 1.0, 0.0);
+  send_goal(goal, 42);
+  run_until_s(*c, 15.0);
+
+  // One plan request with the start state, goal and a start time.
+  ASSERT_EQ(g_planner.requests.size(), 1u);
+  const m::PlanRequest& r = g_planner.requests.front();
+  EXPECT_GT(r.request_id(), 0u);
+  EXPECT_NEAR(r.start_position_m().x(), 0.0, 1e-9);
+  EXPECT_NEAR(r.start_position_m().y(), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(r.goal_position_m().x(), goal.x());
+  EXPECT_DOUBLE_EQ(r.goal_position_m().y(), goal.y());
+  EXPECT_EQ(r.start_time_ns(), r.header().stamp_ns());
+  EXPECT_GT(r.start_time_ns(), 200 * kMs);
+
+  const auto seq = state_sequence();
+  EXPECT_TRUE(contains_in_order(seq, {"IDLE", "PLANNING", "CRAWL_TRACKING", "GOAL_REACHED"}))
+      << join(seq);
+  EXPECT_FALSE(seen_state("HOLD")) << join(seq);
+  const m::MissionStatus& s = last_status();
+  EXPECT_EQ(s.state(), "GOAL_REACHED");
+  EXPECT_EQ(s.goal_id(), 42u);
+  EXPECT_TRUE(s.has_goal());
+  EXPECT_DOUBLE_EQ(s.goal_m().x(), goal.x());
+  EXPECT_LT(s.distance_to_goal_m(), 0.15);
+  EXPECT_EQ(s.last_transition(), "CRAWL_TRACKING -> GOAL_REACHED");
+  EXPECT_EQ(s.reason(), "goal within tolerance");
+  EXPECT_EQ(s.transitions(), 3u);  // IDLE->PLANNING->CRAWL_TRACKING->GOAL_REACHED
+  EXPECT_EQ(s.rejected_inputs(), 0u);
+  EXPECT_EQ(s.active_tracker(), 1);
+
+  // Ground setpoints only: moving ones while tracking, hold ones at the goal.
+  EXPECT_TRUE(g_recorded.aerial.empty());
+  ASSERT_FALSE(g_recorded.ground.empty());
+  const auto moving = std::count_if(g_recorded.ground.begin(), g_recorded.ground.end(),
+                                    [](const m::GroundSetpoint& sp) { return !sp.hold(); });
+  EXPECT_GT(moving, 100);  // the trajectory lasts several seconds at 50 Hz
+  EXPECT_TRUE(g_recorded.ground.back().hold());
+  for (const auto& sp : g_recorded.ground) {
+    EXPECT_TRUE(std::isfinite(sp.position_m().x()) && std::isfinite(sp.yaw_rad()));
+  }
+  // The tracking error stayed small (the fake vehicle follows the setpoint).
+  for (const auto& st : g_recorded.statuses) EXPECT_LT(st.tracking_error_m(), 0.1);
+  // Active tracker: on change (ground) and periodically.
+  ASSERT_FALSE(g_recorded.trackers.empty());
+  EXPECT_EQ(g_recorded.trackers.back(), 1);
+  EXPECT_GT(g_recorded.trackers.size(), 20u);  // 2 Hz for 15 s
+  EXPECT_TRUE(g_morph.commands.empty());
+}
+
+TEST(ModeManagerBus, ShippedConfigLoadsAndExitOnGoalReachedStopsTheContainer) {
+  reset_world();
+  // The shipped parameter file loads (unknown keys or bad ranges would throw).
+  if (const char* source_dir = std::getenv("HYFCQ_SOURCE_DIR")) {
+    EXPECT_NO_THROW(make_container(std::string(source_dir) + "/config/mode_manager.yaml"));
+  }
+  auto c = make_container("{exit_on_goal_reached: true}", "duration_s: 60");
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  EXPECT_EQ(c->run(), 0);
+  EXPECT_LT(c->lockstep()->now_ns(), 60'000 * kMs);  // stopped by the goal, not the duration
+  EXPECT_EQ(last_status().state(), "GOAL_REACHED");
+}
+
+TEST(ModeManagerBus, MissionTimeoutStopsTheContainerWithCode3) {
+  reset_world();
+  g_planner.mode = PlannerMode::kSilent;
+  auto c = make_container("{mission_timeout_s: 3.0}", "duration_s: 60");
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  EXPECT_EQ(c->run(), 3);
+  EXPECT_LT(c->lockstep()->now_ns(), 60'000 * kMs);
+  EXPECT_NE(last_status().state(), "GOAL_REACHED");
+}
+
+TEST(ModeManagerBus, NonFiniteGoalIsRefusedWithAReason) {
+  reset_world();
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(kNaN, 1.0, 0.0));
+  run_until_s(*c, 1.0);
+  EXPECT_TRUE(g_planner.requests.empty());
+  const m::MissionStatus& s = last_status();
+  EXPECT_EQ(s.state(), "IDLE");
+  EXPECT_FALSE(s.has_goal());
+  EXPECT_NE(s.reason().find("goal refused"), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find("non-finite"), std::string::npos) << s.reason();
+  EXPECT_EQ(s.rejected_inputs(), 1u);
+
+  // Goals outside the mission bounds are refused too; a valid goal afterwards is planned.
+  send_goal(Eigen::Vector3d(500.0, 0.0, 0.0));
+  run_until_s(*c, 1.5);
+  EXPECT_NE(last_status().reason().find("outside the mission bounds"), std::string::npos)
+      << last_status().reason();
+  EXPECT_EQ(last_status().rejected_inputs(), 2u);
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  run_until_s(*c, 2.0);
+  EXPECT_EQ(g_planner.requests.size(), 1u);
+  EXPECT_TRUE(seen_state("CRAWL_TRACKING")) << join(state_sequence());
+}
+
+TEST(ModeManagerBus, GoalsInAnObstacleOrOutsideTheMapAreRefused) {
+  reset_world();
+  auto c = make_container_with_map();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(2.0, 0.0, 0.2));  // inside the obstacle cube
+  run_until_s(*c, 0.5);
+  EXPECT_NE(last_status().reason().find("inside an obstacle"), std::string::npos)
+      << last_status().reason();
+  send_goal(Eigen::Vector3d(8.0, 0.0, 0.0));  // inside the mission bounds, outside the map
+  run_until_s(*c, 0.8);
+  EXPECT_NE(last_status().reason().find("outside the map bounds"), std::string::npos)
+      << last_status().reason();
+  EXPECT_EQ(last_status().rejected_inputs(), 2u);
+  EXPECT_TRUE(g_planner.requests.empty());
+  EXPECT_EQ(last_status().state(), "IDLE");
+  send_goal(Eigen::Vector3d(3.0, 1.0, 0.0));  // free
+  run_until_s(*c, 1.0);
+  EXPECT_EQ(g_planner.requests.size(), 1u);
+}
+
+TEST(ModeManagerBus, NonFiniteOdometryIsRefusedAndCounted) {
+  reset_world();
+  auto c = make_container();
+  run_until_s(*c, 0.5);
+  g_vehicle.nan_odometry = true;
+  run_until_s(*c, 1.0);
+  const m::MissionStatus& s = last_status();
+  EXPECT_NE(s.reason().find("odometry refused: non-finite"), std::string::npos) << s.reason();
+  EXPECT_GE(s.rejected_inputs(), 40u);  // 100 Hz for 0.5 s
+  // With only garbage odometry a goal cannot be accepted (no fresh odometry).
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  run_until_s(*c, 2.0);
+  EXPECT_TRUE(g_planner.requests.empty());
+  EXPECT_NE(last_status().reason().find("no fresh odometry"), std::string::npos)
+      << last_status().reason();
+}
+
+TEST(ModeManagerBus, StaleOdometryHoldsAndRecovers) {
+  reset_world();
+  g_planner.speed_mps = 0.2;  // a long trajectory
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+  run_until_s(*c, 3.0);
+  ASSERT_EQ(last_status().state(), "CRAWL_TRACKING") << join(state_sequence());
+
+  g_vehicle.publish_odometry = false;
+  run_until_s(*c, 4.0);
+  const m::MissionStatus& s = last_status();
+  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_EQ(s.last_transition(), "CRAWL_TRACKING -> HOLD");
+  EXPECT_NE(s.reason().find("odometry stale"), std::string::npos) << s.reason();
+  ASSERT_FALSE(g_recorded.ground.empty());
+  EXPECT_TRUE(g_recorded.ground.back().hold());
+  EXPECT_DOUBLE_EQ(g_recorded.ground.back().velocity_mps().x(), 0.0);
+
+  // Fresh odometry again: REPLAN (a second request from the held position), then the goal.
+  g_vehicle.publish_odometry = true;
+  run_until_s(*c, 40.0);
+  EXPECT_EQ(g_planner.requests.size(), 2u);
+  EXPECT_TRUE(contains_in_order(state_sequence(), {"CRAWL_TRACKING", "HOLD", "REPLAN",
+                                                   "CRAWL_TRACKING", "GOAL_REACHED"}))
+      << join(state_sequence());
+}
+
+TEST(ModeManagerBus, TrajectoryWithTwoControlPointsIsRefused) {
+  reset_world();
+  g_planner.mode = PlannerMode::kTwoControlPoints;
+  auto c = make_container("{max_plan_retries: 2}");
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  run_until_s(*c, 0.35);
+  // Refused at the boundary with the converter's reason; the FSM retries.
+  bool refusal_seen = false;
+  for (const auto& s : g_recorded.statuses) {
+    if (s.reason().find("2 control points") != std::string::npos) refusal_seen = true;
+  }
+  EXPECT_TRUE(refusal_seen);
+  run_until_s(*c, 3.0);
+  EXPECT_EQ(g_planner.requests.size(), 3u);  // first + 2 retries
+  const m::MissionStatus& s = last_status();
+  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_NE(s.reason().find("2 control points"), std::string::npos) << s.reason();
+  EXPECT_GE(s.rejected_inputs(), 3u);
+  EXPECT_FALSE(seen_state("CRAWL_TRACKING"));
+  // Holding on the ground.
+  ASSERT_FALSE(g_recorded.ground.empty());
+  EXPECT_TRUE(g_recorded.ground.back().hold());
+}
+
+TEST(ModeManagerBus, TrajectoryStartingFarInThePastIsRefused) {
+  reset_world();
+  g_planner.mode = PlannerMode::kStartInThePast;
+  auto c = make_container("{trajectory_start_tolerance_s: 5.0}");
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  run_until_s(*c, 3.0);
+  const m::MissionStatus& s = last_status();
+  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_NE(s.reason().find("in the past"), std::string::npos) << s.reason();
+  EXPECT_FALSE(seen_state("CRAWL_TRACKING"));
+}
+
+TEST(ModeManagerBus, AirSegmentMorphsTakesOffAndFliesToTheGoal) {
+  reset_world();
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  const Eigen::Vector3d goal(3.0, 0.0, 1.0);
+  send_goal(goal);
+  run_until_s(*c, 40.0);
+
+  const auto seq = state_sequence();
+  EXPECT_TRUE(contains_in_order(seq, {"PLANNING", "CRAWL_TRACKING", "STOP_FOR_TAKEOFF",
+                                      "CRAWL_TO_FLY", "TAKEOFF", "HOVER", "REPLAN",
+                                      "FLY_TRACKING", "GOAL_REACHED"}))
+      << join(seq);
+  // Exactly one morph command, to FLY.
+  ASSERT_EQ(g_morph.commands.size(), 1u);
+  EXPECT_EQ(g_morph.commands.front().target(), 1);
+  // The junction stopped tracking on the ground: the robot was below the threshold when it
+  // morphed; the second plan started in the air.
+  ASSERT_EQ(g_planner.requests.size(), 2u);
+  EXPECT_LT(g_planner.requests[0].start_position_m().z(), kZThresholdM);
+  EXPECT_GT(g_planner.requests[1].start_position_m().z(), 0.8);
+  EXPECT_FALSE(g_recorded.aerial.empty());
+  EXPECT_EQ(last_status().state(), "GOAL_REACHED");
+  EXPECT_EQ(last_status().active_tracker(), 2);
+  EXPECT_TRUE(g_recorded.aerial.back().hold());
+  // Trackers: ground, none while morphing, then aerial.
+  std::vector<std::string> trackers;
+  for (uint8_t t : g_recorded.trackers) {
+    const std::string name = std::to_string(t);
+    if (trackers.empty() || trackers.back() != name) trackers.push_back(name);
+  }
+  EXPECT_TRUE(contains_in_order(trackers, {"1", "0", "2"})) << join(trackers);
+}
+
+TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
+  reset_world();
+  g_morph.morph_duration_s = 1e9;  // never finishes
+  auto c = make_container("{morph_timeout_s: 2.0}");
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  run_until_s(*c, 20.0);
+  EXPECT_TRUE(contains_in_order(state_sequence(), {"CRAWL_TRACKING", "CRAWL_TO_FLY", "HOLD"}))
+      << join(state_sequence());
+  ASSERT_EQ(g_morph.commands.size(), 1u);
+  EXPECT_EQ(g_morph.commands.front().target(), 1);
+  EXPECT_NE(last_status().reason().find("morph to FLY"), std::string::npos)
+      << last_status().reason();
+}
+
+bool wait_for(const std::function<bool()>& condition, int timeout_ms) {
+  for (int waited = 0; waited < timeout_ms; waited += 10) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return condition();
+}
+
+/// A planner in another participant that publishes planner_status heartbeats and never answers.
+class HeartbeatPlanner final : public rt::Component {
+ public:
+  explicit HeartbeatPlanner(rt::Node& node)
+      : node_(node), pub_(node.create_publisher(rt::topics::kPlannerStatus)) {
+    timer_ = node.create_timer(100 * kMs, [this] {
+      m::PlannerStatus s;
+      s.header().stamp_ns(node_.now_ns());
+      s.reason("heartbeat");
+      pub_.publish(s);
+    });
+  }
+
+ private:
+  rt::Node& node_;
+  rt::Publisher<m::PlannerStatus> pub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(HeartbeatPlanner, "test_mm_heartbeat_planner")
+
+TEST(ModeManagerBus, LostPlannerLivelinessHoldsWithPlannerLost) {
+  reset_world();
+  g_planner.mode = PlannerMode::kSilent;
+  // The mode manager paced to wall time (liveliness is a DDS wall-clock lease), a long plan
+  // timeout so that only the liveliness loss can explain the HOLD.
+  rt::Container mission(rt::parse_system(YAML::Load(R"(
+executor: lockstep
+rate: 1
+name: mission
+components:
+  - {name: vehicle, plugin: test_mm_vehicle}
+  - {name: mode_manager, plugin: mode_manager, params: {plan_timeout_s: 600, max_plan_retries: 0}}
+  - {name: watcher, plugin: test_mm_status_watcher}
+)"),
+                                         "mode_manager_bus_test", "."));
+  auto planner = std::make_unique<rt::Container>(rt::parse_system(
+      YAML::Load("executor: isolated\nname: planner\n"
+                 "components: [{name: planner, plugin: test_mm_heartbeat_planner}]\n"),
+      "mode_manager_bus_test", "."));
+  std::thread mission_thread([&] { mission.run(); });
+  std::thread planner_thread([&] { planner->run(); });
+  // Discovery and the first liveliness assertion, then a goal (posted: the vehicle component
+  // belongs to the lockstep thread). The silent planner keeps the FSM in PLANNING.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  mission.node("vehicle")->post([] { send_goal(Eigen::Vector3d(1.0, 0.0, 0.0)); });
+  EXPECT_TRUE(wait_for([] { return g_planning_seen.load(); }, 10000));
+  EXPECT_FALSE(g_planner_lost_hold.load());
+  // The planner process goes away: its liveliness lease (0.5 s) expires.
+  planner->stop();
+  planner_thread.join();
+  planner.reset();
+  EXPECT_TRUE(wait_for([] { return g_planner_lost_hold.load(); }, 10000)) << [] {
+    std::lock_guard<std::mutex> lock(g_reason_mutex);
+    return g_last_reason;
+  }();
+  mission.stop();
+  mission_thread.join();
+}
+
+}  // namespace
+}  // namespace hyfcq::mode_manager

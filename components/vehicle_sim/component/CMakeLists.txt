@@ -1,0 +1,5 @@
+# vehicle_sim component: DDS glue around hyfcq_vehicle_model. It speaks PX4's uXRCE-DDS topics
+# (fmu/in/..., fmu/out/...) so the actuator bridge runs unchanged against it. The NED/FRD
+# conversions come from the bridge's frames library (the project's one tested place).
+hyfcq_add_component(NAME vehicle_sim SOURCES vehicle_sim_component.cpp
+  LIBS hyfcq_vehicle_model hyfcq_bridge_logic hyfcq_msg_conversions)

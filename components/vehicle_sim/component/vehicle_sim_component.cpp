@@ -1,0 +1,451 @@
+// vehicle_sim: stands in for PX4 + the HyFCQ + its depth camera on the bus.
+//
+// DDS glue only: the physics, the PX4 emulation and the sensors live in hyfcq_vehicle_model
+// (VehicleSim facade). This component
+//  - steps the simulator from a timer at the dynamics rate (simulated time in lockstep);
+//  - speaks PX4 v1.14's uXRCE-DDS interface, as PX4 would: it publishes fmu/out/vehicle_odometry
+//    (NED/FRD, 100 Hz), fmu/out/vehicle_status (5 Hz and on change), fmu/out/sensor_combined
+//    (FRD, 200 Hz) and subscribes fmu/in/offboard_control_mode, fmu/in/vehicle_rates_setpoint and
+//    fmu/in/vehicle_command. PX4 timestamps are microseconds of the node clock (what PX4 sends
+//    with UXRCE_DDS_SYNCT=1: time-synchronised to the agent's clock);
+//  - takes the servo command of the actuator bridge's `sim` servo backend;
+//  - publishes the ground truth (sim_status, 20 Hz) and, when enabled, depth point clouds.
+// Collisions with scenario obstacles are logged as warnings and counted on sim_status.
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/scenario.hpp"
+#include "hyfcq/runtime/component.hpp"
+#include "hyfcq/sim/vehicle_sim.hpp"
+
+namespace hyfcq::sim {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+namespace px4m = px4_msgs::msg;
+
+constexpr double kPi = 3.14159265358979323846;
+/// PX4 VehicleStatus constants (v1.14 vehicle_status.msg / MAVLink).
+constexpr uint8_t kVehicleTypeRotaryWing = 1;
+constexpr uint8_t kMavTypeQuadrotor = 2;
+constexpr uint8_t kPoseFrameNed = 1;
+constexpr uint8_t kVelocityFrameNed = 1;
+
+/// ns on the node clock -> PX4 microseconds (never negative).
+uint64_t to_px4_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
+
+std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+int64_t period_ns_of(double rate_hz) { return static_cast<int64_t>(std::llround(1e9 / rate_hz)); }
+
+/// Simulator configuration from the component parameters (defaults = VehicleSimConfig's).
+VehicleSimConfig declare_config(rt::Parameters& p) {
+  VehicleSimConfig c;
+  const VehicleSimConfig d;
+  c.seed = static_cast<uint64_t>(
+      p.declare_int("seed", static_cast<int64_t>(d.seed), {0, 9.0e15}, "",
+                    "seeds every noise source (same seed => same run)"));
+  c.dynamics_rate_hz = p.declare_double("dynamics_rate_hz", d.dynamics_rate_hz, {500, 100000},
+                                        "Hz", "fixed RK4 step rate; also the component's timer");
+  // Flight model.
+  auto& f = c.flight;
+  f.mass_kg = p.declare_double("mass_kg", d.flight.mass_kg, {0.1, 50}, "kg", "vehicle mass");
+  f.hover_throttle = p.declare_double("hover_throttle", d.flight.hover_throttle, {0.05, 0.95}, "",
+                                      "normalized throttle that hovers the vehicle");
+  f.thrust_curve_k3 = p.declare_double("thrust_curve_k3", d.flight.thrust_curve_k3, {0, 1}, "",
+                                       "thrust curve factor (like PX4 THR_MDL_FAC)");
+  f.rate_time_constant_s = p.declare_double("rate_time_constant_s", d.flight.rate_time_constant_s,
+                                            {0.001, 1}, "s", "PX4 rate loop first-order lag");
+  f.motor_time_constant_s =
+      p.declare_double("motor_time_constant_s", d.flight.motor_time_constant_s, {0.001, 1}, "s",
+                       "motor (collective thrust) first-order lag");
+  f.max_body_rate_radps = p.declare_double("max_body_rate_radps", d.flight.max_body_rate_radps,
+                                           {0.1, 50}, "rad/s", "rate setpoint clamp per axis");
+  const auto drag = p.declare_doubles(
+      "linear_drag_per_s",
+      {d.flight.linear_drag_per_s.x(), d.flight.linear_drag_per_s.y(),
+       d.flight.linear_drag_per_s.z()},
+      {0, 10}, "1/s", "linear drag per unit mass, body FLU x, y, z");
+  if (drag.size() != 3) {
+    throw rt::ParameterError(p.owner() + ": linear_drag_per_s needs 3 values (x, y, z)");
+  }
+  f.linear_drag_per_s = Eigen::Vector3d(drag[0], drag[1], drag[2]);
+  // Crawler model.
+  auto& k = c.crawl;
+  k.speed_gain_mps = p.declare_double("crawl_speed_gain_mps", d.crawl.speed_gain_mps, {0, 50},
+                                      "m/s", "V = gain * F + offset (paper: 6.838)");
+  k.speed_offset_mps = p.declare_double("crawl_speed_offset_mps", d.crawl.speed_offset_mps,
+                                        {-1, 1}, "m/s", "V = gain * F + offset (paper: 0.0016)");
+  k.linear_throttle_limit =
+      p.declare_double("crawl_linear_throttle_limit", d.crawl.linear_throttle_limit, {0.01, 1},
+                       "", "throttle above which the speed saturates (paper: 0.28)");
+  k.max_speed_mps = p.declare_double("crawl_max_speed_mps", d.crawl.max_speed_mps, {0.1, 20},
+                                     "m/s", "saturation speed");
+  k.speed_time_constant_s = p.declare_double(
+      "crawl_speed_time_constant_s", d.crawl.speed_time_constant_s, {0.001, 5}, "s",
+      "forward speed first-order lag");
+  k.yaw_rate_time_constant_s = p.declare_double(
+      "crawl_yaw_rate_time_constant_s", d.crawl.yaw_rate_time_constant_s, {0.001, 5}, "s",
+      "yaw rate first-order lag");
+  k.max_yaw_rate_radps = p.declare_double("crawl_max_yaw_rate_radps", d.crawl.max_yaw_rate_radps,
+                                          {0.01, 20}, "rad/s", "crawl yaw-rate limit");
+  k.min_turn_radius_m = p.declare_double("crawl_min_turn_radius_m", d.crawl.min_turn_radius_m,
+                                         {0, 10}, "m", "|yaw rate| <= |speed| / radius");
+  k.slip_speed_factor = p.declare_double("crawl_slip_speed_factor", d.crawl.slip_speed_factor,
+                                         {0, 1}, "", "wheel slip as a speed factor (1 = none)");
+  k.lateral_drift_mps_per_throttle = p.declare_double(
+      "crawl_lateral_drift_mps_per_throttle", d.crawl.lateral_drift_mps_per_throttle, {-5, 5},
+      "m/s", "lateral drift along body +y per unit throttle");
+  // Morphing.
+  c.morph.travel_time_s = p.declare_double("morph_travel_time_s", d.morph.travel_time_s,
+                                           {0.01, 30}, "s", "servo full travel time");
+  c.morph.initial = p.declare_string("initial_morph", "crawl", "arm configuration at start",
+                                     {"crawl", "fly"}) == "fly"
+                        ? MorphConfiguration::kFly
+                        : MorphConfiguration::kCrawl;
+  // PX4 emulation.
+  c.px4.offboard_warmup_s = p.declare_double("offboard_warmup_s", d.px4.offboard_warmup_s,
+                                             {0, 10}, "s", "stream time before OFFBOARD accepted");
+  c.px4.offboard_loss_timeout_s =
+      p.declare_double("offboard_loss_timeout_s", d.px4.offboard_loss_timeout_s, {0.1, 10}, "s",
+                       "COM_OF_LOSS_T: offboard loss -> failsafe hold");
+  // Odometry.
+  auto& o = c.odometry;
+  o.rate_hz = p.declare_double("odometry_rate_hz", d.odometry.rate_hz, {1, 1000}, "Hz",
+                               "vehicle_odometry rate (PX4 limit 100 Hz)");
+  o.latency_s = p.declare_double("odometry_latency_s", d.odometry.latency_s, {0, 1}, "s",
+                                 "odometry latency");
+  o.sigma_position_m = p.declare_double("odometry_sigma_position_m", d.odometry.sigma_position_m,
+                                        {0, 10}, "m", "position noise sigma");
+  o.sigma_velocity_mps = p.declare_double("odometry_sigma_velocity_mps",
+                                          d.odometry.sigma_velocity_mps, {0, 10}, "m/s",
+                                          "velocity noise sigma");
+  o.sigma_yaw_rad = p.declare_double("odometry_sigma_yaw_rad", d.odometry.sigma_yaw_rad, {0, 1},
+                                     "rad", "yaw noise sigma");
+  o.sigma_tilt_rad = p.declare_double("odometry_sigma_tilt_rad", d.odometry.sigma_tilt_rad,
+                                      {0, 1}, "rad", "roll / pitch noise sigma");
+  o.sigma_rate_radps = p.declare_double("odometry_sigma_rate_radps", d.odometry.sigma_rate_radps,
+                                        {0, 10}, "rad/s", "body rate noise sigma");
+  // IMU.
+  c.imu.rate_hz = p.declare_double("imu_rate_hz", d.imu.rate_hz, {1, 2000}, "Hz",
+                                   "sensor_combined rate");
+  c.imu.sigma_accel_mps2 = p.declare_double("imu_sigma_accel_mps2", d.imu.sigma_accel_mps2,
+                                            {0, 10}, "m/s^2", "accelerometer noise sigma");
+  c.imu.sigma_gyro_radps = p.declare_double("imu_sigma_gyro_radps", d.imu.sigma_gyro_radps,
+                                            {0, 10}, "rad/s", "gyro noise sigma");
+  // Depth camera.
+  auto& cam = c.camera;
+  cam.enabled = p.declare_bool("camera_enabled", false,
+                               "simulate the D435i depth camera and publish depth_points");
+  cam.rate_hz = p.declare_double("camera_rate_hz", d.camera.rate_hz, {0.1, 120}, "Hz",
+                                 "depth frame rate");
+  cam.width_px = static_cast<int>(p.declare_int("camera_width_px", d.camera.width_px, {2, 1920},
+                                                "px", "depth image width"));
+  cam.height_px = static_cast<int>(p.declare_int("camera_height_px", d.camera.height_px,
+                                                 {2, 1080}, "px", "depth image height"));
+  cam.min_depth_m = p.declare_double("camera_min_depth_m", d.camera.min_depth_m, {0, 100}, "m",
+                                     "nearest valid return");
+  cam.max_depth_m = p.declare_double("camera_max_depth_m", d.camera.max_depth_m, {0.1, 100}, "m",
+                                     "farthest valid return");
+  cam.noise_coeff_per_m = p.declare_double("camera_noise_coeff_per_m", d.camera.noise_coeff_per_m,
+                                           {0, 1}, "1/m", "depth sigma = coeff * z^2");
+  cam.mount_pitch_rad = p.declare_double("camera_mount_pitch_rad", d.camera.mount_pitch_rad,
+                                         {-kPi / 2, kPi / 2}, "rad",
+                                         "camera pitch on the body (positive = down)");
+  // Collisions.
+  c.collision.radius_m = p.declare_double("collision_radius_m", d.collision.radius_m, {0, 2}, "m",
+                                          "collision sphere radius");
+  return c;
+}
+
+}  // namespace
+
+/// The vehicle simulator component (see the file comment).
+class VehicleSimComponent final : public rt::Component {
+ public:
+  explicit VehicleSimComponent(rt::Node& node)
+      : node_(node),
+        scenario_file_(node.params().declare_string(
+            "scenario_file", "config/scenarios/open_floor.yaml",
+            "scenario YAML (obstacles, start pose); relative to the working directory")),
+        config_(declare_config(node.params())),
+        status_period_ns_(period_ns_of(node.params().declare_double(
+            "vehicle_status_rate_hz", 5.0, {0.5, 100}, "Hz",
+            "fmu/out/vehicle_status rate (also published on every change)"))),
+        sim_status_period_ns_(period_ns_of(node.params().declare_double(
+            "sim_status_rate_hz", 20.0, {0.5, 1000}, "Hz", "sim_status (ground truth) rate"))),
+        servo_crawl_angle_rad_(node.params().declare_double(
+            "servo_crawl_angle_rad", 0.0, {-2 * kPi, 2 * kPi}, "rad",
+            "servo angle of the CRAWL configuration (as in actuator_bridge)")),
+        servo_fly_angle_rad_(node.params().declare_double(
+            "servo_fly_angle_rad", kPi / 2, {-2 * kPi, 2 * kPi}, "rad",
+            "servo angle of the FLY configuration (as in actuator_bridge)")),
+        sim_(std::make_unique<VehicleSim>(config_, load_scenario(scenario_file_), node.now_ns())),
+        odometry_pub_(node.create_publisher(rt::topics::kPx4Odometry)),
+        status_pub_(node.create_publisher(rt::topics::kPx4Status)),
+        imu_pub_(node.create_publisher(rt::topics::kPx4SensorCombined)),
+        sim_status_pub_(node.create_publisher(rt::topics::kSimStatus)) {
+    if (config_.camera.enabled) depth_pub_ = node.create_publisher(rt::topics::kDepthPoints);
+    if (std::abs(servo_fly_angle_rad_ - servo_crawl_angle_rad_) < 1e-6) {
+      throw rt::ParameterError(node.name() +
+                               ": servo_crawl_angle_rad and servo_fly_angle_rad must differ");
+    }
+    ocm_sub_ = node.create_subscription(
+        rt::topics::kPx4OffboardControlMode,
+        [this](const px4m::OffboardControlMode& msg) { on_offboard_control_mode(msg); });
+    rates_sub_ = node.create_subscription(
+        rt::topics::kPx4RatesSetpoint,
+        [this](const px4m::VehicleRatesSetpoint& msg) { on_rates_setpoint(msg); });
+    command_sub_ = node.create_subscription(
+        rt::topics::kPx4VehicleCommand,
+        [this](const px4m::VehicleCommand& msg) { on_vehicle_command(msg); });
+    servo_sub_ = node.create_subscription(
+        rt::topics::kServoCommand, [this](const m::ServoCommand& msg) { on_servo_command(msg); });
+    next_status_ns_ = node.now_ns() + status_period_ns_;
+    // sim_status on a fixed grid (t0 + k period), so its stamps line up with the odometry's.
+    next_sim_status_ns_ = node.now_ns() + sim_status_period_ns_;
+    timer_ = node.create_timer(sim_->step_ns(), [this] { tick(); });
+    node.logger().info("scenario '{}' ({}), {} boxes, {} cylinders; dynamics {} Hz, seed {}{}",
+                       sim_->scenario().name, scenario_file_, sim_->scenario().boxes.size(),
+                       sim_->scenario().cylinders.size(), config_.dynamics_rate_hz, config_.seed,
+                       config_.camera.enabled ? ", depth camera on" : "");
+  }
+
+ private:
+  /// Brings the simulator up to the node clock (inputs then take effect at "now").
+  void advance() { sim_->step_to(node_.now_ns()); }
+
+  // ------------------------------------------------------------------------- inputs
+
+  void on_offboard_control_mode(const px4m::OffboardControlMode& msg) {
+    advance();
+    OffboardControlModeIn in;
+    in.position = msg.position();
+    in.velocity = msg.velocity();
+    in.acceleration = msg.acceleration();
+    in.attitude = msg.attitude();
+    in.body_rate = msg.body_rate();
+    in.actuator = msg.actuator();
+    sim_->on_offboard_control_mode(in);
+  }
+
+  void on_rates_setpoint(const px4m::VehicleRatesSetpoint& msg) {
+    advance();
+    RatesSetpointIn in;
+    in.roll_radps = msg.roll();
+    in.pitch_radps = msg.pitch();
+    in.yaw_radps = msg.yaw();
+    for (int i = 0; i < 3; ++i) in.thrust_body[i] = msg.thrust_body()[i];
+    sim_->on_rates_setpoint(in);  // the emulator drops (and counts) non-finite setpoints
+  }
+
+  void on_vehicle_command(const px4m::VehicleCommand& msg) {
+    // PX4 ignores commands addressed to another system (0 = broadcast).
+    if (msg.target_system() != 0 && msg.target_system() != kSystemId) {
+      node_.logger().debug("vehicle_command {} for system {} ignored", msg.command(),
+                           msg.target_system());
+      return;
+    }
+    advance();
+    VehicleCommandIn in;
+    in.command = msg.command();
+    in.param1 = msg.param1();
+    in.param2 = msg.param2();
+    in.param3 = msg.param3();
+    const VehicleCommandAck ack = sim_->on_vehicle_command(in);
+    node_.logger().info("vehicle_command {} ({}, {}, {}) -> result {}", in.command, in.param1,
+                        in.param2, in.param3, static_cast<int>(ack.result));
+    publish_vehicle_status();  // PX4 publishes vehicle_status on every change
+  }
+
+  void on_servo_command(const m::ServoCommand& msg) {
+    if (!std::isfinite(msg.angle_rad())) {
+      node_.logger().warn("servo_command with non-finite angle rejected");
+      return;
+    }
+    advance();
+    const bool to_fly = std::abs(msg.angle_rad() - servo_fly_angle_rad_) <
+                        std::abs(msg.angle_rad() - servo_crawl_angle_rad_);
+    const MorphConfiguration target = to_fly ? MorphConfiguration::kFly : MorphConfiguration::kCrawl;
+    if (!sim_->on_servo_command(target)) {
+      node_.logger().warn("servo_command to {} refused: airborne", to_fly ? "fly" : "crawl");
+      return;
+    }
+    node_.logger().info("servo -> {} ({:.3f} rad)", to_fly ? "fly" : "crawl", msg.angle_rad());
+  }
+
+  // ------------------------------------------------------------------------- outputs
+
+  void tick() {
+    advance();
+    const int64_t now = node_.now_ns();
+    for (const OdometrySample& s : sim_->take_odometry()) publish_odometry(s);
+    for (const ImuSample& s : sim_->take_imu()) publish_imu(s);
+    for (const CollisionEvent& e : sim_->take_collisions()) {
+      ++collisions_;
+      last_collision_ = e;
+      node_.logger().warn("COLLISION #{} at t={:.3f} s, position ({:.3f}, {:.3f}, {:.3f}) m",
+                          collisions_, e.timestamp_ns * 1e-9, e.position_m.x(), e.position_m.y(),
+                          e.position_m.z());
+    }
+    for (const TouchdownEvent& e : sim_->take_touchdowns()) {
+      node_.logger().info("touchdown at ({:.2f}, {:.2f}) m, vertical speed {:.2f} m/s",
+                          e.position_m.x(), e.position_m.y(), e.vertical_speed_mps);
+    }
+    (void)sim_->take_command_acks();  // answered in on_vehicle_command (no ack topic)
+    if (depth_pub_) {
+      for (DepthFrame& f : sim_->take_depth_frames()) publish_depth(f);
+    }
+    const Px4Status px4 = sim_->status().px4;
+    const bool changed = px4.arming_state != last_px4_.arming_state ||
+                         px4.nav_state != last_px4_.nav_state ||
+                         px4.failsafe != last_px4_.failsafe || px4.landed != last_px4_.landed;
+    if (px4.nav_state != last_px4_.nav_state || px4.arming_state != last_px4_.arming_state) {
+      node_.logger().info("PX4: {} nav_state {} -> {}{}",
+                          px4.arming_state == ArmingState::kArmed ? "armed" : "disarmed",
+                          static_cast<int>(last_px4_.nav_state), static_cast<int>(px4.nav_state),
+                          px4.failsafe ? " (failsafe)" : "");
+    }
+    if (changed || now >= next_status_ns_) publish_vehicle_status();
+    if (now >= next_sim_status_ns_) {
+      publish_sim_status();
+      next_sim_status_ns_ += sim_status_period_ns_;
+      if (next_sim_status_ns_ <= now) next_sim_status_ns_ = now + sim_status_period_ns_;
+    }
+  }
+
+  void publish_odometry(const OdometrySample& s) {
+    px4m::VehicleOdometry msg;
+    msg.timestamp(to_px4_us(s.timestamp_ns));
+    msg.timestamp_sample(to_px4_us(s.timestamp_sample_ns));
+    msg.pose_frame(kPoseFrameNed);
+    msg.position(to_f3(bridge::enu_to_ned(s.position_m)));
+    msg.q(bridge::quaternion_to_px4(bridge::enu_flu_to_ned_frd(s.attitude)));
+    msg.velocity_frame(kVelocityFrameNed);
+    msg.velocity(to_f3(bridge::enu_to_ned(s.velocity_mps)));
+    msg.angular_velocity(to_f3(bridge::flu_to_frd(s.body_rates_radps)));
+    msg.position_variance(to_f3(bridge::enu_variance_to_ned(s.position_variance_m2)));
+    msg.orientation_variance(to_f3(s.orientation_variance_rad2));  // roll, pitch, yaw
+    msg.velocity_variance(to_f3(bridge::enu_variance_to_ned(s.velocity_variance_m2ps2)));
+    msg.reset_counter(0);
+    msg.quality(0);
+    odometry_pub_.publish(std::move(msg));
+  }
+
+  void publish_imu(const ImuSample& s) {
+    px4m::SensorCombined msg;
+    msg.timestamp(to_px4_us(s.timestamp_ns));
+    msg.gyro_rad(to_f3(bridge::flu_to_frd(s.angular_velocity_radps)));
+    const auto dt_us = static_cast<uint32_t>(1e6 / config_.imu.rate_hz);
+    msg.gyro_integral_dt(dt_us);
+    msg.accelerometer_timestamp_relative(0);
+    msg.accelerometer_m_s2(to_f3(bridge::flu_to_frd(s.specific_force_mps2)));
+    msg.accelerometer_integral_dt(dt_us);
+    imu_pub_.publish(std::move(msg));
+  }
+
+  void publish_vehicle_status() {
+    const int64_t now = node_.now_ns();
+    const Px4Status px4 = sim_->status().px4;
+    px4m::VehicleStatus msg;
+    msg.timestamp(to_px4_us(now));
+    msg.armed_time(to_px4_us(px4.armed_time_ns));
+    msg.takeoff_time(to_px4_us(px4.takeoff_time_ns));
+    msg.arming_state(static_cast<uint8_t>(px4.arming_state));
+    msg.nav_state_timestamp(to_px4_us(px4.nav_state_timestamp_ns));
+    msg.nav_state_user_intention(static_cast<uint8_t>(px4.nav_state));
+    msg.nav_state(static_cast<uint8_t>(px4.nav_state));
+    msg.vehicle_type(kVehicleTypeRotaryWing);
+    msg.failsafe(px4.failsafe);
+    msg.system_type(kMavTypeQuadrotor);
+    msg.system_id(kSystemId);
+    msg.component_id(1);
+    msg.power_input_valid(true);
+    msg.safety_off(true);
+    msg.pre_flight_checks_pass(true);
+    status_pub_.publish(std::move(msg));
+    last_px4_ = px4;
+    next_status_ns_ = now + status_period_ns_;
+  }
+
+  void publish_sim_status() {
+    const TruthState& truth = sim_->truth();
+    const SimStatus status = sim_->status();
+    m::SimStatus msg;
+    msg.header().stamp_ns(truth.timestamp_ns);
+    msg.header().seq(sim_status_seq_++);
+    msg.header().frame_id("world");
+    msg.true_position_m(to_msg(truth.position_m));
+    msg.true_orientation(to_msg(truth.attitude));
+    msg.true_velocity_mps(to_msg(truth.velocity_mps));
+    msg.morph_state(static_cast<uint8_t>(status.morph.phase));  // 0 crawl, 1 morphing, 2 fly
+    msg.on_ground(truth.landed);
+    msg.armed(status.px4.arming_state == ArmingState::kArmed);
+    msg.offboard(status.px4.nav_state == NavState::kOffboard);
+    msg.collision_count(status.collision_count);
+    if (last_collision_) {
+      msg.last_collision_m(to_msg(last_collision_->position_m));
+      msg.last_collision_ns(last_collision_->timestamp_ns);
+    }
+    sim_status_pub_.publish(std::move(msg));
+  }
+
+  void publish_depth(DepthFrame& f) {
+    m::PointCloud msg;
+    msg.header().stamp_ns(f.timestamp_ns);
+    msg.header().seq(depth_seq_++);
+    msg.header().frame_id("world");
+    msg.sensor_pose_valid(true);
+    msg.sensor_position_m(to_msg(f.sensor_position_m));
+    msg.sensor_orientation(to_msg(f.sensor_attitude));
+    msg.point_count(static_cast<uint32_t>(f.points_world_m.size()));
+    std::vector<float>& xyz = msg.points_xyz_m();
+    xyz.reserve(3 * f.points_world_m.size());
+    for (const Eigen::Vector3f& p : f.points_world_m) {
+      xyz.push_back(p.x());
+      xyz.push_back(p.y());
+      xyz.push_back(p.z());
+    }
+    depth_pub_.publish(std::move(msg));
+  }
+
+  static constexpr uint8_t kSystemId = 1;  ///< MAV_SYS_ID of the emulated PX4
+
+  rt::Node& node_;
+  std::string scenario_file_;
+  VehicleSimConfig config_;
+  int64_t status_period_ns_;
+  int64_t sim_status_period_ns_;
+  double servo_crawl_angle_rad_;
+  double servo_fly_angle_rad_;
+  std::unique_ptr<VehicleSim> sim_;
+
+  rt::Publisher<px4m::VehicleOdometry> odometry_pub_;
+  rt::Publisher<px4m::VehicleStatus> status_pub_;
+  rt::Publisher<px4m::SensorCombined> imu_pub_;
+  rt::Publisher<m::SimStatus> sim_status_pub_;
+  rt::Publisher<m::PointCloud> depth_pub_;
+  rt::SubscriptionPtr<px4m::OffboardControlMode> ocm_sub_;
+  rt::SubscriptionPtr<px4m::VehicleRatesSetpoint> rates_sub_;
+  rt::SubscriptionPtr<px4m::VehicleCommand> command_sub_;
+  rt::SubscriptionPtr<m::ServoCommand> servo_sub_;
+  rt::TimerHandle timer_;
+
+  Px4Status last_px4_{};
+  int64_t next_status_ns_{0};
+  int64_t next_sim_status_ns_{0};
+  uint32_t sim_status_seq_{0};
+  uint32_t depth_seq_{0};
+  uint64_t collisions_{0};
+  std::optional<CollisionEvent> last_collision_;
+};
+
+}  // namespace hyfcq::sim
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::sim::VehicleSimComponent, "vehicle_sim")
