@@ -31,7 +31,12 @@ endif()
 if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
   hyfcq_add_gtest(NAME launch_mission_test NETNS TIMEOUT 300 SOURCES mission/launch_mission_test.cpp)
   target_include_directories(launch_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Nine real-time processes: do not share the two cores with other tests.
+  set_tests_properties(launch_mission_test PROPERTIES RUN_SERIAL TRUE)
   add_dependencies(launch_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge hyfcq-mapper
     hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
     hyfcq-goal_sequencer hyfcq-mission_monitor)
+endif()
+if(TARGET hyfcq_component_reference_player AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
+  add_subdirectory(experiments)
 endif()

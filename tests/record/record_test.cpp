@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "support/child_process.hpp"
 #include "embedded_idl.hpp"
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/mcap/reader.hpp"
@@ -50,10 +51,7 @@ constexpr const char* kPingTopic = "rt/hyfcq/ping";
 constexpr const char* kPingType = "hyfcq_msgs::msg::dds_::Ping_";
 constexpr const char* kLateTopic = "rt/test/late";
 
-std::string bin(const std::string& name) {
-  const char* dir = std::getenv("HYFCQ_BINARY_DIR");
-  return (fs::path(dir ? dir : ".") / "bin" / name).string();
-}
+using hyfcq::testing::bin;
 
 /// A fresh directory for this test process.
 const fs::path& work_dir() {
@@ -72,68 +70,7 @@ std::string write_file(const std::string& name, const std::string& text) {
 }
 
 /// A child process with stdout+stderr captured.
-struct Child {
-  pid_t pid{-1};
-  int fd{-1};
-  std::string output;
-  explicit Child(const std::vector<std::string>& args) {
-    // Everything the child needs is prepared before fork(): this process runs DDS threads,
-    // so the child may only make async-signal-safe calls until execv.
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    int fds[2];
-    EXPECT_EQ(pipe(fds), 0);
-    pid = fork();
-    if (pid == 0) {
-      dup2(fds[1], 1);
-      dup2(fds[1], 2);
-      close(fds[0]);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    close(fds[1]);
-    fd = fds[0];
-    fcntl(fd, F_SETFL, O_NONBLOCK);
-  }
-  ~Child() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
-    close(fd);
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-  void pump(int ms) {
-    pollfd p{fd, POLLIN, 0};
-    poll(&p, 1, ms);
-    char buf[4096];
-    ssize_t n;
-    while ((n = read(fd, buf, sizeof(buf))) > 0) output.append(buf, static_cast<size_t>(n));
-  }
-  /// Exit code, 128 + signal, or -1 on timeout.
-  int wait_exit(int timeout_ms) {
-    for (int t = 0; t < timeout_ms; t += 10) {
-      pump(10);
-      int status = 0;
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        pump(0);
-        pid = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-    }
-    return -1;
-  }
-  bool wait_output(const std::string& text, int timeout_ms) {
-    for (int t = 0; t < timeout_ms; t += 10) {
-      pump(10);
-      if (output.find(text) != std::string::npos) return true;
-    }
-    return false;
-  }
-  void signal(int sig) const { kill(pid, sig); }
-};
+using hyfcq::testing::Child;
 
 /// Runs a command to completion.
 std::pair<int, std::string> run(const std::vector<std::string>& args, int timeout_ms = 60000) {

@@ -26,6 +26,11 @@ struct Child {
   std::string output;
 
   explicit Child(const std::vector<std::string>& args) {
+    // Everything the child needs is prepared before fork(): the test process runs DDS
+    // threads, so the child may only make async-signal-safe calls until execv.
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
     int fds[2];
     if (pipe(fds) != 0) return;
     pid = fork();
@@ -33,9 +38,6 @@ struct Child {
       dup2(fds[1], 1);
       dup2(fds[1], 2);
       close(fds[0]);
-      std::vector<char*> argv;
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
       execv(argv[0], argv.data());
       _exit(127);
     }
@@ -72,6 +74,10 @@ struct Child {
       }
     }
     return -1;
+  }
+  /// Sends a signal to the child.
+  void signal(int sig) const {
+    if (pid > 0) kill(pid, sig);
   }
   /// Waits until the output contains `needle`.
   bool wait_output(const std::string& needle, int timeout_ms) {
