@@ -1,7 +1,7 @@
 # Components: each directory holds a pure library (no DDS headers) and, when HYFCQ_WITH_DDS
 # is on, the thin component glue built as plugin + standalone executable.
 set(HYFCQ_COMPONENT_DIRS mapper hybrid_planner ground_tracker aerial_tracker mode_manager
-    vehicle_sim actuator_bridge viz diagnostics mission_monitor)
+    vehicle_sim actuator_bridge viz diagnostics mission_monitor experiments)
 set(HYFCQ_SKIP_COMPONENTS "" CACHE STRING "Component directories not to build (developer option)")
 add_subdirectory(common)
 foreach(dir ${HYFCQ_COMPONENT_DIRS})

@@ -14,6 +14,7 @@ set(HYFCQ_IDL_FILES
   hyfcq_msgs/sim.idl
   hyfcq_msgs/diagnostics.idl
   px4_msgs/px4.idl
+  foxglove/foxglove.idl
 )
 set(HYFCQ_IDL_FILES ${HYFCQ_IDL_FILES} PARENT_SCOPE)
 

@@ -3,6 +3,8 @@
 # flies over the wall, lands, and crawls to the goal.
 #   tools/netns-run build/bin/hyfcq run config/systems/sim.yaml
 # Paths in parameter files are relative to the working directory (the repository root).
+# For Foxglove's 3D panel add `- {name: viz, plugin: viz, params: ../viz.yaml}` and record with
+# `hyfcq record` (the viz component slows lockstep runs down considerably).
 name: hyfcq_sim
 executor: lockstep
 rate: 0                  # as fast as the CPU allows; 1 = real time

@@ -1,5 +1,5 @@
 # The hyfcq command line: run, launch, topic, component, bench (and more as they land).
-set(cli_sources main.cpp topic.cpp bench.cpp)
+set(cli_sources main.cpp topic.cpp bench.cpp experiment.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record.cpp AND TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
   list(APPEND cli_sources record.cpp record_util.cpp)
   set(HYFCQ_HAVE_RECORD ON)
@@ -13,4 +13,9 @@ endif()
 if(HYFCQ_HAVE_RECORD)
   target_link_libraries(hyfcq PRIVATE hyfcq_mcap)
   target_compile_definitions(hyfcq PRIVATE HYFCQ_HAVE_RECORD=1)
+endif()
+# Recorder throughput benchmark (not a test): bin/record_throughput.
+if(HYFCQ_HAVE_RECORD)
+  add_executable(record_throughput record_throughput.cpp)
+  target_link_libraries(record_throughput PRIVATE hyfcq_runtime hyfcq_mcap CLI11::CLI11)
 endif()

@@ -12,6 +12,8 @@ void add_topic_commands(CLI::App& app, Action& action);
 void add_bench_commands(CLI::App& app, Action& action);
 /// record, replay, bag (runtime/cli/record.cpp; built when it exists).
 void add_record_commands(CLI::App& app, Action& action);
+/// experiment (runtime/cli/experiment.cpp): the paper's experiments as seeded lockstep runs.
+void add_experiment_commands(CLI::App& app, Action& action);
 
 /// Directory of the running executable (bin/).
 std::string bin_dir();

@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
   add_topic_commands(app, action);
   add_component_commands(app, action);
   add_bench_commands(app, action);
+  add_experiment_commands(app, action);
 #if HYFCQ_HAVE_RECORD
   add_record_commands(app, action);
 #endif

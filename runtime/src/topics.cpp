@@ -41,6 +41,10 @@ QosProfile large(QosProfile q) {
 }
 // PX4's uXRCE-DDS writers are BEST_EFFORT + TRANSIENT_LOCAL, its readers BEST_EFFORT +
 // VOLATILE. Our endpoints: best effort, volatile (matches both directions).
+TopicInfo foxglove_topic(const char* name, const char* type, QosProfile qos, const char* description) {
+  return TopicInfo{name, std::string("rt/") + name, std::string("foxglove::dds_::") + type + "_", qos,
+                   description};
+}
 const QosProfile kPx4Qos{Reliability::kBestEffort, Durability::kVolatile, 5, 0, 0, false};
 constexpr int64_t kPlannerLeaseNs = 500 * kNsPerMs;  // fault issue: detect a dead planner <= 0.5 s
 constexpr int64_t kOdometryDeadlineNs = 100 * kNsPerMs;
@@ -103,6 +107,14 @@ const TopicInfo kPx4Status_info =
     px4_topic("fmu/out/vehicle_status", "VehicleStatus", kPx4Qos, "PX4 vehicle status");
 const TopicInfo kPx4SensorCombined_info =
     px4_topic("fmu/out/sensor_combined", "SensorCombined", kPx4Qos, "PX4 IMU (FRD)");
+const TopicInfo kFoxgloveScene_info = foxglove_topic("viz/scene", "SceneUpdate", large(qos::latched()),
+                                                     "Foxglove scene: trajectory, obstacles, robot");
+const TopicInfo kFoxgloveMapCloud_info = foxglove_topic("viz/map_cloud", "PointCloud", large(qos::latched()),
+                                                        "Foxglove point cloud of occupied voxels");
+const TopicInfo kFoxglovePose_info =
+    foxglove_topic("viz/pose", "PoseInFrame", qos::sensor(5), "Foxglove robot pose in world");
+const TopicInfo kFoxgloveTf_info =
+    foxglove_topic("viz/tf", "FrameTransform", qos::sensor(5), "Foxglove transform world -> base_link");
 }  // namespace topics
 
 const std::vector<const TopicInfo*>& all_topics() {
@@ -115,7 +127,8 @@ const std::vector<const TopicInfo*>& all_topics() {
       &kMorphCommand_info, &kMorphState_info, &kServoCommand_info, &kBridgeStatus_info,
       &kSimStatus_info, &kComponentStatus_info, &kPing_info, &kPong_info,
       &kPx4OffboardControlMode_info, &kPx4RatesSetpoint_info, &kPx4VehicleCommand_info,
-      &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info};
+      &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info,
+      &kFoxgloveScene_info, &kFoxgloveMapCloud_info, &kFoxglovePose_info, &kFoxgloveTf_info};
   return table;
 }
 

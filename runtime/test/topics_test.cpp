@@ -24,7 +24,9 @@ TEST(TopicTable, NamesAreUniqueAndFollowRos2Mapping) {
     EXPECT_TRUE(logical.insert(t->name).second) << "duplicate " << t->name;
     EXPECT_TRUE(dds.insert(t->dds_name).second) << "duplicate " << t->dds_name;
     EXPECT_EQ(t->dds_name.rfind("rt/", 0), 0u) << t->dds_name;
-    EXPECT_NE(t->type_name.find("::msg::dds_::"), std::string::npos) << t->type_name;
+    // Foxglove's schemas have no `msg` module: foxglove::dds_::PointCloud_ (-> foxglove::PointCloud).
+    const bool foxglove = t->type_name.rfind("foxglove::dds_::", 0) == 0;
+    EXPECT_TRUE(foxglove || t->type_name.find("::msg::dds_::") != std::string::npos) << t->type_name;
     EXPECT_EQ(t->type_name.back(), '_');
     EXPECT_FALSE(t->description.empty()) << t->name;
   }
@@ -63,6 +65,10 @@ TEST(TopicTable, TypeNamesMatchGeneratedTypes) {
   expect_type_matches(kPx4Odometry);
   expect_type_matches(kPx4Status);
   expect_type_matches(kPx4SensorCombined);
+  expect_type_matches(kFoxgloveScene);
+  expect_type_matches(kFoxgloveMapCloud);
+  expect_type_matches(kFoxglovePose);
+  expect_type_matches(kFoxgloveTf);
 }
 
 TEST(TopicTable, Px4TopicsUsePx4NamesAndBestEffort) {

@@ -474,6 +474,15 @@ class ActuatorBridge final : public rt::Component {
       }
       return;
     }
+    if (gate_.hold_latched()) {
+      // The command stream is back after an in-air watchdog hold that this bridge requested:
+      // release the hold and re-run the offboard handshake (with auto_arm off it waits for
+      // the pilot again), so a restarted or resumed tracker can continue the mission.
+      gate_.clear_hold();
+      sequencer_.restart();
+      set_fault("command stream resumed after an in-air hold: re-engaging offboard");
+      node_.logger().warn("command stream resumed after an in-air hold: re-engaging offboard");
+    }
     send_gate_output(gate_.step(vehicle_condition(), now), now);  // forward without delay
   }
 

@@ -372,6 +372,29 @@ std::optional<double> Scenario::ray_cast(const Eigen::Vector3d& origin_m,
   return std::nullopt;
 }
 
+std::vector<Eigen::Vector3f> Scenario::solid_points(double spacing_m) const {
+  std::vector<Eigen::Vector3f> points = surface_points(spacing_m);
+  const auto fill = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, auto&& keep) {
+    for (double x = lo.x() + spacing_m / 2; x < hi.x(); x += spacing_m) {
+      for (double y = lo.y() + spacing_m / 2; y < hi.y(); y += spacing_m) {
+        for (double z = lo.z() + spacing_m / 2; z < hi.z(); z += spacing_m) {
+          const Eigen::Vector3d p(x, y, z);
+          if (keep(p)) points.push_back(p.cast<float>());
+        }
+      }
+    }
+  };
+  for (const auto& b : boxes) {
+    fill(b.min_corner_m, b.max_corner_m, [](const Eigen::Vector3d&) { return true; });
+  }
+  for (const auto& c : cylinders) {
+    const Eigen::Vector3d lo(c.center_xy_m.x() - c.radius_m, c.center_xy_m.y() - c.radius_m, c.z_min_m);
+    const Eigen::Vector3d hi(c.center_xy_m.x() + c.radius_m, c.center_xy_m.y() + c.radius_m, c.z_max_m);
+    fill(lo, hi, [&c](const Eigen::Vector3d& p) { return (p.head<2>() - c.center_xy_m).norm() <= c.radius_m; });
+  }
+  return points;
+}
+
 std::vector<Eigen::Vector3f> Scenario::surface_points(double spacing_m) const {
   std::vector<Eigen::Vector3f> points;
   if (!(spacing_m > 0.0) || !std::isfinite(spacing_m)) {

@@ -410,3 +410,28 @@ TEST(ShippedScenes, OpenFloorAndRandomFieldLoad) {
 
 }  // namespace
 }  // namespace hyfcq
+
+namespace hyfcq {
+namespace {
+TEST(ScenarioSolidPoints, FillTheVolumeOfBoxesAndCylinders) {
+  const Scenario s = parse_scenario(R"(
+name: t
+bounds: {min_m: [-5, -5, 0], max_m: [5, 5, 3]}
+start: {position_m: [-4, -4, 0], yaw_rad: 0}
+boxes: [{min_m: [0, 0, 0], max_m: [1, 1, 1]}]
+cylinders: [{center_xy_m: [3, 3], radius_m: 0.5, z_max_m: 1}]
+)", "inline");
+  const auto surface = s.surface_points(0.1);
+  const auto solid = s.solid_points(0.1);
+  EXPECT_GT(solid.size(), surface.size() + 900);  // >= 10 x 10 x 10 interior points of the box
+  bool centre_of_box = false, centre_of_cylinder = false;
+  for (const auto& p : solid) {
+    EXPECT_LE(s.obstacle_distance(p.cast<double>()), 1e-6);  // every point is in or on an obstacle
+    centre_of_box = centre_of_box || (p.cast<double>() - Eigen::Vector3d(0.55, 0.55, 0.55)).norm() < 0.06;
+    centre_of_cylinder = centre_of_cylinder || (p.head<2>().cast<double>() - Eigen::Vector2d(3.05, 3.05)).norm() < 0.06;
+  }
+  EXPECT_TRUE(centre_of_box);
+  EXPECT_TRUE(centre_of_cylinder);
+}
+}  // namespace
+}  // namespace hyfcq

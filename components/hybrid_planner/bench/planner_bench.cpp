@@ -155,6 +155,9 @@ int main(int argc, char** argv) {
       if (key == "air_cost") sc.air_cost = value;
       else if (key == "transition_cost") sc.transition_cost = value;
       else if (key == "heuristic_weight") sc.heuristic_weight = value;
+      else if (key == "ground_connectivity") sc.ground_connectivity_weight = value;
+      else if (key == "cut_off_full") sc.cut_off_full_m = value;
+      else if (key == "cut_off_ramp") sc.cut_off_ramp_m = value;
       else if (key == "alpha") sc.min_forward_input_steps = static_cast<int>(value);
       else if (key == "r") sc.input_resolution = static_cast<int>(value);
       else if (key == "tau") sc.primitive_duration_s = value;

@@ -7,6 +7,7 @@
 #include <queue>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
 
 #include "hyfcq/common/angles.hpp"
 
@@ -49,6 +50,127 @@ struct OpenEntry {
   bool operator>(const OpenEntry& o) const {
     return f_c > o.f_c || (f_c == o.f_c && sequence > o.sequence);
   }
+};
+
+/// Ground connectivity of the goal (heuristic term, SearchConfig::ground_connectivity_weight): a
+/// 2D grid over the map, flooded best-first from the goal's cell towards the start's cell through
+/// cells a ground node could occupy. If the flood reaches the start the term is off. Otherwise a
+/// ground node outside the goal's component must take off with a primitive (a shot may not take
+/// off towards a ground goal), so it pays at least transition_cost + air_cost more than the
+/// distance-based heuristic sees; the search scales that by a ramp on the chamfer distance to the
+/// component. The free test is permissive (half-diagonal slack), so a passage a primitive could
+/// use is never closed. Maps over kMaxCells cells leave the term off.
+class GroundComponent {
+ public:
+  static constexpr double kCellM = 0.2;
+  static constexpr size_t kMaxCells = size_t{1} << 18;
+
+  GroundComponent(const EnvironmentQuery& env, const Eigen::Vector3d& start,
+                  const Eigen::Vector3d& goal, double blocked_below_m, double z_threshold_m) {
+    const Eigen::Vector3d lo = env.bounds_min_m();
+    const Eigen::Vector3d hi = env.bounds_max_m();
+    origin_ = lo.head<2>();
+    nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / kCellM)));
+    ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / kCellM)));
+    if (static_cast<size_t>(nx_) * static_cast<size_t>(ny_) > kMaxCells) return;
+    const double free_above_m = blocked_below_m - 0.5 * std::sqrt(2.0) * kCellM;
+    const double z_low = std::max(0.0, lo.z());
+    const double z_mid = std::max(z_low, 0.5 * z_threshold_m);
+    // 0 unknown, 1 free (reached), 2 blocked.
+    state_.assign(static_cast<size_t>(nx_) * ny_, 0);
+    const int start_cell = cell_of(start);
+    const int goal_cell = cell_of(goal);
+    const int sx = start_cell / ny_;
+    const int sy = start_cell % ny_;
+    auto priority = [&](int cell) {
+      const int dx = cell / ny_ - sx;
+      const int dy = cell % ny_ - sy;
+      return dx * dx + dy * dy;
+    };
+    auto is_free = [&](int cell) {
+      if (cell == start_cell || cell == goal_cell) return true;
+      const double x = origin_.x() + (cell / ny_ + 0.5) * kCellM;
+      const double y = origin_.y() + (cell % ny_ + 0.5) * kCellM;
+      const Eigen::Vector3d a(x, y, z_low);
+      if (env.distance_m(a) >= free_above_m) return true;
+      return env.distance_m(Eigen::Vector3d(x, y, z_mid)) >= free_above_m;
+    };
+    std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>,
+                        std::greater<std::pair<int, int>>> open;
+    state_[goal_cell] = 1;
+    open.push({priority(goal_cell), goal_cell});
+    while (!open.empty()) {
+      const int cell = open.top().second;
+      open.pop();
+      if (cell == start_cell) return;  // connected: the term stays off
+      const int cx = cell / ny_;
+      const int cy = cell % ny_;
+      for (int dx = -1; dx <= 1; ++dx) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int x = cx + dx;
+          const int y = cy + dy;
+          if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+          const int next = x * ny_ + y;
+          if (state_[next] != 0) continue;
+          state_[next] = is_free(next) ? 1 : 2;
+          if (state_[next] == 1) open.push({priority(next), next});
+        }
+      }
+    }
+    active_ = true;  // exhausted without reaching the start: state_ == 1 is the goal component
+    // Chamfer distance (two passes, 8 neighbours) of every cell to the goal component.
+    constexpr float kFar = 1e9f;
+    const float straight = static_cast<float>(kCellM);
+    const float diagonal = static_cast<float>(std::sqrt(2.0) * kCellM);
+    distance_.assign(state_.size(), kFar);
+    for (size_t i = 0; i < state_.size(); ++i) {
+      if (state_[i] == 1) distance_[i] = 0.0f;
+    }
+    auto relax = [&](int x, int y, int dx, int dy, float step) {
+      const int nx = x + dx;
+      const int ny = y + dy;
+      if (nx < 0 || ny < 0 || nx >= nx_ || ny >= ny_) return;
+      float& d = distance_[static_cast<size_t>(x) * ny_ + y];
+      d = std::min(d, distance_[static_cast<size_t>(nx) * ny_ + ny] + step);
+    };
+    for (int x = 0; x < nx_; ++x) {
+      for (int y = 0; y < ny_; ++y) {
+        relax(x, y, -1, 0, straight);
+        relax(x, y, 0, -1, straight);
+        relax(x, y, -1, -1, diagonal);
+        relax(x, y, -1, 1, diagonal);
+      }
+    }
+    for (int x = nx_ - 1; x >= 0; --x) {
+      for (int y = ny_ - 1; y >= 0; --y) {
+        relax(x, y, 1, 0, straight);
+        relax(x, y, 0, 1, straight);
+        relax(x, y, 1, 1, diagonal);
+        relax(x, y, 1, -1, diagonal);
+      }
+    }
+  }
+
+  bool active() const { return active_; }
+  /// 0 for a ground node at p inside the goal's ground component; else the distance [m] (through
+  /// anything, as the robot flies) to that component.
+  double cut_off_distance_m(const Eigen::Vector3d& p) const {
+    return active_ ? static_cast<double>(distance_[cell_of(p)]) : 0.0;
+  }
+
+ private:
+  int cell_of(const Eigen::Vector3d& p) const {
+    const int x = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / kCellM)), 0, nx_ - 1);
+    const int y = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / kCellM)), 0, ny_ - 1);
+    return x * ny_ + y;
+  }
+
+  Eigen::Vector2d origin_{Eigen::Vector2d::Zero()};
+  int nx_{1};
+  int ny_{1};
+  std::vector<uint8_t> state_;
+  std::vector<float> distance_;
+  bool active_{false};
 };
 
 double tan_penalty(const SearchConfig& c, const Node& n) {
@@ -142,7 +264,7 @@ KinodynamicHybridSearch::KinodynamicHybridSearch(const SearchConfig& config) : c
   if (!(c.max_velocity_mps > 0.0) || !(c.max_acceleration_mps2 > 0.0) ||
       !(c.primitive_duration_s > 0.0) || !(c.resolution_m > 0.0) ||
       !(c.min_turning_radius_m > 0.0) || !(c.collision_step_m > 0.0) || c.yaw_bin_count < 1 ||
-      !(c.time_weight > 0.0) || !(c.heuristic_weight >= 0.0) || !(c.air_cost >= 0.0) || !(c.transition_cost >= 0.0) ||
+      !(c.time_weight > 0.0) || !(c.heuristic_weight >= 0.0) || !(c.ground_connectivity_weight >= 0.0) || !(c.cut_off_full_m >= 0.0) || !(c.cut_off_ramp_m > 0.0) || !(c.air_cost >= 0.0) || !(c.transition_cost >= 0.0) ||
       c.max_expansions < 1 || !(c.min_time_speed_fraction > 0.0) ||
       !(c.tan_barrier_max_m > 0.0) || !(c.clearance_margin_m >= 0.0) || !(c.velocity_margin_mps >= 0.0)) {
     throw std::invalid_argument("SearchConfig: a limit, weight, step or budget is not positive");
@@ -218,10 +340,26 @@ SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eige
            (yaw_bin << (3 * kVoxelBits + 1));
     return true;
   };
+  const double blocked_below_m = env.inflation_m() + c.clearance_margin_m;
+  // Heuristic extension: ground nodes cut off from a ground goal must take off (see above).
+  const double cut_off_cost = hyfcq ? c.ground_connectivity_weight * (c.transition_cost + c.air_cost) : 0.0;
+  std::optional<GroundComponent> ground_component;
+  if (hyfcq && !goal_airborne && cut_off_cost > 0.0) {
+    ground_component.emplace(env, start.position_m, goal, blocked_below_m, c.z_threshold_m);
+  }
+  const bool use_cut_off = ground_component && ground_component->active();
   auto heuristic = [&](const Node& n) {
     const double t_min = (goal - n.position_m).norm() / min_speed;
-    return c.heuristic_weight *
-           obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, t_min, nullptr);
+    double h = c.heuristic_weight *
+               obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, t_min, nullptr);
+    if (use_cut_off && !n.airborne) {
+      const double d = ground_component->cut_off_distance_m(n.position_m);
+      if (d > 0.0) {
+        h += cut_off_cost *
+             std::clamp((c.cut_off_full_m + c.cut_off_ramp_m - d) / c.cut_off_ramp_m, 0.0, 1.0);
+      }
+    }
+    return h;
   };
 
   std::vector<Node> nodes;
@@ -253,7 +391,6 @@ SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eige
     result.nodes_generated = 1;
   }
 
-  const double blocked_below_m = env.inflation_m() + c.clearance_margin_m;
   auto blocked = [&](const Eigen::Vector3d& q) {
     if (c.clearance_margin_m > 0.0) return !env.inside(q) || env.distance_m(q) < blocked_below_m;
     return env.is_occupied(q);

@@ -139,9 +139,9 @@ void Mapper::load_initial_map(const std::string& map_file, const std::string& sc
     } catch (const std::exception& e) {
       rethrow_with_path_hint(scenario_file, e);
     }
-    const std::vector<Eigen::Vector3f> points = scenario->surface_points(spacing_m);
+    const std::vector<Eigen::Vector3f> points = scenario->solid_points(spacing_m);  // solid, not hollow
     map_.insert_obstacles(points);
-    node_.logger().info("scenario_file {} ('{}'): {} boxes, {} cylinders, {} surface points, {} "
+    node_.logger().info("scenario_file {} ('{}'): {} boxes, {} cylinders, {} solid points, {} "
                         "occupied leaves",
                         scenario_file, scenario->name, scenario->boxes.size(),
                         scenario->cylinders.size(), points.size(), map_.occupied_leaf_count());

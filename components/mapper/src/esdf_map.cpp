@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -11,82 +12,232 @@
 namespace hyfcq::map {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr double kGroundEpsilonM = 1e-9;   // absorbs rounding of voxel-center heights
 constexpr double kDimsEpsilon = 1e-9;      // size/res that is an integer up to rounding
 constexpr std::size_t kMaxVoxels = 400'000'000;
+constexpr std::int64_t kMaxLut = 1 << 20;  // largest squared-distance → metres lookup table
+// Squared radius in voxel units; the slack keeps "exactly at the radius" inflated despite
+// rounding (squared center distances are integers).
+constexpr double kRadiusSlack = 1e-6;
 
-/// Scratch space for one 1-D transform.
-struct LineScratch {
-  std::vector<float> f;
-  std::vector<float> d;
-  std::vector<int> v;
-  std::vector<double> z;
-  explicit LineScratch(int n) : f(n), d(n), v(n), z(n + 1) {}
+__extension__ typedef __int128 Int128;
+
+/// Half-open integer box [lo, hi).
+struct Box {
+  VoxelIndex lo;
+  VoxelIndex hi;
+  bool empty() const { return (lo.array() >= hi.array()).any(); }
+  VoxelIndex size() const { return hi - lo; }
 };
 
-/// Felzenszwalb & Huttenlocher 1-D squared distance transform (lower envelope of parabolas),
-/// d[q] = min_p (q − p)² + f[p]. Infinite samples are not sites; a line without sites stays
-/// infinite.
-void edt_1d(LineScratch& s, int n) {
-  const float* f = s.f.data();
-  int* v = s.v.data();
-  double* z = s.z.data();
-  auto intersect = [&](int q, int p) {
-    return ((f[q] + static_cast<double>(q) * q) - (f[p] + static_cast<double>(p) * p)) /
-           (2.0 * (q - p));
-  };
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (!(f[q] < kInf)) continue;
-    if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -std::numeric_limits<double>::infinity();
-      z[1] = std::numeric_limits<double>::infinity();
-      continue;
-    }
-    double x = intersect(q, v[k]);
-    while (x <= z[k]) {  // z[0] = −inf stops this at k = 0
-      --k;
-      x = intersect(q, v[k]);
-    }
-    ++k;
-    v[k] = q;
-    z[k] = x;
-    z[k + 1] = std::numeric_limits<double>::infinity();
+/// ⌊a / b⌋ for b > 0.
+template <typename W>
+W floor_div(W a, W b) {
+  W q = a / b;
+  if (a % b != 0 && a < 0) --q;
+  return q;
+}
+
+/// Exact squared Euclidean distance transform of a binary voxel box (sites: obstacle voxels or
+/// free voxels), Felzenszwalb & Huttenlocher 1-D passes along x, y and z on integer squared
+/// distances. Squared distances ≥ `cap` are stored as "infinite": every later pass only adds, so
+/// such a voxel ends ≥ cap whatever its exact value, and callers map all values ≥ cap to the
+/// truncated distance. Values below cap are exact.
+///
+/// `T` stores squared distances; `W` is wide enough for the envelope's cross products.
+template <typename T, typename W>
+class SquaredEdt {
+ public:
+  static constexpr T kInfSq = std::numeric_limits<T>::max();
+
+  SquaredEdt(T cap, int max_len) : cap_(cap), reach_(max_len + 1), v_(max_len), fv_(max_len) {
+    // reach: the smallest r with r² ≥ cap (samples that far from every site stay infinite).
+    const auto c = static_cast<std::int64_t>(cap);
+    auto r = static_cast<std::int64_t>(std::sqrt(static_cast<double>(c)));
+    while (r * r < c) ++r;
+    while (r > 1 && (r - 1) * (r - 1) >= c) --r;
+    if (r < reach_) reach_ = static_cast<int>(std::max<std::int64_t>(r, 1));
   }
-  if (k < 0) {
-    std::fill(s.d.begin(), s.d.begin() + n, kInf);
-    return;
+
+  /// Pass along x: row of `n` occupancy bytes → squared distance to the nearest site in the row.
+  void row(const uint8_t* occ, T* out, int n, bool site_is_obstacle) {
+    if (std::memchr(occ, 1, static_cast<std::size_t>(n)) == nullptr) {  // all free
+      std::fill(out, out + n, site_is_obstacle ? kInfSq : T{0});
+      return;
+    }
+    const uint8_t site = site_is_obstacle ? 1 : 0;
+    constexpr int kNone = -1;
+    int* prev = v_.data();  // last site at or before x
+    int last = kNone;
+    for (int x = 0; x < n; ++x) {
+      if (occ[x] == site) last = x;
+      prev[x] = last;
+    }
+    int next = kNone;
+    for (int x = n - 1; x >= 0; --x) {
+      if (occ[x] == site) next = x;
+      std::int64_t best = -1;
+      if (prev[x] != kNone) best = x - prev[x];
+      if (next != kNone && (best < 0 || next - x < best)) best = next - x;
+      out[x] = best < 0 || best * best >= static_cast<std::int64_t>(cap_)
+                   ? kInfSq
+                   : static_cast<T>(best * best);
+    }
   }
-  k = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[k + 1] < q) ++k;
-    const double dq = q - v[k];
-    s.d[q] = static_cast<float>(dq * dq + f[v[k]]);
+
+  /// Passes along y or z: `count` lines starting at base[j] (j < count, contiguous), each of
+  /// `n` samples `stride` apart. Lines without sites or all zero are left as they are.
+  void lines(T* base, std::size_t stride, int n, int count) {
+    constexpr int kChunk = static_cast<int>(64 / sizeof(T));  // one cache line per strided step
+    in_.resize(static_cast<std::size_t>(kChunk) * n);
+    out_.resize(static_cast<std::size_t>(kChunk) * n);
+    int changed[kChunk];
+    for (int j0 = 0; j0 < count; j0 += kChunk) {
+      const int m = std::min(kChunk, count - j0);
+      T* p = base + j0;
+      for (int i = 0; i < n; ++i) {
+        const T* src = p + stride * static_cast<std::size_t>(i);
+        for (int j = 0; j < m; ++j) in_[static_cast<std::size_t>(j) * n + i] = src[j];
+      }
+      // Only [first, last] of a line can change: left of the first nonzero sample the line is
+      // zero (those sites are all represented by the zero just before it), and samples `reach`
+      // or more from every site stay infinite. The envelope runs on that sub-line.
+      int n_changed = 0;
+      int first[kChunk];
+      int last[kChunk];
+      for (int j = 0; j < m; ++j) {
+        const T* f = &in_[static_cast<std::size_t>(j) * n];
+        int site_lo = 0;
+        while (site_lo < n && f[site_lo] >= cap_) ++site_lo;
+        if (site_lo == n) continue;  // no site: stays all infinite
+        int nonzero_lo = 0;
+        while (nonzero_lo < n && f[nonzero_lo] == 0) ++nonzero_lo;
+        if (nonzero_lo == n) continue;  // all zero: stays all zero
+        int site_hi = n - 1;
+        while (f[site_hi] >= cap_) --site_hi;
+        int nonzero_hi = n - 1;
+        while (f[nonzero_hi] == 0) --nonzero_hi;
+        const int lo = std::max({nonzero_lo - 1, site_lo - (reach_ - 1), 0});
+        const int hi = std::min({nonzero_hi + 1, site_hi + (reach_ - 1), n - 1});
+        if (lo > hi) continue;
+        envelope(f + lo, &out_[static_cast<std::size_t>(j) * n + lo], hi - lo + 1);
+        first[n_changed] = lo;
+        last[n_changed] = hi;
+        changed[n_changed++] = j;
+      }
+      for (int c = 0; c < n_changed; ++c) {
+        const T* src = &out_[static_cast<std::size_t>(changed[c]) * n];
+        T* dst = p + changed[c];
+        for (int i = first[c]; i <= last[c]; ++i) {
+          dst[stride * static_cast<std::size_t>(i)] = src[i];
+        }
+      }
+    }
+  }
+
+ private:
+  /// d[q] = min_p (q − p)² + f[p] over sites (f[p] < cap), lower envelope of parabolas with
+  /// exact integer breakpoint comparisons. @pre the line has a site.
+  void envelope(const T* f, T* d, int n) {
+    int* v = v_.data();
+    W* fv = fv_.data();  // f[v[k]] + v[k]²
+    int k = -1;
+    for (int q = 0; q < n; ++q) {
+      if (f[q] >= cap_) continue;
+      const W fq = static_cast<W>(f[q]) + static_cast<W>(q) * q;
+      // Pop v[k] while the new parabola's breakpoint with it lies left of (or at) v[k]'s
+      // breakpoint with v[k−1]: (fq − fa)/(2(q − a)) ≤ (fa − fb)/(2(a − b)).
+      while (k > 0) {
+        const int a = v[k];
+        const int b = v[k - 1];
+        if ((fq - fv[k]) * static_cast<W>(a - b) <= (fv[k] - fv[k - 1]) * static_cast<W>(q - a)) {
+          --k;
+        } else {
+          break;
+        }
+      }
+      ++k;
+      v[k] = q;
+      fv[k] = fq;
+    }
+    // v[j] serves the samples up to its breakpoint with v[j + 1]: q ≤ ⌊(fv[j+1] − fv[j]) /
+    // (2(v[j+1] − v[j]))⌋. Breakpoints of the kept parabolas increase strictly.
+    const W cap = static_cast<W>(cap_);
+    int q = 0;
+    for (int j = 0; j <= k && q < n; ++j) {
+      int last = n - 1;
+      if (j < k) {
+        const W bound = floor_div(fv[j + 1] - fv[j], static_cast<W>(2) * (v[j + 1] - v[j]));
+        if (bound < static_cast<W>(last)) {
+          last = bound < static_cast<W>(q) ? q - 1 : static_cast<int>(bound);
+        }
+      }
+      const W p = v[j];
+      const W fp = fv[j] - p * p;
+      for (; q <= last; ++q) {
+        const W dq = q - p;
+        const W val = dq * dq + fp;
+        d[q] = val >= cap ? kInfSq : static_cast<T>(val);
+      }
+    }
+  }
+
+  T cap_;
+  int reach_;
+  std::vector<int> v_;
+  std::vector<W> fv_;
+  std::vector<T> in_;
+  std::vector<T> out_;
+};
+
+/// Runs the 3-D transform of `box` (within the grid `dims`) in `grid` (box-local, x fastest)
+/// and calls row_done(y, z, row) for every finished x row (grid coordinates; `row` starts at
+/// box.lo.x()). Passes x and y run slice by slice and z plane by plane, so each slice or plane is
+/// still in cache for the next pass and for `row_done`.
+template <typename T, typename W, typename RowDone>
+void squared_edt(const std::vector<uint8_t>& obstacle, const VoxelIndex& dims, const Box& box,
+                 bool site_is_obstacle, T cap, T* grid, RowDone&& row_done) {
+  const VoxelIndex s = box.size();
+  SquaredEdt<T, W> edt(cap, s.maxCoeff());
+  const std::size_t sy = static_cast<std::size_t>(s.x());
+  const std::size_t sz = sy * static_cast<std::size_t>(s.y());
+  const std::size_t gy = static_cast<std::size_t>(dims.x());
+  const std::size_t gz = gy * static_cast<std::size_t>(dims.y());
+  for (int z = 0; z < s.z(); ++z) {
+    T* slice = grid + sz * z;
+    for (int y = 0; y < s.y(); ++y) {
+      const std::size_t g = static_cast<std::size_t>(box.lo.x()) +
+                            gy * static_cast<std::size_t>(box.lo.y() + y) +
+                            gz * static_cast<std::size_t>(box.lo.z() + z);
+      edt.row(obstacle.data() + g, slice + sy * y, s.x(), site_is_obstacle);
+    }
+    edt.lines(slice, sy, s.y(), s.x());
+  }
+  for (int y = 0; y < s.y(); ++y) {
+    edt.lines(grid + sy * y, sz, s.z(), s.x());
+    for (int z = 0; z < s.z(); ++z) {
+      row_done(box.lo.y() + y, box.lo.z() + z, static_cast<const T*>(grid + sz * z + sy * y));
+    }
   }
 }
 
-/// In-place 3-D squared EDT of a box buffer laid out x fastest, passes along x, y, z.
-void edt_3d(std::vector<float>& grid, int sx, int sy, int sz) {
-  LineScratch s(std::max({sx, sy, sz}));
-  const std::size_t stride_y = static_cast<std::size_t>(sx);
-  const std::size_t stride_z = stride_y * static_cast<std::size_t>(sy);
-  auto run = [&](std::size_t start, std::size_t stride, int n) {
-    for (int i = 0; i < n; ++i) s.f[i] = grid[start + stride * i];
-    edt_1d(s, n);
-    for (int i = 0; i < n; ++i) grid[start + stride * i] = s.d[i];
-  };
-  for (int z = 0; z < sz; ++z) {
-    for (int y = 0; y < sy; ++y) run(z * stride_z + y * stride_y, 1, sx);
+/// The cap for a transform whose values are below `limit` (the largest squared distance in the
+/// box, plus one): the smallest v in [lower, limit) with to_metres(v) ≥ max_d, else `limit`.
+/// `to_metres` is monotone (sqrt, subtraction and multiplication round monotonically).
+template <typename F>
+std::int64_t truncation_cap(double max_d, std::int64_t lower, std::int64_t limit, F to_metres) {
+  std::int64_t lo = std::max<std::int64_t>(lower, 0);
+  std::int64_t hi = limit;
+  if (lo >= hi) return limit;
+  while (lo < hi) {
+    const std::int64_t mid = lo + (hi - lo) / 2;
+    if (to_metres(mid) >= max_d) {
+      hi = mid;
+    } else {
+      lo = mid + 1;
+    }
   }
-  for (int z = 0; z < sz; ++z) {
-    for (int x = 0; x < sx; ++x) run(z * stride_z + x, stride_y, sy);
-  }
-  for (int y = 0; y < sy; ++y) {
-    for (int x = 0; x < sx; ++x) run(y * stride_y + x, stride_z, sz);
-  }
+  return lo;
 }
 
 }  // namespace
@@ -239,53 +390,168 @@ void EsdfMap::mark_from_map(const OccupancyMap& map, const VoxelIndex& lo, const
 
 void EsdfMap::compute(const VoxelIndex& lo, const VoxelIndex& hi, const VoxelIndex& write_lo,
                       const VoxelIndex& write_hi) {
-  const VoxelIndex size = hi - lo;
-  const std::size_t n = static_cast<std::size_t>(size.x()) * size.y() * size.z();
-  std::vector<float> pos(n);
-  std::vector<float> neg(n);
-  auto local = [&](int x, int y, int z) {
-    return static_cast<std::size_t>(x - lo.x()) +
-           static_cast<std::size_t>(size.x()) *
-               (static_cast<std::size_t>(y - lo.y()) +
-                static_cast<std::size_t>(size.y()) * static_cast<std::size_t>(z - lo.z()));
-  };
-  for (int z = lo.z(); z < hi.z(); ++z) {
-    for (int y = lo.y(); y < hi.y(); ++y) {
-      for (int x = lo.x(); x < hi.x(); ++x) {
-        const bool occ = obstacle_[linear(VoxelIndex(x, y, z))] != 0;
-        const std::size_t i = local(x, y, z);
-        pos[i] = occ ? 0.0f : kInf;
-        neg[i] = occ ? kInf : 0.0f;
-      }
-    }
-  }
-  edt_3d(pos, size.x(), size.y(), size.z());
-  edt_3d(neg, size.x(), size.y(), size.z());
-
   const double res = config_.resolution_m;
   const double max_d = config_.max_distance_m;
-  // Squared radius in voxel units; the slack keeps "exactly at the radius" inflated despite
-  // rounding (squared center distances are integers).
-  constexpr double kRadiusSlack = 1e-6;
+  const float max_f = static_cast<float>(max_d);
   const double radius_sq_vox =
       (config_.robot_radius_m / res) * (config_.robot_radius_m / res) + kRadiusSlack;
-  for (int z = write_lo.z(); z < write_hi.z(); ++z) {
-    for (int y = write_lo.y(); y < write_hi.y(); ++y) {
-      for (int x = write_lo.x(); x < write_hi.x(); ++x) {
-        const std::size_t g = linear(VoxelIndex(x, y, z));
-        const std::size_t i = local(x, y, z);
-        double d;
-        if (obstacle_[g] != 0) {
-          d = std::isfinite(neg[i]) ? -(std::sqrt(static_cast<double>(neg[i])) - 1.0) * res : -max_d;
-          inflated_[g] = 1;
-        } else {
-          d = std::isfinite(pos[i]) ? std::sqrt(static_cast<double>(pos[i])) * res : max_d;
-          inflated_[g] = pos[i] <= radius_sq_vox ? 1 : 0;
-        }
-        distance_[g] = static_cast<float>(std::clamp(d, -max_d, max_d));
+  // Squared center distances are integers: inflated iff v ≤ floor(radius²).
+  const auto inflate_max = static_cast<std::int64_t>(std::floor(radius_sq_vox));
+  const Box write{write_lo, write_hi};
+  if (write.empty()) return;
+
+  // Bounding box of the obstacles in [lo, hi).
+  Box obst{hi, lo};
+  const int row_len = hi.x() - lo.x();
+  for (int z = lo.z(); z < hi.z(); ++z) {
+    for (int y = lo.y(); y < hi.y(); ++y) {
+      const uint8_t* row = obstacle_.data() + linear(VoxelIndex(lo.x(), y, z));
+      const void* first = std::memchr(row, 1, static_cast<std::size_t>(row_len));
+      if (first == nullptr) continue;
+      int x0 = static_cast<int>(static_cast<const uint8_t*>(first) - row);
+      int x1 = row_len - 1;
+      while (row[x1] == 0) --x1;
+      obst.lo = obst.lo.cwiseMin(VoxelIndex(lo.x() + x0, y, z));
+      obst.hi = obst.hi.cwiseMax(VoxelIndex(lo.x() + x1 + 1, y + 1, z + 1));
+    }
+  }
+  auto fill_free = [&](std::size_t g, int n) {
+    if (n <= 0) return;
+    std::fill_n(distance_.begin() + static_cast<std::ptrdiff_t>(g), n, max_f);
+    std::fill_n(inflated_.begin() + static_cast<std::ptrdiff_t>(g), n, uint8_t{0});
+  };
+  if (obst.empty()) {  // no sites: everything reads max_distance_m, nothing is inflated
+    for (int z = write.lo.z(); z < write.hi.z(); ++z) {
+      for (int y = write.lo.y(); y < write.hi.y(); ++y) {
+        fill_free(linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
+      }
+    }
+    return;
+  }
+
+  // Values in [lo, hi) are below `limit`; values ≥ a transform's cap all read as truncated.
+  const VoxelIndex span = hi - lo - VoxelIndex::Ones();
+  const std::int64_t limit = static_cast<std::int64_t>(span.x()) * span.x() +
+                             static_cast<std::int64_t>(span.y()) * span.y() +
+                             static_cast<std::int64_t>(span.z()) * span.z() + 1;
+  auto pos_metres = [&](std::int64_t v) { return std::sqrt(static_cast<double>(v)) * res; };
+  auto neg_metres = [&](std::int64_t v) { return (std::sqrt(static_cast<double>(v)) - 1.0) * res; };
+  const std::int64_t pos_cap = truncation_cap(max_d, inflate_max + 1, limit, pos_metres);
+  const std::int64_t neg_cap = truncation_cap(max_d, 0, limit, neg_metres);
+  // Squared distance → stored metres. With a small cap the table covers [0, cap], entry cap
+  // standing for every truncated (or infinite) value; otherwise it covers [0, kMaxLut).
+  auto make_lut = [&](std::int64_t cap, auto metres, double sign) {
+    const bool full = cap <= kMaxLut;
+    std::vector<float> lut(static_cast<std::size_t>(full ? cap + 1 : kMaxLut));
+    for (std::size_t v = 0; v < lut.size(); ++v) {
+      const double d = sign * metres(static_cast<std::int64_t>(v));
+      lut[v] = static_cast<float>(std::clamp(d, -max_d, max_d));
+    }
+    if (full) lut.back() = static_cast<float>(sign * max_d);
+    return lut;
+  };
+  const std::vector<float> pos_lut = make_lut(pos_cap, pos_metres, 1.0);
+  const std::vector<float> neg_lut = make_lut(neg_cap, neg_metres, -1.0);
+  auto lookup = [](const std::vector<float>& lut, std::int64_t cap, std::int64_t v, float truncated,
+                   auto exact) {
+    if (v >= cap) return truncated;
+    if (v < static_cast<std::int64_t>(lut.size())) return lut[static_cast<std::size_t>(v)];
+    return exact(v);
+  };
+
+  // Runs the squared EDT of `box`, handing each finished row to `row_done` (a generic lambda
+  // over the storage type: 16 bits when the cap allows, else 32 or 64).
+  auto transform = [&](const Box& box, bool site_is_obstacle, std::int64_t cap, auto&& row_done) {
+    const VoxelIndex s = box.size();
+    const std::size_t n = static_cast<std::size_t>(s.x()) * s.y() * s.z();
+    const bool short_lines = s.maxCoeff() <= (1 << 20);
+    if (short_lines && cap < std::numeric_limits<uint16_t>::max()) {
+      if (scratch16_.size() < n) scratch16_.resize(n);
+      squared_edt<uint16_t, std::int64_t>(obstacle_, dims_, box, site_is_obstacle,
+                                          static_cast<uint16_t>(cap), scratch16_.data(), row_done);
+    } else if (short_lines && cap < std::numeric_limits<int32_t>::max()) {
+      if (scratch32_.size() < n) scratch32_.resize(n);
+      squared_edt<int32_t, std::int64_t>(obstacle_, dims_, box, site_is_obstacle,
+                                         static_cast<int32_t>(cap), scratch32_.data(), row_done);
+    } else {
+      std::vector<std::int64_t> wide(n);
+      squared_edt<std::int64_t, Int128>(obstacle_, dims_, box, site_is_obstacle, cap, wide.data(),
+                                        row_done);
+    }
+  };
+
+  // Free space: distance to the nearest obstacle voxel center. With reach the smallest r with
+  // r² ≥ pos_cap, a voxel more than reach − 1 voxels outside the obstacle box along any axis reads
+  // truncated (and is not inflated: pos_cap > radius²), so the transform runs only over the
+  // obstacle box grown by reach − 1.
+  std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(pos_cap)));
+  while (reach * reach < pos_cap) ++reach;
+  while (reach > 0 && (reach - 1) * (reach - 1) >= pos_cap) --reach;
+  const int grow = static_cast<int>(std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0),
+                                                           dims_.maxCoeff()));
+  const Box pos_box{(obst.lo - VoxelIndex::Constant(grow)).cwiseMax(lo),
+                    (obst.hi + VoxelIndex::Constant(grow)).cwiseMin(hi)};
+  for (int z = write.lo.z(); z < write.hi.z(); ++z) {  // rows the transform does not reach
+    for (int y = write.lo.y(); y < write.hi.y(); ++y) {
+      if (y < pos_box.lo.y() || y >= pos_box.hi.y() || z < pos_box.lo.z() || z >= pos_box.hi.z()) {
+        fill_free(linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
       }
     }
   }
+  transform(pos_box, true, pos_cap, [&](int y, int z, const auto* grid_row) {
+    if (y < write.lo.y() || y >= write.hi.y() || z < write.lo.z() || z >= write.hi.z()) return;
+    const std::size_t row = linear(VoxelIndex(write.lo.x(), y, z));
+    const int x0 = std::clamp(pos_box.lo.x(), write.lo.x(), write.hi.x());
+    const int x1 = std::clamp(pos_box.hi.x(), x0, write.hi.x());
+    fill_free(row, x0 - write.lo.x());
+    fill_free(row + static_cast<std::size_t>(x1 - write.lo.x()), write.hi.x() - x1);
+    const std::size_t g0 = linear(VoxelIndex(x0, y, z));
+    const auto* src = grid_row + (x0 - pos_box.lo.x());
+    const int n = x1 - x0;
+    float* dist = distance_.data() + g0;
+    uint8_t* infl = inflated_.data() + g0;
+    // Obstacle voxels read 0 here (inflated); the inside transform overwrites their distance.
+    if (pos_lut.size() == static_cast<std::size_t>(pos_cap) + 1) {
+      const float* lut = pos_lut.data();
+      for (int k = 0; k < n; ++k) {
+        const std::int64_t v = src[k];
+        dist[k] = lut[std::min(v, pos_cap)];
+        infl[k] = v <= inflate_max ? 1 : 0;
+      }
+    } else {
+      for (int k = 0; k < n; ++k) {
+        const std::int64_t v = src[k];
+        dist[k] = lookup(pos_lut, pos_cap, v, max_f, [&](std::int64_t w) {
+          return static_cast<float>(std::clamp(pos_metres(w), -max_d, max_d));
+        });
+        infl[k] = v <= inflate_max ? 1 : 0;
+      }
+    }
+  });
+
+  // Inside obstacles: distance to the nearest free voxel center. Restricting the transform to
+  // the obstacle box grown by one voxel (within [lo, hi)) is exact: clamping any free voxel onto
+  // that box moves it closer to every obstacle and leaves it outside the obstacle box, i.e. free.
+  const Box neg_box{(obst.lo - VoxelIndex::Ones()).cwiseMax(lo),
+                    (obst.hi + VoxelIndex::Ones()).cwiseMin(hi)};
+  const Box inner{obst.lo.cwiseMax(write.lo), obst.hi.cwiseMin(write.hi)};
+  if (inner.empty()) return;
+  transform(neg_box, false, neg_cap, [&](int y, int z, const auto* grid_row) {
+    if (y < inner.lo.y() || y >= inner.hi.y() || z < inner.lo.z() || z >= inner.hi.z()) return;
+    const std::size_t g0 = linear(VoxelIndex(inner.lo.x(), y, z));
+    const int n = inner.hi.x() - inner.lo.x();
+    if (std::memchr(obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;
+    const auto* src = grid_row + (inner.lo.x() - neg_box.lo.x());
+    for (int k = 0; k < n; ++k) {
+      const std::size_t g = g0 + static_cast<std::size_t>(k);
+      if (obstacle_[g] == 0) continue;
+      const std::int64_t v = src[k];
+      distance_[g] = lookup(neg_lut, neg_cap, v, -max_f, [&](std::int64_t w) {
+        return static_cast<float>(std::clamp(-neg_metres(w), -max_d, max_d));
+      });
+      inflated_[g] = 1;
+    }
+  });
 }
 
 void EsdfMap::build(const OccupancyMap& map) {

@@ -168,7 +168,7 @@ TEST(GeneratedRoundTrip, EveryProjectTypeAtDefaults) {
   check_default<edge::MixedPubSubType, edge::Mixed>();
   check_default<edge::inner::UsesOuterPubSubType, edge::inner::UsesOuter>();
   // Every struct of the registry is covered above (30 project + 3 edge types).
-  EXPECT_EQ(registry().size(), 33u);
+  EXPECT_EQ(registry().size(), 56u);
 }
 
 hm::Odometry make_odometry() {

@@ -20,6 +20,7 @@
 #include "hyfcq_msgs/simPubSubTypes.h"
 #include "hyfcq_msgs/statePubSubTypes.h"
 #include "px4_msgs/px4PubSubTypes.h"
+#include "foxglove/foxglovePubSubTypes.h"
 
 namespace hyfcq::runtime {
 
@@ -95,6 +96,13 @@ HYFCQ_TOPIC_DECL(kPx4VehicleCommand, px4::VehicleCommand)
 HYFCQ_TOPIC_DECL(kPx4Odometry, px4::VehicleOdometry)
 HYFCQ_TOPIC_DECL(kPx4Status, px4::VehicleStatus)
 HYFCQ_TOPIC_DECL(kPx4SensorCombined, px4::SensorCombined)
+// Foxglove visualization (viz component). Types are Foxglove's own schemas: DDS type names
+// "foxglove::dds_::T_" (no "msg" module), MCAP schema names "foxglove::T".
+namespace fg = ::foxglove;
+HYFCQ_TOPIC_DECL(kFoxgloveScene, fg::SceneUpdate)
+HYFCQ_TOPIC_DECL(kFoxgloveMapCloud, fg::PointCloud)
+HYFCQ_TOPIC_DECL(kFoxglovePose, fg::PoseInFrame)
+HYFCQ_TOPIC_DECL(kFoxgloveTf, fg::FrameTransform)
 
 #undef HYFCQ_TOPIC_DECL
 }  // namespace topics

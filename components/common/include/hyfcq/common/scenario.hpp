@@ -52,6 +52,9 @@ struct Scenario {
                                  double max_range_m) const;
   /// Points on obstacle surfaces spaced about `spacing_m` apart (for PCD maps).
   std::vector<Eigen::Vector3f> surface_points(double spacing_m) const;
+  /// Points filling the obstacles' volumes on a `spacing_m` grid, plus their surfaces: a map
+  /// built from them has solid obstacles (a goal inside one is occupied, not enclosed free space).
+  std::vector<Eigen::Vector3f> solid_points(double spacing_m) const;
   bool inside_bounds(const Eigen::Vector3d& p_m) const;
 };
 

@@ -32,6 +32,17 @@ struct SearchConfig {
   /// time; without it the search "hops" (take off, turn in the air, land) to dodge the crawl
   /// limit, which the back end cannot represent. 0 gives Alg. 1 exactly.
   double transition_cost{100.0};
+  /// Heuristic extension (kHyfcq, ground goal): once per query the goal's ground-connected
+  /// component is flooded on a 0.2 m grid (stopping as soon as it reaches the start: then the
+  /// term is off). A ground node outside it must still take off with a primitive, so it gets
+  /// weight * (transition_cost + air_cost) * ramp added to its heuristic -- never more than it
+  /// must pay. ramp is 1 within cut_off_full_m of the goal's component (flight distance) and
+  /// falls linearly to 0 over cut_off_ramp_m beyond, so take-off is free in f only near the
+  /// obstacle that forces it (no early take-off over a block that can be driven around) and the
+  /// search no longer fills the ground in front of a wall. 0 gives the plain weighted J*.
+  double ground_connectivity_weight{1.0};
+  double cut_off_full_m{2.0};
+  double cut_off_ramp_m{2.0};
   double heuristic_weight{5.0};        ///< f = g + w * J*(T*) (Fast-Planner's effective ~10)
   double min_time_speed_fraction{0.5}; ///< T >= |dp| / (fraction * v_max) in heuristic and shot
   double min_turning_radius_m{0.5};    ///< R_min of the crawler (crawl limit)

@@ -114,6 +114,10 @@ class EsdfMap {
   std::vector<uint8_t> obstacle_;
   std::vector<uint8_t> inflated_;
   std::vector<float> distance_;
+  // Squared-distance work buffers of the transform, reused across builds and updates (the
+  // narrowest type that holds the truncation cap is used).
+  std::vector<uint16_t> scratch16_;
+  std::vector<int32_t> scratch32_;
   uint64_t source_version_{0};
   bool from_map_{false};
 };

@@ -1,0 +1,33 @@
+#pragma once
+/// @file Parameters of the reference curve, declared identically by reference_player and
+/// tracking_recorder (give both the same values; `hyfcq experiment` does).
+#include "hyfcq/common/scenario.hpp"
+#include "hyfcq/experiments/reference_curve.hpp"
+#include "hyfcq/runtime/params.hpp"
+
+namespace hyfcq::experiments {
+
+inline CurveConfig declare_curve(hyfcq::runtime::Parameters& p) {
+  CurveConfig c;
+  c.shape = p.declare_string("shape", c.shape, "reference curve", {"circle", "lemniscate"});
+  c.radius_m = p.declare_double("radius_m", c.radius_m, {0.05, 100.0}, "m", "circle radius (paper: 1.2)");
+  c.length_m = p.declare_double("length_m", c.length_m, {0.05, 100.0}, "m",
+                                "lemniscate length along its axis (paper: 3.6)");
+  c.width_m = p.declare_double("width_m", c.width_m, {0.05, 100.0}, "m",
+                               "lemniscate width across (paper: 1.4)");
+  c.v_max_mps = p.declare_double("v_max_mps", c.v_max_mps, {0.01, 5.0}, "m/s",
+                                 "cruise speed (paper: circle 0.8, lemniscate 1.0)");
+  c.ramp_s = p.declare_double("ramp_s", c.ramp_s, {0.0, 60.0}, "s",
+                              "raised-cosine speed ramp at the start and at the end");
+  c.laps = p.declare_double("laps", c.laps, {0.01, 100.0}, "", "times round the closed curve");
+  c.start_time_s = p.declare_double("start_time_s", c.start_time_s, {0.0, 600.0}, "s",
+                                    "the reference starts moving (arming, offboard first)");
+  const std::string scenario = p.declare_string("scenario_file", "config/scenarios/open_floor.yaml",
+                                                "scenario whose start pose the curve starts from");
+  const Scenario s = load_scenario(scenario);
+  c.start_xy_m = s.start.position_m.head<2>();
+  c.start_yaw_rad = s.start.yaw_rad;
+  return c;
+}
+
+}  // namespace hyfcq::experiments

@@ -1,0 +1,107 @@
+// tracking_recorder: judges ground tracking of the analytic reference against vehicle_sim's
+// ground truth (sim_status): x-y position error and wrapped yaw error versus the reference at
+// the same time, while the reference moves (paper Table II: E_ap, E_mp, E_ay, E_my). Ends the
+// run `settle_s` after the reference stops and writes a metrics JSON (and a CSV for plots).
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <vector>
+
+#include "curve_params.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/metrics/tracking_metrics.hpp"
+#include "hyfcq/runtime/component.hpp"
+
+namespace hyfcq::experiments {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+
+namespace {
+double yaw_of(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+}  // namespace
+
+class TrackingRecorder final : public rt::Component {
+ public:
+  explicit TrackingRecorder(rt::Node& node)
+      : node_(node),
+        curve_(declare_curve(node.params())),
+        out_file_(node.params().declare_string("out_file", "out/tracking_metrics.json",
+                                               "metrics JSON written at shutdown ('' = none)")),
+        csv_file_(node.params().declare_string("csv_file", "", "per-sample CSV ('' = none)")),
+        settle_s_(node.params().declare_double("settle_s", 1.0, {0.0, 60.0}, "s",
+                                               "run on this long after the reference stops")),
+        exit_when_done_(node.params().declare_bool("exit_when_done", true,
+                                                   "end the process after the reference")),
+        sim_sub_(node.create_subscription(rt::topics::kSimStatus,
+                                          [this](const m::SimStatus& s) { on_sim(s); })) {
+    start_ns_ = node.now_ns();
+  }
+
+  ~TrackingRecorder() override { write(); }
+
+ private:
+  struct Row {
+    double t_s, x, y, yaw, ref_x, ref_y, ref_yaw;
+  };
+
+  void on_sim(const m::SimStatus& s) {
+    const double t_s = (node_.now_ns() - start_ns_) / 1e9;
+    collisions_ = s.collision_count();
+    const ReferenceSample r = curve_.sample(t_s);
+    const Eigen::Vector3d p = to_eigen(s.true_position_m());
+    const double yaw = yaw_of(to_eigen(s.true_orientation()).normalized());
+    if (r.moving) {
+      metrics_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
+      if (rows_.size() < 100000) rows_.push_back({t_s, p.x(), p.y(), yaw, r.position_m.x(), r.position_m.y(), r.yaw_rad});
+    }
+    if (exit_when_done_ && !done_ && t_s > curve_.end_time_s() + settle_s_) {
+      done_ = true;
+      node_.request_shutdown("reference finished", 0);
+    }
+  }
+
+  void write() {
+    if (!csv_file_.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(std::filesystem::path(csv_file_).parent_path(), ec);
+      std::ofstream csv(csv_file_);
+      csv << "t_s,x,y,yaw,ref_x,ref_y,ref_yaw\n" << std::setprecision(6);
+      for (const Row& r : rows_) {
+        csv << r.t_s << "," << r.x << "," << r.y << "," << r.yaw << "," << r.ref_x << "," << r.ref_y
+            << "," << r.ref_yaw << "\n";
+      }
+    }
+    if (out_file_.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(out_file_).parent_path(), ec);
+    std::ofstream json(out_file_);
+    json << std::setprecision(6) << "{\"shape\": \"" << curve_.config().shape << "\", \"completed\": "
+         << (done_ ? "true" : "false") << ", \"E_ap\": " << metrics_.e_ap_m() << ", \"E_mp\": "
+         << metrics_.e_mp_m() << ", \"E_ay\": " << metrics_.e_ay_rad() << ", \"E_my\": "
+         << metrics_.e_my_rad() << ", \"samples\": " << metrics_.samples()
+         << ", \"collisions\": " << collisions_ << ", \"distance_m\": " << curve_.total_distance_m()
+         << ", \"duration_s\": " << curve_.end_time_s() - curve_.start_time_s() << "}\n";
+  }
+
+  rt::Node& node_;
+  ReferenceCurve curve_;
+  std::string out_file_;
+  std::string csv_file_;
+  double settle_s_;
+  bool exit_when_done_;
+  int64_t start_ns_{0};
+  bool done_{false};
+  uint32_t collisions_{0};
+  metrics::TrackingMetrics metrics_;
+  std::vector<Row> rows_;
+  rt::SubscriptionPtr<m::SimStatus> sim_sub_;
+};
+
+}  // namespace hyfcq::experiments
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::experiments::TrackingRecorder, "tracking_recorder")

@@ -1,0 +1,73 @@
+#pragma once
+/// @file Analytic ground references of the paper's tracking experiments (Sect. VI, Table II):
+/// a circle and a lemniscate of Gerono, p(u) with u advancing at du/dt = w(t): a raised-cosine
+/// ramp up to w_max, cruise, a raised-cosine ramp down to rest. w_max = v_max / max_u |p'(u)|,
+/// so v_max is the peak speed (the paper's "maximum velocity limit"): constant speed on the
+/// circle; on the lemniscate the classic harmonic timing, fastest at the crossing and slower in
+/// the tight turns (a constant 1 m/s would need 2.3 rad/s of yaw rate there, more than a
+/// crawler turns). The curve starts at the start pose along the start heading. Pure, no DDS.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace hyfcq::experiments {
+
+struct CurveConfig {
+  std::string shape{"circle"};   ///< circle | lemniscate
+  double radius_m{1.2};          ///< circle radius
+  double length_m{3.6};          ///< lemniscate extent along its long axis
+  double width_m{1.4};           ///< lemniscate extent across
+  double v_max_mps{0.8};         ///< peak speed
+  double ramp_s{2.0};            ///< duration of each speed ramp (up and down)
+  double laps{1.0};              ///< how many times the closed curve is travelled
+  double start_time_s{3.0};      ///< reference starts moving at this time (before: at rest)
+  Eigen::Vector2d start_xy_m{Eigen::Vector2d::Zero()};
+  double start_yaw_rad{0.0};
+  /// Empty if consistent, else what is wrong.
+  std::string validate() const;
+};
+
+/// A reference sample: position (z = 0), velocity, yaw along the curve.
+struct ReferenceSample {
+  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
+  double yaw_rad{0.0};
+  double speed_mps{0.0};
+  bool moving{false};  ///< inside [start_time, end_time]
+};
+
+class ReferenceCurve {
+ public:
+  /// @throws std::invalid_argument if config.validate() is not empty.
+  explicit ReferenceCurve(const CurveConfig& config);
+
+  /// Reference at time t [s] (same clock as start_time_s).
+  ReferenceSample sample(double t_s) const;
+  /// Curve parameter u at time t (0 at rest before the start, 2 pi laps at the end).
+  double parameter(double t_s) const;
+  /// Parameter rate du/dt at time t [rad/s].
+  double parameter_rate(double t_s) const;
+  double perimeter_m() const { return perimeter_m_; }
+  double total_distance_m() const { return perimeter_m_ * config_.laps; }
+  double start_time_s() const { return config_.start_time_s; }
+  double end_time_s() const { return config_.start_time_s + duration_s_; }
+  const CurveConfig& config() const { return config_; }
+
+ private:
+  /// Curve point and derivative in its local frame at parameter u in [0, 2 pi).
+  void local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const;
+  CurveConfig config_;
+  double ramp_s_{0.0};      ///< effective ramp (shortened if the path is short)
+  double cruise_s_{0.0};
+  double w_peak_{0.0};      ///< cruise du/dt
+  double total_u_{0.0};     ///< 2 pi laps
+  double duration_s_{0.0};
+  double perimeter_m_{0.0};
+  Eigen::Matrix2d rotation_{Eigen::Matrix2d::Identity()};  ///< local -> world
+  Eigen::Vector2d offset_{Eigen::Vector2d::Zero()};
+};
+
+/// Smallest signed difference a - b wrapped to (-pi, pi].
+double wrap_angle(double a_rad);
+
+}  // namespace hyfcq::experiments

@@ -1,0 +1,114 @@
+#include "hyfcq/experiments/reference_curve.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hyfcq::experiments {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kTable = 20000;  ///< samples for the perimeter and max |p'(u)|
+}  // namespace
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a <= 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+std::string CurveConfig::validate() const {
+  if (shape != "circle" && shape != "lemniscate") return "shape must be circle or lemniscate";
+  if (!(radius_m > 0.0)) return "radius_m must be > 0";
+  if (!(length_m > 0.0) || !(width_m > 0.0)) return "length_m and width_m must be > 0";
+  if (!(v_max_mps > 0.0)) return "v_max_mps must be > 0";
+  if (!(ramp_s >= 0.0)) return "ramp_s must be >= 0";
+  if (!(laps > 0.0)) return "laps must be > 0";
+  if (!std::isfinite(start_time_s) || !start_xy_m.allFinite() || !std::isfinite(start_yaw_rad)) {
+    return "start must be finite";
+  }
+  return {};
+}
+
+void ReferenceCurve::local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const {
+  if (config_.shape == "circle") {
+    // Counter-clockwise circle through the origin, centre on the left: tangent +x at u = 0.
+    const double r = config_.radius_m;
+    p = {r * std::sin(u), r * (1.0 - std::cos(u))};
+    dp = {r * std::cos(u), r * std::sin(u)};
+  } else {
+    // Lemniscate of Gerono through the origin: x = a sin u, y = b sin u cos u.
+    const double a = 0.5 * config_.length_m;
+    const double b = config_.width_m;  // |sin u cos u| <= 1/2: lateral extent = width
+    p = {a * std::sin(u), b * std::sin(u) * std::cos(u)};
+    dp = {a * std::cos(u), b * std::cos(2.0 * u)};
+  }
+}
+
+ReferenceCurve::ReferenceCurve(const CurveConfig& config) : config_(config) {
+  const std::string problem = config.validate();
+  if (!problem.empty()) throw std::invalid_argument("reference curve: " + problem);
+  Eigen::Vector2d p, dp, p_prev;
+  local(0.0, p_prev, dp);
+  double max_rate = dp.norm();
+  for (int k = 1; k <= kTable; ++k) {
+    local(2.0 * kPi * k / kTable, p, dp);
+    perimeter_m_ += (p - p_prev).norm();
+    max_rate = std::max(max_rate, dp.norm());
+    p_prev = p;
+  }
+  // Rotate so the tangent at u = 0 is the start heading, and place the origin at the start.
+  local(0.0, p, dp);
+  const double tangent0 = std::atan2(dp.y(), dp.x());
+  rotation_ = Eigen::Rotation2Dd(config.start_yaw_rad - tangent0).toRotationMatrix();
+  offset_ = config.start_xy_m;
+  total_u_ = 2.0 * kPi * config.laps;
+  w_peak_ = config.v_max_mps / max_rate;
+  // Raised-cosine ramps cover w T / 2 each; shorten them if the path is too short.
+  ramp_s_ = config.ramp_s;
+  if (w_peak_ * ramp_s_ > total_u_) ramp_s_ = total_u_ / w_peak_;
+  cruise_s_ = (total_u_ - w_peak_ * ramp_s_) / w_peak_;
+  duration_s_ = 2.0 * ramp_s_ + cruise_s_;
+}
+
+double ReferenceCurve::parameter(double t_s) const {
+  const double t = t_s - config_.start_time_s;
+  if (t <= 0.0) return 0.0;
+  if (t >= duration_s_) return total_u_;
+  const double w = w_peak_, T = ramp_s_;
+  auto ramp_travel = [&](double tau) {  // parameter covered tau into a ramp-up
+    return T > 0.0 ? w * (0.5 * tau - T / (2.0 * kPi) * std::sin(kPi * tau / T)) : 0.0;
+  };
+  if (t < T) return ramp_travel(t);
+  if (t < T + cruise_s_) return 0.5 * w * T + w * (t - T);
+  return total_u_ - ramp_travel(duration_s_ - t);  // symmetric ramp-down
+}
+
+double ReferenceCurve::parameter_rate(double t_s) const {
+  const double t = t_s - config_.start_time_s;
+  if (t <= 0.0 || t >= duration_s_) return 0.0;
+  const double T = ramp_s_;
+  if (t < T) return w_peak_ * 0.5 * (1.0 - std::cos(kPi * t / T));
+  if (t < T + cruise_s_) return w_peak_;
+  return w_peak_ * 0.5 * (1.0 - std::cos(kPi * (duration_s_ - t) / T));
+}
+
+ReferenceSample ReferenceCurve::sample(double t_s) const {
+  const double t = t_s - config_.start_time_s;
+  const double w = parameter_rate(t_s);
+  Eigen::Vector2d p, dp;
+  local(parameter(t_s), p, dp);
+  const Eigen::Vector2d pw = rotation_ * p + offset_;
+  const Eigen::Vector2d dw = rotation_ * dp;
+  const Eigen::Vector2d tw = dw.normalized();
+  ReferenceSample out;
+  out.position_m = {pw.x(), pw.y(), 0.0};
+  out.velocity_mps = {w * dw.x(), w * dw.y(), 0.0};
+  out.yaw_rad = std::atan2(tw.y(), tw.x());
+  out.speed_mps = w * dw.norm();
+  out.moving = t >= 0.0 && t <= duration_s_;
+  return out;
+}
+
+}  // namespace hyfcq::experiments

@@ -1,0 +1,103 @@
+// Bus tests of the hybrid_planner component with the real mapper (scene 1) in a lockstep
+// Container: valid requests give a trajectory, bad ones a status with the reason.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <unistd.h>
+
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+
+struct Seen {
+  std::map<uint32_t, m::PlannerStatus> status;
+  std::map<uint32_t, m::Trajectory> trajectories;
+};
+Seen g_seen;
+
+/// Sends scripted plan requests once the map is there, records the answers.
+class Requester final : public rt::Component {
+ public:
+  explicit Requester(rt::Node& node)
+      : node_(node),
+        pub_(node.create_publisher(rt::topics::kPlanRequest)),
+        status_sub_(node.create_subscription(rt::topics::kPlannerStatus,
+                                             [](const m::PlannerStatus& s) { g_seen.status[s.request_id()] = s; })),
+        traj_sub_(node.create_subscription(rt::topics::kTrajectory,
+                                           [](const m::Trajectory& t) { g_seen.trajectories[t.request_id()] = t; })) {
+    timer_ = node.create_timer(500 * rt::kNsPerMs, [this] { tick(); });
+  }
+
+ private:
+  void send(uint32_t id, const Eigen::Vector3d& goal, double start_x = 0.0) {
+    m::PlanRequest r;
+    r.request_id(id);
+    r.start_position_m(to_msg(Eigen::Vector3d(start_x, 0.0, 0.0)));
+    r.goal_position_m(to_msg(goal));
+    r.start_time_ns(node_.now_ns());
+    pub_.publish(r);
+  }
+  void tick() {
+    switch (++ticks_) {
+      case 2: send(1, {9.0, 0.0, 0.0}); break;                 // over the wall
+      case 3: send(2, {std::nan(""), 0.0, 0.0}); break;        // NaN goal
+      case 4: send(3, {40.0, 0.0, 0.0}); break;                // outside the map
+      case 5: send(4, {3.0, 0.0, 0.4}); break;                 // inside the block
+      case 6: send(5, {1.5, 1.0, 0.0}); break;                 // short ground route
+      default: break;
+    }
+  }
+  rt::Node& node_;
+  int ticks_{0};
+  rt::Publisher<m::PlanRequest> pub_;
+  rt::SubscriptionPtr<m::PlannerStatus> status_sub_;
+  rt::SubscriptionPtr<m::Trajectory> traj_sub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(Requester, "test_plan_requester")
+
+TEST(HybridPlannerBus, AnswersEveryRequestWithTheRightStatus) {
+  const char* src = std::getenv("HYFCQ_SOURCE_DIR");
+  ASSERT_NE(src, nullptr);
+  ASSERT_EQ(chdir(src), 0);
+  rt::SystemConfig sys = rt::parse_system(YAML::Load(R"(
+executor: lockstep
+duration_s: 4.0
+components:
+  - {plugin: mapper, params: ../../config/mapper.yaml, log_level: warn}
+  - {plugin: hybrid_planner, params: ../../config/hybrid_planner.yaml, log_level: error}
+  - {plugin: test_plan_requester}
+)"), "hybrid_planner_bus_test", std::string(src) + "/config/systems");
+  {
+    rt::Container c(sys);
+    c.run();
+  }
+  ASSERT_EQ(g_seen.status.size(), 5u);
+  EXPECT_EQ(g_seen.status[1].status(), 0) << g_seen.status[1].reason();
+  EXPECT_EQ(g_seen.status[2].status(), 6);  // rejected input
+  EXPECT_NE(g_seen.status[2].reason().find("NaN"), std::string::npos) << g_seen.status[2].reason();
+  EXPECT_EQ(g_seen.status[3].status(), 3) << g_seen.status[3].reason();  // goal invalid
+  EXPECT_EQ(g_seen.status[4].status(), 3) << g_seen.status[4].reason();  // goal invalid
+  EXPECT_EQ(g_seen.status[5].status(), 0) << g_seen.status[5].reason();
+  EXPECT_GE(g_seen.status[1].map_version(), 1u);
+  ASSERT_EQ(g_seen.trajectories.count(1), 1u);
+  ASSERT_EQ(g_seen.trajectories.count(5), 1u);
+  EXPECT_EQ(g_seen.trajectories.count(2), 0u);
+  const HybridTrajectory over_wall = trajectory_from_msg(g_seen.trajectories[1]);
+  const HybridTrajectory ground = trajectory_from_msg(g_seen.trajectories[5]);
+  bool flies = false;
+  for (auto mode : over_wall.segment_modes) flies = flies || mode == SegmentMode::kAir;
+  EXPECT_TRUE(flies) << "the wall cannot be driven around";
+  for (auto mode : ground.segment_modes) EXPECT_EQ(mode, SegmentMode::kGround);
+  EXPECT_LT((over_wall.spline.position(over_wall.spline.duration_s()) - Eigen::Vector3d(9, 0, 0)).norm(), 0.3);
+}
+
+}  // namespace
+}  // namespace hyfcq

@@ -1,0 +1,282 @@
+// Bus test of the viz component: viz + a scripted feeder (map, trajectory, odometry) + a
+// collector of the four Foxglove topics, in a lockstep container inside a private network
+// namespace (NETNS). Each received message is serialized again with its generated type and
+// decoded by hyfcq_introspection from the embedded IDL (what the recorder stores as schema).
+#include <gtest/gtest.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "embedded_idl.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/introspection/introspection.hpp"
+#include "hyfcq/map/occupancy_map.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq {
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace m = hyfcq_msgs::msg;
+namespace fg = ::foxglove;
+namespace in = hyfcq::introspection;
+
+struct Seen {
+  std::vector<fg::SceneUpdate> scenes;
+  std::vector<fg::PointCloud> clouds;
+  std::vector<fg::PoseInFrame> poses;
+  std::vector<fg::FrameTransform> tfs;
+};
+Seen g;
+
+map::PointList obstacle_points() {
+  map::PointList pts;  // a 1 m x 0.2 m x 1 m wall at x = 2
+  for (float y = -0.5f; y <= 0.5f; y += 0.1f) {
+    for (float z = 0.05f; z <= 1.0f; z += 0.1f) pts.emplace_back(2.0f, y, z);
+  }
+  return pts;
+}
+
+/// Publishes a map (once, latched), a trajectory (once) and odometry at 50 Hz.
+class Feeder final : public rt::Component {
+ public:
+  explicit Feeder(rt::Node& node)
+      : node_(node),
+        map_pub_(node.create_publisher(rt::topics::kMap)),
+        traj_pub_(node.create_publisher(rt::topics::kTrajectory)),
+        odom_pub_(node.create_publisher(rt::topics::kOdometry)) {
+    timer_ = node.create_timer(20 * rt::kNsPerMs, [this] { tick(); });
+  }
+
+ private:
+  void tick() {
+    const int64_t now = node_.now_ns();
+    if (!sent_) {
+      map::OccupancyMapConfig cfg;
+      cfg.resolution_m = 0.1;
+      map::OccupancyMap occ(cfg);
+      occ.insert_obstacles(obstacle_points());
+      m::OccupancyMap msg;
+      msg.header().stamp_ns(now);
+      msg.header().frame_id("world");
+      msg.version(1);
+      msg.resolution_m(0.1);
+      msg.occupied_leaf_count(static_cast<uint32_t>(occ.occupied_leaf_count()));
+      msg.octomap_binary(occ.serialize());
+      map_pub_.publish(msg);
+
+      HybridTrajectory traj;
+      traj.start_time_ns = now;
+      traj.spline = UniformBspline({{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0.5}, {1.5, 0, 1.2}, {2, 0, 1.5},
+                                    {2.5, 0, 1.2}, {3, 0, 0.3}},
+                                   0.5);
+      traj.z_threshold_m = 0.2;
+      traj.classify_segments();
+      m::Trajectory t = trajectory_to_msg(traj);
+      t.header().stamp_ns(now);
+      t.header().frame_id("world");
+      t.trajectory_id(1);
+      traj_pub_.publish(t);
+      sent_ = true;
+    }
+    m::Odometry o;
+    o.header().stamp_ns(now);
+    o.header().frame_id("world");
+    const double s = now * 1e-9;
+    o.position_m(to_msg(Eigen::Vector3d(0.1 * s, 0.0, 0.05)));
+    o.orientation(to_msg(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))));
+    odom_pub_.publish(o);
+  }
+
+  rt::Node& node_;
+  rt::Publisher<m::OccupancyMap> map_pub_;
+  rt::Publisher<m::Trajectory> traj_pub_;
+  rt::Publisher<m::Odometry> odom_pub_;
+  rt::TimerHandle timer_;
+  bool sent_{false};
+};
+HYFCQ_REGISTER_COMPONENT(Feeder, "test_viz_feeder")
+
+class Collector final : public rt::Component {
+ public:
+  explicit Collector(rt::Node& node)
+      : scene_(node.create_subscription(rt::topics::kFoxgloveScene,
+                                        [](const fg::SceneUpdate& s) { g.scenes.push_back(s); })),
+        cloud_(node.create_subscription(rt::topics::kFoxgloveMapCloud,
+                                        [](const fg::PointCloud& c) { g.clouds.push_back(c); })),
+        pose_(node.create_subscription(rt::topics::kFoxglovePose,
+                                       [](const fg::PoseInFrame& p) { g.poses.push_back(p); })),
+        tf_(node.create_subscription(rt::topics::kFoxgloveTf,
+                                     [](const fg::FrameTransform& t) { g.tfs.push_back(t); })) {}
+
+ private:
+  rt::SubscriptionPtr<fg::SceneUpdate> scene_;
+  rt::SubscriptionPtr<fg::PointCloud> cloud_;
+  rt::SubscriptionPtr<fg::PoseInFrame> pose_;
+  rt::SubscriptionPtr<fg::FrameTransform> tf_;
+};
+HYFCQ_REGISTER_COMPONENT(Collector, "test_viz_collector")
+
+std::string source_dir() {
+  if (const char* dir = std::getenv("HYFCQ_SOURCE_DIR")) return dir;
+  return HYFCQ_TEST_SOURCE_DIR;
+}
+
+std::unique_ptr<rt::Container> make_rig() {
+  g = Seen{};
+  const std::string src = source_dir();
+  YAML::Node root;
+  root["executor"] = "lockstep";
+  root["name"] = "viz_bus_test";
+  YAML::Node viz;
+  viz["name"] = "viz";
+  viz["plugin"] = "viz";
+  viz["params"] = src + "/config/viz.yaml";
+  YAML::Node feeder;
+  feeder["name"] = "feeder";
+  feeder["plugin"] = "test_viz_feeder";
+  YAML::Node collector;
+  collector["name"] = "collector";
+  collector["plugin"] = "test_viz_collector";
+  root["components"].push_back(feeder);
+  root["components"].push_back(viz);
+  root["components"].push_back(collector);
+  return std::make_unique<rt::Container>(rt::parse_system(root, "viz_bus_test", src));
+}
+
+/// Serializes `msg` with its generated type and decodes the bytes with the embedded IDL.
+template <typename PubSub, typename M>
+in::Value decode_again(const M& msg, const std::string& dds_type) {
+  PubSub type;
+  EXPECT_EQ(type.getName(), dds_type);
+  M copy = msg;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&copy)());
+  EXPECT_TRUE(type.serialize(&copy, &payload));
+  static const in::TypeRegistry registry = [] {
+    in::TypeRegistry r;
+    r.add_idl_bundle(hyfcq::idl::embedded_idl());
+    return r;
+  }();
+  const in::StructDef* def = registry.find(dds_type);
+  EXPECT_NE(def, nullptr) << dds_type;
+  return in::decode(registry, dds_type, payload.data, payload.length);
+}
+
+TEST(VizBus, PublishesTheFourFoxgloveTypesAndTheyDecode) {
+  auto rig = make_rig();
+  auto* ls = rig->lockstep();
+  ASSERT_NE(ls, nullptr);
+  ls->run_until(ls->now_ns() + 3 * 1000000000LL);
+
+  ASSERT_FALSE(g.scenes.empty());
+  ASSERT_FALSE(g.clouds.empty());
+  ASSERT_FALSE(g.poses.empty());
+  ASSERT_FALSE(g.tfs.empty());
+
+  // Scene: trajectory line strip, obstacle cubes, robot cube + arrow.
+  const fg::SceneUpdate& scene = g.scenes.back();
+  const fg::SceneEntity* traj = nullptr;
+  const fg::SceneEntity* obstacles = nullptr;
+  const fg::SceneEntity* robot = nullptr;
+  for (const auto& e : scene.entities()) {
+    EXPECT_EQ(e.frame_id(), "world");
+    if (e.id() == "trajectory") traj = &e;
+    if (e.id() == "obstacles") obstacles = &e;
+    if (e.id() == "robot") robot = &e;
+  }
+  ASSERT_NE(traj, nullptr);
+  ASSERT_NE(obstacles, nullptr);
+  ASSERT_NE(robot, nullptr);
+  ASSERT_EQ(traj->lines().size(), 1u);
+  EXPECT_EQ(traj->lines()[0].type(), 0u);  // LINE_STRIP
+  EXPECT_GE(traj->lines()[0].points().size(), 100u);
+  EXPECT_NEAR(traj->lines()[0].points().front().x(), 0.5, 0.2);  // B-spline starts near cp[1]
+  EXPECT_GT(obstacles->cubes().size(), 50u);
+  for (const auto& c : obstacles->cubes()) EXPECT_NEAR(c.pose().position().x(), 2.05, 0.11);
+  EXPECT_EQ(robot->cubes().size(), 1u);
+  EXPECT_EQ(robot->arrows().size(), 1u);
+
+  // Cloud: x,y,z float32, 12-byte points, on the wall.
+  const fg::PointCloud& cloud = g.clouds.back();
+  EXPECT_EQ(cloud.frame_id(), "world");
+  EXPECT_EQ(cloud.point_stride(), 12u);
+  ASSERT_EQ(cloud.fields().size(), 3u);
+  EXPECT_EQ(cloud.fields()[2].name(), "z");
+  EXPECT_EQ(cloud.fields()[2].offset(), 8u);
+  EXPECT_EQ(cloud.fields()[2].type(), 7u);  // FLOAT32
+  ASSERT_FALSE(cloud.data().empty());
+  ASSERT_EQ(cloud.data().size() % 12, 0u);
+  EXPECT_EQ(cloud.data().size() / 12, obstacles->cubes().size());
+  float x0 = 0;
+  std::memcpy(&x0, cloud.data().data(), 4);
+  EXPECT_NEAR(x0, 2.05, 0.11);
+
+  // Pose and transform follow odometry.
+  const fg::PoseInFrame& pose = g.poses.back();
+  EXPECT_EQ(pose.frame_id(), "world");
+  EXPECT_GT(pose.pose().position().x(), 0.2);
+  EXPECT_NEAR(pose.pose().orientation().z(), std::sin(0.15), 1e-9);
+  const fg::FrameTransform& tf = g.tfs.back();
+  EXPECT_EQ(tf.parent_frame_id(), "world");
+  EXPECT_EQ(tf.child_frame_id(), "base_link");
+  EXPECT_GT(tf.timestamp().sec(), 1u);
+  EXPECT_DOUBLE_EQ(tf.translation().x(), pose.pose().position().x());
+
+  // Introspection decodes every type from the embedded IDL, with Foxglove's field names.
+  const in::Value s = decode_again<fg::SceneUpdatePubSubType>(scene, "foxglove::dds_::SceneUpdate_");
+  const std::string scene_yaml = in::to_yaml(s);
+  EXPECT_NE(scene_yaml.find("frame_locked"), std::string::npos);
+  ASSERT_EQ(s["entities"].size(), scene.entities().size());
+  bool found_line = false;
+  for (const auto& e : s["entities"].elements()) {
+    if (e["id"].as_string() != "trajectory") continue;
+    found_line = true;
+    EXPECT_EQ(e["lines"].at(0)["points"].size(), traj->lines()[0].points().size());
+    EXPECT_DOUBLE_EQ(e["lines"].at(0)["points"].at(3)["z"].as_double(),
+                     traj->lines()[0].points()[3].z());
+  }
+  EXPECT_TRUE(found_line);
+  const in::Value c = decode_again<fg::PointCloudPubSubType>(cloud, "foxglove::dds_::PointCloud_");
+  EXPECT_EQ(c["point_stride"].as_uint64(), 12u);
+  EXPECT_EQ(c["fields"].at(1)["name"].as_string(), "y");
+  EXPECT_EQ(c["data"].size(), cloud.data().size());
+  const in::Value p = decode_again<fg::PoseInFramePubSubType>(pose, "foxglove::dds_::PoseInFrame_");
+  EXPECT_DOUBLE_EQ(p["pose"]["orientation"]["w"].as_double(), pose.pose().orientation().w());
+  EXPECT_EQ(p["timestamp"]["nsec"].as_uint64(), pose.timestamp().nsec());
+  const in::Value t = decode_again<fg::FrameTransformPubSubType>(tf, "foxglove::dds_::FrameTransform_");
+  EXPECT_EQ(t["child_frame_id"].as_string(), "base_link");
+  EXPECT_DOUBLE_EQ(t["translation"]["x"].as_double(), tf.translation().x());
+}
+
+TEST(VizBus, SchemaNamesAreFoxglovesOwn) {
+  in::TypeRegistry r;
+  r.add_idl_bundle(hyfcq::idl::embedded_idl());
+  for (const char* name : {"SceneUpdate", "PointCloud", "PoseInFrame", "FrameTransform"}) {
+    const std::string dds = std::string("foxglove::dds_::") + name + "_";
+    const in::StructDef* def = r.find(dds);
+    ASSERT_NE(def, nullptr) << dds;
+    EXPECT_EQ(def->name, std::string("foxglove::") + name);  // the MCAP schema name
+  }
+  const in::StructDef& pc = r.at("foxglove::PointCloud");
+  std::vector<std::string> names;
+  for (const auto& f : pc.fields) names.push_back(f.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"timestamp", "frame_id", "pose", "point_stride",
+                                              "fields", "data"}));
+  const in::StructDef& ent = r.at("foxglove::SceneEntity");
+  names.clear();
+  for (const auto& f : ent.fields) names.push_back(f.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"timestamp", "frame_id", "id", "lifetime",
+                                              "frame_locked", "metadata", "arrows", "cubes",
+                                              "spheres", "cylinders", "lines", "triangles",
+                                              "texts", "models"}));
+}
+
+}  // namespace
+}  // namespace hyfcq
