@@ -358,14 +358,12 @@ int standalone_main(int argc, char** argv, const char* component) {
       std::cout << container.node(name)->params().describe();
       return 0;
     }
-    Container* active = nullptr;
     std::atomic<Container*> target{nullptr};
     watch_termination_signals([&target](int) {
       if (Container* c = target.load()) c->stop(0);
     });
     Container container(sys);
-    active = &container;
-    target.store(active);
+    target.store(&container);
     const int code = container.run();
     target.store(nullptr);
     return code;
