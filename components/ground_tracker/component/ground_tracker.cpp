@@ -92,10 +92,10 @@ class GroundTracker final : public rt::Component {
                                               "control loop rate")),
         status_period_s_(node.params().declare_double("status_period_s", 0.5, {0.01, 60.0}, "s",
                                                       "component_status publish period")),
-        setpoint_timeout_ns_(seconds_to_ns(node.params().declare_double(
+        setpoint_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "setpoint_timeout_s", 0.2, {0.001, 10.0}, "s",
             "setpoint older than this (stamp vs now) -> zero command"))),
-        odometry_timeout_ns_(seconds_to_ns(node.params().declare_double(
+        odometry_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
             "odometry older than this (stamp vs now) -> zero command"))),
         controller_(make_controller(node.params())),
@@ -108,8 +108,8 @@ class GroundTracker final : public rt::Component {
             rt::topics::kOdometry, [this](const msg::Odometry& m) { on_odometry(m); })),
         active_sub_(node.create_subscription(
             rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); })) {
-    control_timer_ = node.create_timer(seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
-    status_timer_ = node.create_timer(seconds_to_ns(status_period_s_), [this] { report(); });
+    control_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
+    status_timer_ = node.create_timer(rt::seconds_to_ns(status_period_s_), [this] { report(); });
     node.logger().info("ground tracker at {} Hz, K_y {}, K_p {}, K_thr {}, throttle cap {}",
                        rate_hz_, controller_.config().yaw_gain_k_y,
                        controller_.config().position_gain_k_p,
@@ -120,7 +120,6 @@ class GroundTracker final : public rt::Component {
   /// Why the last tick produced what it did (for the status message).
   enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
 
-  static int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 
   static gc::GroundController make_controller(rt::Parameters& params) {
     const gc::Config config = declare_config(params);
@@ -171,8 +170,7 @@ class GroundTracker final : public rt::Component {
 
   /// True if `stamp_ns` is within `limit_ns` of now (either direction).
   bool fresh(int64_t stamp_ns, int64_t limit_ns) const {
-    const int64_t age_ns = node_.now_ns() - stamp_ns;
-    return age_ns <= limit_ns && age_ns >= -limit_ns;
+    return rt::is_fresh(stamp_ns, node_.now_ns(), limit_ns);
   }
 
   void tick() {

@@ -70,7 +70,6 @@ constexpr double kMinQuaternionNorm = 0.5;
 /// Minimum time between two warnings about the same kind of refused input [s].
 constexpr double kRefusalLogPeriodS = 1.0;
 
-int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * kNsPerS)); }
 
 Eigen::Vector3d vector_param(rt::Parameters& p, const std::string& name,
                              const Eigen::Vector3d& default_value, const std::string& description) {
@@ -210,13 +209,13 @@ class ModeManager final : public rt::Component {
         active_tracker_rate_hz_(node.params().declare_double(
             "active_tracker_rate_hz", 2.0, {0.1, 100.0}, "Hz",
             "active_tracker republish rate (also published on change)")),
-        trajectory_start_tolerance_ns_(seconds_to_ns(node.params().declare_double(
+        trajectory_start_tolerance_ns_(rt::seconds_to_ns(node.params().declare_double(
             "trajectory_start_tolerance_s", 5.0, {0.01, 3600.0}, "s",
             "trajectories starting further than this in the past/future are refused"))),
-        plan_start_delay_ns_(seconds_to_ns(node.params().declare_double(
+        plan_start_delay_ns_(rt::seconds_to_ns(node.params().declare_double(
             "plan_start_delay_s", 0.0, {0.0, 10.0}, "s",
             "PlanRequest.start_time_ns = request time + this"))),
-        planner_lost_grace_ns_(seconds_to_ns(node.params().declare_double(
+        planner_lost_grace_ns_(rt::seconds_to_ns(node.params().declare_double(
             "planner_lost_grace_s", 1.0, {0.0, 60.0}, "s",
             "a request unanswered this long while planner_status liveliness is lost fails with "
             "'planner lost'"))),
@@ -226,7 +225,7 @@ class ModeManager final : public rt::Component {
         exit_on_goal_reached_(node.params().declare_bool(
             "exit_on_goal_reached", false,
             "request process shutdown (exit code 0) when the last goal is reached")),
-        mission_timeout_ns_(seconds_to_ns(node.params().declare_double(
+        mission_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "mission_timeout_s", 0.0, {0.0, 1e6}, "s",
             "request shutdown (exit code 3) this long after start; 0 = never"))),
         ground_pub_(node.create_publisher(rt::topics::kGroundSetpoint)),
@@ -258,10 +257,10 @@ class ModeManager final : public rt::Component {
       pending_map_ = std::make_shared<const msg::OccupancyMap>(m);
     });
 
-    update_timer_ = node.create_timer(seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
+    update_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
     status_timer_ =
-        node.create_timer(seconds_to_ns(1.0 / status_rate_hz_), [this] { publish_status(); });
-    active_timer_ = node.create_timer(seconds_to_ns(1.0 / active_tracker_rate_hz_),
+        node.create_timer(rt::seconds_to_ns(1.0 / status_rate_hz_), [this] { publish_status(); });
+    active_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / active_tracker_rate_hz_),
                                       [this] { publish_active_tracker(); });
     node.logger().info(
         "mode manager at {} Hz: goal tolerance {} m, odometry timeout {} s, plan timeout {} s x {} "
@@ -289,7 +288,7 @@ class ModeManager final : public rt::Component {
       return;
     }
     const int64_t future_ns = m.header().stamp_ns() - node_.now_ns();
-    if (future_ns > seconds_to_ns(fsm_.config().odom_timeout_s)) {
+    if (future_ns > rt::seconds_to_ns(fsm_.config().odom_timeout_s)) {
       refuse(kRefusedOdometry, fmt::format("odometry refused: stamp {:.3f} s in the future",
                                            static_cast<double>(future_ns) / kNsPerS));
       return;
@@ -400,7 +399,7 @@ class ModeManager final : public rt::Component {
     refusal_pending_publish_ = true;
     const int64_t now = node_.now_ns();
     if (last_refusal_log_ns_[kind] < 0 ||
-        now - last_refusal_log_ns_[kind] >= seconds_to_ns(kRefusalLogPeriodS)) {
+        now - last_refusal_log_ns_[kind] >= rt::seconds_to_ns(kRefusalLogPeriodS)) {
       node_.logger().warn("{} (inputs refused at the boundary so far: {})", reason,
                           boundary_rejected_);
       last_refusal_log_ns_[kind] = now;

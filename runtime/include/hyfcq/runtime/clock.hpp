@@ -2,6 +2,7 @@
 /// @file Clocks: wall time on the robot, simulated time in lockstep composed runs.
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 
 namespace hyfcq::runtime {
@@ -47,5 +48,14 @@ inline int64_t steady_now_ns() {
 
 constexpr int64_t kNsPerMs = 1'000'000;
 constexpr int64_t kNsPerS = 1'000'000'000;
+
+/// Seconds -> nanoseconds, rounded.
+inline int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+/// True if a stamp is at most `max_age_ns` old (and not more than that in the future).
+inline bool is_fresh(int64_t stamp_ns, int64_t now_ns, int64_t max_age_ns) {
+  const int64_t age_ns = now_ns - stamp_ns;
+  return age_ns <= max_age_ns && age_ns >= -max_age_ns;
+}
 
 }  // namespace hyfcq::runtime
