@@ -28,7 +28,10 @@ TEST(LaunchMission, Scene1CompletesAcrossProcesses) {
   const std::regex error_re("E_ap ([0-9.]+) m, E_mp ([0-9.]+) m over");
   ASSERT_TRUE(std::regex_search(launch.output, m, error_re)) << launch.output;
   EXPECT_LT(std::stod(m[1]), 0.25);  // looser than the lockstep bound: real time, 2 busy cores
-  EXPECT_EQ(launch.output.find("failed"), std::string::npos) << launch.output;
+  // No process failed (the launcher says "<name> failed: stopping the deployment"); component
+  // warnings such as a rejected re-plan attempt are fine.
+  EXPECT_FALSE(std::regex_search(launch.output, std::regex("\\[launch\\] \\w+ failed")))
+      << launch.output;
 }
 
 }  // namespace
