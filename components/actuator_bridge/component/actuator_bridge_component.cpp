@@ -26,6 +26,8 @@
 
 #include "hyfcq/bridge/command_gate.hpp"
 #include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/common/angles.hpp"
 #include "hyfcq/bridge/i2c_bus.hpp"
 #include "hyfcq/bridge/morph_servo.hpp"
 #include "hyfcq/bridge/offboard_sequencer.hpp"
@@ -40,7 +42,6 @@ namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 namespace px4m = px4_msgs::msg;
 
-constexpr double kPi = 3.14159265358979323846;
 /// ActiveTracker.tracker / ActuatorCommand.source values.
 constexpr uint8_t kTrackerNone = 0;
 constexpr uint8_t kTrackerGround = 1;
@@ -50,9 +51,6 @@ constexpr uint8_t kMorphCrawl = 0;
 constexpr uint8_t kMorphMorphing = 1;
 constexpr uint8_t kMorphFly = 2;
 
-int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
-int64_t period_ns_of(double rate_hz) { return seconds_to_ns(1.0 / rate_hz); }
-uint64_t to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
 
 const char* tracker_name(uint8_t tracker) {
   switch (tracker) {
@@ -150,15 +148,15 @@ class ActuatorBridge final : public rt::Component {
       : node_(node),
         gate_(declare_gate_config(node.params())),
         sequencer_(declare_sequencer_config(node.params())),
-        px4_status_timeout_ns_(seconds_to_ns(node.params().declare_double(
+        px4_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "px4_status_timeout_s", 1.0, {0.1, 30}, "s",
             "PX4 vehicle_status older than this = autopilot disconnected"))),
-        control_period_ns_(period_ns_of(node.params().declare_double(
+        control_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "control_rate_hz", 100.0, {10, 1000}, "Hz",
             "gate/watchdog step and rates-setpoint rate (also sent on every command)"))),
-        status_period_ns_(period_ns_of(node.params().declare_double(
+        status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "status_rate_hz", 10.0, {0.1, 100}, "Hz", "bridge_status rate"))),
-        sim_status_timeout_ns_(seconds_to_ns(node.params().declare_double(
+        sim_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "sim_status_timeout_s", 0.5, {0.05, 10}, "s",
             "sim backend: sim_status older than this falls back to the travel-time estimate"))),
         servo_backend_(node.params().declare_string("servo_backend", "sim",
@@ -215,7 +213,7 @@ class ActuatorBridge final : public rt::Component {
 
   static CommandGateConfig declare_gate_config(rt::Parameters& p) {
     CommandGateConfig c;
-    c.stale_timeout_ns = seconds_to_ns(p.declare_double(
+    c.stale_timeout_ns = rt::seconds_to_ns(p.declare_double(
         "command_timeout_s", 0.1, {0.005, 5}, "s",
         "watchdog: active command older than this -> ground zero / air hold"));
     c.crawl_throttle_max = p.declare_double("crawl_throttle_max", 0.2, {0, 1}, "",
@@ -224,9 +222,9 @@ class ActuatorBridge final : public rt::Component {
                                              "throttle clamp in flight");
     c.max_body_rate_radps = p.declare_double("max_body_rate_radps", 12.0, {0.1, 50}, "rad/s",
                                              "commands with a larger |rate| are rejected");
-    c.max_future_ns = seconds_to_ns(p.declare_double(
+    c.max_future_ns = rt::seconds_to_ns(p.declare_double(
         "max_command_lead_s", 0.05, {0, 10}, "s", "tolerated command stamp lead over now"));
-    c.hold_retry_interval_ns = seconds_to_ns(
+    c.hold_retry_interval_ns = rt::seconds_to_ns(
         p.declare_double("hold_retry_interval_s", 0.25, {0.01, 10}, "s",
                          "hold request repetition while PX4 stays in OFFBOARD"));
     return c;
@@ -238,17 +236,17 @@ class ActuatorBridge final : public rt::Component {
                                "send DO_SET_MODE(OFFBOARD) + ARM ourselves (sim: true; robot: "
                                "false, the pilot switches and arms)");
     c.auto_arm = auto_arm_;
-    c.stream_period_ns = period_ns_of(p.declare_double(
+    c.stream_period_ns = rt::rate_to_period_ns(p.declare_double(
         "offboard_rate_hz", 10.0, {2.5, 100}, "Hz",
         "OffboardControlMode stream rate (PX4 needs > 2 Hz)"));
     c.setpoints_before_request = static_cast<int>(
         p.declare_int("offboard_setpoints_before_request", 12, {1, 1000}, "",
                       "stream length before the mode/arm request (PX4 wants ~1 s)"));
-    c.retry_interval_ns = seconds_to_ns(p.declare_double(
+    c.retry_interval_ns = rt::seconds_to_ns(p.declare_double(
         "offboard_retry_interval_s", 1.0, {0.1, 30}, "s", "re-send unconfirmed mode/arm"));
     c.max_attempts = static_cast<int>(p.declare_int("offboard_max_attempts", 5, {0, 1000}, "",
                                                     "request rounds before giving up; 0 = no limit"));
-    c.status_timeout_ns = seconds_to_ns(p.declare_double(
+    c.status_timeout_ns = rt::seconds_to_ns(p.declare_double(
         "sequencer_status_timeout_s", 1.0, {0.1, 30}, "s",
         "handshake restarts after PX4 status was lost this long"));
     c.target_system = static_cast<uint8_t>(
@@ -527,7 +525,7 @@ class ActuatorBridge final : public rt::Component {
         hold.target_component = target_component_;
         hold.source_system = source_system_;
         hold.source_component = source_component_;
-        if (hold.timestamp_us == 0) hold.timestamp_us = to_us(now);
+        if (hold.timestamp_us == 0) hold.timestamp_us = px4::ns_to_us(now);
         node_.logger().warn("-> PX4 hold request (DO_SET_MODE AUTO.LOITER)");
         command_pub_.publish(to_dds(hold));
         break;

@@ -16,6 +16,8 @@
 #include <string>
 
 #include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -28,21 +30,17 @@ namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 namespace px4m = px4_msgs::msg;
 
-constexpr double kPi = 3.14159265358979323846;
 /// PX4 VehicleStatus constants (v1.14 vehicle_status.msg / MAVLink).
 constexpr uint8_t kVehicleTypeRotaryWing = 1;
 constexpr uint8_t kMavTypeQuadrotor = 2;
 constexpr uint8_t kPoseFrameNed = 1;
 constexpr uint8_t kVelocityFrameNed = 1;
 
-/// ns on the node clock -> PX4 microseconds (never negative).
-uint64_t to_px4_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
 
 std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-int64_t period_ns_of(double rate_hz) { return static_cast<int64_t>(std::llround(1e9 / rate_hz)); }
 
 /// Simulator configuration from the component parameters (defaults = VehicleSimConfig's).
 VehicleSimConfig declare_config(rt::Parameters& p) {
@@ -175,10 +173,10 @@ class VehicleSimComponent final : public rt::Component {
             "scenario_file", "config/scenarios/open_floor.yaml",
             "scenario YAML (obstacles, start pose); relative to the working directory")),
         config_(declare_config(node.params())),
-        status_period_ns_(period_ns_of(node.params().declare_double(
+        status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "vehicle_status_rate_hz", 5.0, {0.5, 100}, "Hz",
             "fmu/out/vehicle_status rate (also published on every change)"))),
-        sim_status_period_ns_(period_ns_of(node.params().declare_double(
+        sim_status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "sim_status_rate_hz", 20.0, {0.5, 1000}, "Hz", "sim_status (ground truth) rate"))),
         servo_crawl_angle_rad_(node.params().declare_double(
             "servo_crawl_angle_rad", 0.0, {-2 * kPi, 2 * kPi}, "rad",
@@ -322,8 +320,8 @@ class VehicleSimComponent final : public rt::Component {
 
   void publish_odometry(const OdometrySample& s) {
     px4m::VehicleOdometry msg;
-    msg.timestamp(to_px4_us(s.timestamp_ns));
-    msg.timestamp_sample(to_px4_us(s.timestamp_sample_ns));
+    msg.timestamp(bridge::px4::ns_to_us(s.timestamp_ns));
+    msg.timestamp_sample(bridge::px4::ns_to_us(s.timestamp_sample_ns));
     msg.pose_frame(kPoseFrameNed);
     msg.position(to_f3(bridge::enu_to_ned(s.position_m)));
     msg.q(bridge::quaternion_to_px4(bridge::enu_flu_to_ned_frd(s.attitude)));
@@ -340,7 +338,7 @@ class VehicleSimComponent final : public rt::Component {
 
   void publish_imu(const ImuSample& s) {
     px4m::SensorCombined msg;
-    msg.timestamp(to_px4_us(s.timestamp_ns));
+    msg.timestamp(bridge::px4::ns_to_us(s.timestamp_ns));
     msg.gyro_rad(to_f3(bridge::flu_to_frd(s.angular_velocity_radps)));
     const auto dt_us = static_cast<uint32_t>(1e6 / config_.imu.rate_hz);
     msg.gyro_integral_dt(dt_us);
@@ -354,11 +352,11 @@ class VehicleSimComponent final : public rt::Component {
     const int64_t now = node_.now_ns();
     const Px4Status px4 = sim_->status().px4;
     px4m::VehicleStatus msg;
-    msg.timestamp(to_px4_us(now));
-    msg.armed_time(to_px4_us(px4.armed_time_ns));
-    msg.takeoff_time(to_px4_us(px4.takeoff_time_ns));
+    msg.timestamp(bridge::px4::ns_to_us(now));
+    msg.armed_time(bridge::px4::ns_to_us(px4.armed_time_ns));
+    msg.takeoff_time(bridge::px4::ns_to_us(px4.takeoff_time_ns));
     msg.arming_state(static_cast<uint8_t>(px4.arming_state));
-    msg.nav_state_timestamp(to_px4_us(px4.nav_state_timestamp_ns));
+    msg.nav_state_timestamp(bridge::px4::ns_to_us(px4.nav_state_timestamp_ns));
     msg.nav_state_user_intention(static_cast<uint8_t>(px4.nav_state));
     msg.nav_state(static_cast<uint8_t>(px4.nav_state));
     msg.vehicle_type(kVehicleTypeRotaryWing);

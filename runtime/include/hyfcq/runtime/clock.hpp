@@ -52,6 +52,9 @@ constexpr int64_t kNsPerS = 1'000'000'000;
 /// Seconds -> nanoseconds, rounded.
 inline int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 
+/// Period [ns] of a rate [Hz].
+inline int64_t rate_to_period_ns(double rate_hz) { return seconds_to_ns(1.0 / rate_hz); }
+
 /// True if a stamp is at most `max_age_ns` old (and not more than that in the future).
 inline bool is_fresh(int64_t stamp_ns, int64_t now_ns, int64_t max_age_ns) {
   const int64_t age_ns = now_ns - stamp_ns;

@@ -9,6 +9,9 @@
 
 namespace hyfcq::bridge::px4 {
 
+/// Node-clock nanoseconds -> PX4 timestamp microseconds (never negative).
+inline uint64_t ns_to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
+
 /// VehicleCommand command ids (MAVLink MAV_CMD values used by PX4).
 constexpr uint32_t kCmdNavReturnToLaunch = 20;
 constexpr uint32_t kCmdNavLand = 21;
