@@ -28,13 +28,24 @@ foreach(idl ${HYFCQ_IDL_FILES})
     ${out_dir}/${stem}.cxx ${out_dir}/${stem}.h
     ${out_dir}/${stem}PubSubTypes.cxx ${out_dir}/${stem}PubSubTypes.h
     ${out_dir}/${stem}TypeObject.cxx ${out_dir}/${stem}TypeObject.h)
+  # fastddsgen also regenerates the files of every included IDL, so each IDL is generated in a
+  # directory of its own and only its own files are copied out (no two commands write one
+  # file). register<stem>Types() is patched to run once (see register_once.cmake).
+  set(tmp_dir ${gen_root}/tmp/${pkg}/${stem})
   add_custom_command(
     OUTPUT ${outs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${out_dir}
+    COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp_dir}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp_dir} ${out_dir}
     COMMAND ${FASTDDSGEN} -typeros2 -typeobject -replace -cs
-            -I ${CMAKE_CURRENT_SOURCE_DIR}/${pkg} -d ${out_dir}
+            -I ${CMAKE_CURRENT_SOURCE_DIR}/${pkg} -d ${tmp_dir}
             ${CMAKE_CURRENT_SOURCE_DIR}/${idl} > ${out_dir}/${stem}.log
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
+    COMMAND ${CMAKE_COMMAND} -E copy ${tmp_dir}/${stem}.cxx ${tmp_dir}/${stem}.h
+            ${tmp_dir}/${stem}PubSubTypes.cxx ${tmp_dir}/${stem}PubSubTypes.h
+            ${tmp_dir}/${stem}TypeObject.h ${out_dir}
+    COMMAND ${CMAKE_COMMAND} -DIN=${tmp_dir}/${stem}TypeObject.cxx
+            -DOUT=${out_dir}/${stem}TypeObject.cxx -DSTEM=${stem}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl} ${CMAKE_CURRENT_SOURCE_DIR}/register_once.cmake
     COMMENT "fastddsgen ${idl}"
     VERBATIM)
   list(APPEND gen_sources ${out_dir}/${stem}.cxx ${out_dir}/${stem}PubSubTypes.cxx
