@@ -38,3 +38,9 @@ rls_forgetting_factor: 0.998 # [-] rho^2 (px4ctrl rho2), [0.5, 1]
 rls_initial_covariance: 1000000.0  # [-] P at (re)start, [1e-6, 1e9]
 rls_max_covariance: 1000000.0      # [-] cap on P, [1e-6, 1e9]
 rls_min_throttle_for_update: 0.05  # [-] throttles below carry no information, [0, 1]
+# Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
+odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]
+odometry_gate_jump_margin_m: 0.3         # [m] step allowed beyond max speed x dt, [0, 100]
+odometry_gate_quaternion_tolerance: 0.05 # [-] allowed | |q| - 1 |, [1e-6, 0.5]
+odometry_gate_reanchor_after: 5          # [-] consecutive consistent jumps that re-anchor, [1, 1000]
+latency_compensation: true   # predict odometry from its stamp to now, sample the setpoint at now

@@ -40,6 +40,9 @@ max_tracking_error_air_m: 1.0      # [m] 3-D tracking error limit in the air -> 
 trajectory_end_grace_s: 3.0        # [s] after the trajectory end without the goal -> REPLAN
 hold_recover_delay_s: 1.0          # [s] time in a recoverable HOLD before REPLAN
 max_hold_recoveries: 2             # [-] automatic recoveries per goal
+hold_on_planner_lost: true         # HOLD while the planner is lost, REPLAN when it is back
+planner_probe_period_s: 1.0        # [s] probe plan requests while the planner is lost
+airborne_z_m: 0.3                  # [m] in IDLE (after a restart): morph FLY and z above = in the air
 
 # --- ground <-> air transitions
 stop_speed_mps: 0.05               # [m/s] "stopped" for STOP_FOR_TAKEOFF
@@ -57,3 +60,8 @@ touchdown_speed_mps: 0.1           # [m/s] ... and |v_z| < this ...
 touchdown_hold_s: 0.5              # [s] ... both held this long
 land_timeout_s: 20.0               # [s]
 max_transition_log: 1000           # [-] transitions kept in memory
+# Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
+odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]
+odometry_gate_jump_margin_m: 0.3         # [m] step allowed beyond max speed x dt, [0, 100]
+odometry_gate_quaternion_tolerance: 0.05 # [-] allowed | |q| - 1 |, [1e-6, 0.5]
+odometry_gate_reanchor_after: 5          # [-] consecutive consistent jumps that re-anchor, [1, 1000]

@@ -5,4 +5,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/introspection/CMakeLists.txt AND NOT HYFCQ
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake)
+  # DDS-Security keystores (openssl tool, no DDS headers), used by the participant.
+  target_sources(hyfcq_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/security.cpp)
 endif()

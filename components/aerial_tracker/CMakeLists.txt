@@ -3,11 +3,14 @@
 add_library(hyfcq_aerial_control
   src/aerial_controller.cpp
   src/thrust_estimator.cpp
+  src/latency_compensation.cpp
 )
 target_include_directories(hyfcq_aerial_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_aerial_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME aerial_control_test SOURCES test/aerial_control_test.cpp
+  LIBS hyfcq_aerial_control)
+hyfcq_add_gtest(NAME aerial_latency_compensation_test SOURCES test/latency_compensation_test.cpp
   LIBS hyfcq_aerial_control)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.

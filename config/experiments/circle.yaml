@@ -21,10 +21,10 @@ components:
     params: ../ground_tracker.yaml
   - name: reference_player
     plugin: reference_player
-    params: {shape: circle, radius_m: 1.2, v_max_mps: 0.8, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0,
+    params: {shape: circle, radius_m: 1.2, v_max_mps: 0.8, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0, lead_in_m: 1.0,
                     scenario_file: config/scenarios/open_floor.yaml}
   - name: tracking_recorder
     plugin: tracking_recorder
-    params: {shape: circle, radius_m: 1.2, v_max_mps: 0.8, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0,
+    params: {shape: circle, radius_m: 1.2, v_max_mps: 0.8, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0, lead_in_m: 1.0,
                     scenario_file: config/scenarios/open_floor.yaml,
              out_file: out/experiment_circle_metrics.json, csv_file: out/experiment_circle.csv, settle_s: 1.0}

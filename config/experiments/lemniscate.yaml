@@ -21,10 +21,10 @@ components:
     params: ../ground_tracker.yaml
   - name: reference_player
     plugin: reference_player
-    params: {shape: lemniscate, length_m: 3.6, width_m: 1.4, v_max_mps: 1.0, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0,
+    params: {shape: lemniscate, length_m: 3.6, width_m: 1.4, v_max_mps: 1.0, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0, lead_in_m: 1.0,
                     scenario_file: config/scenarios/open_floor.yaml}
   - name: tracking_recorder
     plugin: tracking_recorder
-    params: {shape: lemniscate, length_m: 3.6, width_m: 1.4, v_max_mps: 1.0, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0,
+    params: {shape: lemniscate, length_m: 3.6, width_m: 1.4, v_max_mps: 1.0, ramp_s: 2.0, laps: 1.0, start_time_s: 3.0, lead_in_m: 1.0,
                     scenario_file: config/scenarios/open_floor.yaml,
              out_file: out/experiment_lemniscate_metrics.json, csv_file: out/experiment_lemniscate.csv, settle_s: 1.0}

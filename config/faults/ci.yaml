@@ -5,6 +5,9 @@
 # (runtime/include/hyfcq/runtime/fault.hpp); `actions` are timed actions of the test's saboteur
 # component (a freeze of a component's callbacks, or publishing an input).
 #
+# Process faults (SIGKILL / SIGSTOP of a process of a multi-process deployment) are in
+# config/faults/process_ci.yaml (`hyfcq faults run`, tests/faults/process_fault_test.cpp).
+#
 # Every scenario is judged on vehicle_sim's ground truth (sim_status): no collision, every PX4
 # rates setpoint that reaches vehicle_sim finite with |thrust| <= 1, plus the `expect` entries.
 name: ci
@@ -18,6 +21,19 @@ scenarios:
       - {topic: odometry, component: aerial_tracker, drop: 0.3, delay_ms: 50, jitter_ms: 20, seed: 3}
     expect: {final_state: GOAL_REACHED, collisions: 0, e_ap_max_ratio_to_clean: 2.0}
     baseline: clean            # the same system without faults, run in the same test
+
+  # Odometry with valid floats but impossible content, interleaved with the real stream at 10 Hz,
+  # while crawling (6-8 s) and flying (20-22 s): every receiver's OdometryGate refuses each one.
+  - name: odom_finite_garbage
+    test: Faults.CorruptedButFiniteOdometryIsRejectedAndCountedAndTheMissionCompletes
+    duration_s: 90
+    actions:
+      - {at_s: [6.0, 20.0], every_s: 0.1, count: 20, publish: odometry,
+         value: "latest real sample, stamp + 1 ms, cycling: x + 40 m, x + 1.5 m, v_y 50 m/s, |q| 0.8"}
+    expect: {states_at: {7.0: CRAWL_TRACKING, 21.0: FLY_TRACKING}, mission_status_rejected_inputs_min: 40,
+             trackers: {odometry_rejected_jump: 20, odometry_rejected_too_fast: 10,
+                        rejected_non_finite_min: 10, odometry_reanchored: 0},
+             final_state: GOAL_REACHED, collisions: 0}
 
   - name: odom_drop100
     test: Faults.OdometryTotalDropRefusesTheGoalAndTheVehicleStaysPut

@@ -4,7 +4,7 @@
 #   tools/netns-run build/bin/hyfcq run config/systems/sim.yaml
 # Paths in parameter files are relative to the working directory (the repository root).
 # For Foxglove's 3D panel add `- {name: viz, plugin: viz, params: ../viz.yaml}` and record with
-# `hyfcq record` (the viz component slows lockstep runs down considerably).
+# `hyfcq record` (README, "Recording and replay"; viz adds about a quarter to the CPU time).
 name: hyfcq_sim
 executor: lockstep
 rate: 0                  # as fast as the CPU allows; 1 = real time

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <mutex>
@@ -20,6 +22,7 @@
 #include "cli.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/security.hpp"
 
 namespace hyfcq::cli {
 
@@ -138,10 +141,11 @@ std::shared_ptr<Ping> make_ping(size_t bytes) {
 }
 
 Result bench_runtime(const std::string& mode, rt::ExecutorKind executor, bool with_local_pong,
-                     size_t bytes, int samples) {
+                     size_t bytes, int samples, const rt::SecurityConfig& security = {}) {
   rt::SystemConfig sys;
   sys.participant_name = "bench_pinger";
   sys.executor = executor;
+  sys.transport.security = security;
   sys.components.push_back({"bench_pinger", "bench_pinger", YAML::Node(), "defaults", "warn"});
   if (with_local_pong) sys.components.push_back({"pong", "pong", YAML::Node(), "defaults", "warn"});
   rt::Container container(sys);
@@ -273,9 +277,47 @@ void reap(pid_t pid) {
   waitpid(pid, &status, 0);
 }
 
-int bench_latency(int samples_small, int samples_large, const std::vector<size_t>& sizes, bool json) {
+/// A throw-away keystore for the secure mode: enclaves bench_pinger and pong.
+struct BenchKeystore {
+  std::string root;
+  std::string keystore;
+  explicit BenchKeystore(const std::string& bin) {
+    char tmpl[] = "/tmp/hyfcq_bench_keystore_XXXXXX";
+    if (mkdtemp(tmpl) == nullptr) throw std::runtime_error("mkdtemp failed");
+    root = tmpl;
+    keystore = root + "/keystore";
+    namespace sec = rt::security;
+    sec::init_keystore(keystore);
+    sec::EnclaveOptions pinger;
+    pinger.topics.publish = {rt::topics::kPing_info.dds_name};
+    pinger.topics.subscribe = {rt::topics::kPong_info.dds_name};
+    sec::create_enclave(keystore, "bench_pinger", pinger);
+    sec::EnclaveOptions pong;
+    const sec::ToolResult d = sec::run_tool({bin + "/hyfcq-pong", "--describe-topics"},
+                                            {{"HYFCQ_DOMAIN_ID", "232"}},
+                                            {sec::kKeystoreEnv, sec::kEnclaveEnv});
+    std::istringstream in(d.out);
+    std::string kind, topic, type;
+    while (in >> kind >> topic >> type) {
+      (kind == "publish" ? pong.topics.publish : pong.topics.subscribe).insert(topic);
+    }
+    if (d.exit_code != 0 || pong.topics.publish.empty()) {
+      throw std::runtime_error("cannot derive the topics of hyfcq-pong: " + d.err);
+    }
+    sec::create_enclave(keystore, "pong", pong);
+  }
+  ~BenchKeystore() {
+    std::error_code ec;
+    std::filesystem::remove_all(root, ec);
+  }
+};
+
+int bench_latency(int samples_small, int samples_large, const std::vector<size_t>& sizes, bool json,
+                  bool security) {
   std::vector<Result> results;
   const std::string bin = bin_dir();
+  std::unique_ptr<BenchKeystore> keys;
+  if (security) keys = std::make_unique<BenchKeystore>(bin);
   for (size_t bytes : sizes) {
     const int samples = bytes <= 4096 ? samples_small : samples_large;
     std::cerr << "bench: " << bytes << " B, " << samples << " samples per mode\n";
@@ -290,6 +332,14 @@ int bench_latency(int samples_small, int samples_large, const std::vector<size_t
     {
       const pid_t pong = spawn({bin + "/hyfcq", "bench", "raw-pong"});
       results.push_back(bench_raw_remote(bytes, samples));
+      reap(pong);
+    }
+    if (keys) {
+      const pid_t pong = spawn({"/usr/bin/env", std::string(rt::security::kKeystoreEnv) + "=" + keys->keystore,
+                                std::string(rt::security::kEnclaveEnv) + "=pong", bin + "/hyfcq-pong",
+                                "--log-level", "warn"});
+      results.push_back(bench_runtime("runtime, two processes, DDS-Security", rt::ExecutorKind::kIsolated,
+                                      false, bytes, samples, rt::SecurityConfig{keys->keystore, "bench_pinger"}));
       reap(pong);
     }
   }
@@ -322,6 +372,16 @@ int bench_latency(int samples_small, int samples_large, const std::vector<size_t
               << percentile(r.rtt_us, 0.5) << std::setw(12) << percentile(r.rtt_us, 0.99) << std::setprecision(2)
               << std::setw(14) << percentile(r.rtt_us, 0.5) / raw_p50 << "\n";
   }
+  // DDS-Security cost: secure vs plain runtime between two processes, same run.
+  for (const auto& s : results) {
+    if (s.mode != "runtime, two processes, DDS-Security") continue;
+    for (const auto& p : results) {
+      if (p.mode != "runtime, two processes" || p.bytes != s.bytes) continue;
+      std::cout << "security " << s.bytes << " B: secure / plain p50 " << std::setprecision(2)
+                << percentile(s.rtt_us, 0.5) / percentile(p.rtt_us, 0.5) << ", p99 "
+                << percentile(s.rtt_us, 0.99) / percentile(p.rtt_us, 0.99) << "\n";
+    }
+  }
   return 0;
 }
 
@@ -350,11 +410,15 @@ void add_bench_commands(CLI::App& app, Action& action) {
   auto large = std::make_shared<int>(200);
   auto sizes = std::make_shared<std::vector<size_t>>(std::vector<size_t>{64, 1 << 20});
   auto json = std::make_shared<bool>(false);
+  auto security = std::make_shared<bool>(false);
   latency->add_option("--samples", *small, "samples per mode for small payloads");
+  latency->add_flag("--security", *security,
+                    "also measure two processes with DDS-Security (temporary keystore) and print "
+                    "the secure / plain ratios");
   latency->add_option("--samples-large", *large, "samples per mode for payloads > 4 KiB");
   latency->add_option("--sizes", *sizes, "payload sizes in bytes")->delimiter(',');
   latency->add_flag("--json", *json, "print one JSON object");
-  latency->callback([=, &action] { action = [=] { return bench_latency(*small, *large, *sizes, *json); }; });
+  latency->callback([=, &action] { action = [=] { return bench_latency(*small, *large, *sizes, *json, *security); }; });
   auto* raw_pong = bench->add_subcommand("raw-pong", "Internal: raw Fast DDS pong peer of `bench latency`");
   raw_pong->group("");
   raw_pong->callback([&action] { action = [] { return raw_pong_main(); }; });

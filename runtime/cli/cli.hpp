@@ -14,6 +14,8 @@ void add_bench_commands(CLI::App& app, Action& action);
 void add_record_commands(CLI::App& app, Action& action);
 /// experiment (runtime/cli/experiment.cpp): the paper's experiments as seeded lockstep runs.
 void add_experiment_commands(CLI::App& app, Action& action);
+/// security init/enclave/list/check (runtime/cli/security.cpp): DDS-Security keystores.
+void add_security_commands(CLI::App& app, Action& action);
 
 /// Directory of the running executable (bin/).
 std::string bin_dir();

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -29,6 +30,8 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Ground tracking-error hold of the mode manager in the lateral-goal comparison [m].
+constexpr double kLateralGoalHoldErrorM = 2.0;
 
 struct RunResult {
   bool success{false};
@@ -94,6 +97,7 @@ struct Options {
   std::string out{"out/experiments"};
   std::string log_level{"error"};
   int first_seed{1};
+  bool plots{true};
 };
 
 /// Runs one composed system; returns the container's exit code.
@@ -151,10 +155,52 @@ RunResult run_tracking(const std::string& shape, int seed, const Options& o) {
 
 // ---- full-stack missions (Table III, hybrid scenes)
 
+/// Ground yaw errors of a mission from mission_monitor's CSV (t_s,state,x,y,z,ref_x,ref_y,
+/// ref_z,yaw,tracking): ground-truth yaw against the direction of travel of the reference (a
+/// ground trajectory's yaw is its heading), over the CRAWL_TRACKING samples where the reference
+/// moves at least 1 cm between neighbouring samples. Sets r.e_ay / r.e_my (NaN if none).
+void ground_yaw_errors(const fs::path& csv_path, RunResult& r) {
+  struct Row {
+    std::string state;
+    double x, y, yaw;
+    bool tracking;
+  };
+  std::ifstream in(csv_path);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    if (f.size() < 10) continue;
+    try {
+      rows.push_back({f[1], std::stod(f[5]), std::stod(f[6]), std::stod(f[8]), f[9] == "1"});
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  double sum = 0.0, max = 0.0;
+  int n = 0;
+  for (size_t i = 1; i + 1 < rows.size(); ++i) {
+    const Row &a = rows[i - 1], &b = rows[i], &c = rows[i + 1];
+    if (b.state != "CRAWL_TRACKING" || !b.tracking || a.state != b.state || c.state != b.state) continue;
+    const double dx = c.x - a.x, dy = c.y - a.y;
+    if (!std::isfinite(dx) || !std::isfinite(dy) || std::hypot(dx, dy) < 0.01) continue;
+    const double e = std::abs(std::remainder(b.yaw - std::atan2(dy, dx), 2.0 * M_PI));
+    sum += e;
+    max = std::max(max, e);
+    ++n;
+  }
+  r.e_ay = n ? sum / n : kNaN;
+  r.e_my = n ? max : kNaN;
+}
+
 struct MissionSetup {
   std::string scenario;                  ///< every scenario_file
   std::vector<std::array<double, 3>> goals;    ///< empty: the scenario's goals
   std::map<std::string, YAML::Node> planner;  ///< hybrid_planner overrides
+  std::map<std::string, YAML::Node> mode_manager;  ///< mode_manager overrides (experiment only)
   std::string tag;
 };
 
@@ -186,6 +232,9 @@ RunResult run_mission(const MissionSetup& setup, int seed, const Options& o) {
     if (c.plugin == "hybrid_planner") {
       for (const auto& [k, v] : setup.planner) p[k] = v;
     }
+    if (c.plugin == "mode_manager") {
+      for (const auto& [k, v] : setup.mode_manager) p[k] = v;
+    }
     if (c.plugin == "mission_monitor") {
       p["out_dir"] = dir.string();
       p["prefix"] = prefix;
@@ -204,10 +253,23 @@ RunResult run_mission(const MissionSetup& setup, int seed, const Options& o) {
   r.time_s = get(m, "time_s");
   r.success = code == 0 && m["success"] && m["success"].as<bool>() && r.collisions == 0;
   if (m["samples"] && m["samples"].as<int>() == 0) r.e_ap = r.e_mp = kNaN;  // never tracked
+  ground_yaw_errors(dir / (prefix + ".csv"), r);
   return r;
 }
 
 // ---- output
+
+/// Writes the experiment's PNGs with tools/plot_experiment.py (Debian's matplotlib). A missing
+/// python3 / matplotlib is reported, not fatal: the metrics do not depend on the plots.
+void plot(const Options& o, const std::vector<std::string>& args) {
+  if (!o.plots) return;
+  std::string cmd = "/usr/bin/python3 tools/plot_experiment.py";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  cmd += o.json ? " >/dev/null 2>&1" : " 1>&2";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "hyfcq experiment: plotting failed (" << cmd << "); metrics are unaffected\n";
+  }
+}
 
 std::string num(double v, int precision = 3) {
   if (!std::isfinite(v)) return "-";
@@ -253,6 +315,7 @@ int tracking_experiment(const Options& o) {
     print_run(o, o.name, seed, runs.back());
   }
   const Summary s = summarize(runs);
+  plot(o, {"tracking", (fs::path(o.out) / o.name).string(), o.name});
   if (o.json) {
     std::cout << json_of(s) << std::endl;
   } else {
@@ -264,7 +327,7 @@ int tracking_experiment(const Options& o) {
               << "E_my [rad]    " << std::setw(8) << num(s.e_my) << "   " << num(paper[3]) << "\n"
               << "worst E_mp    " << std::setw(8) << num(s.e_mp_worst) << "\n"
               << "completed     " << s.successes << "/" << s.runs << ", collisions " << s.collisions << "\n"
-              << "per-run CSV/JSON under " << (fs::path(o.out) / o.name).string() << "\n";
+              << "per-run CSV/JSON and plots under " << (fs::path(o.out) / o.name).string() << "\n";
   }
   return s.successes == s.runs ? 0 : 2;
 }
@@ -287,6 +350,11 @@ int lateral_goal_experiment(const Options& o) {
       setup.planner["variant"] = YAML::Node(variant);
       setup.planner["max_velocity_mps"] = YAML::Node(l.v);
       setup.planner["max_acceleration_mps2"] = YAML::Node(l.a);
+      // The paper tracks each planner's trajectory to the end. The mission's 0.5 m ground
+      // tracking-error hold (a safety default) would stop tabv early and replan from a pose that
+      // is by then aligned, capping exactly the error being compared; so for this comparison
+      // (both variants alike) the hold only catches a runaway.
+      setup.mode_manager["max_tracking_error_ground_m"] = YAML::Node(kLateralGoalHoldErrorM);
       setup.tag = std::string("lateral-goal/") + variant + "_" + l.key;
       std::vector<RunResult> runs;
       for (int i = 0; i < o.runs; ++i) {
@@ -295,6 +363,8 @@ int lateral_goal_experiment(const Options& o) {
         print_run(o, std::string(variant) + " " + l.key, seed, runs.back());
       }
       results[variant][l.key] = summarize(runs);
+      plot(o, {"mission", (fs::path(o.out) / setup.tag).string(), setup.scenario,
+               std::string("lateral goal, ") + variant + " " + l.key});
     }
   }
   bool all_ok = true;
@@ -354,6 +424,7 @@ int hybrid_experiment(const Options& o) {
     print_run(o, o.name, seed, runs.back());
   }
   const Summary s = summarize(runs);
+  plot(o, {"mission", (fs::path(o.out) / setup.tag).string(), setup.scenario, o.name});
   if (o.json) {
     std::cout << json_of(s) << std::endl;
   } else {
@@ -363,6 +434,8 @@ int hybrid_experiment(const Options& o) {
               << "E_ap [m]          " << std::setw(8) << num(s.e_ap) << "   " << num(paper_error)
               << " (average tracking error, Sect. VI)\n"
               << "E_mp [m]          " << std::setw(8) << num(s.e_mp) << "   -\n"
+              << "E_ay [rad]        " << std::setw(8) << num(s.e_ay) << "   - (ground, vs direction of travel)\n"
+              << "E_my [rad]        " << std::setw(8) << num(s.e_my) << "   -\n"
               << "success           " << std::setw(5) << s.successes << "/" << s.runs << "   -\n"
               << "collisions        " << std::setw(8) << s.collisions << "   -\n"
               << "time [s] (succ.)  " << std::setw(8) << num(s.time_s, 1) << "   -\n";
@@ -397,7 +470,10 @@ void add_experiment_commands(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", o->first_seed, "seed of the first run (then +1 per run)");
   cmd->add_flag("--json", o->json, "print the metrics as one JSON object (keys E_ap, E_mp, E_ay, E_my, success, collisions)");
-  cmd->add_option("--out", o->out, "directory for per-run CSV / JSON (default out/experiments)");
+  cmd->add_option("--out", o->out,
+                  "directory for per-run CSV / JSON and the PNGs (default out/experiments; "
+                  "each experiment writes under OUT/NAME/)");
+  cmd->add_flag("!--no-plots", o->plots, "do not write PNGs (tools/plot_experiment.py)");
   cmd->add_option("-l,--log-level", o->log_level, "log level of the components (default error)");
   cmd->callback([o, &action] {
     action = [o]() -> int {

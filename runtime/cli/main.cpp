@@ -9,6 +9,12 @@
 #include "cli.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/launcher.hpp"
+#include "hyfcq/runtime/security.hpp"
+
+namespace hyfcq::runtime {
+/// Prints the topics a system's components use (runtime/src/container.cpp).
+int print_topic_uses(SystemConfig sys);
+}  // namespace hyfcq::runtime
 
 namespace hyfcq::cli {
 
@@ -31,7 +37,14 @@ void add_run_command(CLI::App& app, Action& action) {
   auto domain = std::make_shared<int>(-2);
   auto faults = std::make_shared<std::vector<std::string>>();
   auto level = std::make_shared<std::string>();
+  auto keystore = std::make_shared<std::string>();
+  auto enclave = std::make_shared<std::string>();
+  auto describe_topics = std::make_shared<bool>(false);
   cmd->add_option("system", *file, "system YAML (e.g. config/systems/sim.yaml)")->required();
+  cmd->add_option("--keystore", *keystore, "DDS-Security keystore (overrides the file's security: and $HYFCQ_SECURITY_KEYSTORE)");
+  cmd->add_option("--enclave", *enclave, "enclave in the keystore (default: the file's, $HYFCQ_SECURITY_ENCLAVE, the system name)");
+  cmd->add_flag("--describe-topics", *describe_topics,
+                "print the DDS topics the components publish/subscribe and exit (security off)");
   cmd->add_option("--duration", *duration, "stop after S seconds (sim or wall time); overrides the file");
   cmd->add_option("--rate", *rate, "lockstep real-time factor (0 = as fast as possible)");
   cmd->add_option("-d,--domain", *domain, "DDS domain id (default: file, $HYFCQ_DOMAIN_ID, 0)");
@@ -47,6 +60,9 @@ void add_run_command(CLI::App& app, Action& action) {
       if (!level->empty()) {
         for (auto& c : sys.components) c.log_level = *level;
       }
+      if (!keystore->empty()) sys.transport.security.keystore = *keystore;
+      if (!enclave->empty()) sys.transport.security.enclave = *enclave;
+      if (*describe_topics) return rt::print_topic_uses(sys);
       std::atomic<rt::Container*> target{nullptr};
       rt::watch_termination_signals([&target](int) {
         if (auto* c = target.load()) c->stop(0);
@@ -68,12 +84,29 @@ void add_launch_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("launch", "Start and supervise a multi-process deployment file");
   auto file = std::make_shared<std::string>();
   auto domain = std::make_shared<int>(-2);
+  auto keystore = std::make_shared<std::string>();
   cmd->add_option("deployment", *file, "deployment YAML (e.g. deploy/sim.yaml)")->required();
   cmd->add_option("-d,--domain", *domain, "DDS domain id exported to every process");
+  cmd->add_option("--keystore", *keystore,
+                  "DDS-Security keystore for every process (overrides the file's security:)");
   cmd->callback([=, &action] {
     action = [=]() -> int {
       rt::DeploymentConfig config = rt::load_deployment_file(*file, bin_dir());
       if (*domain >= -1) config.domain_id = *domain;
+      if (!keystore->empty()) config.keystore = *keystore;
+      if (!config.keystore.empty()) {
+        // Every enclave is checked before anything starts: a bad file stops the deployment
+        // here, naming the file and the reason (each process checks again at start-up).
+        // `command:` processes (maybe without DDS) are left to their own start-up check.
+        for (const auto& p : config.processes) {
+          if (fs::path(p.argv.front()).filename().string().rfind("hyfcq", 0) != 0) continue;
+          const rt::security::CheckResult r = rt::security::check_enclave(config.keystore, p.enclave);
+          if (!r.ok()) {
+            throw std::runtime_error(*file + ": process '" + p.name + "': DDS-Security enclave '" +
+                                     p.enclave + "' is not usable: " + r.message());
+          }
+        }
+      }
       rt::Launcher launcher(config);
       g_launcher = &launcher;
       struct sigaction sa {};
@@ -128,6 +161,9 @@ void add_component_commands(CLI::App& app, Action& action) {
 }
 
 }  // namespace
+/// faults run (runtime/cli/faults.cpp): fault campaigns over multi-process deployments.
+void add_faults_commands(CLI::App& app, Action& action);
+
 }  // namespace hyfcq::cli
 
 int main(int argc, char** argv) {
@@ -141,6 +177,8 @@ int main(int argc, char** argv) {
   add_component_commands(app, action);
   add_bench_commands(app, action);
   add_experiment_commands(app, action);
+  add_security_commands(app, action);
+  add_faults_commands(app, action);
 #if HYFCQ_HAVE_RECORD
   add_record_commands(app, action);
 #endif

@@ -77,6 +77,16 @@ std::string megabytes(uint64_t bytes) {
 
 // ================================================================ recorder
 
+/// zstd level of the chunks. On record_throughput's mix (20 s runs here): level 3 ratio 2.52 at
+/// 14.4 % of a core, level 1 ratio 2.14 at 10.9 %; both far below the 25 % goal, so the
+/// smaller files win.
+constexpr int kDefaultZstdLevel = 3;
+/// UDP receive buffer of the recorder's participant: best-effort samples arrive over UDP
+/// loopback, and the OS default (208 KiB) holds less than one 300 kB depth cloud, so a
+/// recorder thread that is not scheduled for a moment lost samples. 4 MiB (this machine's
+/// net.core.rmem_max; the kernel caps larger values) bridges ~0.4 s of the benchmark's load.
+constexpr uint32_t kRecorderUdpReceiveBufferBytes = 4u << 20;
+
 /// Options of `hyfcq record`.
 struct RecordOptions {
   std::string output;
@@ -88,8 +98,15 @@ struct RecordOptions {
   double duration_s{0.0};
   double chunk_interval_s{1.0};
   std::string compression{"zstd"};
+  int zstd_level{kDefaultZstdLevel};
   int domain{-1};
 };
+
+/// The writer thread's batch period, and the queued bytes that wake it earlier.
+constexpr std::chrono::milliseconds kWriterPeriod{20};
+constexpr uint64_t kQueueWakeBytes = 8ull << 20;
+/// Beyond this much queued (the disk fell behind), samples are dropped and counted as lost.
+constexpr uint64_t kQueueMaxBytes = 512ull << 20;
 
 /// Per-topic counters shared by its reader (DDS threads) and the writer thread.
 struct TopicCounters {
@@ -107,9 +124,13 @@ struct QueuedMessage {
 
 /// The queue between the DDS threads and the writer thread. Bounded in bytes: beyond
 /// `max_bytes` samples are dropped and counted as lost (the disk cannot keep up).
+/// The writer thread drains it in batches on its own period; a push wakes it only when
+/// `wake_bytes` are waiting (or at close), so the DDS receive threads, which must never be held
+/// up (a best-effort sample that finds the transport's queue full is lost), make no syscall per
+/// sample and the writer thread does not switch in for every message.
 class MessageQueue {
  public:
-  explicit MessageQueue(uint64_t max_bytes) : max_bytes_(max_bytes) {}
+  MessageQueue(uint64_t max_bytes, uint64_t wake_bytes) : max_bytes_(max_bytes), wake_bytes_(wake_bytes) {}
 
   /// Stamps the receive time under the lock, so queue order is log-time order.
   void push(uint16_t channel_id, uint64_t publish_time_ns, std::vector<uint8_t>&& data,
@@ -119,16 +140,18 @@ class MessageQueue {
       counters.lost.fetch_add(1);
       return;
     }
+    const bool wake = bytes_ < wake_bytes_ && bytes_ + data.size() >= wake_bytes_;
     bytes_ += data.size();
     counters.received.fetch_add(1);
     queue_.push_back(QueuedMessage{channel_id, record::wall_now_ns(), publish_time_ns, std::move(data)});
-    cv_.notify_one();
+    if (wake) cv_.notify_one();
   }
 
-  /// Moves everything queued into `out`, waiting up to `timeout` for something to arrive.
-  void drain(std::deque<QueuedMessage>& out, std::chrono::milliseconds timeout) {
+  /// Waits `period` (less if `wake_bytes` are queued or the queue closes), then moves
+  /// everything queued into `out`.
+  void drain(std::deque<QueuedMessage>& out, std::chrono::milliseconds period) {
     std::unique_lock<std::mutex> lock(mutex_);
-    cv_.wait_for(lock, timeout, [this] { return !queue_.empty() || closed_; });
+    cv_.wait_for(lock, period, [this] { return bytes_ >= wake_bytes_ || closed_; });
     out.swap(queue_);
     bytes_ = 0;
   }
@@ -145,6 +168,7 @@ class MessageQueue {
   std::deque<QueuedMessage> queue_;
   uint64_t bytes_{0};
   uint64_t max_bytes_;
+  uint64_t wake_bytes_;
   bool closed_{false};
 };
 
@@ -216,7 +240,7 @@ class Recorder {
   explicit Recorder(RecordOptions options)
       : options_(std::move(options)),
         selection_(options_.topics, options_.all, options_.exclude),
-        queue_(512ull << 20) {
+        queue_(kQueueMaxBytes, kQueueWakeBytes) {
     if (!options_.all && options_.topics.empty()) {
       throw std::invalid_argument("nothing to record: name topics or pass --all");
     }
@@ -226,6 +250,10 @@ class Recorder {
     if (options_.chunk_interval_s <= 0) throw std::invalid_argument("--chunk-interval must be > 0");
     split_ = options_.max_size_mb > 0 || options_.max_duration_s > 0;
     writer_options_.compression = options_.compression == "zstd" ? mc::Compression::kZstd : mc::Compression::kNone;
+    if (options_.zstd_level < 1 || options_.zstd_level > 19) {
+      throw std::invalid_argument("--zstd-level must be in 1..19, not " + std::to_string(options_.zstd_level));
+    }
+    writer_options_.zstd_level = options_.zstd_level;
     writer_options_.chunk_interval_ns = static_cast<uint64_t>(options_.chunk_interval_s * 1e9);
     writer_options_.library = "hyfcq record";
     if (options_.max_size_mb > 0) {
@@ -255,6 +283,7 @@ class Recorder {
     rt::ParticipantConfig pc;
     pc.name = "hyfcq_record";
     pc.domain_id = options_.domain;
+    pc.transport.udp_receive_buffer_bytes = kRecorderUdpReceiveBufferBytes;
     participant_ = std::make_unique<rt::Participant>(pc, [this](const rt::DiscoveryEvent& e) {
       if (e.kind != rt::DiscoveryEvent::Kind::kWriterDiscovered) return;
       std::lock_guard<std::mutex> lock(events_mutex_);
@@ -501,7 +530,7 @@ class Recorder {
     std::deque<QueuedMessage> batch;
     try {
       for (;;) {
-        queue_.drain(batch, std::chrono::milliseconds(100));
+        queue_.drain(batch, kWriterPeriod);
         for (auto& m : batch) write_message(m);
         const bool done = stopping_ && batch.empty();
         batch.clear();
@@ -762,6 +791,9 @@ void add_record_commands(CLI::App& app, Action& action) {
       ->capture_default_str();
   rec->add_option("--compression", ro->compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))
+      ->capture_default_str();
+  rec->add_option("--zstd-level", ro->zstd_level, "zstd level, 1 (fastest) .. 19")
+      ->check(CLI::Range(1, 19))
       ->capture_default_str();
   rec->add_option("-d,--domain", ro->domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
   rec->callback([ro, &action] {

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   std::string output = "/tmp/record_throughput.mcap";
   std::string hyfcq_bin = (std::filesystem::path(argv[0]).parent_path() / "hyfcq").string();
   std::string compression = "zstd";
+  int zstd_level = 0;
   app.add_option("--duration", duration_s, "seconds of publishing")->check(CLI::PositiveNumber);
   app.add_option("--odom-hz", odom_hz, "odometry rate [Hz]")->check(CLI::PositiveNumber);
   app.add_option("--cloud-hz", cloud_hz, "point cloud rate [Hz]")->check(CLI::PositiveNumber);
@@ -76,6 +77,7 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "recording file (overwritten)");
   app.add_option("--hyfcq", hyfcq_bin, "path of the hyfcq executable");
   app.add_option("--compression", compression, "recorder chunk compression (zstd, none)");
+  app.add_option("--zstd-level", zstd_level, "recorder zstd level (0 = the recorder's default)")->check(CLI::Range(0, 19));
   CLI11_PARSE(app, argc, argv);
 
   std::filesystem::remove(output);
@@ -85,8 +87,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (recorder == 0) {
-    execl(hyfcq_bin.c_str(), hyfcq_bin.c_str(), "record", "--all", "-o", output.c_str(),
-          "--compression", compression.c_str(), static_cast<char*>(nullptr));
+    const std::string level = std::to_string(zstd_level);
+    if (zstd_level > 0) {
+      execl(hyfcq_bin.c_str(), hyfcq_bin.c_str(), "record", "--all", "-o", output.c_str(), "--compression",
+            compression.c_str(), "--zstd-level", level.c_str(), static_cast<char*>(nullptr));
+    } else {
+      execl(hyfcq_bin.c_str(), hyfcq_bin.c_str(), "record", "--all", "-o", output.c_str(), "--compression",
+            compression.c_str(), static_cast<char*>(nullptr));
+    }
     std::perror(("exec " + hyfcq_bin).c_str());
     _exit(127);
   }

@@ -4,11 +4,15 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <set>
 #include <stdexcept>
 #include <thread>
+
+#include "hyfcq/runtime/security.hpp"
+#include "publish_stats.hpp"
 
 namespace hyfcq::runtime {
 
@@ -70,7 +74,7 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
   if (!root.IsMap()) fail(origin, "a system file must be a YAML map");
   check_keys(root, origin, "the system file",
              {"executor", "rate", "duration_s", "domain_id", "transport", "log_level", "faults",
-              "components", "name", "description"});
+              "components", "name", "description", "security"});
   SystemConfig c;
   c.source = origin;
   try {
@@ -88,6 +92,14 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
   if (c.real_time_factor < 0) fail(origin, "rate must be >= 0");
   if (c.duration_s < 0) fail(origin, "duration_s must be >= 0");
   c.transport = parse_transport(root["transport"], origin, base_dir);
+  if (const YAML::Node sec = root["security"]) {
+    // security: {keystore: DIR (relative to the file), enclave: NAME (default: name)}
+    if (!sec.IsMap()) fail(origin, "security must be a map {keystore: DIR, enclave: NAME}");
+    check_keys(sec, origin, "security", {"keystore", "enclave"});
+    if (!sec["keystore"]) fail(origin, "security needs 'keystore'");
+    c.transport.security.keystore = resolve(base_dir, sec["keystore"].as<std::string>());
+    if (sec["enclave"]) c.transport.security.enclave = sec["enclave"].as<std::string>();
+  }
   if (const YAML::Node faults = root["faults"]) {
     if (!faults.IsSequence()) fail(origin, "faults must be a list");
     for (size_t i = 0; i < faults.size(); ++i) {
@@ -224,6 +236,7 @@ Container::~Container() {
 }
 
 int Container::run() {
+  detail::start_gate_from_env(*participant_);  // HYFCQ_WAIT_FOR_REMOTE_READERS_S (recordings)
   if (lockstep_ != nullptr) {
     if (config_.duration_s > 0) {
       lockstep_->run_until(static_cast<int64_t>(config_.duration_s * 1e9));
@@ -244,6 +257,7 @@ int Container::run() {
     executor_->spin();
     if (timer.joinable()) timer.join();
   }
+  if (!detail::write_publish_report_from_env(*participant_) && exit_code_.load() == 0) exit_code_.store(1);
   return exit_code_.load();
 }
 
@@ -285,6 +299,23 @@ void watch_termination_signals(std::function<void(int)> on_signal) {
 
 // ---------------------------------------------------------------- standalone main
 
+int print_topic_uses(SystemConfig sys) {
+  // Construct the components (without running them) on an unused domain with security off,
+  // and list the topics their writers and readers were created on.
+  unsetenv(security::kKeystoreEnv);
+  unsetenv(security::kEnclaveEnv);
+  sys.transport.security = SecurityConfig{};
+  sys.domain_id = 232;
+  sys.duration_s = 0;
+  for (auto& e : sys.components) e.log_level = "warn";
+  Container container(sys);
+  for (const auto& [topic, use] : container.participant().topic_uses()) {
+    if (use.publishes) std::cout << "publish " << topic << " " << use.type_name << "\n";
+    if (use.subscribes) std::cout << "subscribe " << topic << " " << use.type_name << "\n";
+  }
+  return 0;
+}
+
 int standalone_main(int argc, char** argv, const char* component) {
   CLI::App app{std::string("hyfcq component '") + component +
                "' as its own process (discovers the others over DDS)."};
@@ -295,7 +326,9 @@ int standalone_main(int argc, char** argv, const char* component) {
   std::vector<std::string> faults;
   std::vector<std::string> overrides;
   bool describe = false;
+  bool describe_topics = false;
   bool unsafe_defaults = false;
+  std::string keystore, enclave;
   app.add_option("-p,--params", params_file, "YAML parameter file of this component");
   app.add_option("-n,--name", name, "instance name (log prefix, fault targeting)");
   app.add_option("-d,--domain", domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
@@ -305,7 +338,14 @@ int standalone_main(int argc, char** argv, const char* component) {
   app.add_option("--set", overrides, "override one parameter: KEY=VALUE (YAML value; repeatable)");
   app.add_option("--transport-xml", transport_xml, "opt-in Fast DDS XML profile file (deploy/)");
   app.add_option("--transport-profile", transport_profile, "participant profile name in that file");
+  app.add_option("--keystore", keystore,
+                 "DDS-Security keystore (hyfcq security init); default: $HYFCQ_SECURITY_KEYSTORE");
+  app.add_option("--enclave", enclave,
+                 "enclave in the keystore (default: $HYFCQ_SECURITY_ENCLAVE, else --name)");
   app.add_flag("--describe", describe, "print the component's parameters and exit");
+  app.add_flag("--describe-topics", describe_topics,
+               "print the DDS topics the component publishes/subscribes ('publish|subscribe "
+               "TOPIC TYPE' lines; security off, domain 232) and exit");
   app.add_flag("--unsafe-fastdds-default-transport", unsafe_defaults,
                "use Fast DDS's default transports (multicast on every interface); only for the "
                "packet-capture test's positive control inside a private namespace")
@@ -326,6 +366,8 @@ int standalone_main(int argc, char** argv, const char* component) {
       sys.transport.xml_profile = transport_profile;
     }
     if (unsafe_defaults) sys.transport.kind = TransportConfig::Kind::kUnsafeFastDdsDefaults;
+    sys.transport.security.keystore = keystore;
+    sys.transport.security.enclave = enclave;
     for (const auto& f : faults) sys.faults.specs.push_back(parse_fault_flag(f));
     ComponentEntry e;
     e.name = name;
@@ -351,6 +393,7 @@ int standalone_main(int argc, char** argv, const char* component) {
       e.params_source += " + --set " + o.substr(0, eq);
     }
     sys.components.push_back(e);
+    if (describe_topics) return print_topic_uses(sys);
     if (describe) {
       // Construct the component on an isolated executor to collect its declarations.
       sys.duration_s = 0;

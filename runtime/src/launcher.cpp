@@ -61,21 +61,28 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
   DeploymentConfig c;
   c.source = path;
   const std::set<std::string> top = {"domain_id", "stop_timeout_s", "processes", "signals",
-                                     "name", "description"};
+                                     "name", "description", "security"};
   for (const auto& kv : root) {
     if (!top.count(kv.first.as<std::string>())) {
       fail(path, "unknown key '" + kv.first.as<std::string>() +
-                     "' (allowed: domain_id, stop_timeout_s, processes, signals)");
+                     "' (allowed: domain_id, stop_timeout_s, processes, signals, security)");
     }
   }
   if (root["domain_id"]) c.domain_id = root["domain_id"].as<int>();
   if (root["stop_timeout_s"]) c.stop_timeout_s = root["stop_timeout_s"].as<double>();
+  if (const YAML::Node sec = root["security"]) {
+    if (!sec.IsMap() || !sec["keystore"] || sec.size() != 1) {
+      fail(path, "security must be {keystore: DIR} (DIR relative to the file)");
+    }
+    c.keystore = resolve(base, sec["keystore"].as<std::string>());
+  }
   const YAML::Node procs = root["processes"];
   if (!procs || !procs.IsSequence() || procs.size() == 0) fail(path, "'processes' must be a non-empty list");
   std::set<std::string> names;
   const std::set<std::string> keys = {"name", "component", "system", "command", "args", "params",
                                       "restart", "restart_backoff_s", "max_restarts",
-                                      "start_delay_s", "log_level", "stop_all_on_exit"};
+                                      "start_delay_s", "log_level", "stop_all_on_exit",
+                                      "enclave"};
   for (size_t i = 0; i < procs.size(); ++i) {
     const YAML::Node n = procs[i];
     const std::string where = "processes[" + std::to_string(i) + "]";
@@ -119,6 +126,7 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
     if (n["max_restarts"]) p.max_restarts = n["max_restarts"].as<int>();
     if (n["start_delay_s"]) p.start_delay_s = n["start_delay_s"].as<double>();
     if (n["stop_all_on_exit"]) p.stop_all_on_exit = n["stop_all_on_exit"].as<bool>();
+    p.enclave = n["enclave"] ? n["enclave"].as<std::string>() : p.name;
     if (!names.insert(p.name).second) fail(path, "process name '" + p.name + "' used twice");
     c.processes.push_back(std::move(p));
   }
@@ -155,7 +163,7 @@ void log_line(const std::string& name, const std::string& line) {
   std::cout << "[" << name << "] " << line << "\n" << std::flush;
 }
 
-pid_t spawn(Child& c, int domain_id) {
+pid_t spawn(Child& c, int domain_id, const std::string& keystore) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + strerror(errno));
   const pid_t parent = getpid();
@@ -171,6 +179,10 @@ pid_t spawn(Child& c, int domain_id) {
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
     if (domain_id >= 0) setenv("HYFCQ_DOMAIN_ID", std::to_string(domain_id).c_str(), 1);
+    if (!keystore.empty()) {  // DDS-Security: the participant picks these up
+      setenv("HYFCQ_SECURITY_KEYSTORE", keystore.c_str(), 1);
+      setenv("HYFCQ_SECURITY_ENCLAVE", c.spec->enclave.c_str(), 1);
+    }
     std::vector<char*> argv;
     for (const auto& a : c.spec->argv) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -259,7 +271,7 @@ int Launcher::run() {
     for (auto& c : children) {
       if (!stopping && c.pid < 0 && c.start_at_ns >= 0 && now >= c.start_at_ns && !c.finished) {
         try {
-          spawn(c, config_.domain_id);
+          spawn(c, config_.domain_id, config_.keystore);
           log_line("launch", "started " + c.spec->name + " (pid " + std::to_string(c.pid) + ")");
         } catch (const std::exception& e) {
           log_line("launch", "cannot start " + c.spec->name + ": " + e.what());

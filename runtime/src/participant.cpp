@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hyfcq/runtime/security.hpp"
+
 namespace hyfcq::runtime {
 
 namespace dds = eprosima::fastdds::dds;
@@ -49,6 +51,10 @@ dds::DomainParticipantQos make_localhost_participant_qos(const std::string& name
   udp->interfaceWhiteList = {"127.0.0.1"};
   udp->maxInitialPeersRange = transport.max_initial_peers;
   udp->TTL = 1;
+  if (transport.udp_receive_buffer_bytes > 0) {
+    udp->receiveBufferSize = transport.udp_receive_buffer_bytes;
+    qos.transport().listen_socket_buffer_size = transport.udp_receive_buffer_bytes;
+  }
   qos.transport().user_transports.push_back(udp);
 
   auto& builtin = qos.wire_protocol().builtin;
@@ -240,12 +246,67 @@ class Participant::Listener : public dds::DomainParticipantListener {
   DiscoveryCallback cb_;
 };
 
+namespace {
+/// The explicit security config, else HYFCQ_SECURITY_KEYSTORE / HYFCQ_SECURITY_ENCLAVE; the
+/// enclave defaults to the participant name.
+SecurityConfig resolve_security(const SecurityConfig& requested, const std::string& name) {
+  SecurityConfig s = requested;
+  if (s.keystore.empty()) {
+    const char* ks = std::getenv(security::kKeystoreEnv);
+    if (ks != nullptr && *ks != '\0') s.keystore = ks;
+  }
+  if (s.keystore.empty()) return s;
+  if (s.enclave.empty()) {
+    const char* en = std::getenv(security::kEnclaveEnv);
+    s.enclave = (en != nullptr && *en != '\0') ? en : name;
+  }
+  return s;
+}
+
+/// Checks the enclave's files (so errors name the file and the reason, which Fast DDS's own
+/// messages do not) and turns the DDS-Security plugins on. Never falls back to no security.
+void enable_security(dds::DomainParticipantQos& qos, const SecurityConfig& s) {
+  const security::CheckResult check = security::check_enclave(s.keystore, s.enclave);
+  if (!check.ok()) {
+    throw std::runtime_error("DDS-Security: enclave '" + s.enclave + "' of keystore '" +
+                             s.keystore + "' is not usable: " + check.message() +
+                             " (the participant is not started without protection)");
+  }
+  for (const auto& [key, value] : security::participant_properties(s.keystore, s.enclave)) {
+    qos.properties().properties().emplace_back(key, value);
+  }
+}
+}  // namespace
+
 Participant::Participant(const ParticipantConfig& config, DiscoveryCallback on_discovery)
     : name_(config.name), domain_id_(resolve_domain_id(config.domain_id)) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   listener_ = std::make_unique<Listener>(std::move(on_discovery));
   const dds::StatusMask mask = dds::StatusMask::none();
-  if (config.transport.kind == TransportConfig::Kind::kXmlProfile) {
+  const SecurityConfig sec = resolve_security(config.transport.security, config.name);
+  const std::string sec_text =
+      sec.enabled() ? " with DDS-Security (enclave '" + sec.enclave + "' of '" + sec.keystore +
+                          "'; Fast DDS refused the credentials, see its log above)"
+                    : std::string();
+  if (config.transport.kind == TransportConfig::Kind::kXmlProfile && sec.enabled()) {
+    if (factory->load_XML_profiles_file(config.transport.xml_file) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot load Fast DDS XML profiles from '" +
+                               config.transport.xml_file + "'");
+    }
+    dds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile(config.transport.xml_profile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no participant profile '" + config.transport.xml_profile +
+                               "' in '" + config.transport.xml_file + "'");
+    }
+    enable_security(qos, sec);
+    participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
+                                               listener_.get(), mask);
+    if (participant_ == nullptr) {
+      throw std::runtime_error("cannot create participant from profile '" +
+                               config.transport.xml_profile + "'" + sec_text);
+    }
+  } else if (config.transport.kind == TransportConfig::Kind::kXmlProfile) {
     if (factory->load_XML_profiles_file(config.transport.xml_file) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot load Fast DDS XML profiles from '" +
                                config.transport.xml_file + "'");
@@ -263,11 +324,12 @@ Participant::Participant(const ParticipantConfig& config, DiscoveryCallback on_d
         config.transport.kind == TransportConfig::Kind::kUnsafeFastDdsDefaults
             ? dds::DomainParticipantQos()
             : make_localhost_participant_qos(config.name, config.transport);
+    if (sec.enabled()) enable_security(qos, sec);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
                                                listener_.get(), mask);
     if (participant_ == nullptr) {
       throw std::runtime_error("cannot create DDS participant '" + config.name + "' on domain " +
-                               std::to_string(domain_id_));
+                               std::to_string(domain_id_) + sec_text);
     }
   }
   prefix_ = participant_->guid().guidPrefix;
@@ -303,9 +365,28 @@ dds::Topic* Participant::topic(const std::string& dds_name, dds::TypeSupport typ
     }
   }
   dds::Topic* t = participant_->create_topic(dds_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-  if (t == nullptr) throw std::runtime_error("cannot create topic '" + dds_name + "'");
+  if (t == nullptr) {
+    const bool secure = rtps::PropertyPolicyHelper::find_property(
+                            participant_->get_qos().properties(), "dds.sec.access.plugin") != nullptr;
+    throw std::runtime_error("cannot create topic '" + dds_name + "'" +
+                             (secure ? ": not permitted by the enclave's permissions (" + dds_name + ")"
+                                     : std::string()));
+  }
   topics_[dds_name] = t;
   return t;
+}
+
+void Participant::note_topic_use(const std::string& dds_name, const std::string& type_name,
+                                 bool writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  TopicUse& use = topic_uses_[dds_name];
+  use.type_name = type_name;
+  (writer ? use.publishes : use.subscribes) = true;
+}
+
+std::map<std::string, Participant::TopicUse> Participant::topic_uses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return topic_uses_;
 }
 
 }  // namespace hyfcq::runtime

@@ -1,5 +1,6 @@
 // `hyfcq experiment circle --runs 2 --json` as a child process: the JSON parses and the errors
-// are finite and within generous bounds (correctness of the pipeline, not the paper's goal).
+// are finite and within generous bounds (correctness of the pipeline, not the paper's goal);
+// the plots are written.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -34,8 +35,20 @@ TEST(ExperimentCli, CircleJsonHasFiniteErrorsWithinGenerousBounds) {
   testing::Child child({testing::bin("hyfcq"), "experiment", "circle", "--runs", "2", "--json",
                         "--out", out.string()});
   const int code = child.wait_exit(500'000);
+  // Plots (tools/plot_experiment.py with Debian's matplotlib) and the per-run metrics.
+  const bool have_matplotlib = std::system("/usr/bin/python3 -c 'import matplotlib' 2>/dev/null") == 0;
+  if (have_matplotlib) {
+    EXPECT_GT(fs::file_size(out / "circle" / "top_view.png"), 1000u);
+    EXPECT_GT(fs::file_size(out / "circle" / "errors.png"), 1000u);
+  }
+  const YAML::Node run1 = YAML::LoadFile((out / "circle" / "seed1_metrics.json").string());
   fs::remove_all(out);
   ASSERT_EQ(code, 0) << child.output;
+  // The lead-in is judged separately: the curve alone has at least as many samples as seconds
+  // at 20 Hz, and the whole reference (with the lead-in's acceleration) is no better.
+  EXPECT_GT(run1["lead_in_m"].as<double>(), 0.0);
+  EXPECT_GE(run1["samples"].as<int>(), 20 * static_cast<int>(run1["duration_s"].as<double>()) - 2);
+  EXPECT_GE(run1["E_mp_with_lead_in"].as<double>(), run1["E_mp"].as<double>());
   const std::string json = last_json_line(child.output);
   ASSERT_FALSE(json.empty()) << child.output;
   const YAML::Node m = YAML::Load(json);
@@ -52,10 +65,13 @@ TEST(ExperimentCli, CircleJsonHasFiniteErrorsWithinGenerousBounds) {
   EXPECT_GT(e_ap, 0.0) << json;  // a noisy, lagging robot never tracks perfectly
   EXPECT_LE(e_ap, e_mp);
   EXPECT_LE(e_ay, e_my);
-  EXPECT_LT(e_ap, 0.3) << json;
-  EXPECT_LT(e_mp, 0.8) << json;
-  EXPECT_LT(e_ay, 0.5) << json;
-  EXPECT_LT(e_my, 1.5) << json;
+  // Lockstep simulated time: deterministic per seed, independent of machine load. Measured
+  // 0.028 / 0.035 m, 0.026 / 0.123 rad; the bounds keep Table II's goal (E_ap <= 0.046 m,
+  // E_my below the paper's 0.239 rad) with a margin.
+  EXPECT_LT(e_ap, 0.046) << json;
+  EXPECT_LT(e_mp, 0.1) << json;
+  EXPECT_LT(e_ay, 0.1) << json;
+  EXPECT_LT(e_my, 0.239) << json;
   EXPECT_TRUE(m["success"].as<bool>()) << json;
   EXPECT_EQ(m["runs"].as<int>(), 2);
   EXPECT_EQ(m["collisions"].as<int>(), 0);

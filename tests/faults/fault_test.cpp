@@ -177,7 +177,14 @@ class Saboteur final : public rt::Component {
         goal_pub_(node.create_publisher(rt::topics::kGoal)),
         trajectory_pub_(node.create_publisher(rt::topics::kTrajectory)),
         ground_cmd_pub_(node.create_publisher(rt::topics::kGroundCommand)),
-        aerial_cmd_pub_(node.create_publisher(rt::topics::kAerialCommand)) {
+        aerial_cmd_pub_(node.create_publisher(rt::topics::kAerialCommand)),
+        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
+        odometry_sub_(node.create_subscription(
+            rt::topics::kOdometry, [this](const m::Odometry& o) {
+              if (!last_odometry_ || o.header().stamp_ns() > last_odometry_->header().stamp_ns()) {
+                last_odometry_ = o;
+              }
+            })) {
     timer_ = node.create_timer(rt::kNsPerMs, [this] { tick(); });
   }
 
@@ -202,6 +209,15 @@ class Saboteur final : public rt::Component {
     c.body_rates_radps().z(rate);
     (source == 2 ? aerial_cmd_pub_ : ground_cmd_pub_).publish(c);
   }
+  /// Publishes a copy of the latest real odometry, stamped 1 ms after it (so it is not a
+  /// duplicate), changed by `edit`: finite garbage such as a position jump.
+  void spoof_odometry(const std::function<void(m::Odometry&)>& edit) {
+    ASSERT_TRUE(last_odometry_) << "no odometry to spoof yet";
+    m::Odometry o = *last_odometry_;
+    o.header().stamp_ns(o.header().stamp_ns() + rt::kNsPerMs);
+    edit(o);
+    odometry_pub_.publish(o);
+  }
   static void freeze(const std::string& component, bool frozen) {
     rt::Node* n = g_container ? g_container->node(component) : nullptr;
     ASSERT_NE(n, nullptr) << component;
@@ -225,6 +241,9 @@ class Saboteur final : public rt::Component {
   rt::Publisher<m::Trajectory> trajectory_pub_;
   rt::Publisher<m::ActuatorCommand> ground_cmd_pub_;
   rt::Publisher<m::ActuatorCommand> aerial_cmd_pub_;
+  rt::Publisher<m::Odometry> odometry_pub_;
+  std::optional<m::Odometry> last_odometry_;
+  rt::SubscriptionPtr<m::Odometry> odometry_sub_;
   rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(Saboteur, "test_fault_saboteur")
@@ -388,10 +407,10 @@ void expect_nothing_unsafe_reached_the_vehicle() {
 
 const char* const kOdometryReceivers[] = {"mode_manager", "ground_tracker", "aerial_tracker"};
 
-// DISABLED: fails today (issue 8, item 6). With 50 +- 20 ms odometry delay the aerial tracker
-// (no latency compensation; reordered samples used as they come) reaches E_ap 0.32 m (6.8x the
-// clean run) and touches the wall top. Enable once the aerial tracker handles delayed odometry.
-TEST(Faults, DISABLED_OdometryDropAndDelayMissionCompletesWithBoundedError) {
+// 30 % drop and 50 +- 20 ms delay (so reordered) odometry at every receiver. Before the
+// odometry gate (drops out-of-order samples) and the aerial tracker's latency compensation
+// this reached E_ap 0.32 m (6.8x the clean run) and touched the wall top.
+TEST(Faults, OdometryDropAndDelayMissionCompletesWithBoundedError) {
   const RunResult clean = run_mission(named("clean"));
   ASSERT_TRUE(clean.metrics.IsMap());
   ASSERT_TRUE(clean.metrics["success"].as<bool>());
@@ -506,6 +525,96 @@ TEST(Faults, OdometryLostWhileFlyingHoldsThenRecovers) {
   EXPECT_GT(held->sim.true_position_m().z(), 0.5);
   EXPECT_TRUE(held->sim.armed());
   EXPECT_LT(speed(*held), 0.5);
+}
+
+/// Counter `name` of the latest component_status of `component` (0 if not seen).
+uint64_t component_counter(const std::string& component, const std::string& name) {
+  const auto it = g_obs.components.find(component);
+  if (it == g_obs.components.end()) return 0;
+  const m::ComponentStatus& s = it->second;
+  for (size_t i = 0; i < s.counter_names().size() && i < s.counter_values().size(); ++i) {
+    if (s.counter_names()[i] == name) return s.counter_values()[i];
+  }
+  return 0;
+}
+
+TEST(Faults, CorruptedButFiniteOdometryIsRejectedAndCountedAndTheMissionCompletes) {
+  // Spoofed odometry samples with valid floats but impossible content, interleaved with the real
+  // 100 Hz stream, while crawling (6-8 s) and while flying (20-22 s): a 40 m position jump, a
+  // 1.5 m jump, a 50 m/s velocity and a non-unit quaternion. Every receiver (mode manager and
+  // both trackers, active or not) must refuse each one; the mission must not notice.
+  g_actions.clear();
+  int jumps = 0, too_fast = 0, bad_q = 0;
+  for (double t0 : {6.0, 20.0}) {
+    for (int i = 0; i < 20; ++i) {
+      const double t = t0 + 0.1 * i;
+      switch (i % 4) {
+        case 0:
+        case 1: {
+          const double dx = i % 4 == 0 ? 40.0 : 1.5;
+          g_actions.push_back({t, "odometry jumped by " + std::to_string(dx) + " m",
+                               [dx](Saboteur& s) {
+                                 s.spoof_odometry([dx](m::Odometry& o) {
+                                   o.position_m().x(o.position_m().x() + dx);
+                                 });
+                               }});
+          ++jumps;
+          break;
+        }
+        case 2:
+          g_actions.push_back({t, "odometry at 50 m/s", [](Saboteur& s) {
+                                 s.spoof_odometry([](m::Odometry& o) { o.velocity_mps().y(50.0); });
+                               }});
+          ++too_fast;
+          break;
+        default:
+          g_actions.push_back({t, "odometry with quaternion norm 0.8", [](Saboteur& s) {
+                                 s.spoof_odometry([](m::Odometry& o) {
+                                   o.orientation().w(0.8 * o.orientation().w());
+                                   o.orientation().x(0.8 * o.orientation().x());
+                                   o.orientation().y(0.8 * o.orientation().y());
+                                   o.orientation().z(0.8 * o.orientation().z());
+                                 });
+                               }});
+          ++bad_q;
+          break;
+      }
+    }
+  }
+  const int spoofed = jumps + too_fast + bad_q;
+  RunOptions o = named("odom_jumps");
+  o.duration_s = 90.0;
+  const RunResult r = run_mission(o);
+  g_actions.clear();
+  EXPECT_EQ(status_at(7.0) ? status_at(7.0)->status.state() : "-", "CRAWL_TRACKING");
+  EXPECT_EQ(status_at(21.0) ? status_at(21.0)->status.state() : "-", "FLY_TRACKING");
+  // Mode manager: each one refused and counted, with the reason on mission_status.
+  EXPECT_GE(rejected_inputs_at(23.0) - rejected_inputs_at(5.9), static_cast<uint64_t>(spoofed));
+  EXPECT_TRUE(some_reason_contains("odometry refused: position jumped", 5.9, 23.0));
+  EXPECT_TRUE(some_reason_contains("odometry refused: speed", 5.9, 23.0));
+  EXPECT_TRUE(some_reason_contains("odometry refused: quaternion norm", 5.9, 23.0));
+  // Trackers: counted per reason (non-unit quaternions in rejected_non_finite).
+  for (const char* tracker : {"ground_tracker", "aerial_tracker"}) {
+    EXPECT_EQ(component_counter(tracker, "odometry_rejected_jump"), static_cast<uint64_t>(jumps))
+        << tracker;
+    EXPECT_EQ(component_counter(tracker, "odometry_rejected_too_fast"),
+              static_cast<uint64_t>(too_fast))
+        << tracker;
+    EXPECT_GE(component_counter(tracker, "rejected_non_finite"), static_cast<uint64_t>(bad_q))
+        << tracker;
+    EXPECT_EQ(component_counter(tracker, "odometry_reanchored"), 0u) << tracker;
+    std::cout << "[fault_test] odom_jumps: " << tracker << " rejected jump "
+              << component_counter(tracker, "odometry_rejected_jump") << ", too fast "
+              << component_counter(tracker, "odometry_rejected_too_fast") << ", non-finite/quaternion "
+              << component_counter(tracker, "rejected_non_finite") << ", out of order "
+              << component_counter(tracker, "odometry_rejected_out_of_order") << std::endl;
+  }
+  std::cout << "[fault_test] odom_jumps: " << spoofed << " spoofed, mission_status rejected_inputs "
+            << rejected_inputs_at(5.9) << " -> " << rejected_inputs_at(23.0) << std::endl;
+  ASSERT_TRUE(r.metrics.IsMap());
+  EXPECT_TRUE(r.metrics["success"].as<bool>());
+  EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
+  expect_nothing_unsafe_reached_the_vehicle();
 }
 
 // ---- 2. corrupted payloads everywhere ----

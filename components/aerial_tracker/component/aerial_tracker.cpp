@@ -10,9 +10,17 @@
 //    counted (inactive_ticks). On becoming active the thrust estimate is reset to
 //    hover_throttle_initial (px4ctrl resets on takeoff/hover) and, if thrust_estimation is on,
 //    the RLS runs on every IMU sample while active;
-//  - setpoint, odometry or IMU messages with a NaN/Inf field (odometry also: quaternion norm
-//    < 0.5) are rejected on arrival and counted (rejected_non_finite); the last good message is
-//    kept and ages out;
+//  - setpoint, odometry or IMU messages with a NaN/Inf field (odometry also: a non-unit
+//    quaternion) are rejected on arrival and counted (rejected_non_finite); the last good message
+//    is kept and ages out;
+//  - odometry also passes hyfcq::OdometryGate (common/odometry_gate.hpp): out-of-order and
+//    duplicate stamps (a delayed, reordered stream), stamps from the future, speeds above
+//    odometry_gate_max_speed_mps and position jumps are rejected and counted per reason
+//    (odometry_rejected_<reason>); only accepted samples reach the law;
+//  - latency compensation (latency_compensation, default on): the accepted odometry is
+//    predicted from its stamp to now with the commanded body rates and collective thrust
+//    (aerial_control/latency_compensation.hpp), and the setpoint is extrapolated from its stamp
+//    to now along its own derivatives, so a delayed stream is used as the state *now*;
 //  - odometry missing or |now - stamp| > odometry_timeout_s → the library's safe command
 //    (Status::kInvalidState: zero body rates, i.e. hold the current attitude, and the hover
 //    throttle estimate), counted per tick (stale_odometry). Without a fresh attitude a
@@ -32,7 +40,9 @@
 #include <vector>
 
 #include "hyfcq/aerial_control/aerial_controller.hpp"
+#include "hyfcq/aerial_control/latency_compensation.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/runtime/component.hpp"
 
 namespace hyfcq::aerial_tracker {
@@ -43,8 +53,6 @@ namespace ac = hyfcq::aerial_control;
 
 /// Tracker id of the aerial tracker in ActiveTracker / ActuatorCommand.source.
 constexpr uint8_t kAerialTrackerId = 2;
-/// Odometry quaternions with a smaller norm are rejected as garbage.
-constexpr double kMinQuaternionNorm = 0.5;
 
 /// Declares a 3-vector parameter (per-axis gain) and checks its length.
 Eigen::Vector3d declare_vector3(rt::Parameters& p, const std::string& name,
@@ -136,6 +144,12 @@ class AerialTracker final : public rt::Component {
             "thrust_estimation", true,
             "run the RLS thrust-map estimator on IMU data while this tracker is active")),
         controller_(make_controller(node.params())),
+        latency_compensation_(node.params().declare_bool(
+            "latency_compensation", true,
+            "predict the odometry from its stamp to now (commanded rates and thrust) and sample "
+            "the setpoint at now")),
+        gate_(declare_odometry_gate(node.params(), static_cast<double>(odometry_timeout_ns_) / 1e9)),
+        predictor_(make_predictor(controller_.config())),
         command_pub_(node.create_publisher(rt::topics::kAerialCommand)),
         status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
         setpoint_sub_(node.create_subscription(
@@ -158,6 +172,12 @@ class AerialTracker final : public rt::Component {
   /// Why the last tick produced what it did (for the status message).
   enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
 
+
+  static ac::StatePredictor make_predictor(const ac::Config& c) {
+    ac::PredictorConfig pc;
+    pc.gravity_mps2 = c.gravity_mps2;
+    return ac::StatePredictor(pc);
+  }
 
   static ac::AerialController make_controller(rt::Parameters& params) {
     const ac::Config config = declare_config(params);
@@ -182,16 +202,24 @@ class AerialTracker final : public rt::Component {
   }
 
   void on_odometry(const msg::Odometry& m) {
-    if (!is_finite(m.position_m()) || !is_finite(m.orientation()) ||
-        !is_finite(m.velocity_mps()) || !is_finite(m.angular_velocity_radps())) {
-      reject("odometry has a non-finite field");
+    const OdometryVerdict v = gate_.check(to_sample(m), node_.now_ns());
+    if (is_accepted(v)) {
+      if (v == OdometryVerdict::kAcceptedReanchored) {
+        node_.logger().warn("odometry gate re-anchored on a relocated estimate");
+      }
+      odometry_ = m;
       return;
     }
-    if (to_eigen(m.orientation()).norm() < kMinQuaternionNorm) {
-      reject("odometry has a degenerate orientation quaternion");
+    if (v == OdometryVerdict::kNonFinite || v == OdometryVerdict::kBadQuaternion) {
+      reject(v == OdometryVerdict::kNonFinite ? "odometry has a non-finite field"
+                                              : "odometry has a non-unit orientation quaternion");
       return;
     }
-    odometry_ = m;
+    const uint64_t n = gate_.rejected() - gate_.count(OdometryVerdict::kNonFinite) -
+                       gate_.count(OdometryVerdict::kBadQuaternion);
+    if (n == 1 || n % 100 == 0) {
+      node_.logger().warn("odometry rejected: {} ({} implausible so far)", gate_.last_reason(), n);
+    }
   }
 
   void on_imu(const msg::Imu& m) {
@@ -206,6 +234,7 @@ class AerialTracker final : public rt::Component {
     const bool active = m.tracker() == kAerialTrackerId;
     if (active && !active_) {
       controller_.reset_thrust_estimate();
+      predictor_.clear();
       stale_hold_.reset();
       node_.logger().info("aerial tracker active; thrust estimate reset to hover throttle {}",
                           controller_.thrust_estimator().hover_throttle());
@@ -256,6 +285,10 @@ class AerialTracker final : public rt::Component {
       state.position_m = to_eigen(odometry_->position_m());
       state.velocity_mps = to_eigen(odometry_->velocity_mps());
       state.orientation = to_eigen(odometry_->orientation()).normalized();
+      if (latency_compensation_) {
+        state = predictor_.predict(state, to_eigen(odometry_->angular_velocity_radps()),
+                                   odometry_->header().stamp_ns(), now_ns);
+      }
       ac::Setpoint sp;
       if (!setpoint_ || !fresh(setpoint_->header().stamp_ns(), setpoint_timeout_ns_)) {
         ++stale_setpoint_;
@@ -280,10 +313,16 @@ class AerialTracker final : public rt::Component {
         sp.jerk_mps3 = to_eigen(setpoint_->jerk_mps3());
         sp.yaw_rad = setpoint_->yaw_rad();
         sp.yaw_rate_radps = setpoint_->yaw_rate_radps();
+        if (latency_compensation_) {
+          sp = ac::extrapolate_setpoint(sp, setpoint_->header().stamp_ns(), now_ns,
+                                        static_cast<double>(setpoint_timeout_ns_) / 1e9);
+        }
       }
       law = controller_.compute(sp, state, now_ns);
       if (law.status != ac::Status::kOk) law = safe_command();  // defensive: inputs were checked
     }
+    predictor_.record_command(now_ns, law.body_rates_radps,
+                              law.throttle * controller_.thrust_estimator().thrust_to_acc_mps2());
     msg::ActuatorCommand command;
     command.header().stamp_ns(now_ns);
     command.header().seq(static_cast<uint32_t>(command_pub_.published()));
@@ -348,11 +387,14 @@ class AerialTracker final : public rt::Component {
         status.message("stale or no odometry: zero rates, hover throttle" + hover);
         break;
     }
-    status.counter_names({"commands_published", "rejected_non_finite", "stale_setpoint",
-                          "stale_odometry", "inactive_ticks", "hold_ticks", "rls_updates"});
-    status.counter_values({command_pub_.published(), rejected_non_finite_, stale_setpoint_,
-                           stale_odometry_, inactive_ticks_, hold_ticks_,
-                           static_cast<uint64_t>(controller_.thrust_estimator().update_count())});
+    std::vector<std::string> names{"commands_published", "rejected_non_finite", "stale_setpoint",
+                                   "stale_odometry", "inactive_ticks", "hold_ticks", "rls_updates"};
+    std::vector<uint64_t> values{command_pub_.published(), rejected_non_finite_, stale_setpoint_,
+                                 stale_odometry_, inactive_ticks_, hold_ticks_,
+                                 static_cast<uint64_t>(controller_.thrust_estimator().update_count())};
+    append_gate_counters(gate_, names, values);
+    status.counter_names(names);
+    status.counter_values(values);
     status_pub_.publish(std::move(status));
   }
 
@@ -363,6 +405,9 @@ class AerialTracker final : public rt::Component {
   int64_t odometry_timeout_ns_;
   bool thrust_estimation_;
   ac::AerialController controller_;
+  bool latency_compensation_;
+  OdometryGate gate_;
+  ac::StatePredictor predictor_;
 
   std::optional<msg::AerialSetpoint> setpoint_;  ///< last finite setpoint
   std::optional<msg::Odometry> odometry_;        ///< last finite odometry

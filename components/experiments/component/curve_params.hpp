@@ -20,6 +20,9 @@ inline CurveConfig declare_curve(hyfcq::runtime::Parameters& p) {
   c.ramp_s = p.declare_double("ramp_s", c.ramp_s, {0.0, 60.0}, "s",
                               "raised-cosine speed ramp at the start and at the end");
   c.laps = p.declare_double("laps", c.laps, {0.01, 100.0}, "", "times round the closed curve");
+  c.lead_in_m = p.declare_double("lead_in_m", c.lead_in_m, {0.0, 20.0}, "m",
+                                 "straight lead-in / lead-out to reach speed before the curve "
+                                 "(0 = ramp_s ramps on the curve); metrics judge the curve only");
   c.start_time_s = p.declare_double("start_time_s", c.start_time_s, {0.0, 600.0}, "s",
                                     "the reference starts moving (arming, offboard first)");
   const std::string scenario = p.declare_string("scenario_file", "config/scenarios/open_floor.yaml",

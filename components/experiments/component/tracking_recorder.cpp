@@ -1,8 +1,10 @@
 // tracking_recorder: judges ground tracking of the analytic reference against vehicle_sim's
 // ground truth (sim_status): x-y position error and wrapped yaw error versus the reference at
-// the same time, while the reference moves (paper Table II: E_ap, E_mp, E_ay, E_my). Ends the
+// the same time, while the reference is on the curve proper (paper Table II: E_ap, E_mp, E_ay,
+// E_my; with a lead-in, the straights are judged separately as *_with_lead_in). Ends the
 // run `settle_s` after the reference stops and writes a metrics JSON (and a CSV for plots).
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -38,7 +40,12 @@ class TrackingRecorder final : public rt::Component {
         exit_when_done_(node.params().declare_bool("exit_when_done", true,
                                                    "end the process after the reference")),
         sim_sub_(node.create_subscription(rt::topics::kSimStatus,
-                                          [this](const m::SimStatus& s) { on_sim(s); })) {
+                                          [this](const m::SimStatus& s) { on_sim(s); })),
+        command_sub_(node.create_subscription(rt::topics::kGroundCommand,
+                                              [this](const m::ActuatorCommand& c) {
+                                                throttle_ = c.throttle();
+                                                yaw_rate_cmd_radps_ = c.body_rates_radps().z();
+                                              })) {
     start_ns_ = node.now_ns();
   }
 
@@ -47,17 +54,27 @@ class TrackingRecorder final : public rt::Component {
  private:
   struct Row {
     double t_s, x, y, yaw, ref_x, ref_y, ref_yaw;
+    double speed_mps, ref_speed_mps, throttle, yaw_rate_cmd_radps;
+    bool in_curve;
   };
 
   void on_sim(const m::SimStatus& s) {
-    const double t_s = (node_.now_ns() - start_ns_) / 1e9;
+    // The reference at the time of the ground truth (its stamp), not at the time it arrived.
+    const int64_t stamp_ns = s.header().stamp_ns() > 0 ? s.header().stamp_ns() : node_.now_ns();
+    const double t_s = (stamp_ns - start_ns_) / 1e9;
+    max_delivery_delay_s_ = std::max(max_delivery_delay_s_, (node_.now_ns() - stamp_ns) / 1e9);
     collisions_ = s.collision_count();
     const ReferenceSample r = curve_.sample(t_s);
     const Eigen::Vector3d p = to_eigen(s.true_position_m());
     const double yaw = yaw_of(to_eigen(s.true_orientation()).normalized());
     if (r.moving) {
-      metrics_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
-      if (rows_.size() < 100000) rows_.push_back({t_s, p.x(), p.y(), yaw, r.position_m.x(), r.position_m.y(), r.yaw_rad});
+      metrics_all_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
+      if (r.in_curve) metrics_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
+      if (rows_.size() < 100000) {
+        rows_.push_back({t_s, p.x(), p.y(), yaw, r.position_m.x(), r.position_m.y(), r.yaw_rad,
+                         to_eigen(s.true_velocity_mps()).head<2>().norm(), r.speed_mps, throttle_,
+                         yaw_rate_cmd_radps_, r.in_curve});
+      }
     }
     if (exit_when_done_ && !done_ && t_s > curve_.end_time_s() + settle_s_) {
       done_ = true;
@@ -70,10 +87,12 @@ class TrackingRecorder final : public rt::Component {
       std::error_code ec;
       std::filesystem::create_directories(std::filesystem::path(csv_file_).parent_path(), ec);
       std::ofstream csv(csv_file_);
-      csv << "t_s,x,y,yaw,ref_x,ref_y,ref_yaw\n" << std::setprecision(6);
+      csv << "t_s,x,y,yaw,ref_x,ref_y,ref_yaw,speed_mps,ref_speed_mps,throttle,yaw_rate_cmd_radps,in_curve\n"
+          << std::setprecision(6);
       for (const Row& r : rows_) {
         csv << r.t_s << "," << r.x << "," << r.y << "," << r.yaw << "," << r.ref_x << "," << r.ref_y
-            << "," << r.ref_yaw << "\n";
+            << "," << r.ref_yaw << "," << r.speed_mps << "," << r.ref_speed_mps << "," << r.throttle
+            << "," << r.yaw_rate_cmd_radps << "," << (r.in_curve ? 1 : 0) << "\n";
       }
     }
     if (out_file_.empty()) return;
@@ -85,7 +104,11 @@ class TrackingRecorder final : public rt::Component {
          << metrics_.e_mp_m() << ", \"E_ay\": " << metrics_.e_ay_rad() << ", \"E_my\": "
          << metrics_.e_my_rad() << ", \"samples\": " << metrics_.samples()
          << ", \"collisions\": " << collisions_ << ", \"distance_m\": " << curve_.total_distance_m()
-         << ", \"duration_s\": " << curve_.end_time_s() - curve_.start_time_s() << "}\n";
+         << ", \"duration_s\": " << curve_.curve_end_time_s() - curve_.curve_start_time_s()
+         << ", \"lead_in_m\": " << curve_.config().lead_in_m
+         << ", \"E_ap_with_lead_in\": " << metrics_all_.e_ap_m()
+         << ", \"E_mp_with_lead_in\": " << metrics_all_.e_mp_m()
+         << ", \"max_truth_delivery_delay_s\": " << max_delivery_delay_s_ << "}\n";
   }
 
   rt::Node& node_;
@@ -97,9 +120,14 @@ class TrackingRecorder final : public rt::Component {
   int64_t start_ns_{0};
   bool done_{false};
   uint32_t collisions_{0};
-  metrics::TrackingMetrics metrics_;
+  metrics::TrackingMetrics metrics_;      ///< on the curve proper (the paper's table)
+  metrics::TrackingMetrics metrics_all_;  ///< whole reference, lead-in and lead-out included
   std::vector<Row> rows_;
+  double max_delivery_delay_s_{0.0};  ///< largest (arrival - stamp) of sim_status seen
+  double throttle_{0.0};           ///< last ground_command (for the CSV)
+  double yaw_rate_cmd_radps_{0.0};
   rt::SubscriptionPtr<m::SimStatus> sim_sub_;
+  rt::SubscriptionPtr<m::ActuatorCommand> command_sub_;
 };
 
 }  // namespace hyfcq::experiments

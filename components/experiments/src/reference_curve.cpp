@@ -25,10 +25,26 @@ std::string CurveConfig::validate() const {
   if (!(v_max_mps > 0.0)) return "v_max_mps must be > 0";
   if (!(ramp_s >= 0.0)) return "ramp_s must be >= 0";
   if (!(laps > 0.0)) return "laps must be > 0";
+  if (!(lead_in_m >= 0.0) || !std::isfinite(lead_in_m)) return "lead_in_m must be finite and >= 0";
   if (!std::isfinite(start_time_s) || !start_xy_m.allFinite() || !std::isfinite(start_yaw_rad)) {
     return "start must be finite";
   }
   return {};
+}
+
+/// Distance covered tau into a raised-cosine speed ramp from 0 to v over T.
+double ramp_distance(double v, double T, double tau) {
+  return T > 0.0 ? v * (0.5 * tau - T / (2.0 * kPi) * std::sin(kPi * tau / T)) : 0.0;
+}
+double ramp_speed(double v, double T, double tau) {
+  return T > 0.0 ? v * 0.5 * (1.0 - std::cos(kPi * tau / T)) : v;
+}
+
+void ReferenceCurve::world(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const {
+  Eigen::Vector2d pl, dpl;
+  local(u, pl, dpl);
+  p = rotation_ * pl + offset_;
+  dp = rotation_ * dpl;
 }
 
 void ReferenceCurve::local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const {
@@ -62,17 +78,35 @@ ReferenceCurve::ReferenceCurve(const CurveConfig& config) : config_(config) {
   local(0.0, p, dp);
   const double tangent0 = std::atan2(dp.y(), dp.x());
   rotation_ = Eigen::Rotation2Dd(config.start_yaw_rad - tangent0).toRotationMatrix();
-  offset_ = config.start_xy_m;
+  const Eigen::Vector2d heading0(std::cos(config.start_yaw_rad), std::sin(config.start_yaw_rad));
+  offset_ = config.start_xy_m + config.lead_in_m * heading0;  // the curve begins after the lead-in
   total_u_ = 2.0 * kPi * config.laps;
   w_peak_ = config.v_max_mps / max_rate;
+  if (config.lead_in_m > 0.0) {
+    // Ramps on the straights, the curve at the cruise rate throughout.
+    Eigen::Vector2d p_end, dp_end;
+    local(total_u_, p_end, dp_end);
+    lead_in_speed_mps_ = w_peak_ * dp.norm();
+    lead_out_speed_mps_ = w_peak_ * dp_end.norm();
+    lead_s_ = 2.0 * config.lead_in_m / lead_in_speed_mps_;
+    ramp_s_ = 0.0;
+    cruise_s_ = curve_s_ = total_u_ / w_peak_;
+    duration_s_ = lead_s_ + curve_s_ + 2.0 * config.lead_in_m / lead_out_speed_mps_;
+    return;
+  }
   // Raised-cosine ramps cover w T / 2 each; shorten them if the path is too short.
   ramp_s_ = config.ramp_s;
   if (w_peak_ * ramp_s_ > total_u_) ramp_s_ = total_u_ / w_peak_;
   cruise_s_ = (total_u_ - w_peak_ * ramp_s_) / w_peak_;
   duration_s_ = 2.0 * ramp_s_ + cruise_s_;
+  curve_s_ = duration_s_;
 }
 
 double ReferenceCurve::parameter(double t_s) const {
+  if (lead_s_ > 0.0) {
+    const double tc = t_s - curve_start_time_s();
+    return std::clamp(w_peak_ * tc, 0.0, total_u_);
+  }
   const double t = t_s - config_.start_time_s;
   if (t <= 0.0) return 0.0;
   if (t >= duration_s_) return total_u_;
@@ -86,6 +120,9 @@ double ReferenceCurve::parameter(double t_s) const {
 }
 
 double ReferenceCurve::parameter_rate(double t_s) const {
+  if (lead_s_ > 0.0) {
+    return t_s >= curve_start_time_s() && t_s <= curve_end_time_s() ? w_peak_ : 0.0;
+  }
   const double t = t_s - config_.start_time_s;
   if (t <= 0.0 || t >= duration_s_) return 0.0;
   const double T = ramp_s_;
@@ -96,6 +133,35 @@ double ReferenceCurve::parameter_rate(double t_s) const {
 
 ReferenceSample ReferenceCurve::sample(double t_s) const {
   const double t = t_s - config_.start_time_s;
+  if (lead_s_ > 0.0 && (t_s < curve_start_time_s() || t_s > curve_end_time_s())) {
+    // On a straight: before the curve along its start tangent, after it along its end tangent.
+    const bool before = t_s < curve_start_time_s();
+    const double u = before ? 0.0 : total_u_;
+    Eigen::Vector2d p, dp;
+    world(u, p, dp);
+    const Eigen::Vector2d tangent = dp.normalized();
+    const double v = before ? lead_in_speed_mps_ : lead_out_speed_mps_;
+    const double T = 2.0 * config_.lead_in_m / v;  // ramp duration on this straight
+    double along = 0.0, speed = 0.0;
+    if (before) {
+      const double tau = std::max(t, 0.0);
+      along = ramp_distance(v, T, tau) - config_.lead_in_m;  // <= 0: behind the curve's start
+      speed = t > 0.0 ? ramp_speed(v, T, tau) : 0.0;
+    } else {
+      const double tau = std::min(t_s - curve_end_time_s(), T);  // into the ramp-down
+      along = config_.lead_in_m - ramp_distance(v, T, T - tau);
+      speed = tau < T ? ramp_speed(v, T, T - tau) : 0.0;
+    }
+    ReferenceSample out;
+    const Eigen::Vector2d pw = p + along * tangent;
+    out.position_m = {pw.x(), pw.y(), 0.0};
+    out.velocity_mps = {speed * tangent.x(), speed * tangent.y(), 0.0};
+    out.yaw_rad = std::atan2(tangent.y(), tangent.x());
+    out.speed_mps = speed;
+    out.moving = t >= 0.0 && t <= duration_s_;
+    out.in_curve = false;
+    return out;
+  }
   const double w = parameter_rate(t_s);
   Eigen::Vector2d p, dp;
   local(parameter(t_s), p, dp);
@@ -108,6 +174,7 @@ ReferenceSample ReferenceCurve::sample(double t_s) const {
   out.yaw_rad = std::atan2(tw.y(), tw.x());
   out.speed_mps = w * dw.norm();
   out.moving = t >= 0.0 && t <= duration_s_;
+  out.in_curve = out.moving;
   return out;
 }
 

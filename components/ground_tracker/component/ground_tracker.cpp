@@ -7,7 +7,9 @@
 //  - active tracker != 1 (ground): nothing is published; the tick is counted (inactive_ticks);
 //  - a setpoint or odometry message with a NaN/Inf field is rejected on arrival (the last good
 //    message is kept, so it ages out) and counted (rejected_non_finite); odometry with a
-//    degenerate quaternion (norm < 0.5) is rejected the same way;
+//    non-unit quaternion is rejected the same way; odometry also passes hyfcq::OdometryGate
+//    (out-of-order/duplicate stamps, stamps from the future, impossible speeds, position
+//    jumps), counted per reason (odometry_rejected_<reason>);
 //  - no setpoint yet, or |now - setpoint stamp| > setpoint_timeout_s → safe zero command
 //    (throttle 0, rates 0), counted per tick (stale_setpoint); the same for odometry against
 //    odometry_timeout_s (stale_odometry). Stamps from the future by more than the limit are
@@ -19,8 +21,10 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/component.hpp"
 
@@ -32,8 +36,6 @@ namespace gc = hyfcq::ground_control;
 
 /// Tracker id of the ground tracker in ActiveTracker / ActuatorCommand.source.
 constexpr uint8_t kGroundTrackerId = 1;
-/// Odometry quaternions with a smaller norm are rejected as garbage.
-constexpr double kMinQuaternionNorm = 0.5;
 
 /// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
 inline double yaw_of(const Eigen::Quaterniond& q) {
@@ -74,12 +76,21 @@ gc::Config declare_config(rt::Parameters& p) {
   c.ignore_small_error_behind = p.declare_bool(
       "ignore_small_error_behind", c.ignore_small_error_behind,
       "small position errors behind the robot do not turn it around (not in the paper)");
+  c.setpoint_rest_speed_mps = p.declare_double("setpoint_rest_speed_mps",
+                                               c.setpoint_rest_speed_mps, {0.0, 10.0}, "m/s",
+                                               "|v_d| up to this: setpoint at rest");
+  c.behind_angle_moving_rad = p.declare_double(
+      "behind_angle_moving_rad", c.behind_angle_moving_rad, {1.5707963267948966, 3.141592653589793},
+      "rad", "|e_psi_p| above this counts as behind while the setpoint moves");
   c.turn_throttle_full_rad = p.declare_double("turn_throttle_full_rad", c.turn_throttle_full_rad,
                                               {0.0, 4.0}, "rad",
                                               "heading error up to which the throttle is unscaled");
   c.turn_throttle_zero_rad = p.declare_double("turn_throttle_zero_rad", c.turn_throttle_zero_rad,
                                               {0.0, 4.0}, "rad",
                                               "heading error from which the throttle is 0");
+  c.turn_min_speed_mps = p.declare_double(
+      "turn_min_speed_mps", c.turn_min_speed_mps, {0.0, 1.3}, "m/s",
+      "creep speed while turning round a large error (the crawler cannot pivot)");
   return c;
 }
 
@@ -99,6 +110,7 @@ class GroundTracker final : public rt::Component {
             "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
             "odometry older than this (stamp vs now) -> zero command"))),
         controller_(make_controller(node.params())),
+        gate_(declare_odometry_gate(node.params(), static_cast<double>(odometry_timeout_ns_) / 1e9)),
         command_pub_(node.create_publisher(rt::topics::kGroundCommand)),
         status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
         setpoint_sub_(node.create_subscription(
@@ -141,16 +153,21 @@ class GroundTracker final : public rt::Component {
   }
 
   void on_odometry(const msg::Odometry& m) {
-    if (!is_finite(m.position_m()) || !is_finite(m.orientation()) ||
-        !is_finite(m.velocity_mps()) || !is_finite(m.angular_velocity_radps())) {
-      reject("odometry has a non-finite field");
+    const OdometryVerdict v = gate_.check(to_sample(m), node_.now_ns());
+    if (is_accepted(v)) {
+      odometry_ = m;
       return;
     }
-    if (to_eigen(m.orientation()).norm() < kMinQuaternionNorm) {
-      reject("odometry has a degenerate orientation quaternion");
+    if (v == OdometryVerdict::kNonFinite || v == OdometryVerdict::kBadQuaternion) {
+      reject(v == OdometryVerdict::kNonFinite ? "odometry has a non-finite field"
+                                              : "odometry has a non-unit orientation quaternion");
       return;
     }
-    odometry_ = m;
+    const uint64_t n = gate_.rejected() - gate_.count(OdometryVerdict::kNonFinite) -
+                       gate_.count(OdometryVerdict::kBadQuaternion);
+    if (n == 1 || n % 100 == 0) {
+      node_.logger().warn("odometry rejected: {} ({} implausible so far)", gate_.last_reason(), n);
+    }
   }
 
   void on_active(const msg::ActiveTracker& m) {
@@ -268,10 +285,13 @@ class GroundTracker final : public rt::Component {
         status.message(odometry_ ? "stale odometry: zero command" : "no odometry: zero command");
         break;
     }
-    status.counter_names({"commands_published", "rejected_non_finite", "stale_setpoint",
-                          "stale_odometry", "inactive_ticks", "hold_ticks"});
-    status.counter_values({command_pub_.published(), rejected_non_finite_, stale_setpoint_,
-                           stale_odometry_, inactive_ticks_, hold_ticks_});
+    std::vector<std::string> names{"commands_published", "rejected_non_finite", "stale_setpoint",
+                                   "stale_odometry", "inactive_ticks", "hold_ticks"};
+    std::vector<uint64_t> values{command_pub_.published(), rejected_non_finite_, stale_setpoint_,
+                                 stale_odometry_, inactive_ticks_, hold_ticks_};
+    append_gate_counters(gate_, names, values);
+    status.counter_names(names);
+    status.counter_values(values);
     status_pub_.publish(std::move(status));
   }
 
@@ -281,6 +301,7 @@ class GroundTracker final : public rt::Component {
   int64_t setpoint_timeout_ns_;
   int64_t odometry_timeout_ns_;
   gc::GroundController controller_;
+  OdometryGate gate_;
 
   std::optional<msg::GroundSetpoint> setpoint_;  ///< last finite setpoint
   std::optional<msg::Odometry> odometry_;        ///< last finite odometry

@@ -32,6 +32,11 @@ std::string Config::validate() const {
   if (!finite_nonneg(yaw_rate_max_radps)) return "yaw_rate_max_radps must be finite and >= 0";
   if (!finite_nonneg(position_deadband_m)) return "position_deadband_m must be finite and >= 0";
   if (!finite_nonneg(weight_blend_width_m)) return "weight_blend_width_m must be finite and >= 0";
+  if (!finite_nonneg(setpoint_rest_speed_mps)) return "setpoint_rest_speed_mps must be finite and >= 0";
+  if (!(std::isfinite(behind_angle_moving_rad) && behind_angle_moving_rad >= kPi / 2.0 &&
+        behind_angle_moving_rad <= kPi)) {
+    return "behind_angle_moving_rad must be in [pi/2, pi]";
+  }
   if (!(std::isfinite(position_error_threshold_m) &&
         position_error_threshold_m >= position_deadband_m + weight_blend_width_m)) {
     return "position_error_threshold_m must be >= position_deadband_m + weight_blend_width_m";
@@ -43,6 +48,7 @@ std::string Config::validate() const {
         turn_throttle_zero_rad >= turn_throttle_full_rad)) {
     return "need 0 <= turn_throttle_full_rad <= turn_throttle_zero_rad (finite)";
   }
+  if (!finite_nonneg(turn_min_speed_mps)) return "turn_min_speed_mps must be finite and >= 0";
   return {};
 }
 
@@ -93,8 +99,11 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state) 
   cmd.lambda_p = lambda_p(p_e_norm);
   if (cmd.lambda_p > 0.0) {
     cmd.yaw_error_position_rad = angle_diff(std::atan2(p_e.y(), p_e.x()), state.yaw_rad);
+    const bool setpoint_at_rest =
+        setpoint.velocity_mps.head<2>().norm() <= config_.setpoint_rest_speed_mps;
+    const double behind_rad = setpoint_at_rest ? kPi / 2.0 : config_.behind_angle_moving_rad;
     if (config_.ignore_small_error_behind && p_e_norm <= config_.position_error_threshold_m &&
-        std::abs(cmd.yaw_error_position_rad) > kPi / 2.0) {
+        std::abs(cmd.yaw_error_position_rad) > behind_rad) {
       cmd.small_error_behind = true;
       cmd.lambda_p = 0.0;
       cmd.yaw_error_position_rad = 0.0;
@@ -128,7 +137,18 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state) 
       cmd.turn_scale = 1.0 - (abs_err - config_.turn_throttle_full_rad) / span;
     }
   }
-  const double throttle_scaled = cmd.turn_scale * throttle_raw;
+  double throttle_scaled = cmd.turn_scale * throttle_raw;
+  if (cmd.turn_scale < 1.0 && p_e_norm > config_.position_error_threshold_m) {
+    // No pivoting: keep creeping forward so the robot can turn round at all.
+    const double creep = config_.throttle_gain_k_thr *
+                         (config_.turn_min_speed_mps - config_.speed_offset_mps) /
+                         config_.speed_per_throttle_mps;
+    const double floor = std::min(throttle_raw, creep);
+    if (throttle_scaled < floor) {
+      throttle_scaled = floor;
+      cmd.turn_creep = true;
+    }
+  }
   cmd.throttle = std::clamp(throttle_scaled, 0.0, config_.throttle_max);
   cmd.throttle_saturated = throttle_scaled > config_.throttle_max;
   return cmd;

@@ -13,6 +13,18 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
+/// Round gains for the hand-computed expectations below (K_y 2, K_p 1, λ_p 0.3, hard switch,
+/// no turn-around creep); the tuned defaults are checked separately.
+Config example_config() {
+  Config c;
+  c.yaw_gain_k_y = 2.0;
+  c.position_gain_k_p = 1.0;
+  c.lambda_p_small_error = 0.3;
+  c.weight_blend_width_m = 0.0;
+  c.turn_min_speed_mps = 0.0;
+  return c;
+}
+
 Setpoint make_setpoint(double x, double y, double vx, double vy, double yaw) {
   Setpoint sp;
   sp.position_m = {x, y, 0.0};
@@ -53,7 +65,7 @@ TEST(GroundController, RejectsInvalidConfig) {
 //   ψ̇ = 2.0 · (0.7 · 0.2 + 0.3 · 0) = 0.28
 //   V_t = ‖(0.3 + 1.0·0.1, 0)‖ = 0.4;  F = (0.4 - 0.0016) / 6.838 = 0.0582626...
 TEST(GroundController, KnownSmallErrorGivesKnownCommand) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   const Command cmd =
       ctrl.compute(make_setpoint(1.0, 0.5, 0.3, 0.0, 0.2), make_state(0.9, 0.5, 0.0));
   EXPECT_EQ(cmd.status, Status::kOk);
@@ -74,7 +86,7 @@ TEST(GroundController, KnownSmallErrorGivesKnownCommand) {
 //   u = (0.2 + 0.3, 0.4) → V_t = 0.6403124; heading error 0.6747409 - 0.1 = 0.5747 < 0.6 → scale 1
 //   F = (0.6403124 - 0.0016) / 6.838 = 0.0934063
 TEST(GroundController, KnownLargeErrorGivesKnownCommand) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   const Command cmd =
       ctrl.compute(make_setpoint(0.3, 0.4, 0.2, 0.0, 0.0), make_state(0.0, 0.0, 0.1));
   EXPECT_NEAR(cmd.position_error_m, 0.5, kTol);
@@ -88,7 +100,7 @@ TEST(GroundController, KnownLargeErrorGivesKnownCommand) {
 }
 
 TEST(GroundController, TinyPositionErrorIgnoresPositionYaw) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   // p_e = (0, 0.01): ψ_p^e would be π/2, but ‖p_e‖ < deadband → only ψ_d^e counts.
   const Command cmd =
       ctrl.compute(make_setpoint(0.0, 0.01, 0.0, 0.0, 0.1), make_state(0.0, 0.0, 0.0));
@@ -98,7 +110,7 @@ TEST(GroundController, TinyPositionErrorIgnoresPositionYaw) {
 }
 
 TEST(GroundController, SmallOvershootDoesNotSpinTheRobot) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   // Robot 0.1 m past a stop point (v_d = 0): bearing of p_e is π behind → ψ_p^e ignored,
   // yaw rate from ψ_d^e only (2.0 · 0.05), and u = K_p p_e points backwards → throttle 0.
   const Command cmd =
@@ -113,7 +125,7 @@ TEST(GroundController, SmallOvershootDoesNotSpinTheRobot) {
   EXPECT_NEAR(ahead.body_rates_radps.z(), 0.0, kTol);
   EXPECT_NEAR(ahead.throttle, (0.4 - 0.0016) / 6.838, kTol);
   // The paper's law without the addition turns towards the point behind.
-  Config c;
+  Config c = example_config();
   c.ignore_small_error_behind = false;
   const Command paper = GroundController(c).compute(make_setpoint(0.0, 0.0, 0.0, 0.0, 0.05),
                                                     make_state(0.1, 0.0, 0.0));
@@ -123,14 +135,14 @@ TEST(GroundController, SmallOvershootDoesNotSpinTheRobot) {
 }
 
 TEST(GroundController, WeightScheduleSwitchesAtThresholds) {
-  const GroundController hard;
+  const GroundController hard(example_config());
   EXPECT_DOUBLE_EQ(hard.lambda_p(0.0), 0.0);
   EXPECT_DOUBLE_EQ(hard.lambda_p(0.02), 0.0);
   EXPECT_DOUBLE_EQ(hard.lambda_p(0.021), 0.3);
   EXPECT_DOUBLE_EQ(hard.lambda_p(0.15), 0.3);
   EXPECT_DOUBLE_EQ(hard.lambda_p(0.151), 0.8);
   EXPECT_DOUBLE_EQ(hard.lambda_p(10.0), 0.8);
-  Config c;
+  Config c = example_config();
   c.weight_blend_width_m = 0.04;
   const GroundController smooth(c);
   EXPECT_NEAR(smooth.lambda_p(0.04), 0.15, kTol);  // half-way up the first ramp
@@ -139,7 +151,7 @@ TEST(GroundController, WeightScheduleSwitchesAtThresholds) {
 }
 
 TEST(GroundController, ThrottleCappedAtPointTwo) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   // V_t = 2.0 m/s → raw F = 0.2922 > 0.2.
   const Command cmd =
       ctrl.compute(make_setpoint(0.0, 0.0, 2.0, 0.0, 0.0), make_state(0.0, 0.0, 0.0));
@@ -152,7 +164,7 @@ TEST(GroundController, ThrottleCappedAtPointTwo) {
 }
 
 TEST(GroundController, YawRateLimited) {
-  Config c;
+  Config c = example_config();
   c.yaw_rate_max_radps = 0.5;
   const GroundController ctrl(c);
   const Command cmd =
@@ -165,7 +177,7 @@ TEST(GroundController, YawRateLimited) {
 }
 
 TEST(GroundController, YawErrorWrapsNearPi) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   // ψ̂ = 3.1, ψ_d = -3.1: the short way is +0.0831853 rad, not -6.2.
   const Command cmd =
       ctrl.compute(make_setpoint(0.0, 0.0, 0.0, 0.0, -3.1), make_state(0.0, 0.0, 3.1));
@@ -182,7 +194,7 @@ TEST(GroundController, YawErrorWrapsNearPi) {
 }
 
 TEST(GroundController, GoalBehindTurnsAroundBeforeDriving) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   const double yaw_to_goal = std::atan2(0.05, -1.0);
   const Command cmd =
       ctrl.compute(make_setpoint(-1.0, 0.05, 0.0, 0.0, yaw_to_goal), make_state(0.0, 0.0, 0.0));
@@ -200,7 +212,7 @@ TEST(GroundController, GoalBehindTurnsAroundBeforeDriving) {
 }
 
 TEST(GroundController, NonFiniteInputsGiveZeroCommand) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   Command cmd = ctrl.compute(make_setpoint(nan, 0.0, 0.0, 0.0, 0.0), make_state(0.0, 0.0, 0.0));
@@ -250,7 +262,7 @@ struct Crawler {
 constexpr double kDt = 0.01;  // 100 Hz control
 
 TEST(GroundControllerClosedLoop, TracksStraightLineFromLateralOffset) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   Crawler robot;
   robot.y = -0.2;  // 0.2 m beside the line
   const double v = 0.5;
@@ -272,7 +284,7 @@ TEST(GroundControllerClosedLoop, TracksStraightLineFromLateralOffset) {
 
 TEST(GroundControllerClosedLoop, TracksPaperCircleWithBoundedError) {
   // The paper's circle: r = 1.2 m at 0.8 m/s.
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   const double r = 1.2, v = 0.8, w = v / r;
   Crawler robot;
   robot.x = r;
@@ -302,7 +314,7 @@ TEST(GroundControllerClosedLoop, TracksPaperCircleWithBoundedError) {
 
 TEST(GroundControllerClosedLoop, StopsAtHoldPointWithoutSpinning) {
   // What the mode manager does at a ground-air junction: hold the current position, v = 0.
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   Crawler robot;
   robot.speed = 0.5;
   const Setpoint hold = make_setpoint(0.0, 0.0, 0.0, 0.0, 0.0);
@@ -317,7 +329,7 @@ TEST(GroundControllerClosedLoop, StopsAtHoldPointWithoutSpinning) {
 }
 
 TEST(GroundControllerClosedLoop, GoalBehindIsReachedAfterTurningAround) {
-  const GroundController ctrl;
+  const GroundController ctrl(example_config());
   Crawler robot;  // at the origin facing +x
   const Setpoint sp = make_setpoint(-1.0, 0.05, 0.0, 0.0, std::atan2(0.05, -1.0));
   double min_x_while_turning = 0.0;
@@ -333,6 +345,70 @@ TEST(GroundControllerClosedLoop, GoalBehindIsReachedAfterTurningAround) {
   // the bearing (λ_d = 0.7), so the bearing ends up beside the robot and the turn scaling stops
   // it. About 5 cm here — inside any goal tolerance of the mission.
   EXPECT_LT(std::hypot(robot.x + 1.0, robot.y - 0.05), 0.06);
+}
+
+}  // namespace
+}  // namespace hyfcq::ground_control
+
+namespace hyfcq::ground_control {
+namespace {
+
+// A moving setpoint beside-and-behind (|ψ_p^e| = 2 rad < 3π/4) keeps the paper's bearing
+// term; straight behind (π) it is ignored like for a setpoint at rest.
+TEST(GroundController, MovingSetpointBesideAndBehindKeepsTheBearingTerm) {
+  Config c = example_config();
+  const GroundController ctrl(c);
+  const double yaw = 0.0;
+  const Eigen::Vector2d offset(0.1 * std::cos(2.0), 0.1 * std::sin(2.0));  // 0.1 m at 2 rad
+  const Command beside =
+      ctrl.compute(make_setpoint(offset.x(), offset.y(), 0.5, 0.0, yaw), make_state(0.0, 0.0, yaw));
+  EXPECT_FALSE(beside.small_error_behind);
+  EXPECT_NEAR(beside.yaw_error_position_rad, 2.0, 1e-9);
+  EXPECT_NEAR(beside.body_rates_radps.z(), 2.0 * 0.3 * 2.0, 1e-9);
+  // The same point for a setpoint at rest counts as behind (> π/2): no spin.
+  const Command rest =
+      ctrl.compute(make_setpoint(offset.x(), offset.y(), 0.0, 0.0, yaw), make_state(0.0, 0.0, yaw));
+  EXPECT_TRUE(rest.small_error_behind);
+  EXPECT_NEAR(rest.body_rates_radps.z(), 0.0, 1e-9);
+}
+
+// Turn-around of a crawler that cannot pivot: a large error behind gives the creep speed (so
+// the robot turns on its tightest circle), a small one still gives 0.
+TEST(GroundController, LargeErrorBehindCreepsInsteadOfStopping) {
+  Config c = example_config();
+  c.turn_min_speed_mps = 0.15;
+  const GroundController ctrl(c);
+  const Command large =
+      ctrl.compute(make_setpoint(0.0, 1.0, 0.0, 0.0, 0.0), make_state(0.0, 0.0, 0.0));
+  EXPECT_DOUBLE_EQ(large.turn_scale, 0.0);
+  EXPECT_TRUE(large.turn_creep);
+  EXPECT_NEAR(large.throttle, (0.15 - 0.0016) / 6.838, 1e-12);
+  EXPECT_GT(large.body_rates_radps.z(), 0.0);  // turning left, towards the goal
+  const Command small =
+      ctrl.compute(make_setpoint(0.0, 0.1, 0.0, 0.0, 0.0), make_state(0.0, 0.0, 0.0));
+  EXPECT_FALSE(small.turn_creep);
+  EXPECT_DOUBLE_EQ(small.throttle, 0.0);
+  // Never more than the unscaled command: a goal 0.16 m behind asks for V_t = 0.16 only.
+  c.turn_min_speed_mps = 1.0;
+  const Command capped = GroundController(c).compute(make_setpoint(-0.16, 0.0, 0.0, 0.0, 0.0),
+                                                     make_state(0.0, 0.0, 0.0));
+  EXPECT_NEAR(capped.throttle, (0.16 - 0.0016) / 6.838, 1e-12);
+}
+
+TEST(GroundController, TunedDefaultsAreValidAndSmooth) {
+  const Config c;
+  EXPECT_TRUE(c.validate().empty());
+  const GroundController ctrl(c);
+  // Continuous weight schedule: no jump of λ_p anywhere.
+  for (double e = 0.0; e < 0.5; e += 1e-3) {
+    EXPECT_LE(std::abs(ctrl.lambda_p(e + 1e-3) - ctrl.lambda_p(e)), 0.8 * 1e-3 / c.weight_blend_width_m + 1e-12);
+  }
+  Config bad = c;
+  bad.behind_angle_moving_rad = 1.0;
+  EXPECT_FALSE(bad.validate().empty());
+  bad = c;
+  bad.turn_min_speed_mps = -0.1;
+  EXPECT_FALSE(bad.validate().empty());
 }
 
 }  // namespace

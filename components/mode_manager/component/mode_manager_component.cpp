@@ -16,14 +16,21 @@
 //
 // Validation at the boundary (refused inputs are counted in MissionStatus.rejected_inputs and
 // their reason is shown on MissionStatus.reason until the FSM's own reason changes):
-//  - odometry with a non-finite field or a stamp from the future (beyond odom_timeout_s);
+//  - odometry that fails hyfcq::OdometryGate: a non-finite field, a non-unit quaternion, a stamp
+//    from the future (beyond odom_timeout_s), a speed above odometry_gate_max_speed_mps, or a
+//    position jump (corrupted but finite samples). Out-of-order and duplicate stamps (a delayed,
+//    reordered stream) are dropped without being counted as refused inputs (they are late, not
+//    bad; the log says how many);
 //  - goals outside the received map's bounds (the FSM itself refuses non-finite goals, goals
 //    outside bounds_min_m/bounds_max_m and goals inside an obstacle of the map);
 //  - trajectories that do not convert (fewer than 4 control points, non-finite values, bad
 //    degree/knot span/modes) or whose start time is more than trajectory_start_tolerance_s away
 //    from now. A refused trajectory for the pending request is reported to the FSM as a failed
 //    planner answer, so the FSM retries and finally holds.
-//  - a planner whose planner_status liveliness is lost: a plan request still unanswered
+//  - a planner whose planner_status liveliness is lost (another process died): the FSM is told
+//    (Inputs::planner_alive) and HOLDs while tracking or planning (hold_on_planner_lost), then
+//    re-plans when the planner is alive again (liveliness regained or a planner_status sample).
+//    Without hold_on_planner_lost: a plan request still unanswered
 //    planner_lost_grace_s after it was sent is reported to the FSM as failed with "planner lost"
 //    (→ retries → HOLD, non-recoverable until a new goal). Any planner_status sample marks the
 //    planner alive again. The grace exists because Fast DDS reports a writer in the *same*
@@ -43,6 +50,7 @@
 #include <spdlog/fmt/fmt.h>
 
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/mission/mission_fsm.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -65,8 +73,6 @@ constexpr uint8_t kMorphStateFly = 2;
 /// MorphCommand.target values.
 constexpr uint8_t kMorphTargetCrawl = 0;
 constexpr uint8_t kMorphTargetFly = 1;
-/// Odometry quaternions with a smaller norm are refused as garbage.
-constexpr double kMinQuaternionNorm = 0.5;
 /// Minimum time between two warnings about the same kind of refused input [s].
 constexpr double kRefusalLogPeriodS = 1.0;
 
@@ -131,6 +137,14 @@ ms::Config declare_config(rt::Parameters& p) {
                                             "time in a recoverable HOLD before REPLAN");
   c.max_hold_recoveries = int_param(p, "max_hold_recoveries", c.max_hold_recoveries, 100,
                                     "automatic HOLD recoveries per goal");
+  c.hold_on_planner_lost = p.declare_bool(
+      "hold_on_planner_lost", c.hold_on_planner_lost,
+      "HOLD while planner_status liveliness is lost (tracking/planning), REPLAN when it is back");
+  c.planner_probe_period_s = p.declare_double(
+      "planner_probe_period_s", c.planner_probe_period_s, positive, "s",
+      "while held for a lost planner, a probe plan request this often (its answer = alive)");
+  c.airborne_z_m = p.declare_double("airborne_z_m", c.airborne_z_m, positive, "m",
+                                    "in IDLE (after a restart): morph FLY and z above this = in the air");
   // Transitions.
   c.stop_speed_mps = p.declare_double("stop_speed_mps", c.stop_speed_mps, positive, "m/s",
                                       "'stopped' for STOP_FOR_TAKEOFF");
@@ -202,6 +216,7 @@ class ModeManager final : public rt::Component {
   explicit ModeManager(rt::Node& node)
       : node_(node),
         fsm_(declare_config(node.params())),
+        odometry_gate_(declare_odometry_gate(node.params(), fsm_.config().odom_timeout_s)),
         rate_hz_(node.params().declare_double("rate_hz", 50.0, {1.0, 1000.0}, "Hz",
                                               "state machine update rate")),
         status_rate_hz_(node.params().declare_double("status_rate_hz", 5.0, {0.1, 100.0}, "Hz",
@@ -236,6 +251,10 @@ class ModeManager final : public rt::Component {
         status_pub_(node.create_publisher(rt::topics::kMissionStatus)) {
     fsm_.set_occupancy_check([this](const Eigen::Vector3d& p) { return goal_occupied(p); });
     start_ns_ = node.now_ns();
+    // Request ids (uint32 on the wire) above any of a previous instance's, so a latched old
+    // trajectory never answers a new request: 1000 per second of start time (wraps every
+    // 2^20 s = 12 days; 1 on lockstep time).
+    fsm_.set_first_request_id(static_cast<uint64_t>(start_ns_ / 1'000'000'000 % (1 << 20)) * 1000 + 1);
 
     goal_sub_ = node.create_subscription(rt::topics::kGoal,
                                          [this](const msg::Goal& m) { pending_goal_ = m; });
@@ -278,21 +297,25 @@ class ModeManager final : public rt::Component {
 
   void on_odometry(const msg::Odometry& m) {
     odometry_deadline_warned_ = false;
-    if (!is_finite(m.position_m()) || !is_finite(m.velocity_mps()) || !is_finite(m.orientation())) {
-      refuse(kRefusedOdometry, "odometry refused: non-finite field");
+    const OdometryVerdict verdict = odometry_gate_.check(to_sample(m), node_.now_ns());
+    if (verdict == OdometryVerdict::kOutOfOrder || verdict == OdometryVerdict::kDuplicate) {
+      const uint64_t late = odometry_gate_.count(OdometryVerdict::kOutOfOrder) +
+                            odometry_gate_.count(OdometryVerdict::kDuplicate);
+      if (late == 1 || late % 500 == 0) {
+        node_.logger().info("odometry dropped: {} ({} late or duplicate samples so far)",
+                            odometry_gate_.last_reason(), late);
+      }
       return;
+    }
+    if (!is_accepted(verdict)) {
+      refuse(kRefusedOdometry, "odometry refused: " + odometry_gate_.last_reason());
+      return;
+    }
+    if (verdict == OdometryVerdict::kAcceptedReanchored) {
+      node_.logger().warn("odometry gate re-anchored on a relocated estimate");
     }
     const Eigen::Quaterniond q = to_eigen(m.orientation());
-    if (q.norm() < kMinQuaternionNorm) {
-      refuse(kRefusedOdometry, fmt::format("odometry refused: quaternion norm {:.3f}", q.norm()));
-      return;
-    }
-    const int64_t future_ns = m.header().stamp_ns() - node_.now_ns();
-    if (future_ns > rt::seconds_to_ns(fsm_.config().odom_timeout_s)) {
-      refuse(kRefusedOdometry, fmt::format("odometry refused: stamp {:.3f} s in the future",
-                                           static_cast<double>(future_ns) / kNsPerS));
-      return;
-    }
+    odometry_received_ = true;
     ms::Odometry o;
     o.stamp_ns = m.header().stamp_ns();
     o.position_m = to_eigen(m.position_m());
@@ -330,6 +353,7 @@ class ModeManager final : public rt::Component {
     }
     s.progress = m.progress();
     pending_morph_ = s;
+    morph_received_ = true;
   }
 
   void on_planner_status(const msg::PlannerStatus& m) {
@@ -463,7 +487,11 @@ class ModeManager final : public rt::Component {
     const int64_t now = node_.now_ns();
     ms::Inputs in;
     std::optional<uint32_t> goal_id;
-    if (pending_goal_) {
+    // After a (re)start the latched goal can arrive before odometry and the morph state: keep
+    // the goal until both are in (at most 2 s), so the mission is rebuilt (on the ground or in
+    // the air, see MissionFsm::Config::airborne_z_m), not refused or planned from the ground.
+    const bool inputs_ready = odometry_received_ && morph_received_;
+    if (pending_goal_ && (inputs_ready || now - start_ns_ >= startup_wait_ns_)) {
       const Eigen::Vector3d goal = to_eigen(pending_goal_->position_m());
       const std::string outside = goal_outside_map(goal);
       if (!outside.empty()) {
@@ -478,6 +506,10 @@ class ModeManager final : public rt::Component {
     in.morph = std::exchange(pending_morph_, std::nullopt);
     in.trajectory = std::exchange(pending_trajectory_, std::nullopt);
     in.planner_reply = std::exchange(pending_reply_, std::nullopt);
+    if (planner_alive_ != planner_alive_reported_) {
+      in.planner_alive = planner_alive_;  // HOLD while lost (hold_on_planner_lost), then REPLAN
+      planner_alive_reported_ = planner_alive_;
+    }
     const bool planning = last_status_.state == ms::MissionState::kPlanning ||
                           last_status_.state == ms::MissionState::kReplan;
     const uint64_t pending = last_status_.pending_request_id;
@@ -676,6 +708,7 @@ class ModeManager final : public rt::Component {
 
   rt::Node& node_;
   ms::MissionFsm fsm_;
+  OdometryGate odometry_gate_;  ///< plausibility of odometry at the boundary
   double rate_hz_;
   double status_rate_hz_;
   double active_tracker_rate_hz_;
@@ -686,6 +719,9 @@ class ModeManager final : public rt::Component {
   bool exit_on_goal_reached_;
   int64_t mission_timeout_ns_;
   int64_t start_ns_{0};
+  int64_t startup_wait_ns_{rt::seconds_to_ns(2.0)};  ///< longest a goal waits for odometry+morph
+  bool odometry_received_{false};
+  bool morph_received_{false};
 
   // Inputs since the last tick.
   std::optional<msg::Goal> pending_goal_;
@@ -695,6 +731,7 @@ class ModeManager final : public rt::Component {
   std::optional<ms::PlannerReply> pending_reply_;
   std::shared_ptr<const msg::OccupancyMap> pending_map_;
   bool planner_alive_{true};  ///< until a liveliness loss is reported
+  bool planner_alive_reported_{true};  ///< what the FSM was last told
   uint64_t last_request_id_{0};           ///< last PlanRequest published
   int64_t last_request_ns_{0};
   uint64_t planner_lost_reported_id_{0};  ///< request already failed as "planner lost"

@@ -142,6 +142,8 @@ const char* to_string(HoldCause c) {
       return "takeoff timeout";
     case HoldCause::kLandTimeout:
       return "land timeout";
+    case HoldCause::kPlannerLost:
+      return "planner lost";
   }
   return "unknown";
 }
@@ -201,18 +203,23 @@ Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
 
   const bool active = state_ != MissionState::kIdle && state_ != MissionState::kGoalReached &&
                       state_ != MissionState::kHold;
+  const bool needs_planner = state_ == MissionState::kCrawlTracking ||
+                             state_ == MissionState::kFlyTracking ||
+                             state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
   if (active && !odometry_fresh(now_ns)) {
     hold(HoldCause::kOdometryStale, now_ns,
          odom_ ? fmt("odometry stale: %.2f s old (limit %.2f s)", to_s(now_ns - odom_->stamp_ns),
                      config_.odom_timeout_s)
                : std::string("no odometry"));
+  } else if (needs_planner && !planner_alive_ && config_.hold_on_planner_lost) {
+    hold(HoldCause::kPlannerLost, now_ns, "planner lost (planner_status liveliness expired)");
   } else {
     step(now_ns);
   }
   return make_outputs(now_ns);
 }
 
-void MissionFsm::ingest(const Inputs& in, int64_t /*now_ns*/) {
+void MissionFsm::ingest(const Inputs& in, int64_t now_ns) {
   if (in.odometry) {
     const Odometry& o = *in.odometry;
     const bool finite = o.position_m.allFinite() && o.velocity_mps.allFinite() &&
@@ -225,12 +232,21 @@ void MissionFsm::ingest(const Inputs& in, int64_t /*now_ns*/) {
       odom_->orientation.normalize();
     }
   }
+  if (in.planner_alive) {
+    if (*in.planner_alive && !planner_alive_) planner_alive_since_ns_ = now_ns;
+    planner_alive_ = *in.planner_alive;
+  }
   if (in.morph) {
     if (std::isfinite(in.morph->progress)) {
       morph_ = *in.morph;
     } else {
       ++rejected_inputs_;
     }
+  }
+  if (state_ == MissionState::kIdle && odom_) {
+    // Rebuild "in the air" from the morph state and the height (a restarted mode manager).
+    in_air_ = morph_.configuration == MorphConfiguration::kFly &&
+              odom_->position_m.z() >= config_.airborne_z_m;
   }
 }
 
@@ -277,7 +293,12 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
     return planning && pending_request_id_ != 0 && id >= first_request_id_of_cycle_ &&
            id <= pending_request_id_;
   };
-  if (in.trajectory) {
+  auto is_probe = [&](uint64_t id) {
+    return last_probe_id_ != 0 && id >= first_probe_id_ && id <= last_probe_id_;
+  };
+  if (in.trajectory && is_probe(in.trajectory->request_id)) {
+    // The answer to a liveness probe: proof of life (the caller reports it), not a plan.
+  } else if (in.trajectory) {
     if (!in_cycle(in.trajectory->request_id)) {
       ++rejected_inputs_;
     } else {
@@ -312,7 +333,9 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
   const bool still_planning = state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
   if (in.planner_reply && still_planning) {
     const PlannerReply& r = *in.planner_reply;
-    if (!in_cycle(r.request_id)) {
+    if (is_probe(r.request_id)) {
+      // ignored (see above)
+    } else if (!in_cycle(r.request_id)) {
       ++rejected_inputs_;
     } else if (!r.success) {
       retry_or_hold(HoldCause::kPlannerFailure, now_ns,
@@ -435,7 +458,9 @@ void MissionFsm::step_tracking(int64_t now_ns) {
   const Eigen::Vector3d err = s.position_m - odom_->position_m;
   tracking_error_m_ = ground ? err.head<2>().norm() : err.norm();
 
-  if (goal_reached()) {
+  // A goal on the ground (below the threshold) is reached on the ground: in flight, even within
+  // goal_height_tolerance_m of it, land and morph first (FLY_TO_CRAWL's REPLAN then finds it).
+  if (goal_reached() && (ground || goal_->z() >= z_thr)) {
     enter(MissionState::kGoalReached, now_ns, "goal within tolerance");
     return;
   }
@@ -472,6 +497,23 @@ void MissionFsm::step_tracking(int64_t now_ns) {
 }
 
 void MissionFsm::step_hold(int64_t now_ns) {
+  if (hold_cause_ == HoldCause::kPlannerLost) {
+    if (planner_alive_) {
+      if (goal_ && odometry_fresh(now_ns) &&
+          seconds_in_state(now_ns) >= config_.hold_recover_delay_s &&
+          to_s(now_ns - planner_alive_since_ns_) >= config_.hold_recover_delay_s) {
+        request_plan(MissionState::kReplan, now_ns, "recovering from HOLD (planner alive again)");
+      }
+    } else if (goal_ && odom_ && (last_probe_ns_ < 0 || to_s(now_ns - last_probe_ns_) >=
+                                                            config_.planner_probe_period_s)) {
+      // Probe: a plan request whose answer only proves the planner is alive.
+      const PlanRequest req = make_request(now_ns);
+      last_probe_id_ = req.request_id;
+      last_probe_ns_ = now_ns;
+      request_to_emit_ = req;
+    }
+    return;
+  }
   const bool recoverable =
       hold_cause_ == HoldCause::kOdometryStale || hold_cause_ == HoldCause::kTrackingError;
   if (!recoverable || !goal_ || !odometry_fresh(now_ns) ||
@@ -529,6 +571,11 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
 void MissionFsm::hold(HoldCause cause, int64_t now_ns, std::string reason) {
   enter(MissionState::kHold, now_ns, std::move(reason));
   hold_cause_ = cause;
+  if (cause == HoldCause::kPlannerLost) {
+    last_probe_ns_ = now_ns;  // first probe one period later
+    first_probe_id_ = next_request_id_;
+    last_probe_id_ = 0;
+  }
 }
 
 void MissionFsm::request_plan(MissionState planning_state, int64_t now_ns, const std::string& why) {
@@ -543,7 +590,7 @@ void MissionFsm::request_plan(MissionState planning_state, int64_t now_ns, const
   send_request(now_ns);
 }
 
-void MissionFsm::send_request(int64_t now_ns) {
+PlanRequest MissionFsm::make_request(int64_t now_ns) {
   PlanRequest req;
   req.request_id = next_request_id_++;
   req.stamp_ns = now_ns;
@@ -552,6 +599,11 @@ void MissionFsm::send_request(int64_t now_ns) {
   req.start_yaw_rad = yaw_of(odom_->orientation);
   req.start_in_air = in_air_;
   req.goal_m = *goal_;
+  return req;
+}
+
+void MissionFsm::send_request(int64_t now_ns) {
+  const PlanRequest req = make_request(now_ns);
   pending_request_id_ = req.request_id;
   request_sent_ns_ = now_ns;
   ++plan_attempts_;

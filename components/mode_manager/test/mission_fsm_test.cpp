@@ -59,6 +59,7 @@ struct World {
   double morph_stuck_at{-1.0};  ///< ≥ 0: the servo stalls at this progress
   PlannerFn planner;
   double planner_delay_s{0.2};
+  std::optional<bool> planner_alive;  ///< sent (once) with the next step
   std::deque<std::pair<int64_t, TrajectoryUpdate>> pending_trajectories;
   std::deque<std::pair<int64_t, PlannerReply>> pending_replies;
   std::vector<PlanRequest> requests;
@@ -75,6 +76,7 @@ struct World {
       last_published = robot;
     }
     in.morph = morph;
+    in.planner_alive = std::exchange(planner_alive, std::nullopt);
     if (!pending_trajectories.empty() && pending_trajectories.front().first <= now_ns) {
       in.trajectory = pending_trajectories.front().second;
       pending_trajectories.pop_front();
@@ -402,6 +404,133 @@ TEST(MissionFsm, StaleOdometryInAirHovers) {
   EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
   EXPECT_GE(w.out.aerial.position_m.z(), kZThreshold);
   EXPECT_TRUE(w.out.aerial.velocity_mps.isZero());
+}
+
+TEST(MissionFsm, PlannerLostWhileCrawlingStopsThenReplansWhenAlive) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.run_for(1.0);
+  const double x_lost = w.robot.position_m.x();
+  w.planner_alive = false;
+  w.step();
+  EXPECT_EQ(w.out.status.state, MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerLost);
+  EXPECT_TRUE(contains(w.out.status.reason, "planner lost")) << w.out.status.reason;
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+  // Stays held (no re-plan, no recovery budget used; only the 1 Hz probes) while it is gone.
+  const size_t requests = w.requests.size();
+  w.run_for(5.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_GE(w.requests.size(), requests + 4);
+  EXPECT_LE(w.requests.size(), requests + 5);
+  EXPECT_NEAR(w.robot.position_m.x(), x_lost, 0.05);
+  // Alive again: re-plan from the held position and finish.
+  w.planner_alive = true;
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, 2.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "planner alive again")) << w.out.status.reason;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0));
+  EXPECT_EQ(w.out.status.hold_recoveries, 0);
+}
+
+TEST(MissionFsm, PlannerLostInFlightHovers) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
+  w.run_for(0.3);
+  w.planner_alive = false;
+  w.step();
+  ASSERT_EQ(w.out.status.state, MissionState::kHold);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
+  EXPECT_GE(w.out.aerial.position_m.z(), kZThreshold);
+  EXPECT_TRUE(w.out.aerial.velocity_mps.isZero());
+  w.run_for(2.0);
+  w.planner_alive = true;
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, 2.0));
+  EXPECT_TRUE(w.requests.back().start_in_air);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 40.0));
+}
+
+TEST(MissionFsm, PlannerLostHoldProbesAndWaitsForTheRestartedPlanner) {
+  World w;
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.planner_alive = false;
+  w.step();
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  const size_t before = w.requests.size();
+  w.run_for(3.1);  // probes at 1, 2, 3 s; their answers are neither plans nor refusals
+  EXPECT_EQ(w.requests.size(), before + 3);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.rejected_inputs, 0u);
+  // Alive again (a probe was answered): REPLAN only hold_recover_delay_s later.
+  w.planner_alive = true;
+  w.run_for(0.5);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, 1.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0));
+}
+
+TEST(MissionFsm, PlannerLostIsIgnoredWhenConfiguredSo) {
+  Config c;
+  c.hold_on_planner_lost = false;
+  World w(c);
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.planner_alive = false;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0));
+}
+
+TEST(MissionFsm, RestartedInTheAirRebuildsFromMorphStateAndHeight) {
+  // A fresh FSM (a restarted mode manager) finds the vehicle hovering, unfolded, at 1 m.
+  World w;
+  w.planner = hybrid_planner;
+  w.robot.position_m = {3.0, 0.0, 1.0};
+  w.morph = {MorphConfiguration::kFly, 1.0};
+  w.fsm.set_first_request_id(5000);
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_EQ(w.out.status.state, MissionState::kPlanning);
+  ASSERT_TRUE(w.out.plan_request.has_value());
+  EXPECT_EQ(w.out.plan_request->request_id, 5000u);
+  EXPECT_TRUE(w.out.plan_request->start_in_air);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);  // hovers while planning
+  EXPECT_NEAR(w.out.aerial.position_m.z(), 1.0, 1e-9);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 40.0));
+  // IDLE (no tracker) -> aerial at once (hover, fly, land), never the ground tracker in the air.
+  ASSERT_GE(w.trackers_seen.size(), 2u);
+  EXPECT_EQ(w.trackers_seen[0], ActiveTracker::kNone);
+  EXPECT_EQ(w.trackers_seen[1], ActiveTracker::kAerial);
+  EXPECT_EQ(w.trackers_seen.back(), ActiveTracker::kGround);  // landed, morphed, crawled
+}
+
+TEST(MissionFsm, AGroundGoalIsReachedOnTheGroundNotInFlight) {
+  // Hovering right above a ground goal (a rebuilt mission after a restart): the descent passes
+  // within goal_height_tolerance_m of the goal while flying; it must land and morph first.
+  World w;
+  w.planner = [](const PlanRequest& r, int) {
+    return std::optional<TrajectoryUpdate>(
+        TrajectoryUpdate{r.request_id, make_trajectory({r.start_position_m, r.goal_m}, r.stamp_ns,
+                                                       0.05, 0.2)});
+  };
+  w.robot.position_m = {6.05, 0.0, 0.6};
+  w.morph = {MorphConfiguration::kFly, 1.0};
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0));
+  const std::vector<MissionState> v = w.visited();
+  EXPECT_NE(std::find(v.begin(), v.end(), MissionState::kLand), v.end());
+  EXPECT_NE(std::find(v.begin(), v.end(), MissionState::kFlyToCrawl), v.end());
+  EXPECT_EQ(w.morph.configuration, MorphConfiguration::kCrawl);
 }
 
 TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {

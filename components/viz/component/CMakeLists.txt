@@ -1,4 +1,4 @@
-hyfcq_add_component(NAME viz SOURCES viz_component.cpp LIBS hyfcq_map hyfcq_msg_conversions)
+hyfcq_add_component(NAME viz SOURCES viz_component.cpp LIBS hyfcq_map hyfcq_msg_conversions hyfcq_viz_geometry)
 
 # Bus test: viz in a lockstep container fed a scripted map + trajectory + odometry; checks the
 # four Foxglove topics and decodes them with hyfcq_introspection. Private network namespace.

@@ -6,11 +6,18 @@
 //   rt/viz/pose       foxglove::PoseInFrame    robot pose in the world frame
 //   rt/viz/tf         foxglove::FrameTransform world -> base_link
 // Inputs: trajectory, odometry (or sim_status ground truth with use_sim_truth), map (OctoMap
-// binary, decoded with hyfcq_map's OccupancyMap). Everything is published from timers at low
-// rates; the cloud and the obstacle cubes are rebuilt only when the map version changes.
+// binary, decoded with hyfcq_map's OccupancyMap). Rates are in the executor's time (simulated
+// time under lockstep). The scene is incremental: the robot at scene_rate_hz; the trajectory
+// and the obstacles only when they change, plus a full resend every scene_refresh_s (Foxglove
+// keeps entities until replaced, so a viewer that joins or seeks late still gets them soon).
+// Obstacles are the map's occupied voxels merged into a few boxes (hyfcq_viz_geometry): one
+// generated CubePrimitive costs tens of microseconds to construct (fastddsgen's type-object
+// registration runs in every constructor), so a cube per voxel made lockstep runs crawl.
+// The map cloud is sent once per map version, at most at cloud_rate_hz.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +25,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/viz/voxel_boxes.hpp"
 
 namespace hyfcq::viz {
 
@@ -32,45 +40,47 @@ constexpr uint32_t kLineStrip = 0;    // foxglove LineType LINE_STRIP
 constexpr uint32_t kFloat32 = 7;      // foxglove NumericType FLOAT32
 constexpr uint32_t kDeleteAll = 1;    // foxglove SceneEntityDeletionType ALL
 
-geom::Time to_time(int64_t ns) {
-  geom::Time t;
+// In-place setters: every generated foxglove constructor (copies and moves included) runs
+// fastddsgen's type-object registration, so messages are filled where they live, never built
+// from temporaries.
+
+void set_time(geom::Time& t, int64_t ns) {
   if (ns < 0) ns = 0;
   t.sec(static_cast<uint32_t>(ns / 1000000000));
   t.nsec(static_cast<uint32_t>(ns % 1000000000));
-  return t;
 }
 
-geom::Vector3 vec(double x, double y, double z) {
-  geom::Vector3 v;
+void set_vec(geom::Vector3& v, double x, double y, double z) {
   v.x(x);
   v.y(y);
   v.z(z);
-  return v;
 }
 
-geom::Quaternion quat(const Eigen::Quaterniond& q) {
-  geom::Quaternion out;
+void set_quat(geom::Quaternion& out, const Eigen::Quaterniond& q) {
   out.x(q.x());
   out.y(q.y());
   out.z(q.z());
   out.w(q.w());
-  return out;
 }
 
-geom::Pose pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  geom::Pose out;
-  out.position(vec(p.x(), p.y(), p.z()));
-  out.orientation(quat(q));
-  return out;
+void set_pose(geom::Pose& out, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  set_vec(out.position(), p.x(), p.y(), p.z());
+  set_quat(out.orientation(), q);
 }
 
-geom::Color color(double r, double g, double b, double a) {
-  geom::Color c;
+void set_color(geom::Color& c, double r, double g, double b, double a) {
   c.r(r);
   c.g(g);
   c.b(b);
   c.a(a);
-  return c;
+}
+
+/// The message in `slot` for refilling if nobody else holds it any more (in-process
+/// subscribers share published messages), else a fresh one.
+template <typename M>
+std::shared_ptr<M> reusable(std::shared_ptr<M>& slot) {
+  if (!slot || slot.use_count() > 1) slot = std::make_shared<M>();
+  return slot;
 }
 
 }  // namespace
@@ -84,15 +94,18 @@ class Viz final : public rt::Component {
         use_sim_truth_(node.params().declare_bool(
             "use_sim_truth", false, "robot pose from sim_status ground truth instead of odometry")),
         scene_rate_hz_(node.params().declare_double("scene_rate_hz", 2.0, {0.1, 50.0}, "Hz",
-                                                    "SceneUpdate rate")),
+                                                    "SceneUpdate rate (robot; the rest on change)")),
+        scene_refresh_s_(node.params().declare_double(
+            "scene_refresh_s", 5.0, {0.1, 3600.0}, "s", "trajectory + obstacles resent at least this often")),
         cloud_rate_hz_(node.params().declare_double(
-            "cloud_rate_hz", 0.5, {0.01, 10.0}, "Hz", "map PointCloud rate (latest map)")),
+            "cloud_rate_hz", 0.5, {0.01, 10.0}, "Hz", "map PointCloud at most this often, on a new map version")),
         pose_rate_hz_(node.params().declare_double("pose_rate_hz", 10.0, {0.1, 100.0}, "Hz",
                                                    "PoseInFrame + FrameTransform rate")),
         trajectory_samples_(node.params().declare_int(
             "trajectory_samples", 200, {2, 5000}, "", "points of the trajectory line strip")),
         max_obstacle_cubes_(node.params().declare_int(
-            "max_obstacle_cubes", 3000, {0, 100000}, "", "obstacle cubes in the scene (0 = none)")),
+            "max_obstacle_cubes", 3000, {0, 100000}, "",
+            "obstacle boxes (merged voxels) in the scene, the largest kept beyond (0 = none)")),
         max_cloud_points_(node.params().declare_int("max_cloud_points", 200000, {1, 5000000}, "",
                                                     "points of the map cloud")),
         robot_size_m_(node.params().declare_doubles("robot_size_m", {0.4, 0.4, 0.15}, {0.01, 10.0},
@@ -140,6 +153,7 @@ class Viz final : public rt::Component {
       trajectory_points_.clear();
       trajectory_air_.clear();
       if (traj.spline.empty() || traj.spline.segment_count() <= 0) return;
+      trajectory_dirty_ = true;
       const double duration = traj.spline.duration_s();
       const int n = static_cast<int>(trajectory_samples_);
       for (int i = 0; i < n; ++i) {
@@ -164,107 +178,123 @@ class Viz final : public rt::Component {
       voxels_.clear();
       for (const auto& p : occupancy.occupied_voxel_centers()) voxels_.push_back(p.cast<double>());
       resolution_m_ = occupancy.resolution_m();
+      boxes_ = largest_boxes(merge_voxels(voxels_, resolution_m_), static_cast<size_t>(max_obstacle_cubes_));
       map_version_ = msg.version();
       have_map_ = true;
       cloud_dirty_ = true;
+      obstacles_dirty_ = true;
     } catch (const std::exception& e) {
       node_.logger().warn("viz: map version {} not decoded: {}", msg.version(), e.what());
     }
   }
 
-  fg::SceneEntity entity(const std::string& id, int64_t stamp_ns) const {
-    fg::SceneEntity e;
-    e.timestamp(to_time(stamp_ns));
+  fg::SceneEntity& add_entity(fg::SceneUpdate& update, const std::string& id, int64_t stamp_ns) const {
+    fg::SceneEntity& e = update.entities().emplace_back();
+    set_time(e.timestamp(), stamp_ns);
     e.frame_id(world_frame_);
     e.id(id);
     e.frame_locked(false);
     return e;
   }
 
+  /// Scene updates: a one-off DELETE_ALL first (drops what an earlier run left), then the
+  /// static part (trajectory + obstacles) when it changes and again every scene_refresh_s (the
+  /// same message object: nothing is rebuilt), and the robot at every call.
   void publish_scene() {
     const int64_t now = node_.now_ns();
-    fg::SceneUpdate update;
-    if (!scene_cleared_) {  // first update: drop whatever an earlier run left on the topic
-      fg::SceneEntityDeletion all;
-      all.timestamp(to_time(now));
+    if (!scene_cleared_) {
+      auto clear = std::make_shared<fg::SceneUpdate>();
+      fg::SceneEntityDeletion& all = clear->deletions().emplace_back();
+      set_time(all.timestamp(), now);
       all.type(kDeleteAll);
-      update.deletions().push_back(all);
+      scene_pub_.publish(std::shared_ptr<const fg::SceneUpdate>(std::move(clear)));
       scene_cleared_ = true;
     }
+    const bool refresh_due = last_refresh_ns_ < 0 || now - last_refresh_ns_ >= static_cast<int64_t>(scene_refresh_s_ * 1e9);
+    if (trajectory_dirty_ || obstacles_dirty_) {
+      static_scene_ = build_static_scene(now);
+      trajectory_dirty_ = obstacles_dirty_ = false;
+      if (static_scene_) scene_pub_.publish(static_scene_);
+      last_refresh_ns_ = now;
+    } else if (static_scene_ && refresh_due) {
+      scene_pub_.publish(static_scene_);
+      last_refresh_ns_ = now;
+    }
+    if (!robot_) return;
+    auto update = std::make_shared<fg::SceneUpdate>();
+    fg::SceneEntity& e = add_entity(*update, "robot", robot_->stamp_ns);
+    fg::CubePrimitive& body = e.cubes().emplace_back();
+    set_pose(body.pose(), robot_->position, robot_->orientation);
+    set_vec(body.size(), robot_size_m_[0], robot_size_m_[1], robot_size_m_[2]);
+    set_color(body.color(), 0.9, 0.9, 0.1, 1.0);
+    fg::ArrowPrimitive& heading = e.arrows().emplace_back();
+    set_pose(heading.pose(), robot_->position, robot_->orientation);
+    heading.shaft_length(0.4);
+    heading.shaft_diameter(0.04);
+    heading.head_length(0.12);
+    heading.head_diameter(0.1);
+    set_color(heading.color(), 1.0, 0.2, 0.2, 1.0);
+    scene_pub_.publish(std::shared_ptr<const fg::SceneUpdate>(std::move(update)));
+  }
+
+  /// Trajectory line strip (green ground / blue air) and obstacle boxes; nullptr if neither.
+  std::shared_ptr<const fg::SceneUpdate> build_static_scene(int64_t now) const {
+    auto update = std::make_shared<fg::SceneUpdate>();
+    update->entities().reserve(2);
     if (trajectory_points_.size() >= 2) {
-      fg::SceneEntity e = entity("trajectory", now);
-      fg::LinePrimitive line;
+      fg::SceneEntity& e = add_entity(*update, "trajectory", now);
+      fg::LinePrimitive& line = e.lines().emplace_back();
       line.type(kLineStrip);
-      line.pose(pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
+      set_pose(line.pose(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
       line.thickness(0.04);
       line.scale_invariant(false);
-      line.color(color(0.1, 0.8, 0.2, 1.0));
+      set_color(line.color(), 0.1, 0.8, 0.2, 1.0);
+      line.points().resize(trajectory_points_.size());
+      line.colors().resize(trajectory_points_.size());
       for (size_t i = 0; i < trajectory_points_.size(); ++i) {
         const auto& p = trajectory_points_[i];
-        geom::Point3 q;
-        q.x(p.x());
-        q.y(p.y());
-        q.z(p.z());
-        line.points().push_back(q);
-        line.colors().push_back(trajectory_air_[i] ? color(0.2, 0.4, 1.0, 1.0) : color(0.1, 0.8, 0.2, 1.0));
+        line.points()[i].x(p.x());
+        line.points()[i].y(p.y());
+        line.points()[i].z(p.z());
+        if (trajectory_air_[i]) {
+          set_color(line.colors()[i], 0.2, 0.4, 1.0, 1.0);
+        } else {
+          set_color(line.colors()[i], 0.1, 0.8, 0.2, 1.0);
+        }
       }
-      e.lines().push_back(std::move(line));
-      update.entities().push_back(std::move(e));
     }
-    if (have_map_ && max_obstacle_cubes_ > 0 && !voxels_.empty()) {
-      fg::SceneEntity e = entity("obstacles", now);
-      const size_t n = std::min(voxels_.size(), static_cast<size_t>(max_obstacle_cubes_));
-      const size_t step = (voxels_.size() + n - 1) / n;
-      e.cubes().reserve(n);
-      for (size_t i = 0; i < voxels_.size(); i += step) {
-        fg::CubePrimitive c;
-        c.pose(pose(voxels_[i], Eigen::Quaterniond::Identity()));
-        c.size(vec(resolution_m_, resolution_m_, resolution_m_));
-        const double h = std::clamp(voxels_[i].z() / 2.0, 0.0, 1.0);
-        c.color(color(0.8, 0.3 + 0.4 * h, 0.2, 0.8));
-        e.cubes().push_back(std::move(c));
+    if (have_map_ && !boxes_.empty()) {
+      fg::SceneEntity& e = add_entity(*update, "obstacles", now);
+      e.cubes().resize(boxes_.size());
+      for (size_t i = 0; i < boxes_.size(); ++i) {
+        fg::CubePrimitive& c = e.cubes()[i];
+        set_pose(c.pose(), boxes_[i].center_m, Eigen::Quaterniond::Identity());
+        set_vec(c.size(), boxes_[i].size_m.x(), boxes_[i].size_m.y(), boxes_[i].size_m.z());
+        const double h = std::clamp(boxes_[i].center_m.z() / 2.0, 0.0, 1.0);
+        set_color(c.color(), 0.8, 0.3 + 0.4 * h, 0.2, 0.8);
       }
-      update.entities().push_back(std::move(e));
     }
-    if (robot_) {
-      fg::SceneEntity e = entity("robot", robot_->stamp_ns);
-      fg::CubePrimitive body;
-      body.pose(pose(robot_->position, robot_->orientation));
-      body.size(vec(robot_size_m_[0], robot_size_m_[1], robot_size_m_[2]));
-      body.color(color(0.9, 0.9, 0.1, 1.0));
-      e.cubes().push_back(std::move(body));
-      fg::ArrowPrimitive heading;
-      heading.pose(pose(robot_->position, robot_->orientation));
-      heading.shaft_length(0.4);
-      heading.shaft_diameter(0.04);
-      heading.head_length(0.12);
-      heading.head_diameter(0.1);
-      heading.color(color(1.0, 0.2, 0.2, 1.0));
-      e.arrows().push_back(std::move(heading));
-      update.entities().push_back(std::move(e));
-    }
-    if (update.entities().empty() && update.deletions().empty()) return;
-    scene_pub_.publish(update);
+    if (update->entities().empty()) return nullptr;
+    return update;
   }
 
   void publish_cloud() {
-    if (!have_map_ || !cloud_dirty_) return;
-    fg::PointCloud cloud;
-    cloud.timestamp(to_time(node_.now_ns()));
-    cloud.frame_id(world_frame_);
-    cloud.pose(pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
-    cloud.point_stride(12);
+    if (!have_map_ || !cloud_dirty_) return;  // once per map version (latched topic)
+    auto cloud = std::make_shared<fg::PointCloud>();
+    set_time(cloud->timestamp(), node_.now_ns());
+    cloud->frame_id(world_frame_);
+    set_pose(cloud->pose(), Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+    cloud->point_stride(12);
     const char* names[3] = {"x", "y", "z"};
+    cloud->fields().resize(3);
     for (uint32_t i = 0; i < 3; ++i) {
-      fg::PackedElementField f;
-      f.name(names[i]);
-      f.offset(4 * i);
-      f.type(kFloat32);
-      cloud.fields().push_back(f);
+      cloud->fields()[i].name(names[i]);
+      cloud->fields()[i].offset(4 * i);
+      cloud->fields()[i].type(kFloat32);
     }
     const size_t n = std::min(voxels_.size(), static_cast<size_t>(max_cloud_points_));
     const size_t step = n == 0 ? 1 : (voxels_.size() + n - 1) / n;
-    auto& data = cloud.data();
+    auto& data = cloud->data();
     data.reserve(n * 12);
     for (size_t i = 0; i < voxels_.size(); i += step) {
       const float xyz[3] = {static_cast<float>(voxels_[i].x()), static_cast<float>(voxels_[i].y()),
@@ -272,24 +302,24 @@ class Viz final : public rt::Component {
       const auto* bytes = reinterpret_cast<const uint8_t*>(xyz);
       data.insert(data.end(), bytes, bytes + sizeof(xyz));
     }
-    cloud_pub_.publish(cloud);
+    cloud_pub_.publish(std::shared_ptr<const fg::PointCloud>(std::move(cloud)));
     cloud_dirty_ = false;  // latched: late joiners get it from the writer
   }
 
   void publish_pose() {
     if (!robot_) return;
-    fg::PoseInFrame p;
-    p.timestamp(to_time(robot_->stamp_ns));
-    p.frame_id(world_frame_);
-    p.pose(pose(robot_->position, robot_->orientation));
-    pose_pub_.publish(p);
-    fg::FrameTransform tf;
-    tf.timestamp(to_time(robot_->stamp_ns));
-    tf.parent_frame_id(world_frame_);
-    tf.child_frame_id(body_frame_);
-    tf.translation(vec(robot_->position.x(), robot_->position.y(), robot_->position.z()));
-    tf.rotation(quat(robot_->orientation));
-    tf_pub_.publish(tf);
+    auto p = reusable(pose_msg_);
+    set_time(p->timestamp(), robot_->stamp_ns);
+    p->frame_id(world_frame_);
+    set_pose(p->pose(), robot_->position, robot_->orientation);
+    pose_pub_.publish(std::shared_ptr<const fg::PoseInFrame>(p));
+    auto tf = reusable(tf_msg_);
+    set_time(tf->timestamp(), robot_->stamp_ns);
+    tf->parent_frame_id(world_frame_);
+    tf->child_frame_id(body_frame_);
+    set_vec(tf->translation(), robot_->position.x(), robot_->position.y(), robot_->position.z());
+    set_quat(tf->rotation(), robot_->orientation);
+    tf_pub_.publish(std::shared_ptr<const fg::FrameTransform>(tf));
   }
 
   rt::Node& node_;
@@ -297,6 +327,7 @@ class Viz final : public rt::Component {
   std::string body_frame_;
   bool use_sim_truth_;
   double scene_rate_hz_;
+  double scene_refresh_s_;
   double cloud_rate_hz_;
   double pose_rate_hz_;
   int64_t trajectory_samples_;
@@ -308,11 +339,18 @@ class Viz final : public rt::Component {
   std::vector<Eigen::Vector3d> trajectory_points_;
   std::vector<bool> trajectory_air_;
   std::vector<Eigen::Vector3d> voxels_;
+  std::vector<VoxelBox> boxes_;  ///< voxels_ merged, at most max_obstacle_cubes_
   double resolution_m_{0.1};
   uint64_t map_version_{0};
   bool have_map_{false};
   bool cloud_dirty_{false};
+  bool obstacles_dirty_{false};
+  bool trajectory_dirty_{false};
   bool scene_cleared_{false};
+  int64_t last_refresh_ns_{-1};
+  std::shared_ptr<const fg::SceneUpdate> static_scene_;  ///< trajectory + obstacles, resent as is
+  std::shared_ptr<fg::PoseInFrame> pose_msg_;    ///< reused while no subscriber holds it
+  std::shared_ptr<fg::FrameTransform> tf_msg_;
 
   rt::Publisher<fg::SceneUpdate> scene_pub_;
   rt::Publisher<fg::PointCloud> cloud_pub_;

@@ -180,17 +180,33 @@ TEST(VizBus, PublishesTheFourFoxgloveTypesAndTheyDecode) {
   ASSERT_FALSE(g.poses.empty());
   ASSERT_FALSE(g.tfs.empty());
 
-  // Scene: trajectory line strip, obstacle cubes, robot cube + arrow.
-  const fg::SceneUpdate& scene = g.scenes.back();
+  // Scene: trajectory line strip, obstacle boxes, robot cube + arrow. The scene is
+  // incremental: the robot at scene_rate_hz, trajectory and obstacles when they change (and
+  // every scene_refresh_s, 5 s, i.e. not again within these 3 s).
   const fg::SceneEntity* traj = nullptr;
   const fg::SceneEntity* obstacles = nullptr;
   const fg::SceneEntity* robot = nullptr;
-  for (const auto& e : scene.entities()) {
-    EXPECT_EQ(e.frame_id(), "world");
-    if (e.id() == "trajectory") traj = &e;
-    if (e.id() == "obstacles") obstacles = &e;
-    if (e.id() == "robot") robot = &e;
+  const fg::SceneUpdate* scene_ptr = nullptr;
+  size_t with_traj = 0, with_obstacles = 0, with_robot = 0;
+  for (const auto& sc : g.scenes) {
+    for (const auto& e : sc.entities()) {
+      EXPECT_EQ(e.frame_id(), "world");
+      if (e.id() == "trajectory") traj = &e, ++with_traj, scene_ptr = &sc;
+      if (e.id() == "obstacles") obstacles = &e, ++with_obstacles;
+      if (e.id() == "robot") robot = &e, ++with_robot;
+    }
   }
+  ASSERT_NE(scene_ptr, nullptr);
+  const fg::SceneUpdate& scene = *scene_ptr;
+  // One DELETE_ALL first, one static update (trajectory + obstacles: they did not change and
+  // the 5 s refresh is not due), and a robot update at 2 Hz.
+  ASSERT_GE(g.scenes.size(), 5u);
+  EXPECT_EQ(g.scenes.front().deletions().size(), 1u);
+  EXPECT_TRUE(g.scenes.front().entities().empty());
+  EXPECT_GE(with_robot, 5u);
+  EXPECT_EQ(with_traj, 1u);
+  EXPECT_EQ(with_obstacles, 1u);
+  EXPECT_EQ(1 + with_traj + with_robot, g.scenes.size());
   ASSERT_NE(traj, nullptr);
   ASSERT_NE(obstacles, nullptr);
   ASSERT_NE(robot, nullptr);
@@ -198,8 +214,15 @@ TEST(VizBus, PublishesTheFourFoxgloveTypesAndTheyDecode) {
   EXPECT_EQ(traj->lines()[0].type(), 0u);  // LINE_STRIP
   EXPECT_GE(traj->lines()[0].points().size(), 100u);
   EXPECT_NEAR(traj->lines()[0].points().front().x(), 0.5, 0.2);  // B-spline starts near cp[1]
-  EXPECT_GT(obstacles->cubes().size(), 50u);
-  for (const auto& c : obstacles->cubes()) EXPECT_NEAR(c.pose().position().x(), 2.05, 0.11);
+  // The wall's voxels merge into few boxes covering exactly the map's occupied voxels.
+  ASSERT_GE(obstacles->cubes().size(), 1u);
+  EXPECT_LE(obstacles->cubes().size(), 4u);
+  double voxels_in_boxes = 0;
+  for (const auto& c : obstacles->cubes()) {
+    EXPECT_NEAR(c.pose().position().x(), 2.05, 1e-6);
+    EXPECT_NEAR(c.size().x(), 0.1, 1e-6);
+    voxels_in_boxes += c.size().x() * c.size().y() * c.size().z() / 1e-3;
+  }
   EXPECT_EQ(robot->cubes().size(), 1u);
   EXPECT_EQ(robot->arrows().size(), 1u);
 
@@ -213,7 +236,9 @@ TEST(VizBus, PublishesTheFourFoxgloveTypesAndTheyDecode) {
   EXPECT_EQ(cloud.fields()[2].type(), 7u);  // FLOAT32
   ASSERT_FALSE(cloud.data().empty());
   ASSERT_EQ(cloud.data().size() % 12, 0u);
-  EXPECT_EQ(cloud.data().size() / 12, obstacles->cubes().size());
+  EXPECT_NEAR(static_cast<double>(cloud.data().size() / 12), voxels_in_boxes, 1e-6);
+  EXPECT_GT(cloud.data().size() / 12, 50u);
+  EXPECT_EQ(g.clouds.size(), 1u);  // one map version, one cloud
   float x0 = 0;
   std::memcpy(&x0, cloud.data().data(), 4);
   EXPECT_NEAR(x0, 2.05, 0.11);

@@ -38,8 +38,14 @@ struct McapWriter::Impl {
   std::vector<MetadataIndex> metadata_indexes;
   Statistics stats;
 
+  // Reused across chunks (no per-chunk context setup or large allocations).
+  ZSTD_CCtx* zstd{nullptr};
+  std::vector<uint8_t> compressed;
+  std::vector<uint8_t> record_buf;
+
   ~Impl() {
     if (file) std::fclose(file);
+    if (zstd) ZSTD_freeCCtx(zstd);
   }
 
   [[noreturn]] void io_error(const char* what) const {
@@ -87,12 +93,15 @@ struct McapWriter::Impl {
     const uint32_t crc =
         options.chunk_crc ? detail::crc32_update(0, chunk_records.data(), chunk_records.size())
                           : 0;
-    std::vector<uint8_t> compressed;
     const std::vector<uint8_t>* payload = &chunk_records;
     if (options.compression == Compression::kZstd) {
+      if (zstd == nullptr) {
+        zstd = ZSTD_createCCtx();
+        if (zstd == nullptr) throw std::runtime_error("zstd: cannot create a compression context for " + path);
+      }
       compressed.resize(ZSTD_compressBound(chunk_records.size()));
-      const size_t n = ZSTD_compress(compressed.data(), compressed.size(), chunk_records.data(),
-                                     chunk_records.size(), options.zstd_level);
+      const size_t n = ZSTD_compressCCtx(zstd, compressed.data(), compressed.size(), chunk_records.data(),
+                                         chunk_records.size(), options.zstd_level);
       if (ZSTD_isError(n)) {
         throw std::runtime_error("zstd compression failed for " + path + ": " +
                                  ZSTD_getErrorName(n));
@@ -101,19 +110,23 @@ struct McapWriter::Impl {
       payload = &compressed;
     }
 
-    std::vector<uint8_t> buf;
-    buf.reserve(payload->size() + 64);
+    // The Chunk record: its fixed fields, then the (compressed) records written straight from
+    // their buffer (no copy of the payload).
+    std::vector<uint8_t>& buf = record_buf;
+    buf.clear();
     Encoder e(&buf);
-    const size_t rec = e.begin_record(Opcode::kChunk);
+    const std::string name = compression_name(options.compression);
+    const uint64_t content_length = 8 + 8 + 8 + 4 + 4 + name.size() + 8 + payload->size();
+    e.u8(static_cast<uint8_t>(Opcode::kChunk));
+    e.u64(content_length);
     e.u64(chunk_has_messages ? chunk_start_ns : 0);
     e.u64(chunk_has_messages ? chunk_end_ns : 0);
     e.u64(chunk_records.size());
     e.u32(crc);
-    e.string(compression_name(options.compression));
+    e.string(name);
     e.u64(payload->size());
-    e.bytes(payload->data(), payload->size());
-    e.end_record(rec);
     write_out(buf);
+    write_out(payload->data(), payload->size());
     const uint64_t chunk_length = offset - chunk_offset;
 
     ChunkIndex index;
@@ -127,7 +140,7 @@ struct McapWriter::Impl {
 
     const uint64_t index_start = offset;
     for (const auto& [channel_id, entries] : chunk_message_index) {
-      buf.clear();
+      buf.clear();  // MessageIndex records, one per channel
       const size_t r = e.begin_record(Opcode::kMessageIndex);
       e.u16(channel_id);
       e.u32(static_cast<uint32_t>(entries.size() * 16));

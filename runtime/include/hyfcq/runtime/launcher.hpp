@@ -19,6 +19,7 @@
 ///     - name: tool
 ///       command: [/usr/bin/env, true]             # any command
 ///       args: [--flag]                            # extra arguments for any kind
+///   security: {keystore: ../out/keystore}   # optional DDS-Security (per process: enclave: NAME)
 ///   signals:                       # fault injection: send a signal at a time
 ///     - {process: mapper, at_s: 10, signal: KILL}
 #include <cstdint>
@@ -38,6 +39,7 @@ struct ProcessSpec {
   int max_restarts{5};
   double start_delay_s{0.0};
   bool stop_all_on_exit{false};  ///< when this process ends, stop the deployment (mission done)
+  std::string enclave;  ///< DDS-Security enclave (default: name), used when a keystore is set
 };
 
 struct ScheduledSignal {
@@ -49,6 +51,9 @@ struct ScheduledSignal {
 struct DeploymentConfig {
   std::string source;
   int domain_id{-1};
+  /// DDS-Security keystore (`security: {keystore: DIR}`); exported to every process as
+  /// HYFCQ_SECURITY_KEYSTORE with HYFCQ_SECURITY_ENCLAVE = its enclave. Empty: no security.
+  std::string keystore;
   double stop_timeout_s{5.0};
   std::vector<ProcessSpec> processes;
   std::vector<ScheduledSignal> signals;

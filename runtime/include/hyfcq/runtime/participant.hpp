@@ -26,6 +26,15 @@
 
 namespace hyfcq::runtime {
 
+/// DDS-Security for a participant (sros2-like keystore, see `hyfcq security --help`).
+/// Empty keystore: no security, unless HYFCQ_SECURITY_KEYSTORE is set in the environment
+/// (then HYFCQ_SECURITY_ENCLAVE names the enclave; default: the participant name).
+struct SecurityConfig {
+  std::string keystore;  ///< keystore directory made by `hyfcq security init`
+  std::string enclave;   ///< enclave (process identity) inside the keystore
+  bool enabled() const { return !keystore.empty(); }
+};
+
 /// How the participant reaches others.
 struct TransportConfig {
   enum class Kind {
@@ -40,6 +49,11 @@ struct TransportConfig {
   std::string xml_profile;   ///< participant profile name in that file
   uint32_t shm_segment_bytes{16u * 1024u * 1024u};  ///< SHM segment; large samples need > 512 KiB
   uint32_t max_initial_peers{32};  ///< participant ids probed on 127.0.0.1 (>= 16 processes)
+  /// UDP receive socket buffer [bytes] (0 = the OS default, 208 KiB here; capped by
+  /// net.core.rmem_max). Best-effort samples between processes arrive over UDP loopback, and a
+  /// reader that falls behind for longer than this buffer lasts loses them (`hyfcq record`).
+  uint32_t udp_receive_buffer_bytes{0};
+  SecurityConfig security;  ///< DDS-Security (off by default)
 };
 
 /// Participant settings. domain_id < 0 means: HYFCQ_DOMAIN_ID from the environment, else 0.
@@ -128,6 +142,17 @@ class Participant {
   eprosima::fastdds::dds::Topic* topic(const std::string& dds_name,
                                        eprosima::fastdds::dds::TypeSupport type);
 
+  /// How this participant uses a topic (recorded when writers/readers are created); the
+  /// security tooling derives a process's permissions from it.
+  struct TopicUse {
+    std::string type_name;
+    bool publishes{false};
+    bool subscribes{false};
+  };
+  void note_topic_use(const std::string& dds_name, const std::string& type_name, bool writer);
+  /// DDS topic name -> use, for every topic a writer or reader was created on.
+  std::map<std::string, TopicUse> topic_uses() const;
+
  private:
   class Listener;
   std::string name_;
@@ -137,8 +162,9 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_{nullptr};
   eprosima::fastdds::dds::Subscriber* subscriber_{nullptr};
   eprosima::fastrtps::rtps::GuidPrefix_t prefix_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::string, TopicUse> topic_uses_;
   InProcessBus bus_;
 };
 

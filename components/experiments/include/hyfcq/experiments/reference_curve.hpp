@@ -6,6 +6,14 @@
 /// circle; on the lemniscate the classic harmonic timing, fastest at the crossing and slower in
 /// the tight turns (a constant 1 m/s would need 2.3 rad/s of yaw rate there, more than a
 /// crawler turns). The curve starts at the start pose along the start heading. Pure, no DDS.
+///
+/// Lead-in (lead_in_m > 0), as an experimenter runs such a test: the robot starts at rest on a
+/// straight line tangent to the curve, the reference accelerates along it (raised-cosine speed
+/// ramp over 2 lead_in_m / v) and enters the curve at its start speed, travels the curve at the
+/// constant parameter rate w_max (no ramps on the curve), then leaves along the end tangent and
+/// ramps down to rest within another lead_in_m. `in_curve` marks the samples on the curve
+/// proper: the part that the tracking metrics judge. With lead_in_m = 0 the ramps are on the
+/// curve (ramp_s) and in_curve equals moving.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -21,6 +29,7 @@ struct CurveConfig {
   double ramp_s{2.0};            ///< duration of each speed ramp (up and down)
   double laps{1.0};              ///< how many times the closed curve is travelled
   double start_time_s{3.0};      ///< reference starts moving at this time (before: at rest)
+  double lead_in_m{0.0};         ///< straight lead-in / lead-out length; 0 = ramps on the curve
   Eigen::Vector2d start_xy_m{Eigen::Vector2d::Zero()};
   double start_yaw_rad{0.0};
   /// Empty if consistent, else what is wrong.
@@ -33,7 +42,8 @@ struct ReferenceSample {
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
   double yaw_rad{0.0};
   double speed_mps{0.0};
-  bool moving{false};  ///< inside [start_time, end_time]
+  bool moving{false};    ///< inside [start_time, end_time]
+  bool in_curve{false};  ///< on the curve proper (not on the lead-in / lead-out) and moving
 };
 
 class ReferenceCurve {
@@ -49,19 +59,28 @@ class ReferenceCurve {
   double parameter_rate(double t_s) const;
   double perimeter_m() const { return perimeter_m_; }
   double total_distance_m() const { return perimeter_m_ * config_.laps; }
+  /// The reference moves from start_time_s() to end_time_s() (lead-in and lead-out included).
   double start_time_s() const { return config_.start_time_s; }
   double end_time_s() const { return config_.start_time_s + duration_s_; }
+  /// The curve proper is travelled from curve_start_time_s() to curve_end_time_s().
+  double curve_start_time_s() const { return config_.start_time_s + lead_s_; }
+  double curve_end_time_s() const { return config_.start_time_s + lead_s_ + curve_s_; }
   const CurveConfig& config() const { return config_; }
 
  private:
   /// Curve point and derivative in its local frame at parameter u in [0, 2 pi).
   void local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const;
+  /// Curve point / derivative in the world frame.
+  void world(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const;
   CurveConfig config_;
   double ramp_s_{0.0};      ///< effective ramp (shortened if the path is short)
   double cruise_s_{0.0};
   double w_peak_{0.0};      ///< cruise du/dt
   double total_u_{0.0};     ///< 2 pi laps
-  double duration_s_{0.0};
+  double duration_s_{0.0};   ///< lead-in + curve + lead-out
+  double lead_s_{0.0};       ///< duration of the lead-in (= lead-out); 0 without one
+  double curve_s_{0.0};      ///< time on the curve proper
+  double lead_in_speed_mps_{0.0}, lead_out_speed_mps_{0.0};  ///< speeds at the junctions
   double perimeter_m_{0.0};
   Eigen::Matrix2d rotation_{Eigen::Matrix2d::Identity()};  ///< local -> world
   Eigen::Vector2d offset_{Eigen::Vector2d::Zero()};

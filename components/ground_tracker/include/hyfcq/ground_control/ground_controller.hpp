@@ -19,30 +19,43 @@
 ///   deadband < ‖p_e‖ ≤ position_error_threshold_m → λ_p = lambda_p_small_error
 ///   ‖p_e‖ > position_error_threshold_m           → λ_p = lambda_p_large_error
 /// Each step can optionally be smoothed by a linear ramp of width weight_blend_width_m that
-/// starts at the switching point (0 = the hard switch described above, the default).
+/// starts at the switching point (0 = the hard switch described above).
 ///
 /// Addition, not in the paper — small overshoot: while deadband < ‖p_e‖ ≤ threshold and the
 /// bearing of p_e is behind the robot (|ψ_p^e| > π/2), ψ_p^e is ignored (λ_p = 0). The crawler
 /// cannot reverse, so a robot that coasted a few centimetres past a stop point (or ran slightly
 /// ahead of a moving setpoint) must not spin round; it waits (throttle falls through V_t) for
 /// the setpoint instead. Errors beyond the threshold still turn it around. Switch:
-/// ignore_small_error_behind.
+/// ignore_small_error_behind. "Behind" means |ψ_p^e| > π/2 while the setpoint is at rest
+/// (‖v_d‖ ≤ setpoint_rest_speed_mps), but |ψ_p^e| > behind_angle_moving_rad while it moves: in a
+/// turn the reference point often lies beside-and-behind a robot that cuts the corner, and
+/// dropping ψ_p^e there loses exactly the steering that brings it back (measured on the
+/// lemniscate: E_ap 0.063 m with π/2, 0.034 m with 3π/4), while a point (nearly) straight
+/// behind a robot that runs ahead still must not spin it round.
 ///
 /// Addition, not in the paper — turn-around: the robot can only drive forward, so the throttle
 /// is scaled by a factor that is 1 while the heading error e_h = wrap(atan2(u_y, u_x) - ψ̂) of
 /// the commanded velocity u = v_d + K_p p_e is below turn_throttle_full_rad, falls linearly to 0
-/// at turn_throttle_zero_rad, and stays 0 beyond. A goal behind the robot therefore makes it
-/// turn (nearly) in place before it drives. Setting both angles to ≥ π disables the addition.
+/// at turn_throttle_zero_rad, and stays 0 beyond. Setting both angles to ≥ π disables the
+/// addition. The crawler cannot pivot (its yaw rate is bounded by speed / minimum turning
+/// radius, paper Sect. I), so a throttle of 0 would leave it stuck facing the wrong way: while
+/// ‖p_e‖ > position_error_threshold_m and e_h > turn_throttle_full_rad the scaled speed is kept
+/// at least at turn_min_speed_mps (never above the unscaled V_t), and the robot turns round on
+/// its tightest circle. Small errors (a goal overshot by a few cm) still give throttle 0.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
 
 namespace hyfcq::ground_control {
 
-/// Parameters of the terrestrial law. Defaults: the paper's map and cap; gains are ours.
+/// Parameters of the terrestrial law. Defaults: the paper's map and cap; gains and weights are
+/// ours, tuned in simulation (vehicle_sim defaults: noise, lags, slip) on the paper's circle and
+/// lemniscate (README "The paper's experiments"). K_y = 8: the law has no yaw-rate feed-forward,
+/// so on a curve the turn rate comes from the yaw errors alone (steady e = ψ̇_d / K_y); K_p = 2:
+/// the along-track lag of the 0.2 s speed response is about τ_v a_d / K_p.
 struct Config {
-  double yaw_gain_k_y{2.0};              ///< K_y [1/s]
-  double position_gain_k_p{1.0};         ///< K_p in V_t [1/s]
+  double yaw_gain_k_y{8.0};              ///< K_y [1/s]
+  double position_gain_k_p{2.0};         ///< K_p in V_t [1/s]
   double throttle_gain_k_thr{1.0};       ///< K_thr [-]
   double speed_per_throttle_mps{6.838};  ///< slope of V = a·F_thr + b [m/s per unit throttle]
   double speed_offset_mps{0.0016};       ///< offset b of that map [m/s]
@@ -51,13 +64,18 @@ struct Config {
 
   double position_deadband_m{0.02};         ///< below: ψ_p^e ignored (λ_p = 0) [m]
   double position_error_threshold_m{0.15};  ///< switch between the two weight sets [m]
-  double lambda_p_small_error{0.3};         ///< λ_p for deadband < ‖p_e‖ ≤ threshold [0..1]
+  double lambda_p_small_error{0.2};         ///< λ_p for deadband < ‖p_e‖ ≤ threshold [0..1]
   double lambda_p_large_error{0.8};         ///< λ_p for ‖p_e‖ > threshold [0..1]
-  double weight_blend_width_m{0.0};         ///< ramp width at each switch; 0 = hard switch [m]
+  /// Ramp width at each switch; 0 = hard switch [m]. 0.05: with a hard switch the steady error
+  /// on a curve has no unique value inside the band (λ_p constant there) and drifts / cycles.
+  double weight_blend_width_m{0.05};
   bool ignore_small_error_behind{true};     ///< small-overshoot addition (see above)
+  double setpoint_rest_speed_mps{0.05};  ///< ‖v_d‖ up to this counts as at rest [m/s]
+  double behind_angle_moving_rad{2.356194490192345};  ///< "behind" for a moving setpoint (3π/4)
 
   double turn_throttle_full_rad{0.6};  ///< heading error up to which throttle is unscaled [rad]
   double turn_throttle_zero_rad{1.5};  ///< heading error from which throttle is 0 [rad]
+  double turn_min_speed_mps{0.15};     ///< creep speed while turning round a large error [m/s]
 
   /// Empty string if the configuration is usable, else a description of the first problem.
   std::string validate() const;
@@ -102,6 +120,7 @@ struct Command {
   double speed_target_mps{0.0};    ///< V_t [m/s]
   double heading_error_rad{0.0};   ///< e_h of the commanded velocity [rad]
   double turn_scale{1.0};          ///< throttle factor of the turn-around addition [0..1]
+  bool turn_creep{false};          ///< the creep speed of the turn-around replaced the scaling
   bool yaw_rate_saturated{false};
   bool throttle_saturated{false};
 };

@@ -19,6 +19,13 @@
 /// HOLDs for stale odometry and tracking error recover by themselves (REPLAN once odometry is
 /// fresh, after hold_recover_delay_s, at most max_hold_recoveries times per goal); the others
 /// wait for a new goal.
+/// A lost planner (Inputs::planner_alive = false, hold_on_planner_lost) holds in the states
+/// that follow or wait for a plan (tracking, PLANNING, REPLAN): the trajectory's author is gone
+/// and nobody could re-plan around a new obstacle. While held, a probe request goes out every
+/// planner_probe_period_s (a planner that was frozen, not restarted, proves itself alive with
+/// its answer; answers to probes are ignored). The HOLD recovers (REPLAN from the held pose)
+/// hold_recover_delay_s after the planner is alive again (time for a restarted planner to get
+/// its map); these recoveries do not use max_hold_recoveries.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -72,6 +79,7 @@ enum class HoldCause : uint8_t {
   kMorphTimeout,
   kTakeoffTimeout,
   kLandTimeout,
+  kPlannerLost,  ///< the planner process is gone (planner_status liveliness lost)
 };
 
 const char* to_string(MissionState state);
@@ -101,6 +109,12 @@ struct Config {
   double trajectory_end_grace_s{3.0};       ///< after the end without the goal → replan [s]
   double hold_recover_delay_s{1.0};         ///< time in a recoverable HOLD before REPLAN [s]
   int max_hold_recoveries{2};               ///< automatic recoveries per goal [-]
+  bool hold_on_planner_lost{true};          ///< HOLD while the planner is lost (see above)
+  double planner_probe_period_s{1.0};       ///< probe requests while the planner is lost [s]
+  /// In IDLE (e.g. after a restart of the mode manager) the vehicle counts as airborne when the
+  /// morph state is FLY and the odometry is this high: plans then start in the air and holds
+  /// hover with the aerial tracker [m].
+  double airborne_z_m{0.3};
   // Transitions.
   double stop_speed_mps{0.05};  ///< "stopped" for STOP_FOR_TAKEOFF [m/s]
   double stop_timeout_s{3.0};
@@ -156,6 +170,7 @@ struct Inputs {
   std::optional<MorphState> morph;        ///< latest morph state, if any new
   std::optional<PlannerReply> planner_reply;
   std::optional<TrajectoryUpdate> trajectory;
+  std::optional<bool> planner_alive;      ///< planner liveliness, when it changed
 };
 
 // ---- Outputs ---------------------------------------------------------------------------------
@@ -240,6 +255,9 @@ class MissionFsm {
   explicit MissionFsm(const Config& config = Config{}, OccupancyCheck occupied = {});
 
   void set_occupancy_check(OccupancyCheck occupied) { occupied_ = std::move(occupied); }
+  /// First plan request id (default 1). A restarted mode manager starts above the ids of its
+  /// previous instance so a latched old trajectory is never taken as the answer to a new request.
+  void set_first_request_id(uint64_t id) { next_request_id_ = std::max<uint64_t>(id, 1); }
 
   /// Consumes the inputs and advances the machine to now_ns [ns] (at most one transition per
   /// call, apart from entry checks). Call periodically (e.g. 50-100 Hz) and on every input.
@@ -263,6 +281,8 @@ class MissionFsm {
   void hold(HoldCause cause, int64_t now_ns, std::string reason);
   void request_plan(MissionState planning_state, int64_t now_ns, const std::string& why);
   void send_request(int64_t now_ns);
+  /// A request from the current odometry to the goal, with the next request id.
+  PlanRequest make_request(int64_t now_ns);
   void retry_or_hold(HoldCause cause, int64_t now_ns, const std::string& what);
   void accept_trajectory(HybridTrajectory trajectory, int64_t now_ns);
 
@@ -288,6 +308,11 @@ class MissionFsm {
 
   std::optional<Odometry> odom_;
   MorphState morph_;
+  bool planner_alive_{true};
+  int64_t planner_alive_since_ns_{0};  ///< when the planner was last seen alive again
+  int64_t last_probe_ns_{-1};
+  uint64_t first_probe_id_{0};  ///< probe ids of the current planner-lost HOLD: [first, last]
+  uint64_t last_probe_id_{0};
   bool in_air_{false};
 
   std::optional<Eigen::Vector3d> goal_;

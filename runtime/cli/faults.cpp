@@ -1,0 +1,879 @@
+// hyfcq faults run CAMPAIGN.yaml: fault campaigns over multi-process deployments (issue 8).
+//
+// For each scenario: starts `hyfcq launch DEPLOYMENT` and `hyfcq record` as child processes,
+// watches the run with its own participant (mission_status, sim_status = vehicle_sim's ground
+// truth, bridge_status, component_status, the PX4 rates setpoints that reach vehicle_sim), sends
+// the scenario's signals to the named processes of the deployment (pids from the launcher's
+// "started NAME (pid N)" lines; each process is its own process group) at a time or when the
+// mission state reaches a value, and judges:
+//   survived   no collision, no unsafe command (non-finite or |thrust| > 1), no process crashed
+//              on its own, and (hold: true) the vehicle in a safe state from deadline_s after
+//              the fault until it cleared: at rest (speed <= max_ground_speed_mps), or in the
+//              air hovering (z >= min_air_z_m and speed <= max_air_speed_mps) (ground truth);
+//   recovered  the deployment ended by itself with status 0, the mission monitor reported
+//              success, and GOAL_REACHED was seen after the fault cleared;
+//   time to detect   first sign after the fault: HOLD on mission_status, a bridge watchdog trip,
+//              vehicle_sim leaving offboard, or a component reporting stale inputs;
+//   time to recover  from the fault clearing (restart of the process / SIGCONT) to the first
+//              tracking or GOAL_REACHED state on mission_status.
+// A recorder that was killed is repaired with `hyfcq bag recover`.
+//
+// Campaign file:
+//   name: ci
+//   out_dir: ../../out/faults          # default for --out (relative to the file)
+//   scenarios:
+//     - name: planner_kill_ground
+//       deployment: ../../deploy/faults/ground.yaml
+//       timeout_s: 60                  # stop the deployment after this long (not recovered)
+//       record: true
+//       hold: true                     # a safe state is required (see above)
+//       deadline_s: 1.5
+//       faults:
+//         - {process: hybrid_planner, signal: KILL, when_state: CRAWL_TRACKING, delay_s: 1.0}
+//         - {process: aerial_tracker, signal: STOP, at_s: 20, duration_s: 1.0}   # then CONT
+//   random:                            # --runs N: N scenarios drawn from this (seeded)
+//     deployments: [{file: ../../deploy/faults/ground.yaml, states: [CRAWL_TRACKING]}, ...]
+//     processes: [hybrid_planner, mode_manager, ...]
+//     signals: [KILL, STOP]
+//     delay_s: [0.0, 3.0]
+//     stop_duration_s: [0.3, 2.0]
+//     timeout_s: 90
+//     deadline_s: 2.0
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+#include "hyfcq/runtime/component.hpp"
+#include "hyfcq/runtime/container.hpp"
+
+namespace hyfcq::cli {
+
+namespace {
+
+namespace rt = hyfcq::runtime;
+namespace fs = std::filesystem;
+namespace m = hyfcq_msgs::msg;
+
+double steady_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// ---- campaign ------------------------------------------------------------------------------
+
+/// One signal of a scenario.
+struct FaultAction {
+  std::string process;      ///< a process of the deployment, or "recorder"
+  int signal{SIGKILL};
+  double at_s{-1.0};        ///< seconds after the launch, or
+  std::string when_state;   ///< ... when mission_status first shows this state,
+  double delay_s{0.0};      ///< ... plus this
+  double duration_s{0.0};   ///< STOP: send CONT after this long
+};
+
+struct Scenario {
+  std::string name;
+  std::string deployment;  ///< absolute path
+  double timeout_s{120.0};
+  bool record{true};
+  bool hold{false};
+  double deadline_s{1.5};
+  double max_ground_speed_mps{0.1};
+  double max_air_speed_mps{0.5};
+  double min_air_z_m{0.3};
+  std::vector<FaultAction> faults;
+};
+
+struct Campaign {
+  std::string name{"campaign"};
+  std::string out_dir;
+  std::vector<Scenario> scenarios;
+  YAML::Node random;
+  std::string base;
+};
+
+int parse_signal_name(const std::string& where, const std::string& s) {
+  static const std::map<std::string, int> kSignals = {
+      {"KILL", SIGKILL}, {"TERM", SIGTERM}, {"INT", SIGINT}, {"STOP", SIGSTOP}, {"CONT", SIGCONT}};
+  const auto it = kSignals.find(s);
+  if (it == kSignals.end()) {
+    throw std::runtime_error(where + ": signal '" + s + "' is not KILL, TERM, INT, STOP or CONT");
+  }
+  return it->second;
+}
+
+std::string signal_name(int sig) { return std::string("SIG") + sigabbrev_np(sig); }
+
+std::string resolve(const std::string& base, const std::string& p) {
+  return fs::path(p).is_absolute() ? p : (fs::path(base) / p).lexically_normal().string();
+}
+
+void check_keys(const YAML::Node& n, const std::vector<std::string>& allowed,
+                const std::string& where) {
+  for (const auto& kv : n) {
+    const std::string k = kv.first.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw std::runtime_error(where + ": unknown key '" + k + "' (allowed: " + list + ")");
+    }
+  }
+}
+
+Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std::string& where) {
+  check_keys(n, {"name", "deployment", "timeout_s", "record", "hold", "deadline_s",
+                 "max_ground_speed_mps", "max_air_speed_mps", "min_air_z_m", "faults",
+                 "description", "test"},
+             where);
+  Scenario s;
+  if (!n["name"] || !n["deployment"]) throw std::runtime_error(where + ": needs name and deployment");
+  s.name = n["name"].as<std::string>();
+  s.deployment = resolve(base, n["deployment"].as<std::string>());
+  if (!fs::exists(s.deployment)) {
+    throw std::runtime_error(where + ": deployment '" + s.deployment + "' not found");
+  }
+  if (n["timeout_s"]) s.timeout_s = n["timeout_s"].as<double>();
+  if (n["record"]) s.record = n["record"].as<bool>();
+  if (n["hold"]) s.hold = n["hold"].as<bool>();
+  if (n["deadline_s"]) s.deadline_s = n["deadline_s"].as<double>();
+  if (n["max_ground_speed_mps"]) s.max_ground_speed_mps = n["max_ground_speed_mps"].as<double>();
+  if (n["max_air_speed_mps"]) s.max_air_speed_mps = n["max_air_speed_mps"].as<double>();
+  if (n["min_air_z_m"]) s.min_air_z_m = n["min_air_z_m"].as<double>();
+  if (const YAML::Node f = n["faults"]) {
+    for (size_t i = 0; i < f.size(); ++i) {
+      const std::string w = where + ".faults[" + std::to_string(i) + "]";
+      check_keys(f[i], {"process", "signal", "at_s", "when_state", "delay_s", "duration_s"}, w);
+      FaultAction a;
+      if (!f[i]["process"] || !f[i]["signal"]) throw std::runtime_error(w + ": needs process and signal");
+      a.process = f[i]["process"].as<std::string>();
+      a.signal = parse_signal_name(w, f[i]["signal"].as<std::string>());
+      if (f[i]["at_s"]) a.at_s = f[i]["at_s"].as<double>();
+      if (f[i]["when_state"]) a.when_state = f[i]["when_state"].as<std::string>();
+      if (f[i]["delay_s"]) a.delay_s = f[i]["delay_s"].as<double>();
+      if (f[i]["duration_s"]) a.duration_s = f[i]["duration_s"].as<double>();
+      if ((a.at_s >= 0) == !a.when_state.empty()) {
+        throw std::runtime_error(w + ": give exactly one of at_s and when_state");
+      }
+      s.faults.push_back(a);
+    }
+  }
+  return s;
+}
+
+Campaign load_campaign(const std::string& path) {
+  if (!fs::exists(path)) throw std::runtime_error("campaign file '" + path + "' not found");
+  const YAML::Node root = YAML::LoadFile(path);
+  check_keys(root, {"name", "description", "out_dir", "scenarios", "random"}, path);
+  Campaign c;
+  c.base = fs::path(path).parent_path().string();
+  if (root["name"]) c.name = root["name"].as<std::string>();
+  c.out_dir = resolve(c.base, root["out_dir"] ? root["out_dir"].as<std::string>() : "out/faults");
+  if (const YAML::Node s = root["scenarios"]) {
+    for (size_t i = 0; i < s.size(); ++i) {
+      c.scenarios.push_back(parse_scenario(s[i], c.base, path + ": scenarios[" + std::to_string(i) + "]"));
+    }
+  }
+  if (root["random"]) c.random = root["random"];
+  return c;
+}
+
+/// `runs` randomized scenarios from the campaign's `random:` section (seeded).
+std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
+  const YAML::Node r = c.random;
+  const std::string where = "random";
+  if (!r || !r["deployments"] || !r["processes"]) {
+    throw std::runtime_error("--runs needs a 'random:' section with deployments and processes");
+  }
+  check_keys(r, {"deployments", "processes", "signals", "delay_s", "stop_duration_s", "timeout_s",
+                 "deadline_s", "record"},
+             where);
+  std::mt19937_64 rng(seed);
+  auto pick = [&rng](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
+  auto uniform = [&rng](const YAML::Node& range, double lo, double hi) {
+    if (range) {
+      lo = range[0].as<double>();
+      hi = range[1].as<double>();
+    }
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  const auto processes = r["processes"].as<std::vector<std::string>>();
+  const auto signals = r["signals"] ? r["signals"].as<std::vector<std::string>>()
+                                    : std::vector<std::string>{"KILL", "STOP"};
+  std::vector<Scenario> out;
+  for (int i = 0; i < runs; ++i) {
+    const YAML::Node d = r["deployments"][pick(r["deployments"].size())];
+    const auto states = d["states"].as<std::vector<std::string>>();
+    Scenario s;
+    s.deployment = resolve(c.base, d["file"].as<std::string>());
+    s.timeout_s = r["timeout_s"] ? r["timeout_s"].as<double>() : 120.0;
+    s.deadline_s = r["deadline_s"] ? r["deadline_s"].as<double>() : 2.0;
+    s.record = r["record"] ? r["record"].as<bool>() : true;
+    FaultAction a;
+    a.process = processes[pick(processes.size())];
+    a.signal = parse_signal_name(where, signals[pick(signals.size())]);
+    a.when_state = states[pick(states.size())];
+    // A safe state is required when the fault takes away something the motion depends on: the
+    // planner, the mode manager, the bridge, or the tracker that is active in that state.
+    const bool on_ground = a.when_state.rfind("CRAWL", 0) == 0 || a.when_state == "STOP_FOR_TAKEOFF";
+    s.hold = a.process == "hybrid_planner" || a.process == "mode_manager" ||
+             a.process == "actuator_bridge" || (a.process == "ground_tracker" && on_ground) ||
+             (a.process == "aerial_tracker" && !on_ground);
+    a.delay_s = uniform(r["delay_s"], 0.0, 3.0);
+    if (a.signal == SIGSTOP) a.duration_s = uniform(r["stop_duration_s"], 0.3, 2.0);
+    s.faults.push_back(a);
+    std::ostringstream name;
+    name << "r" << std::setw(3) << std::setfill('0') << i << "_" << a.process << "_"
+         << (a.signal == SIGSTOP ? "stop" : "kill") << "_" << a.when_state;
+    s.name = name.str();
+    out.push_back(s);
+  }
+  return out;
+}
+
+// ---- the observer (own participant, isolated executor: callbacks on its thread) ------------
+
+struct StatusSample {
+  double t;
+  std::string state;
+  std::string reason;
+};
+struct SimSample {
+  double t;
+  double x, y, z, speed;
+  bool on_ground, armed, offboard;
+  uint32_t collisions;
+};
+struct Observed {
+  std::mutex mutex;
+  double t0{0.0};
+  std::vector<StatusSample> status;
+  std::vector<SimSample> sim;
+  std::vector<std::pair<double, uint64_t>> watchdog_trips;  ///< (t, count)
+  std::vector<std::pair<double, std::string>> stale_reports;  ///< component "stale" statuses
+  uint64_t rates{0}, rates_unsafe{0};
+  std::vector<std::pair<double, uint64_t>> maps;  ///< (t, version) of every map received
+};
+Observed* g_observed = nullptr;
+
+class FaultObserver final : public rt::Component {
+ public:
+  explicit FaultObserver(rt::Node& node)
+      : status_(node.create_subscription(rt::topics::kMissionStatus,
+                                         [](const m::MissionStatus& s) {
+                                           std::lock_guard<std::mutex> l(g_observed->mutex);
+                                           g_observed->status.push_back(
+                                               {steady_s() - g_observed->t0, s.state(), s.reason()});
+                                         })),
+        sim_(node.create_subscription(rt::topics::kSimStatus,
+                                      [](const m::SimStatus& s) {
+                                        std::lock_guard<std::mutex> l(g_observed->mutex);
+                                        const auto& p = s.true_position_m();
+                                        const auto& v = s.true_velocity_mps();
+                                        g_observed->sim.push_back(
+                                            {steady_s() - g_observed->t0, p.x(), p.y(), p.z(),
+                                             std::sqrt(v.x() * v.x() + v.y() * v.y() + v.z() * v.z()),
+                                             s.on_ground(), s.armed(), s.offboard(),
+                                             s.collision_count()});
+                                      })),
+        bridge_(node.create_subscription(rt::topics::kBridgeStatus,
+                                         [](const m::BridgeStatus& b) {
+                                           std::lock_guard<std::mutex> l(g_observed->mutex);
+                                           g_observed->watchdog_trips.emplace_back(
+                                               steady_s() - g_observed->t0, b.watchdog_trips());
+                                         })),
+        component_(node.create_subscription(
+            rt::topics::kComponentStatus,
+            [](const m::ComponentStatus& c) {
+              if (c.level() == 0 || c.message().find("stale") == std::string::npos) return;
+              std::lock_guard<std::mutex> l(g_observed->mutex);
+              g_observed->stale_reports.emplace_back(steady_s() - g_observed->t0,
+                                                     c.component_name() + ": " + c.message());
+            })),
+        rates_(node.create_subscription(
+            rt::topics::kPx4RatesSetpoint, [](const px4_msgs::msg::VehicleRatesSetpoint& r) {
+              bool ok = std::isfinite(r.roll()) && std::isfinite(r.pitch()) && std::isfinite(r.yaw());
+              for (float t : r.thrust_body()) ok = ok && std::isfinite(t) && std::abs(t) <= 1.0f;
+              std::lock_guard<std::mutex> l(g_observed->mutex);
+              ++g_observed->rates;
+              if (!ok) ++g_observed->rates_unsafe;
+            })),
+        map_(node.create_subscription(rt::topics::kMap, [](const m::OccupancyMap& map) {
+          std::lock_guard<std::mutex> l(g_observed->mutex);
+          g_observed->maps.emplace_back(steady_s() - g_observed->t0, map.version());
+        })) {}
+
+ private:
+  rt::SubscriptionPtr<m::MissionStatus> status_;
+  rt::SubscriptionPtr<m::SimStatus> sim_;
+  rt::SubscriptionPtr<m::BridgeStatus> bridge_;
+  rt::SubscriptionPtr<m::ComponentStatus> component_;
+  rt::SubscriptionPtr<px4_msgs::msg::VehicleRatesSetpoint> rates_;
+  rt::SubscriptionPtr<m::OccupancyMap> map_;
+};
+
+}  // namespace
+}  // namespace hyfcq::cli
+
+HYFCQ_REGISTER_COMPONENT(hyfcq::cli::FaultObserver, "faults_observer")
+
+namespace hyfcq::cli {
+namespace {
+
+// ---- child processes -----------------------------------------------------------------------
+
+struct Proc {
+  pid_t pid{-1};
+  int fd{-1};
+  std::string partial;
+  int status{0};
+  bool exited{false};
+};
+
+/// Starts `args` in its own process group, stdout+stderr into a pipe (or /dev/null).
+Proc spawn(const std::vector<std::string>& args, bool capture) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  int fds[2] = {-1, -1};
+  if (capture && pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
+  const int devnull = open("/dev/null", O_WRONLY | O_CLOEXEC);
+  Proc p;
+  p.pid = fork();
+  if (p.pid < 0) throw std::runtime_error("fork failed");
+  if (p.pid == 0) {
+    setpgid(0, 0);
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // nothing outlives `hyfcq faults`
+    const int out = capture ? fds[1] : devnull;
+    dup2(out, STDOUT_FILENO);
+    dup2(out, STDERR_FILENO);
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  setpgid(p.pid, p.pid);
+  close(devnull);
+  if (capture) {
+    close(fds[1]);
+    p.fd = fds[0];
+    fcntl(p.fd, F_SETFL, O_NONBLOCK);
+  }
+  return p;
+}
+
+/// Reads complete lines from p (non-blocking).
+std::vector<std::string> read_lines(Proc& p) {
+  std::vector<std::string> lines;
+  if (p.fd < 0) return lines;
+  char buf[8192];
+  ssize_t n;
+  while ((n = read(p.fd, buf, sizeof buf)) > 0) p.partial.append(buf, static_cast<size_t>(n));
+  size_t pos;
+  while ((pos = p.partial.find('\n')) != std::string::npos) {
+    lines.push_back(p.partial.substr(0, pos));
+    p.partial.erase(0, pos + 1);
+  }
+  return lines;
+}
+
+bool reap(Proc& p) {
+  if (p.exited || p.pid <= 0) return p.exited;
+  if (waitpid(p.pid, &p.status, WNOHANG) == p.pid) p.exited = true;
+  return p.exited;
+}
+
+/// Waits for p up to timeout_s, then SIGKILLs its group.
+void finish(Proc& p, double timeout_s) {
+  const double end = steady_s() + timeout_s;
+  while (!reap(p) && steady_s() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!p.exited) {
+    kill(-p.pid, SIGKILL);
+    waitpid(p.pid, &p.status, 0);
+    p.exited = true;
+  }
+}
+
+int run_quiet(const std::vector<std::string>& args, std::string* output) {
+  Proc p = spawn(args, true);
+  std::string all;
+  while (!reap(p)) {
+    for (auto& l : read_lines(p)) all += l + "\n";
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (auto& l : read_lines(p)) all += l + "\n";
+  all += p.partial;
+  if (p.fd >= 0) close(p.fd);
+  if (output) *output = all;
+  return WIFEXITED(p.status) ? WEXITSTATUS(p.status) : 128 + WTERMSIG(p.status);
+}
+
+// ---- one run -------------------------------------------------------------------------------
+
+struct Result {
+  std::string name;
+  bool triggered{false};
+  double fault_s{-1}, clear_s{-1};
+  int64_t fault_epoch_ns{0};  ///< wall clock of the fault (recordings are stamped on it)
+  std::string fault;
+  std::string detected_by;
+  double detect_s{-1}, recover_s{-1};
+  bool safe{true};
+  std::string safe_detail;
+  uint32_t collisions{0};
+  uint64_t rates{0}, unsafe_commands{0};
+  int crashes{0};
+  std::string crash_detail;
+  int launch_exit{-1};
+  bool timed_out{false};
+  bool mission_success{false};
+  bool goal_after_clear{false};
+  bool survived{false}, recovered{false};
+  bool hold_required{false};
+  std::string recording;
+  bool recorder_killed{false};
+  std::string recovered_recording;
+  int bag_recover_exit{-1};
+  std::string bag_info;
+  int maps_before_fault{0}, maps_after_clear{0};
+  double wall_s{0};
+};
+
+bool is_progress_state(const std::string& s) {
+  return s == "CRAWL_TRACKING" || s == "FLY_TRACKING" || s == "GOAL_REACHED";
+}
+
+Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
+  Result res;
+  res.name = sc.name;
+  res.hold_required = sc.hold;
+  fs::create_directories(out_dir);
+  Observed obs;
+  g_observed = &obs;
+  obs.t0 = steady_s();
+
+  // Observer participant.
+  rt::SystemConfig sys;
+  sys.executor = rt::ExecutorKind::kIsolated;
+  sys.domain_id = domain;
+  sys.participant_name = "hyfcq_faults";
+  rt::ComponentEntry e;
+  e.name = "faults_observer";
+  e.plugin = "faults_observer";
+  e.params = YAML::Node(YAML::NodeType::Map);
+  e.params_source = "hyfcq faults (inline)";
+  e.log_level = "warn";
+  sys.components.push_back(e);
+  auto container = std::make_unique<rt::Container>(sys);
+  std::thread observer([&container] { container->run(); });
+
+  const std::string hyfcq = (fs::path(bin_dir()) / "hyfcq").string();
+  Proc recorder;
+  if (sc.record) {
+    res.recording = (out_dir / (sc.name + ".mcap")).string();
+    fs::remove(res.recording);
+    std::vector<std::string> args = {hyfcq, "record", "-o", res.recording, "--all", "--exclude",
+                                     "depth_points|obstacle_cloud|rt/viz/"};
+    if (domain >= 0) args.insert(args.end(), {"-d", std::to_string(domain)});
+    recorder = spawn(args, false);
+  }
+  std::vector<std::string> largs = {hyfcq, "launch", sc.deployment};
+  if (domain >= 0) largs.insert(largs.end(), {"-d", std::to_string(domain)});
+  Proc launch = spawn(largs, true);
+  std::ofstream log(out_dir / (sc.name + ".log"));
+
+  std::map<std::string, pid_t> pids;
+  std::map<std::string, double> started_at;  // last start time per process
+  std::vector<bool> sent(sc.faults.size(), false);
+  std::vector<double> due(sc.faults.size(), -1.0);
+  std::vector<double> cont_due(sc.faults.size(), -1.0);
+  std::map<std::string, double> signalled_at;  // process -> time of our last KILL/TERM/INT
+  const std::regex started_re(R"(^\[launch\] started (\S+) \(pid (\d+)\))");
+  const std::regex ended_re(R"(^\[launch\] (\S+) (exited with code (\d+)|killed by signal .*))");
+  const std::regex success_re(R"(success\s+yes)");
+  size_t status_seen = 0;
+  const double t_end = sc.timeout_s;
+  for (;;) {
+    const double t = steady_s() - obs.t0;
+    for (const std::string& line : read_lines(launch)) {
+      log << std::fixed << std::setprecision(3) << t << " " << line << "\n";
+      std::smatch mm;
+      if (std::regex_search(line, mm, started_re)) {
+        pids[mm[1]] = static_cast<pid_t>(std::stol(mm[2]));
+        started_at[mm[1]] = t;
+      } else if (std::regex_search(line, mm, ended_re)) {
+        const std::string who = mm[1];
+        const bool ok = mm[3].matched && mm[3] == "0";
+        const auto it = signalled_at.find(who);
+        const bool ours = it != signalled_at.end() && t - it->second < 5.0;
+        // The goal sequencer's exit code 3 is its mission timeout (not recovered), not a crash.
+        const bool mission_timeout = who == "goal_sequencer" && mm[3].matched && mm[3] == "3";
+        if (!ok && !ours && !mission_timeout && who != "launch") {
+          ++res.crashes;
+          res.crash_detail += (res.crash_detail.empty() ? "" : "; ") + line;
+        }
+        pids.erase(who);
+      }
+      if (std::regex_search(line, success_re)) res.mission_success = true;
+    }
+    // Triggers.
+    {
+      std::lock_guard<std::mutex> l(obs.mutex);
+      for (size_t i = 0; i < sc.faults.size(); ++i) {
+        const FaultAction& a = sc.faults[i];
+        if (due[i] >= 0 || sent[i]) continue;
+        if (a.at_s >= 0) {
+          due[i] = a.at_s;
+        } else {
+          for (size_t k = status_seen; k < obs.status.size(); ++k) {
+            if (obs.status[k].state == a.when_state) {
+              due[i] = obs.status[k].t + a.delay_s;
+              break;
+            }
+          }
+        }
+      }
+      status_seen = 0;  // states are re-scanned (cheap) so a trigger never misses one
+    }
+    for (size_t i = 0; i < sc.faults.size(); ++i) {
+      const FaultAction& a = sc.faults[i];
+      if (!sent[i] && due[i] >= 0 && t >= due[i]) {
+        pid_t pid = -1;
+        if (a.process == "recorder") {
+          pid = recorder.pid;
+          if (a.signal == SIGKILL) res.recorder_killed = true;
+        } else if (pids.count(a.process)) {
+          pid = pids[a.process];
+        }
+        if (pid <= 0) continue;  // not running (yet): retry on the next pass
+        sent[i] = true;
+        kill(-pid, a.signal);
+        if (a.signal == SIGKILL || a.signal == SIGTERM || a.signal == SIGINT) signalled_at[a.process] = t;
+        log << t << " [faults] " << signal_name(a.signal) << " to " << a.process << "\n";
+        std::cout << "[faults] " << sc.name << " " << std::fixed << std::setprecision(2) << t
+                  << " s: " << signal_name(a.signal) << " to " << a.process << std::endl;
+        if (!res.triggered) {
+          res.triggered = true;
+          res.fault_s = t;
+          res.fault_epoch_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count();
+          res.fault = signal_name(a.signal) + " " + a.process;
+        }
+        if (a.signal == SIGSTOP && a.duration_s > 0) cont_due[i] = t + a.duration_s;
+        if (a.signal == SIGSTOP) res.fault += " for " + std::to_string(a.duration_s).substr(0, 4) + " s";
+        if (a.process == "recorder" && res.clear_s < 0) res.clear_s = t;
+      }
+      if (cont_due[i] >= 0 && t >= cont_due[i]) {
+        cont_due[i] = -1;
+        const pid_t pid = a.process == "recorder" ? recorder.pid
+                                                  : (pids.count(a.process) ? pids[a.process] : -1);
+        if (pid > 0) kill(-pid, SIGCONT);
+        log << t << " [faults] SIGCONT to " << a.process << "\n";
+        if (res.clear_s < 0) res.clear_s = t;
+      }
+    }
+    // A killed process is cleared when the launcher has started it again.
+    if (res.triggered && res.clear_s < 0) {
+      for (const auto& [who, at] : signalled_at) {
+        if (started_at.count(who) && started_at[who] > at) res.clear_s = started_at[who];
+      }
+    }
+    if (reap(launch)) break;
+    if (t > t_end) {
+      res.timed_out = true;
+      log << t << " [faults] timeout: stopping the deployment\n";
+      kill(launch.pid, SIGINT);
+      finish(launch, 15.0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  for (const std::string& line : read_lines(launch)) {
+    log << line << "\n";
+    if (std::regex_search(line, success_re)) res.mission_success = true;
+  }
+  if (launch.fd >= 0) close(launch.fd);
+  res.launch_exit = WIFEXITED(launch.status) ? WEXITSTATUS(launch.status) : 128 + WTERMSIG(launch.status);
+  if (recorder.pid > 0) {
+    kill(-recorder.pid, SIGCONT);
+    if (!res.recorder_killed) kill(recorder.pid, SIGINT);
+    finish(recorder, 10.0);
+  }
+  container->stop(0);
+  observer.join();
+  container.reset();
+  g_observed = nullptr;
+  res.wall_s = steady_s() - obs.t0;
+
+  // ---- judge ----
+  const double tf = res.fault_s;
+  if (!obs.sim.empty()) res.collisions = obs.sim.back().collisions;
+  res.rates = obs.rates;
+  res.unsafe_commands = obs.rates_unsafe;
+  if (res.triggered) {
+    // Signs later than kDetectWindowS after the fault are something else (a landing's watchdog
+    // trip after a fault that needed no reaction).
+    constexpr double kDetectWindowS = 5.0;
+    auto consider = [&res, tf](double t, const std::string& by) {
+      if (t >= tf && t - tf <= kDetectWindowS && (res.detect_s < 0 || t - tf < res.detect_s)) {
+        res.detect_s = t - tf;
+        res.detected_by = by;
+      }
+    };
+    for (const auto& s : obs.status) {
+      if (s.t >= tf && s.state == "HOLD") {
+        consider(s.t, "mission_status HOLD: " + s.reason);
+        break;
+      }
+    }
+    uint64_t trips_before = 0;
+    for (const auto& [t, n] : obs.watchdog_trips) {
+      if (t < tf) trips_before = n;
+      else if (n > trips_before) { consider(t, "bridge watchdog trip"); break; }
+    }
+    bool offboard_before = false;
+    for (const auto& s : obs.sim) {
+      if (s.t < tf) offboard_before = s.offboard;
+      else if (offboard_before && !s.offboard) { consider(s.t, "vehicle_sim left offboard (failsafe)"); break; }
+    }
+    for (const auto& [t, what] : obs.stale_reports) {
+      if (t >= tf) { consider(t, what); break; }
+    }
+    // Safe state from the deadline until the fault cleared (at least one sample). A fault that
+    // cleared before the deadline (a short freeze, a quick restart) owes no safe state.
+    if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
+      res.safe_detail = "cleared before the deadline";
+    } else if (sc.hold) {
+      const double from = tf + sc.deadline_s;
+      const double to = std::max(from + 0.05, res.clear_s > 0 ? res.clear_s : from + 0.05);
+      int samples = 0;
+      for (const auto& s : obs.sim) {
+        if (s.t < from || s.t > to) continue;
+        ++samples;
+        // At rest is safe anywhere (e.g. a low hover at the start of a take-off); moving in the
+        // air must be a slow hover above min_air_z_m.
+        const bool ok = s.speed <= sc.max_ground_speed_mps ||
+                        (!s.on_ground && s.z >= sc.min_air_z_m && s.speed <= sc.max_air_speed_mps);
+        if (!ok && res.safe) {
+          res.safe = false;
+          std::ostringstream d;
+          d << std::fixed << std::setprecision(2) << "at " << s.t - tf << " s after the fault: "
+            << (s.on_ground ? "on the ground" : "in the air") << ", speed " << s.speed
+            << " m/s, z " << s.z << " m";
+          res.safe_detail = d.str();
+        }
+      }
+      if (samples == 0) {
+        res.safe = false;
+        res.safe_detail = "no ground truth between the deadline and the clearing";
+      } else if (res.safe) {
+        std::ostringstream d;
+        d << samples << " ground-truth samples safe from " << sc.deadline_s << " s after the fault";
+        res.safe_detail = d.str();
+      }
+    }
+    for (const auto& [t, version] : obs.maps) {
+      if (t < tf) ++res.maps_before_fault;
+      if (res.clear_s >= 0 && t >= res.clear_s) ++res.maps_after_clear;
+    }
+    if (res.clear_s >= 0) {
+      for (const auto& s : obs.status) {
+        if (s.t < res.clear_s) continue;
+        if (res.recover_s < 0 && is_progress_state(s.state)) res.recover_s = s.t - res.clear_s;
+        if (s.state == "GOAL_REACHED") res.goal_after_clear = true;
+      }
+    }
+  }
+  res.survived = res.collisions == 0 && res.unsafe_commands == 0 && res.crashes == 0 &&
+                 (!sc.hold || !res.triggered || res.safe);
+  res.recovered = res.launch_exit == 0 && !res.timed_out && res.mission_success &&
+                  (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
+  if (res.recorder_killed && !res.recording.empty()) {
+    res.recovered_recording = (out_dir / (sc.name + "_recovered.mcap")).string();
+    res.bag_recover_exit = run_quiet({hyfcq, "bag", "recover", res.recording, res.recovered_recording},
+                                     nullptr);
+    run_quiet({hyfcq, "bag", "info", res.recovered_recording}, &res.bag_info);
+  }
+  return res;
+}
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\', o += c;
+    else if (c == '\n') o += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+    else o += c;
+  }
+  return o + "\"";
+}
+
+std::string to_json(const Result& r) {
+  std::ostringstream o;
+  auto num = [](double v) {
+    std::ostringstream s;
+    if (v < 0) return std::string("null");
+    s << std::fixed << std::setprecision(3) << v;
+    return s.str();
+  };
+  o << "{\"name\": " << json_string(r.name) << ", \"fault\": " << json_string(r.fault)
+    << ", \"triggered\": " << (r.triggered ? "true" : "false") << ", \"fault_s\": " << num(r.fault_s)
+    << ", \"fault_epoch_ns\": " << r.fault_epoch_ns << ", \"clear_s\": " << num(r.clear_s) << ", \"survived\": " << (r.survived ? "true" : "false")
+    << ", \"recovered\": " << (r.recovered ? "true" : "false")
+    << ", \"hold_required\": " << (r.hold_required ? "true" : "false")
+    << ", \"time_to_detect_s\": " << num(r.detect_s) << ", \"detected_by\": " << json_string(r.detected_by)
+    << ", \"time_to_recover_s\": " << num(r.recover_s) << ", \"safe\": " << (r.safe ? "true" : "false")
+    << ", \"safe_detail\": " << json_string(r.safe_detail) << ", \"collisions\": " << r.collisions
+    << ", \"rates_setpoints\": " << r.rates << ", \"unsafe_commands\": " << r.unsafe_commands
+    << ", \"crashes\": " << r.crashes << ", \"crash_detail\": " << json_string(r.crash_detail)
+    << ", \"launch_exit\": " << r.launch_exit << ", \"timed_out\": " << (r.timed_out ? "true" : "false")
+    << ", \"mission_success\": " << (r.mission_success ? "true" : "false")
+    << ", \"goal_after_clear\": " << (r.goal_after_clear ? "true" : "false")
+    << ", \"recording\": " << json_string(r.recording)
+    << ", \"recorder_killed\": " << (r.recorder_killed ? "true" : "false")
+    << ", \"recovered_recording\": " << json_string(r.recovered_recording)
+    << ", \"bag_recover_exit\": " << r.bag_recover_exit << ", \"bag_info\": " << json_string(r.bag_info)
+    << ", \"maps_before_fault\": " << r.maps_before_fault
+    << ", \"maps_after_clear\": " << r.maps_after_clear << ", \"wall_s\": " << num(r.wall_s) << "}";
+  return o.str();
+}
+
+struct RunOptions {
+  std::string campaign;
+  std::string out;
+  int runs{0};
+  uint64_t seed{1};
+  std::vector<std::string> only;
+  int domain{-1};
+};
+
+int run_campaign(const RunOptions& o) {
+  Campaign c = load_campaign(o.campaign);
+  std::vector<Scenario> scenarios = c.scenarios;
+  if (o.runs > 0) scenarios = generate(c, o.runs, o.seed);
+  if (!o.only.empty()) {
+    std::vector<Scenario> kept;
+    for (const auto& s : scenarios) {
+      if (std::find(o.only.begin(), o.only.end(), s.name) != o.only.end()) kept.push_back(s);
+    }
+    if (kept.empty()) {
+      std::cerr << "hyfcq faults run: no scenario named by --only in " << o.campaign << "\n";
+      return 2;
+    }
+    scenarios = kept;
+  }
+  if (scenarios.empty()) {
+    std::cerr << "hyfcq faults run: " << o.campaign << " has no scenarios (use --runs N with random:)\n";
+    return 2;
+  }
+  const fs::path out = o.out.empty() ? fs::path(c.out_dir) : fs::path(o.out);
+  fs::create_directories(out);
+  std::vector<Result> results;
+  const fs::path json_path = out / (c.name + (o.runs > 0 ? "_random" : "") + ".json");
+  auto write_json = [&] {
+    std::ofstream j(json_path);
+    j << "{\"campaign\": " << json_string(c.name) << ", \"seed\": " << o.seed << ", \"runs\": [\n";
+    for (size_t i = 0; i < results.size(); ++i) j << "  " << to_json(results[i]) << (i + 1 < results.size() ? ",\n" : "\n");
+    j << "]}\n";
+  };
+  for (const Scenario& s : scenarios) {
+    std::cout << "[faults] " << s.name << ": " << s.deployment << std::endl;
+    results.push_back(run_scenario(s, out, o.domain));
+    const Result& r = results.back();
+    std::cout << "[faults] " << r.name << ": survived " << (r.survived ? "yes" : "NO") << ", recovered "
+              << (r.recovered ? "yes" : "NO") << ", detect " << r.detect_s << " s (" << r.detected_by
+              << "), recover " << r.recover_s << " s" << (r.safe_detail.empty() ? "" : ", " + r.safe_detail)
+              << (r.crash_detail.empty() ? "" : ", crashes: " + r.crash_detail) << std::endl;
+    write_json();  // after every run: a long campaign can be read while it runs
+  }
+  // Table.
+  std::cout << "\n" << std::left << std::setw(44) << "scenario" << std::setw(38) << "fault" << std::setw(9)
+            << "survived" << std::setw(10) << "recovered" << std::setw(10) << "detect_s" << "recover_s\n";
+  int survived = 0, recovered = 0, triggered = 0;
+  std::vector<double> detects, recovers;
+  for (const Result& r : results) {
+    std::ostringstream d, rc;
+    d << std::fixed << std::setprecision(2) << r.detect_s;
+    rc << std::fixed << std::setprecision(2) << r.recover_s;
+    std::cout << std::left << std::setw(44) << r.name << std::setw(38) << (r.triggered ? r.fault : "(not triggered)")
+              << std::setw(9) << (r.survived ? "yes" : "NO") << std::setw(10) << (r.recovered ? "yes" : "NO")
+              << std::setw(10) << (r.detect_s >= 0 ? d.str() : "-") << (r.recover_s >= 0 ? rc.str() : "-") << "\n";
+    survived += r.survived;
+    recovered += r.recovered;
+    triggered += r.triggered;
+    if (r.detect_s >= 0 && r.hold_required) detects.push_back(r.detect_s);
+    if (r.recover_s >= 0) recovers.push_back(r.recover_s);
+  }
+  auto stats = [](std::vector<double> v) {
+    if (v.empty()) return std::string("-");
+    std::sort(v.begin(), v.end());
+    double sum = 0;
+    for (double x : v) sum += x;
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(2) << "mean " << sum / v.size() << " s, median "
+      << v[v.size() / 2] << " s, max " << v.back() << " s (" << v.size() << ")";
+    return s.str();
+  };
+  const double n = static_cast<double>(results.size());
+  std::cout << "\nsurvived " << survived << "/" << results.size() << " (" << std::fixed << std::setprecision(1)
+            << 100.0 * survived / n << " %), recovered " << recovered << "/" << results.size() << " ("
+            << 100.0 * recovered / n << " %), triggered " << triggered << "\n"
+            << "time to detect  " << stats(detects) << " (faults that need a reaction)" << "\ntime to recover " << stats(recovers) << "\n"
+            << "results: " << json_path.string() << "\n";
+  return survived == static_cast<int>(results.size()) ? 0 : 1;
+}
+
+}  // namespace
+
+void add_faults_commands(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("faults", "Fault campaigns over multi-process deployments");
+  cmd->require_subcommand(1);
+  auto* run = cmd->add_subcommand(
+      "run", "Run each scenario of CAMPAIGN.yaml (deployment + signals), record it, judge survived/recovered");
+  auto o = std::make_shared<RunOptions>();
+  run->add_option("campaign", o->campaign, "campaign YAML (e.g. config/faults/process_ci.yaml)")->required();
+  run->add_option("-o,--out", o->out, "output directory (recordings, logs, JSON); default: the file's out_dir");
+  run->add_option("--runs", o->runs, "randomized campaign: N scenarios from the file's random: section")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", o->seed, "seed of the randomized campaign");
+  run->add_option("--only", o->only, "run only these scenario names");
+  run->add_option("-d,--domain", o->domain, "DDS domain id for the deployment and the observer");
+  run->callback([o, &action] {
+    action = [o]() -> int {
+      try {
+        return run_campaign(*o);
+      } catch (const std::exception& e) {
+        std::cerr << "hyfcq faults run: " << e.what() << "\n";
+        return 2;
+      }
+    };
+  });
+}
+
+}  // namespace hyfcq::cli
