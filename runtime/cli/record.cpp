@@ -34,6 +34,7 @@
 #include "hyfcq/mcap/reader.hpp"
 #include "hyfcq/mcap/tools.hpp"
 #include "hyfcq/mcap/writer.hpp"
+#include "hyfcq/runtime/security.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
@@ -190,7 +191,9 @@ class TopicReader final : public dds::DataReaderListener {
     reader_ = subscriber_->create_datareader(
         topic, rq, this,
         dds::StatusMask::data_available() << dds::StatusMask::sample_lost() << dds::StatusMask::sample_rejected());
-    if (reader_ == nullptr) throw std::runtime_error("cannot create a reader for " + dds_name);
+    if (reader_ == nullptr) {
+      throw std::runtime_error(rt::security::endpoint_error(participant, "a reader", dds_name));
+    }
   }
   ~TopicReader() override {
     reader_->set_listener(nullptr);
@@ -655,7 +658,9 @@ int replay(const ReplayOptions& o) {
     dds::Topic* topic = participant.topic(channel.topic, type);
     dds::DataWriterQos wq = rt::make_writer_qos(record::to_profile(qos));
     dds::DataWriter* writer = participant.publisher()->create_datawriter(topic, wq);
-    if (writer == nullptr) throw std::runtime_error("cannot create a writer for " + channel.topic);
+    if (writer == nullptr) {
+      throw std::runtime_error(rt::security::endpoint_error(participant, "a writer", channel.topic));
+    }
     writers[id] = ReplayChannel{channel.topic, writer, qos.reliable};
   }
   if (writers.empty()) throw std::runtime_error("no channel of " + o.input + " matches the selected topics");

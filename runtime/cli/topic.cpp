@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "hyfcq/runtime/security.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/participant.hpp"
@@ -87,7 +88,7 @@ class RawReader : public dds::DataReaderListener {
     subscriber_ = participant.subscriber();
     reader_ = subscriber_->create_datareader(topic, rt::make_reader_qos(ep.qos), this,
                                              dds::StatusMask::data_available());
-    if (!reader_) throw std::runtime_error("cannot create a reader for " + ep.dds_name);
+    if (!reader_) throw std::runtime_error(rt::security::endpoint_error(participant, "a reader", ep.dds_name));
   }
   ~RawReader() override {
     reader_->set_listener(nullptr);
@@ -277,7 +278,7 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
   dds::TypeSupport type(new rt::RawPubSubType(ep.type_name));
   dds::Topic* topic = participant.topic(ep.dds_name, type);
   dds::DataWriter* writer = participant.publisher()->create_datawriter(topic, rt::make_writer_qos(ep.qos));
-  if (!writer) throw std::runtime_error("cannot create a writer for " + ep.dds_name);
+  if (!writer) throw std::runtime_error(rt::security::endpoint_error(participant, "a writer", ep.dds_name));
   // Give discovery a moment so a single message is not sent into the void.
   for (int i = 0; i < 200 && !g_interrupted; ++i) {
     dds::PublicationMatchedStatus st;

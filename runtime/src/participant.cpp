@@ -365,13 +365,7 @@ dds::Topic* Participant::topic(const std::string& dds_name, dds::TypeSupport typ
     }
   }
   dds::Topic* t = participant_->create_topic(dds_name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-  if (t == nullptr) {
-    const bool secure = rtps::PropertyPolicyHelper::find_property(
-                            participant_->get_qos().properties(), "dds.sec.access.plugin") != nullptr;
-    throw std::runtime_error("cannot create topic '" + dds_name + "'" +
-                             (secure ? ": not permitted by the enclave's permissions (" + dds_name + ")"
-                                     : std::string()));
-  }
+  if (t == nullptr) throw std::runtime_error(security::endpoint_error(*this, "topic", dds_name));
   topics_[dds_name] = t;
   return t;
 }
@@ -388,5 +382,23 @@ std::map<std::string, Participant::TopicUse> Participant::topic_uses() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return topic_uses_;
 }
+
+namespace security {
+
+bool access_control_enabled(Participant& participant) {
+  return rtps::PropertyPolicyHelper::find_property(participant.dds()->get_qos().properties(),
+                                                   "dds.sec.access.plugin") != nullptr;
+}
+
+std::string endpoint_error(Participant& participant, const std::string& what,
+                           const std::string& topic) {
+  std::string text = "cannot create " + what + " for topic '" + topic + "'";
+  if (access_control_enabled(participant)) {
+    text += ": not permitted by the enclave's permissions (" + topic + ")";
+  }
+  return text;
+}
+
+}  // namespace security
 
 }  // namespace hyfcq::runtime

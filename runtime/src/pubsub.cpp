@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "hyfcq/runtime/security.hpp"
 #include "publish_stats.hpp"
 
 namespace hyfcq::runtime::detail {
@@ -26,18 +27,6 @@ namespace hyfcq::runtime::detail {
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
-namespace {
-/// Why an endpoint could not be created: with DDS-Security access control on, the usual
-/// reason is the enclave's permissions.
-std::string endpoint_failure(Participant& participant, const char* what, const std::string& topic) {
-  const bool access_control =
-      rtps::PropertyPolicyHelper::find_property(participant.dds()->get_qos().properties(),
-                                                "dds.sec.access.plugin") != nullptr;
-  return std::string("cannot create ") + what + " for topic '" + topic + "'" +
-         (access_control ? ": not permitted by the enclave's permissions (" + topic + ")"
-                         : std::string());
-}
-}  // namespace
 
 bool from_participant(const Participant& participant, const dds::SampleInfo& info) {
   const rtps::GUID_t guid = rtps::iHandle2GUID(info.publication_handle);
@@ -196,7 +185,7 @@ WriterCore::WriterCore(Participant& participant, const TopicInfo& topic, dds::Ty
   writer_ = participant_.publisher()->create_datawriter(t, make_writer_qos(topic.qos), listener_.get(),
                                                         dds::StatusMask::publication_matched());
   if (writer_ == nullptr) {
-    throw std::runtime_error(endpoint_failure(participant_, "DataWriter", topic.dds_name));
+    throw std::runtime_error(security::endpoint_error(participant_, "DataWriter", topic.dds_name));
   }
   participant_.bus().add_publisher(topic.dds_name);
   participant_.note_topic_use(topic.dds_name, type.get_type_name(), true);
@@ -253,7 +242,7 @@ ReaderCore::ReaderCore(Participant& participant, const TopicInfo& topic, dds::Ty
       t, make_reader_qos(topic.qos), listener_.get(),
       dds::StatusMask(dds::StatusMask::data_available() << dds::StatusMask::liveliness_changed()));
   if (reader_ == nullptr) {
-    throw std::runtime_error(endpoint_failure(participant_, "DataReader", topic.dds_name));
+    throw std::runtime_error(security::endpoint_error(participant_, "DataReader", topic.dds_name));
   }
   participant_.note_topic_use(topic.dds_name, type.get_type_name(), false);
 }

@@ -205,7 +205,10 @@ TEST_F(SecureDds, ValidIdentityWithoutPermissionCannotWriteRatesSetpoints) {
   Child pub(as("goal_sender", {bin("hyfcq"), "topic", "pub", "fmu/in/vehicle_rates_setpoint",
                                "{roll: 0.1, thrust_body: [0, 0, -0.3]}", "--once"}));
   EXPECT_NE(pub.wait_exit(30000), 0) << pub.output;
-  EXPECT_NE(pub.output.find("rt/fmu/in/vehicle_rates_setpoint"), std::string::npos) << pub.output;
+  EXPECT_NE(pub.output.find("not permitted by the enclave's permissions "
+                            "(rt/fmu/in/vehicle_rates_setpoint)"),
+            std::string::npos)
+      << pub.output;
   EXPECT_EQ(pub.output.find("publishing #1"), std::string::npos) << pub.output;
 }
 

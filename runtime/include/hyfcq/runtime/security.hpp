@@ -16,6 +16,10 @@
 #include <utility>
 #include <vector>
 
+namespace hyfcq::runtime {
+class Participant;
+}  // namespace hyfcq::runtime
+
 namespace hyfcq::runtime::security {
 
 /// Environment fallback of the participant (see SecurityConfig in participant.hpp).
@@ -137,5 +141,12 @@ struct ToolResult {
 ToolResult run_tool(const std::vector<std::string>& argv,
                     const std::map<std::string, std::string>& env_set = {},
                     const std::vector<std::string>& env_unset = {});
+
+/// True if the participant runs with DDS-Security access control.
+bool access_control_enabled(Participant& participant);
+/// "cannot create WHAT for topic 'T'", plus ": not permitted by the enclave's permissions (T)"
+/// when access control is on (the usual reason then). Defined in participant.cpp.
+std::string endpoint_error(Participant& participant, const std::string& what,
+                           const std::string& topic);
 
 }  // namespace hyfcq::runtime::security
