@@ -28,9 +28,7 @@ std::string last_json_line(const std::string& output) {
 }
 
 TEST(ExperimentCli, CircleJsonHasFiniteErrorsWithinGenerousBounds) {
-  const char* src = std::getenv("HYFCQ_SOURCE_DIR");
-  ASSERT_NE(src, nullptr);
-  ASSERT_EQ(chdir(src), 0);  // the experiment reads config/ relative to the repository root
+  ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   const fs::path out = fs::temp_directory_path() / ("hyfcq_experiment_" + std::to_string(getpid()));
   testing::Child child({testing::bin("hyfcq"), "experiment", "circle", "--runs", "2", "--json",
                         "--out", out.string()});

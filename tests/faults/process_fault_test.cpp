@@ -24,9 +24,7 @@ using hyfcq::testing::Child;
 
 /// Runs one scenario; returns its JSON entry (a null node on failure, with a test failure).
 YAML::Node run_scenario(const std::string& name) {
-  const char* src = std::getenv("HYFCQ_SOURCE_DIR");
-  EXPECT_NE(src, nullptr);
-  EXPECT_EQ(chdir(src), 0);  // deployment parameter paths are relative to the repository root
+  EXPECT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   const fs::path out = fs::temp_directory_path() /
                        ("hyfcq_process_fault_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(out);

@@ -14,9 +14,7 @@ using hyfcq::testing::bin;
 using hyfcq::testing::Child;
 
 TEST(LaunchMission, Scene1CompletesAcrossProcesses) {
-  const char* src = std::getenv("HYFCQ_SOURCE_DIR");
-  ASSERT_NE(src, nullptr);
-  ASSERT_EQ(chdir(src), 0);  // the deployment's parameter paths are relative to the repo root
+  ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   Child launch({bin("hyfcq"), "launch", "deploy/sim.yaml"});
   const int code = launch.wait_exit(240000);
   ASSERT_NE(code, -1) << "deployment did not finish in 240 s:\n" << launch.output;

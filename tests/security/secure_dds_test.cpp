@@ -69,9 +69,7 @@ bool wait_for(Child& c, const std::regex& re, int timeout_ms) {
 class SecureDds : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const char* src = std::getenv("HYFCQ_SOURCE_DIR");
-    ASSERT_NE(src, nullptr);
-    ASSERT_EQ(chdir(src), 0);  // config/ paths
+    ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
     char tmpl[] = "/tmp/hyfcq_secure_dds_test_XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     root_ = tmpl;

@@ -19,9 +19,7 @@ using hyfcq::testing::bin;
 using hyfcq::testing::Child;
 
 TEST(SecureMission, Scene1CompletesAcrossSecureProcesses) {
-  const char* src = std::getenv("HYFCQ_SOURCE_DIR");
-  ASSERT_NE(src, nullptr);
-  ASSERT_EQ(chdir(src), 0);  // the deployment's parameter paths are relative to the repo root
+  ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   char tmpl[] = "/tmp/hyfcq_secure_mission_XXXXXX";
   ASSERT_NE(mkdtemp(tmpl), nullptr);
   const std::string ks = std::string(tmpl) + "/keystore";

@@ -19,6 +19,13 @@ inline std::string bin(const std::string& name) {
   return (std::filesystem::path(dir ? dir : ".") / "bin" / name).string();
 }
 
+/// Changes into the source tree (HYFCQ_SOURCE_DIR, set by CTest), where config/ and deploy/
+/// paths are relative to; false if it is not set or chdir fails.
+inline bool enter_source_dir() {
+  const char* dir = std::getenv("HYFCQ_SOURCE_DIR");
+  return dir != nullptr && chdir(dir) == 0;
+}
+
 /// Forks and execs `args`; SIGKILLs the process on destruction if it is still running.
 struct Child {
   pid_t pid{-1};
