@@ -61,7 +61,9 @@ scenarios:
   - name: mapper_kill_ground
     deployment: ../../deploy/faults/ground.yaml
     timeout_s: 60
-    faults: [{process: mapper, signal: KILL, when_state: CRAWL_TRACKING, delay_s: 2.0}]
+    # Killed as crawling starts, so the restarted mapper (2 s backoff + start-up) has time to
+    # publish before the short ground mission ends (with delay_s 2 it once ended first).
+    faults: [{process: mapper, signal: KILL, when_state: CRAWL_TRACKING, delay_s: 0.0}]
 
   # 9. The recorder killed during a fault run: `hyfcq bag recover` repairs the file, which holds
   #    the run up to the kill.
