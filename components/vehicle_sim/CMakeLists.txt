@@ -7,6 +7,8 @@ add_library(hyfcq_vehicle_model
   src/px4_emulator.cpp
   src/sensors.cpp
   src/vehicle_sim.cpp
+  src/vehicle_profile.cpp
+  src/wind_model.cpp
 )
 target_include_directories(hyfcq_vehicle_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_vehicle_model PUBLIC hyfcq_common Eigen3::Eigen)
@@ -16,6 +18,8 @@ hyfcq_add_gtest(NAME sim_crawl_test SOURCES test/crawl_test.cpp LIBS hyfcq_vehic
 hyfcq_add_gtest(NAME sim_px4_test SOURCES test/px4_test.cpp LIBS hyfcq_vehicle_model)
 hyfcq_add_gtest(NAME sim_sensors_test SOURCES test/sensors_test.cpp LIBS hyfcq_vehicle_model)
 hyfcq_add_gtest(NAME sim_vehicle_test SOURCES test/vehicle_sim_test.cpp LIBS hyfcq_vehicle_model)
+hyfcq_add_gtest(NAME sim_profile_test SOURCES test/profile_test.cpp LIBS hyfcq_vehicle_model)
+hyfcq_add_gtest(NAME sim_effects_test SOURCES test/effects_test.cpp LIBS hyfcq_vehicle_model)
 
 hyfcq_add_benchmark(NAME sim_bench SOURCES bench/sim_bench.cpp LIBS hyfcq_vehicle_model)
 

@@ -12,6 +12,9 @@
 //  - publishes the ground truth (sim_status, 20 Hz) and, when enabled, depth point clouds.
 // Collisions with scenario obstacles are logged as warnings and counted on sim_status.
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -21,6 +24,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/sim/vehicle_profile.hpp"
 #include "hyfcq/sim/vehicle_sim.hpp"
 
 namespace hyfcq::sim {
@@ -41,6 +45,8 @@ std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
+
+void declare_effects(rt::Parameters& p, VehicleSimConfig& c);
 
 /// Simulator configuration from the component parameters (defaults = VehicleSimConfig's).
 VehicleSimConfig declare_config(rt::Parameters& p) {
@@ -159,6 +165,168 @@ VehicleSimConfig declare_config(rt::Parameters& p) {
   // Collisions.
   c.collision.radius_m = p.declare_double("collision_radius_m", d.collision.radius_m, {0, 2}, "m",
                                           "collision sphere radius");
+  declare_effects(p, c);
+  return c;
+}
+
+/// The realism effects (defaults = off, i.e. today's model); config/profiles/ switch them on.
+void declare_effects(rt::Parameters& p, VehicleSimConfig& c) {
+  const VehicleSimConfig d;
+  auto& f = c.flight;
+  f.battery_end_thrust_fraction = p.declare_double(
+      "battery_end_thrust_fraction", d.flight.battery_end_thrust_fraction, {0.3, 1}, "",
+      "battery sag: thrust fraction left at battery_sag_duration_s (1 = off)");
+  f.battery_sag_duration_s = p.declare_double("battery_sag_duration_s",
+                                              d.flight.battery_sag_duration_s, {1, 1e5}, "s",
+                                              "time over which the thrust falls linearly");
+  f.ground_effect_rotor_radius_m = p.declare_double(
+      "ground_effect_rotor_radius_m", d.flight.ground_effect_rotor_radius_m, {0, 1}, "m",
+      "Cheeseman-Bennett ground effect rotor radius (0 = off)");
+  f.ground_effect_rotor_height_m = p.declare_double(
+      "ground_effect_rotor_height_m", d.flight.ground_effect_rotor_height_m, {-0.5, 0.5}, "m",
+      "rotor plane above the vehicle reference point");
+  f.motor_thrust_gain_spread = p.declare_double(
+      "motor_thrust_gain_spread", d.flight.motor_thrust_gain_spread, {0, 0.5}, "",
+      "per-motor thrust gain drawn in 1 +- spread (0 = off)");
+  f.motor_imbalance_rate_bias_radps = p.declare_double(
+      "motor_imbalance_rate_bias_radps", d.flight.motor_imbalance_rate_bias_radps, {0, 20},
+      "rad/s", "body-rate bias per unit torque imbalance of the motor gains");
+  c.wind.mean_speed_mps = p.declare_double("wind_mean_speed_mps", d.wind.mean_speed_mps, {0, 30},
+                                           "m/s", "mean wind speed (0 = none)");
+  c.wind.mean_direction_rad =
+      p.declare_double("wind_mean_direction_rad", d.wind.mean_direction_rad, {-2 * kPi, 2 * kPi},
+                       "rad", "direction the mean wind blows towards (world)");
+  c.wind.gust_sigma_mps = p.declare_double("wind_gust_sigma_mps", d.wind.gust_sigma_mps, {0, 10},
+                                           "m/s", "Dryden horizontal gust sigma (0 = none)");
+  auto& k = c.crawl;
+  k.track_width_m = p.declare_double("crawl_track_width_m", d.crawl.track_width_m, {0.05, 2}, "m",
+                                     "nominal track width of the ICR model");
+  k.icr_expansion = p.declare_double("crawl_icr_expansion", d.crawl.icr_expansion, {0.5, 3}, "",
+                                     "track ICR spread / half track (1 = no slip)");
+  k.icr_longitudinal_offset_m = p.declare_double(
+      "crawl_icr_longitudinal_offset_m", d.crawl.icr_longitudinal_offset_m, {-1, 1}, "m",
+      "ICR offset along body x: lateral slip v_y = -offset * yaw rate");
+  k.track_efficiency = p.declare_double("crawl_track_efficiency", d.crawl.track_efficiency,
+                                        {0.1, 1.5}, "", "track speed efficiency (1 = no slip)");
+  k.track_efficiency_loss_per_radps = p.declare_double(
+      "crawl_track_efficiency_loss_per_radps", d.crawl.track_efficiency_loss_per_radps, {0, 1},
+      "s/rad", "efficiency lost per rad/s of commanded turn");
+  k.track_asymmetry = p.declare_double("crawl_track_asymmetry", d.crawl.track_asymmetry,
+                                       {-0.5, 0.5}, "", "right/left efficiency asymmetry");
+  k.breakaway_throttle = p.declare_double("crawl_breakaway_throttle", d.crawl.breakaway_throttle,
+                                          {0, 0.5}, "", "stiction: throttle to start from rest");
+  k.deadband_throttle = p.declare_double("crawl_deadband_throttle", d.crawl.deadband_throttle,
+                                         {0, 0.5}, "", "a moving robot stops at or below this");
+  auto& o = c.odometry;
+  o.latency_jitter_s = p.declare_double("odometry_latency_jitter_s", d.odometry.latency_jitter_s,
+                                        {0, 1}, "s", "latency = latency + U[0, jitter], in order");
+  o.drift_position_m_per_sqrt_s = p.declare_double(
+      "odometry_drift_position_m_per_sqrt_s", d.odometry.drift_position_m_per_sqrt_s, {0, 1},
+      "m/sqrt(s)", "position random-walk drift");
+  o.drift_yaw_rad_per_sqrt_s =
+      p.declare_double("odometry_drift_yaw_rad_per_sqrt_s", d.odometry.drift_yaw_rad_per_sqrt_s,
+                       {0, 1}, "rad/sqrt(s)", "yaw random-walk drift");
+  o.scale_error = p.declare_double("odometry_scale_error", d.odometry.scale_error, {-0.5, 0.5},
+                                   "", "estimated displacement = (1 + e) true displacement");
+  o.dropout_rate_hz = p.declare_double("odometry_dropout_rate_hz", d.odometry.dropout_rate_hz,
+                                       {0, 100}, "Hz", "dropout bursts per second (0 = none)");
+  o.dropout_duration_s =
+      p.declare_double("odometry_dropout_duration_s", d.odometry.dropout_duration_s, {0.001, 60},
+                       "s", "mean dropout burst length (exponential)");
+  o.outlier_probability =
+      p.declare_double("odometry_outlier_probability", d.odometry.outlier_probability, {0, 1}, "",
+                       "per-sample probability of a position jump");
+  o.outlier_magnitude_m = p.declare_double(
+      "odometry_outlier_magnitude_m", d.odometry.outlier_magnitude_m, {0, 10}, "m",
+      "size of an outlier jump");
+  auto& i = c.imu;
+  i.accel_bias_mps2 = p.declare_double("imu_accel_bias_mps2", d.imu.accel_bias_mps2, {0, 5},
+                                       "m/s^2", "constant accel bias, per axis U[-v, v]");
+  i.gyro_bias_radps = p.declare_double("imu_gyro_bias_radps", d.imu.gyro_bias_radps, {0, 1},
+                                       "rad/s", "constant gyro bias, per axis U[-v, v]");
+  i.accel_bias_walk_mps2_per_sqrt_s = p.declare_double(
+      "imu_accel_bias_walk_mps2_per_sqrt_s", d.imu.accel_bias_walk_mps2_per_sqrt_s, {0, 1},
+      "m/s^2/sqrt(s)", "accel bias random walk");
+  i.gyro_bias_walk_radps_per_sqrt_s = p.declare_double(
+      "imu_gyro_bias_walk_radps_per_sqrt_s", d.imu.gyro_bias_walk_radps_per_sqrt_s, {0, 1},
+      "rad/s/sqrt(s)", "gyro bias random walk");
+}
+
+/// Where a named profile may live: the working directory's config/profiles (the repository
+/// root, like scenario_file), profiles/ next to the params file, the source tree's.
+std::vector<std::string> profile_search_dirs(const std::string& params_source) {
+  std::vector<std::string> dirs{"config/profiles"};
+  const std::string first = params_source.substr(0, params_source.find(" + "));
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(first, ec)) {
+    dirs.push_back((std::filesystem::path(first).parent_path() / "profiles").string());
+  }
+#ifdef HYFCQ_SOURCE_DIR
+  dirs.push_back(std::string(HYFCQ_SOURCE_DIR) + "/config/profiles");
+#endif
+  return dirs;
+}
+
+/// The drawn profile of this run (empty when no profile is set).
+struct ProfileSetup {
+  std::string name;
+  std::string path;
+  DrawnProfile drawn;
+};
+
+/// declare_config, then (parameter `profile`) the profile's draw for this seed replaces the
+/// matching parameters: the config is declared again from the params with the drawn values, so
+/// every drawn value passes the same range checks.
+VehicleSimConfig make_config(rt::Node& node, ProfileSetup& setup) {
+  rt::Parameters& p = node.params();
+  const size_t first_declared = p.declared().size();
+  VehicleSimConfig c = declare_config(p);
+  const size_t end_declared = p.declared().size();
+  setup.name = p.declare_string(
+      "profile", "",
+      "vehicle model profile: ideal | nominal | harsh (config/profiles/<name>.yaml) or a file "
+      "path; each run draws its parameters from the ranges with its seed ('' = none)");
+  const std::string report_file = p.declare_string(
+      "profile_report_file", "", "write {profile, seed, drawn} as JSON at start ('' = no)");
+  if (!setup.name.empty()) {
+    std::map<std::string, ProfileLimit> limits;
+    for (size_t i = first_declared; i < end_declared; ++i) {
+      const rt::ParameterDescriptor& desc = p.declared()[i];
+      if (desc.name == "seed" || (desc.type != "double" && desc.type != "int")) continue;
+      limits[desc.name] = ProfileLimit{desc.range.min, desc.range.max, desc.type == "int"};
+    }
+    try {
+      setup.path = resolve_profile_path(setup.name, profile_search_dirs(p.source()));
+      const ProfileRanges ranges = load_profile(setup.path);
+      check_profile(ranges, limits);
+      setup.drawn = draw_profile(ranges, c.seed, limits);
+    } catch (const ProfileError& e) {
+      throw rt::ParameterError("component '" + p.owner() + "': parameter 'profile': " + e.what());
+    }
+    YAML::Node merged = p.values() && p.values().IsMap() ? YAML::Clone(p.values())
+                                                         : YAML::Node(YAML::NodeType::Map);
+    for (const auto& [key, value] : setup.drawn.values) {
+      if (limits.at(key).integer) {
+        merged[key] = static_cast<int64_t>(std::llround(value));
+      } else {
+        merged[key] = value;
+      }
+    }
+    rt::Parameters drawn_params(p.owner(), merged, p.source() + " + profile " + setup.path);
+    c = declare_config(drawn_params);
+  }
+  setup.drawn.seed = c.seed;
+  if (!report_file.empty()) {
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::path(report_file).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    std::ofstream out(report_file);
+    out << profile_report_json(setup.name, setup.drawn);
+    if (!out) {
+      throw rt::ParameterError("component '" + p.owner() + "': cannot write profile_report_file '" +
+                               report_file + "'");
+    }
+  }
   return c;
 }
 
@@ -172,7 +340,7 @@ class VehicleSimComponent final : public rt::Component {
         scenario_file_(node.params().declare_string(
             "scenario_file", "config/scenarios/open_floor.yaml",
             "scenario YAML (obstacles, start pose); relative to the working directory")),
-        config_(declare_config(node.params())),
+        config_(make_config(node, profile_)),
         status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "vehicle_status_rate_hz", 5.0, {0.5, 100}, "Hz",
             "fmu/out/vehicle_status rate (also published on every change)"))),
@@ -213,6 +381,10 @@ class VehicleSimComponent final : public rt::Component {
                        sim_->scenario().name, scenario_file_, sim_->scenario().boxes.size(),
                        sim_->scenario().cylinders.size(), config_.dynamics_rate_hz, config_.seed,
                        config_.camera.enabled ? ", depth camera on" : "");
+    if (!profile_.name.empty()) {
+      node.logger().info("profile '{}' ({}): {} values drawn with seed {}", profile_.name,
+                         profile_.path, profile_.drawn.values.size(), config_.seed);
+    }
   }
 
  private:
@@ -417,6 +589,7 @@ class VehicleSimComponent final : public rt::Component {
 
   rt::Node& node_;
   std::string scenario_file_;
+  ProfileSetup profile_;
   VehicleSimConfig config_;
   int64_t status_period_ns_;
   int64_t sim_status_period_ns_;

@@ -8,6 +8,8 @@ namespace hyfcq::sim {
 namespace {
 
 constexpr double kMinK3 = 1e-9;  ///< below this the thrust curve is treated as linear
+/// Cheeseman-Bennett is used down to z = R / 2 (gain 4/3); closer it diverges.
+constexpr double kGroundEffectMinHeightPerRadius = 0.5;
 
 double clamp01(double u) { return std::clamp(u, 0.0, 1.0); }
 
@@ -62,14 +64,36 @@ FlightDynamics::FlightDynamics(const FlightConfig& config)
       !(config.motor_time_constant_s > 0.0) || !(config.gravity_mps2 > 0.0)) {
     throw std::invalid_argument("FlightConfig: mass, gravity and time constants must be > 0");
   }
+  if (!(config.battery_end_thrust_fraction > 0.0 && config.battery_end_thrust_fraction <= 1.0) ||
+      !(config.battery_sag_duration_s > 0.0) || !(config.ground_effect_rotor_radius_m >= 0.0) ||
+      !std::isfinite(config.ground_effect_rotor_height_m)) {
+    throw std::invalid_argument(
+        "FlightConfig: need 0 < battery_end_thrust_fraction <= 1, battery_sag_duration_s > 0, "
+        "ground_effect_rotor_radius_m >= 0");
+  }
+}
+
+double FlightDynamics::ground_effect_gain(double height_m) const {
+  const double radius = config_.ground_effect_rotor_radius_m;
+  if (!(radius > 0.0)) return 1.0;
+  const double z = std::max(height_m + config_.ground_effect_rotor_height_m,
+                            kGroundEffectMinHeightPerRadius * radius);
+  const double ratio = radius / (4.0 * z);
+  return 1.0 / (1.0 - ratio * ratio);
+}
+
+double FlightDynamics::thrust_n(double motor_throttle, double height_m,
+                                const FlightEnvironment& env) const {
+  return thrust_curve_.thrust_n(motor_throttle) * env.thrust_scale * ground_effect_gain(height_m);
 }
 
 FlightDynamics::Derivative FlightDynamics::derivative(const FlightState& s,
-                                                      const FlightCommand& c) const {
+                                                      const FlightCommand& c,
+                                                      const FlightEnvironment& env) const {
   Derivative d;
   const Eigen::Matrix3d R = s.attitude.toRotationMatrix();
-  const double thrust = thrust_curve_.thrust_n(s.motor_throttle);
-  const Eigen::Vector3d v_body = R.transpose() * s.velocity_mps;
+  const double thrust = thrust_n(s.motor_throttle, s.position_m.z(), env);
+  const Eigen::Vector3d v_body = R.transpose() * (s.velocity_mps - env.wind_world_mps);
   const Eigen::Vector3d drag_body = -config_.linear_drag_per_s.cwiseProduct(v_body);
   d.d_position = s.velocity_mps;
   d.d_velocity = R.col(2) * (thrust / config_.mass_kg) + R * drag_body -
@@ -79,7 +103,8 @@ FlightDynamics::Derivative FlightDynamics::derivative(const FlightState& s,
                                  s.body_rates_radps.z());
   const Eigen::Quaterniond qd = s.attitude * omega;
   d.d_quaternion = 0.5 * Eigen::Vector4d(qd.w(), qd.x(), qd.y(), qd.z());
-  d.d_rates = (c.body_rates_radps - s.body_rates_radps) / config_.rate_time_constant_s;
+  d.d_rates = (c.body_rates_radps + env.rate_bias_radps - s.body_rates_radps) /
+              config_.rate_time_constant_s;
   d.d_motor = (clamp01(c.throttle) - s.motor_throttle) / config_.motor_time_constant_s;
   return d;
 }
@@ -101,7 +126,8 @@ FlightState advance(const FlightState& s, const D& d, double h) {
 
 }  // namespace
 
-void FlightDynamics::step_on_ground(FlightState& s, const FlightCommand& c, double dt_s) const {
+void FlightDynamics::step_on_ground(FlightState& s, const FlightCommand& c, double dt_s,
+                                    const FlightEnvironment& env) const {
   // Motor lag keeps running (exact first-order discretization).
   const double alpha = 1.0 - std::exp(-dt_s / config_.motor_time_constant_s);
   s.motor_throttle += alpha * (clamp01(c.throttle) - s.motor_throttle);
@@ -111,7 +137,7 @@ void FlightDynamics::step_on_ground(FlightState& s, const FlightCommand& c, doub
   s.position_m.z() = 0.0;
   s.velocity_mps.z() = 0.0;
   const double normal_accel = std::max(
-      0.0, config_.gravity_mps2 - thrust_curve_.thrust_n(s.motor_throttle) / config_.mass_kg);
+      0.0, config_.gravity_mps2 - thrust_n(s.motor_throttle, 0.0, env) / config_.mass_kg);
   const double speed = s.velocity_mps.head<2>().norm();
   const double decel = config_.ground_friction_coeff * normal_accel * dt_s;
   if (speed <= decel || speed == 0.0) {
@@ -123,7 +149,8 @@ void FlightDynamics::step_on_ground(FlightState& s, const FlightCommand& c, doub
 }
 
 FlightStepResult FlightDynamics::step(FlightState& state, const FlightCommand& command_in,
-                                      double dt_s, bool liftoff_allowed) const {
+                                      double dt_s, bool liftoff_allowed,
+                                      const FlightEnvironment& env) const {
   FlightStepResult result;
   FlightCommand command = command_in;
   command.throttle = std::isfinite(command.throttle) ? clamp01(command.throttle) : 0.0;
@@ -134,9 +161,9 @@ FlightStepResult FlightDynamics::step(FlightState& state, const FlightCommand& c
 
   if (state.landed) {
     const double weight = config_.mass_kg * config_.gravity_mps2;
-    const double thrust = thrust_curve_.thrust_n(state.motor_throttle);
+    const double thrust = thrust_n(state.motor_throttle, state.position_m.z(), env);
     if (!(liftoff_allowed && thrust > weight * (1.0 + config_.liftoff_margin))) {
-      step_on_ground(state, command, dt_s);
+      step_on_ground(state, command, dt_s, env);
       result.acceleration_mps2 = (state.velocity_mps - v0) / dt_s;
       return result;
     }
@@ -144,10 +171,10 @@ FlightStepResult FlightDynamics::step(FlightState& state, const FlightCommand& c
     result.lifted_off = true;
   }
 
-  const Derivative k1 = derivative(state, command);
-  const Derivative k2 = derivative(advance(state, k1, 0.5 * dt_s), command);
-  const Derivative k3 = derivative(advance(state, k2, 0.5 * dt_s), command);
-  const Derivative k4 = derivative(advance(state, k3, dt_s), command);
+  const Derivative k1 = derivative(state, command, env);
+  const Derivative k2 = derivative(advance(state, k1, 0.5 * dt_s), command, env);
+  const Derivative k3 = derivative(advance(state, k2, 0.5 * dt_s), command, env);
+  const Derivative k4 = derivative(advance(state, k3, dt_s), command, env);
   Derivative sum;
   sum.d_position =
       (k1.d_position + 2.0 * k2.d_position + 2.0 * k3.d_position + k4.d_position) / 6.0;

@@ -12,6 +12,16 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 constexpr uint64_t kTwoTo53 = uint64_t{1} << 53;
+/// Sub-stream ids (derive_seed of the sensor's own seed) of the optional effects.
+constexpr uint64_t kVioEffectsStream = 1001;
+constexpr uint64_t kImuBiasStream = 1002;
+
+/// Uniform in [-bound, bound] per axis.
+Eigen::Vector3d uniform_symmetric3(NoiseSource& noise, double bound) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = bound * (2.0 * noise.uniform01() - 1.0);
+  return v;
+}
 
 int64_t period_from_rate(double rate_hz, const char* what) {
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) {
@@ -62,12 +72,73 @@ OdometrySensor::OdometrySensor(const OdometryConfig& config, uint64_t seed)
     : config_(config),
       period_ns_(period_from_rate(config.rate_hz, "OdometryConfig")),
       latency_ns_(std::llround(config.latency_s * kNsPerS)),
-      noise_(seed) {
+      noise_(seed),
+      vio_noise_(derive_seed(seed, kVioEffectsStream)) {
   if (!(config.latency_s >= 0.0) || !(config.sigma_position_m >= 0.0) ||
       !(config.sigma_velocity_mps >= 0.0) || !(config.sigma_yaw_rad >= 0.0) ||
       !(config.sigma_tilt_rad >= 0.0) || !(config.sigma_rate_radps >= 0.0)) {
     throw std::invalid_argument("OdometryConfig: latency and sigmas must be >= 0");
   }
+  if (!(config.latency_jitter_s >= 0.0) || !(config.drift_position_m_per_sqrt_s >= 0.0) ||
+      !(config.drift_yaw_rad_per_sqrt_s >= 0.0) || !(std::abs(config.scale_error) < 1.0) ||
+      !(config.dropout_rate_hz >= 0.0) || !(config.dropout_duration_s > 0.0) ||
+      !(config.outlier_probability >= 0.0 && config.outlier_probability <= 1.0) ||
+      !(config.outlier_magnitude_m >= 0.0)) {
+    throw std::invalid_argument(
+        "OdometryConfig: VIO effects need jitter, drift, rates >= 0, |scale_error| < 1, "
+        "dropout_duration > 0, outlier_probability in [0, 1]");
+  }
+  vio_active_ = config.latency_jitter_s > 0.0 || config.drift_position_m_per_sqrt_s > 0.0 ||
+                config.drift_yaw_rad_per_sqrt_s > 0.0 || config.scale_error != 0.0 ||
+                config.dropout_rate_hz > 0.0 || config.outlier_probability > 0.0;
+}
+
+bool OdometrySensor::apply_vio_effects(OdometrySample& s, const TruthState& truth, int64_t t_ns) {
+  if (!has_origin_) {
+    has_origin_ = true;
+    origin_m_ = truth.position_m;
+    last_sample_ns_ = t_ns;
+  }
+  const double dt_s = static_cast<double>(std::max<int64_t>(0, t_ns - last_sample_ns_)) / kNsPerS;
+  last_sample_ns_ = t_ns;
+  // Drift: random walks of the estimate's position offset and yaw (about the start point).
+  const double sqrt_dt = std::sqrt(dt_s);
+  drift_position_m_ += vio_noise_.gaussian3(config_.drift_position_m_per_sqrt_s * sqrt_dt);
+  drift_yaw_rad_ += vio_noise_.gaussian(config_.drift_yaw_rad_per_sqrt_s * sqrt_dt);
+  const Eigen::Matrix3d yaw_drift =
+      Eigen::AngleAxisd(drift_yaw_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double scale = 1.0 + config_.scale_error;
+  s.position_m = origin_m_ + scale * (yaw_drift * (s.position_m - origin_m_)) + drift_position_m_;
+  s.velocity_mps = scale * (yaw_drift * s.velocity_mps);
+  s.attitude = (Eigen::Quaterniond(yaw_drift) * s.attitude).normalized();
+  // Outliers: a rare jump of fixed size in a random direction.
+  if (config_.outlier_probability > 0.0 && vio_noise_.uniform01() < config_.outlier_probability) {
+    Eigen::Vector3d direction = vio_noise_.gaussian3(1.0);
+    if (direction.norm() < 1e-9) direction = Eigen::Vector3d::UnitX();
+    s.position_m += config_.outlier_magnitude_m * direction.normalized();
+    ++outliers_;
+  }
+  // Latency jitter, never overtaking an earlier sample.
+  if (config_.latency_jitter_s > 0.0) {
+    const int64_t jitter_ns =
+        std::llround(config_.latency_jitter_s * vio_noise_.uniform01() * kNsPerS);
+    s.timestamp_ns = std::max(t_ns + latency_ns_ + jitter_ns, last_release_ns_);
+  }
+  last_release_ns_ = s.timestamp_ns;
+  // Dropout bursts (Poisson starts, exponential lengths).
+  if (t_ns < dropout_until_ns_) {
+    ++dropped_;
+    return false;
+  }
+  if (config_.dropout_rate_hz > 0.0 &&
+      vio_noise_.uniform01() < 1.0 - std::exp(-config_.dropout_rate_hz * dt_s)) {
+    const double length_s = -config_.dropout_duration_s * std::log(1.0 - vio_noise_.uniform01());
+    dropout_until_ns_ = t_ns + std::llround(length_s * kNsPerS);
+    ++bursts_;
+    ++dropped_;
+    return false;
+  }
+  return true;
 }
 
 void OdometrySensor::sample(const TruthState& truth, int64_t t_ns) {
@@ -86,6 +157,7 @@ void OdometrySensor::sample(const TruthState& truth, int64_t t_ns) {
                                                 config_.sigma_tilt_rad * config_.sigma_tilt_rad,
                                                 config_.sigma_yaw_rad * config_.sigma_yaw_rad);
   s.velocity_variance_m2ps2.setConstant(config_.sigma_velocity_mps * config_.sigma_velocity_mps);
+  if (vio_active_ && !apply_vio_effects(s, truth, t_ns)) return;
   in_flight_.push_back(s);
 }
 
@@ -99,9 +171,24 @@ void OdometrySensor::collect(int64_t now_ns, std::vector<OdometrySample>& out) {
 // ------------------------------------------------------------------------------- IMU
 
 ImuSensor::ImuSensor(const ImuConfig& config, uint64_t seed)
-    : config_(config), period_ns_(period_from_rate(config.rate_hz, "ImuConfig")), noise_(seed) {
+    : config_(config),
+      period_ns_(period_from_rate(config.rate_hz, "ImuConfig")),
+      noise_(seed),
+      bias_noise_(derive_seed(seed, kImuBiasStream)) {
   if (!(config.sigma_accel_mps2 >= 0.0) || !(config.sigma_gyro_radps >= 0.0)) {
     throw std::invalid_argument("ImuConfig: sigmas must be >= 0");
+  }
+  if (!(config.accel_bias_mps2 >= 0.0) || !(config.gyro_bias_radps >= 0.0) ||
+      !(config.accel_bias_walk_mps2_per_sqrt_s >= 0.0) ||
+      !(config.gyro_bias_walk_radps_per_sqrt_s >= 0.0)) {
+    throw std::invalid_argument("ImuConfig: biases and bias walks must be >= 0");
+  }
+  bias_active_ = config.accel_bias_mps2 > 0.0 || config.gyro_bias_radps > 0.0 ||
+                 config.accel_bias_walk_mps2_per_sqrt_s > 0.0 ||
+                 config.gyro_bias_walk_radps_per_sqrt_s > 0.0;
+  if (bias_active_) {
+    accel_bias_mps2_ = uniform_symmetric3(bias_noise_, config.accel_bias_mps2);
+    gyro_bias_radps_ = uniform_symmetric3(bias_noise_, config.gyro_bias_radps);
   }
 }
 
@@ -113,6 +200,13 @@ ImuSample ImuSensor::sample(const TruthState& truth, int64_t t_ns, double gravit
   s.specific_force_mps2 =
       truth.attitude.conjugate() * specific_world + noise_.gaussian3(config_.sigma_accel_mps2);
   s.angular_velocity_radps = truth.body_rates_radps + noise_.gaussian3(config_.sigma_gyro_radps);
+  if (bias_active_) {
+    const double sqrt_dt = std::sqrt(static_cast<double>(period_ns_) / kNsPerS);
+    accel_bias_mps2_ += bias_noise_.gaussian3(config_.accel_bias_walk_mps2_per_sqrt_s * sqrt_dt);
+    gyro_bias_radps_ += bias_noise_.gaussian3(config_.gyro_bias_walk_radps_per_sqrt_s * sqrt_dt);
+    s.specific_force_mps2 += accel_bias_mps2_;
+    s.angular_velocity_radps += gyro_bias_radps_;
+  }
   return s;
 }
 

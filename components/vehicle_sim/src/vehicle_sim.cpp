@@ -19,6 +19,8 @@ constexpr double kContactRelease_m = 0.01;
 constexpr uint64_t kOdometryStream = 1;
 constexpr uint64_t kImuStream = 2;
 constexpr uint64_t kCameraStream = 3;
+constexpr uint64_t kWindStream = 4;
+constexpr uint64_t kMotorStream = 5;
 
 int64_t validated_step_ns(const VehicleSimConfig& c) {
   if (!(c.dynamics_rate_hz >= kMinDynamicsRate_hz && c.dynamics_rate_hz <= kMaxDynamicsRate_hz)) {
@@ -57,11 +59,29 @@ VehicleSim::VehicleSim(const VehicleSimConfig& config, Scenario scenario, int64_
       px4_(config.px4, config.flight),
       odometry_(config.odometry, derive_seed(config.seed, kOdometryStream)),
       imu_(config.imu, derive_seed(config.seed, kImuStream)),
+      wind_(config.wind, derive_seed(config.seed, kWindStream)),
+      start_time_ns_(start_time_ns),
       next_odometry_ns_(start_time_ns),
       next_imu_ns_(start_time_ns),
       next_camera_ns_(start_time_ns) {
   if (config.camera.enabled) {
     camera_.emplace(config.camera, derive_seed(config.seed, kCameraStream));
+  }
+  const double spread = config.flight.motor_thrust_gain_spread;
+  if (!(spread >= 0.0 && spread < 1.0)) {
+    throw std::invalid_argument("VehicleSimConfig: motor_thrust_gain_spread must be in [0, 1)");
+  }
+  if (spread > 0.0) {
+    NoiseSource motor_noise(derive_seed(config.seed, kMotorStream));
+    for (int i = 0; i < 4; ++i) motor_gains_[i] = 1.0 + spread * (2.0 * motor_noise.uniform01() - 1.0);
+    // PX4 quad x: 1 front-right, 2 rear-left, 3 front-left, 4 rear-right. Left motors roll the
+    // body about +x (FLU), rear motors pitch it about +y (nose down).
+    const Eigen::Vector4d& g = motor_gains_;
+    const double roll_imbalance = ((g[1] + g[2]) - (g[0] + g[3])) / 4.0;
+    const double pitch_imbalance = ((g[1] + g[3]) - (g[0] + g[2])) / 4.0;
+    environment_.rate_bias_radps =
+        config.flight.motor_imbalance_rate_bias_radps *
+        Eigen::Vector3d(roll_imbalance, pitch_imbalance, 0.0);
   }
   reset_pose(scenario_.start.position_m, scenario_.start.yaw_rad, config.morph.initial);
   sample_sensors();  // first samples at the start time
@@ -140,7 +160,18 @@ void VehicleSim::sync_flight_from_crawl(double dt_s, double throttle) {
   flight_state_.landed = true;
 }
 
+double VehicleSim::battery_thrust_factor(int64_t t_ns) const {
+  const double end = config_.flight.battery_end_thrust_fraction;
+  if (end == 1.0) return 1.0;
+  const double elapsed_s = static_cast<double>(t_ns - start_time_ns_) / kNsPerS;
+  const double progress = std::clamp(elapsed_s / config_.flight.battery_sag_duration_s, 0.0, 1.0);
+  return 1.0 - (1.0 - end) * progress;
+}
+
 void VehicleSim::step_once() {
+  const double battery = battery_thrust_factor(now_ns_);
+  environment_.thrust_scale = battery * motor_gains_.mean();
+  if (wind_.active()) environment_.wind_world_mps = wind_.step(step_s_);
   px4_.update(now_ns_, truth_);
   const ActuatorDemand demand = px4_.demand(truth_);
   const double throttle = demand.motors_on ? std::clamp(demand.throttle, 0.0, 1.0) : 0.0;
@@ -154,7 +185,7 @@ void VehicleSim::step_once() {
   if (flight_state_.landed && phase != MorphStatus::Phase::kFly) {
     // On the ground, arms folded or moving: the crawler model owns the state.
     const bool drive = phase == MorphStatus::Phase::kCrawl && demand.motors_on;
-    crawl_.step(crawl_state_, throttle, demand.body_rates_radps.z(), step_s_, drive);
+    crawl_.step(crawl_state_, throttle, demand.body_rates_radps.z(), step_s_, drive, battery);
     sync_flight_from_crawl(step_s_, throttle);
     const double weight = config_.flight.mass_kg * config_.flight.gravity_mps2;
     liftoff_blocked_ =
@@ -167,7 +198,7 @@ void VehicleSim::step_once() {
     command.body_rates_radps = demand.motors_on ? demand.body_rates_radps : Eigen::Vector3d::Zero();
     const FlightStepResult result =
         flight_.step(flight_state_, command, step_s_,
-                     /*liftoff_allowed=*/phase == MorphStatus::Phase::kFly);
+                     /*liftoff_allowed=*/phase == MorphStatus::Phase::kFly, environment_);
     if (result.touched_down) {
       ++touchdown_count_;
       TouchdownEvent event;

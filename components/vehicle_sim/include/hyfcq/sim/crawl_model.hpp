@@ -1,7 +1,8 @@
 #pragma once
 /// @file Crawler model for the CRAWL configuration: the paper's throttle -> speed remap with a
 /// first-order speed lag, a lagged and limited yaw rate (minimum turning radius), wheel slip and
-/// a lateral drift proportional to throttle. State on the ground plane.
+/// a lateral drift proportional to throttle. State on the ground plane. Optional (off by
+/// default): ICR skid-steer slip with left/right asymmetry, and stiction with a deadband.
 #include <Eigen/Core>
 
 #include "hyfcq/sim/vehicle_config.hpp"
@@ -30,9 +31,16 @@ class CrawlModel {
   double yaw_rate_limit_radps(double forward_speed_mps) const;
 
   /// Advances the state by dt. With `drive_enabled` false (morphing, disarmed) the commands are
-  /// ignored and the robot coasts to a stop with the same lags.
+  /// ignored and the robot coasts to a stop with the same lags. `thrust_scale` scales the
+  /// propeller-driven speed (battery sag; 1 = full battery).
   void step(CrawlState& state, double throttle, double yaw_rate_cmd_radps, double dt_s,
-            bool drive_enabled) const;
+            bool drive_enabled, double thrust_scale = 1.0) const;
+
+  /// Steady (forward speed, yaw rate) of the ICR model for a commanded speed and yaw rate
+  /// (identity when the ICR effects are off).
+  Eigen::Vector2d icr_response(double speed_cmd_mps, double yaw_rate_cmd_radps) const;
+  /// True when one of the ICR slip / asymmetry parameters differs from "no slip".
+  bool icr_active() const { return icr_active_; }
 
   /// World-frame velocity of the state.
   static Eigen::Vector2d world_velocity_mps(const CrawlState& state);
@@ -41,6 +49,7 @@ class CrawlModel {
 
  private:
   CrawlConfig config_;
+  bool icr_active_{false};
 };
 
 }  // namespace hyfcq::sim

@@ -41,6 +41,15 @@ struct FlightCommand {
   Eigen::Vector3d body_rates_radps{Eigen::Vector3d::Zero()};  ///< FLU
 };
 
+/// Disturbances of one step, set by the simulator (defaults = none).
+struct FlightEnvironment {
+  /// Thrust multiplier: battery sag times the motors' collective gain error (1 = none).
+  double thrust_scale{1.0};
+  Eigen::Vector3d wind_world_mps{Eigen::Vector3d::Zero()};  ///< air velocity, world frame
+  /// Body-rate bias [rad/s, FLU] the rate loop leaves of a motor torque imbalance.
+  Eigen::Vector3d rate_bias_radps{Eigen::Vector3d::Zero()};
+};
+
 /// What happened during one step.
 struct FlightStepResult {
   bool touched_down{false};
@@ -58,15 +67,23 @@ class FlightDynamics {
   /// Advances `state` by dt. `liftoff_allowed` is false outside the FLY configuration: the
   /// vehicle then stays on the ground whatever the thrust.
   FlightStepResult step(FlightState& state, const FlightCommand& command, double dt_s,
-                        bool liftoff_allowed) const;
+                        bool liftoff_allowed,
+                        const FlightEnvironment& environment = FlightEnvironment{}) const;
+
+  /// Ground-effect thrust gain at a vehicle height (Cheeseman-Bennett; 1 when off).
+  double ground_effect_gain(double height_m) const;
+  /// Total thrust [N] at a lagged throttle, height and environment.
+  double thrust_n(double motor_throttle, double height_m, const FlightEnvironment& env) const;
 
   const ThrustCurve& thrust_curve() const { return thrust_curve_; }
   const FlightConfig& config() const { return config_; }
 
  private:
   struct Derivative;
-  Derivative derivative(const FlightState& s, const FlightCommand& c) const;
-  void step_on_ground(FlightState& s, const FlightCommand& c, double dt_s) const;
+  Derivative derivative(const FlightState& s, const FlightCommand& c,
+                        const FlightEnvironment& env) const;
+  void step_on_ground(FlightState& s, const FlightCommand& c, double dt_s,
+                      const FlightEnvironment& env) const;
 
   FlightConfig config_;
   ThrustCurve thrust_curve_;

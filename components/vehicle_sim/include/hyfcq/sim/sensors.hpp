@@ -35,7 +35,8 @@ class NoiseSource {
   double spare_{0.0};
 };
 
-/// Odometry with white noise and a fixed latency.
+/// Odometry with white noise and a fixed latency; optionally VIO-like: latency jitter (order
+/// kept), random-walk drift of position and yaw, a scale error, dropout bursts and outliers.
 class OdometrySensor {
  public:
   /// @throws std::invalid_argument on a non-positive rate or negative latency / sigma.
@@ -46,12 +47,36 @@ class OdometrySensor {
   /// Moves the samples released by now_ns into `out` (oldest first).
   void collect(int64_t now_ns, std::vector<OdometrySample>& out);
 
+  /// Samples dropped by dropout bursts / corrupted by outliers, dropout bursts started.
+  uint64_t dropped_samples() const { return dropped_; }
+  uint64_t outlier_samples() const { return outliers_; }
+  uint64_t dropout_bursts() const { return bursts_; }
+  /// Current drift of the estimate (position offset [m], yaw offset [rad]).
+  const Eigen::Vector3d& drift_position_m() const { return drift_position_m_; }
+  double drift_yaw_rad() const { return drift_yaw_rad_; }
+
  private:
+  /// Applies the VIO effects to a noisy sample; false = the sample is dropped.
+  bool apply_vio_effects(OdometrySample& s, const TruthState& truth, int64_t t_ns);
+
   OdometryConfig config_;
   int64_t period_ns_;
   int64_t latency_ns_;
   NoiseSource noise_;
   std::deque<OdometrySample> in_flight_;
+  // VIO effects (own noise stream so the white noise stays the same with them on or off).
+  bool vio_active_{false};
+  NoiseSource vio_noise_;
+  bool has_origin_{false};
+  Eigen::Vector3d origin_m_{Eigen::Vector3d::Zero()};
+  int64_t last_sample_ns_{0};
+  int64_t last_release_ns_{0};
+  int64_t dropout_until_ns_{0};
+  Eigen::Vector3d drift_position_m_{Eigen::Vector3d::Zero()};
+  double drift_yaw_rad_{0.0};
+  uint64_t dropped_{0};
+  uint64_t outliers_{0};
+  uint64_t bursts_{0};
 };
 
 /// IMU: accelerometer specific force and gyro in body FLU, white noise, no latency.
@@ -60,11 +85,18 @@ class ImuSensor {
   ImuSensor(const ImuConfig& config, uint64_t seed);
   int64_t period_ns() const { return period_ns_; }
   ImuSample sample(const TruthState& truth, int64_t t_ns, double gravity_mps2);
+  /// Current biases (body FLU).
+  const Eigen::Vector3d& accel_bias_mps2() const { return accel_bias_mps2_; }
+  const Eigen::Vector3d& gyro_bias_radps() const { return gyro_bias_radps_; }
 
  private:
   ImuConfig config_;
   int64_t period_ns_;
   NoiseSource noise_;
+  bool bias_active_{false};
+  NoiseSource bias_noise_;  ///< own stream: the white noise is the same with biases on or off
+  Eigen::Vector3d accel_bias_mps2_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d gyro_bias_radps_{Eigen::Vector3d::Zero()};
 };
 
 /// Pinhole depth camera: one ray per pixel against the scenario (boxes, cylinders and the

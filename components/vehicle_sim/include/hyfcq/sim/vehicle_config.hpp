@@ -29,6 +29,23 @@ struct FlightConfig {
   double ground_friction_coeff{0.6};
   /// Lift-off needs vertical thrust above weight * (1 + margin) (est.; avoids chatter).
   double liftoff_margin{0.02};
+  // ---- realism effects (defaults = off; config/profiles/ switch them on)
+  /// Battery sag: thrust for a given throttle falls linearly over the mission time from 1 to
+  /// this fraction at battery_sag_duration_s, then stays there (1 = off). A 4S LiPo sags from
+  /// 4.2 to about 3.6 V/cell under load and thrust scales roughly with V^2 (est.).
+  double battery_end_thrust_fraction{1.0};
+  double battery_sag_duration_s{600.0};  ///< time to reach the end fraction (est. 10 min pack)
+  /// Ground effect (Cheeseman & Bennett 1955): T_IGE / T_OGE = 1 / (1 - (R / 4 z)^2), z = rotor
+  /// height above ground, clamped at z >= R / 2 (gain <= 4/3). 0 = off; a 5" prop has R 0.0635.
+  double ground_effect_rotor_radius_m{0.0};
+  double ground_effect_rotor_height_m{0.03};  ///< rotor plane above the reference point (est.)
+  /// Motor-to-motor thrust gain spread: each motor's gain is drawn uniformly in 1 +- spread
+  /// from the seed; their mean is a collective thrust error and their imbalance a body-rate
+  /// bias (0 = off).
+  double motor_thrust_gain_spread{0.0};
+  /// Body-rate bias [rad/s] per unit normalized torque imbalance ((left - right) / 4 of the
+  /// motor gains): what the rate loop's finite gain leaves of a torque disturbance (est.).
+  double motor_imbalance_rate_bias_radps{2.0};
 };
 
 /// Crawler model in CRAWL configuration.
@@ -52,6 +69,26 @@ struct CrawlConfig {
   /// Lateral drift [m/s per unit throttle] along body +y (left) caused by the propeller thrust
   /// (paper: "propellers generate thrust in both the y-axis and z-axis"; value est.).
   double lateral_drift_mps_per_throttle{0.1};
+  // ---- realism effects (defaults = off; config/profiles/ switch them on)
+  /// ICR skid-steer kinematics (Martinez et al. 2005, Mandow et al. 2007): the commanded
+  /// (v, r) become track speeds V_l,r = v -+ r B / 2 for the nominal track width B; the robot
+  /// then moves with r = (a_r V_r - a_l V_l) / (x_r - x_l), v_x = (a_l V_l x_r - a_r V_r x_l) /
+  /// (x_r - x_l), v_y = -y_ICR r, track ICRs at x_l,r = -+ expansion B / 2. Active only when one
+  /// of the values below differs from its default (then the ideal path is bit-identical).
+  double track_width_m{0.26};  ///< paper: 26 cm wide in CRAWL
+  double icr_expansion{1.0};   ///< |x_ICR| / (B / 2), >= 1 (notes: 1.0-1.4)
+  /// Longitudinal ICR offset y_ICR along body x [m]: lateral slip v_y = -y_ICR r.
+  double icr_longitudinal_offset_m{0.0};
+  double track_efficiency{1.0};  ///< a_l = a_r = a (notes: 0.9-0.95)
+  /// Track efficiency lost per rad/s of commanded turn rate (longitudinal slip grows in turns).
+  double track_efficiency_loss_per_radps{0.0};
+  /// Left/right asymmetry: a_r = a (1 + asym), a_l = a (1 - asym) -> a yaw-rate bias
+  /// proportional to speed (worn / unequal tracks or motors).
+  double track_asymmetry{0.0};
+  /// Stiction: a robot at rest starts only above this throttle ...
+  double breakaway_throttle{0.0};
+  /// ... and a moving robot stops at or below this one (deadband; <= breakaway: hysteresis).
+  double deadband_throttle{0.0};
 };
 
 /// Servo morphing.
@@ -87,6 +124,16 @@ struct OdometryConfig {
   double sigma_yaw_rad{0.005};      ///< est.
   double sigma_tilt_rad{0.002};     ///< roll / pitch (est.)
   double sigma_rate_radps{0.005};   ///< est.
+  // ---- VIO-like effects (defaults = off). Their draws come from their own noise stream.
+  /// Latency = latency_s + U[0, jitter]; release order is kept (a sample never overtakes).
+  double latency_jitter_s{0.0};
+  double drift_position_m_per_sqrt_s{0.0};  ///< random walk of the position offset (x, y, z)
+  double drift_yaw_rad_per_sqrt_s{0.0};     ///< random walk of the yaw offset (about the start)
+  double scale_error{0.0};                  ///< estimated displacement = (1 + e) true displacement
+  double dropout_rate_hz{0.0};              ///< dropout bursts per second (Poisson)
+  double dropout_duration_s{0.2};           ///< mean burst length (exponential)
+  double outlier_probability{0.0};          ///< per sample: a jump of outlier_magnitude_m
+  double outlier_magnitude_m{0.3};
 };
 
 /// IMU noise (white).
@@ -94,6 +141,12 @@ struct ImuConfig {
   double rate_hz{200.0};
   double sigma_accel_mps2{0.05};   ///< est., MEMS class
   double sigma_gyro_radps{0.003};  ///< est.
+  // ---- biases (defaults = off): each axis' constant bias is drawn uniformly in +-value at
+  // start from the seed, then walks (random walk per sqrt(s)).
+  double accel_bias_mps2{0.0};
+  double gyro_bias_radps{0.0};
+  double accel_bias_walk_mps2_per_sqrt_s{0.0};
+  double gyro_bias_walk_radps_per_sqrt_s{0.0};
 };
 
 /// Intel RealSense D435i-like depth camera (paper: "Range: 0.3-3 m").
@@ -125,6 +178,16 @@ struct CollisionConfig {
   bool block_motion{true};
 };
 
+/// Wind in flight: a mean wind plus Dryden gusts (MIL-F-8785C / MIL-HDBK-1797 low-altitude
+/// form). The wind acts through the linear drag (air-relative velocity).
+struct WindConfig {
+  double mean_speed_mps{0.0};      ///< 0 = no mean wind
+  double mean_direction_rad{0.0};  ///< direction the wind blows towards (world, from +x)
+  /// Horizontal gust sigma sigma_u = sigma_v at the model's 10 ft floor; sigma_w follows the
+  /// low-altitude ratio (0 = no gusts).
+  double gust_sigma_mps{0.0};
+};
+
 /// Whole simulator.
 struct VehicleSimConfig {
   uint64_t seed{1};                 ///< seeds every noise source (same seed => same run)
@@ -137,6 +200,7 @@ struct VehicleSimConfig {
   ImuConfig imu;
   DepthCameraConfig camera;
   CollisionConfig collision;
+  WindConfig wind;
 };
 
 }  // namespace hyfcq::sim

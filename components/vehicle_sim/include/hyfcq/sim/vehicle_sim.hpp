@@ -21,6 +21,7 @@
 #include "hyfcq/sim/sensors.hpp"
 #include "hyfcq/sim/sim_types.hpp"
 #include "hyfcq/sim/vehicle_config.hpp"
+#include "hyfcq/sim/wind_model.hpp"
 
 namespace hyfcq::sim {
 
@@ -63,6 +64,13 @@ class VehicleSim {
   void reset_pose(const Eigen::Vector3d& position_m, double yaw_rad,
                   MorphConfiguration configuration);
 
+  /// Battery thrust factor at a time (1 at the start, linear to the end fraction).
+  double battery_thrust_factor(int64_t t_ns) const;
+  /// Per-motor thrust gains drawn from the seed (PX4 quad-x order 1..4; all 1 when off).
+  const Eigen::Vector4d& motor_gains() const { return motor_gains_; }
+  /// Flight disturbances of the current step (battery, motor spread, wind last drawn).
+  const FlightEnvironment& flight_environment() const { return environment_; }
+
  private:
   void step_once();
   void sync_crawl_from_flight();
@@ -84,6 +92,10 @@ class VehicleSim {
   OdometrySensor odometry_;
   ImuSensor imu_;
   std::optional<DepthCamera> camera_;
+  WindModel wind_;
+  int64_t start_time_ns_;
+  Eigen::Vector4d motor_gains_{Eigen::Vector4d::Ones()};
+  FlightEnvironment environment_;
 
   FlightState flight_state_;
   CrawlState crawl_state_;
