@@ -22,10 +22,14 @@ constexpr const char* kNamedProfiles[] = {"ideal", "nominal", "harsh"};
                      what);
 }
 
+/// Shortest of 15 or 17 significant digits that reads back as the same double.
 std::string number_text(double v) {
-  std::ostringstream out;
-  out << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
-  return out.str();
+  for (const int digits : {15, std::numeric_limits<double>::max_digits10}) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << v;
+    if (std::stod(out.str()) == v || digits > 15) return out.str();
+  }
+  return {};
 }
 
 std::string range_text(double min, double max) {
