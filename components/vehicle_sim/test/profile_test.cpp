@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,14 +11,14 @@
 namespace hyfcq::sim {
 namespace {
 
-const char* const kProfile = R"(
+const char* const kProfile = R"yaml(
 description: test profile
 crawl_speed_gain_mps: {min: 5.9, max: 7.5, unit: m/s, source: "paper 6.838 +- 12 % (est.)"}
 crawl_speed_offset_mps: {min: -0.02, max: 0.03, unit: m/s, source: est.}
 crawl_min_turn_radius_m: 0.3
 crawl_track_width_m: {value: 0.26, unit: m, source: paper}
 camera_width_px: {min: 100, max: 200}
-)";
+)yaml";
 
 const std::map<std::string, ProfileLimit> kLimits{
     {"crawl_speed_gain_mps", {0, 50, false}},   {"crawl_speed_offset_mps", {-1, 1, false}},
@@ -177,7 +178,9 @@ TEST(VehicleProfile, TheRepositoryProfilesLoad) {
     EXPECT_FALSE(r.description.empty()) << path;
     // Every range documents its unit or source.
     for (const ProfileRange& e : r.entries) {
-      if (e.min != e.max) EXPECT_FALSE(e.source.empty()) << path << ": " << e.key;
+      if (e.min != e.max) {
+        EXPECT_FALSE(e.source.empty()) << path << ": " << e.key;
+      }
     }
   }
 }
