@@ -1,7 +1,6 @@
 // vehicle_sim `profile` / `profile_report_file` through `hyfcq run`: the drawn vehicle is
 // reported and reproducible, bad profiles stop the start with file, key and allowed range.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -18,16 +17,13 @@ namespace fs = std::filesystem;
 using hyfcq::testing::bin;
 using hyfcq::testing::Child;
 
-fs::path temp_dir() {
-  fs::path dir = fs::temp_directory_path() / ("hyfcq_profile_cli_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return dir;
+std::string write_file(const std::string& name, const std::string& text) {
+  return hyfcq::testing::write_temp_file("hyfcq_profile_cli", name, text);
 }
 
-std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path p = temp_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
+/// Path of a (not yet written) file next to the test's files.
+std::string temp_path(const std::string& name) {
+  return (fs::path(write_file(".keep", "")).parent_path() / name).string();
 }
 
 std::string read_file(const std::string& path) {
@@ -61,7 +57,7 @@ class ProfileCli : public ::testing::Test {
 };
 
 TEST_F(ProfileCli, NominalDrawIsReportedInRangeAndReproducible) {
-  const std::string report = (temp_dir() / "report.json").string();
+  const std::string report = temp_path("report.json");
   const auto run_seed = [&](int seed) {
     Child run = run_sim("seed: " + std::to_string(seed) +
                         ", profile: nominal, profile_report_file: " + report);
@@ -112,7 +108,7 @@ TEST_F(ProfileCli, BadProfilesStopTheStartNamingFileKeyAndRange) {
 }
 
 TEST_F(ProfileCli, IdealProfileDrawsTodaysValues) {
-  const std::string report = (temp_dir() / "ideal.json").string();
+  const std::string report = temp_path("ideal.json");
   Child run = run_sim("seed: 3, profile: ideal, profile_report_file: " + report);
   ASSERT_EQ(run.wait_exit(60000), 0) << run.output;
   const YAML::Node drawn = YAML::Load(read_file(report))["drawn"];

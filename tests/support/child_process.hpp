@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,16 @@ inline std::string bin(const std::string& name) {
 inline bool enter_source_dir() {
   const char* dir = std::getenv("HYFCQ_SOURCE_DIR");
   return dir != nullptr && chdir(dir) == 0;
+}
+
+/// Writes `text` to <temp>/<tag>_<pid>/<name> (directories created) and returns its path.
+inline std::string write_temp_file(const std::string& tag, const std::string& name,
+                                   const std::string& text) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / (tag + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
 }
 
 /// Forks and execs `args`; SIGKILLs the process on destruction if it is still running.

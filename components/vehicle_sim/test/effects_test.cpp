@@ -170,13 +170,8 @@ TEST(FlightEffects, GroundEffectRaisesThrustNearTheGround) {
   EXPECT_NEAR(a_high, 0.0, 0.05);
 }
 
-Scenario open_scene() {
-  Scenario s;
-  s.name = "open";
-  s.bounds_min_m = Eigen::Vector3d(-20.0, -20.0, 0.0);
-  s.bounds_max_m = Eigen::Vector3d(20.0, 20.0, 3.0);
-  return s;
-}
+/// An empty world (no obstacles).
+Scenario open_scene() { return Scenario{}; }
 
 TEST(FlightEffects, BatterySagLowersThrustOverTheMission) {
   VehicleSimConfig config;
