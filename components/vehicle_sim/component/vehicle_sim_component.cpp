@@ -11,10 +11,12 @@
 //  - takes the servo command of the actuator bridge's `sim` servo backend;
 //  - publishes the ground truth (sim_status, 20 Hz) and, when enabled, depth point clouds.
 // Collisions with scenario obstacles are logged as warnings and counted on sim_status.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 
@@ -46,10 +48,13 @@ std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
 }
 
 
-void declare_effects(rt::Parameters& p, VehicleSimConfig& c);
+template <class Params>
+void declare_effects(Params& p, VehicleSimConfig& c);
 
 /// Simulator configuration from the component parameters (defaults = VehicleSimConfig's).
-VehicleSimConfig declare_config(rt::Parameters& p) {
+/// `Params` is rt::Parameters or ProfiledParameters (the same declarations, drawn values).
+template <class Params>
+VehicleSimConfig declare_config(Params& p) {
   VehicleSimConfig c;
   const VehicleSimConfig d;
   c.seed = static_cast<uint64_t>(
@@ -170,7 +175,8 @@ VehicleSimConfig declare_config(rt::Parameters& p) {
 }
 
 /// The realism effects (defaults = off, i.e. today's model); config/profiles/ switch them on.
-void declare_effects(rt::Parameters& p, VehicleSimConfig& c) {
+template <class Params>
+void declare_effects(Params& p, VehicleSimConfig& c) {
   const VehicleSimConfig d;
   auto& f = c.flight;
   f.battery_end_thrust_fraction = p.declare_double(
@@ -274,48 +280,95 @@ struct ProfileSetup {
   DrawnProfile drawn;
 };
 
-/// declare_config, then (parameter `profile`) the profile's draw for this seed replaces the
-/// matching parameters: the config is declared again from the params with the drawn values, so
-/// every drawn value passes the same range checks.
+/// rt::Parameters with a profile's draw on top: every declaration goes to the real parameters
+/// (file value, range check, describe), then a drawn value of the same name replaces the value.
+/// `seed` is declared first and draws the profile. Afterwards check() rejects keys that no
+/// numeric declaration matched and ranges outside the declared ones.
+class ProfiledParameters {
+ public:
+  ProfiledParameters(rt::Parameters& params, const ProfileRanges* ranges, ProfileSetup& setup)
+      : p_(params), ranges_(ranges), setup_(setup) {}
+
+  const std::string& owner() const { return p_.owner(); }
+
+  double declare_double(const std::string& name, double default_value, rt::Range range,
+                        const std::string& unit, const std::string& description) {
+    const double value = p_.declare_double(name, default_value, range, unit, description);
+    limits_[name] = ProfileLimit{range.min, range.max, false};
+    return drawn(name).value_or(value);
+  }
+  int64_t declare_int(const std::string& name, int64_t default_value, rt::Range range,
+                      const std::string& unit, const std::string& description) {
+    const int64_t value = p_.declare_int(name, default_value, range, unit, description);
+    if (name == "seed") {
+      if (ranges_) setup_.drawn = draw_profile(*ranges_, static_cast<uint64_t>(value));
+      setup_.drawn.seed = static_cast<uint64_t>(value);
+      return value;
+    }
+    limits_[name] = ProfileLimit{range.min, range.max, true};
+    const std::optional<double> d = drawn(name);
+    if (!d) return value;
+    // Integers: rounded inside the profile's range.
+    const ProfileRange& r = *ranges_->find(name);
+    const double rounded = std::clamp(std::round(*d), std::ceil(r.min), std::floor(r.max));
+    for (auto& [key, v] : setup_.drawn.values) {
+      if (key == name) v = rounded;
+    }
+    return static_cast<int64_t>(rounded);
+  }
+  bool declare_bool(const std::string& name, bool default_value, const std::string& description) {
+    return p_.declare_bool(name, default_value, description);
+  }
+  std::string declare_string(const std::string& name, const std::string& default_value,
+                             const std::string& description,
+                             const std::vector<std::string>& allowed = {}) {
+    return p_.declare_string(name, default_value, description, allowed);
+  }
+  std::vector<double> declare_doubles(const std::string& name,
+                                      const std::vector<double>& default_value, rt::Range range,
+                                      const std::string& unit, const std::string& description) {
+    return p_.declare_doubles(name, default_value, range, unit, description);
+  }
+
+  /// @throws ProfileError for a key no numeric parameter matched or a range outside its own.
+  void check() const {
+    if (ranges_) check_profile(*ranges_, limits_);
+  }
+
+ private:
+  std::optional<double> drawn(const std::string& name) const {
+    return ranges_ ? setup_.drawn.value(name) : std::nullopt;
+  }
+
+  rt::Parameters& p_;
+  const ProfileRanges* ranges_;
+  ProfileSetup& setup_;
+  std::map<std::string, ProfileLimit> limits_;
+};
+
+/// The config from the parameters and, with parameter `profile`, the profile drawn with the
+/// seed; writes `profile_report_file` if set.
 VehicleSimConfig make_config(rt::Node& node, ProfileSetup& setup) {
   rt::Parameters& p = node.params();
-  const size_t first_declared = p.declared().size();
-  VehicleSimConfig c = declare_config(p);
-  const size_t end_declared = p.declared().size();
   setup.name = p.declare_string(
       "profile", "",
       "vehicle model profile: ideal | nominal | harsh (config/profiles/<name>.yaml) or a file "
       "path; each run draws its parameters from the ranges with its seed ('' = none)");
   const std::string report_file = p.declare_string(
       "profile_report_file", "", "write {profile, seed, drawn} as JSON at start ('' = no)");
-  if (!setup.name.empty()) {
-    std::map<std::string, ProfileLimit> limits;
-    for (size_t i = first_declared; i < end_declared; ++i) {
-      const rt::ParameterDescriptor& desc = p.declared()[i];
-      if (desc.name == "seed" || (desc.type != "double" && desc.type != "int")) continue;
-      limits[desc.name] = ProfileLimit{desc.range.min, desc.range.max, desc.type == "int"};
-    }
-    try {
+  std::optional<ProfileRanges> ranges;
+  VehicleSimConfig c;
+  try {
+    if (!setup.name.empty()) {
       setup.path = resolve_profile_path(setup.name, profile_search_dirs(p.source()));
-      const ProfileRanges ranges = load_profile(setup.path);
-      check_profile(ranges, limits);
-      setup.drawn = draw_profile(ranges, c.seed, limits);
-    } catch (const ProfileError& e) {
-      throw rt::ParameterError("component '" + p.owner() + "': parameter 'profile': " + e.what());
+      ranges = load_profile(setup.path);
     }
-    YAML::Node merged = p.values() && p.values().IsMap() ? YAML::Clone(p.values())
-                                                         : YAML::Node(YAML::NodeType::Map);
-    for (const auto& [key, value] : setup.drawn.values) {
-      if (limits.at(key).integer) {
-        merged[key] = static_cast<int64_t>(std::llround(value));
-      } else {
-        merged[key] = value;
-      }
-    }
-    rt::Parameters drawn_params(p.owner(), merged, p.source() + " + profile " + setup.path);
-    c = declare_config(drawn_params);
+    ProfiledParameters profiled(p, ranges ? &*ranges : nullptr, setup);
+    c = declare_config(profiled);
+    profiled.check();
+  } catch (const ProfileError& e) {
+    throw rt::ParameterError("component '" + p.owner() + "': parameter 'profile': " + e.what());
   }
-  setup.drawn.seed = c.seed;
   if (!report_file.empty()) {
     std::error_code ec;
     const std::filesystem::path parent = std::filesystem::path(report_file).parent_path();

@@ -66,8 +66,6 @@ class Parameters {
   std::string describe() const;
   const std::string& owner() const { return owner_; }
   const std::string& source() const { return source_; }
-  /// The raw YAML values (e.g. to build an overlay with some keys replaced).
-  const YAML::Node& values() const { return values_; }
 
  private:
   YAML::Node lookup(const std::string& name);
