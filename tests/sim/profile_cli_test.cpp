@@ -43,7 +43,7 @@ duration_s: 0.3
 components:
   - name: vehicle_sim
     plugin: vehicle_sim
-    params: config/vehicle_sim.yaml
+    params: )" + (fs::current_path() / "config" / "vehicle_sim.yaml").string() + R"(
     set: {)" + set_entries + R"(}
 )");
   return Child({bin("hyfcq"), "run", system});
