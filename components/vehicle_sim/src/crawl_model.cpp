@@ -28,12 +28,14 @@ CrawlModel::CrawlModel(const CrawlConfig& config) : config_(config) {
   if (!(config.track_width_m > 0.0) || !(config.icr_expansion >= 0.5) ||
       !(config.track_efficiency > 0.0 && config.track_efficiency <= 1.5) ||
       !(config.track_efficiency_loss_per_radps >= 0.0) ||
-      !(std::abs(config.track_asymmetry) < 1.0) || !std::isfinite(config.icr_longitudinal_offset_m)) {
+      !(std::abs(config.track_asymmetry) < 1.0) ||
+      !std::isfinite(config.icr_longitudinal_offset_m)) {
     throw std::invalid_argument(
         "CrawlConfig: need track_width > 0, icr_expansion >= 0.5, 0 < track_efficiency <= 1.5, "
         "efficiency loss >= 0, |track_asymmetry| < 1");
   }
-  if (!(config.deadband_throttle >= 0.0) || !(config.breakaway_throttle >= config.deadband_throttle)) {
+  if (!(config.deadband_throttle >= 0.0) ||
+      !(config.breakaway_throttle >= config.deadband_throttle)) {
     throw std::invalid_argument("CrawlConfig: need 0 <= deadband_throttle <= breakaway_throttle");
   }
   icr_active_ = config.icr_expansion != 1.0 || config.icr_longitudinal_offset_m != 0.0 ||
@@ -57,7 +59,8 @@ Eigen::Vector2d CrawlModel::icr_response(double speed_cmd_mps, double yaw_rate_c
   const double x_right = config_.icr_expansion * half_b;
   const double x_left = -x_right;
   const double yaw_rate = (a_right * v_right - a_left * v_left) / (x_right - x_left);
-  const double forward = (a_left * v_left * x_right - a_right * v_right * x_left) / (x_right - x_left);
+  const double forward =
+      (a_left * v_left * x_right - a_right * v_right * x_left) / (x_right - x_left);
   return {forward, yaw_rate};
 }
 

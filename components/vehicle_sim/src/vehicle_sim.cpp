@@ -73,7 +73,9 @@ VehicleSim::VehicleSim(const VehicleSimConfig& config, Scenario scenario, int64_
   }
   if (spread > 0.0) {
     NoiseSource motor_noise(derive_seed(config.seed, kMotorStream));
-    for (int i = 0; i < 4; ++i) motor_gains_[i] = 1.0 + spread * (2.0 * motor_noise.uniform01() - 1.0);
+    for (int i = 0; i < 4; ++i) {
+      motor_gains_[i] = 1.0 + spread * (2.0 * motor_noise.uniform01() - 1.0);
+    }
     // PX4 quad x: 1 front-right, 2 rear-left, 3 front-left, 4 rear-right. Left motors roll the
     // body about +x (FLU), rear motors pitch it about +y (nose down).
     const Eigen::Vector4d& g = motor_gains_;

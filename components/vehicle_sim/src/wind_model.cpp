@@ -51,7 +51,8 @@ WindModel::WindModel(const WindConfig& config, uint64_t seed)
     throw std::invalid_argument("WindConfig: speed and gust sigma must be finite and >= 0");
   }
   active_ = config.mean_speed_mps > 0.0 || config.gust_sigma_mps > 0.0;
-  u_axis_ = Eigen::Vector2d(std::cos(config.mean_direction_rad), std::sin(config.mean_direction_rad));
+  u_axis_ =
+      Eigen::Vector2d(std::cos(config.mean_direction_rad), std::sin(config.mean_direction_rad));
   mean_world_mps_ = Eigen::Vector3d(config.mean_speed_mps * u_axis_.x(),
                                     config.mean_speed_mps * u_axis_.y(), 0.0);
   if (config.gust_sigma_mps > 0.0) {
