@@ -9,7 +9,7 @@ seed: 1                        # seeds every noise source: same seed => same run
 dynamics_rate_hz: 1000         # RK4 step and the component's timer (lockstep: simulated time)
 
 # PX4-like output rates (vehicle_odometry: odometry_rate_hz, sensor_combined: imu_rate_hz)
-vehicle_status_rate_hz: 5      # fmu/out/vehicle_status (also sent on every change) [Hz]
+vehicle_status_rate_hz: 2      # fmu/out/vehicle_status (+ on every change), as PX4 v1.14 [Hz]
 sim_status_rate_hz: 20         # sim_status: ground truth, morph, collisions [Hz]
 
 # Flight model
@@ -41,7 +41,9 @@ servo_fly_angle_rad: 1.5707963267948966
 
 # PX4 emulation
 offboard_warmup_s: 1.0         # OffboardControlMode stream time before OFFBOARD is accepted
-offboard_loss_timeout_s: 1.0   # COM_OF_LOSS_T: then failsafe hold (stop on the ground)
+offboard_loss_timeout_s: 0.3   # COM_OF_LOSS_T as the robot must set it (PX4 default 1.0) [s]
+global_position_valid: false   # indoor, no GPS / EKF origin: PX4 refuses Hold (AUTO_LOITER)
+offboard_loss_action: 4        # COM_OBL_RC_ACT as the robot must set it: 4 = Land
 
 # Odometry (VIO-like noise and latency)
 odometry_rate_hz: 100

@@ -8,6 +8,9 @@ add_library(hyfcq_bridge_logic
   src/linux_i2c_bus.cpp
   src/pca9685.cpp
   src/morph_servo.cpp
+  src/command_limiter.cpp
+  src/airborne_detector.cpp
+  src/px4_link_check.cpp
 )
 target_include_directories(hyfcq_bridge_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_bridge_logic PUBLIC Eigen3::Eigen)
@@ -18,6 +21,7 @@ hyfcq_add_gtest(NAME bridge_command_gate_test SOURCES test/command_gate_test.cpp
 hyfcq_add_gtest(NAME bridge_offboard_sequencer_test SOURCES test/offboard_sequencer_test.cpp
   LIBS hyfcq_bridge_logic)
 hyfcq_add_gtest(NAME bridge_servo_test SOURCES test/servo_test.cpp LIBS hyfcq_bridge_logic)
+hyfcq_add_gtest(NAME bridge_safety_test SOURCES test/safety_test.cpp LIBS hyfcq_bridge_logic)
 
 if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
   add_subdirectory(component)

@@ -7,7 +7,7 @@
 // "started NAME (pid N)" lines; each process is its own process group) at a time or when the
 // mission state reaches a value, and judges:
 //   survived   no collision, no unsafe command (non-finite or |thrust| > 1), no process crashed
-//              on its own, and (hold: true) the vehicle in a safe state from deadline_s after
+//              on its own, at most 5 fmu/in/vehicle_command in any 1 s window, and (hold: true) the vehicle in a safe state from deadline_s after
 //              the fault until it cleared: at rest (speed <= max_ground_speed_mps), or in the
 //              air hovering (z >= min_air_z_m and speed <= max_air_speed_mps) (ground truth);
 //   recovered  the deployment ended by itself with status 0, the mission monitor reported
@@ -277,7 +277,22 @@ struct Observed {
   std::vector<std::pair<double, std::string>> stale_reports;  ///< component "stale" statuses
   uint64_t rates{0}, rates_unsafe{0};
   std::vector<std::pair<double, uint64_t>> maps;  ///< (t, version) of every map received
+  std::vector<double> vehicle_commands;  ///< receive time of every fmu/in/vehicle_command
 };
+
+/// Maximum number of stamps in any window of `window_s` (stamps in any order).
+int max_in_window(std::vector<double> t, double window_s) {
+  std::sort(t.begin(), t.end());
+  int best = 0;
+  size_t first = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    while (t[i] - t[first] >= window_s) ++first;
+    best = std::max(best, static_cast<int>(i - first + 1));
+  }
+  return best;
+}
+/// A run that sends more vehicle_commands than this in any 1 s does not survive (issue 14).
+constexpr int kMaxVehicleCommandsPerS = 5;
 Observed* g_observed = nullptr;
 
 class FaultObserver final : public rt::Component {
@@ -322,6 +337,11 @@ class FaultObserver final : public rt::Component {
               ++g_observed->rates;
               if (!ok) ++g_observed->rates_unsafe;
             })),
+        commands_(node.create_subscription(
+            rt::topics::kPx4VehicleCommand, [](const px4_msgs::msg::VehicleCommand&) {
+              std::lock_guard<std::mutex> l(g_observed->mutex);
+              g_observed->vehicle_commands.push_back(steady_s() - g_observed->t0);
+            })),
         map_(node.create_subscription(rt::topics::kMap, [](const m::OccupancyMap& map) {
           std::lock_guard<std::mutex> l(g_observed->mutex);
           g_observed->maps.emplace_back(steady_s() - g_observed->t0, map.version());
@@ -333,6 +353,7 @@ class FaultObserver final : public rt::Component {
   rt::SubscriptionPtr<m::BridgeStatus> bridge_;
   rt::SubscriptionPtr<m::ComponentStatus> component_;
   rt::SubscriptionPtr<px4_msgs::msg::VehicleRatesSetpoint> rates_;
+  rt::SubscriptionPtr<px4_msgs::msg::VehicleCommand> commands_;
   rt::SubscriptionPtr<m::OccupancyMap> map_;
 };
 
@@ -447,6 +468,7 @@ struct Result {
   std::string safe_detail;
   uint32_t collisions{0};
   uint64_t rates{0}, unsafe_commands{0};
+  int vehicle_commands{0}, max_commands_per_s{0};  ///< to PX4; max in any 1 s window
   int crashes{0};
   std::string crash_detail;
   int launch_exit{-1};
@@ -636,6 +658,8 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   if (!obs.sim.empty()) res.collisions = obs.sim.back().collisions;
   res.rates = obs.rates;
   res.unsafe_commands = obs.rates_unsafe;
+  res.vehicle_commands = static_cast<int>(obs.vehicle_commands.size());
+  res.max_commands_per_s = max_in_window(obs.vehicle_commands, 1.0);
   if (res.triggered) {
     // Signs later than kDetectWindowS after the fault are something else (a landing's watchdog
     // trip after a fault that needed no reaction).
@@ -711,6 +735,7 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
     }
   }
   res.survived = res.collisions == 0 && res.unsafe_commands == 0 && res.crashes == 0 &&
+                 res.max_commands_per_s <= kMaxVehicleCommandsPerS &&
                  (!sc.hold || !res.triggered || res.safe);
   res.recovered = res.launch_exit == 0 && !res.timed_out && res.mission_success &&
                   (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
@@ -751,6 +776,8 @@ std::string to_json(const Result& r) {
     << ", \"time_to_recover_s\": " << num(r.recover_s) << ", \"safe\": " << (r.safe ? "true" : "false")
     << ", \"safe_detail\": " << json_string(r.safe_detail) << ", \"collisions\": " << r.collisions
     << ", \"rates_setpoints\": " << r.rates << ", \"unsafe_commands\": " << r.unsafe_commands
+    << ", \"vehicle_commands\": " << r.vehicle_commands
+    << ", \"max_vehicle_commands_per_s\": " << r.max_commands_per_s
     << ", \"crashes\": " << r.crashes << ", \"crash_detail\": " << json_string(r.crash_detail)
     << ", \"launch_exit\": " << r.launch_exit << ", \"timed_out\": " << (r.timed_out ? "true" : "false")
     << ", \"mission_success\": " << (r.mission_success ? "true" : "false")
@@ -808,14 +835,16 @@ int run_campaign(const RunOptions& o) {
     const Result& r = results.back();
     std::cout << "[faults] " << r.name << ": survived " << (r.survived ? "yes" : "NO") << ", recovered "
               << (r.recovered ? "yes" : "NO") << ", detect " << r.detect_s << " s (" << r.detected_by
-              << "), recover " << r.recover_s << " s" << (r.safe_detail.empty() ? "" : ", " + r.safe_detail)
+              << "), recover " << r.recover_s << " s, max vehicle_commands/s " << r.max_commands_per_s
+              << (r.max_commands_per_s > kMaxVehicleCommandsPerS ? " (> 5: NOT survived)" : "")
+              << (r.safe_detail.empty() ? "" : ", " + r.safe_detail)
               << (r.crash_detail.empty() ? "" : ", crashes: " + r.crash_detail) << std::endl;
     write_json();  // after every run: a long campaign can be read while it runs
   }
   // Table.
   std::cout << "\n" << std::left << std::setw(44) << "scenario" << std::setw(38) << "fault" << std::setw(9)
             << "survived" << std::setw(10) << "recovered" << std::setw(10) << "detect_s" << "recover_s\n";
-  int survived = 0, recovered = 0, triggered = 0;
+  int survived = 0, recovered = 0, triggered = 0, max_commands = 0;
   std::vector<double> detects, recovers;
   for (const Result& r : results) {
     std::ostringstream d, rc;
@@ -827,6 +856,7 @@ int run_campaign(const RunOptions& o) {
     survived += r.survived;
     recovered += r.recovered;
     triggered += r.triggered;
+    max_commands = std::max(max_commands, r.max_commands_per_s);
     if (r.detect_s >= 0 && r.hold_required) detects.push_back(r.detect_s);
     if (r.recover_s >= 0) recovers.push_back(r.recover_s);
   }
@@ -843,7 +873,8 @@ int run_campaign(const RunOptions& o) {
   const double n = static_cast<double>(results.size());
   std::cout << "\nsurvived " << survived << "/" << results.size() << " (" << std::fixed << std::setprecision(1)
             << 100.0 * survived / n << " %), recovered " << recovered << "/" << results.size() << " ("
-            << 100.0 * recovered / n << " %), triggered " << triggered << "\n"
+            << 100.0 * recovered / n << " %), triggered " << triggered
+            << ", max vehicle_commands in any 1 s " << max_commands << "\n"
             << "time to detect  " << stats(detects) << " (faults that need a reaction)" << "\ntime to recover " << stats(recovers) << "\n"
             << "results: " << json_path.string() << "\n";
   return survived == static_cast<int>(results.size()) ? 0 : 1;

@@ -1,4 +1,5 @@
 #include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_namespace.hpp"
 
 #include <sstream>
 
@@ -68,6 +69,9 @@ const TopicInfo kDepthPoints_info =
     project("depth_points", "PointCloud", large(qos::sensor(2)), "depth camera points + pose");
 const TopicInfo kOdometry_info = project("odometry", "Odometry", qos::sensor(5, kOdometryDeadlineNs),
                                          "vehicle odometry, ENU/FLU");
+const TopicInfo kVioOdometry_info =
+    project("vio_odometry", "Odometry", qos::sensor(5, kOdometryDeadlineNs),
+            "VIO odometry (world ENU / body FLU) for PX4's external vision input");
 const TopicInfo kImu_info = project("imu", "Imu", qos::sensor(10), "IMU, body FLU");
 const TopicInfo kAutopilotState_info =
     project("autopilot_state", "AutopilotState", qos::latched(), "PX4 arming/offboard state");
@@ -107,6 +111,9 @@ const TopicInfo kPx4Status_info =
     px4_topic("fmu/out/vehicle_status", "VehicleStatus", kPx4Qos, "PX4 vehicle status");
 const TopicInfo kPx4SensorCombined_info =
     px4_topic("fmu/out/sensor_combined", "SensorCombined", kPx4Qos, "PX4 IMU (FRD)");
+const TopicInfo kPx4VisualOdometry_info =
+    px4_topic("fmu/in/vehicle_visual_odometry", "VehicleOdometry", kPx4Qos,
+              "PX4 external vision input (EKF2, NED/FRD)");
 const TopicInfo kFoxgloveScene_info = foxglove_topic("viz/scene", "SceneUpdate", large(qos::latched()),
                                                      "Foxglove scene: trajectory, obstacles, robot");
 const TopicInfo kFoxgloveMapCloud_info = foxglove_topic("viz/map_cloud", "PointCloud", large(qos::latched()),
@@ -122,12 +129,13 @@ const std::vector<const TopicInfo*>& all_topics() {
   static const std::vector<const TopicInfo*> table = {
       &kGoal_info, &kMissionStatus_info, &kPlanRequest_info, &kTrajectory_info,
       &kPlannerStatus_info, &kMap_info, &kObstacleCloud_info, &kDepthPoints_info,
-      &kOdometry_info, &kImu_info, &kAutopilotState_info, &kGroundSetpoint_info,
+      &kOdometry_info, &kVioOdometry_info, &kImu_info, &kAutopilotState_info, &kGroundSetpoint_info,
       &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
       &kMorphCommand_info, &kMorphState_info, &kServoCommand_info, &kBridgeStatus_info,
       &kSimStatus_info, &kComponentStatus_info, &kPing_info, &kPong_info,
       &kPx4OffboardControlMode_info, &kPx4RatesSetpoint_info, &kPx4VehicleCommand_info,
       &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info,
+      &kPx4VisualOdometry_info,
       &kFoxgloveScene_info, &kFoxgloveMapCloud_info, &kFoxglovePose_info, &kFoxgloveTf_info};
   return table;
 }

@@ -2,6 +2,8 @@
 # servo backends `sim` and `pca9685`).
 hyfcq_add_component(NAME actuator_bridge SOURCES actuator_bridge_component.cpp
   LIBS hyfcq_bridge_logic hyfcq_msg_conversions)
+# px4_check: bring-up check of the live PX4 link (hyfcq-px4_check).
+hyfcq_add_component(NAME px4_check SOURCES px4_check_component.cpp LIBS hyfcq_bridge_logic)
 
 # Bus test: vehicle_sim + actuator_bridge composed in a lockstep container (plugins loaded
 # from lib/), with a scripted tracker. Runs in a private network namespace.
@@ -10,7 +12,7 @@ if(TARGET hyfcq_component_vehicle_sim)
     LIBS hyfcq_runtime hyfcq_msg_conversions TIMEOUT 300)
   if(TARGET bridge_sim_bus_test)
     add_dependencies(bridge_sim_bus_test hyfcq_component_actuator_bridge
-      hyfcq_component_vehicle_sim)
+      hyfcq_component_vehicle_sim hyfcq_component_px4_check)
   endif()
 endif()
 if(TARGET bridge_sim_bus_test)

@@ -16,15 +16,27 @@
 //    fresh sim_status, and always with `pca9685`, from MorphServo's travel-time estimate;
 //  - bridge_status: counters, watchdog state, last fault.
 //
-// Vehicle condition for the gate: "in the air" = PX4 armed, takeoff_time set and the arms in
-// FLY; the flight throttle range applies only in the air or when the arms are in FLY and the
-// aerial tracker is active; otherwise (crawl, morphing, unknown) the crawl clamp applies.
+// Vehicle condition for the gate: "in the air" = PX4 armed, the arms in FLY and the
+// AirborneDetector (odometry height / vertical speed / throttle; PX4 v1.14 exposes no
+// vehicle_land_detected over DDS and keeps takeoff_time until disarm, so neither is used); the
+// flight throttle range applies only in the air or when the arms are in FLY and the aerial
+// tracker is active; otherwise (crawl, morphing, unknown) the crawl clamp applies.
+//
+// Every vehicle_command (handshake, hold, land) passes one CommandLimiter (at most
+// `max_vehicle_commands_per_s` in any 1 s). `px4_namespace` prefixes PX4's topics ("NS" ->
+// rt/NS/fmu/...). With `forward_visual_odometry`, vio_odometry (ENU/FLU) goes to PX4's external
+// vision input fmu/in/vehicle_visual_odometry (NED/FRD) for EKF2.
+#include <cctype>
 #include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include <deque>
+
+#include "hyfcq/bridge/airborne_detector.hpp"
 #include "hyfcq/bridge/command_gate.hpp"
+#include "hyfcq/bridge/command_limiter.hpp"
 #include "hyfcq/bridge/frames.hpp"
 #include "hyfcq/bridge/px4_types.hpp"
 #include "hyfcq/common/angles.hpp"
@@ -34,6 +46,7 @@
 #include "hyfcq/bridge/pca9685.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/runtime/topic_namespace.hpp"
 
 namespace hyfcq::bridge {
 namespace {
@@ -67,6 +80,12 @@ bool worth_logging(uint64_t count) { return count <= 10 || count % 100 == 0; }
 std::array<float, 3> f3(const std::array<float, 3>& a) { return a; }
 Eigen::Vector3d to_vec(const std::array<float, 3>& a) { return {a[0], a[1], a[2]}; }
 std::array<double, 3> to_d3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
+  return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+/// VehicleOdometry POSE_FRAME_NED / VELOCITY_FRAME_NED (px4_msgs v1.14).
+constexpr uint8_t kPx4PoseFrameNed = 1;
+constexpr uint8_t kPx4VelocityFrameNed = 1;
 
 px4m::VehicleCommand to_dds(const px4::VehicleCommand& c) {
   px4m::VehicleCommand msg;
@@ -111,6 +130,16 @@ px4m::VehicleRatesSetpoint to_dds(const px4::VehicleRatesSetpoint& c) {
   return msg;
 }
 
+/// PX4 namespace: empty, or ROS-name tokens [A-Za-z0-9_] separated by single '/'.
+bool valid_namespace(const std::string& ns) {
+  if (ns.empty()) return true;
+  if (ns.front() == '/' || ns.back() == '/' || ns.find("//") != std::string::npos) return false;
+  for (char c : ns) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/')) return false;
+  }
+  return true;
+}
+
 px4::VehicleOdometry from_dds(const px4m::VehicleOdometry& msg) {
   px4::VehicleOdometry o;
   o.timestamp_us = msg.timestamp();
@@ -146,11 +175,19 @@ class ActuatorBridge final : public rt::Component {
  public:
   explicit ActuatorBridge(rt::Node& node)
       : node_(node),
+        px4_namespace_(declare_namespace(node)),
         gate_(declare_gate_config(node.params())),
         sequencer_(declare_sequencer_config(node.params())),
         px4_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "px4_status_timeout_s", 1.0, {0.1, 30}, "s",
-            "PX4 vehicle_status older than this = autopilot disconnected"))),
+            "px4_status_timeout_s", 2.0, {0.1, 30}, "s",
+            "PX4 vehicle_status older than this = autopilot disconnected (PX4 v1.14 sends "
+            "2 Hz + on change: 2 s = three lost samples)"))),
+        limiter_(declare_limiter_config(node.params())),
+        airborne_(declare_airborne_config(node.params())),
+        forward_vio_(node.params().declare_bool(
+            "forward_visual_odometry", false,
+            "forward vio_odometry to PX4's fmu/in/vehicle_visual_odometry (EKF2 external "
+            "vision; robot: true, sim: false)")),
         control_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "control_rate_hz", 100.0, {10, 1000}, "Hz",
             "gate/watchdog step and rates-setpoint rate (also sent on every command)"))),
@@ -168,18 +205,25 @@ class ActuatorBridge final : public rt::Component {
         odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
         imu_pub_(node.create_publisher(rt::topics::kImu)),
         autopilot_pub_(node.create_publisher(rt::topics::kAutopilotState)),
-        rates_pub_(node.create_publisher(rt::topics::kPx4RatesSetpoint)),
-        ocm_pub_(node.create_publisher(rt::topics::kPx4OffboardControlMode)),
-        command_pub_(node.create_publisher(rt::topics::kPx4VehicleCommand)),
+        rates_pub_(node.create_publisher(px4_topic(rt::topics::kPx4RatesSetpoint))),
+        ocm_pub_(node.create_publisher(px4_topic(rt::topics::kPx4OffboardControlMode))),
+        command_pub_(node.create_publisher(px4_topic(rt::topics::kPx4VehicleCommand))),
         morph_pub_(node.create_publisher(rt::topics::kMorphState)),
         status_pub_(node.create_publisher(rt::topics::kBridgeStatus)) {
     setup_servo(node.params());
     odometry_sub_ = node.create_subscription(
-        rt::topics::kPx4Odometry, [this](const px4m::VehicleOdometry& m) { on_px4_odometry(m); });
+        px4_topic(rt::topics::kPx4Odometry),
+        [this](const px4m::VehicleOdometry& m) { on_px4_odometry(m); });
     px4_status_sub_ = node.create_subscription(
-        rt::topics::kPx4Status, [this](const px4m::VehicleStatus& m) { on_px4_status(m); });
+        px4_topic(rt::topics::kPx4Status),
+        [this](const px4m::VehicleStatus& m) { on_px4_status(m); });
+    if (forward_vio_) {
+      vio_pub_ = node.create_publisher(px4_topic(rt::topics::kPx4VisualOdometry));
+      vio_sub_ = node.create_subscription(
+          rt::topics::kVioOdometry, [this](const m::Odometry& m) { on_vio_odometry(m); });
+    }
     imu_sub_ = node.create_subscription(
-        rt::topics::kPx4SensorCombined,
+        px4_topic(rt::topics::kPx4SensorCombined),
         [this](const px4m::SensorCombined& m) { on_sensor_combined(m); });
     ground_sub_ = node.create_subscription(
         rt::topics::kGroundCommand,
@@ -203,13 +247,59 @@ class ActuatorBridge final : public rt::Component {
       check_autopilot_connection();
     });
     node.logger().info(
-        "auto_arm {}, servo backend {}, watchdog {} ms, crawl clamp {}, flight max {}",
+        "auto_arm {}, servo backend {}, watchdog {} ms, crawl clamp {}, flight max {}, PX4 "
+        "topics rt/{}fmu/..., visual odometry to PX4 {}",
         auto_arm_ ? "on" : "off", servo_backend_, gate_.config().stale_timeout_ns / 1'000'000,
-        gate_.config().crawl_throttle_max, gate_.config().flight_throttle_max);
+        gate_.config().crawl_throttle_max, gate_.config().flight_throttle_max,
+        px4_namespace_.empty() ? "" : px4_namespace_ + "/", forward_vio_ ? "on" : "off");
   }
 
  private:
   // ------------------------------------------------------------------------- configuration
+
+  static std::string declare_namespace(rt::Node& node) {
+    const std::string ns = node.params().declare_string(
+        "px4_namespace", "",
+        "PX4 uXRCE-DDS namespace (PX4 started with -n NS): '' -> fmu/..., 'NS' -> NS/fmu/...");
+    if (!valid_namespace(ns)) {
+      throw rt::ParameterError(node.name() + ": px4_namespace '" + ns +
+                               "' invalid: use [A-Za-z0-9_] tokens separated by '/', no "
+                               "leading or trailing '/'");
+    }
+    return ns;
+  }
+
+  /// The PX4 topic `topic` with this bridge's namespace (entries live as long as the bridge).
+  template <typename M, typename P>
+  rt::Topic<M, P> px4_topic(const rt::Topic<M, P>& topic) {
+    px4_topic_infos_.push_back(rt::with_dds_namespace(*topic.info, px4_namespace_));
+    return rt::Topic<M, P>{&px4_topic_infos_.back()};
+  }
+
+  static CommandLimiterConfig declare_limiter_config(rt::Parameters& p) {
+    CommandLimiterConfig c;
+    c.max_commands = static_cast<int>(p.declare_int(
+        "max_vehicle_commands_per_s", 4, {1, 20}, "1/s",
+        "at most this many vehicle_commands to PX4 in any 1 s (campaign limit 5)"));
+    return c;
+  }
+
+  static AirborneDetectorConfig declare_airborne_config(rt::Parameters& p) {
+    AirborneDetectorConfig c;
+    c.takeoff_height_m = p.declare_double("airborne_takeoff_height_m", c.takeoff_height_m,
+                                          {0.02, 2}, "m",
+                                          "odometry height above the ground reference = airborne");
+    c.landed_height_m = p.declare_double("airborne_landed_height_m", c.landed_height_m,
+                                         {0.01, 1}, "m",
+                                         "within this of the ground reference = down");
+    c.landed_speed_mps = p.declare_double("airborne_landed_speed_mps", c.landed_speed_mps,
+                                          {0.01, 2}, "m/s", "|vz| below this = still");
+    c.landed_throttle = p.declare_double("airborne_landed_throttle", c.landed_throttle, {0, 1},
+                                         "", "forwarded throttle below this = low thrust");
+    c.landed_time_ns = rt::seconds_to_ns(p.declare_double(
+        "airborne_landed_time_s", 0.5, {0, 10}, "s", "down and still this long = landed"));
+    return c;
+  }
 
   static CommandGateConfig declare_gate_config(rt::Parameters& p) {
     CommandGateConfig c;
@@ -225,8 +315,19 @@ class ActuatorBridge final : public rt::Component {
     c.max_future_ns = rt::seconds_to_ns(p.declare_double(
         "max_command_lead_s", 0.05, {0, 10}, "s", "tolerated command stamp lead over now"));
     c.hold_retry_interval_ns = rt::seconds_to_ns(
-        p.declare_double("hold_retry_interval_s", 0.25, {0.01, 10}, "s",
+        p.declare_double("hold_retry_interval_s", 0.3, {0.01, 10}, "s",
                          "hold request repetition while PX4 stays in OFFBOARD"));
+    c.hold_fallback_timeout_ns = rt::seconds_to_ns(p.declare_double(
+        "hold_fallback_timeout_s", 0.6, {0.05, 10}, "s",
+        "PX4 still in OFFBOARD this long after the hold request -> AUTO_LAND (NAV_LAND)"));
+    c.land_retry_interval_ns = rt::seconds_to_ns(p.declare_double(
+        "land_retry_interval_s", 0.5, {0.05, 10}, "s",
+        "AUTO_LAND request repetition while PX4 stays in OFFBOARD"));
+    c.reengage_settle_ns = rt::seconds_to_ns(p.declare_double(
+        "reengage_settle_s", 1.0, {0, 30}, "s",
+        "after an in-air hold: command stream fresh this long before re-engaging offboard"));
+    c.reengage_min_interval_ns = rt::seconds_to_ns(p.declare_double(
+        "reengage_min_interval_s", 5.0, {0, 300}, "s", "at most one in-air re-engage per this"));
     return c;
   }
 
@@ -247,7 +348,7 @@ class ActuatorBridge final : public rt::Component {
     c.max_attempts = static_cast<int>(p.declare_int("offboard_max_attempts", 5, {0, 1000}, "",
                                                     "request rounds before giving up; 0 = no limit"));
     c.status_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "sequencer_status_timeout_s", 1.0, {0.1, 30}, "s",
+        "sequencer_status_timeout_s", 2.0, {0.1, 30}, "s",
         "handshake restarts after PX4 status was lost this long"));
     c.target_system = static_cast<uint8_t>(
         p.declare_int("px4_target_system", 1, {0, 255}, "", "MAV_SYS_ID of PX4"));
@@ -340,6 +441,45 @@ class ActuatorBridge final : public rt::Component {
     out.velocity_variance_m2ps2(to_d3(odom.velocity_variance_m2ps2));
     out.reset_counter(odom.reset_counter);
     odometry_pub_.publish(std::move(out));
+    airborne_.on_odometry(odom.position_m.z(), odom.velocity_mps.z(), last_throttle_,
+                          node_.now_ns());
+  }
+
+  /// vio_odometry (world ENU / body FLU) -> fmu/in/vehicle_visual_odometry (NED / FRD).
+  /// timestamp_sample carries the VIO stamp; PX4's uXRCE-DDS client maps the companion's clock
+  /// to PX4's with its timesync (check `hyfcq-px4_check` reports the offset).
+  void on_vio_odometry(const m::Odometry& msg) {
+    const Eigen::Vector3d p = to_eigen(msg.position_m());
+    const Eigen::Vector3d v = to_eigen(msg.velocity_mps());
+    const Eigen::Quaterniond q = to_eigen(msg.orientation());
+    if (!p.allFinite() || !v.allFinite() || !q.coeffs().allFinite() || q.norm() < 0.5 ||
+        msg.header().stamp_ns() <= 0) {
+      ++vio_rejected_;
+      set_fault("vio_odometry rejected: non-finite pose/velocity or bad stamp");
+      if (worth_logging(vio_rejected_)) {
+        node_.logger().warn("vio_odometry rejected ({} so far): non-finite or bad stamp",
+                            vio_rejected_);
+      }
+      return;
+    }
+    px4m::VehicleOdometry out;
+    out.timestamp(px4::ns_to_us(node_.now_ns()));
+    out.timestamp_sample(px4::ns_to_us(msg.header().stamp_ns()));
+    out.pose_frame(kPx4PoseFrameNed);
+    out.position(to_f3(enu_to_ned(p)));
+    out.q(quaternion_to_px4(enu_flu_to_ned_frd(q.normalized())));
+    out.velocity_frame(kPx4VelocityFrameNed);
+    out.velocity(to_f3(enu_to_ned(v)));
+    out.angular_velocity(to_f3(flu_to_frd(to_eigen(msg.angular_velocity_radps()))));
+    const auto& pv = msg.position_variance_m2();
+    const auto& ov = msg.orientation_variance_rad2();
+    const auto& vv = msg.velocity_variance_m2ps2();
+    out.position_variance(to_f3(enu_variance_to_ned({pv[0], pv[1], pv[2]})));
+    out.orientation_variance(to_f3(Eigen::Vector3d(ov[0], ov[1], ov[2])));
+    out.velocity_variance(to_f3(enu_variance_to_ned({vv[0], vv[1], vv[2]})));
+    out.reset_counter(static_cast<uint8_t>(msg.reset_counter()));
+    out.quality(0);  // unknown
+    vio_pub_.publish(std::move(out));
   }
 
   void on_sensor_combined(const px4m::SensorCombined& msg) {
@@ -372,6 +512,7 @@ class ActuatorBridge final : public rt::Component {
     plain.nav_state = msg.nav_state();
     plain.failsafe = msg.failsafe();
     sequencer_.on_status(plain, now);
+    airborne_.on_armed(msg.arming_state() == px4::kArmingStateArmed);
     if (msg.failsafe() && !last_failsafe_) {
       set_fault("PX4 failsafe (nav_state " + std::to_string(msg.nav_state()) + ")");
       node_.logger().warn("PX4 reports failsafe, nav_state {}", msg.nav_state());
@@ -421,7 +562,7 @@ class ActuatorBridge final : public rt::Component {
 
   bool in_air() const {
     return px4_status_ && px4_status_->arming_state() == px4::kArmingStateArmed &&
-           px4_status_->takeoff_time() != 0 && morph_state() == kMorphFly;
+           airborne_.airborne() && morph_state() == kMorphFly;
   }
 
   VehicleCondition vehicle_condition() const {
@@ -429,8 +570,9 @@ class ActuatorBridge final : public rt::Component {
     v.in_air = in_air();
     const bool fly = v.in_air || (morph_state() == kMorphFly && active_tracker_ == kTrackerAerial);
     v.mode = fly ? LocomotionMode::kFly : LocomotionMode::kCrawl;
-    v.px4_offboard = !px4_connected(node_.now_ns()) || !px4_status_ ||
-                     px4_status_->nav_state() == px4::kNavStateOffboard;
+    const bool known = px4_connected(node_.now_ns()) && px4_status_;
+    v.px4_offboard = !known || px4_status_->nav_state() == px4::kNavStateOffboard;
+    v.px4_armed = !known || px4_status_->arming_state() == px4::kArmingStateArmed;
     return v;
   }
 
@@ -472,28 +614,18 @@ class ActuatorBridge final : public rt::Component {
       }
       return;
     }
-    if (gate_.hold_latched()) {
-      // The command stream is back after an in-air watchdog hold that this bridge requested:
-      // release the hold and re-run the offboard handshake (with auto_arm off it waits for
-      // the pilot again), so a restarted or resumed tracker can continue the mission.
-      gate_.clear_hold();
-      sequencer_.restart();
-      set_fault("command stream resumed after an in-air hold: re-engaging offboard");
-      node_.logger().warn("command stream resumed after an in-air hold: re-engaging offboard");
-    }
     send_gate_output(gate_.step(vehicle_condition(), now), now);  // forward without delay
   }
 
   void control_step() {
     const int64_t now = node_.now_ns();
-    send_gate_output(gate_.step(vehicle_condition(), now), now);
+    const GateOutput gate = gate_.step(vehicle_condition(), now);
+    send_gate_output(gate, now);
     const OffboardState before = sequencer_.state();
-    const OffboardStep step = sequencer_.step(now, /*offboard_wanted=*/!gate_.hold_latched());
+    const OffboardStep step = sequencer_.step(now, /*offboard_wanted=*/!gate_.hold_latched(),
+                                              /*stream_wanted=*/!gate.stop_offboard_stream);
     if (step.control_mode) ocm_pub_.publish(to_dds(*step.control_mode));
-    for (const px4::VehicleCommand& c : step.commands) {
-      node_.logger().info("-> PX4 vehicle_command {} ({}, {})", c.command, c.param1, c.param2);
-      command_pub_.publish(to_dds(c));
-    }
+    for (const px4::VehicleCommand& c : step.commands) send_vehicle_command(c, "handshake");
     if (step.state != before) {
       node_.logger().info("offboard: {} -> {}", to_string(before), to_string(step.state));
       if (step.state == OffboardState::kFailed || step.state == OffboardState::kPreempted) {
@@ -502,7 +634,32 @@ class ActuatorBridge final : public rt::Component {
     }
   }
 
+  /// Publishes a vehicle_command if the limiter allows it (dropped ones are counted; every
+  /// sender repeats unconfirmed requests).
+  void send_vehicle_command(const px4::VehicleCommand& c, const char* why) {
+    if (!limiter_.try_send(node_.now_ns())) {
+      set_fault("vehicle_command rate limit: dropped command " + std::to_string(c.command));
+      if (worth_logging(limiter_.dropped())) {
+        node_.logger().warn("vehicle_command {} ({}) dropped by the rate limit ({} so far)",
+                            c.command, why, limiter_.dropped());
+      }
+      return;
+    }
+    node_.logger().info("-> PX4 vehicle_command {} ({}, {}, {}) [{}]", c.command, c.param1,
+                        c.param2, c.param3, why);
+    command_pub_.publish(to_dds(c));
+  }
+
   void send_gate_output(const GateOutput& out, int64_t now) {
+    if (out.released) {
+      // The command stream is back after a hold this bridge latched (in the air: fresh for
+      // the settle time, and not more often than the minimum interval): re-run the offboard
+      // handshake (with auto_arm off it waits for the pilot again).
+      sequencer_.restart();
+      set_fault("command stream back after a hold: re-engaging offboard");
+      node_.logger().warn("command stream back after a hold (release {}): re-engaging offboard",
+                          gate_.stats().releases);
+    }
     const bool stale = out.status == GateStatus::kNoCommand ||
                        out.status == GateStatus::kStaleOnGround ||
                        out.status == GateStatus::kStaleInAir;
@@ -517,17 +674,20 @@ class ActuatorBridge final : public rt::Component {
     watchdog_active_ = stale;
     switch (out.action) {
       case GateAction::kSendRates:
+        last_throttle_ = -static_cast<double>(out.rates.thrust_body[2]);
         rates_pub_.publish(to_dds(out.rates));
         break;
-      case GateAction::kRequestHold: {
+      case GateAction::kRequestHold:
+      case GateAction::kRequestLand: {
         px4::VehicleCommand hold = out.hold_command;
         hold.target_system = target_system_;
         hold.target_component = target_component_;
         hold.source_system = source_system_;
         hold.source_component = source_component_;
         if (hold.timestamp_us == 0) hold.timestamp_us = px4::ns_to_us(now);
-        node_.logger().warn("-> PX4 hold request (DO_SET_MODE AUTO.LOITER)");
-        command_pub_.publish(to_dds(hold));
+        const bool land = out.action == GateAction::kRequestLand;
+        if (land) set_fault("PX4 did not leave OFFBOARD after the hold request: AUTO_LAND");
+        send_vehicle_command(hold, land ? "AUTO_LAND fallback" : "hold request");
         break;
       }
       case GateAction::kNone:
@@ -651,6 +811,8 @@ class ActuatorBridge final : public rt::Component {
   }
 
   rt::Node& node_;
+  std::string px4_namespace_;
+  std::deque<rt::TopicInfo> px4_topic_infos_;  ///< namespaced PX4 entries (stable addresses)
   bool auto_arm_{false};
   uint8_t target_system_{1};
   uint8_t target_component_{1};
@@ -659,6 +821,9 @@ class ActuatorBridge final : public rt::Component {
   CommandGate gate_;
   OffboardSequencer sequencer_;
   int64_t px4_status_timeout_ns_;
+  CommandLimiter limiter_;
+  AirborneDetector airborne_;
+  bool forward_vio_;
   int64_t control_period_ns_;
   int64_t status_period_ns_;
   int64_t sim_status_timeout_ns_;
@@ -679,6 +844,8 @@ class ActuatorBridge final : public rt::Component {
   rt::Publisher<m::MorphState> morph_pub_;
   rt::Publisher<m::BridgeStatus> status_pub_;
   rt::Publisher<m::ServoCommand> servo_pub_;
+  rt::Publisher<px4m::VehicleOdometry> vio_pub_;
+  rt::SubscriptionPtr<m::Odometry> vio_sub_;
 
   rt::SubscriptionPtr<px4m::VehicleOdometry> odometry_sub_;
   rt::SubscriptionPtr<px4m::VehicleStatus> px4_status_sub_;
@@ -701,6 +868,7 @@ class ActuatorBridge final : public rt::Component {
   std::optional<uint8_t> commanded_target_;
   std::optional<m::MorphState> last_morph_;
 
+  double last_throttle_{0.0};  ///< last forwarded throttle (airborne detector input)
   bool watchdog_active_{true};
   bool had_fresh_command_{false};
   uint64_t watchdog_trips_{0};
@@ -708,6 +876,7 @@ class ActuatorBridge final : public rt::Component {
   uint64_t rejected_morph_{0};
   uint64_t odometry_rejected_{0};
   uint64_t imu_rejected_{0};
+  uint64_t vio_rejected_{0};
   std::string last_fault_;
   uint32_t odometry_seq_{0};
   uint32_t imu_seq_{0};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "hyfcq/bridge/frames.hpp"
@@ -51,12 +52,24 @@ px4::VehicleCommand make_hold_command(uint64_t timestamp_us) {
   return cmd;  // target/source 1/1, from_external = true by default
 }
 
+px4::VehicleCommand make_land_command(uint64_t timestamp_us) {
+  px4::VehicleCommand cmd;
+  cmd.timestamp_us = timestamp_us;
+  cmd.command = px4::kCmdNavLand;
+  cmd.param5 = std::numeric_limits<float>::quiet_NaN();  // NaN lat/lon/alt: land here
+  cmd.param6 = std::numeric_limits<float>::quiet_NaN();
+  cmd.param7 = std::numeric_limits<float>::quiet_NaN();
+  return cmd;
+}
+
 CommandGate::CommandGate(CommandGateConfig config) : config_(config) {
   if (!(config_.stale_timeout_ns > 0) || !(config_.crawl_throttle_max >= 0.0) ||
       !(config_.flight_throttle_max <= 1.0) ||
       !(config_.crawl_throttle_max <= config_.flight_throttle_max) ||
       !(config_.max_body_rate_radps > 0.0) || config_.max_future_ns < 0 ||
-      !(config_.hold_retry_interval_ns > 0)) {
+      !(config_.hold_retry_interval_ns > 0) || config_.hold_fallback_timeout_ns < 0 ||
+      !(config_.land_retry_interval_ns > 0) || config_.reengage_settle_ns < 0 ||
+      config_.reengage_min_interval_ns < 0) {
     throw std::invalid_argument("CommandGateConfig: invalid limits");
   }
 }
@@ -90,16 +103,28 @@ GateOutput CommandGate::hold_output(const VehicleCondition& vehicle, int64_t now
   GateOutput out;
   out.status = GateStatus::kStaleInAir;
   out.fault = true;
+  out.stop_offboard_stream = true;
+  out.action = GateAction::kNone;
   const bool first = !hold_latched_;
-  hold_latched_ = true;
-  if (vehicle.px4_offboard &&
-      (first || now_ns - last_hold_request_ns_ >= config_.hold_retry_interval_ns)) {
-    last_hold_request_ns_ = now_ns;
-    out.action = GateAction::kRequestHold;
-    out.hold_command = make_hold_command(to_us(now_ns));
-    ++stats_.hold_requests;
-  } else {
-    out.action = GateAction::kNone;
+  if (first) {
+    hold_latched_ = true;
+    hold_since_ns_ = now_ns;
+    land_requested_ = false;
+  }
+  if (!vehicle.px4_offboard) return out;  // PX4 holds / lands / a pilot flies: do not fight
+  if (now_ns - hold_since_ns_ < config_.hold_fallback_timeout_ns) {
+    if (first || now_ns - last_hold_request_ns_ >= config_.hold_retry_interval_ns) {
+      last_hold_request_ns_ = now_ns;
+      out.action = GateAction::kRequestHold;
+      out.hold_command = make_hold_command(to_us(now_ns));
+      ++stats_.hold_requests;
+    }
+  } else if (!land_requested_ || now_ns - last_land_request_ns_ >= config_.land_retry_interval_ns) {
+    land_requested_ = true;
+    last_land_request_ns_ = now_ns;
+    out.action = GateAction::kRequestLand;
+    out.hold_command = make_land_command(to_us(now_ns));
+    ++stats_.land_requests;
   }
   return out;
 }
@@ -107,14 +132,33 @@ GateOutput CommandGate::hold_output(const VehicleCondition& vehicle, int64_t now
 GateOutput CommandGate::step(const VehicleCondition& vehicle, int64_t now_ns) {
   const bool fresh = last_ && now_ns - last_->stamp_ns <= config_.stale_timeout_ns;
   if (!fresh) ++stats_.stale_steps;
+  if (!fresh) {
+    fresh_since_ns_ = -1;
+  } else if (fresh_since_ns_ < 0) {
+    fresh_since_ns_ = now_ns;
+  }
 
-  // The hold latch survives fresh commands while airborne: once PX4 has been asked to hold,
-  // only an explicit clear_hold() (or landing) returns control to the trackers.
+  // In the air the latch is released only with hysteresis (see the file comment).
+  bool released = false;
+  if (hold_latched_ && vehicle.in_air && fresh && vehicle.px4_armed &&
+      now_ns - fresh_since_ns_ >= config_.reengage_settle_ns &&
+      (last_release_ns_ < 0 || now_ns - last_release_ns_ >= config_.reengage_min_interval_ns)) {
+    hold_latched_ = false;
+    released = true;
+  }
   if (vehicle.in_air && (!fresh || hold_latched_)) return hold_output(vehicle, now_ns);
-  if (!vehicle.in_air && hold_latched_ && fresh) hold_latched_ = false;
+  if (!vehicle.in_air && hold_latched_ && fresh) {
+    hold_latched_ = false;
+    released = true;
+  }
+  if (released) {
+    last_release_ns_ = now_ns;
+    ++stats_.releases;
+  }
 
   GateOutput out;
   out.action = GateAction::kSendRates;
+  out.released = released;
   out.rates.timestamp_us = to_us(now_ns);
   out.fault = hold_latched_;
   if (!fresh) {

@@ -70,7 +70,7 @@ void OffboardSequencer::send_requests(int64_t now_ns, OffboardStep* out) {
   last_request_ns_ = now_ns;
 }
 
-OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted) {
+OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted, bool stream_wanted) {
   OffboardStep out;
   const bool fresh = status_fresh(now_ns);
 
@@ -88,8 +88,14 @@ OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted) {
     ++stats_.handshakes_started;
   }
 
-  // 2. The stream never stops, whatever the state.
-  if (!last_stream_ns_ || now_ns - *last_stream_ns_ >= config_.stream_period_ns) {
+  // 2. The stream goes on whatever the state, unless the caller stops it.
+  if (!stream_wanted) {
+    if (streaming_) ++stats_.stream_pauses;
+    streaming_ = false;
+    streamed_since_start_ = 0;  // PX4 needs the full warm-up after a gap
+  } else if (!streaming_ || !last_stream_ns_ ||
+             now_ns - *last_stream_ns_ >= config_.stream_period_ns) {
+    streaming_ = true;
     px4::OffboardControlMode mode;
     mode.timestamp_us = now_ns > 0 ? static_cast<uint64_t>(now_ns / 1000) : 0;
     mode.body_rate = true;

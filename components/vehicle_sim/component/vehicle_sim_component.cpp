@@ -113,6 +113,20 @@ VehicleSimConfig declare_config(rt::Parameters& p) {
   c.px4.offboard_loss_timeout_s =
       p.declare_double("offboard_loss_timeout_s", d.px4.offboard_loss_timeout_s, {0.1, 10}, "s",
                        "COM_OF_LOSS_T: offboard loss -> failsafe hold");
+  c.px4.global_position_valid = p.declare_bool(
+      "global_position_valid", d.px4.global_position_valid,
+      "EKF2 global position / origin set (false = indoor: PX4 refuses Hold)");
+  c.px4.rc_available = p.declare_bool("rc_available", d.px4.rc_available,
+                                      "an RC link is present (position-mode fallbacks)");
+  c.px4.offboard_loss_action = static_cast<int>(p.declare_int(
+      "offboard_loss_action", d.px4.offboard_loss_action, {0, 7}, "",
+      "COM_OBL_RC_ACT: 0 Position, 1 Altitude, 2 Stabilized, 3 Return, 4 Land, 5 Hold, "
+      "6 Terminate, 7 Disarm"));
+  c.px4.disarm_land_s = p.declare_double("disarm_land_s", d.px4.disarm_land_s, {-1, 60}, "s",
+                                         "COM_DISARM_LAND: auto-disarm after landing; <= 0 off");
+  c.px4.disarm_preflight_s =
+      p.declare_double("disarm_preflight_s", d.px4.disarm_preflight_s, {-1, 60}, "s",
+                       "COM_DISARM_PRFLT: auto-disarm without take-off; <= 0 off");
   // Odometry.
   auto& o = c.odometry;
   o.rate_hz = p.declare_double("odometry_rate_hz", d.odometry.rate_hz, {1, 1000}, "Hz",
@@ -174,8 +188,9 @@ class VehicleSimComponent final : public rt::Component {
             "scenario YAML (obstacles, start pose); relative to the working directory")),
         config_(declare_config(node.params())),
         status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
-            "vehicle_status_rate_hz", 5.0, {0.5, 100}, "Hz",
-            "fmu/out/vehicle_status rate (also published on every change)"))),
+            "vehicle_status_rate_hz", 2.0, {0.5, 100}, "Hz",
+            "fmu/out/vehicle_status rate, also published on every change (PX4 v1.14 "
+            "Commander: every 500 ms + on change)"))),
         sim_status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "sim_status_rate_hz", 20.0, {0.5, 1000}, "Hz", "sim_status (ground truth) rate"))),
         servo_crawl_angle_rad_(node.params().declare_double(

@@ -20,6 +20,15 @@ bool finite(const RatesSetpointIn& m) {
 
 bool nearly(float a, float b) { return std::abs(a - b) < 1e-3f; }
 
+/// COM_OBL_RC_ACT values (failsafe.cpp fromOffboardLossActParam, v1.14).
+enum class OffboardLossAction : int {
+  kPosition = 0, kAltitude = 1, kStabilized = 2, kReturn = 3, kLand = 4, kHold = 5,
+  kTerminate = 6, kDisarm = 7,
+};
+/// DO_SET_MODE custom main mode POSCTL and AUTO sub mode LAND (px4_custom_mode.h).
+constexpr float kPx4MainModePosctl = 3.0f;
+constexpr float kPx4AutoSubModeLand = 6.0f;
+
 }  // namespace
 
 Px4Emulator::Px4Emulator(const Px4Config& config, const FlightConfig& flight)
@@ -66,6 +75,52 @@ void Px4Emulator::enter_hold(int64_t now_ns, const TruthState& truth, bool fails
   set_nav_state(NavState::kAutoLoiter, now_ns);
 }
 
+void Px4Emulator::enter_land(int64_t now_ns, const TruthState& truth, bool failsafe) {
+  hold_position_m_ = truth.position_m;
+  hold_yaw_rad_ = yaw_of(truth.attitude);
+  failsafe_ = failsafe;
+  set_nav_state(NavState::kAutoLand, now_ns);
+}
+
+void Px4Emulator::disarm() {
+  arming_state_ = ArmingState::kStandby;
+  armed_time_ns_ = 0;
+  takeoff_time_ns_ = 0;  // behaviour 7: takeoff_time lives until disarm
+}
+
+bool Px4Emulator::mode_can_run(NavState mode, int64_t now_ns) const {
+  switch (mode) {
+    case NavState::kOffboard: return offboard_signal_valid(now_ns) && config_.local_position_valid;
+    case NavState::kAutoLoiter:
+      return config_.local_position_valid && config_.global_position_valid;
+    case NavState::kPosctl: return config_.rc_available && config_.local_position_valid;
+    case NavState::kAutoLand: return true;
+    case NavState::kManual: return true;  // RC requirement not modelled (header, item 6)
+  }
+  return false;
+}
+
+NavState Px4Emulator::offboard_loss_mode() const {
+  switch (static_cast<OffboardLossAction>(config_.offboard_loss_action)) {
+    case OffboardLossAction::kPosition:
+    case OffboardLossAction::kAltitude:
+    case OffboardLossAction::kStabilized:
+      if (config_.rc_available && config_.local_position_valid) return NavState::kPosctl;
+      break;
+    case OffboardLossAction::kReturn:  // RTL itself is not emulated: Hold where it could run
+    case OffboardLossAction::kHold:
+      if (config_.global_position_valid && config_.local_position_valid) {
+        return NavState::kAutoLoiter;
+      }
+      break;
+    case OffboardLossAction::kLand:
+    case OffboardLossAction::kTerminate:
+    case OffboardLossAction::kDisarm:
+      break;
+  }
+  return NavState::kAutoLand;  // the fallback that can always run (header, item 8)
+}
+
 VehicleCommandAck Px4Emulator::on_vehicle_command(const VehicleCommandIn& cmd, int64_t now_ns,
                                                   const TruthState& truth) {
   VehicleCommandAck ack;
@@ -76,20 +131,19 @@ VehicleCommandAck Px4Emulator::on_vehicle_command(const VehicleCommandIn& cmd, i
       if (nearly(cmd.param1, 1.0f)) {
         if (arming_state_ == ArmingState::kArmed) {
           ack.result = CommandResult::kAccepted;
-        } else if (!truth.landed) {
-          ack.result = CommandResult::kDenied;  // arming only on the ground
-        } else if (nav_state_ == NavState::kOffboard && !stream_fresh(now_ns)) {
-          ack.result = CommandResult::kDenied;  // offboard selected but its signal is gone
+        } else if (!landed_) {
+          ack.result = CommandResult::kDenied;  // arming only when the land detector says landed
+        } else if (!mode_can_run(nav_state_, now_ns) &&
+                   !(nav_state_ == NavState::kOffboard && stream_fresh(now_ns))) {
+          ack.result = CommandResult::kDenied;  // the selected mode cannot run
         } else {
           arming_state_ = ArmingState::kArmed;
           armed_time_ns_ = now_ns;
           ack.result = CommandResult::kAccepted;
         }
       } else if (nearly(cmd.param1, 0.0f)) {
-        if (truth.landed || nearly(cmd.param2, kForceDisarmMagic)) {
-          arming_state_ = ArmingState::kStandby;
-          armed_time_ns_ = 0;
-          takeoff_time_ns_ = 0;
+        if (landed_ || nearly(cmd.param2, kForceDisarmMagic)) {
+          disarm();
           ack.result = CommandResult::kAccepted;
         } else {
           ack.result = CommandResult::kDenied;  // no disarm in the air without force
@@ -105,7 +159,7 @@ VehicleCommandAck Px4Emulator::on_vehicle_command(const VehicleCommandIn& cmd, i
       if (!custom) {
         ack.result = CommandResult::kUnsupported;
       } else if (nearly(cmd.param2, kPx4MainModeOffboard)) {
-        if (offboard_signal_valid(now_ns)) {
+        if (mode_can_run(NavState::kOffboard, now_ns)) {
           failsafe_ = false;
           set_nav_state(NavState::kOffboard, now_ns);
           ack.result = CommandResult::kAccepted;
@@ -114,18 +168,31 @@ VehicleCommandAck Px4Emulator::on_vehicle_command(const VehicleCommandIn& cmd, i
         }
       } else if (nearly(cmd.param2, kPx4MainModeAuto) &&
                  nearly(cmd.param3, kPx4AutoSubModeLoiter)) {
-        enter_hold(now_ns, truth, /*failsafe=*/false);
+        if (mode_can_run(NavState::kAutoLoiter, now_ns)) {
+          enter_hold(now_ns, truth, /*failsafe=*/false);
+          ack.result = CommandResult::kAccepted;
+        } else {
+          ack.result = CommandResult::kTemporarilyRejected;  // no global position (item 4)
+        }
+      } else if (nearly(cmd.param2, kPx4MainModeAuto) &&
+                 nearly(cmd.param3, kPx4AutoSubModeLand)) {
+        enter_land(now_ns, truth, /*failsafe=*/false);
         ack.result = CommandResult::kAccepted;
+      } else if (nearly(cmd.param2, kPx4MainModePosctl)) {
+        if (mode_can_run(NavState::kPosctl, now_ns)) {
+          enter_hold(now_ns, truth, /*failsafe=*/false);
+          set_nav_state(NavState::kPosctl, now_ns);
+          ack.result = CommandResult::kAccepted;
+        } else {
+          ack.result = CommandResult::kTemporarilyRejected;
+        }
       } else {
         ack.result = CommandResult::kUnsupported;
       }
       break;
     }
     case kCmdNavLand: {
-      hold_position_m_ = truth.position_m;
-      hold_yaw_rad_ = yaw_of(truth.attitude);
-      failsafe_ = false;
-      set_nav_state(NavState::kAutoLand, now_ns);
+      enter_land(now_ns, truth, /*failsafe=*/false);
       ack.result = CommandResult::kAccepted;
       break;
     }
@@ -136,14 +203,76 @@ VehicleCommandAck Px4Emulator::on_vehicle_command(const VehicleCommandIn& cmd, i
   return ack;
 }
 
+void Px4Emulator::update_land_detector(int64_t now_ns, const TruthState& truth) {
+  const int64_t stage_ns = seconds_to_ns(config_.land_trigger_time_s / 3.0);
+  const bool was_landed = landed_;
+  if (arming_state_ != ArmingState::kArmed) {
+    // Disarmed: landed (and every stage already held, so arming keeps it).
+    ground_contact_ = maybe_landed_ = landed_ = true;
+    ground_contact_candidate_since_ns_ = now_ns - 3 * stage_ns;
+    maybe_landed_since_ns_ = now_ns - 2 * stage_ns;
+    landed_since_ns_ = now_ns - stage_ns;
+  } else {
+    const ActuatorDemand d = demand(truth);
+    const bool low_thrust = !d.motors_on || d.throttle < config_.land_low_throttle;
+    const bool contact = low_thrust &&
+                         std::abs(truth.velocity_mps.z()) < config_.land_max_vertical_speed_mps &&
+                         truth.velocity_mps.head<2>().norm() < config_.land_max_horizontal_speed_mps;
+    if (!contact) {
+      ground_contact_ = maybe_landed_ = landed_ = false;
+      ground_contact_candidate_since_ns_ = maybe_landed_since_ns_ = landed_since_ns_ = -1;
+    } else {
+      if (ground_contact_candidate_since_ns_ < 0) ground_contact_candidate_since_ns_ = now_ns;
+      ground_contact_ = now_ns - ground_contact_candidate_since_ns_ >= stage_ns;
+      const bool still = truth.body_rates_radps.norm() < config_.land_max_rotation_radps;
+      if (!(ground_contact_ && still)) {
+        maybe_landed_since_ns_ = -1;
+      } else if (maybe_landed_since_ns_ < 0) {
+        maybe_landed_since_ns_ = now_ns;
+      }
+      maybe_landed_ = maybe_landed_since_ns_ >= 0 && now_ns - maybe_landed_since_ns_ >= stage_ns;
+      if (!maybe_landed_) {
+        landed_since_ns_ = -1;
+      } else if (landed_since_ns_ < 0) {
+        landed_since_ns_ = now_ns;
+      }
+      landed_ = landed_since_ns_ >= 0 && now_ns - landed_since_ns_ >= stage_ns;
+    }
+  }
+  if (landed_ && !was_landed) landed_at_ns_ = now_ns;
+}
+
 void Px4Emulator::update(int64_t now_ns, const TruthState& truth) {
-  if (arming_state_ == ArmingState::kArmed && landed_ && !truth.landed) takeoff_time_ns_ = now_ns;
-  if (truth.landed) takeoff_time_ns_ = 0;
-  landed_ = truth.landed;
+  update_land_detector(now_ns, truth);
+  const bool armed = arming_state_ == ArmingState::kArmed;
+  if (armed && !landed_ && takeoff_time_ns_ == 0) takeoff_time_ns_ = now_ns;  // item 7
+  // Auto-disarm (item 11): COM_DISARM_LAND after a flight, COM_DISARM_PRFLT before one.
+  if (armed && landed_) {
+    const double delay_s =
+        takeoff_time_ns_ != 0 ? config_.disarm_land_s : config_.disarm_preflight_s;
+    const int64_t since_ns = std::max(landed_at_ns_, armed_time_ns_);
+    if (delay_s > 0.0 && now_ns - since_ns >= seconds_to_ns(delay_s)) disarm();
+  }
+  // Offboard loss (item 8).
   if (nav_state_ == NavState::kOffboard &&
       (!has_stream_ || now_ns - last_stream_ns_ > seconds_to_ns(config_.offboard_loss_timeout_s))) {
-    enter_hold(now_ns, truth, /*failsafe=*/true);
+    const auto action = static_cast<OffboardLossAction>(config_.offboard_loss_action);
+    if (action == OffboardLossAction::kTerminate || action == OffboardLossAction::kDisarm) {
+      failsafe_ = true;
+      disarm();
+      set_nav_state(NavState::kManual, now_ns);
+    } else {
+      const NavState mode = offboard_loss_mode();
+      if (mode == NavState::kAutoLand) {
+        enter_land(now_ns, truth, /*failsafe=*/true);
+      } else {
+        enter_hold(now_ns, truth, /*failsafe=*/true);
+        set_nav_state(mode, now_ns);
+      }
+    }
   }
+  // The failsafe clears with its condition (the stream is back); the mode stays.
+  if (failsafe_ && nav_state_ != NavState::kOffboard && stream_fresh(now_ns)) failsafe_ = false;
 }
 
 ActuatorDemand Px4Emulator::demand(const TruthState& truth) const {
@@ -166,6 +295,7 @@ ActuatorDemand Px4Emulator::demand(const TruthState& truth) const {
                            /*hold_z=*/false);
     }
     case NavState::kAutoLoiter:
+    case NavState::kPosctl:
     case NavState::kManual:
     default: {
       if (truth.landed) return d;  // stop on the ground
@@ -220,6 +350,8 @@ Px4Status Px4Emulator::status(int64_t now_ns) const {
   s.failsafe = failsafe_;
   s.offboard_signal_valid = offboard_signal_valid(now_ns);
   s.landed = landed_;
+  s.ground_contact = ground_contact_;
+  s.maybe_landed = maybe_landed_;
   return s;
 }
 

@@ -168,7 +168,10 @@ TEST(VehicleSim, TakeOffInFlyHoverAndServoRefusedInAir) {
 }
 
 TEST(VehicleSim, OffboardLossInTheAirHoldsPositionThenLandCommandLands) {
-  VehicleSim sim(VehicleSimConfig{}, open_scene());
+  VehicleSimConfig config;  // outdoor PX4 with COM_OBL_RC_ACT = Hold (indoor: Land)
+  config.px4.global_position_valid = true;
+  config.px4.offboard_loss_action = 5;
+  VehicleSim sim(config, open_scene());
   Pilot pilot(sim);
   pilot.take_off_to(1.5);
   pilot.streaming = false;  // the companion computer dies
@@ -210,7 +213,7 @@ TEST(VehicleSim, OffboardLossOnTheGroundStops) {
   pilot.run_for(900 * kMs, 0.0);
   EXPECT_GT(sim.truth().velocity_mps.norm(), 0.6);  // last setpoint still applies
   pilot.run_for(2 * kS, 0.0);
-  EXPECT_EQ(sim.status().px4.nav_state, NavState::kAutoLoiter);
+  EXPECT_EQ(sim.status().px4.nav_state, NavState::kAutoLand);  // indoor, no RC: Land
   EXPECT_LT(sim.truth().velocity_mps.norm(), 0.01);
 }
 

@@ -8,11 +8,22 @@
 ///   clamping throttle to the mode's limit (crawl 0.2, flight [0, 1]), or, when the command is
 ///   stale (older than `stale_timeout_ns`) or missing:
 ///   - on the ground: zero throttle and zero rates;
-///   - in the air: a PX4 hold request (DO_SET_MODE AUTO.LOITER) and a latched fault. The hold
-///     request is repeated every `hold_retry_interval_ns` while PX4 still reports OFFBOARD
-///     (the command travels BEST_EFFORT and PX4 keeps flying the last rates setpoint as long
-///     as the OffboardControlMode stream is fresh). The latch is cleared by `clear_hold()` or
-///     by a fresh command once the vehicle is on the ground.
+///   - in the air: a latched fault and a bounded fallback, because PX4 v1.14 refuses Hold
+///     (AUTO_LOITER) without a global position (the indoor case) and does not publish
+///     vehicle_command_ack over uXRCE-DDS, so the outcome is read from nav_state:
+///     1. at once: a Hold request (DO_SET_MODE AUTO.LOITER), repeated every
+///        `hold_retry_interval_ns` while PX4 still reports OFFBOARD, and `stop_offboard_stream`
+///        so that PX4's own offboard-loss failsafe (COM_OF_LOSS_T -> COM_OBL_RC_ACT) acts even
+///        if every command is lost or refused;
+///     2. PX4 still in OFFBOARD `hold_fallback_timeout_ns` after the first request: AUTO_LAND
+///        (NAV_LAND), repeated every `land_retry_interval_ns` while PX4 stays in OFFBOARD.
+///     Commands stop as soon as PX4 leaves OFFBOARD (it holds, lands, or a pilot took over),
+///     so the gate never fights the pilot.
+/// - the latch is released (`released` in the output; the glue re-runs the offboard handshake)
+///   on the ground by the first fresh command, and in the air only with hysteresis: the
+///   command stream has been fresh for `reengage_settle_ns`, PX4 is armed, and the last
+///   release is at least `reengage_min_interval_ns` ago. So a command backlog after a stall
+///   (old stamps: stale) or a flapping stream cannot toggle hold / re-engage.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -40,6 +51,8 @@ struct VehicleCondition {
   /// is still in OFFBOARD, i.e. still flying our (stale) setpoints: once it holds, or a pilot
   /// has switched to another mode, the gate stops asking, so it never fights the pilot.
   bool px4_offboard{true};
+  /// PX4 reports ARMED (true when unknown). An in-air re-engage needs it.
+  bool px4_armed{true};
 };
 
 /// Why a submitted command was rejected.
@@ -58,7 +71,8 @@ const char* to_string(RejectReason reason);
 /// What the gate asks the glue to do this step.
 enum class GateAction : uint8_t {
   kSendRates = 0,   ///< publish `rates` (may be a zero setpoint)
-  kRequestHold,     ///< publish `hold_command` (and no rates setpoint)
+  kRequestHold,     ///< publish `hold_command` (Hold request; no rates setpoint)
+  kRequestLand,     ///< publish `hold_command` (the AUTO_LAND fallback; no rates setpoint)
   kNone,            ///< hold requested (or PX4 not in OFFBOARD): publish no setpoint
 };
 
@@ -82,7 +96,13 @@ struct CommandGateConfig {
   double flight_throttle_max{1.0};             ///< throttle clamp in flight
   double max_body_rate_radps{12.0};            ///< reject |rate| above this on any axis
   int64_t max_future_ns{50'000'000};           ///< tolerated stamp lead over `now`
-  int64_t hold_retry_interval_ns{250'000'000};  ///< hold request repetition while stale
+  int64_t hold_retry_interval_ns{300'000'000};  ///< hold request repetition while stale
+  /// PX4 still in OFFBOARD this long after the first hold request -> AUTO_LAND. Longer than
+  /// one vehicle_status period (PX4 v1.14: 2 Hz + on change), so an accepted Hold is seen.
+  int64_t hold_fallback_timeout_ns{600'000'000};
+  int64_t land_retry_interval_ns{500'000'000};  ///< land request repetition while in OFFBOARD
+  int64_t reengage_settle_ns{1'000'000'000};    ///< fresh stream needed before an air release
+  int64_t reengage_min_interval_ns{5'000'000'000};  ///< at most one air release per this
 };
 
 /// Counters, for the status topic.
@@ -92,6 +112,8 @@ struct CommandGateStats {
   uint64_t clamped{0};
   uint64_t stale_steps{0};      ///< steps that found the command stale or missing
   uint64_t hold_requests{0};    ///< hold commands emitted
+  uint64_t land_requests{0};    ///< AUTO_LAND fallback commands emitted
+  uint64_t releases{0};         ///< hold latch releases (re-engage requests)
   uint64_t rejected_total() const;
 };
 
@@ -100,8 +122,12 @@ struct GateOutput {
   GateAction action{GateAction::kSendRates};
   GateStatus status{GateStatus::kNoCommand};
   px4::VehicleRatesSetpoint rates{};     ///< valid when action == kSendRates
-  px4::VehicleCommand hold_command{};    ///< valid when action == kRequestHold
+  px4::VehicleCommand hold_command{};    ///< valid when action == kRequestHold / kRequestLand
   bool fault{false};                     ///< hold latched (watchdog fired in the air)
+  /// Stop the OffboardControlMode heartbeat (in-air hold latched), so PX4's offboard-loss
+  /// failsafe takes over whatever happens to the commands.
+  bool stop_offboard_stream{false};
+  bool released{false};  ///< the hold latch was released this step: re-run the handshake
 };
 
 /// Command gate + watchdog. Not thread-safe (one executor per component).
@@ -116,7 +142,7 @@ class CommandGate {
   /// Computes what to send to PX4 at `now_ns`.
   GateOutput step(const VehicleCondition& vehicle, int64_t now_ns);
 
-  /// Clears a latched hold fault (e.g. the mode manager re-engaged offboard deliberately).
+  /// Clears a latched hold fault at once (no hysteresis; e.g. an operator decision).
   void clear_hold();
   bool hold_latched() const { return hold_latched_; }
 
@@ -130,10 +156,17 @@ class CommandGate {
   CommandGateStats stats_;
   std::optional<TrackerCommand> last_;
   bool hold_latched_{false};
+  int64_t hold_since_ns_{0};
   int64_t last_hold_request_ns_{0};
+  int64_t last_land_request_ns_{0};
+  bool land_requested_{false};
+  int64_t fresh_since_ns_{-1};
+  int64_t last_release_ns_{-1};
 };
 
 /// The hold request: DO_SET_MODE with custom main mode AUTO, sub mode LOITER (PX4 "Hold").
 px4::VehicleCommand make_hold_command(uint64_t timestamp_us);
+/// The land request: NAV_LAND (21), accepted by PX4 without a global position.
+px4::VehicleCommand make_land_command(uint64_t timestamp_us);
 
 }  // namespace hyfcq::bridge

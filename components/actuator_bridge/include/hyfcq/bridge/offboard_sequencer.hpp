@@ -13,8 +13,10 @@
 ///    failsafe), it does NOT fight back: kPreempted until `restart()`;
 /// 5. when PX4 status is lost (no sample for `status_timeout_ns`) it keeps streaming, and when
 ///    status comes back it re-handshakes from step 1 (counter reset).
-/// When `offboard_wanted` is false in step() (e.g. the command gate latched a hold) it streams
-/// but sends no commands, and drops from kRequesting/kActive to kSuspended.
+/// When `offboard_wanted` is false in step() (e.g. the command gate latched a hold) it sends no
+/// commands, and drops from kRequesting/kActive to kSuspended; when `stream_wanted` is false it
+/// also stops the OffboardControlMode stream (so PX4's offboard-loss failsafe acts). A restart
+/// after the stream stopped needs the full warm-up again (PX4 wants ~1 s of stream).
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -45,7 +47,9 @@ struct OffboardSequencerConfig {
   bool auto_arm{true};                       ///< send DO_SET_MODE + ARM ourselves
   int64_t retry_interval_ns{1'000'000'000};  ///< re-send unconfirmed commands after this
   int max_attempts{5};                       ///< request rounds before kFailed (0 = unlimited)
-  int64_t status_timeout_ns{1'000'000'000};  ///< VehicleStatus arrives at 5 Hz
+  /// PX4 v1.14 publishes VehicleStatus at 2 Hz (+ on change): 2 s = three lost best-effort
+  /// samples in a row before the link counts as lost.
+  int64_t status_timeout_ns{2'000'000'000};
   uint8_t target_system{1};
   uint8_t target_component{1};
   uint8_t source_system{1};
@@ -66,6 +70,7 @@ struct OffboardStats {
   uint64_t arm_requests{0};
   uint64_t handshakes_started{0};
   uint64_t status_losses{0};
+  uint64_t stream_pauses{0};  ///< times the stream was stopped on request
 };
 
 /// The handshake sequencer. Call on_status() for each VehicleStatus, step() from a timer
@@ -78,7 +83,7 @@ class OffboardSequencer {
   void on_status(const px4::VehicleStatus& status, int64_t now_ns);
 
   /// Advances the sequencer to `now_ns`.
-  OffboardStep step(int64_t now_ns, bool offboard_wanted = true);
+  OffboardStep step(int64_t now_ns, bool offboard_wanted = true, bool stream_wanted = true);
 
   /// Starts a new handshake (after kPreempted, kFailed or kSuspended).
   void restart();
@@ -105,6 +110,7 @@ class OffboardSequencer {
   int streamed_since_start_{0};
   int attempts_{0};
   int64_t last_request_ns_{0};
+  bool streaming_{true};
 };
 
 }  // namespace hyfcq::bridge

@@ -16,6 +16,7 @@ enum class ArmingState : uint8_t { kStandby = 1, kArmed = 2 };
 /// VehicleStatus::nav_state values used by the emulator (PX4 v1.14 numbering).
 enum class NavState : uint8_t {
   kManual = 0,
+  kPosctl = 2,      ///< position mode (offboard-loss fallback with RC; emulated as a hold)
   kAutoLoiter = 4,  ///< hold: internal position hold in the air, stop on the ground
   kOffboard = 14,
   kAutoLand = 18,
@@ -167,10 +168,12 @@ struct Px4Status {
   NavState nav_state{NavState::kManual};
   int64_t nav_state_timestamp_ns{0};
   int64_t armed_time_ns{0};    ///< 0 when disarmed
-  int64_t takeoff_time_ns{0};  ///< 0 when landed
+  int64_t takeoff_time_ns{0};  ///< first lift-off since arming; kept until disarm (PX4 v1.14)
   bool failsafe{false};
   bool offboard_signal_valid{false};  ///< stream fresh and older than the 1 s warm-up
   bool landed{true};
+  bool ground_contact{true};  ///< land detector stage 1 (PX4 MulticopterLandDetector)
+  bool maybe_landed{true};    ///< land detector stage 2
 };
 
 /// Everything the facade reports besides the sample queues.

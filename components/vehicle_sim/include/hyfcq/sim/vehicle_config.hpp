@@ -76,6 +76,35 @@ struct Px4Config {
   double hold_max_tilt_rad{0.6};
   double hold_max_rate_radps{3.0};
   double land_speed_mps{0.5};  ///< MPC_LAND_SPEED default 0.7; slower here (est.)
+  // ---- PX4 v1.14 rules (see px4_emulator.hpp for the sources) ----
+  /// EKF2 has a global position / origin (GPS or a set origin). false = indoor, VIO only:
+  /// AUTO_LOITER (Hold) and Return cannot run.
+  bool global_position_valid{false};
+  /// EKF2 has a valid local position (VIO fused). OFFBOARD needs a valid estimate.
+  bool local_position_valid{true};
+  /// An RC link is present (needed by the Position/Altitude/Stabilized fallbacks).
+  bool rc_available{false};
+  /// COM_OBL_RC_ACT: 0 Position (PX4 default), 1 Altitude, 2 Stabilized, 3 Return, 4 Land,
+  /// 5 Hold, 6 Terminate, 7 Disarm.
+  int offboard_loss_action{0};
+  /// COM_DISARM_LAND [s]: auto-disarm after landing; <= 0 disables. PX4 default 2.0; the
+  /// robot must use -1 (it crawls armed on the ground), so -1 here.
+  double disarm_land_s{-1.0};
+  /// COM_DISARM_PRFLT [s]: auto-disarm when no take-off after arming; <= 0 disables. PX4
+  /// default 10; the robot must use -1 (it crawls armed), so -1 here.
+  double disarm_preflight_s{-1.0};
+  /// LNDMC_TRIG_TIME [s]: land detector trigger time (PX4 default 1.0); each of the stages
+  /// ground contact / maybe landed / landed needs a third of it.
+  double land_trigger_time_s{1.0};
+  /// LNDMC_Z_VEL_MAX [m/s] (PX4 default 0.5) and LNDMC_XY_VEL_MAX [m/s] (PX4 default 1.5).
+  double land_max_vertical_speed_mps{0.5};
+  double land_max_horizontal_speed_mps{1.5};
+  /// LNDMC_ROT_MAX [rad/s] (PX4 default 20 deg/s).
+  double land_max_rotation_radps{0.349};
+  /// "Low thrust" of the land detector: collective throttle below this (PX4 uses
+  /// MPC_THR_MIN + 0.3 (MPC_THR_HOVER - MPC_THR_MIN) = 0.12 + 0.3 (0.45 - 0.12) = 0.22 with
+  /// the PX4 default MPC_THR_MIN and this vehicle's hover throttle).
+  double land_low_throttle{0.22};
 };
 
 /// Odometry (VIO / EKF output) noise and latency.
