@@ -4,8 +4,13 @@
 // the script and the recordings need no locks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -13,6 +18,7 @@
 
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/topic_namespace.hpp"
 
 namespace hyfcq {
 namespace {
@@ -29,6 +35,11 @@ struct Script {
   double throttle{0.0};
   Eigen::Vector3d rates_flu_radps{Eigen::Vector3d::Zero()};
   std::optional<uint8_t> morph_target;  ///< published once when set
+  std::optional<double> z_target_m;     ///< aerial: throttle from a PD on the true height
+
+  std::vector<double> vehicle_commands_s;  ///< sim time of every fmu/in/vehicle_command
+  std::vector<px4_msgs::msg::VehicleCommand> vehicle_commands;
+  uint64_t px4_status_count{0};
 
   std::vector<m::SimStatus> sim;
   std::vector<m::Odometry> odometry;
@@ -61,7 +72,16 @@ class ScriptedTracker final : public rt::Component {
         imu_sub_(node.create_subscription(rt::topics::kImu, [](const m::Imu& i) {
           ++g.imu_count;
           g.imu = i;
-        })) {
+        })),
+        command_sub_(node.create_subscription(
+            rt::topics::kPx4VehicleCommand,
+            [this](const px4_msgs::msg::VehicleCommand& c) {
+              g.vehicle_commands_s.push_back(node_.now_ns() * 1e-9);
+              g.vehicle_commands.push_back(c);
+            })),
+        status_sub_(node.create_subscription(
+            rt::topics::kPx4Status,
+            [](const px4_msgs::msg::VehicleStatus&) { ++g.px4_status_count; })) {
     timer_ = node.create_timer(20 * rt::kNsPerMs, [this] { tick(); });
   }
 
@@ -79,10 +99,16 @@ class ScriptedTracker final : public rt::Component {
       sent_morph_ = g.morph_target;
     }
     if (!g.send) return;
+    double throttle = g.throttle;
+    if (g.aerial && g.z_target_m && !g.sim.empty()) {
+      const m::SimStatus& s = g.sim.back();
+      const double e = *g.z_target_m - s.true_position_m().z();
+      throttle = std::clamp(0.45 + 0.25 * e - 0.25 * s.true_velocity_mps().z(), 0.2, 0.7);
+    }
     m::ActuatorCommand c;
     c.header().stamp_ns(node_.now_ns());
     c.source(g.aerial ? 2 : 1);
-    c.throttle(g.throttle);
+    c.throttle(throttle);
     c.body_rates_radps(to_msg(g.rates_flu_radps));
     (g.aerial ? aerial_pub_ : ground_pub_).publish(c);
   }
@@ -98,6 +124,8 @@ class ScriptedTracker final : public rt::Component {
   rt::SubscriptionPtr<m::AutopilotState> autopilot_sub_;
   rt::SubscriptionPtr<m::MorphState> morph_sub_;
   rt::SubscriptionPtr<m::Imu> imu_sub_;
+  rt::SubscriptionPtr<px4_msgs::msg::VehicleCommand> command_sub_;
+  rt::SubscriptionPtr<px4_msgs::msg::VehicleStatus> status_sub_;
   rt::TimerHandle timer_;
   std::optional<uint8_t> sent_morph_;
 };
@@ -110,15 +138,27 @@ std::string source_dir() {
   return HYFCQ_TEST_SOURCE_DIR;
 }
 
+/// What a rig composes besides the scripted tracker.
+struct RigOptions {
+  bool with_sim{true};
+  bool with_bridge{true};
+  YAML::Node bridge_overrides;  ///< keys replacing config/actuator_bridge.yaml values
+  YAML::Node check_params;      ///< set: also run px4_check with these parameters
+};
+
 /// vehicle_sim (config/vehicle_sim.yaml, scenario open_floor) + actuator_bridge
 /// (config/actuator_bridge.yaml) + the scripted tracker, lockstep.
 class Rig {
  public:
-  Rig() {
+  explicit Rig(RigOptions options = {}) {
     g = Script{};
     const std::string src = source_dir();
     YAML::Node sim_params = YAML::LoadFile(src + "/config/vehicle_sim.yaml");
     sim_params["scenario_file"] = src + "/config/scenarios/open_floor.yaml";
+    YAML::Node bridge_params = YAML::LoadFile(src + "/config/actuator_bridge.yaml");
+    for (const auto& kv : options.bridge_overrides) {
+      bridge_params[kv.first.as<std::string>()] = kv.second;
+    }
     YAML::Node root;
     root["executor"] = "lockstep";
     root["name"] = "bridge_sim_bus_test";
@@ -129,13 +169,20 @@ class Rig {
     YAML::Node bridge;
     bridge["name"] = "actuator_bridge";
     bridge["plugin"] = "actuator_bridge";
-    bridge["params"] = src + "/config/actuator_bridge.yaml";
+    bridge["params"] = bridge_params;
     YAML::Node tracker;
     tracker["name"] = "tracker";
     tracker["plugin"] = "test_scripted_tracker";
-    root["components"].push_back(sim);
-    root["components"].push_back(bridge);
+    if (options.with_sim) root["components"].push_back(sim);
+    if (options.with_bridge) root["components"].push_back(bridge);
     root["components"].push_back(tracker);
+    if (options.check_params) {
+      YAML::Node check;
+      check["name"] = "px4_check";
+      check["plugin"] = "px4_check";
+      check["params"] = options.check_params;
+      root["components"].push_back(check);
+    }
     container_ = std::make_unique<rt::Container>(rt::parse_system(root, "bridge_sim_bus_test", src));
   }
 
@@ -273,11 +320,12 @@ TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
   rig.run_for(1.0);
   EXPECT_GT(forward_speed(last_sim()), 0.5);
   rig.node("actuator_bridge").callback_group().set_frozen(true);  // stream and setpoints stop
-  rig.run_for(0.5);
-  EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 1 s";
-  rig.run_for(1.0);
+  rig.run_for(0.15);
+  EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 0.3 s (config/vehicle_sim.yaml)";
+  rig.run_for(0.35);
   EXPECT_FALSE(last_sim().offboard());
-  EXPECT_TRUE(last_sim().armed());  // failsafe hold, not a disarm
+  EXPECT_TRUE(last_sim().armed());  // failsafe Land (COM_OBL_RC_ACT 4), not a disarm
+  rig.run_for(1.0);
   rig.run_for(1.5);
   EXPECT_LT(planar_speed(last_sim()), 0.02);  // hold on the ground = stop
   EXPECT_GT(rig.node("actuator_bridge").callback_group().dropped_while_frozen(), 0u);
@@ -349,6 +397,255 @@ TEST(BridgeSim, MorphCommandGoesThroughTheSimServo) {
   rig.run_for(1.5);
   EXPECT_EQ(last_sim().morph_state(), 2);
   EXPECT_EQ(g.morph->state(), 2);
+}
+
+
+// ---- issue 14: PX4 v1.14 refusals, stalls, landed-but-armed, namespace, link check
+
+/// Most vehicle_commands seen in any 1 s window (sim time).
+int max_commands_in_one_second() {
+  int best = 0;
+  size_t first = 0;
+  const auto& t = g.vehicle_commands_s;
+  for (size_t i = 0; i < t.size(); ++i) {
+    while (t[i] - t[first] >= 1.0) ++first;
+    best = std::max(best, static_cast<int>(i - first + 1));
+  }
+  return best;
+}
+
+/// DO_SET_MODE OFFBOARD requests seen at or after sim time `from_s`.
+int offboard_requests_since(double from_s) {
+  int n = 0;
+  for (size_t i = 0; i < g.vehicle_commands.size(); ++i) {
+    const auto& c = g.vehicle_commands[i];
+    if (g.vehicle_commands_s[i] >= from_s && c.command() == 176 && c.param2() == 6.0f) ++n;
+  }
+  return n;
+}
+
+/// Morphs to FLY and climbs to `z_m` with the aerial command (a PD on the true height).
+void take_off(Rig& rig, double z_m) {
+  ASSERT_TRUE(rig.wait_for_offboard());
+  g.morph_target = 1;
+  rig.run_for(2.0);
+  ASSERT_EQ(last_sim().morph_state(), 2);
+  g.active_tracker = 2;
+  g.aerial = true;
+  g.send = true;
+  g.z_target_m = z_m;
+  rig.run_for(4.0);
+  ASSERT_FALSE(last_sim().on_ground());
+  ASSERT_NEAR(last_sim().true_position_m().z(), z_m, 0.15);
+  ASSERT_TRUE(g.autopilot);
+  ASSERT_FALSE(g.autopilot->landed()) << "the bridge's airborne detector: in the air";
+}
+
+TEST(BridgeSimPx4, RefusedHoldFallsBackToLandThenLandedArmedMorphsAndCrawls) {
+  Rig rig;
+  take_off(rig, 1.0);
+  // vehicle_status at PX4 v1.14's rate: 2 Hz (+ on change) during a steady hover.
+  const uint64_t status_before = g.px4_status_count;
+  rig.run_for(5.0);
+  const double status_hz = static_cast<double>(g.px4_status_count - status_before) / 5.0;
+  EXPECT_GE(status_hz, 1.8);
+  EXPECT_LE(status_hz, 2.6);
+  ASSERT_TRUE(g.autopilot->offboard());
+
+  g.send = false;  // the aerial tracker dies in the air; PX4 (indoor) refuses Hold
+  const double dead_s = rig.now_s();
+  rig.run_for(1.0);
+  ASSERT_TRUE(g.bridge);
+  EXPECT_TRUE(g.bridge->hold_requested());
+  bool hold_sent = false;
+  for (size_t i = 0; i < g.vehicle_commands.size(); ++i) {
+    const auto& c = g.vehicle_commands[i];
+    if (g.vehicle_commands_s[i] >= dead_s && c.command() == 176 && c.param2() == 4.0f &&
+        c.param3() == 3.0f) {
+      hold_sent = true;
+    }
+  }
+  EXPECT_TRUE(hold_sent);
+  // Bounded fallback: the heartbeat stopped, PX4's offboard loss (0.3 s) chose Land.
+  EXPECT_FALSE(last_sim().offboard());
+  EXPECT_EQ(g.autopilot->px4_nav_state(), 18) << "AUTO_LAND within 1 s of the tracker's death";
+  EXPECT_TRUE(last_sim().armed());
+  rig.run_for(4.0);
+  ASSERT_TRUE(last_sim().on_ground());
+  EXPECT_TRUE(last_sim().armed()) << "COM_DISARM_LAND -1: stays armed to crawl";
+  EXPECT_TRUE(g.autopilot->landed()) << "landed although PX4 keeps takeoff_time until disarm";
+
+  // Landed but armed: the arms fold (the bridge does not think it is airborne) and it crawls.
+  g.morph_target = 0;
+  rig.run_for(2.0);
+  EXPECT_EQ(last_sim().morph_state(), 0);
+  ASSERT_TRUE(g.morph);
+  EXPECT_EQ(g.morph->state(), 0);
+  g.active_tracker = 1;
+  g.aerial = false;
+  g.z_target_m.reset();
+  g.throttle = 0.15;
+  g.send = true;  // the ground tracker: the bridge releases its hold and re-engages offboard
+  const double resume_s = rig.now_s();
+  rig.run_for(4.0);
+  EXPECT_TRUE(g.autopilot->offboard());
+  EXPECT_GT(forward_speed(last_sim()), 0.5);
+  EXPECT_EQ(offboard_requests_since(resume_s), 1);
+  EXPECT_LE(max_commands_in_one_second(), 4) << "rate limit";
+  EXPECT_EQ(last_sim().collision_count(), 0u);
+}
+
+TEST(BridgeSimPx4, BridgeStallInHoverIsSurvivedWithoutFlapping) {
+  Rig rig;
+  take_off(rig, 1.5);
+  const size_t commands_before = g.vehicle_commands.size();
+  // SIGSTOP-like stall of the bridge for 1.4 s: no heartbeat, no setpoints; the tracker goes on.
+  rig.node("actuator_bridge").callback_group().set_frozen(true);
+  rig.run_for(1.4);
+  EXPECT_FALSE(last_sim().offboard()) << "PX4's offboard loss after COM_OF_LOSS_T 0.3 s";
+  EXPECT_GT(last_sim().true_position_m().z(), 1.0);
+  rig.node("actuator_bridge").callback_group().set_frozen(false);
+  const double resume_s = rig.now_s();
+  rig.run_for(5.0);
+  // Re-engaged once, after the settle time, without a hold / re-engage burst.
+  EXPECT_TRUE(last_sim().offboard());
+  EXPECT_EQ(offboard_requests_since(resume_s), 1);
+  EXPECT_LE(g.vehicle_commands.size() - commands_before, 4u);
+  EXPECT_LE(max_commands_in_one_second(), 4);
+  EXPECT_FALSE(last_sim().on_ground());
+  EXPECT_EQ(last_sim().collision_count(), 0u);
+}
+
+/// A stand-in PX4 started with `-n px4_1`: publishes vehicle_status on rt/px4_1/fmu/out/...
+/// and counts OffboardControlMode on rt/px4_1/fmu/in/....
+struct NamespacedPx4 {
+  uint64_t heartbeats{0};
+};
+NamespacedPx4 g_ns;
+
+class NamespacedPx4Stub final : public rt::Component {
+ public:
+  explicit NamespacedPx4Stub(rt::Node& node)
+      : node_(node),
+        status_info_(rt::with_dds_namespace(*rt::topics::kPx4Status.info, "px4_1")),
+        ocm_info_(rt::with_dds_namespace(*rt::topics::kPx4OffboardControlMode.info, "px4_1")),
+        status_pub_(node.create_publisher(
+            rt::Topic<px4_msgs::msg::VehicleStatus, px4_msgs::msg::VehicleStatusPubSubType>{
+                &status_info_})) {
+    ocm_sub_ = node.create_subscription(
+        rt::Topic<px4_msgs::msg::OffboardControlMode,
+                  px4_msgs::msg::OffboardControlModePubSubType>{&ocm_info_},
+        [](const px4_msgs::msg::OffboardControlMode&) { ++g_ns.heartbeats; });
+    timer_ = node.create_timer(500 * rt::kNsPerMs, [this] {
+      px4_msgs::msg::VehicleStatus s;
+      s.timestamp(static_cast<uint64_t>(node_.now_ns() / 1000));
+      s.arming_state(1);
+      s.nav_state(0);
+      status_pub_.publish(s);
+    });
+  }
+
+ private:
+  rt::Node& node_;
+  rt::TopicInfo status_info_;
+  rt::TopicInfo ocm_info_;
+  rt::Publisher<px4_msgs::msg::VehicleStatus> status_pub_;
+  rt::SubscriptionPtr<px4_msgs::msg::OffboardControlMode> ocm_sub_;
+  rt::TimerHandle timer_;
+};
+HYFCQ_REGISTER_COMPONENT(NamespacedPx4Stub, "test_namespaced_px4")
+
+TEST(BridgeSimPx4, Px4NamespaceParameterPrefixesEveryPx4Topic) {
+  EXPECT_EQ(rt::with_dds_namespace(*rt::topics::kPx4Status.info, "px4_1").dds_name,
+            "rt/px4_1/fmu/out/vehicle_status");
+  EXPECT_EQ(rt::with_dds_namespace(*rt::topics::kPx4Status.info, "").dds_name,
+            "rt/fmu/out/vehicle_status");
+  {
+    // The bridge with px4_namespace px4_1 and a PX4 on rt/px4_1/...: connected.
+    g_ns = NamespacedPx4{};
+    const std::string src = source_dir();
+    YAML::Node bridge_params = YAML::LoadFile(src + "/config/actuator_bridge.yaml");
+    bridge_params["px4_namespace"] = "px4_1";
+    YAML::Node root;
+    root["executor"] = "lockstep";
+    root["name"] = "bridge_ns_test";
+    YAML::Node px4;
+    px4["name"] = "px4";
+    px4["plugin"] = "test_namespaced_px4";
+    YAML::Node bridge;
+    bridge["name"] = "actuator_bridge";
+    bridge["plugin"] = "actuator_bridge";
+    bridge["params"] = bridge_params;
+    YAML::Node tracker;
+    tracker["name"] = "tracker";
+    tracker["plugin"] = "test_scripted_tracker";
+    root["components"].push_back(px4);
+    root["components"].push_back(bridge);
+    root["components"].push_back(tracker);
+    g = Script{};
+    rt::Container c(rt::parse_system(root, "bridge_ns_test", src));
+    c.lockstep()->run_until(c.lockstep()->now_ns() + 3 * rt::kNsPerS);
+    ASSERT_TRUE(g.autopilot);
+    EXPECT_TRUE(g.autopilot->connected());
+    EXPECT_GT(g_ns.heartbeats, 40u);  // 20 Hz on rt/px4_1/fmu/in/offboard_control_mode
+  }
+  {
+    // The default bridge ('' -> rt/fmu/...) does not see that PX4.
+    g_ns = NamespacedPx4{};
+    RigOptions o;
+    o.with_sim = false;
+    Rig rig(o);
+    rig.run_for(3.0);
+    EXPECT_TRUE(!g.autopilot || !g.autopilot->connected());
+  }
+  // A bad namespace fails at start, naming the key.
+  RigOptions bad;
+  bad.bridge_overrides["px4_namespace"] = "/px4_1";
+  try {
+    Rig rig(bad);
+    FAIL() << "a leading '/' must be refused";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("px4_namespace"), std::string::npos) << e.what();
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(BridgeSimPx4, LinkCheckPassesOnVehicleSimAndNamesWhatIsMissing) {
+  const std::string good_path = ::testing::TempDir() + "px4_check_good.txt";
+  const std::string bad_path = ::testing::TempDir() + "px4_check_bad.txt";
+  std::remove(good_path.c_str());
+  std::remove(bad_path.c_str());
+  {
+    RigOptions o;
+    o.with_bridge = false;  // the check runs before the bridge, against PX4 alone
+    o.check_params["check_duration_s"] = 3.0;
+    o.check_params["report_file"] = good_path;
+    Rig rig(o);
+    rig.run_for(3.5);
+  }
+  const std::string good = read_file(good_path);
+  EXPECT_NE(good.find("all passed"), std::string::npos) << good;
+  EXPECT_NE(good.find("PASS fmu/out/vehicle_status rate"), std::string::npos) << good;
+  EXPECT_NE(good.find("PASS time sync"), std::string::npos) << good;
+  EXPECT_NE(good.find("PASS odometry frames"), std::string::npos) << good;
+  {
+    RigOptions o;
+    o.with_bridge = false;
+    o.check_params["check_duration_s"] = 3.0;
+    o.check_params["report_file"] = bad_path;
+    o.check_params["px4_namespace"] = "wrong_ns";  // looks where PX4 does not publish
+    Rig rig(o);
+    rig.run_for(3.5);
+  }
+  const std::string bad = read_file(bad_path);
+  EXPECT_NE(bad.find("FAIL fmu/out/vehicle_status rate: missing"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("FAILED"), std::string::npos) << bad;
 }
 
 }  // namespace
