@@ -209,9 +209,6 @@ void Px4Emulator::update_land_detector(int64_t now_ns, const TruthState& truth) 
   if (arming_state_ != ArmingState::kArmed) {
     // Disarmed: landed (and every stage already held, so arming keeps it).
     ground_contact_ = maybe_landed_ = landed_ = true;
-    ground_contact_candidate_since_ns_ = now_ns - 3 * stage_ns;
-    maybe_landed_since_ns_ = now_ns - 2 * stage_ns;
-    landed_since_ns_ = now_ns - stage_ns;
   } else {
     const ActuatorDemand d = demand(truth);
     const bool low_thrust = !d.motors_on || d.throttle < config_.land_low_throttle;
@@ -222,21 +219,26 @@ void Px4Emulator::update_land_detector(int64_t now_ns, const TruthState& truth) 
       ground_contact_ = maybe_landed_ = landed_ = false;
       ground_contact_candidate_since_ns_ = maybe_landed_since_ns_ = landed_since_ns_ = -1;
     } else {
-      if (ground_contact_candidate_since_ns_ < 0) ground_contact_candidate_since_ns_ = now_ns;
-      ground_contact_ = now_ns - ground_contact_candidate_since_ns_ >= stage_ns;
+      // Each stage becomes true after its condition held for a stage time and stays true while
+      // the conditions hold (hysteresis, as PX4's systemlib::Hysteresis).
+      if (!ground_contact_) {
+        if (ground_contact_candidate_since_ns_ < 0) ground_contact_candidate_since_ns_ = now_ns;
+        ground_contact_ = now_ns - ground_contact_candidate_since_ns_ >= stage_ns;
+      }
       const bool still = truth.body_rates_radps.norm() < config_.land_max_rotation_radps;
       if (!(ground_contact_ && still)) {
-        maybe_landed_since_ns_ = -1;
-      } else if (maybe_landed_since_ns_ < 0) {
-        maybe_landed_since_ns_ = now_ns;
+        maybe_landed_ = landed_ = false;
+        maybe_landed_since_ns_ = landed_since_ns_ = -1;
+      } else {
+        if (!maybe_landed_) {
+          if (maybe_landed_since_ns_ < 0) maybe_landed_since_ns_ = now_ns;
+          maybe_landed_ = now_ns - maybe_landed_since_ns_ >= stage_ns;
+        }
+        if (maybe_landed_ && !landed_) {
+          if (landed_since_ns_ < 0) landed_since_ns_ = now_ns;
+          landed_ = now_ns - landed_since_ns_ >= stage_ns;
+        }
       }
-      maybe_landed_ = maybe_landed_since_ns_ >= 0 && now_ns - maybe_landed_since_ns_ >= stage_ns;
-      if (!maybe_landed_) {
-        landed_since_ns_ = -1;
-      } else if (landed_since_ns_ < 0) {
-        landed_since_ns_ = now_ns;
-      }
-      landed_ = landed_since_ns_ >= 0 && now_ns - landed_since_ns_ >= stage_ns;
     }
   }
   if (landed_ && !was_landed) landed_at_ns_ = now_ns;

@@ -338,9 +338,11 @@ TEST(Px4Emulator, AutoDisarmAfterComDisarmLandAndComDisarmPrflt) {
   air.velocity_mps.z() = 1.0;
   px4.update(11100 * kMs, air);
   ASSERT_NE(px4.status(11100 * kMs).takeoff_time_ns, 0);
-  for (int64_t t = 11200 * kMs; t <= 14100 * kMs; t += 50 * kMs) px4.update(t, ground);
-  // Landed at ~12.2 s (1 s detector), disarmed 2 s later.
-  EXPECT_EQ(px4.status(14100 * kMs).arming_state, ArmingState::kStandby);
+  for (int64_t t = 11200 * kMs; t <= 14200 * kMs; t += 50 * kMs) px4.update(t, ground);
+  // Landed at 12.25 s (three 1/3 s stages at 50 ms steps), disarmed 2 s later.
+  EXPECT_EQ(px4.status(14200 * kMs).arming_state, ArmingState::kArmed);
+  px4.update(14250 * kMs, ground);
+  EXPECT_EQ(px4.status(14250 * kMs).arming_state, ArmingState::kStandby);
   // The robot's values (the defaults here): never.
   Px4Emulator robot(Px4Config{}, FlightConfig{});
   robot.on_vehicle_command(arm(true), 0, ground);
@@ -350,8 +352,8 @@ TEST(Px4Emulator, AutoDisarmAfterComDisarmLandAndComDisarmPrflt) {
 
 TEST_F(Px4FlyingTest, OffboardLossActionsAndTheirFallbacks) {
   auto lose_stream = [this] {
-    px4_->update(2000 * kMs, air_);  // last stream message at 1.4 s, COM_OF_LOSS_T 1 s
-    return px4_->status(2000 * kMs);
+    px4_->update(2500 * kMs, air_);  // last stream message at 1.4 s, COM_OF_LOSS_T 1 s
+    return px4_->status(2500 * kMs);
   };
   // Default (Position) without RC, indoor: Land.
   EXPECT_EQ(lose_stream().nav_state, NavState::kAutoLand);
@@ -392,8 +394,8 @@ TEST_F(Px4FlyingTest, FailsafeLandBrakesTowardsTheEntryPoint) {
   // Moving 1 m/s towards +x when the stream is lost: the land fallback brakes horizontally.
   TruthState moving = air_;
   moving.velocity_mps = {1.0, 0.0, 0.0};
-  px4_->update(2000 * kMs, moving);
-  ASSERT_EQ(px4_->status(2000 * kMs).nav_state, NavState::kAutoLand);
+  px4_->update(2500 * kMs, moving);
+  ASSERT_EQ(px4_->status(2500 * kMs).nav_state, NavState::kAutoLand);
   const ActuatorDemand d = px4_->demand(moving);
   ASSERT_TRUE(d.motors_on);
   // Braking: the commanded rotation pitches the thrust against +x (FLU pitch rate < 0 tilts
