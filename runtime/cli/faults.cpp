@@ -7,8 +7,9 @@
 // "started NAME (pid N)" lines; each process is its own process group) at a time or when the
 // mission state reaches a value, and judges:
 //   survived   no collision, no unsafe command (non-finite or |thrust| > 1), no process crashed
-//              on its own, at most 5 fmu/in/vehicle_command in any 1 s window, and (hold: true) the vehicle in a safe state from deadline_s after
-//              the fault until it cleared: at rest (speed <= max_ground_speed_mps), or in the
+//              on its own, at most 5 fmu/in/vehicle_command in any 1 s window, and
+//              (hold: true) the vehicle in a safe state from deadline_s after the fault until
+//              it cleared: at rest (speed <= max_ground_speed_mps), or in the
 //              air hovering (z >= min_air_z_m and speed <= max_air_speed_mps) (ground truth);
 //   recovered  the deployment ended by itself with status 0, the mission monitor reported
 //              success, and GOAL_REACHED was seen after the fault cleared;

@@ -32,7 +32,6 @@
 #include <optional>
 #include <string>
 
-#include <deque>
 
 #include "hyfcq/bridge/airborne_detector.hpp"
 #include "hyfcq/bridge/command_gate.hpp"
@@ -175,7 +174,7 @@ class ActuatorBridge final : public rt::Component {
  public:
   explicit ActuatorBridge(rt::Node& node)
       : node_(node),
-        px4_namespace_(declare_namespace(node)),
+        px4_topic_(declare_namespace(node)),
         gate_(declare_gate_config(node.params())),
         sequencer_(declare_sequencer_config(node.params())),
         px4_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
@@ -205,25 +204,25 @@ class ActuatorBridge final : public rt::Component {
         odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
         imu_pub_(node.create_publisher(rt::topics::kImu)),
         autopilot_pub_(node.create_publisher(rt::topics::kAutopilotState)),
-        rates_pub_(node.create_publisher(px4_topic(rt::topics::kPx4RatesSetpoint))),
-        ocm_pub_(node.create_publisher(px4_topic(rt::topics::kPx4OffboardControlMode))),
-        command_pub_(node.create_publisher(px4_topic(rt::topics::kPx4VehicleCommand))),
+        rates_pub_(node.create_publisher(px4_topic_(rt::topics::kPx4RatesSetpoint))),
+        ocm_pub_(node.create_publisher(px4_topic_(rt::topics::kPx4OffboardControlMode))),
+        command_pub_(node.create_publisher(px4_topic_(rt::topics::kPx4VehicleCommand))),
         morph_pub_(node.create_publisher(rt::topics::kMorphState)),
         status_pub_(node.create_publisher(rt::topics::kBridgeStatus)) {
     setup_servo(node.params());
     odometry_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4Odometry),
+        px4_topic_(rt::topics::kPx4Odometry),
         [this](const px4m::VehicleOdometry& m) { on_px4_odometry(m); });
     px4_status_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4Status),
+        px4_topic_(rt::topics::kPx4Status),
         [this](const px4m::VehicleStatus& m) { on_px4_status(m); });
     if (forward_vio_) {
-      vio_pub_ = node.create_publisher(px4_topic(rt::topics::kPx4VisualOdometry));
+      vio_pub_ = node.create_publisher(px4_topic_(rt::topics::kPx4VisualOdometry));
       vio_sub_ = node.create_subscription(
           rt::topics::kVioOdometry, [this](const m::Odometry& m) { on_vio_odometry(m); });
     }
     imu_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4SensorCombined),
+        px4_topic_(rt::topics::kPx4SensorCombined),
         [this](const px4m::SensorCombined& m) { on_sensor_combined(m); });
     ground_sub_ = node.create_subscription(
         rt::topics::kGroundCommand,
@@ -251,7 +250,7 @@ class ActuatorBridge final : public rt::Component {
         "topics rt/{}fmu/..., visual odometry to PX4 {}",
         auto_arm_ ? "on" : "off", servo_backend_, gate_.config().stale_timeout_ns / 1'000'000,
         gate_.config().crawl_throttle_max, gate_.config().flight_throttle_max,
-        px4_namespace_.empty() ? "" : px4_namespace_ + "/", forward_vio_ ? "on" : "off");
+        px4_topic_.ns().empty() ? "" : px4_topic_.ns() + "/", forward_vio_ ? "on" : "off");
   }
 
  private:
@@ -267,13 +266,6 @@ class ActuatorBridge final : public rt::Component {
                                "leading or trailing '/'");
     }
     return ns;
-  }
-
-  /// The PX4 topic `topic` with this bridge's namespace (entries live as long as the bridge).
-  template <typename M, typename P>
-  rt::Topic<M, P> px4_topic(const rt::Topic<M, P>& topic) {
-    px4_topic_infos_.push_back(rt::with_dds_namespace(*topic.info, px4_namespace_));
-    return rt::Topic<M, P>{&px4_topic_infos_.back()};
   }
 
   static CommandLimiterConfig declare_limiter_config(rt::Parameters& p) {
@@ -811,8 +803,7 @@ class ActuatorBridge final : public rt::Component {
   }
 
   rt::Node& node_;
-  std::string px4_namespace_;
-  std::deque<rt::TopicInfo> px4_topic_infos_;  ///< namespaced PX4 entries (stable addresses)
+  rt::NamespacedTopics px4_topic_;  ///< PX4 topics with the px4_namespace prefix
   bool auto_arm_{false};
   uint8_t target_system_{1};
   uint8_t target_component_{1};

@@ -3,7 +3,6 @@
 // then prints one PASS/FAIL line per item (topics and rates, time sync, frames, status; see
 // hyfcq/bridge/px4_link_check.hpp), writes them to `report_file` if set, and exits with 0 when
 // everything passed, 1 otherwise. It sends nothing to PX4.
-#include <deque>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -25,29 +24,29 @@ class Px4Check final : public rt::Component {
  public:
   explicit Px4Check(rt::Node& node)
       : node_(node),
-        namespace_(node.params().declare_string(
+        px4_topic_(node.params().declare_string(
             "px4_namespace", "", "PX4 uXRCE-DDS namespace, as the bridge's px4_namespace")),
         report_file_(node.params().declare_string("report_file", "",
                                                   "also write the report here ('' = no)")),
         check_(declare_config(node.params())) {
     status_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4Status), [this](const px4m::VehicleStatus& m) {
+        px4_topic_(rt::topics::kPx4Status), [this](const px4m::VehicleStatus& m) {
           check_.on_status(m.timestamp(), node_.now_ns(), m.failsafe(), m.pre_flight_checks_pass(),
                            m.arming_state(), m.nav_state());
         });
     odometry_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4Odometry), [this](const px4m::VehicleOdometry& m) {
+        px4_topic_(rt::topics::kPx4Odometry), [this](const px4m::VehicleOdometry& m) {
           check_.on_odometry(m.timestamp(), node_.now_ns(), m.pose_frame(), m.velocity_frame(),
                              m.q(), m.position(), m.velocity());
         });
     imu_sub_ = node.create_subscription(
-        px4_topic(rt::topics::kPx4SensorCombined), [this](const px4m::SensorCombined& m) {
+        px4_topic_(rt::topics::kPx4SensorCombined), [this](const px4m::SensorCombined& m) {
           check_.on_imu(m.timestamp(), node_.now_ns(), m.accelerometer_m_s2());
         });
     start_ns_ = node.now_ns();
     node.post_after(duration_ns_, [this] { finish(); });
     node.logger().info("checking the PX4 link on rt/{}fmu/... for {} s",
-                       namespace_.empty() ? "" : namespace_ + "/", duration_ns_ * 1e-9);
+                       px4_topic_.ns().empty() ? "" : px4_topic_.ns() + "/", duration_ns_ * 1e-9);
   }
 
  private:
@@ -67,12 +66,6 @@ class Px4Check final : public rt::Component {
     return Px4LinkCheck(c);
   }
 
-  template <typename M, typename P>
-  rt::Topic<M, P> px4_topic(const rt::Topic<M, P>& topic) {
-    infos_.push_back(rt::with_dds_namespace(*topic.info, namespace_));
-    return rt::Topic<M, P>{&infos_.back()};
-  }
-
   void finish() {
     const double elapsed_s = (node_.now_ns() - start_ns_) * 1e-9;
     const std::vector<Px4CheckItem> items = check_.report(elapsed_s);
@@ -88,11 +81,10 @@ class Px4Check final : public rt::Component {
   }
 
   rt::Node& node_;
-  std::string namespace_;
+  rt::NamespacedTopics px4_topic_;
   std::string report_file_;
   int64_t duration_ns_{0};
   Px4LinkCheck check_;
-  std::deque<rt::TopicInfo> infos_;
   int64_t start_ns_{0};
   rt::SubscriptionPtr<px4m::VehicleStatus> status_sub_;
   rt::SubscriptionPtr<px4m::VehicleOdometry> odometry_sub_;

@@ -144,6 +144,7 @@ struct RigOptions {
   bool with_bridge{true};
   YAML::Node bridge_overrides;  ///< keys replacing config/actuator_bridge.yaml values
   YAML::Node check_params;      ///< set: also run px4_check with these parameters
+  std::string extra_plugin;     ///< set: also run this plugin (named "extra")
 };
 
 /// vehicle_sim (config/vehicle_sim.yaml, scenario open_floor) + actuator_bridge
@@ -173,10 +174,16 @@ class Rig {
     YAML::Node tracker;
     tracker["name"] = "tracker";
     tracker["plugin"] = "test_scripted_tracker";
+    if (!options.extra_plugin.empty()) {
+      YAML::Node extra;
+      extra["name"] = "extra";
+      extra["plugin"] = options.extra_plugin;
+      root["components"].push_back(extra);
+    }
     if (options.with_sim) root["components"].push_back(sim);
     if (options.with_bridge) root["components"].push_back(bridge);
     root["components"].push_back(tracker);
-    if (options.check_params) {
+    if (options.check_params.IsMap()) {
       YAML::Node check;
       check["name"] = "px4_check";
       check["plugin"] = "px4_check";
@@ -563,28 +570,12 @@ TEST(BridgeSimPx4, Px4NamespaceParameterPrefixesEveryPx4Topic) {
   {
     // The bridge with px4_namespace px4_1 and a PX4 on rt/px4_1/...: connected.
     g_ns = NamespacedPx4{};
-    const std::string src = source_dir();
-    YAML::Node bridge_params = YAML::LoadFile(src + "/config/actuator_bridge.yaml");
-    bridge_params["px4_namespace"] = "px4_1";
-    YAML::Node root;
-    root["executor"] = "lockstep";
-    root["name"] = "bridge_ns_test";
-    YAML::Node px4;
-    px4["name"] = "px4";
-    px4["plugin"] = "test_namespaced_px4";
-    YAML::Node bridge;
-    bridge["name"] = "actuator_bridge";
-    bridge["plugin"] = "actuator_bridge";
-    bridge["params"] = bridge_params;
-    YAML::Node tracker;
-    tracker["name"] = "tracker";
-    tracker["plugin"] = "test_scripted_tracker";
-    root["components"].push_back(px4);
-    root["components"].push_back(bridge);
-    root["components"].push_back(tracker);
-    g = Script{};
-    rt::Container c(rt::parse_system(root, "bridge_ns_test", src));
-    c.lockstep()->run_until(c.lockstep()->now_ns() + 3 * rt::kNsPerS);
+    RigOptions o;
+    o.with_sim = false;
+    o.extra_plugin = "test_namespaced_px4";
+    o.bridge_overrides["px4_namespace"] = "px4_1";
+    Rig rig(o);
+    rig.run_for(3.0);
     ASSERT_TRUE(g.autopilot);
     EXPECT_TRUE(g.autopilot->connected());
     EXPECT_GT(g_ns.heartbeats, 40u);  // 20 Hz on rt/px4_1/fmu/in/offboard_control_mode
@@ -594,9 +585,11 @@ TEST(BridgeSimPx4, Px4NamespaceParameterPrefixesEveryPx4Topic) {
     g_ns = NamespacedPx4{};
     RigOptions o;
     o.with_sim = false;
+    o.extra_plugin = "test_namespaced_px4";
     Rig rig(o);
     rig.run_for(3.0);
     EXPECT_TRUE(!g.autopilot || !g.autopilot->connected());
+    EXPECT_EQ(g_ns.heartbeats, 0u);
   }
   // A bad namespace fails at start, naming the key.
   RigOptions bad;

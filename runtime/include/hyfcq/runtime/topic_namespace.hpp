@@ -1,6 +1,7 @@
 #pragma once
 /// @file PX4 topic namespaces and the PX4 topics only the bridge uses (part of the topic table
 /// in topics.cpp / all_topics(); declared here so that adding them does not touch topics.hpp).
+#include <deque>
 #include <string>
 #include <string_view>
 
@@ -21,6 +22,24 @@ inline TopicInfo with_dds_namespace(const TopicInfo& info, std::string_view ns) 
   }
   return out;
 }
+
+/// Makes namespaced copies of PX4 topics and keeps them alive (stable addresses) for the
+/// endpoints of one component.
+class NamespacedTopics {
+ public:
+  explicit NamespacedTopics(std::string ns) : ns_(std::move(ns)) {}
+  const std::string& ns() const { return ns_; }
+  /// `topic` with this namespace ("" -> the same DDS name).
+  template <typename M, typename P>
+  Topic<M, P> operator()(const Topic<M, P>& topic) {
+    infos_.push_back(with_dds_namespace(*topic.info, ns_));
+    return Topic<M, P>{&infos_.back()};
+  }
+
+ private:
+  std::string ns_;
+  std::deque<TopicInfo> infos_;
+};
 
 namespace topics {
 // VIO odometry (world ENU / body FLU) that the bridge forwards to PX4's external vision input.
