@@ -4,8 +4,8 @@
 
 # Offboard handshake (PX4: stream > 2 Hz for ~1 s, then DO_SET_MODE OFFBOARD + ARM)
 auto_arm: true                    # sim: we switch and arm; robot: false (the pilot does)
-offboard_rate_hz: 20              # OffboardControlMode stream [Hz]; COM_OF_LOSS_T 0.3 s = 6 periods
-offboard_setpoints_before_request: 24  # ~1.2 s of stream before the request
+offboard_rate_hz: 20              # OffboardControlMode stream [Hz]; COM_OF_LOSS_T 0.5 s = 10 periods
+offboard_setpoints_before_request: 22  # ~1.1 s of stream before the request (PX4: ~1 s)
 offboard_retry_interval_s: 1.0    # re-send unconfirmed mode / arm
 offboard_max_attempts: 5          # then give up (0 = never)
 px4_target_system: 1

@@ -618,6 +618,22 @@ class ActuatorBridge final : public rt::Component {
                                               /*stream_wanted=*/!gate.stop_offboard_stream);
     if (step.control_mode) ocm_pub_.publish(to_dds(*step.control_mode));
     for (const px4::VehicleCommand& c : step.commands) send_vehicle_command(c, "handshake");
+    // This bridge's own heartbeat gap (a stall of the process, or the stream stopped for a
+    // hold) makes PX4 leave OFFBOARD by its offboard-loss failsafe. That preemption is ours,
+    // not a pilot's: latch the hold so that the gate's release rules re-engage offboard once
+    // the commands are fresh again (ground: at once; air: settle time, at most once per
+    // interval). Without this a stall on the ground would leave the mission stuck.
+    if (last_control_ns_ >= 0 && now - last_control_ns_ > kHeartbeatGapNs) last_gap_ns_ = now;
+    if (gate.stop_offboard_stream) last_gap_ns_ = now;
+    last_control_ns_ = now;
+    if (step.state == OffboardState::kPreempted && before != OffboardState::kPreempted &&
+        auto_arm_ && last_gap_ns_ >= 0 && now - last_gap_ns_ <= kGapMemoryNs) {
+      gate_.latch_hold(now);
+      set_fault("PX4 left OFFBOARD after this bridge's heartbeat gap: re-engage when fresh");
+      node_.logger().warn("PX4 left OFFBOARD after a heartbeat gap {:.2f} s ago: re-engaging "
+                          "when the commands are fresh",
+                          (now - last_gap_ns_) * 1e-9);
+    }
     if (step.state != before) {
       node_.logger().info("offboard: {} -> {}", to_string(before), to_string(step.state));
       if (step.state == OffboardState::kFailed || step.state == OffboardState::kPreempted) {
@@ -860,6 +876,12 @@ class ActuatorBridge final : public rt::Component {
   std::optional<m::MorphState> last_morph_;
 
   double last_throttle_{0.0};  ///< last forwarded throttle (airborne detector input)
+  /// A control step later than this after the previous one = our heartbeat had a gap.
+  static constexpr int64_t kHeartbeatGapNs = 150'000'000;
+  /// A preemption this soon after our own gap is blamed on the gap (status 2 Hz + latency).
+  static constexpr int64_t kGapMemoryNs = 3'000'000'000;
+  int64_t last_control_ns_{-1};
+  int64_t last_gap_ns_{-1};
   bool watchdog_active_{true};
   bool had_fresh_command_{false};
   uint64_t watchdog_trips_{0};

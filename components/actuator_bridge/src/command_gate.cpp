@@ -99,11 +99,21 @@ std::optional<RejectReason> CommandGate::submit(const TrackerCommand& command, i
 
 void CommandGate::clear_hold() { hold_latched_ = false; }
 
-GateOutput CommandGate::hold_output(const VehicleCondition& vehicle, int64_t now_ns) {
+void CommandGate::latch_hold(int64_t now_ns) {
+  if (hold_latched_) return;
+  hold_latched_ = true;
+  hold_since_ns_ = now_ns;
+  land_requested_ = false;
+}
+
+GateOutput CommandGate::hold_output(const VehicleCondition& vehicle, int64_t now_ns,
+                                    bool fresh) {
   GateOutput out;
   out.status = GateStatus::kStaleInAir;
   out.fault = true;
-  out.stop_offboard_stream = true;
+  // Heartbeat off while the commands are stale; back on once they are fresh, so PX4's ~1 s
+  // OFFBOARD warm-up overlaps the re-engage settle time.
+  out.stop_offboard_stream = !fresh;
   out.action = GateAction::kNone;
   const bool first = !hold_latched_;
   if (first) {
@@ -146,7 +156,7 @@ GateOutput CommandGate::step(const VehicleCondition& vehicle, int64_t now_ns) {
     hold_latched_ = false;
     released = true;
   }
-  if (vehicle.in_air && (!fresh || hold_latched_)) return hold_output(vehicle, now_ns);
+  if (vehicle.in_air && (!fresh || hold_latched_)) return hold_output(vehicle, now_ns, fresh);
   if (!vehicle.in_air && hold_latched_ && fresh) {
     hold_latched_ = false;
     released = true;

@@ -54,6 +54,7 @@ px4::VehicleCommand OffboardSequencer::make_command(uint32_t command, float para
 
 void OffboardSequencer::restart() {
   state_ = OffboardState::kNoStatus;  // the next step() with fresh status starts a handshake
+  keep_stream_count_ = true;
 }
 
 void OffboardSequencer::send_requests(int64_t now_ns, OffboardStep* out) {
@@ -83,7 +84,10 @@ OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted, bool 
   } else if (state_ == OffboardState::kNoStatus ||
              (state_ == OffboardState::kSuspended && offboard_wanted)) {
     state_ = config_.auto_arm ? OffboardState::kWarmup : OffboardState::kWaitingPilot;
-    streamed_since_start_ = 0;
+    // After a status loss the warm-up starts over; after restart() it counts the stream that
+    // already ran without a gap (PX4's warm-up is about the stream, not the handshake).
+    if (!keep_stream_count_) streamed_since_start_ = 0;
+    keep_stream_count_ = false;
     attempts_ = 0;
     ++stats_.handshakes_started;
   }

@@ -380,7 +380,7 @@ TEST_F(Px4FlyingTest, OffboardLossActionsAndTheirFallbacks) {
   EXPECT_EQ(s.arming_state, ArmingState::kStandby);
   EXPECT_TRUE(s.failsafe);
   EXPECT_FALSE(px4_->demand(air_).motors_on);
-  // A shorter COM_OF_LOSS_T (the robot: 0.3 s) acts sooner.
+  // A shorter COM_OF_LOSS_T (0.3 s here; the robot uses 0.5 s) acts sooner.
   Px4Config robot;
   robot.offboard_loss_timeout_s = 0.3;
   start(robot);

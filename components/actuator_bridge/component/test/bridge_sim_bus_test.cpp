@@ -327,9 +327,9 @@ TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
   rig.run_for(1.0);
   EXPECT_GT(forward_speed(last_sim()), 0.5);
   rig.node("actuator_bridge").callback_group().set_frozen(true);  // stream and setpoints stop
-  rig.run_for(0.15);
-  EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 0.3 s (config/vehicle_sim.yaml)";
-  rig.run_for(0.35);
+  rig.run_for(0.3);
+  EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 0.5 s (config/vehicle_sim.yaml)";
+  rig.run_for(0.5);
   EXPECT_FALSE(last_sim().offboard());
   EXPECT_TRUE(last_sim().armed());  // failsafe Land (COM_OBL_RC_ACT 4), not a disarm
   rig.run_for(1.0);
@@ -473,7 +473,8 @@ TEST(BridgeSimPx4, RefusedHoldFallsBackToLandThenLandedArmedMorphsAndCrawls) {
     }
   }
   EXPECT_TRUE(hold_sent);
-  // Bounded fallback: the heartbeat stopped, PX4's offboard loss (0.3 s) chose Land.
+  // Bounded fallback: the heartbeat stopped, PX4's offboard loss (0.5 s) or the AUTO_LAND
+  // fallback (0.6 s after the refused Hold) lands it.
   EXPECT_FALSE(last_sim().offboard());
   EXPECT_EQ(g.autopilot->px4_nav_state(), 18) << "AUTO_LAND within 1 s of the tracker's death";
   EXPECT_TRUE(last_sim().armed());
@@ -509,7 +510,7 @@ TEST(BridgeSimPx4, BridgeStallInHoverIsSurvivedWithoutFlapping) {
   // SIGSTOP-like stall of the bridge for 1.4 s: no heartbeat, no setpoints; the tracker goes on.
   rig.node("actuator_bridge").callback_group().set_frozen(true);
   rig.run_for(1.4);
-  EXPECT_FALSE(last_sim().offboard()) << "PX4's offboard loss after COM_OF_LOSS_T 0.3 s";
+  EXPECT_FALSE(last_sim().offboard()) << "PX4's offboard loss after COM_OF_LOSS_T 0.5 s";
   EXPECT_GT(last_sim().true_position_m().z(), 1.0);
   rig.node("actuator_bridge").callback_group().set_frozen(false);
   const double resume_s = rig.now_s();

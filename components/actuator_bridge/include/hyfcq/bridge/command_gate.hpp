@@ -13,8 +13,8 @@
 ///     vehicle_command_ack over uXRCE-DDS, so the outcome is read from nav_state:
 ///     1. at once: a Hold request (DO_SET_MODE AUTO.LOITER), repeated every
 ///        `hold_retry_interval_ns` while PX4 still reports OFFBOARD, and `stop_offboard_stream`
-///        so that PX4's own offboard-loss failsafe (COM_OF_LOSS_T -> COM_OBL_RC_ACT) acts even
-///        if every command is lost or refused;
+///        while the commands are stale, so that PX4's own offboard-loss failsafe
+///        (COM_OF_LOSS_T -> COM_OBL_RC_ACT) acts even if every command is lost or refused;
 ///     2. PX4 still in OFFBOARD `hold_fallback_timeout_ns` after the first request: AUTO_LAND
 ///        (NAV_LAND), repeated every `land_retry_interval_ns` while PX4 stays in OFFBOARD.
 ///     Commands stop as soon as PX4 leaves OFFBOARD (it holds, lands, or a pilot took over),
@@ -144,13 +144,16 @@ class CommandGate {
 
   /// Clears a latched hold fault at once (no hysteresis; e.g. an operator decision).
   void clear_hold();
+  /// Latches the hold without a request (PX4 already left OFFBOARD because of this bridge's
+  /// own heartbeat gap, e.g. a stall): the release rules above then decide the re-engage.
+  void latch_hold(int64_t now_ns);
   bool hold_latched() const { return hold_latched_; }
 
   const CommandGateStats& stats() const { return stats_; }
   const CommandGateConfig& config() const { return config_; }
 
  private:
-  GateOutput hold_output(const VehicleCondition& vehicle, int64_t now_ns);
+  GateOutput hold_output(const VehicleCondition& vehicle, int64_t now_ns, bool fresh);
 
   CommandGateConfig config_;
   CommandGateStats stats_;

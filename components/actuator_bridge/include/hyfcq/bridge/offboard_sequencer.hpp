@@ -85,7 +85,8 @@ class OffboardSequencer {
   /// Advances the sequencer to `now_ns`.
   OffboardStep step(int64_t now_ns, bool offboard_wanted = true, bool stream_wanted = true);
 
-  /// Starts a new handshake (after kPreempted, kFailed or kSuspended).
+  /// Starts a new handshake (after kPreempted, kFailed or kSuspended); a stream that ran
+  /// without a gap before counts towards the warm-up.
   void restart();
 
   OffboardState state() const { return state_; }
@@ -111,6 +112,7 @@ class OffboardSequencer {
   int attempts_{0};
   int64_t last_request_ns_{0};
   bool streaming_{true};
+  bool keep_stream_count_{false};
 };
 
 }  // namespace hyfcq::bridge
