@@ -54,6 +54,7 @@ px4::VehicleCommand OffboardSequencer::make_command(uint32_t command, float para
 
 void OffboardSequencer::restart() {
   state_ = OffboardState::kNoStatus;  // the next step() with fresh status starts a handshake
+  keep_stream_count_ = true;
 }
 
 void OffboardSequencer::send_requests(int64_t now_ns, OffboardStep* out) {
@@ -70,7 +71,7 @@ void OffboardSequencer::send_requests(int64_t now_ns, OffboardStep* out) {
   last_request_ns_ = now_ns;
 }
 
-OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted) {
+OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted, bool stream_wanted) {
   OffboardStep out;
   const bool fresh = status_fresh(now_ns);
 
@@ -83,13 +84,22 @@ OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted) {
   } else if (state_ == OffboardState::kNoStatus ||
              (state_ == OffboardState::kSuspended && offboard_wanted)) {
     state_ = config_.auto_arm ? OffboardState::kWarmup : OffboardState::kWaitingPilot;
-    streamed_since_start_ = 0;
+    // After a status loss the warm-up starts over; after restart() it counts the stream that
+    // already ran without a gap (PX4's warm-up is about the stream, not the handshake).
+    if (!keep_stream_count_) streamed_since_start_ = 0;
+    keep_stream_count_ = false;
     attempts_ = 0;
     ++stats_.handshakes_started;
   }
 
-  // 2. The stream never stops, whatever the state.
-  if (!last_stream_ns_ || now_ns - *last_stream_ns_ >= config_.stream_period_ns) {
+  // 2. The stream goes on whatever the state, unless the caller stops it.
+  if (!stream_wanted) {
+    if (streaming_) ++stats_.stream_pauses;
+    streaming_ = false;
+    streamed_since_start_ = 0;  // PX4 needs the full warm-up after a gap
+  } else if (!streaming_ || !last_stream_ns_ ||
+             now_ns - *last_stream_ns_ >= config_.stream_period_ns) {
+    streaming_ = true;
     px4::OffboardControlMode mode;
     mode.timestamp_us = now_ns > 0 ? static_cast<uint64_t>(now_ns / 1000) : 0;
     mode.body_rate = true;
