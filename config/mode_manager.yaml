@@ -4,9 +4,12 @@
 #
 # Per update, with setpoint i sampled at the current time and i+1 lookahead_step_s later:
 #   z_i < z_thr <= z_i+1  -> STOP_FOR_TAKEOFF -> CRAWL_TO_FLY -> TAKEOFF -> HOVER -> REPLAN
-#   z_i >= z_thr > z_i+1  -> LAND -> FLY_TO_CRAWL -> REPLAN
-# Failsafes (stale odometry, silent/failing/lost planner, refused trajectory, tracking error,
-# timeouts) -> HOLD with a reason on mission_status.
+#   z_i >= z_thr > z_i+1  -> STOP_FOR_LANDING (brake to a hover) -> LAND -> FLY_TO_CRAWL -> REPLAN
+# A ground goal behind the crawler within its turning radius -> TURN_AROUND (forward loop) -> REPLAN.
+# Failsafes (stale odometry, silent/failing/lost planner, refused trajectory or goal, tracking
+# error, timeouts) -> HOLD with a reason on mission_status; in the air every HOLD ends after
+# air_hold_timeout_s in a safe landing (in place if free below, else back along the flown path)
+# -> GOAL_FAILED.
 
 # --- component loop and outputs
 rate_hz: 50.0                      # [Hz] state machine update / setpoint rate, [1, 1000]
@@ -16,7 +19,9 @@ plan_start_delay_s: 0.0            # [s] PlanRequest.start_time_ns = request tim
 planner_lost_grace_s: 1.0          # [s] with planner_status liveliness lost, a request unanswered this
                                    #     long fails with "planner lost" (-> retries -> HOLD), [0, 60]
 trajectory_start_tolerance_s: 5.0  # [s] trajectories starting further in the past/future are refused, [0.01, 3600]
-goal_clearance_m: 0.0              # [m] goals with an occupied map voxel within this box are refused, [0, 5]
+goal_clearance_m: 0.25             # [m] goals with an occupied map voxel within this box are refused;
+                                   #     also the clearance of the turn-around loop and of the column
+                                   #     below a safe landing (robot radius 0.2 m + 0.05 m), [0, 5]
 exit_on_goal_reached: false        # request process shutdown (exit code 0) when the goal is reached
 mission_timeout_s: 0.0             # [s] request shutdown (exit code 3) this long after start; 0 = never
 
@@ -59,6 +64,31 @@ touchdown_ref_gap_m: 0.2           # [m] touchdown needs z - z_ref >= this ...
 touchdown_speed_mps: 0.1           # [m/s] ... and |v_z| < this ...
 touchdown_hold_s: 0.5              # [s] ... both held this long
 land_timeout_s: 20.0               # [s]
+
+# --- braking before the descent at the air-ground junction (STOP_FOR_LANDING)
+land_brake_speed_mps: 0.1          # [m/s] braked below this horizontal speed ..., [0.01, 5]
+land_brake_tolerance_m: 0.15       # [m] ... within this x-y distance of the junction point, [0.01, 5]
+land_brake_timeout_s: 4.0          # [s] then descend anyway, [0.1, 60]
+
+# --- turn-around on the ground (TURN_AROUND): the crawler cannot pivot
+turn_around_enabled: true
+turn_around_radius_m: 0.5          # [m] loop radius = hybrid_planner min_turning_radius_m, [0.05, 5]
+turn_around_goal_distance_m: 0.8   # [m] goal straight ahead at least this far afterwards, [0.1, 10]
+turn_around_trigger_m: 1.0         # [m] ground goal behind within this -> turn around first (2 R), [0.1, 20]
+turn_around_speed_mps: 0.25        # [m/s] loop speed, [0.01, 2]
+turn_around_acceleration_mps2: 0.5 # [m/s^2] loop speed ramp, [0.01, 5]
+turn_around_check_spacing_m: 0.1   # [m] map checks along the loop, [0.01, 1]
+max_turn_arounds: 2                # [-] per goal, then GOAL_FAILED, [0, 10]
+
+# --- every HOLD in the air ends in a safe landing (then GOAL_FAILED with the reason)
+air_hold_timeout_s: 15.0           # [s] [1, 600]
+landing_column_step_m: 0.1         # [m] map checks below the vehicle, [0.02, 1]
+breadcrumb_spacing_m: 0.3          # [m] flown path recorded every this, [0.05, 5]
+max_breadcrumbs: 200               # [-] oldest dropped, [1, 10000]
+return_speed_mps: 0.3              # [m/s] flight back to a spot free below, [0.05, 2]
+return_acceleration_mps2: 0.5      # [m/s^2] [0.05, 5]
+return_tolerance_m: 0.2            # [m] arrived at the landing spot, [0.02, 2]
+return_timeout_margin_s: 10.0      # [s] flight back deadline = profile duration + this, [0, 600]
 max_transition_log: 1000           # [-] transitions kept in memory
 # Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
 odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]

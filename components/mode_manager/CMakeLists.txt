@@ -1,6 +1,7 @@
 # hyfcq_mission: the mode-manager state machine of Alg. 2 (Sect. V-C). Pure, no DDS headers.
 add_library(hyfcq_mission
   src/mission_fsm.cpp
+  src/manoeuvres.cpp
 )
 target_include_directories(hyfcq_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_mission PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS

@@ -15,14 +15,18 @@
 //  - mission_status at status_rate_hz, on every transition and on every refusal.
 //
 // Validation at the boundary (refused inputs are counted in MissionStatus.rejected_inputs and
-// their reason is shown on MissionStatus.reason until the FSM's own reason changes):
+// their reason is shown on MissionStatus.reason until the FSM's own reason changes: the reason
+// always describes the latest event):
 //  - odometry that fails hyfcq::OdometryGate: a non-finite field, a non-unit quaternion, a stamp
 //    from the future (beyond odom_timeout_s), a speed above odometry_gate_max_speed_mps, or a
 //    position jump (corrupted but finite samples). Out-of-order and duplicate stamps (a delayed,
 //    reordered stream) are dropped without being counted as refused inputs (they are late, not
 //    bad; the log says how many);
-//  - goals outside the received map's bounds (the FSM itself refuses non-finite goals, goals
-//    outside bounds_min_m/bounds_max_m and goals inside an obstacle of the map);
+//  - goals outside the received map's bounds, passed to the FSM as a refused goal command (the
+//    FSM itself refuses non-finite goals, goals outside bounds_min_m/bounds_max_m and goals with
+//    an occupied map voxel within goal_clearance_m). The same clearance check of the map serves
+//    the FSM for the turn-around loop and for the column below the vehicle before a safe
+//    landing (MissionFsm's OccupancyCheck);
 //  - trajectories that do not convert (fewer than 4 control points, non-finite values, bad
 //    degree/knot span/modes) or whose start time is more than trajectory_start_tolerance_s away
 //    from now. A refused trajectory for the pending request is reported to the FSM as a failed
@@ -175,6 +179,62 @@ ms::Config declare_config(rt::Parameters& p) {
                                         "touchdown conditions held this long");
   c.land_timeout_s = p.declare_double("land_timeout_s", c.land_timeout_s, positive, "s",
                                       "LAND deadline");
+  // Braking before the descent (issue 13).
+  c.land_brake_speed_mps = p.declare_double("land_brake_speed_mps", c.land_brake_speed_mps,
+                                            {0.01, 5.0}, "m/s",
+                                            "STOP_FOR_LANDING: braked below this horizontal speed");
+  c.land_brake_tolerance_m = p.declare_double(
+      "land_brake_tolerance_m", c.land_brake_tolerance_m, {0.01, 5.0}, "m",
+      "STOP_FOR_LANDING: ... within this x-y distance of the junction point");
+  c.land_brake_timeout_s = p.declare_double("land_brake_timeout_s", c.land_brake_timeout_s,
+                                            {0.1, 60.0}, "s",
+                                            "STOP_FOR_LANDING: descend anyway after this");
+  // Turn-around (issue 13).
+  c.turn_around_enabled = p.declare_bool(
+      "turn_around_enabled", c.turn_around_enabled,
+      "crawl a forward loop when a ground goal is behind the robot within its turning radius");
+  c.turn_around_radius_m = p.declare_double("turn_around_radius_m", c.turn_around_radius_m,
+                                            {0.05, 5.0}, "m",
+                                            "loop radius (= hybrid_planner min_turning_radius_m)");
+  c.turn_around_goal_distance_m = p.declare_double(
+      "turn_around_goal_distance_m", c.turn_around_goal_distance_m, {0.1, 10.0}, "m",
+      "after the loop the goal is straight ahead at least this far");
+  c.turn_around_trigger_m = p.declare_double(
+      "turn_around_trigger_m", c.turn_around_trigger_m, {0.1, 20.0}, "m",
+      "a ground goal behind the robot within this is approached with a turn-around first");
+  c.turn_around_speed_mps = p.declare_double("turn_around_speed_mps", c.turn_around_speed_mps,
+                                             {0.01, 2.0}, "m/s", "loop speed");
+  c.turn_around_acceleration_mps2 =
+      p.declare_double("turn_around_acceleration_mps2", c.turn_around_acceleration_mps2,
+                       {0.01, 5.0}, "m/s^2", "loop speed ramp");
+  c.turn_around_check_spacing_m =
+      p.declare_double("turn_around_check_spacing_m", c.turn_around_check_spacing_m, {0.01, 1.0},
+                       "m", "map checks along the loop this often");
+  c.max_turn_arounds = int_param(p, "max_turn_arounds", c.max_turn_arounds, 10,
+                                 "turn-arounds per goal before GOAL_FAILED");
+  // Air HOLD timeout and safe landing (issue 20).
+  c.air_hold_timeout_s = p.declare_double(
+      "air_hold_timeout_s", c.air_hold_timeout_s, {1.0, 600.0}, "s",
+      "every HOLD in the air ends in a safe landing (in place or back along the flown path)");
+  c.landing_column_step_m = p.declare_double("landing_column_step_m", c.landing_column_step_m,
+                                             {0.02, 1.0}, "m",
+                                             "map checks below the vehicle this often");
+  c.breadcrumb_spacing_m = p.declare_double("breadcrumb_spacing_m", c.breadcrumb_spacing_m,
+                                            {0.05, 5.0}, "m",
+                                            "the flown path is recorded every this");
+  c.max_breadcrumbs = static_cast<size_t>(p.declare_int(
+      "max_breadcrumbs", static_cast<int64_t>(c.max_breadcrumbs), {1, 10000}, "",
+      "recorded points of the flown path (oldest dropped)"));
+  c.return_speed_mps = p.declare_double("return_speed_mps", c.return_speed_mps, {0.05, 2.0},
+                                        "m/s", "flight back to the landing spot");
+  c.return_acceleration_mps2 =
+      p.declare_double("return_acceleration_mps2", c.return_acceleration_mps2, {0.05, 5.0},
+                       "m/s^2", "flight back speed ramp");
+  c.return_tolerance_m = p.declare_double("return_tolerance_m", c.return_tolerance_m,
+                                          {0.02, 2.0}, "m", "arrived at the landing spot");
+  c.return_timeout_margin_s =
+      p.declare_double("return_timeout_margin_s", c.return_timeout_margin_s, {0.0, 600.0}, "s",
+                       "flight back deadline = its profile duration + this");
   c.max_transition_log = static_cast<size_t>(
       p.declare_int("max_transition_log", static_cast<int64_t>(c.max_transition_log), {1, 1e6}, "",
                     "transitions kept in memory"));
@@ -194,6 +254,8 @@ bool is_hold_state(ms::MissionState s) {
     case ms::MissionState::kHover:
     case ms::MissionState::kGoalReached:
     case ms::MissionState::kHold:
+    case ms::MissionState::kStopForLanding:
+    case ms::MissionState::kGoalFailed:
       return true;
     default:
       return false;
@@ -205,7 +267,11 @@ bool same_transition(const ms::Transition& a, const ms::Transition& b) {
 }
 
 std::string format_vector(const Eigen::Vector3d& v) {
-  return fmt::format("({:.2f}, {:.2f}, {:.2f})", v.x(), v.y(), v.z());
+  // Compact beyond ordinary magnitudes: 1e308 must not print as a 309-digit number.
+  auto num = [](double x) {
+    return std::isfinite(x) && std::abs(x) < 1e5 ? fmt::format("{:.2f}", x) : fmt::format("{:.3g}", x);
+  };
+  return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")";
 }
 
 }  // namespace
@@ -235,8 +301,9 @@ class ModeManager final : public rt::Component {
             "a request unanswered this long while planner_status liveliness is lost fails with "
             "'planner lost'"))),
         goal_clearance_m_(node.params().declare_double(
-            "goal_clearance_m", 0.0, {0.0, 5.0}, "m",
-            "goals with an occupied voxel within this distance (box) are refused")),
+            "goal_clearance_m", 0.25, {0.0, 5.0}, "m",
+            "goals with an occupied voxel within this distance (box) are refused; also the "
+            "clearance of the turn-around loop and of the column below a safe landing")),
         exit_on_goal_reached_(node.params().declare_bool(
             "exit_on_goal_reached", false,
             "request process shutdown (exit code 0) when the last goal is reached")),
@@ -249,7 +316,7 @@ class ModeManager final : public rt::Component {
         morph_pub_(node.create_publisher(rt::topics::kMorphCommand)),
         plan_pub_(node.create_publisher(rt::topics::kPlanRequest)),
         status_pub_(node.create_publisher(rt::topics::kMissionStatus)) {
-    fsm_.set_occupancy_check([this](const Eigen::Vector3d& p) { return goal_occupied(p); });
+    fsm_.set_occupancy_check([this](const Eigen::Vector3d& p) { return occupied_near(p); });
     start_ns_ = node.now_ns();
     // Request ids (uint32 on the wire) above any of a previous instance's, so a latched old
     // trajectory never answers a new request: 1000 per second of start time (wraps every
@@ -419,7 +486,7 @@ class ModeManager final : public rt::Component {
   void refuse(RefusalKind kind, const std::string& reason) {
     ++boundary_rejected_;
     refusal_reason_ = reason;
-    refusal_fsm_reason_ = last_status_.reason;
+    refusal_fsm_reason_seq_ = last_status_.reason_seq;
     refusal_pending_publish_ = true;
     const int64_t now = node_.now_ns();
     if (last_refusal_log_ns_[kind] < 0 ||
@@ -456,8 +523,8 @@ class ModeManager final : public rt::Component {
     return map_ != nullptr;
   }
 
-  /// OccupancyCheck of the FSM: true if the goal (or a voxel within goal_clearance_m) is occupied.
-  bool goal_occupied(const Eigen::Vector3d& p) {
+  /// OccupancyCheck of the FSM: true if p (or a voxel within goal_clearance_m) is occupied.
+  bool occupied_near(const Eigen::Vector3d& p) {
     if (!ensure_map()) return false;
     if (goal_clearance_m_ <= 0.0) return map_->is_occupied(p);
     const double step = map_->resolution_m();
@@ -477,7 +544,7 @@ class ModeManager final : public rt::Component {
   std::string goal_outside_map(const Eigen::Vector3d& goal) {
     if (!goal.allFinite() || !ensure_map() || map_bounds_.empty()) return {};
     if (map_bounds_.contains(goal)) return {};
-    return fmt::format("goal refused: {} is outside the map bounds {} .. {}", format_vector(goal),
+    return fmt::format("{} is outside the map bounds {} .. {}", format_vector(goal),
                        format_vector(map_bounds_.min_m), format_vector(map_bounds_.max_m));
   }
 
@@ -495,7 +562,8 @@ class ModeManager final : public rt::Component {
       const Eigen::Vector3d goal = to_eigen(pending_goal_->position_m());
       const std::string outside = goal_outside_map(goal);
       if (!outside.empty()) {
-        refuse(kRefusedGoal, fmt::format("{} (goal id {})", outside, pending_goal_->goal_id()));
+        // A command all the same: the FSM shows it as the latest event and drops the old goal.
+        in.refused_goal = fmt::format("{} (goal id {})", outside, pending_goal_->goal_id());
       } else {
         in.goal_m = goal;
         goal_id = pending_goal_->goal_id();
@@ -524,6 +592,11 @@ class ModeManager final : public rt::Component {
     const ms::Outputs out = fsm_.update(in, now);
     last_status_ = out.status;
 
+    if (in.refused_goal) {
+      ++goals_refused_;
+      node_.logger().warn("goal refused: {}", *in.refused_goal);
+      refusal_pending_publish_ = true;
+    }
     if (in.goal_m) {
       if (out.status.last_goal_result == ms::GoalResult::kAccepted) {
         goal_id_ = *goal_id;
@@ -691,15 +764,11 @@ class ModeManager final : public rt::Component {
       m.last_transition(std::string(ms::to_string(s.last_transition.from)) + " -> " +
                         ms::to_string(s.last_transition.to));
     }
-    // A boundary refusal is shown until the FSM's own reason changes.
-    const bool show_refusal = !refusal_reason_.empty() && s.reason == refusal_fsm_reason_;
-    if (!show_refusal) {
-      m.reason(s.reason);
-    } else if (s.reason.empty()) {
-      m.reason(refusal_reason_);
-    } else {
-      m.reason(refusal_reason_ + "; " + s.reason);
-    }
+    // The latest event: a boundary refusal is shown until the FSM's reason changes (a new
+    // transition, refusal or retry; also to the same text), never mixed with an older one.
+    const bool show_refusal =
+        !refusal_reason_.empty() && s.reason_seq == refusal_fsm_reason_seq_;
+    m.reason(show_refusal ? refusal_reason_ : s.reason);
     m.active_tracker(static_cast<uint8_t>(active_tracker_));
     m.transitions(transitions_);
     m.rejected_inputs(s.rejected_inputs + boundary_rejected_ + goals_refused_);
@@ -755,7 +824,7 @@ class ModeManager final : public rt::Component {
   uint64_t goals_refused_{0};
   uint64_t boundary_rejected_{0};
   std::string refusal_reason_;
-  std::string refusal_fsm_reason_;
+  uint64_t refusal_fsm_reason_seq_{0};
   bool refusal_pending_publish_{false};
   int64_t last_refusal_log_ns_[kKinds]{-1, -1, -1, -1};
   uint32_t ground_seq_{0}, aerial_seq_{0}, active_seq_{0}, morph_seq_{0}, plan_seq_{0},

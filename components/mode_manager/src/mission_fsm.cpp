@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
@@ -27,6 +28,23 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
 }
 
 bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
+
+/// A number for a reason string: fixed 2 decimals for ordinary magnitudes, %.3g beyond (a goal
+/// at 1e308 must not print as a 309-digit number).
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), std::isfinite(x) && std::abs(x) < 1e5 ? "%.2f" : "%.3g", x);
+  return buf;
+}
+
+std::string point(const Eigen::Vector3d& p) {
+  return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
+}
+
+Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
+}
 
 }  // namespace
 
@@ -60,6 +78,14 @@ const char* to_string(MissionState s) {
       return "GOAL_REACHED";
     case MissionState::kHold:
       return "HOLD";
+    case MissionState::kStopForLanding:
+      return "STOP_FOR_LANDING";
+    case MissionState::kTurnAround:
+      return "TURN_AROUND";
+    case MissionState::kFlyToLandingSpot:
+      return "FLY_TO_LANDING_SPOT";
+    case MissionState::kGoalFailed:
+      return "GOAL_FAILED";
   }
   return "UNKNOWN";
 }
@@ -116,6 +142,8 @@ const char* to_string(GoalResult r) {
       return "refused: inside an obstacle";
     case GoalResult::kRefusedNoOdometry:
       return "refused: no fresh odometry";
+    case GoalResult::kRefusedByCaller:
+      return "refused before the mode manager";
   }
   return "unknown";
 }
@@ -144,6 +172,12 @@ const char* to_string(HoldCause c) {
       return "land timeout";
     case HoldCause::kPlannerLost:
       return "planner lost";
+    case HoldCause::kGoalRefused:
+      return "goal refused";
+    case HoldCause::kNoLandingSpot:
+      return "no landing spot";
+    case HoldCause::kReturnTimeout:
+      return "return timeout";
   }
   return "unknown";
 }
@@ -164,17 +198,25 @@ std::string Config::validate() const {
                    max_tracking_error_ground_m, max_tracking_error_air_m, stop_speed_mps,
                    stop_timeout_s, morph_timeout_s, takeoff_height_m, takeoff_speed_mps,
                    takeoff_tolerance_m, takeoff_timeout_s, land_speed_mps, land_ref_undershoot_m,
-                   touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s}) {
+                   touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s, land_brake_speed_mps,
+                   land_brake_tolerance_m, land_brake_timeout_s, turn_around_radius_m,
+                   turn_around_goal_distance_m, turn_around_trigger_m, turn_around_speed_mps,
+                   turn_around_acceleration_mps2, turn_around_check_spacing_m,
+                   air_hold_timeout_s, landing_column_step_m, breadcrumb_spacing_m,
+                   return_speed_mps, return_acceleration_mps2, return_tolerance_m}) {
     if (!positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
   }
-  for (double v :
-       {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s, touchdown_hold_s}) {
+  for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s,
+                   touchdown_hold_s, return_timeout_margin_s}) {
     if (!(std::isfinite(v) && v >= 0.0)) return "durations must be finite and >= 0";
   }
   if (touchdown_ref_gap_m > land_ref_undershoot_m) {
     return "touchdown_ref_gap_m must not exceed land_ref_undershoot_m";
   }
-  if (max_plan_retries < 0 || max_hold_recoveries < 0) return "retry counts must be >= 0";
+  if (max_plan_retries < 0 || max_hold_recoveries < 0 || max_turn_arounds < 0) {
+    return "retry counts must be >= 0";
+  }
+  if (max_breadcrumbs == 0) return "max_breadcrumbs must be > 0";
   if (max_transition_log == 0) return "max_transition_log must be > 0";
   return {};
 }
@@ -198,11 +240,12 @@ MissionFsm::MissionFsm(const Config& config, OccupancyCheck occupied)
 Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
   request_to_emit_.reset();
   ingest(inputs, now_ns);
+  if (inputs.refused_goal) refuse_goal(GoalResult::kRefusedByCaller, *inputs.refused_goal, now_ns);
   if (inputs.goal_m) handle_goal(*inputs.goal_m, now_ns);
   handle_planner(inputs, now_ns);
 
   const bool active = state_ != MissionState::kIdle && state_ != MissionState::kGoalReached &&
-                      state_ != MissionState::kHold;
+                      state_ != MissionState::kHold && state_ != MissionState::kGoalFailed;
   const bool needs_planner = state_ == MissionState::kCrawlTracking ||
                              state_ == MissionState::kFlyTracking ||
                              state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
@@ -216,6 +259,7 @@ Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
   } else {
     step(now_ns);
   }
+  record_breadcrumb();
   return make_outputs(now_ns);
 }
 
@@ -252,38 +296,79 @@ void MissionFsm::ingest(const Inputs& in, int64_t now_ns) {
 
 void MissionFsm::handle_goal(const Eigen::Vector3d& goal, int64_t now_ns) {
   auto refuse = [&](GoalResult result, const std::string& why) {
-    last_goal_result_ = result;
-    reason_ = "goal refused: " + why;
+    refuse_goal(result, why, now_ns);
   };
-  if (!goal.allFinite()) return refuse(GoalResult::kRefusedNonFinite, "non-finite coordinates");
+  if (!goal.allFinite()) {
+    return refuse(GoalResult::kRefusedNonFinite, point(goal) + " has non-finite coordinates");
+  }
   if ((goal.array() < config_.bounds_min_m.array()).any() ||
       (goal.array() > config_.bounds_max_m.array()).any()) {
-    return refuse(
-        GoalResult::kRefusedOutOfBounds,
-        fmt("(%.2f, %.2f, %.2f) is outside the mission bounds", goal.x(), goal.y(), goal.z()));
+    return refuse(GoalResult::kRefusedOutOfBounds, point(goal) + " is outside the mission bounds");
   }
   if (occupied_ && occupied_(goal)) {
     return refuse(GoalResult::kRefusedOccupied,
-                  fmt("(%.2f, %.2f, %.2f) is inside an obstacle", goal.x(), goal.y(), goal.z()));
+                  point(goal) + " is inside an obstacle or closer to one than the clearance");
   }
-  if (!odometry_fresh(now_ns)) return refuse(GoalResult::kRefusedNoOdometry, "no fresh odometry");
+  if (!odometry_fresh(now_ns)) {
+    return refuse(GoalResult::kRefusedNoOdometry, point(goal) + ": no fresh odometry");
+  }
 
   goal_ = goal;
   last_goal_result_ = GoalResult::kAccepted;
   hold_recoveries_ = 0;
+  turn_arounds_ = 0;
+  goal_refused_pending_ = false;
+  aborting_ = false;
   switch (state_) {
     case MissionState::kStopForTakeoff:
     case MissionState::kCrawlToFly:
     case MissionState::kTakeoff:
     case MissionState::kHover:
+    case MissionState::kStopForLanding:
     case MissionState::kLand:
     case MissionState::kFlyToCrawl:
       // Finish the transition first; its REPLAN uses the new goal.
-      reason_ = "new goal accepted; used after the current transition";
+      set_reason("new goal " + point(goal) + " accepted; used after the current transition");
       break;
     default:
-      request_plan(MissionState::kPlanning, now_ns, "new goal");
+      request_plan(MissionState::kPlanning, now_ns, "new goal " + point(goal));
       break;
+  }
+}
+
+void MissionFsm::refuse_goal(GoalResult result, const std::string& why, int64_t now_ns) {
+  last_goal_result_ = result;
+  const std::string refusal = "goal refused: " + why;
+  // The latest goal command wins: a refused goal ends the mission to the previous one (the
+  // operator no longer wants it). Stop (ground) or hover (air, then air_hold_timeout_s → land).
+  const std::string dropped =
+      goal_ ? refusal + "; stopped the mission to " + point(*goal_) : refusal;
+  switch (state_) {
+    case MissionState::kIdle:
+    case MissionState::kGoalReached:
+    case MissionState::kGoalFailed:
+      set_reason(refusal);
+      return;
+    case MissionState::kCrawlToFly:
+    case MissionState::kTakeoff:
+    case MissionState::kHover:
+    case MissionState::kStopForLanding:
+    case MissionState::kLand:
+    case MissionState::kFlyToCrawl:
+      goal_refused_pending_ = true;
+      set_reason(dropped + " after the current transition");
+      return;
+    case MissionState::kFlyToLandingSpot:
+      set_reason(refusal + "; still returning to land: " + abort_reason_);
+      return;
+    case MissionState::kHold:
+      if (goal_) hold_cause_ = HoldCause::kGoalRefused;  // no recovery to the dropped goal
+      hold_reason_ = dropped;
+      set_reason(dropped);
+      return;
+    default:
+      hold(HoldCause::kGoalRefused, now_ns, dropped);
+      return;
   }
 }
 
@@ -338,8 +423,12 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
     } else if (!in_cycle(r.request_id)) {
       ++rejected_inputs_;
     } else if (!r.success) {
-      retry_or_hold(HoldCause::kPlannerFailure, now_ns,
-                    "planner failed: " + (r.reason.empty() ? std::string("no reason") : r.reason));
+      const std::string what =
+          "planner failed: " + (r.reason.empty() ? std::string("no reason") : r.reason);
+      // A ground goal behind a robot that cannot pivot: turn around instead of retrying.
+      if (!maybe_turn_around(now_ns, std::numeric_limits<double>::infinity(), what)) {
+        retry_or_hold(HoldCause::kPlannerFailure, now_ns, what);
+      }
     }
     // Success without a trajectory yet: keep waiting (still bounded by plan_timeout_s).
   }
@@ -350,6 +439,7 @@ void MissionFsm::step(int64_t now_ns) {
   switch (state_) {
     case MissionState::kIdle:
     case MissionState::kGoalReached:
+    case MissionState::kGoalFailed:
       break;
     case MissionState::kPlanning:
     case MissionState::kReplan:
@@ -416,7 +506,13 @@ void MissionFsm::step(int64_t now_ns) {
     }
     case MissionState::kFlyToCrawl:
       if (morph_.configuration == MorphConfiguration::kCrawl) {
-        request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
+        if (aborting_) {
+          enter(MissionState::kGoalFailed, now_ns,
+                "landed safely at " + point(odom_->position_m) + " and morphed to CRAWL; " +
+                    abort_reason_);
+        } else {
+          request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
+        }
       } else if (in_state_s > config_.morph_timeout_s) {
         hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("CRAWL"));
       }
@@ -424,6 +520,63 @@ void MissionFsm::step(int64_t now_ns) {
     case MissionState::kHold:
       step_hold(now_ns);
       break;
+    case MissionState::kStopForLanding: {
+      const double speed = odom_->velocity_mps.head<2>().norm();
+      const double offset = (odom_->position_m - hold_position_m_).head<2>().norm();
+      if (speed < config_.land_brake_speed_mps && offset < config_.land_brake_tolerance_m) {
+        enter(MissionState::kLand, now_ns,
+              "braked at the air-ground junction (speed " + num(speed) + " m/s, " + num(offset) +
+                  " m from it)");
+      } else if (in_state_s > config_.land_brake_timeout_s) {
+        enter(MissionState::kLand, now_ns,
+              "not braked within " + num(config_.land_brake_timeout_s) + " s (speed " +
+                  num(speed) + " m/s, " + num(offset) + " m from the junction): descending anyway");
+      }
+      break;
+    }
+    case MissionState::kTurnAround:
+      step_turn_around(now_ns);
+      break;
+    case MissionState::kFlyToLandingSpot:
+      step_return(now_ns);
+      break;
+  }
+}
+
+void MissionFsm::step_turn_around(int64_t now_ns) {
+  const double t = seconds_in_state(now_ns);
+  const Pose2d pose = turn_around_->pose_at(manoeuvre_profile_.distance_at(t));
+  const double speed = manoeuvre_profile_.speed_at(t);
+  const Eigen::Vector2d heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+  ground_sp_.position_m = {pose.position_m.x(), pose.position_m.y(), hold_position_m_.z()};
+  ground_sp_.velocity_mps = {speed * heading.x(), speed * heading.y(), 0.0};
+  ground_sp_.yaw_rad = pose.yaw_rad;
+  tracking_error_m_ = (ground_sp_.position_m - odom_->position_m).head<2>().norm();
+  if (tracking_error_m_ > config_.max_tracking_error_ground_m) {
+    hold(HoldCause::kTrackingError, now_ns,
+         "tracking error " + num(tracking_error_m_) + " m exceeds " +
+             num(config_.max_tracking_error_ground_m) + " m during the turn-around");
+  } else if (t >= manoeuvre_profile_.duration_s()) {
+    request_plan(MissionState::kReplan, now_ns,
+                 "turn-around done: goal " + num((*goal_ - odom_->position_m).head<2>().norm()) +
+                     " m away");
+  }
+}
+
+void MissionFsm::step_return(int64_t now_ns) {
+  const double t = seconds_in_state(now_ns);
+  const double s = manoeuvre_profile_.distance_at(t);
+  aerial_sp_ = AerialSetpoint{};
+  aerial_sp_.position_m = return_path_->point_at(s);
+  aerial_sp_.velocity_mps = manoeuvre_profile_.speed_at(t) * return_path_->direction_at(s);
+  aerial_sp_.yaw_rad = hold_yaw_rad_;
+  const Eigen::Vector3d spot = return_path_->points().back();
+  const double dist = (odom_->position_m - spot).norm();
+  if (t >= manoeuvre_profile_.duration_s() && dist < config_.return_tolerance_m) {
+    enter(MissionState::kLand, now_ns, "over the landing spot " + point(spot) + ": landing");
+  } else if (t > manoeuvre_profile_.duration_s() + config_.return_timeout_margin_s) {
+    hold(HoldCause::kReturnTimeout, now_ns,
+         "did not reach the landing spot " + point(spot) + " (" + num(dist) + " m away)");
   }
 }
 
@@ -471,7 +624,9 @@ void MissionFsm::step_tracking(int64_t now_ns) {
     return;
   }
   if (!ground && z_next < z_thr) {
-    enter(MissionState::kLand, now_ns,
+    hold_position_m_ = s.position_m;  // brake to a hover at the junction point, then descend
+    hold_yaw_rad_ = yaw_hold_rad_;
+    enter(MissionState::kStopForLanding, now_ns,
           fmt("air-ground junction: z_i %.2f m, z_i+1 %.2f m, threshold %.2f m", s.position_m.z(),
               z_next, z_thr));
     return;
@@ -488,15 +643,21 @@ void MissionFsm::step_tracking(int64_t now_ns) {
     if (hold_recoveries_ < config_.max_hold_recoveries) {
       ++hold_recoveries_;
       request_plan(MissionState::kReplan, now_ns,
-                   fmt("trajectory ended %.2f m from the goal", dist));
+                   "trajectory ended " + num(dist) + " m from the goal");
     } else {
       hold(HoldCause::kTrackingError, now_ns,
-           fmt("trajectory ended %.2f m from the goal; no retries left", dist));
+           "trajectory ended " + num(dist) + " m from the goal; no retries left");
     }
   }
 }
 
 void MissionFsm::step_hold(int64_t now_ns) {
+  if (in_air_ && odometry_fresh(now_ns) &&
+      seconds_in_state(now_ns) >= config_.air_hold_timeout_s) {
+    land_safely(now_ns, "HOLD in the air for " + num(config_.air_hold_timeout_s) + " s (" +
+                            to_string(hold_cause_) + ": " + hold_reason_ + ")");
+    return;
+  }
   if (hold_cause_ == HoldCause::kPlannerLost) {
     if (planner_alive_) {
       if (goal_ && odometry_fresh(now_ns) &&
@@ -524,9 +685,114 @@ void MissionFsm::step_hold(int64_t now_ns) {
     ++hold_recoveries_;
     request_plan(MissionState::kReplan, now_ns,
                  std::string("recovering from HOLD (") + to_string(hold_cause_) + ")");
-  } else if (reason_.find("no retries left") == std::string::npos) {
-    reason_ += "; no retries left";
+  } else if (!no_retries_noted_) {
+    no_retries_noted_ = true;
+    set_reason(reason_ + "; no retries left");
   }
+}
+
+void MissionFsm::land_safely(int64_t now_ns, const std::string& why) {
+  aborting_ = true;
+  abort_reason_ = "mission ended: " + why;
+  if (column_free(odom_->position_m)) {
+    enter(MissionState::kLand, now_ns, "landing in place (free below): " + why);
+    return;
+  }
+  // Back along the flown path to the newest breadcrumb that is free below.
+  for (size_t i = breadcrumbs_.size(); i-- > 0;) {
+    if (!column_free(breadcrumbs_[i])) continue;
+    std::vector<Eigen::Vector3d> way{odom_->position_m};
+    for (size_t k = breadcrumbs_.size(); k-- > i;) way.push_back(breadcrumbs_[k]);
+    return_path_.emplace(std::move(way));
+    manoeuvre_profile_ = {return_path_->length_m(), config_.return_speed_mps,
+                          config_.return_acceleration_mps2};
+    enter(MissionState::kFlyToLandingSpot, now_ns,
+          "not free below " + point(odom_->position_m) + ": flying back " +
+              num(return_path_->length_m()) + " m to land at " + point(breadcrumbs_[i]) + "; " +
+              why);
+    return;
+  }
+  hold(HoldCause::kNoLandingSpot, now_ns,
+       "no landing spot free below here or along the flown path; hovering; " + why);
+}
+
+bool MissionFsm::column_free(const Eigen::Vector3d& top_m) const {
+  if (!occupied_) return true;
+  for (double z = top_m.z(); z > -config_.landing_column_step_m;
+       z -= config_.landing_column_step_m) {
+    if (occupied_(Eigen::Vector3d(top_m.x(), top_m.y(), std::max(z, 0.0)))) return false;
+  }
+  return true;
+}
+
+void MissionFsm::record_breadcrumb() {
+  if (!in_air_ || !odom_ || state_ == MissionState::kFlyToLandingSpot ||
+      odom_->position_m.z() < config_.airborne_z_m) {
+    return;
+  }
+  if (!breadcrumbs_.empty() &&
+      (odom_->position_m - breadcrumbs_.back()).norm() < config_.breadcrumb_spacing_m) {
+    return;
+  }
+  if (breadcrumbs_.size() >= config_.max_breadcrumbs) breadcrumbs_.erase(breadcrumbs_.begin());
+  breadcrumbs_.push_back(odom_->position_m);
+}
+
+bool MissionFsm::goal_on_ground() const {
+  const double z_thr = trajectory_ ? trajectory_->z_threshold_m : config_.airborne_z_m;
+  return goal_ && goal_->z() < z_thr;
+}
+
+bool MissionFsm::maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why) {
+  turn_around_note_.clear();
+  if (!config_.turn_around_enabled || in_air_ || !goal_ || !odom_ || !goal_on_ground() ||
+      !odometry_fresh(now_ns) || morph_.configuration == MorphConfiguration::kFly ||
+      morph_.configuration == MorphConfiguration::kMorphing) {
+    return false;
+  }
+  const Pose2d pose{odom_->position_m.head<2>(), yaw_of(odom_->orientation)};
+  const TurnAroundConfig tc{config_.turn_around_radius_m, config_.turn_around_goal_distance_m,
+                            trigger_m};
+  if (!goal_needs_turn_around(pose, goal_->head<2>(), tc)) return false;
+  const Eigen::Vector2d g = rotate_to_body(goal_->head<2>() - pose.position_m, pose.yaw_rad);
+  const std::string where = "goal " + point(*goal_) + " is " + num(g.norm()) +
+                            " m away at bearing " + num(std::atan2(g.y(), g.x()) * 180.0 / kPi) +
+                            " deg, unreachable forward with R_min " +
+                            num(config_.turn_around_radius_m) + " m";
+  if (turn_arounds_ >= config_.max_turn_arounds) {
+    // No attempts left: the caller retries/holds; retry_or_hold gives the goal up.
+    turn_around_note_ = where + "; no turn-arounds left";
+    return false;
+  }
+  std::string blocked;
+  for (const TurnAroundPath& path : turn_around_candidates(pose, goal_->head<2>(), tc)) {
+    bool free = true;
+    if (occupied_) {
+      for (const Eigen::Vector2d& p : path.sample(config_.turn_around_check_spacing_m)) {
+        if (occupied_(Eigen::Vector3d(p.x(), p.y(), odom_->position_m.z()))) {
+          free = false;
+          break;
+        }
+      }
+    }
+    const std::string side = path.direction > 0 ? "left" : "right";
+    if (!free) {
+      blocked += (blocked.empty() ? "" : ", ") + side;
+      continue;
+    }
+    ++turn_arounds_;
+    turn_around_ = path;
+    manoeuvre_profile_ = {path.length_m(), config_.turn_around_speed_mps,
+                          config_.turn_around_acceleration_mps2};
+    enter(MissionState::kTurnAround, now_ns,
+          why + (why.empty() ? "" : "; ") + where + ": " + side + " loop (straight " +
+              num(path.straight_m) + " m, arc " + num(path.arc_rad * 180.0 / kPi) +
+              " deg), goal then " + num(path.goal_distance_m) + " m ahead; turn-around " +
+              std::to_string(turn_arounds_) + " of " + std::to_string(config_.max_turn_arounds));
+    return true;
+  }
+  turn_around_note_ = where + "; turn-around blocked by the map (" + blocked + " loop)";
+  return false;
 }
 
 void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
@@ -535,7 +801,7 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
   log_.push_back(last_transition_);
   state_ = to;
   state_entered_ns_ = now_ns;
-  reason_ = std::move(reason);
+  set_reason(std::move(reason));
   if (to != MissionState::kHold) hold_cause_ = HoldCause::kNone;
   if (to != MissionState::kCrawlTracking && to != MissionState::kFlyTracking) {
     tracking_error_m_ = 0.0;
@@ -545,6 +811,7 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
   switch (to) {
     case MissionState::kTakeoff:
       in_air_ = true;
+      breadcrumbs_.clear();  // the flown path starts with the climb above this point
       capture_hold_pose();
       takeoff_target_z_m_ = hold_position_m_.z() + config_.takeoff_height_m;
       break;
@@ -553,8 +820,22 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
       hold_tracker_ = ActiveTracker::kAerial;
       break;
     case MissionState::kLand:
-      capture_hold_pose();
+      if (last_transition_.from == MissionState::kStopForLanding) {
+        hold_position_m_.z() = odom_ ? odom_->position_m.z() : hold_position_m_.z();  // x-y: junction
+      } else {
+        capture_hold_pose();
+      }
       touchdown_since_ns_ = -1;
+      break;
+    case MissionState::kStopForLanding:
+      hold_tracker_ = ActiveTracker::kAerial;  // position and yaw set by the caller
+      break;
+    case MissionState::kFlyToLandingSpot:
+      capture_hold_pose();  // yaw held during the flight back
+      break;
+    case MissionState::kTurnAround:
+    case MissionState::kGoalFailed:
+      capture_hold_pose();
       break;
     case MissionState::kPlanning:
     case MissionState::kReplan:
@@ -569,6 +850,8 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
 }
 
 void MissionFsm::hold(HoldCause cause, int64_t now_ns, std::string reason) {
+  hold_reason_ = reason;
+  no_retries_noted_ = false;
   enter(MissionState::kHold, now_ns, std::move(reason));
   hold_cause_ = cause;
   if (cause == HoldCause::kPlannerLost) {
@@ -579,10 +862,16 @@ void MissionFsm::hold(HoldCause cause, int64_t now_ns, std::string reason) {
 }
 
 void MissionFsm::request_plan(MissionState planning_state, int64_t now_ns, const std::string& why) {
+  if (goal_refused_pending_) {  // a goal refused during the transition: the old goal is dropped
+    goal_refused_pending_ = false;
+    hold(HoldCause::kGoalRefused, now_ns, reason_ + " (" + why + ")");
+    return;
+  }
   if (goal_reached()) {
     enter(MissionState::kGoalReached, now_ns, "goal within tolerance (" + why + ")");
     return;
   }
+  if (maybe_turn_around(now_ns, config_.turn_around_trigger_m, why)) return;
   planning_state_ = planning_state;
   enter(planning_state, now_ns, why);
   plan_attempts_ = 0;
@@ -611,12 +900,21 @@ void MissionFsm::send_request(int64_t now_ns) {
 }
 
 void MissionFsm::retry_or_hold(HoldCause cause, int64_t now_ns, const std::string& what) {
+  const std::string note = turn_around_note_.empty() ? "" : "; " + turn_around_note_;
   if (plan_attempts_ <= config_.max_plan_retries && odometry_fresh(now_ns)) {
-    reason_ = what + fmt("; retry %.0f of %.0f", plan_attempts_, config_.max_plan_retries);
+    set_reason(what + note + fmt("; retry %.0f of %.0f", plan_attempts_, config_.max_plan_retries));
     send_request(now_ns);
     return;
   }
-  hold(cause, now_ns, what + fmt(" (after %.0f attempts)", plan_attempts_));
+  const std::string final_what = what + note + fmt(" (after %.0f attempts)", plan_attempts_);
+  if (!in_air_ && turn_arounds_ > 0 && !turn_around_note_.empty()) {
+    // Turn-arounds used up and the goal is still behind/unreachable: give it up, stopped.
+    enter(MissionState::kGoalFailed, now_ns,
+          "goal unreachable on the ground after " + std::to_string(turn_arounds_) +
+              " turn-around(s): " + final_what);
+    return;
+  }
+  hold(cause, now_ns, final_what);
 }
 
 void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) {
@@ -631,7 +929,9 @@ void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) 
       enter(MissionState::kStopForTakeoff, now_ns, "trajectory starts in the air: take off first");
     }
   } else if (in_air_) {
-    enter(MissionState::kLand, now_ns, "trajectory starts on the ground: land first");
+    hold_position_m_ = odom_->position_m;
+    hold_yaw_rad_ = yaw_of(odom_->orientation);
+    enter(MissionState::kStopForLanding, now_ns, "trajectory starts on the ground: land first");
   } else if (morph_.configuration == MorphConfiguration::kFly ||
              morph_.configuration == MorphConfiguration::kMorphing) {
     enter(MissionState::kFlyToCrawl, now_ns, "trajectory starts on the ground: morph to CRAWL");
@@ -691,10 +991,12 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
     case MissionState::kIdle:
       break;
     case MissionState::kCrawlTracking:
+    case MissionState::kTurnAround:
       out.active_tracker = ActiveTracker::kGround;
       out.ground = ground_sp_;
       break;
     case MissionState::kFlyTracking:
+    case MissionState::kFlyToLandingSpot:
       out.active_tracker = ActiveTracker::kAerial;
       out.aerial = aerial_sp_;
       break;
@@ -730,6 +1032,8 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
     case MissionState::kHover:
     case MissionState::kGoalReached:
     case MissionState::kHold:
+    case MissionState::kStopForLanding:
+    case MissionState::kGoalFailed:
       hold_outputs();
       break;
   }
@@ -743,6 +1047,8 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
   st.tracking_error_m = tracking_error_m_;
   st.last_transition = last_transition_;
   st.reason = reason_;
+  st.reason_seq = reason_seq_;
+  st.turn_arounds = turn_arounds_;
   st.hold_cause = hold_cause_;
   st.last_goal_result = last_goal_result_;
   st.pending_request_id = pending_request_id_;
@@ -753,6 +1059,11 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
   st.odometry_age_s = odom_ ? to_s(now_ns - odom_->stamp_ns) : -1.0;
   st.rejected_inputs = rejected_inputs_;
   return out;
+}
+
+void MissionFsm::set_reason(std::string reason) {
+  reason_ = std::move(reason);
+  ++reason_seq_;
 }
 
 }  // namespace hyfcq::mission

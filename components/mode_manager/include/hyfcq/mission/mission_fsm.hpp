@@ -6,19 +6,37 @@
 /// Alg. 2 per update, with setpoint i sampled from the trajectory at the current time and
 /// setpoint i+1 one lookahead_step_s later (z_thr = the trajectory's z_threshold_m):
 ///   z_i < z_thr ≤ z_{i+1}   → STOP_FOR_TAKEOFF → CRAWL_TO_FLY → TAKEOFF → HOVER → REPLAN
-///   z_i ≥ z_thr > z_{i+1}   → LAND → FLY_TO_CRAWL → REPLAN
+///   z_i ≥ z_thr > z_{i+1}   → STOP_FOR_LANDING → LAND → FLY_TO_CRAWL → REPLAN
 ///   z_i ≥ z_thr             → FLY_TRACKING   (aerial tracker)
 ///   otherwise               → CRAWL_TRACKING (ground tracker)
 /// until the goal is within goal_tolerance_m (x-y) and goal_height_tolerance_m (z) → GOAL_REACHED.
+/// STOP_FOR_LANDING hovers at the junction point until the horizontal speed is below
+/// land_brake_speed_mps within land_brake_tolerance_m of it (or land_brake_timeout_s passed),
+/// so the vehicle does not touch down still moving forward.
+///
+/// Turn-around (the crawler cannot pivot; the planner's ground search only drives forward): on
+/// the ground, before a plan for a ground goal that is behind the robot within
+/// turn_around_trigger_m or inside one of its turning circles, and when the planner fails for a
+/// ground goal behind the robot, the FSM crawls a forward loop of radius turn_around_radius_m
+/// (TURN_AROUND, manoeuvres.hpp) that ends with the goal straight ahead at least
+/// turn_around_goal_distance_m away, then REPLANs. The loop is checked against the occupancy
+/// check (with its clearance) every turn_around_check_spacing_m; at most max_turn_arounds per
+/// goal, then the planner's failure ends in GOAL_FAILED (stopped on the ground).
 ///
 /// Failsafes → HOLD (ground: ground setpoint at the held position with zero velocity; air: aerial
 /// setpoint at the held position; while morphing: no tracker). HOLD carries a cause and a reason:
 ///   odometry older than odom_timeout_s, planner silent for plan_timeout_s or failing (both
 ///   retried max_plan_retries times first), tracking error above the ground/air limit, morph not
-///   finished within morph_timeout_s, stop/takeoff/landing not finished within their timeouts.
+///   finished within morph_timeout_s, stop/takeoff/landing not finished within their timeouts,
+///   a new goal refused during a mission (the latest command wins: the old goal is dropped).
 /// HOLDs for stale odometry and tracking error recover by themselves (REPLAN once odometry is
 /// fresh, after hold_recover_delay_s, at most max_hold_recoveries times per goal); the others
 /// wait for a new goal.
+/// Every HOLD in the air ends after air_hold_timeout_s (with fresh odometry) in a safe landing:
+/// if the column below the vehicle is free (occupancy check every landing_column_step_m down
+/// to the ground) it lands in place, else it flies back along the flown path (breadcrumbs every
+/// breadcrumb_spacing_m, the take-off climb included) to the newest spot that is free below
+/// (FLY_TO_LANDING_SPOT), then LAND → FLY_TO_CRAWL → GOAL_FAILED with the reason.
 /// A lost planner (Inputs::planner_alive = false, hold_on_planner_lost) holds in the states
 /// that follow or wait for a plan (tracking, PLANNING, REPLAN): the trajectory's author is gone
 /// and nobody could re-plan around a new obstacle. While held, a probe request goes out every
@@ -26,6 +44,7 @@
 /// its answer; answers to probes are ignored). The HOLD recovers (REPLAN from the held pose)
 /// hold_recover_delay_s after the planner is alive again (time for a restarted planner to get
 /// its map); these recoveries do not use max_hold_recoveries.
+/// Status::reason always describes the latest event (transition, refusal, retry).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -36,6 +55,7 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/bspline.hpp"
+#include "hyfcq/mission/manoeuvres.hpp"
 
 namespace hyfcq::mission {
 
@@ -52,7 +72,11 @@ enum class MissionState : uint8_t {
   kFlyToCrawl,      ///< morph command CRAWL sent; waiting for the CRAWL configuration
   kReplan,          ///< re-plan after a transition or recovery requested; holding
   kGoalReached,
-  kHold,  ///< failsafe; see HoldCause and the reason string
+  kHold,              ///< failsafe; see HoldCause and the reason string
+  kStopForLanding,    ///< air→ground junction ahead: braking to a hover before the descent
+  kTurnAround,        ///< crawling a forward loop of R_min until the goal is ahead (then REPLAN)
+  kFlyToLandingSpot,  ///< flying back along the flown path to a spot that is free below
+  kGoalFailed,        ///< the goal was given up; on the ground, stopped (see the reason)
 };
 
 enum class ActiveTracker : uint8_t { kNone = 0, kGround, kAerial };
@@ -66,6 +90,7 @@ enum class GoalResult : uint8_t {
   kRefusedOutOfBounds,
   kRefusedOccupied,
   kRefusedNoOdometry,  ///< no fresh odometry to plan from
+  kRefusedByCaller,    ///< refused before the FSM (Inputs::refused_goal, e.g. outside the map)
 };
 
 enum class HoldCause : uint8_t {
@@ -80,6 +105,9 @@ enum class HoldCause : uint8_t {
   kTakeoffTimeout,
   kLandTimeout,
   kPlannerLost,  ///< the planner process is gone (planner_status liveliness lost)
+  kGoalRefused,  ///< a new goal was refused: the old one is dropped (the latest command wins)
+  kNoLandingSpot,  ///< in the air, nothing free below here or along the way back
+  kReturnTimeout,  ///< the flight back to the landing spot did not arrive in time
 };
 
 const char* to_string(MissionState state);
@@ -130,6 +158,28 @@ struct Config {
   double touchdown_speed_mps{0.1};    ///< ... and |v_z| < this ... [m/s]
   double touchdown_hold_s{0.5};       ///< ... both held this long [s]
   double land_timeout_s{20.0};
+  // Braking before the descent at the air-ground junction (issue 13).
+  double land_brake_speed_mps{0.1};     ///< "braked": horizontal speed below this ... [m/s] (est.)
+  double land_brake_tolerance_m{0.15};  ///< ... within this x-y distance of the junction [m] (est.)
+  double land_brake_timeout_s{4.0};     ///< then descend anyway [s] (est.: px4ctrl settles in ~2 s)
+  // Turn-around on the ground (issue 13).
+  bool turn_around_enabled{true};
+  double turn_around_radius_m{0.5};  ///< loop radius; = hybrid_planner min_turning_radius_m [m]
+  double turn_around_goal_distance_m{0.8};  ///< goal ahead at least this far afterwards [m] (est.)
+  double turn_around_trigger_m{1.0};        ///< goal behind within this: turn first (2 R) [m]
+  double turn_around_speed_mps{0.25};       ///< loop speed [m/s] (est.; yaw rate v/R = 0.5 rad/s)
+  double turn_around_acceleration_mps2{0.5};  ///< loop speed ramp [m/s²] (est.)
+  double turn_around_check_spacing_m{0.1};    ///< occupancy checks along the loop [m]
+  int max_turn_arounds{2};                    ///< per goal [-]
+  // Air HOLD timeout and safe landing (issue 20).
+  double air_hold_timeout_s{15.0};      ///< every HOLD in the air ends in a safe landing [s]
+  double landing_column_step_m{0.1};    ///< occupancy checks below the vehicle [m]
+  double breadcrumb_spacing_m{0.3};     ///< flown path recorded every this [m]
+  size_t max_breadcrumbs{200};          ///< oldest dropped beyond this [-]
+  double return_speed_mps{0.3};         ///< flight back to the landing spot [m/s] (est.)
+  double return_acceleration_mps2{0.5};  ///< [m/s²] (est.)
+  double return_tolerance_m{0.2};       ///< "arrived" at the landing spot [m]
+  double return_timeout_margin_s{10.0};  ///< flight back deadline = profile duration + this [s]
   size_t max_transition_log{1000};  ///< oldest entries are dropped beyond this
 
   /// Empty string if usable, else a description of the first problem.
@@ -171,6 +221,9 @@ struct Inputs {
   std::optional<PlannerReply> planner_reply;
   std::optional<TrajectoryUpdate> trajectory;
   std::optional<bool> planner_alive;      ///< planner liveliness, when it changed
+  /// A goal the caller refused before the FSM (e.g. outside the map), with the reason: counts
+  /// as the latest goal command (see HoldCause::kGoalRefused).
+  std::optional<std::string> refused_goal;
 };
 
 // ---- Outputs ---------------------------------------------------------------------------------
@@ -218,12 +271,14 @@ struct Status {
   double distance_to_go_m{0.0};  ///< ‖goal - p‖ (0 without goal or odometry) [m]
   double tracking_error_m{0.0};  ///< in tracking states: setpoint vs odometry [m]
   Transition last_transition;
-  std::string reason;  ///< why we are in this state / the last refusal
+  std::string reason;  ///< the latest event: why we are in this state / the last refusal
+  uint64_t reason_seq{0};  ///< incremented on every change of reason (also to the same text)
   HoldCause hold_cause{HoldCause::kNone};
   GoalResult last_goal_result{GoalResult::kNone};
   uint64_t pending_request_id{0};  ///< 0 when no plan is outstanding
   int plan_attempts{0};            ///< requests sent for the current plan
   int hold_recoveries{0};          ///< automatic recoveries used for this goal
+  int turn_arounds{0};             ///< turn-around manoeuvres used for this goal
   bool in_air{false};
   MorphConfiguration morph{MorphConfiguration::kUnknown};
   double odometry_age_s{0.0};   ///< -1 without odometry [s]
@@ -239,7 +294,9 @@ struct Outputs {
   Status status;
 };
 
-/// Returns true if the point [m] is inside an obstacle (supplied by the caller, e.g. a map).
+/// Returns true if the point [m] is inside an obstacle or closer to one than the robot's
+/// clearance (supplied by the caller, e.g. a map). Used for goals, the turn-around loop and the
+/// column below the vehicle before a safe landing.
 using OccupancyCheck = std::function<bool(const Eigen::Vector3d&)>;
 
 /// Position and derivatives of a trajectory at trajectory time t [s] (clamped to its span).
@@ -275,6 +332,18 @@ class MissionFsm {
   void step(int64_t now_ns);
   void step_tracking(int64_t now_ns);
   void step_hold(int64_t now_ns);
+  void step_turn_around(int64_t now_ns);
+  void step_return(int64_t now_ns);
+  void refuse_goal(GoalResult result, const std::string& why, int64_t now_ns);
+  /// Starts a turn-around if the geometry needs one (a goal behind within trigger_m) and a loop
+  /// is free; true if started.
+  bool maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why);
+  /// Ends the mission safely from the air: land in place, or fly back to a free spot first.
+  void land_safely(int64_t now_ns, const std::string& why);
+  bool column_free(const Eigen::Vector3d& top_m) const;
+  void record_breadcrumb();
+  bool goal_on_ground() const;
+  void set_reason(std::string reason);
   std::string morph_timeout_reason(const char* target) const;
 
   void enter(MissionState to, int64_t now_ns, std::string reason);
@@ -302,6 +371,9 @@ class MissionFsm {
   std::vector<Transition> log_;
   Transition last_transition_;
   std::string reason_;
+  uint64_t reason_seq_{0};
+  std::string hold_reason_;  ///< the reason the current HOLD was entered with
+  bool no_retries_noted_{false};
   HoldCause hold_cause_{HoldCause::kNone};
   GoalResult last_goal_result_{GoalResult::kNone};
   uint64_t rejected_inputs_{0};
@@ -317,6 +389,10 @@ class MissionFsm {
 
   std::optional<Eigen::Vector3d> goal_;
   int hold_recoveries_{0};
+  int turn_arounds_{0};
+  bool goal_refused_pending_{false};  ///< refused during a transition: HOLD at its end
+  bool aborting_{false};              ///< landing to end the mission (→ GOAL_FAILED)
+  std::string abort_reason_;
 
   // Planning.
   MissionState planning_state_{MissionState::kPlanning};
@@ -340,6 +416,11 @@ class MissionFsm {
   ActiveTracker hold_tracker_{ActiveTracker::kNone};
   double takeoff_target_z_m_{0.0};
   int64_t touchdown_since_ns_{-1};
+  std::optional<TurnAroundPath> turn_around_;
+  std::string turn_around_note_;  ///< why the last maybe_turn_around() did not start one
+  SpeedProfile manoeuvre_profile_;
+  std::vector<Eigen::Vector3d> breadcrumbs_;  ///< flown positions in the air, oldest first
+  std::optional<Polyline> return_path_;
 };
 
 }  // namespace hyfcq::mission
