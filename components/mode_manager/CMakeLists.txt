@@ -8,6 +8,8 @@ target_link_libraries(hyfcq_mission PUBLIC hyfcq_common Eigen3::Eigen)  # never 
 
 hyfcq_add_gtest(NAME mission_fsm_test SOURCES test/mission_fsm_test.cpp
   LIBS hyfcq_mission)
+hyfcq_add_gtest(NAME mission_manoeuvres_test SOURCES test/manoeuvres_test.cpp
+  LIBS hyfcq_mission)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)

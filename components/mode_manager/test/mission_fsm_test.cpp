@@ -65,6 +65,7 @@ struct World {
   std::vector<PlanRequest> requests;
   Outputs out;
   std::vector<ActiveTracker> trackers_seen;
+  bool ignore_ground_setpoints{false};  ///< a robot that does not move on the ground
 
   Outputs step(std::optional<Eigen::Vector3d> goal = std::nullopt) {
     now_ns += static_cast<int64_t>(dt_s * kNsPerS);
@@ -94,7 +95,9 @@ struct World {
     if (trackers_seen.empty() || trackers_seen.back() != o.active_tracker) {
       trackers_seen.push_back(o.active_tracker);
     }
-    if (o.active_tracker == ActiveTracker::kGround) {
+    if (o.active_tracker == ActiveTracker::kGround && ignore_ground_setpoints) {
+      robot.velocity_mps.setZero();
+    } else if (o.active_tracker == ActiveTracker::kGround) {
       robot.position_m = {o.ground.position_m.x(), o.ground.position_m.y(), 0.0};
       robot.velocity_mps = {o.ground.velocity_mps.x(), o.ground.velocity_mps.y(), 0.0};
       robot.orientation = Eigen::AngleAxisd(o.ground.yaw_rad, Eigen::Vector3d::UnitZ());
@@ -315,9 +318,9 @@ TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
   const std::vector<MissionState> expected{
       MissionState::kPlanning,   MissionState::kCrawlTracking, MissionState::kStopForTakeoff,
       MissionState::kCrawlToFly, MissionState::kTakeoff,       MissionState::kHover,
-      MissionState::kReplan,     MissionState::kFlyTracking,   MissionState::kLand,
-      MissionState::kFlyToCrawl, MissionState::kReplan,        MissionState::kCrawlTracking,
-      MissionState::kGoalReached};
+      MissionState::kReplan,     MissionState::kFlyTracking,   MissionState::kStopForLanding,
+      MissionState::kLand,       MissionState::kFlyToCrawl,    MissionState::kReplan,
+      MissionState::kCrawlTracking, MissionState::kGoalReached};
   std::vector<std::string> names;
   for (MissionState s : w.visited()) names.push_back(to_string(s));
   EXPECT_EQ(w.visited(), expected) << ::testing::PrintToString(names);
@@ -343,8 +346,11 @@ TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
     if (t.to == MissionState::kStopForTakeoff) {
       EXPECT_TRUE(contains(t.reason, "ground-air junction"));
     }
-    if (t.to == MissionState::kLand) {
+    if (t.to == MissionState::kStopForLanding) {
       EXPECT_TRUE(contains(t.reason, "air-ground junction"));
+    }
+    if (t.to == MissionState::kLand) {
+      EXPECT_TRUE(contains(t.reason, "braked at the air-ground junction")) << t.reason;
     }
     if (t.to == MissionState::kFlyToCrawl) {
       EXPECT_TRUE(contains(t.reason, "touchdown"));
@@ -694,6 +700,291 @@ TEST(MissionFsm, TransitionLogIsBounded) {
   ASSERT_EQ(w.fsm.transitions().size(), 2u);
   EXPECT_EQ(w.fsm.transitions().back().to, MissionState::kGoalReached);
   EXPECT_EQ(w.out.status.last_transition.from, MissionState::kCrawlTracking);
+}
+
+// ---- Braking before the descent (issue 13) ------------------------------------------------------
+
+TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kStopForLanding, 40.0));
+  const Eigen::Vector3d junction = w.out.aerial.position_m;
+  EXPECT_GE(junction.z(), kZThreshold - 0.05);
+  // Still moving forward (a vehicle that overshoots): no descent, the reference stays at the
+  // junction point with zero velocity.
+  for (int i = 0; i < 100; ++i) {  // 2 s
+    w.robot.velocity_mps = {0.4 * (1.0 - i / 100.0) + 0.15, 0.0, 0.0};
+    w.step();
+    ASSERT_EQ(w.fsm.state(), MissionState::kStopForLanding) << w.out.status.reason;
+    EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
+    EXPECT_TRUE(w.out.aerial.position_m.isApprox(junction));
+    EXPECT_TRUE(w.out.aerial.velocity_mps.isZero());
+  }
+  // Braked: descend at the junction point.
+  ASSERT_TRUE(w.run_until_state(MissionState::kLand, 0.5));
+  EXPECT_TRUE(contains(w.out.status.reason, "braked")) << w.out.status.reason;
+  w.step();
+  EXPECT_NEAR(w.out.aerial.position_m.x(), junction.x(), 1e-9);
+  EXPECT_LT(w.out.aerial.position_m.z(), junction.z());
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0));
+}
+
+TEST(MissionFsm, BrakeTimeoutDescendsAnyway) {
+  World w;
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kStopForLanding, 40.0));
+  const int64_t start = w.now_ns;
+  while (w.fsm.state() == MissionState::kStopForLanding && w.now_ns - start < 10 * kNsPerS) {
+    w.robot.velocity_mps = {0.5, 0.0, 0.0};
+    w.step();
+  }
+  EXPECT_EQ(w.fsm.state(), MissionState::kLand);
+  EXPECT_NEAR(static_cast<double>(w.now_ns - start) / kNsPerS,
+              w.fsm.config().land_brake_timeout_s, 2.0 * w.dt_s);
+  EXPECT_TRUE(contains(w.out.status.reason, "descending anyway")) << w.out.status.reason;
+}
+
+// ---- Turn-around (issue 13) --------------------------------------------------------------------
+
+/// A forward-only ground planner like the real one: no plan to a goal behind the start heading
+/// or inside a turning circle (R 0.5 m); otherwise a straight line.
+std::optional<TrajectoryUpdate> forward_only_planner(const PlanRequest& r, int index) {
+  const Pose2d pose{r.start_position_m.head<2>(), r.start_yaw_rad};
+  if (goal_needs_turn_around(pose, r.goal_m.head<2>(), {0.5, 0.8, 1e9})) return std::nullopt;
+  return straight_planner(r, index);
+}
+
+TEST(MissionFsm, GoalJustBehindIsReachedWithATurnAround) {
+  World w;
+  w.planner = forward_only_planner;
+  w.robot.position_m = {9.27, 0.0, 0.0};  // issue 13: touched down 0.27 m past the goal
+  w.step();
+  w.step(Eigen::Vector3d(9.0, 0.0, 0.0));
+  ASSERT_EQ(w.fsm.state(), MissionState::kTurnAround) << w.out.status.reason;
+  EXPECT_TRUE(w.requests.empty());  // no hopeless plan first
+  EXPECT_TRUE(contains(w.out.status.reason, "turn-around 1 of 2")) << w.out.status.reason;
+  // The loop: forward, curvature ≤ 1/R_min, speed ≤ the loop speed, inside a bounded area.
+  const Config& c = w.fsm.config();
+  Eigen::Vector3d previous = w.out.ground.position_m;
+  double previous_yaw = w.out.ground.yaw_rad;
+  while (w.fsm.state() == MissionState::kTurnAround) {
+    w.step();
+    if (w.fsm.state() != MissionState::kTurnAround) break;
+    ASSERT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+    const Eigen::Vector3d p = w.out.ground.position_m;
+    const double step = (p - previous).head<2>().norm();
+    EXPECT_LE(w.out.ground.velocity_mps.norm(), c.turn_around_speed_mps + 1e-9);
+    if (step > 1e-4) {
+      EXPECT_LE(std::abs(angle_diff(w.out.ground.yaw_rad, previous_yaw)) / step,
+                1.0 / c.turn_around_radius_m * 1.01);
+    }
+    EXPECT_LT((p - Eigen::Vector3d(9.27, 0.0, 0.0)).norm(), 2.5);
+    previous = p;
+    previous_yaw = w.out.ground.yaw_rad;
+  }
+  // Then a plan from a pose facing the goal, and the goal on the ground.
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0)) << w.out.status.reason;
+  ASSERT_EQ(w.requests.size(), 1u);
+  const PlanRequest& r = w.requests.front();
+  const Eigen::Vector2d to_goal = (r.goal_m - r.start_position_m).head<2>();
+  EXPECT_NEAR(angle_diff(std::atan2(to_goal.y(), to_goal.x()), r.start_yaw_rad), 0.0, 0.05);
+  EXPECT_GE(to_goal.norm(), c.turn_around_goal_distance_m - 0.05);
+  EXPECT_EQ(w.out.status.turn_arounds, 1);
+}
+
+TEST(MissionFsm, PlannerFailureForAGoalBehindTurnsAround) {
+  World w;
+  w.planner = forward_only_planner;
+  w.step();
+  w.step(Eigen::Vector3d(-1.6, 0.3, 0.0));  // behind, beyond turn_around_trigger_m
+  ASSERT_EQ(w.fsm.state(), MissionState::kPlanning);
+  ASSERT_TRUE(w.run_until_state(MissionState::kTurnAround, 2.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "planner failed")) << w.out.status.reason;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 40.0)) << w.out.status.reason;
+  EXPECT_EQ(w.requests.size(), 2u);
+}
+
+TEST(MissionFsm, TurnAroundsAreBoundedThenTheGoalFails) {
+  Config cfg;
+  cfg.max_tracking_error_ground_m = 10.0;
+  World w(cfg);
+  w.planner = forward_only_planner;
+  w.ignore_ground_setpoints = true;  // the robot does not move: the goal stays behind
+  w.step();
+  w.step(Eigen::Vector3d(-0.3, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalFailed, 60.0)) << w.out.status.reason;
+  EXPECT_EQ(w.out.status.turn_arounds, cfg.max_turn_arounds);
+  EXPECT_TRUE(contains(w.out.status.reason, "unreachable on the ground")) << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "no turn-arounds left")) << w.out.status.reason;
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+  const size_t requests = w.requests.size();
+  w.run_for(5.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kGoalFailed);  // final until a new goal
+  EXPECT_EQ(w.requests.size(), requests);
+}
+
+TEST(MissionFsm, TurnAroundBlockedByTheMapIsNotDriven) {
+  World w;
+  w.planner = forward_only_planner;
+  // Obstacles close ahead and on both sides: neither loop fits.
+  w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {
+    return p.x() > 0.3 || std::abs(p.y()) > 0.4;
+  });
+  w.step();
+  w.step(Eigen::Vector3d(-0.3, 0.0, 0.0));
+  EXPECT_NE(w.fsm.state(), MissionState::kTurnAround);
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "turn-around blocked")) << w.out.status.reason;
+  for (const Transition& t : w.fsm.transitions()) EXPECT_NE(t.to, MissionState::kTurnAround);
+}
+
+// ---- Air HOLD timeout and safe landing (issue 20) ---------------------------------------------
+
+/// Flies the hybrid route until FLY_TRACKING beyond x_m.
+void fly_until(World& w, double x_m) {
+  w.planner = hybrid_planner;
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until(
+      [&] { return w.fsm.state() == MissionState::kFlyTracking && w.robot.position_m.x() > x_m; },
+      40.0));
+}
+
+TEST(MissionFsm, PlannerFailureInFlightLandsInPlaceWithinTheTimeout) {
+  World w;
+  fly_until(w, 2.8);
+  w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
+  w.step(Eigen::Vector3d(3.0, 1.5, 1.0));  // a new goal the planner cannot solve
+  const int64_t t0 = w.now_ns;
+  const Eigen::Vector3d hold_at = w.robot.position_m;
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
+  const int64_t t_hold = w.now_ns;
+  ASSERT_TRUE(w.run_until_state(MissionState::kLand, 30.0));
+  EXPECT_NEAR(static_cast<double>(w.now_ns - t_hold) / kNsPerS,
+              w.fsm.config().air_hold_timeout_s, 2.0 * w.dt_s);
+  EXPECT_TRUE(contains(w.out.status.reason, "landing in place")) << w.out.status.reason;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalFailed, 30.0));
+  EXPECT_LT(static_cast<double>(w.now_ns - t0) / kNsPerS, 30.0);
+  EXPECT_TRUE(contains(w.out.status.reason, "landed safely")) << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "planner failed")) << w.out.status.reason;
+  EXPECT_NEAR(w.robot.position_m.z(), 0.0, 1e-9);
+  EXPECT_LT((w.robot.position_m - hold_at).head<2>().norm(), 0.05);
+  EXPECT_EQ(w.morph.configuration, MorphConfiguration::kCrawl);
+  EXPECT_FALSE(w.out.status.in_air);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  EXPECT_TRUE(w.out.ground.velocity_mps.isZero());
+  const size_t requests = w.requests.size();
+  w.run_for(3.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kGoalFailed);
+  EXPECT_EQ(w.requests.size(), requests);
+}
+
+TEST(MissionFsm, GoalRefusedInFlightDropsTheMissionHoversThenLands) {
+  World w;
+  // A wall under the route (x 2.6 .. 4.0, up to 0.8 m): the route flies over it.
+  auto wall = [](const Eigen::Vector3d& p) {
+    return p.x() > 2.6 && p.x() < 4.0 && p.z() < 0.8;
+  };
+  w.fsm.set_occupancy_check(wall);
+  fly_until(w, 1.5);
+  ASSERT_LT(w.robot.position_m.x(), 2.6);
+  w.step(Eigen::Vector3d(2.65, 0.0, 0.5));  // inside the wall
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kGoalRefused);
+  EXPECT_TRUE(contains(w.out.status.reason, "goal refused: (2.65, 0.00, 0.50)"))
+      << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "stopped the mission to (6.00, 0.00, 0.00)"))
+      << w.out.status.reason;
+  const int64_t t0 = w.now_ns;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalFailed, 30.0)) << w.out.status.reason;
+  EXPECT_LT(static_cast<double>(w.now_ns - t0) / kNsPerS, 30.0);
+  EXPECT_TRUE(contains(w.out.status.reason, "goal refused")) << w.out.status.reason;
+  EXPECT_NEAR(w.robot.position_m.z(), 0.0, 1e-9);
+}
+
+TEST(MissionFsm, NotFreeBelowFliesBackAlongTheFlownPathToLand) {
+  World w;
+  auto wall = [](const Eigen::Vector3d& p) {
+    return p.x() > 2.6 && p.x() < 4.0 && p.z() < 0.8;
+  };
+  w.fsm.set_occupancy_check(wall);
+  fly_until(w, 3.3);  // above the wall
+  w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
+  w.step(Eigen::Vector3d(5.0, 1.0, 1.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyToLandingSpot, 30.0)) << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "flying back")) << w.out.status.reason;
+  bool above_the_wall_low = false;
+  ASSERT_TRUE(w.run_until(
+      [&] {
+        const Eigen::Vector3d& p = w.robot.position_m;
+        if (wall(p)) above_the_wall_low = true;
+        return w.fsm.state() == MissionState::kGoalFailed;
+      },
+      60.0))
+      << to_string(w.fsm.state()) << ": " << w.out.status.reason;
+  EXPECT_FALSE(above_the_wall_low);
+  EXPECT_LT(w.robot.position_m.x(), 2.6);  // landed before the wall
+  EXPECT_NEAR(w.robot.position_m.z(), 0.0, 1e-9);
+  EXPECT_TRUE(contains(w.out.status.reason, "landed safely")) << w.out.status.reason;
+}
+
+// ---- Reasons (issue 20, item 6) -----------------------------------------------------------------
+
+TEST(MissionFsm, ReasonAlwaysNamesTheLatestRefusedGoal) {
+  World w;
+  w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) { return p.x() > 4.0 && p.x() < 5.0; });
+  w.step();
+  w.step(Eigen::Vector3d(100.0, 0.0, 0.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "(100.00, 0.00, 0.00)")) << w.out.status.reason;
+  const uint64_t seq = w.out.status.reason_seq;
+  w.step(Eigen::Vector3d(4.5, 1.0, 0.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "(4.50, 1.00, 0.00)")) << w.out.status.reason;
+  EXPECT_FALSE(contains(w.out.status.reason, "100.00")) << w.out.status.reason;
+  EXPECT_GT(w.out.status.reason_seq, seq);
+  Inputs in;
+  in.refused_goal = "(7.00, 0.00, 0.00) is outside the map bounds";
+  w.now_ns += 20'000'000;
+  w.robot.stamp_ns = w.now_ns;
+  in.odometry = w.robot;
+  w.out = w.fsm.update(in, w.now_ns);
+  EXPECT_EQ(w.out.status.reason, "goal refused: (7.00, 0.00, 0.00) is outside the map bounds");
+  EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedByCaller);
+  // The same refusal again is a new event.
+  const uint64_t seq2 = w.out.status.reason_seq;
+  w.step(Eigen::Vector3d(4.5, 1.0, 0.0));
+  w.step(Eigen::Vector3d(4.5, 1.0, 0.0));
+  EXPECT_EQ(w.out.status.reason_seq, seq2 + 2);
+  // Huge coordinates print compactly.
+  w.step(Eigen::Vector3d(1e308, 0.0, 0.0));
+  EXPECT_TRUE(contains(w.out.status.reason, "(1e+308, 0.00, 0.00)")) << w.out.status.reason;
+  EXPECT_LT(w.out.status.reason.size(), 100u);
+}
+
+TEST(MissionFsm, RefusalInAnExhaustedHoldIsNotRewrittenByTheHold) {
+  Config c;
+  c.max_hold_recoveries = 0;
+  World w(c);
+  w.planner = straight_planner;
+  w.step();
+  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  w.robot.position_m.y() += 0.8;
+  w.step();
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  w.run_for(2.0);
+  EXPECT_TRUE(contains(w.out.status.reason, "no retries left")) << w.out.status.reason;
+  w.step(Eigen::Vector3d(100.0, 0.0, 0.0));
+  w.run_for(2.0);
+  EXPECT_EQ(w.out.status.reason,
+            "goal refused: (100.00, 0.00, 0.00) is outside the mission bounds; stopped the "
+            "mission to (4.00, 0.00, 0.00)");
 }
 
 TEST(TrajectorySampling, MatchesSpline) {
