@@ -6,8 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iostream>
 #include <set>
 
+#include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
 
 namespace hyfcq {
@@ -22,8 +26,79 @@ struct MissionResult {
   std::string log;
 };
 
-/// Runs config/systems/sim.yaml with every scenario_file replaced by `scenario`.
-MissionResult run_mission(const std::string& scenario, const std::string& name) {
+// ---- an operator that sends a bad goal once the vehicle is airborne (issue 20) -----------------
+
+struct InjectorLog {
+  double inject_t_s{-1.0};     ///< when the bad goal was sent (sim time)
+  double failed_t_s{-1.0};     ///< first GOAL_FAILED
+  std::string failed_reason;
+  std::vector<std::string> states;  ///< consecutive duplicates removed
+  std::vector<std::string> reasons_after_inject;
+  Eigen::Vector3d final_position_m{Eigen::Vector3d::Constant(-1.0)};
+  uint8_t final_morph_state{255};
+  bool final_on_ground{false};
+};
+InjectorLog g_injector;
+
+/// On the first FLY_TRACKING, sends goal_m (goal id 99); 3 s after GOAL_FAILED ends the run.
+class BadGoalInjector final : public rt::Component {
+ public:
+  explicit BadGoalInjector(rt::Node& node)
+      : node_(node),
+        goal_m_(node.params().declare_doubles("goal_m", {5.95, 0.0, 0.5}, {-100.0, 100.0}, "m",
+                                              "goal sent once airborne")),
+        goal_pub_(node.create_publisher(rt::topics::kGoal)),
+        status_sub_(node.create_subscription(rt::topics::kMissionStatus,
+                                             [this](const hyfcq_msgs::msg::MissionStatus& s) { on_status(s); })),
+        sim_sub_(node.create_subscription(rt::topics::kSimStatus, [](const hyfcq_msgs::msg::SimStatus& s) {
+          g_injector.final_position_m = to_eigen(s.true_position_m());
+          g_injector.final_morph_state = s.morph_state();
+          g_injector.final_on_ground = s.on_ground();
+        })) {
+    g_injector = InjectorLog{};
+  }
+
+ private:
+  double now_s() const { return static_cast<double>(node_.now_ns()) / 1e9; }
+
+  void on_status(const hyfcq_msgs::msg::MissionStatus& s) {
+    InjectorLog& log = g_injector;
+    if (log.states.empty() || log.states.back() != s.state()) log.states.push_back(s.state());
+    if (log.inject_t_s >= 0.0 &&
+        (log.reasons_after_inject.empty() || log.reasons_after_inject.back() != s.reason())) {
+      log.reasons_after_inject.push_back(s.state() + ": " + s.reason());
+    }
+    if (log.inject_t_s < 0.0 && s.state() == "FLY_TRACKING") {
+      hyfcq_msgs::msg::Goal g;
+      g.header().stamp_ns(node_.now_ns());
+      g.header().frame_id("world");
+      g.goal_id(99);
+      g.position_m(to_msg(Eigen::Vector3d(goal_m_[0], goal_m_[1], goal_m_[2])));
+      goal_pub_.publish(g);
+      log.inject_t_s = now_s();
+    }
+    if (log.failed_t_s < 0.0 && s.state() == "GOAL_FAILED") {
+      log.failed_t_s = now_s();
+      log.failed_reason = s.reason();
+      stop_timer_ = node_.create_timer(3'000'000'000, [this] {
+        node_.request_shutdown("bad-goal mission ended in GOAL_FAILED", 0);
+      });
+    }
+  }
+
+  rt::Node& node_;
+  std::vector<double> goal_m_;
+  rt::Publisher<hyfcq_msgs::msg::Goal> goal_pub_;
+  rt::SubscriptionPtr<hyfcq_msgs::msg::MissionStatus> status_sub_;
+  rt::SubscriptionPtr<hyfcq_msgs::msg::SimStatus> sim_sub_;
+  rt::TimerHandle stop_timer_;
+};
+HYFCQ_REGISTER_COMPONENT(BadGoalInjector, "test_bad_goal_injector")
+
+/// Runs config/systems/sim.yaml with every scenario_file replaced by `scenario`; `adjust` may
+/// change the system (parameters, extra components) before it starts.
+MissionResult run_mission(const std::string& scenario, const std::string& name,
+                          const std::function<void(rt::SystemConfig&)>& adjust = {}) {
   const char* src = std::getenv("HYFCQ_SOURCE_DIR");
   EXPECT_NE(src, nullptr);
   EXPECT_EQ(chdir(src), 0);  // parameter files use paths relative to the repository root
@@ -39,6 +114,7 @@ MissionResult run_mission(const std::string& scenario, const std::string& name) 
     }
     c.log_level = "warn";
   }
+  if (adjust) adjust(sys);
   MissionResult r;
   {
     rt::Container container(sys);
@@ -64,6 +140,55 @@ TEST(Mission, Scene1CrawlsAroundTheBlockFliesOverTheWallAndLands) {
   EXPECT_LT(r.metrics["E_ap"].as<double>(), 0.15);  // measured 0.069 m
   EXPECT_LT(r.metrics["E_mp"].as<double>(), 0.5);
   EXPECT_LT(r.metrics["time_s"].as<double>(), 120.0);
+}
+
+/// Issue 20: once airborne over scene 1, a goal 5 cm in front of the wall is sent. Whether the
+/// mode manager refuses it (map clearance) or the planner does (clearance 0, the planner refuses
+/// three times), the vehicle must end landed, morphed to CRAWL, in GOAL_FAILED with the reason,
+/// within 30 s simulated and without a collision.
+void expect_bad_goal_in_flight_lands_safely(double goal_clearance_m, const std::string& name,
+                                            const std::string& expected_reason) {
+  const MissionResult r =
+      run_mission("config/scenarios/scene1_block_wall.yaml", name, [&](rt::SystemConfig& sys) {
+        for (auto& c : sys.components) {
+          if (c.plugin == "mode_manager") c.params["goal_clearance_m"] = goal_clearance_m;
+        }
+        rt::ComponentEntry injector;
+        injector.name = "operator";
+        injector.plugin = "test_bad_goal_injector";
+        injector.params = YAML::Load("{goal_m: [5.95, 0.0, 0.5]}");
+        injector.params_source = "mission_test (inline)";
+        injector.log_level = "warn";
+        sys.components.push_back(injector);
+      });
+  const InjectorLog& log = g_injector;
+  std::string trace;
+  for (const auto& s : log.reasons_after_inject) trace += "\n  " + s;
+  EXPECT_EQ(r.exit_code, 0) << trace;  // ended by the injector, not by a timeout
+  ASSERT_GE(log.inject_t_s, 0.0) << "never airborne";
+  ASSERT_GE(log.failed_t_s, 0.0) << "no GOAL_FAILED:" << trace;
+  std::cout << "[mission_test] " << name << ": bad goal at " << log.inject_t_s
+            << " s, GOAL_FAILED after " << log.failed_t_s - log.inject_t_s << " s: "
+            << log.failed_reason << std::endl;
+  EXPECT_LT(log.failed_t_s - log.inject_t_s, 30.0) << trace;
+  EXPECT_NE(log.failed_reason.find(expected_reason), std::string::npos) << log.failed_reason;
+  EXPECT_NE(log.failed_reason.find("landed safely"), std::string::npos) << log.failed_reason;
+  // Landed (ground truth), folded to CRAWL, on the near side of the wall (x < 6.0 m).
+  EXPECT_TRUE(log.final_on_ground);
+  EXPECT_LT(log.final_position_m.z(), 0.1);
+  EXPECT_EQ(log.final_morph_state, 0);
+  EXPECT_LT(log.final_position_m.x(), 6.0);
+  ASSERT_TRUE(r.metrics);
+  EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
+  EXPECT_EQ(r.metrics["final_state"].as<std::string>(), "GOAL_FAILED");
+}
+
+TEST(Mission, GoalNextToTheWallRefusedInFlightLandsSafely) {
+  expect_bad_goal_in_flight_lands_safely(0.25, "bad_goal_refused", "goal refused: (5.95, 0.00, 0.50)");
+}
+
+TEST(Mission, GoalNextToTheWallThePlannerRefusesInFlightLandsSafely) {
+  expect_bad_goal_in_flight_lands_safely(0.0, "bad_goal_planner", "planner failed");
 }
 
 TEST(Mission, OpenFloorGoalIsReachedOnTheGround) {

@@ -49,7 +49,14 @@ struct VehicleScript {
 };
 VehicleScript g_vehicle;
 
-enum class PlannerMode { kHybrid, kSilent, kTwoControlPoints, kStartInThePast };
+enum class PlannerMode {
+  kHybrid,
+  kSilent,
+  kTwoControlPoints,
+  kStartInThePast,
+  kFail,         ///< answers every request with a failure (status 3, goal invalid)
+  kForwardOnly,  ///< fails for a goal behind the start heading within 1 m (like the real one)
+};
 
 struct PlannerScript {
   PlannerMode mode{PlannerMode::kHybrid};
@@ -121,6 +128,10 @@ class FakeVehicle final : public rt::Component {
       v.position_m = to_eigen(v.aerial->position_m());
       v.velocity_mps = v.aerial->hold() ? Eigen::Vector3d::Zero() : to_eigen(v.aerial->velocity_mps());
       v.yaw_rad = v.aerial->yaw_rad();
+      if (v.position_m.z() < 0.0) {  // the ground stops a descent
+        v.position_m.z() = 0.0;
+        v.velocity_mps.z() = 0.0;
+      }
     } else {
       v.velocity_mps.setZero();
     }
@@ -219,6 +230,12 @@ HybridTrajectory plan_trajectory(const Eigen::Vector3d& start, const Eigen::Vect
 
 /// Answers every PlanRequest at once (PlannerStatus + Trajectory), as g_planner.mode says.
 class FakePlanner final : public rt::Component {
+  static bool goal_behind(const m::PlanRequest& r) {
+    const Eigen::Vector3d d = to_eigen(r.goal_position_m()) - to_eigen(r.start_position_m());
+    const double forward = std::cos(r.start_yaw_rad()) * d.x() + std::sin(r.start_yaw_rad()) * d.y();
+    return forward < 0.0 && d.head<2>().norm() < 1.0;
+  }
+
  public:
   explicit FakePlanner(rt::Node& node)
       : node_(node),
@@ -231,6 +248,16 @@ class FakePlanner final : public rt::Component {
   void answer(const m::PlanRequest& r) {
     g_planner.requests.push_back(r);
     if (g_planner.mode == PlannerMode::kSilent) return;
+    if (g_planner.mode == PlannerMode::kFail || (g_planner.mode == PlannerMode::kForwardOnly &&
+                                                  goal_behind(r))) {
+      m::PlannerStatus status;
+      status.header().stamp_ns(node_.now_ns());
+      status.request_id(r.request_id());
+      status.status(3);
+      status.reason("goal_invalid: goal within the robot radius of an obstacle");
+      status_pub_.publish(status);
+      return;
+    }
     m::Trajectory msg;
     if (g_planner.mode == PlannerMode::kTwoControlPoints) {
       msg.degree(3);
@@ -355,7 +382,7 @@ components:
                                                           "mode_manager_bus_test", "."));
 }
 
-std::unique_ptr<rt::Container> make_container_with_map() {
+std::unique_ptr<rt::Container> make_container_with_map(const std::string& mode_manager_params = "{}") {
   return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
 executor: lockstep
 components:
@@ -363,7 +390,7 @@ components:
   - {name: vehicle, plugin: test_mm_vehicle}
   - {name: morph, plugin: test_mm_morph}
   - {name: planner, plugin: test_mm_planner}
-  - {name: mode_manager, plugin: mode_manager}
+  - {name: mode_manager, plugin: mode_manager, params: )" + mode_manager_params + R"(}
   - {name: recorder, plugin: test_mm_recorder}
 )"),
                                                           "mode_manager_bus_test", "."));
@@ -670,6 +697,131 @@ TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
   EXPECT_EQ(g_morph.commands.front().target(), 1);
   EXPECT_NE(last_status().reason().find("morph to FLY"), std::string::npos)
       << last_status().reason();
+}
+
+
+// ---- issue 13: turn-around; issue 20: every refused goal / planner failure in flight lands ----
+
+/// Runs until the recorded state is `state` (or t_max_s); returns the time [s] or -1.
+double run_until_state_s(rt::Container& c, const std::string& state, double t_max_s) {
+  for (double t = c.lockstep()->now_ns() / 1e9; t < t_max_s; t += 0.1) {
+    run_until_s(c, t + 0.1);
+    if (last_status().state() == state) return c.lockstep()->now_ns() / 1e9;
+  }
+  return -1.0;
+}
+
+TEST(ModeManagerBus, GoalJustBehindTheCrawlerIsReachedWithATurnAroundLoop) {
+  reset_world();
+  g_planner.mode = PlannerMode::kForwardOnly;
+  g_vehicle.position_m = {9.27, 0.0, 0.0};  // issue 13: touched down 0.27 m past the goal
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(9.0, 0.0, 0.0));
+  ASSERT_GT(run_until_state_s(*c, "GOAL_REACHED", 40.0), 0.0) << join(state_sequence());
+  EXPECT_TRUE(contains_in_order(state_sequence(),
+                                {"IDLE", "TURN_AROUND", "REPLAN", "CRAWL_TRACKING", "GOAL_REACHED"}))
+      << join(state_sequence());
+  EXPECT_FALSE(seen_state("HOLD"));
+  // Only feasible plan requests: from a pose facing the goal.
+  ASSERT_EQ(g_planner.requests.size(), 1u);
+  const m::PlanRequest& r = g_planner.requests.front();
+  const double bearing = std::atan2(r.goal_position_m().y() - r.start_position_m().y(),
+                                    r.goal_position_m().x() - r.start_position_m().x());
+  EXPECT_LT(std::abs(std::remainder(bearing - r.start_yaw_rad(), 2.0 * M_PI)), 0.1);
+  // The loop was driven forward on the ground tracker: curvature ≤ 1/R (0.5 m).
+  int moving = 0;
+  for (size_t i = 1; i < g_recorded.ground.size(); ++i) {
+    const m::GroundSetpoint& a = g_recorded.ground[i - 1];
+    const m::GroundSetpoint& b = g_recorded.ground[i];
+    const double step = std::hypot(b.position_m().x() - a.position_m().x(),
+                                   b.position_m().y() - a.position_m().y());
+    if (b.hold() || a.hold() || step < 1e-3) continue;
+    ++moving;
+    EXPECT_LE(std::abs(std::remainder(b.yaw_rad() - a.yaw_rad(), 2.0 * M_PI)) / step, 2.0 * 1.05);
+  }
+  EXPECT_GT(moving, 100);
+  EXPECT_LT((g_vehicle.position_m - Eigen::Vector3d(9.0, 0.0, 0.0)).head<2>().norm(), 0.15);
+}
+
+TEST(ModeManagerBus, PlannerFailureInFlightLandsAndEndsInGoalFailed) {
+  reset_world();
+  auto c = make_container("{air_hold_timeout_s: 10.0}");
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  ASSERT_GT(run_until_state_s(*c, "FLY_TRACKING", 40.0), 0.0) << join(state_sequence());
+  g_planner.mode = PlannerMode::kFail;
+  send_goal(Eigen::Vector3d(3.0, 1.5, 1.0), 8);
+  const double t_goal = c->lockstep()->now_ns() / 1e9;
+  const double t_failed = run_until_state_s(*c, "GOAL_FAILED", t_goal + 40.0);
+  ASSERT_GT(t_failed, 0.0) << join(state_sequence()) << ": " << last_status().reason();
+  EXPECT_LT(t_failed - t_goal, 30.0);
+  EXPECT_TRUE(contains_in_order(state_sequence(), {"FLY_TRACKING", "PLANNING", "HOLD", "LAND",
+                                                   "FLY_TO_CRAWL", "GOAL_FAILED"}))
+      << join(state_sequence());
+  const m::MissionStatus& s = last_status();
+  EXPECT_NE(s.reason().find("landed safely"), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find("goal_invalid"), std::string::npos) << s.reason();
+  EXPECT_NE(s.reason().find("HOLD in the air for 10.00 s"), std::string::npos) << s.reason();
+  EXPECT_NEAR(g_vehicle.position_m.z(), 0.0, 1e-9);
+  ASSERT_EQ(g_morph.commands.size(), 2u);  // FLY, then CRAWL after the touchdown
+  EXPECT_EQ(g_morph.commands.back().target(), 0);
+  EXPECT_EQ(s.active_tracker(), 1);
+  ASSERT_FALSE(g_recorded.ground.empty());
+  EXPECT_TRUE(g_recorded.ground.back().hold());
+}
+
+TEST(ModeManagerBus, GoalNextToAnObstacleRefusedInFlightLandsSafely) {
+  reset_world();
+  // The map's cube spans x 1.8 .. 2.2, y -0.2 .. 0.2, z 0 .. 0.4; the default clearance 0.25 m.
+  auto c = make_container_with_map();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(3.0, 1.0, 1.0));
+  ASSERT_GT(run_until_state_s(*c, "FLY_TRACKING", 40.0), 0.0) << join(state_sequence());
+  const size_t requests = g_planner.requests.size();
+  send_goal(Eigen::Vector3d(2.25, 0.0, 0.2), 8);  // 5 cm from the cube
+  const double t_goal = c->lockstep()->now_ns() / 1e9;
+  run_until_s(*c, t_goal + 0.5);
+  EXPECT_EQ(last_status().state(), "HOLD");
+  EXPECT_NE(last_status().reason().find("goal refused: (2.25, 0.00, 0.20)"), std::string::npos)
+      << last_status().reason();
+  EXPECT_EQ(g_planner.requests.size(), requests);  // never planned
+  const double t_failed = run_until_state_s(*c, "GOAL_FAILED", t_goal + 40.0);
+  ASSERT_GT(t_failed, 0.0) << join(state_sequence()) << ": " << last_status().reason();
+  EXPECT_LT(t_failed - t_goal, 30.0);
+  EXPECT_NE(last_status().reason().find("goal refused"), std::string::npos)
+      << last_status().reason();
+  EXPECT_NEAR(g_vehicle.position_m.z(), 0.0, 1e-9);
+}
+
+TEST(ModeManagerBus, ReasonNamesTheLatestRefusedGoalNotAnOlderOne) {
+  reset_world();
+  auto c = make_container_with_map();
+  run_until_s(*c, 0.2);
+  struct Case {
+    Eigen::Vector3d goal;
+    std::string expected;
+  };
+  const std::vector<Case> cases{
+      {{2.0, 0.0, 0.2}, "goal refused: (2.00, 0.00, 0.20) is inside an obstacle"},
+      {{8.0, 0.0, 0.0}, "goal refused: (8.00, 0.00, 0.00) is outside the map bounds"},
+      {{2.1, 0.1, 0.1}, "goal refused: (2.10, 0.10, 0.10) is inside an obstacle"},
+      {{9.0, 1.0, 0.0}, "goal refused: (9.00, 1.00, 0.00) is outside the map bounds"},
+      {{1e308, 0.0, 0.0}, "goal refused: (1e+308, 0.00, 0.00) is outside the map bounds"}};
+  std::vector<std::string> older;
+  double t = 0.2;
+  uint32_t id = 20;
+  for (const Case& k : cases) {
+    send_goal(k.goal, ++id);
+    t += 0.3;
+    run_until_s(*c, t);
+    const std::string reason = last_status().reason();
+    EXPECT_EQ(reason.rfind(k.expected, 0), 0u) << reason;
+    for (const std::string& o : older) EXPECT_EQ(reason.find(o), std::string::npos) << reason;
+    older.push_back(k.expected.substr(14, 18));  // the coordinates of this goal
+  }
+  EXPECT_EQ(last_status().rejected_inputs(), cases.size());
+  EXPECT_LT(last_status().reason().size(), 200u);
 }
 
 bool wait_for(const std::function<bool()>& condition, int timeout_ms) {
