@@ -80,7 +80,7 @@ scenarios:
       - {topic: "*", component: ground_tracker, corrupt: 0.2, seed: 15}
       - {topic: "*", component: aerial_tracker, corrupt: 0.2, seed: 16}
       - {topic: "*", component: test_fault_probe, corrupt: 0.2, seed: 17}
-    expect: {no_crash: true, final_state_any_of: [GOAL_REACHED, HOLD], hold_at_rest_max_mps: 0.2,
+    expect: {no_crash: true, final_state_any_of: [GOAL_REACHED, HOLD, GOAL_FAILED], hold_at_rest_max_mps: 0.2,
              mission_status_rejected_inputs_min: 1}
 
   - name: bad_inputs

@@ -636,10 +636,13 @@ TEST(Faults, CorruptedPayloadsOnEveryTopicNothingCrashesAndTheVehicleStaysSafe) 
   const RunResult r = run_mission(o);
   ASSERT_TRUE(r.metrics.IsMap());
   const std::string final_state = r.metrics["final_state"].as<std::string>();
-  EXPECT_TRUE(final_state == "GOAL_REACHED" || final_state == "HOLD") << final_state;
+  // GOAL_FAILED: an air HOLD timed out and the vehicle landed (mode manager, issue 20).
+  EXPECT_TRUE(final_state == "GOAL_REACHED" || final_state == "HOLD" ||
+              final_state == "GOAL_FAILED")
+      << final_state;
   EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
   expect_nothing_unsafe_reached_the_vehicle();
-  if (final_state == "HOLD" && !g_obs.sim.empty()) {
+  if ((final_state == "HOLD" || final_state == "GOAL_FAILED") && !g_obs.sim.empty()) {
     EXPECT_LT(speed(g_obs.sim.back()), 0.2) << "a HOLD must be at rest (stopped or hovering)";
   }
   const uint64_t mission_rejected = g_obs.status.empty() ? 0 : g_obs.status.back().status.rejected_inputs();
