@@ -41,6 +41,21 @@ std::string point(const Eigen::Vector3d& p) {
   return "(" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) + ")";
 }
 
+/// Transitions that run to their end before a new goal (or a refusal) takes effect.
+bool finishes_first(MissionState s) {
+  switch (s) {
+    case MissionState::kCrawlToFly:
+    case MissionState::kTakeoff:
+    case MissionState::kHover:
+    case MissionState::kStopForLanding:
+    case MissionState::kLand:
+    case MissionState::kFlyToCrawl:
+      return true;
+    default:
+      return false;
+  }
+}
+
 Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
   const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
   return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
@@ -319,20 +334,11 @@ void MissionFsm::handle_goal(const Eigen::Vector3d& goal, int64_t now_ns) {
   turn_arounds_ = 0;
   goal_refused_pending_ = false;
   aborting_ = false;
-  switch (state_) {
-    case MissionState::kStopForTakeoff:
-    case MissionState::kCrawlToFly:
-    case MissionState::kTakeoff:
-    case MissionState::kHover:
-    case MissionState::kStopForLanding:
-    case MissionState::kLand:
-    case MissionState::kFlyToCrawl:
-      // Finish the transition first; its REPLAN uses the new goal.
-      set_reason("new goal " + point(goal) + " accepted; used after the current transition");
-      break;
-    default:
-      request_plan(MissionState::kPlanning, now_ns, "new goal " + point(goal));
-      break;
+  if (state_ == MissionState::kStopForTakeoff || finishes_first(state_)) {
+    // Finish the transition first; its REPLAN uses the new goal.
+    set_reason("new goal " + point(goal) + " accepted; used after the current transition");
+  } else {
+    request_plan(MissionState::kPlanning, now_ns, "new goal " + point(goal));
   }
 }
 
@@ -343,20 +349,16 @@ void MissionFsm::refuse_goal(GoalResult result, const std::string& why, int64_t 
   // operator no longer wants it). Stop (ground) or hover (air, then air_hold_timeout_s → land).
   const std::string dropped =
       goal_ ? refusal + "; stopped the mission to " + point(*goal_) : refusal;
+  if (finishes_first(state_)) {
+    goal_refused_pending_ = true;
+    set_reason(dropped + " after the current transition");
+    return;
+  }
   switch (state_) {
     case MissionState::kIdle:
     case MissionState::kGoalReached:
     case MissionState::kGoalFailed:
       set_reason(refusal);
-      return;
-    case MissionState::kCrawlToFly:
-    case MissionState::kTakeoff:
-    case MissionState::kHover:
-    case MissionState::kStopForLanding:
-    case MissionState::kLand:
-    case MissionState::kFlyToCrawl:
-      goal_refused_pending_ = true;
-      set_reason(dropped + " after the current transition");
       return;
     case MissionState::kFlyToLandingSpot:
       set_reason(refusal + "; still returning to land: " + abort_reason_);

@@ -704,11 +704,16 @@ TEST(MissionFsm, TransitionLogIsBounded) {
 
 // ---- Braking before the descent (issue 13) ------------------------------------------------------
 
-TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
-  World w;
+/// Starts the route over the wall (hybrid_planner) to (6, 0, 0).
+void start_route(World& w) {
   w.planner = hybrid_planner;
   w.step();
   w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+}
+
+TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
+  World w;
+  start_route(w);
   ASSERT_TRUE(w.run_until_state(MissionState::kStopForLanding, 40.0));
   const Eigen::Vector3d junction = w.out.aerial.position_m;
   EXPECT_GE(junction.z(), kZThreshold - 0.05);
@@ -733,9 +738,7 @@ TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
 
 TEST(MissionFsm, BrakeTimeoutDescendsAnyway) {
   World w;
-  w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  start_route(w);
   ASSERT_TRUE(w.run_until_state(MissionState::kStopForLanding, 40.0));
   const int64_t start = w.now_ns;
   while (w.fsm.state() == MissionState::kStopForLanding && w.now_ns - start < 10 * kNsPerS) {
@@ -847,9 +850,7 @@ TEST(MissionFsm, TurnAroundBlockedByTheMapIsNotDriven) {
 
 /// Flies the hybrid route until FLY_TRACKING beyond x_m.
 void fly_until(World& w, double x_m) {
-  w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  start_route(w);
   ASSERT_TRUE(w.run_until(
       [&] { return w.fsm.state() == MissionState::kFlyTracking && w.robot.position_m.x() > x_m; },
       40.0));

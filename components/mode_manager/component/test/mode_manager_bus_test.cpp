@@ -250,12 +250,7 @@ class FakePlanner final : public rt::Component {
     if (g_planner.mode == PlannerMode::kSilent) return;
     if (g_planner.mode == PlannerMode::kFail || (g_planner.mode == PlannerMode::kForwardOnly &&
                                                   goal_behind(r))) {
-      m::PlannerStatus status;
-      status.header().stamp_ns(node_.now_ns());
-      status.request_id(r.request_id());
-      status.status(3);
-      status.reason("goal_invalid: goal within the robot radius of an obstacle");
-      status_pub_.publish(status);
+      publish_status(r.request_id(), 3, "goal_invalid: goal within the robot radius of an obstacle");
       return;
     }
     m::Trajectory msg;
@@ -277,13 +272,17 @@ class FakePlanner final : public rt::Component {
     msg.request_id(r.request_id());
     msg.trajectory_id(++g_planner.trajectories_sent);
     msg.goal_position_m(r.goal_position_m());
+    publish_status(r.request_id(), 0, "solved");
+    trajectory_pub_.publish(msg);
+  }
+
+  void publish_status(uint32_t request_id, uint8_t code, const std::string& reason) {
     m::PlannerStatus status;
     status.header().stamp_ns(node_.now_ns());
-    status.request_id(r.request_id());
-    status.status(0);
-    status.reason("solved");
+    status.request_id(request_id);
+    status.status(code);
+    status.reason(reason);
     status_pub_.publish(status);
-    trajectory_pub_.publish(msg);
   }
 
   rt::Node& node_;
