@@ -764,11 +764,19 @@ class ModeManager final : public rt::Component {
       m.last_transition(std::string(ms::to_string(s.last_transition.from)) + " -> " +
                         ms::to_string(s.last_transition.to));
     }
-    // The latest event: a boundary refusal is shown until the FSM's reason changes (a new
-    // transition, refusal or retry; also to the same text), never mixed with an older one.
+    // The latest event first: a boundary refusal (odometry, trajectory, morph state) is shown
+    // until the FSM's reason changes (a transition, refusal or retry; also to the same text),
+    // followed by the FSM's reason, which names the latest goal (goal refusals of the boundary
+    // go through the FSM, so an older goal's refusal is never shown).
     const bool show_refusal =
         !refusal_reason_.empty() && s.reason_seq == refusal_fsm_reason_seq_;
-    m.reason(show_refusal ? refusal_reason_ : s.reason);
+    if (!show_refusal) {
+      m.reason(s.reason);
+    } else if (s.reason.empty()) {
+      m.reason(refusal_reason_);
+    } else {
+      m.reason(refusal_reason_ + "; " + s.reason);
+    }
     m.active_tracker(static_cast<uint8_t>(active_tracker_));
     m.transitions(transitions_);
     m.rejected_inputs(s.rejected_inputs + boundary_rejected_ + goals_refused_);
