@@ -22,7 +22,8 @@ endif()
 
 # Composed lockstep missions of the full stack.
 if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-  hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp LIBS hyfcq_runtime)
+  hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp
+    LIBS hyfcq_runtime hyfcq_msg_conversions)
   add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
     hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
     hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer

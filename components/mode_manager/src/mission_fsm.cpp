@@ -657,7 +657,7 @@ void MissionFsm::step_hold(int64_t now_ns) {
   if (in_air_ && odometry_fresh(now_ns) &&
       seconds_in_state(now_ns) >= config_.air_hold_timeout_s) {
     land_safely(now_ns, "HOLD in the air for " + num(config_.air_hold_timeout_s) + " s (" +
-                            to_string(hold_cause_) + ": " + hold_reason_ + ")");
+                            hold_reason_ + ")");
     return;
   }
   if (hold_cause_ == HoldCause::kPlannerLost) {
