@@ -16,8 +16,17 @@
 //    treated as stale too (inconsistent clocks);
 //  - setpoint.hold → zero command (counted in hold_ticks);
 //  - otherwise the pure law's command: throttle in [0, throttle_max ≤ 0.2], rates (0, 0, ψ̇).
+//
+// Two laws, parameter `mode`:
+//  - paper: the paper's law as written (hyfcq::ground_control::GroundController, fixed crawl
+//    map V = 6.838 F + 0.0016, no feed-forward);
+//  - improved (default): the same law with the additions of
+//    hyfcq::ground_control::AdaptiveGroundController (online crawl map, yaw-rate feed-forward
+//    from successive setpoints, odometry latency prediction, optional preview); the estimate
+//    is reported in the status message and its sample counts as counters speed_map_*.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -25,6 +34,7 @@
 
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/odometry_gate_msg.hpp"
+#include "hyfcq/ground_control/adaptive_ground_controller.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/component.hpp"
 
@@ -94,6 +104,84 @@ gc::Config declare_config(rt::Parameters& p) {
   return c;
 }
 
+/// The `mode` parameter: which law runs.
+enum class Mode { kPaper, kImproved };
+
+Mode declare_mode(rt::Parameters& p) {
+  return p.declare_string("mode", "improved",
+                          "paper: the paper's law as written; improved: + online crawl map, "
+                          "yaw-rate feed-forward, latency prediction, preview",
+                          {"paper", "improved"}) == "paper"
+             ? Mode::kPaper
+             : Mode::kImproved;
+}
+
+/// Reads the improved law's additions; the estimator's prior is the law's crawl map.
+gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& law) {
+  gc::ImprovedConfig c;
+  gc::SpeedMapEstimatorConfig& m = c.speed_map;
+  m.prior_speed_per_throttle_mps = law.speed_per_throttle_mps;
+  m.speed_offset_mps = law.speed_offset_mps;
+  c.estimate_speed_map = p.declare_bool(
+      "estimate_speed_map", c.estimate_speed_map,
+      "improved: identify the slope a of V = a F + b online (prior: speed_per_throttle_mps)");
+  m.speed_per_throttle_min_mps = p.declare_double(
+      "speed_map_min_mps", m.speed_per_throttle_min_mps, {1e-3, 100.0}, "m/s",
+      "improved: lower bound on the identified a");
+  m.speed_per_throttle_max_mps = p.declare_double(
+      "speed_map_max_mps", m.speed_per_throttle_max_mps, {1e-3, 100.0}, "m/s",
+      "improved: upper bound on the identified a");
+  m.forgetting_factor = p.declare_double("speed_map_forgetting_factor", m.forgetting_factor,
+                                         {0.5, 1.0}, "-",
+                                         "improved: RLS forgetting factor per accepted sample");
+  m.initial_covariance = p.declare_double("speed_map_initial_covariance", m.initial_covariance,
+                                          {1e-6, 1e6}, "1/throttle^2",
+                                          "improved: RLS covariance at start and on reset");
+  m.max_covariance = p.declare_double("speed_map_max_covariance", m.max_covariance, {1e-6, 1e6},
+                                      "1/throttle^2", "improved: cap on the RLS covariance");
+  m.min_throttle_for_update = p.declare_double(
+      "speed_map_min_throttle", m.min_throttle_for_update, {1e-3, 0.2}, "-",
+      "improved: lagged throttle below this carries no information (no update)");
+  m.speed_time_constant_s = p.declare_double(
+      "speed_map_time_constant_s", m.speed_time_constant_s, {1e-3, 5.0}, "s",
+      "improved: crawler speed lag used to pair throttle and measured speed");
+  m.steady_window_s = p.declare_double("speed_map_steady_window_s", m.steady_window_s,
+                                       {0.0, 5.0}, "s",
+                                       "improved: throttle must have been steady this long");
+  m.steady_throttle_tolerance = p.declare_double(
+      "speed_map_steady_tolerance", m.steady_throttle_tolerance, {0.0, 10.0}, "-",
+      "improved: allowed (max - min) / lagged throttle within the steady window");
+  m.max_measurement_age_s = p.declare_double(
+      "speed_map_max_age_s", m.max_measurement_age_s, {0.01, 5.0}, "s",
+      "improved: odometry older than this (vs the newest command) is not paired");
+  m.outlier_speed_mps = p.declare_double("speed_map_outlier_mps", m.outlier_speed_mps,
+                                         {1e-3, 10.0}, "m/s",
+                                         "improved: |speed residual| above this is refused");
+  m.outlier_reset_count = static_cast<int>(p.declare_int(
+      "speed_map_outlier_reset_count", m.outlier_reset_count, {1, 100000}, "-",
+      "improved: refused outliers in a row that reset the RLS covariance"));
+  c.yaw_rate_feedforward = p.declare_bool(
+      "yaw_rate_feedforward", c.yaw_rate_feedforward,
+      "improved: add the reference yaw rate (differenced from successive setpoints)");
+  c.feedforward_time_constant_s = p.declare_double(
+      "feedforward_time_constant_s", c.feedforward_time_constant_s, {0.0, 5.0}, "s",
+      "improved: low-pass time constant on the differenced reference yaw rate");
+  c.feedforward_max_gap_s = p.declare_double(
+      "feedforward_max_gap_s", c.feedforward_max_gap_s, {0.001, 10.0}, "s",
+      "improved: setpoint gap above this restarts the differencing");
+  c.predict_latency = p.declare_bool(
+      "predict_latency", c.predict_latency,
+      "improved: predict the odometry pose over its age with its velocity and yaw rate");
+  c.extra_prediction_s = p.declare_double("extra_prediction_s", c.extra_prediction_s,
+                                          {0.0, 1.0}, "s",
+                                          "improved: added to the odometry age in the prediction");
+  c.max_prediction_s = p.declare_double("max_prediction_s", c.max_prediction_s, {0.0, 1.0}, "s",
+                                        "improved: limit on the prediction horizon");
+  c.preview_time_s = p.declare_double("preview_time_s", c.preview_time_s, {0.0, 2.0}, "s",
+                                      "improved: aim at the reference this far ahead");
+  return c;
+}
+
 /// The ground tracker component (see the file comment).
 class GroundTracker final : public rt::Component {
  public:
@@ -109,7 +197,9 @@ class GroundTracker final : public rt::Component {
         odometry_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
             "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
             "odometry older than this (stamp vs now) -> zero command"))),
+        mode_(declare_mode(node.params())),
         controller_(make_controller(node.params())),
+        improved_(make_improved(node.params(), controller_.config())),
         gate_(declare_odometry_gate(node.params(), static_cast<double>(odometry_timeout_ns_) / 1e9)),
         command_pub_(node.create_publisher(rt::topics::kGroundCommand)),
         status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
@@ -122,8 +212,9 @@ class GroundTracker final : public rt::Component {
             rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); })) {
     control_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
     status_timer_ = node.create_timer(rt::seconds_to_ns(status_period_s_), [this] { report(); });
-    node.logger().info("ground tracker at {} Hz, K_y {}, K_p {}, K_thr {}, throttle cap {}",
-                       rate_hz_, controller_.config().yaw_gain_k_y,
+    node.logger().info("ground tracker ({} law) at {} Hz, K_y {}, K_p {}, K_thr {}, throttle cap {}",
+                       mode_ == Mode::kPaper ? "paper" : "improved", rate_hz_,
+                       controller_.config().yaw_gain_k_y,
                        controller_.config().position_gain_k_p,
                        controller_.config().throttle_gain_k_thr, controller_.config().throttle_max);
   }
@@ -142,6 +233,18 @@ class GroundTracker final : public rt::Component {
                                params.source() + ")");
     }
     return gc::GroundController(config);
+  }
+
+  static gc::AdaptiveGroundController make_improved(rt::Parameters& params,
+                                                    const gc::Config& law) {
+    const gc::ImprovedConfig config = declare_improved_config(params, law);
+    const std::string problem = config.validate();
+    if (!problem.empty()) {
+      throw rt::ParameterError("component '" + params.owner() +
+                               "': inconsistent improved-law parameters: " + problem + " (" +
+                               params.source() + ")");
+    }
+    return gc::AdaptiveGroundController(law, config);
   }
 
   void on_setpoint(const msg::GroundSetpoint& m) {
@@ -194,6 +297,7 @@ class GroundTracker final : public rt::Component {
     if (!active_) {
       ++inactive_ticks_;
       set_output(Output::kNone);
+      improved_.record_idle(node_.now_ns());
       return;
     }
     msg::ActuatorCommand command;
@@ -219,13 +323,20 @@ class GroundTracker final : public rt::Component {
       state.position_m = to_eigen(odometry_->position_m());
       state.velocity_mps = to_eigen(odometry_->velocity_mps());
       state.yaw_rad = yaw_of(to_eigen(odometry_->orientation()).normalized());
-      const gc::Command law = controller_.compute(sp, state);
+      // Body z rate (FLU) = yaw rate on level ground; only the improved law uses it.
+      state.yaw_rate_radps = odometry_->angular_velocity_radps().z();
+      const gc::Command law =
+          mode_ == Mode::kPaper
+              ? controller_.compute(sp, state)
+              : improved_.compute(node_.now_ns(), sp, setpoint_->header().stamp_ns(), state,
+                                  odometry_->header().stamp_ns());
       if (law.status == gc::Status::kOk) {
         command.throttle(law.throttle);
         command.body_rates_radps(to_msg(Eigen::Vector3d(0.0, 0.0, law.body_rates_radps.z())));
       }  // else: the law returns zero output; inputs were checked above, so this is defensive
       set_output(Output::kTracking);
     }
+    if (output_ != Output::kTracking) improved_.record_idle(node_.now_ns());
     command.header().stamp_ns(node_.now_ns());
     command.header().seq(static_cast<uint32_t>(command_pub_.published()));
     command.header().frame_id("body");
@@ -270,7 +381,7 @@ class GroundTracker final : public rt::Component {
         break;
       case Output::kTracking:
         status.level(0);
-        status.message("tracking");
+        status.message(tracking_message());
         break;
       case Output::kHold:
         status.level(0);
@@ -289,10 +400,25 @@ class GroundTracker final : public rt::Component {
                                    "stale_odometry", "inactive_ticks", "hold_ticks"};
     std::vector<uint64_t> values{command_pub_.published(), rejected_non_finite_, stale_setpoint_,
                                  stale_odometry_, inactive_ticks_, hold_ticks_};
+    const gc::SpeedMapEstimator& map = improved_.speed_map();
+    names.insert(names.end(),
+                 {"speed_map_used", "speed_map_refused", "speed_map_covariance_resets"});
+    values.insert(values.end(),
+                  {map.used_count(), map.refused_count(), map.covariance_resets()});
     append_gate_counters(gate_, names, values);
     status.counter_names(names);
     status.counter_values(values);
     status_pub_.publish(std::move(status));
+  }
+
+  /// "tracking", with the improved law's current crawl map slope.
+  std::string tracking_message() const {
+    if (mode_ == Mode::kPaper) return "tracking (paper law)";
+    char text[96];
+    std::snprintf(text, sizeof text, "tracking (improved law, crawl map a %.3f m/s, %s)",
+                  improved_.adaptation().speed_per_throttle_mps,
+                  improved_.config().estimate_speed_map ? "online" : "fixed");
+    return text;
   }
 
   rt::Node& node_;
@@ -300,7 +426,9 @@ class GroundTracker final : public rt::Component {
   double status_period_s_;
   int64_t setpoint_timeout_ns_;
   int64_t odometry_timeout_ns_;
+  Mode mode_;
   gc::GroundController controller_;
+  gc::AdaptiveGroundController improved_;  ///< used in Mode::kImproved only
   OdometryGate gate_;
 
   std::optional<msg::GroundSetpoint> setpoint_;  ///< last finite setpoint

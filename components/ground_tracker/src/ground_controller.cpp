@@ -79,7 +79,24 @@ double GroundController::lambda_p(double position_error_m) const {
 }
 
 Command GroundController::compute(const Setpoint& setpoint, const State& state) const {
+  Adaptation paper;
+  paper.speed_per_throttle_mps = config_.speed_per_throttle_mps;
+  paper.speed_offset_mps = config_.speed_offset_mps;
+  return compute(setpoint, state, paper);
+}
+
+Command GroundController::compute(const Setpoint& setpoint, const State& state,
+                                  const Adaptation& adaptation) const {
   Command cmd;
+  if (!std::isfinite(adaptation.yaw_rate_feedforward_radps) ||
+      !(std::isfinite(adaptation.speed_per_throttle_mps) &&
+        adaptation.speed_per_throttle_mps > 0.0) ||
+      !std::isfinite(adaptation.speed_offset_mps)) {
+    cmd.status = Status::kNonFiniteSetpoint;
+    return cmd;
+  }
+  const double speed_per_throttle = adaptation.speed_per_throttle_mps;
+  const double speed_offset = adaptation.speed_offset_mps;
   if (!setpoint.position_m.allFinite() || !setpoint.velocity_mps.allFinite() ||
       !std::isfinite(setpoint.yaw_rad)) {
     cmd.status = Status::kNonFiniteSetpoint;
@@ -110,8 +127,12 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state) 
     }
   }
   cmd.lambda_d = 1.0 - cmd.lambda_p;
-  const double yaw_rate_raw = config_.yaw_gain_k_y * (cmd.lambda_d * cmd.yaw_error_desired_rad +
-                                                      cmd.lambda_p * cmd.yaw_error_position_rad);
+  double yaw_rate_raw = config_.yaw_gain_k_y * (cmd.lambda_d * cmd.yaw_error_desired_rad +
+                                                cmd.lambda_p * cmd.yaw_error_position_rad);
+  // Skipped when 0 so the paper's law keeps its exact arithmetic (also the sign of a zero).
+  if (adaptation.yaw_rate_feedforward_radps != 0.0) {
+    yaw_rate_raw += adaptation.yaw_rate_feedforward_radps;
+  }
   const double yaw_rate =
       std::clamp(yaw_rate_raw, -config_.yaw_rate_max_radps, config_.yaw_rate_max_radps);
   cmd.yaw_rate_saturated = yaw_rate != yaw_rate_raw;
@@ -121,8 +142,7 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state) 
   const Eigen::Vector2d u = setpoint.velocity_mps.head<2>() + config_.position_gain_k_p * p_e;
   cmd.speed_target_mps = u.norm();
   const double throttle_raw = config_.throttle_gain_k_thr *
-                              (cmd.speed_target_mps - config_.speed_offset_mps) /
-                              config_.speed_per_throttle_mps;
+                              (cmd.speed_target_mps - speed_offset) / speed_per_throttle;
 
   // Turn-around addition: scale by the heading error of the commanded velocity.
   if (cmd.speed_target_mps > 1e-9) {
@@ -141,8 +161,7 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state) 
   if (cmd.turn_scale < 1.0 && p_e_norm > config_.position_error_threshold_m) {
     // No pivoting: keep creeping forward so the robot can turn round at all.
     const double creep = config_.throttle_gain_k_thr *
-                         (config_.turn_min_speed_mps - config_.speed_offset_mps) /
-                         config_.speed_per_throttle_mps;
+                         (config_.turn_min_speed_mps - speed_offset) / speed_per_throttle;
     const double floor = std::min(throttle_raw, creep);
     if (throttle_scaled < floor) {
       throttle_scaled = floor;

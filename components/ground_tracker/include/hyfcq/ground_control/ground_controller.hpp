@@ -94,6 +94,18 @@ struct State {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
   double yaw_rad{0.0};
+  /// Measured yaw rate [rad/s]; not used by the paper's law (compute() ignores it), only by the
+  /// improved law's latency prediction (adaptive_ground_controller.hpp).
+  double yaw_rate_radps{0.0};
+};
+
+/// Inputs of the law that the paper fixes and the improved law adapts online
+/// (adaptive_ground_controller.hpp). GroundController::compute(sp, st) uses
+/// {0, config.speed_per_throttle_mps, config.speed_offset_mps}.
+struct Adaptation {
+  double yaw_rate_feedforward_radps{0.0};  ///< ψ̇_ff added before the |ψ̇| limit [rad/s]
+  double speed_per_throttle_mps{6.838};    ///< a of V = a·F_thr + b used for F_thr [m/s]
+  double speed_offset_mps{0.0016};         ///< b of that map [m/s]
 };
 
 enum class Status : uint8_t {
@@ -131,8 +143,15 @@ class GroundController {
   /// @throws std::invalid_argument if config.validate() is not empty.
   explicit GroundController(const Config& config = Config{});
 
-  /// One evaluation of the law. Never returns non-finite values.
+  /// One evaluation of the paper's law. Never returns non-finite values.
   Command compute(const Setpoint& setpoint, const State& state) const;
+
+  /// The law with a yaw-rate feed-forward and another crawl map (the improved mode):
+  ///   ψ̇ = clamp(ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)),  F_thr = K_thr (V_t - b') / a'.
+  /// With {0, config a, config b} this is compute(setpoint, state), bit for bit. A non-finite
+  /// or non-positive a' or non-finite b' / ψ̇_ff gives kNonFiniteSetpoint and zero output.
+  Command compute(const Setpoint& setpoint, const State& state,
+                  const Adaptation& adaptation) const;
 
   /// λ_p as a function of the x-y position error norm [m] (the schedule documented above).
   double lambda_p(double position_error_m) const;

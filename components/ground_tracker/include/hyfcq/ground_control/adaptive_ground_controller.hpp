@@ -1,0 +1,111 @@
+#pragma once
+/// @file The improved ground tracker (`mode: improved` of the ground_tracker component): the
+/// paper's law (ground_controller.hpp, unchanged gains and schedule) plus additions that keep it
+/// accurate when the crawl model it was tuned on is wrong. Not in the paper; each is switchable:
+///
+///  - Online crawl map (estimate_speed_map): F_thr uses the slope a of V = a·F_thr + b
+///    identified online by SpeedMapEstimator (speed_map_estimator.hpp) from the commanded
+///    throttles and the measured forward speed v̂·(cos ψ̂, sin ψ̂) of each new odometry sample,
+///    instead of the paper's fixed 6.838. A wrong a leaves a steady along-track lag
+///    ≈ (1 - a_true/a) v_d / K_p (e.g. 0.05 m at 0.8 m/s for a 12 % error), which the paper's
+///    law cannot remove.
+///  - Yaw-rate feed-forward (yaw_rate_feedforward): ψ̇ = ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e) with
+///    ψ̇_ff = ψ̇_d, the rate of the reference yaw. The ground setpoint carries no yaw rate and no
+///    acceleration (idl control.idl GroundSetpoint), so ψ̇_d is differenced from successive
+///    setpoints, wrap(ψ_d,k - ψ_d,k-1) / (t_k - t_k-1) on their stamps, low-passed with
+///    feedforward_time_constant_s and limited to yaw_rate_max_radps; it is 0 while the setpoint
+///    is at rest (‖v_d‖ ≤ setpoint_rest_speed_mps) and restarts after a gap longer than
+///    feedforward_max_gap_s. Without it the turn rate on a curve comes from the errors alone and
+///    the steady yaw error is ψ̇_d / K_y (0.083 rad on the paper's circle with K_y = 8).
+///  - Latency prediction (predict_latency): odometry is stamped with its sample time, so its age
+///    now - stamp is known; the pose is predicted over age + extra_prediction_s (limited to
+///    max_prediction_s) with the measured velocity and yaw rate, p̂ += v̂ Δt, ψ̂ += ψ̂̇ Δt.
+///  - Preview (preview_time_s > 0): the law aims at the reference a preview time ahead,
+///    p_d += v_d T, ψ_d += ψ̇_ff T, against the lag of the crawler's speed and yaw responses.
+///
+/// Pure library: times are passed in (ns), no clocks, no DDS.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "hyfcq/ground_control/ground_controller.hpp"
+#include "hyfcq/ground_control/speed_map_estimator.hpp"
+
+namespace hyfcq::ground_control {
+
+/// Parameters of the additions. Defaults est., tuned on the paper's circle and lemniscate in
+/// vehicle_sim with a mismatched crawl model (README "Ground tracker: paper law and improved law").
+struct ImprovedConfig {
+  bool estimate_speed_map{true};             ///< online crawl map slope
+  SpeedMapEstimatorConfig speed_map;         ///< its estimator
+  bool yaw_rate_feedforward{true};           ///< ψ̇_ff = ψ̇_d
+  double feedforward_time_constant_s{0.05};  ///< low-pass on the differenced ψ̇_d [s], est.
+  double feedforward_max_gap_s{0.1};         ///< setpoint gap that restarts differencing [s]
+  bool predict_latency{true};                ///< forward-predict the odometry pose
+  double extra_prediction_s{0.0};            ///< added to the odometry age [s]
+  double max_prediction_s{0.2};              ///< limit on the prediction horizon [s]
+  double preview_time_s{0.0};                ///< aim this far ahead on the reference [s]
+
+  /// Empty string if usable, else a description of the first problem.
+  std::string validate() const;
+};
+
+/// ψ̇_d from successive setpoint yaws (see the file comment). Pure, stateful.
+class ReferenceYawRate {
+ public:
+  ReferenceYawRate(double time_constant_s, double max_gap_s, double limit_radps,
+                   double rest_speed_mps);
+  void reset();
+  /// A setpoint stamped stamp_ns; repeated stamps are ignored. Returns the current ψ̇_ff.
+  double update(int64_t stamp_ns, double yaw_rad, double speed_mps);
+  double rate_radps() const { return rate_radps_; }
+
+ private:
+  double time_constant_s_;
+  double max_gap_s_;
+  double limit_radps_;
+  double rest_speed_mps_;
+  std::optional<int64_t> last_stamp_ns_;
+  double last_yaw_rad_{0.0};
+  double rate_radps_{0.0};
+};
+
+/// `state` predicted `horizon_s` ahead at constant world velocity and yaw rate (x-y, yaw).
+State predict_state(const State& state, double horizon_s);
+
+/// The improved tracker: the law + online map + feed-forward + prediction + preview.
+class AdaptiveGroundController {
+ public:
+  /// @throws std::invalid_argument if either config is unusable.
+  AdaptiveGroundController(const Config& law, const ImprovedConfig& improved);
+
+  /// Forget the reference history and the identified map (back to the prior).
+  void reset();
+
+  /// One tick at now_ns: setpoint stamped setpoint_stamp_ns, odometry state stamped
+  /// state_stamp_ns (its sample time). Records the commanded throttle for the estimator.
+  Command compute(int64_t now_ns, const Setpoint& setpoint, int64_t setpoint_stamp_ns,
+                  const State& state, int64_t state_stamp_ns);
+
+  /// A tick without tracking (hold, stale input): throttle 0 goes into the estimator's history.
+  void record_idle(int64_t now_ns);
+
+  /// The adaptation used by the last compute().
+  const Adaptation& adaptation() const { return adaptation_; }
+  /// Prediction horizon used by the last compute() [s].
+  double last_prediction_s() const { return last_prediction_s_; }
+  const SpeedMapEstimator& speed_map() const { return speed_map_; }
+  const GroundController& law() const { return law_; }
+  const ImprovedConfig& config() const { return config_; }
+
+ private:
+  GroundController law_;
+  ImprovedConfig config_;
+  SpeedMapEstimator speed_map_;
+  ReferenceYawRate yaw_rate_;
+  Adaptation adaptation_;
+  std::optional<int64_t> last_measurement_stamp_ns_;
+  double last_prediction_s_{0.0};
+};
+
+}  // namespace hyfcq::ground_control
