@@ -5,7 +5,13 @@
 #   psi_dot = K_y (lambda_d e_psi_d + lambda_p e_psi_p),  lambda_d + lambda_p = 1
 #   V_t     = |v_d + K_p p_e|                       (x-y)
 #   F_thr   = K_thr (V_t - b) / a, in [0, throttle_max]   with the crawl map V = a F_thr + b
+#
+# mode: paper runs exactly this. mode: improved adds (each switchable, README "Ground tracker:
+# paper law and improved law"): psi_dot += psi_dot_d (feed-forward of the reference yaw rate),
+# a identified online by RLS (prior: speed_per_throttle_mps), the odometry pose predicted over
+# its age, and a lead of the reference velocity against the speed lag.
 
+mode: improved               # paper | improved
 # --- loop and safety
 rate_hz: 100.0               # [Hz] control loop rate, range [1, 1000]
 status_period_s: 0.5         # [s] component_status period (2 Hz), range [0.01, 60]
@@ -33,6 +39,34 @@ throttle_max: 0.2            # [-] crawl throttle cap (paper: 0.2), [0, 0.2]
 turn_throttle_full_rad: 0.6  # [rad] heading error up to which the throttle is unscaled, [0, 4]
 turn_throttle_zero_rad: 1.5  # [rad] heading error from which the throttle is 0 (turn first), [0, 4]
 turn_min_speed_mps: 0.15     # [m/s] creep speed while turning round a large error (no pivoting), [0, 1.3]
+
+# --- improved law only (mode: improved)
+# online crawl map: RLS on the slope a of V = a F_thr + b (b fixed), quasi-steady samples only
+estimate_speed_map: true     # identify a online (false: use speed_per_throttle_mps)
+speed_map_min_mps: 3.0       # [m/s] lower bound on the identified a, [0.001, 100]
+speed_map_max_mps: 12.0      # [m/s] upper bound on the identified a, [0.001, 100]
+speed_map_forgetting_factor: 0.998  # [-] RLS forgetting per accepted sample (~5 s memory at 100 Hz), [0.5, 1]
+speed_map_initial_covariance: 50.0  # [1/throttle^2] RLS covariance at start and on reset, [1e-6, 1e6]
+speed_map_max_covariance: 100.0     # [1/throttle^2] cap on the RLS covariance, [1e-6, 1e6]
+speed_map_min_throttle: 0.03        # [-] lagged throttle below: no update (no excitation), [0.001, 0.2]
+speed_map_time_constant_s: 0.2      # [s] speed lag that pairs throttle with measured speed, [0.001, 5]
+speed_map_steady_window_s: 0.3      # [s] throttle must have been steady this long, [0, 5]
+speed_map_steady_tolerance: 0.6     # [-] allowed (max - min) / lagged throttle in that window, [0, 10]
+speed_map_max_age_s: 0.5            # [s] odometry older than this vs the newest command: not paired, [0.01, 5]
+speed_map_outlier_mps: 0.3          # [m/s] |speed residual| above: refused, [0.001, 10]
+speed_map_outlier_reset_count: 50   # [-] outliers in a row that reset the covariance, [1, 100000]
+# yaw-rate feed-forward psi_dot_d, differenced from successive setpoint yaws
+yaw_rate_feedforward: true
+feedforward_time_constant_s: 0.05   # [s] low-pass on the differenced rate and acceleration, [0, 5]
+feedforward_max_gap_s: 0.1          # [s] setpoint gap that restarts the differencing, [0.001, 10]
+# odometry latency: predict the pose over (now - odometry stamp) + extra with its v and yaw rate
+predict_latency: true
+extra_prediction_s: 0.0             # [s] added to the odometry age, [0, 1]
+max_prediction_s: 0.2               # [s] limit on the prediction horizon, [0, 1]
+# speed lead: V_t = |v_d + T a_d + K_p p_e|, a_d differenced from successive setpoint velocities
+speed_lead_time_s: 0.3              # [s] lead T (about speed lag + odometry latency), [0, 2]
+acceleration_limit_mps2: 3.0        # [m/s^2] bound on the differenced a_d, [0.01, 100]
+
 # Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
 odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]
 odometry_gate_jump_margin_m: 0.3         # [m] step allowed beyond max speed x dt, [0, 100]

@@ -22,7 +22,7 @@
 //    map V = 6.838 F + 0.0016, no feed-forward);
 //  - improved (default): the same law with the additions of
 //    hyfcq::ground_control::AdaptiveGroundController (online crawl map, yaw-rate feed-forward
-//    from successive setpoints, odometry latency prediction, optional preview); the estimate
+//    from successive setpoints, odometry latency prediction, reference speed lead); the estimate
 //    is reported in the status message and its sample counts as counters speed_map_*.
 #include <cmath>
 #include <cstdint>
@@ -110,7 +110,7 @@ enum class Mode { kPaper, kImproved };
 Mode declare_mode(rt::Parameters& p) {
   return p.declare_string("mode", "improved",
                           "paper: the paper's law as written; improved: + online crawl map, "
-                          "yaw-rate feed-forward, latency prediction, preview",
+                          "yaw-rate feed-forward, latency prediction, speed lead",
                           {"paper", "improved"}) == "paper"
              ? Mode::kPaper
              : Mode::kImproved;
@@ -165,7 +165,7 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
       "improved: add the reference yaw rate (differenced from successive setpoints)");
   c.feedforward_time_constant_s = p.declare_double(
       "feedforward_time_constant_s", c.feedforward_time_constant_s, {0.0, 5.0}, "s",
-      "improved: low-pass time constant on the differenced reference yaw rate");
+      "improved: low-pass time constant on the differenced reference yaw rate and acceleration");
   c.feedforward_max_gap_s = p.declare_double(
       "feedforward_max_gap_s", c.feedforward_max_gap_s, {0.001, 10.0}, "s",
       "improved: setpoint gap above this restarts the differencing");
@@ -177,8 +177,12 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
                                           "improved: added to the odometry age in the prediction");
   c.max_prediction_s = p.declare_double("max_prediction_s", c.max_prediction_s, {0.0, 1.0}, "s",
                                         "improved: limit on the prediction horizon");
-  c.preview_time_s = p.declare_double("preview_time_s", c.preview_time_s, {0.0, 2.0}, "s",
-                                      "improved: aim at the reference this far ahead");
+  c.speed_lead_time_s = p.declare_double(
+      "speed_lead_time_s", c.speed_lead_time_s, {0.0, 2.0}, "s",
+      "improved: V_t uses the reference velocity this far ahead, v_d + T a_d");
+  c.acceleration_limit_mps2 = p.declare_double(
+      "acceleration_limit_mps2", c.acceleration_limit_mps2, {0.01, 100.0}, "m/s^2",
+      "improved: bound on the differenced reference acceleration a_d");
   return c;
 }
 
@@ -238,6 +242,19 @@ class GroundTracker final : public rt::Component {
   static gc::AdaptiveGroundController make_improved(rt::Parameters& params,
                                                     const gc::Config& law) {
     const gc::ImprovedConfig config = declare_improved_config(params, law);
+    const gc::SpeedMapEstimatorConfig& m = config.speed_map;
+    if (!(m.speed_per_throttle_min_mps <= law.speed_per_throttle_mps &&
+          law.speed_per_throttle_mps <= m.speed_per_throttle_max_mps)) {
+      throw rt::ParameterError("component '" + params.owner() +
+                               "': need speed_map_min_mps <= speed_per_throttle_mps <= "
+                               "speed_map_max_mps (the prior of the online map) (" +
+                               params.source() + ")");
+    }
+    if (m.max_covariance < m.initial_covariance) {
+      throw rt::ParameterError("component '" + params.owner() +
+                               "': need speed_map_initial_covariance <= "
+                               "speed_map_max_covariance (" + params.source() + ")");
+    }
     const std::string problem = config.validate();
     if (!problem.empty()) {
       throw rt::ParameterError("component '" + params.owner() +

@@ -34,6 +34,7 @@ struct Script {
   bool publish_odometry{true};
   m::GroundSetpoint setpoint;
   m::Odometry odometry;
+  double setpoint_yaw_rate_radps{0.0};  ///< the published yaw advances at this rate
   uint64_t setpoints_published{0};
   uint64_t odometries_published{0};
 };
@@ -72,6 +73,7 @@ class ScriptPublisher final : public rt::Component {
     if (g_script.publish_setpoint) {
       m::GroundSetpoint sp = g_script.setpoint;
       sp.header().stamp_ns(node_.now_ns());
+      sp.yaw_rad(sp.yaw_rad() + g_script.setpoint_yaw_rate_radps * node_.now_ns() * 1e-9);
       setpoint_pub_.publish(sp);
       ++g_script.setpoints_published;
     }
@@ -194,7 +196,7 @@ std::vector<m::ActuatorCommand> commands_between(double from_s, double to_s) {
 
 TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
   script_known_error();
-  auto c = make_container("{k_y: 1.5, k_thr: 1.2, rate_hz: 50}");
+  auto c = make_container("{mode: paper, k_y: 1.5, k_thr: 1.2, rate_hz: 50}");
   run_until_s(*c, 1.0);
 
   gc::Config config;
@@ -373,6 +375,108 @@ TEST(GroundTrackerBus, BadParametersFailStartWithTheKeyNamed) {
         << e.what();
   }
   EXPECT_THROW(make_container("{k_yy: 1.0}"), rt::ParameterError);  // unknown key
+}
+
+TEST(GroundTrackerBus, ImprovedModeAddsTheReferenceYawRate) {
+  script_known_error();
+  g_script.setpoint_yaw_rate_radps = 0.5;  // the reference turns at 0.5 rad/s
+  // Only the feed-forward: the map is fixed and the pose is not predicted, so the command is
+  // the law's with psi_dot_ff = 0.5 (the low-pass has long settled after 1 s).
+  auto c = make_container(
+      "{mode: improved, estimate_speed_map: false, predict_latency: false, k_y: 1.5}");
+  run_until_s(*c, 1.0);
+  gc::Config config;
+  config.yaw_gain_k_y = 1.5;
+  gc::Setpoint sp;
+  sp.position_m = to_eigen(g_script.setpoint.position_m());
+  sp.velocity_mps = to_eigen(g_script.setpoint.velocity_mps());
+  sp.yaw_rad = g_script.setpoint.yaw_rad() + 0.5 * 1.0;  // as published at 1.0 s
+  gc::State state;
+  state.position_m = to_eigen(g_script.odometry.position_m());
+  state.velocity_mps = to_eigen(g_script.odometry.velocity_mps());
+  state.yaw_rad = 0.1;
+  gc::Adaptation adaptation;
+  adaptation.yaw_rate_feedforward_radps = 0.5;
+  const gc::Command expected = gc::GroundController(config).compute(sp, state, adaptation);
+  const gc::Command paper = gc::GroundController(config).compute(sp, state);
+  ASSERT_FALSE(expected.yaw_rate_saturated);
+  ASSERT_GT(std::abs(expected.body_rates_radps.z() - paper.body_rates_radps.z()), 0.4);
+  ASSERT_FALSE(g_recorded.commands.empty());
+  const m::ActuatorCommand& last = g_recorded.commands.back().second;
+  EXPECT_NEAR(last.body_rates_radps().z(), expected.body_rates_radps.z(), 1e-6);
+  EXPECT_NEAR(last.throttle(), expected.throttle, 1e-12);
+  ASSERT_FALSE(g_recorded.statuses.empty());
+  EXPECT_NE(g_recorded.statuses.back().message().find("improved law"), std::string::npos)
+      << g_recorded.statuses.back().message();
+}
+
+TEST(GroundTrackerBus, ImprovedModeFeedsMeasuredSpeedsToTheCrawlMap) {
+  script_known_error();
+  // The odometry says the robot moves at 0.6 m/s along its heading while the law commands
+  // about 1 m/s worth of throttle: the identified slope a must fall below the paper's 6.838.
+  g_script.odometry.velocity_mps(to_msg(Eigen::Vector3d(0.6 * std::cos(0.1), 0.6 * std::sin(0.1), 0.0)));
+  auto c = make_container("{predict_latency: false, yaw_rate_feedforward: false}");
+  run_until_s(*c, 2.0);
+  const auto counters = latest_counters();
+  EXPECT_GT(counters.at("speed_map_used"), 50u);
+  EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
+  const std::string message = g_recorded.statuses.back().message();
+  const auto at = message.find("crawl map a ");
+  ASSERT_NE(at, std::string::npos) << message;
+  const double slope = std::stod(message.substr(at + 12));
+  EXPECT_LT(slope, 6.5) << message;
+  EXPECT_GE(slope, 3.0) << "bounded by speed_map_min_mps";
+  for (const auto& cmd : commands_between(0.0, 2.0)) {
+    EXPECT_GE(cmd.throttle(), 0.0);
+    EXPECT_LE(cmd.throttle(), 0.2);
+  }
+}
+
+TEST(GroundTrackerBus, PaperModeIgnoresTheImprovedParameters) {
+  script_known_error();
+  g_script.setpoint_yaw_rate_radps = 0.5;
+  auto c = make_container("{mode: paper, speed_lead_time_s: 0.5, extra_prediction_s: 0.1}");
+  run_until_s(*c, 1.0);
+  gc::Setpoint sp;
+  sp.position_m = to_eigen(g_script.setpoint.position_m());
+  sp.velocity_mps = to_eigen(g_script.setpoint.velocity_mps());
+  sp.yaw_rad = g_script.setpoint.yaw_rad() + 0.5 * 1.0;
+  gc::State state;
+  state.position_m = to_eigen(g_script.odometry.position_m());
+  state.velocity_mps = to_eigen(g_script.odometry.velocity_mps());
+  state.yaw_rad = 0.1;
+  const gc::Command expected = gc::GroundController(gc::Config{}).compute(sp, state);
+  const m::ActuatorCommand& last = g_recorded.commands.back().second;
+  EXPECT_NEAR(last.body_rates_radps().z(), expected.body_rates_radps.z(), 1e-12);
+  EXPECT_NEAR(last.throttle(), expected.throttle, 1e-12);
+  EXPECT_EQ(latest_counters().at("speed_map_used"), 0u);
+  EXPECT_NE(g_recorded.statuses.back().message().find("paper law"), std::string::npos);
+}
+
+TEST(GroundTrackerBus, BadModeFailsStartNamingTheKeyAndTheChoices) {
+  try {
+    make_container("{mode: fancy}");
+    FAIL() << "mode 'fancy' was accepted";
+  } catch (const rt::ParameterError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mode"), std::string::npos) << what;
+    EXPECT_NE(what.find("paper"), std::string::npos) << what;
+    EXPECT_NE(what.find("improved"), std::string::npos) << what;
+  }
+  try {
+    make_container("{speed_map_min_mps: 8.0}");  // above the 6.838 prior
+    FAIL() << "crawl map bounds that exclude the prior were accepted";
+  } catch (const rt::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("speed_map_min_mps"), std::string::npos)
+        << e.what();
+  }
+  try {
+    make_container("{speed_map_forgetting_factor: 0.2}");
+    FAIL() << "out-of-range forgetting factor was accepted";
+  } catch (const rt::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("speed_map_forgetting_factor"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

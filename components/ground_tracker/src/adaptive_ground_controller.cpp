@@ -25,45 +25,65 @@ std::string ImprovedConfig::validate() const {
   }
   if (!finite_nonneg(extra_prediction_s)) return "extra_prediction_s must be finite and >= 0";
   if (!finite_nonneg(max_prediction_s)) return "max_prediction_s must be finite and >= 0";
-  if (!finite_nonneg(preview_time_s)) return "preview_time_s must be finite and >= 0";
+  if (!finite_nonneg(speed_lead_time_s)) return "speed_lead_time_s must be finite and >= 0";
+  if (!(std::isfinite(acceleration_limit_mps2) && acceleration_limit_mps2 > 0.0)) {
+    return "acceleration_limit_mps2 must be finite and > 0";
+  }
   return {};
 }
 
-// ------------------------------------------------------------------------- ReferenceYawRate
+// ------------------------------------------------------------------------- ReferenceRates
 
-ReferenceYawRate::ReferenceYawRate(double time_constant_s, double max_gap_s, double limit_radps,
-                                   double rest_speed_mps)
+ReferenceRates::ReferenceRates(double time_constant_s, double max_gap_s, double limit_radps,
+                               double rest_speed_mps, double accel_limit_mps2)
     : time_constant_s_(time_constant_s),
       max_gap_s_(max_gap_s),
       limit_radps_(limit_radps),
-      rest_speed_mps_(rest_speed_mps) {}
+      rest_speed_mps_(rest_speed_mps),
+      accel_limit_mps2_(accel_limit_mps2) {}
 
-void ReferenceYawRate::reset() {
+void ReferenceRates::reset() {
   last_stamp_ns_.reset();
-  rate_radps_ = 0.0;
+  yaw_rate_radps_ = 0.0;
+  speed_rate_mps2_ = 0.0;
+  acceleration_mps2_.setZero();
 }
 
-double ReferenceYawRate::update(int64_t stamp_ns, double yaw_rad, double speed_mps) {
-  if (!std::isfinite(yaw_rad) || !std::isfinite(speed_mps)) {
+void ReferenceRates::update(int64_t stamp_ns, double yaw_rad,
+                            const Eigen::Vector2d& velocity_mps) {
+  if (!std::isfinite(yaw_rad) || !velocity_mps.allFinite()) {
     reset();
-    return rate_radps_;
+    return;
   }
-  if (last_stamp_ns_ && stamp_ns == *last_stamp_ns_) return rate_radps_;
+  if (last_stamp_ns_ && stamp_ns == *last_stamp_ns_) return;
   const bool have_previous = last_stamp_ns_ && stamp_ns > *last_stamp_ns_;
   const double dt_s =
       have_previous ? static_cast<double>(stamp_ns - *last_stamp_ns_) / kNsPerS : 0.0;
   const double previous_yaw_rad = last_yaw_rad_;
+  const Eigen::Vector2d previous_velocity_mps = last_velocity_mps_;
   last_stamp_ns_ = stamp_ns;
   last_yaw_rad_ = yaw_rad;
-  if (speed_mps <= rest_speed_mps_ || !have_previous || dt_s > max_gap_s_) {
-    rate_radps_ = 0.0;  // at rest, first sample, stamps backwards or a gap: start again
-    return rate_radps_;
+  last_velocity_mps_ = velocity_mps;
+  if (!have_previous || dt_s > max_gap_s_) {  // first sample, stamps backwards or a gap
+    yaw_rate_radps_ = 0.0;
+    speed_rate_mps2_ = 0.0;
+    acceleration_mps2_.setZero();
+    return;
+  }
+  const double alpha = time_constant_s_ > 0.0 ? 1.0 - std::exp(-dt_s / time_constant_s_) : 1.0;
+  Eigen::Vector2d accel = (velocity_mps - previous_velocity_mps) / dt_s;
+  if (accel.norm() > accel_limit_mps2_) accel *= accel_limit_mps2_ / accel.norm();
+  acceleration_mps2_ += alpha * (accel - acceleration_mps2_);
+  const double speed_rate = std::clamp((velocity_mps.norm() - previous_velocity_mps.norm()) / dt_s,
+                                       -accel_limit_mps2_, accel_limit_mps2_);
+  speed_rate_mps2_ += alpha * (speed_rate - speed_rate_mps2_);
+  if (velocity_mps.norm() <= rest_speed_mps_) {
+    yaw_rate_radps_ = 0.0;  // a setpoint at rest does not turn (its yaw may jump)
+    return;
   }
   const double raw =
       std::clamp(angle_diff(yaw_rad, previous_yaw_rad) / dt_s, -limit_radps_, limit_radps_);
-  const double alpha = time_constant_s_ > 0.0 ? 1.0 - std::exp(-dt_s / time_constant_s_) : 1.0;
-  rate_radps_ += alpha * (raw - rate_radps_);
-  return rate_radps_;
+  yaw_rate_radps_ += alpha * (raw - yaw_rate_radps_);
 }
 
 // ------------------------------------------------------------------------- prediction
@@ -86,14 +106,15 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
         if (!problem.empty()) throw std::invalid_argument("ImprovedConfig: " + problem);
         return improved.speed_map;
       }()),
-      yaw_rate_(improved.feedforward_time_constant_s, improved.feedforward_max_gap_s,
-                law.yaw_rate_max_radps, law.setpoint_rest_speed_mps) {
+      reference_(improved.feedforward_time_constant_s, improved.feedforward_max_gap_s,
+                 law.yaw_rate_max_radps, law.setpoint_rest_speed_mps,
+                 improved.acceleration_limit_mps2) {
   reset();
 }
 
 void AdaptiveGroundController::reset() {
   speed_map_.reset();
-  yaw_rate_.reset();
+  reference_.reset();
   last_measurement_stamp_ns_.reset();
   adaptation_ = Adaptation{};
   const Config& law = law_.config();
@@ -114,11 +135,9 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
   const bool state_finite = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
                             std::isfinite(state.yaw_rad) && std::isfinite(state.yaw_rate_radps);
 
+  reference_.update(setpoint_stamp_ns, setpoint.yaw_rad, setpoint.velocity_mps.head<2>());
   adaptation_.yaw_rate_feedforward_radps =
-      config_.yaw_rate_feedforward
-          ? yaw_rate_.update(setpoint_stamp_ns, setpoint.yaw_rad,
-                             setpoint.velocity_mps.head<2>().norm())
-          : 0.0;
+      config_.yaw_rate_feedforward ? reference_.yaw_rate_radps() : 0.0;
 
   if (config_.estimate_speed_map && state_finite &&
       (!last_measurement_stamp_ns_ || state_stamp_ns > *last_measurement_stamp_ns_)) {
@@ -139,10 +158,14 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
   }
 
   Setpoint aimed = setpoint;
-  if (config_.preview_time_s > 0.0) {
-    aimed.position_m.head<2>() += config_.preview_time_s * setpoint.velocity_mps.head<2>();
-    aimed.yaw_rad = wrap_angle(setpoint.yaw_rad +
-                               config_.preview_time_s * adaptation_.yaw_rate_feedforward_radps);
+  if (config_.speed_lead_time_s > 0.0) {
+    // Only the rate of the speed: the lag is in the speed; the normal part of a_d (centripetal
+    // on a curve) would inflate the speed target.
+    const Eigen::Vector2d v_d = setpoint.velocity_mps.head<2>();
+    const double speed = v_d.norm();
+    const Eigen::Vector2d a_t = speed > 1e-6 ? Eigen::Vector2d(reference_.speed_rate_mps2() / speed * v_d)
+                                             : reference_.acceleration_mps2();  // from rest
+    aimed.velocity_mps.head<2>() += config_.speed_lead_time_s * a_t;
   }
 
   const Command cmd = law_.compute(aimed, predicted, adaptation_);

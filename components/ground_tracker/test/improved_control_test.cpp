@@ -93,16 +93,27 @@ TEST(SpeedMapEstimator, ConvergesToTheTrueSlopeFromLaggedNoisyData) {
 
 TEST(SpeedMapEstimator, TransientsAreNotPairedAsSteady) {
   SpeedMapEstimator est;
+  SyntheticCrawler crawler;
+  crawler.slope_mps = 6.838;
+  crawler.noise_mps = 0.0;
   int64_t t_ns = 0;
-  // A throttle ramp from 0.05 to 0.15 in 1 s is never steady within the 0.3 s window.
-  for (int k = 0; k <= 100; ++k) {
-    est.record_command(t_ns, 0.05 + 0.001 * k);
+  // 1 s at a steady 0.05 is used ...
+  for (int k = 0; k < 100; ++k) {
+    est.record_command(t_ns, 0.05);
     t_ns += kTickNs;
-    const SpeedSampleVerdict v = est.add_measurement(t_ns, 1.0);
-    EXPECT_NE(v, SpeedSampleVerdict::kUsed) << "tick " << k;
+    est.add_measurement(t_ns, crawler.step(0.05));
   }
-  EXPECT_EQ(est.used_count(), 0u);
-  EXPECT_DOUBLE_EQ(est.speed_per_throttle_mps(), 6.838);
+  ASSERT_GT(est.used_count(), 50u);
+  // ... a fast ramp to 0.2 (0.1 s) is not, for as long as it lies in the 0.3 s window.
+  for (int k = 1; k <= 30; ++k) {
+    const double throttle = std::min(0.2, 0.05 + 0.015 * k);
+    est.record_command(t_ns, throttle);
+    t_ns += kTickNs;
+    const SpeedSampleVerdict v = est.add_measurement(t_ns, crawler.step(throttle));
+    if (k >= 3) {
+      EXPECT_EQ(v, SpeedSampleVerdict::kNotSteady) << "ramp tick " << k;
+    }
+  }
 }
 
 TEST(SpeedMapEstimator, NoExcitationLeavesEstimateAndCovarianceAlone) {
@@ -182,24 +193,51 @@ TEST(SpeedMapEstimator, NonFiniteInputIsRefused) {
 
 // ------------------------------------------------------------------ feed-forward
 
-TEST(ReferenceYawRate, RecoversAConstantRateAndStopsAtRest) {
-  ReferenceYawRate ff(0.05, 0.1, 2.0, 0.05);
+TEST(ReferenceRates, RecoversAConstantYawRateAndStopsAtRest) {
+  ReferenceRates ff(0.05, 0.1, 2.0, 0.05, 3.0);
+  const Eigen::Vector2d moving(0.8, 0.0);
   double yaw = 3.0;  // crosses ±π: the difference must be wrapped
   for (int k = 0; k < 100; ++k) {
-    ff.update(k * kTickNs, wrap_angle(yaw), 0.8);
+    ff.update(k * kTickNs, wrap_angle(yaw), moving);
     yaw += 0.667 * kTickS;
   }
-  EXPECT_NEAR(ff.rate_radps(), 0.667, 1e-6);
-  EXPECT_DOUBLE_EQ(ff.update(100 * kTickNs, wrap_angle(yaw), 0.0), 0.0) << "setpoint at rest";
+  EXPECT_NEAR(ff.yaw_rate_radps(), 0.667, 1e-6);
+  ff.update(100 * kTickNs, wrap_angle(yaw), Eigen::Vector2d::Zero());
+  EXPECT_DOUBLE_EQ(ff.yaw_rate_radps(), 0.0) << "setpoint at rest";
 
-  ReferenceYawRate unfiltered(0.0, 0.1, 2.0, 0.05);
-  unfiltered.update(0, 0.0, 0.8);
-  EXPECT_NEAR(unfiltered.update(kTickNs, 0.004, 0.8), 0.4, 1e-12);
-  EXPECT_DOUBLE_EQ(unfiltered.update(kTickNs + 1'000'000'000, 0.5, 0.8), 0.0)
-      << "a 1 s gap restarts";
-  EXPECT_DOUBLE_EQ(unfiltered.update(2 * kTickNs + 1'000'000'000, 0.0, 0.8), -2.0)
-      << "limited to the yaw-rate cap";
-  EXPECT_DOUBLE_EQ(unfiltered.update(kTickNs, 0.0, 0.8), 0.0) << "stamps backwards restart";
+  ReferenceRates unfiltered(0.0, 0.1, 2.0, 0.05, 3.0);
+  unfiltered.update(0, 0.0, moving);
+  unfiltered.update(kTickNs, 0.004, moving);
+  EXPECT_NEAR(unfiltered.yaw_rate_radps(), 0.4, 1e-12);
+  unfiltered.update(kTickNs + 1'000'000'000, 0.5, moving);
+  EXPECT_DOUBLE_EQ(unfiltered.yaw_rate_radps(), 0.0) << "a 1 s gap restarts";
+  unfiltered.update(2 * kTickNs + 1'000'000'000, 0.0, moving);
+  EXPECT_DOUBLE_EQ(unfiltered.yaw_rate_radps(), -2.0) << "limited to the yaw-rate cap";
+  unfiltered.update(kTickNs, 0.0, moving);
+  EXPECT_DOUBLE_EQ(unfiltered.yaw_rate_radps(), 0.0) << "stamps backwards restart";
+  unfiltered.update(2 * kTickNs, kNaN, moving);
+  EXPECT_DOUBLE_EQ(unfiltered.yaw_rate_radps(), 0.0) << "non-finite input restarts";
+}
+
+TEST(ReferenceRates, DifferencesTheVelocityIntoABoundedAcceleration) {
+  ReferenceRates rates(0.05, 0.1, 2.0, 0.05, 3.0);
+  // Start ramp from rest at 0.4 m/s² along +y: computed at rest too.
+  for (int k = 0; k < 100; ++k) rates.update(k * kTickNs, 0.0, Eigen::Vector2d(0.0, 0.004 * k));
+  EXPECT_NEAR(rates.acceleration_mps2().x(), 0.0, 1e-12);
+  EXPECT_NEAR(rates.acceleration_mps2().y(), 0.4, 1e-6);
+  EXPECT_NEAR(rates.speed_rate_mps2(), 0.4, 1e-6);
+  // On a circle at constant speed the speed rate is 0 while ‖a_d‖ = v² / R.
+  ReferenceRates circle(0.05, 0.1, 2.0, 0.05, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    const double th = 0.8 / 1.2 * k * kTickS;
+    circle.update(k * kTickNs, th + kPi / 2.0, 0.8 * Eigen::Vector2d(-std::sin(th), std::cos(th)));
+  }
+  EXPECT_NEAR(circle.speed_rate_mps2(), 0.0, 1e-9);
+  EXPECT_NEAR(circle.acceleration_mps2().norm(), 0.8 * 0.8 / 1.2, 0.01);
+  ReferenceRates unfiltered(0.0, 0.1, 2.0, 0.05, 3.0);
+  unfiltered.update(0, 0.0, Eigen::Vector2d::Zero());
+  unfiltered.update(kTickNs, 0.0, Eigen::Vector2d(1.0, 0.0));  // a 100 m/s² step
+  EXPECT_NEAR(unfiltered.acceleration_mps2().norm(), 3.0, 1e-12);
 }
 
 /// Kinematic unicycle for the closed-loop tests: V follows a F + b through a first-order lag
@@ -338,7 +376,7 @@ TEST(AdaptiveGroundController, PredictsOverTheOdometryAgeWithinTheLimit) {
 
 TEST(AdaptiveGroundController, RejectsInvalidConfigAndNonFiniteInput) {
   ImprovedConfig c;
-  c.preview_time_s = -0.1;
+  c.speed_lead_time_s = -0.1;
   EXPECT_THROW(AdaptiveGroundController(Config{}, c), std::invalid_argument);
   c = ImprovedConfig{};
   c.speed_map.forgetting_factor = 1.5;
@@ -395,7 +433,7 @@ TEST(PaperLaw, ImprovedWithEveryAdditionOffIsThePaperLaw) {
   off.estimate_speed_map = false;
   off.yaw_rate_feedforward = false;
   off.predict_latency = false;
-  off.preview_time_s = 0.0;
+  off.speed_lead_time_s = 0.0;
   const GroundController law;
   AdaptiveGroundController ctl(law.config(), off);
   Unicycle plant;

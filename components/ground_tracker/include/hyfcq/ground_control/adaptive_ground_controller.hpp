@@ -20,8 +20,14 @@
 ///  - Latency prediction (predict_latency): odometry is stamped with its sample time, so its age
 ///    now - stamp is known; the pose is predicted over age + extra_prediction_s (limited to
 ///    max_prediction_s) with the measured velocity and yaw rate, p̂ += v̂ Δt, ψ̂ += ψ̂̇ Δt.
-///  - Preview (preview_time_s > 0): the law aims at the reference a preview time ahead,
-///    p_d += v_d T, ψ_d += ψ̇_ff T, against the lag of the crawler's speed and yaw responses.
+///  - Speed lead (speed_lead_time_s > 0): V_t = ‖v_d + T a_t + K_p p_e‖ with a_t = (d‖v_d‖/dt)
+///    v_d / ‖v_d‖ (the reference acceleration a_d while v_d = 0), i.e. the reference speed a
+///    lead time T ahead; both rates are differenced from successive setpoint velocities (same
+///    low-pass and gap rule as ψ̇_d; computed at rest too, so the start ramp is led). The
+///    crawler's speed follows the throttle with a lag τ_v, which leaves an along-track lag
+///    ≈ τ_v ‖a_d‖ / K_p wherever the reference speed changes (lead-in ramps, lemniscate); a lead
+///    T ≈ τ_v + odometry latency cancels most of it. (Aiming the position a preview time ahead,
+///    p_d + v_d T, was tried and measured worse: the robot then runs ahead by v_d T.)
 ///
 /// Pure library: times are passed in (ns), no clocks, no DDS.
 #include <cstdint>
@@ -39,41 +45,51 @@ struct ImprovedConfig {
   bool estimate_speed_map{true};             ///< online crawl map slope
   SpeedMapEstimatorConfig speed_map;         ///< its estimator
   bool yaw_rate_feedforward{true};           ///< ψ̇_ff = ψ̇_d
-  double feedforward_time_constant_s{0.05};  ///< low-pass on the differenced ψ̇_d [s], est.
+  double feedforward_time_constant_s{0.05};  ///< low-pass on the differenced ψ̇_d, a_d [s], est.
+  double acceleration_limit_mps2{3.0};       ///< bound on ‖a_d‖ [m/s²], est.
   double feedforward_max_gap_s{0.1};         ///< setpoint gap that restarts differencing [s]
   bool predict_latency{true};                ///< forward-predict the odometry pose
   double extra_prediction_s{0.0};            ///< added to the odometry age [s]
   double max_prediction_s{0.2};              ///< limit on the prediction horizon [s]
-  double preview_time_s{0.0};                ///< aim this far ahead on the reference [s]
+  double speed_lead_time_s{0.3};             ///< lead T of the reference velocity [s], est.
 
   /// Empty string if usable, else a description of the first problem.
   std::string validate() const;
 };
 
-/// ψ̇_d from successive setpoint yaws (see the file comment). Pure, stateful.
-class ReferenceYawRate {
+/// ψ̇_d and a_d (x-y) from successive setpoints (see the file comment). Pure, stateful.
+class ReferenceRates {
  public:
-  ReferenceYawRate(double time_constant_s, double max_gap_s, double limit_radps,
-                   double rest_speed_mps);
+  /// @param limit_radps bound on |ψ̇_d|; @param accel_limit_mps2 bound on ‖a_d‖.
+  ReferenceRates(double time_constant_s, double max_gap_s, double limit_radps,
+                 double rest_speed_mps, double accel_limit_mps2);
   void reset();
-  /// A setpoint stamped stamp_ns; repeated stamps are ignored. Returns the current ψ̇_ff.
-  double update(int64_t stamp_ns, double yaw_rad, double speed_mps);
-  double rate_radps() const { return rate_radps_; }
+  /// A setpoint stamped stamp_ns; repeated stamps are ignored, non-finite input, stamps going
+  /// backwards and gaps above max_gap_s restart (outputs 0).
+  void update(int64_t stamp_ns, double yaw_rad, const Eigen::Vector2d& velocity_mps);
+  double yaw_rate_radps() const { return yaw_rate_radps_; }
+  const Eigen::Vector2d& acceleration_mps2() const { return acceleration_mps2_; }
+  /// d‖v_d‖/dt [m/s²] (0 on a circle at constant speed, unlike ‖a_d‖).
+  double speed_rate_mps2() const { return speed_rate_mps2_; }
 
  private:
   double time_constant_s_;
   double max_gap_s_;
   double limit_radps_;
   double rest_speed_mps_;
+  double accel_limit_mps2_;
   std::optional<int64_t> last_stamp_ns_;
   double last_yaw_rad_{0.0};
-  double rate_radps_{0.0};
+  Eigen::Vector2d last_velocity_mps_{Eigen::Vector2d::Zero()};
+  double yaw_rate_radps_{0.0};
+  double speed_rate_mps2_{0.0};
+  Eigen::Vector2d acceleration_mps2_{Eigen::Vector2d::Zero()};
 };
 
 /// `state` predicted `horizon_s` ahead at constant world velocity and yaw rate (x-y, yaw).
 State predict_state(const State& state, double horizon_s);
 
-/// The improved tracker: the law + online map + feed-forward + prediction + preview.
+/// The improved tracker: the law + online map + feed-forward + prediction + speed lead.
 class AdaptiveGroundController {
  public:
   /// @throws std::invalid_argument if either config is unusable.
@@ -102,7 +118,7 @@ class AdaptiveGroundController {
   GroundController law_;
   ImprovedConfig config_;
   SpeedMapEstimator speed_map_;
-  ReferenceYawRate yaw_rate_;
+  ReferenceRates reference_;
   Adaptation adaptation_;
   std::optional<int64_t> last_measurement_stamp_ns_;
   double last_prediction_s_{0.0};

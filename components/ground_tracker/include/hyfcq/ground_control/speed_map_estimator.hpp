@@ -46,7 +46,7 @@ struct SpeedMapEstimatorConfig {
   double min_throttle_for_update{0.03};        ///< F_lag below: no information (V ≈ 0.2 m/s)
   double speed_time_constant_s{0.2};           ///< crawler speed lag used for F_lag [s], est.
   double steady_window_s{0.3};                 ///< throttle must have been steady this long [s]
-  double steady_throttle_tolerance{0.15};      ///< allowed (max - min) / F_lag in the window [-]
+  double steady_throttle_tolerance{0.6};       ///< allowed (max - min) / F_lag in the window [-]
   double max_measurement_age_s{0.5};           ///< throttle history kept behind the newest [s]
   double outlier_speed_mps{0.3};               ///< |residual| above: refused [m/s], est.
   int outlier_reset_count{50};                 ///< refusals in a row that reset P [-]
