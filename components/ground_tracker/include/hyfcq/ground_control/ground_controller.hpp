@@ -42,6 +42,11 @@
 /// ‖p_e‖ > position_error_threshold_m and e_h > turn_throttle_full_rad the scaled speed is kept
 /// at least at turn_min_speed_mps (never above the unscaled V_t), and the robot turns round on
 /// its tightest circle. Small errors (a goal overshot by a few cm) still give throttle 0.
+///
+/// This is the component's `mode: paper`. `mode: improved` (the default) keeps this law and
+/// its gains and adds, through compute(setpoint, state, adaptation), a yaw-rate feed-forward
+/// and an online-identified crawl map, plus latency prediction and a speed lead around it:
+/// AdaptiveGroundController in adaptive_ground_controller.hpp.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -50,9 +55,10 @@ namespace hyfcq::ground_control {
 
 /// Parameters of the terrestrial law. Defaults: the paper's map and cap; gains and weights are
 /// ours, tuned in simulation (vehicle_sim defaults: noise, lags, slip) on the paper's circle and
-/// lemniscate (README "The paper's experiments"). K_y = 8: the law has no yaw-rate feed-forward,
-/// so on a curve the turn rate comes from the yaw errors alone (steady e = ψ̇_d / K_y); K_p = 2:
-/// the along-track lag of the 0.2 s speed response is about τ_v a_d / K_p.
+/// lemniscate (README "The paper's experiments"). K_y = 8: the paper's law has no yaw-rate
+/// feed-forward (the improved mode adds one), so on a curve the turn rate comes from the yaw
+/// errors alone (steady e = ψ̇_d / K_y); K_p = 2: the along-track lag of the 0.2 s speed
+/// response is about τ_v a_d / K_p.
 struct Config {
   double yaw_gain_k_y{8.0};              ///< K_y [1/s]
   double position_gain_k_p{2.0};         ///< K_p in V_t [1/s]
