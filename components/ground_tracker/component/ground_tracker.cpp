@@ -228,13 +228,17 @@ class GroundTracker final : public rt::Component {
   enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
 
 
+  /// The start failure for parameters that are in range but do not fit together.
+  static rt::ParameterError inconsistent(const rt::Parameters& params, const std::string& what) {
+    return rt::ParameterError("component '" + params.owner() + "': " + what + " (" +
+                              params.source() + ")");
+  }
+
   static gc::GroundController make_controller(rt::Parameters& params) {
     const gc::Config config = declare_config(params);
     const std::string problem = config.validate();
     if (!problem.empty()) {
-      throw rt::ParameterError("component '" + params.owner() +
-                               "': inconsistent control parameters: " + problem + " (" +
-                               params.source() + ")");
+      throw inconsistent(params, "inconsistent control parameters: " + problem);
     }
     return gc::GroundController(config);
   }
@@ -245,21 +249,16 @@ class GroundTracker final : public rt::Component {
     const gc::SpeedMapEstimatorConfig& m = config.speed_map;
     if (!(m.speed_per_throttle_min_mps <= law.speed_per_throttle_mps &&
           law.speed_per_throttle_mps <= m.speed_per_throttle_max_mps)) {
-      throw rt::ParameterError("component '" + params.owner() +
-                               "': need speed_map_min_mps <= speed_per_throttle_mps <= "
-                               "speed_map_max_mps (the prior of the online map) (" +
-                               params.source() + ")");
+      throw inconsistent(params,
+                         "need speed_map_min_mps <= speed_per_throttle_mps <= speed_map_max_mps "
+                         "(the prior of the online map)");
     }
     if (m.max_covariance < m.initial_covariance) {
-      throw rt::ParameterError("component '" + params.owner() +
-                               "': need speed_map_initial_covariance <= "
-                               "speed_map_max_covariance (" + params.source() + ")");
+      throw inconsistent(params, "need speed_map_initial_covariance <= speed_map_max_covariance");
     }
     const std::string problem = config.validate();
     if (!problem.empty()) {
-      throw rt::ParameterError("component '" + params.owner() +
-                               "': inconsistent improved-law parameters: " + problem + " (" +
-                               params.source() + ")");
+      throw inconsistent(params, "inconsistent improved-law parameters: " + problem);
     }
     return gc::AdaptiveGroundController(law, config);
   }
