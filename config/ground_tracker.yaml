@@ -63,7 +63,7 @@ feedforward_max_gap_s: 0.1          # [s] setpoint gap that restarts the differe
 predict_latency: true
 extra_prediction_s: 0.0             # [s] added to the odometry age, [0, 1]
 max_prediction_s: 0.2               # [s] limit on the prediction horizon, [0, 1]
-# speed lead: V_t = |v_d + T a_d + K_p p_e|, a_d differenced from successive setpoint velocities
+# speed lead: V_t = |v_d + T (d|v_d|/dt) v_d/|v_d| + K_p p_e|, rates differenced from successive setpoints
 speed_lead_time_s: 0.3              # [s] lead T (about speed lag + odometry latency), [0, 2]
 acceleration_limit_mps2: 3.0        # [m/s^2] bound on the differenced a_d, [0.01, 100]
 

@@ -179,7 +179,7 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
                                         "improved: limit on the prediction horizon");
   c.speed_lead_time_s = p.declare_double(
       "speed_lead_time_s", c.speed_lead_time_s, {0.0, 2.0}, "s",
-      "improved: V_t uses the reference velocity this far ahead, v_d + T a_d");
+      "improved: V_t uses the reference speed this far ahead, v_d + T (d|v_d|/dt) v_d/|v_d|");
   c.acceleration_limit_mps2 = p.declare_double(
       "acceleration_limit_mps2", c.acceleration_limit_mps2, {0.01, 100.0}, "m/s^2",
       "improved: bound on the differenced reference acceleration a_d");
