@@ -15,8 +15,10 @@
 ///    setpoints, wrap(ψ_d,k - ψ_d,k-1) / (t_k - t_k-1) on their stamps, low-passed with
 ///    feedforward_time_constant_s and limited to yaw_rate_max_radps; it is 0 while the setpoint
 ///    is at rest (‖v_d‖ ≤ setpoint_rest_speed_mps) and restarts after a gap longer than
-///    feedforward_max_gap_s. Without it the turn rate on a curve comes from the errors alone and
-///    the steady yaw error is ψ̇_d / K_y (0.083 rad on the paper's circle with K_y = 8).
+///    feedforward_max_gap_s. Without it the turn rate on a curve comes from the errors alone:
+///    the weighted error λ_d ψ_d^e + λ_p ψ_p^e settles at ψ̇_d / K_y (0.083 rad on the paper's
+///    circle with K_y = 8), held mostly by the bearing term of a position error beyond the
+///    deadband (0.035 m in the unicycle test of improved_control_test.cpp; 0 with ψ̇_ff).
 ///  - Latency prediction (predict_latency): odometry is stamped with its sample time, so its age
 ///    now - stamp is known; the pose is predicted over age + extra_prediction_s (limited to
 ///    max_prediction_s) with the measured velocity and yaw rate, p̂ += v̂ Δt, ψ̂ += ψ̂̇ Δt.
