@@ -42,6 +42,11 @@
 /// ‖p_e‖ > position_error_threshold_m and e_h > turn_throttle_full_rad the scaled speed is kept
 /// at least at turn_min_speed_mps (never above the unscaled V_t), and the robot turns round on
 /// its tightest circle. Small errors (a goal overshot by a few cm) still give throttle 0.
+///
+/// This is the component's `mode: paper`. `mode: improved` (the default) keeps this law and
+/// its gains and adds, through compute(setpoint, state, adaptation), a yaw-rate feed-forward
+/// and an online-identified crawl map, plus latency prediction and a speed lead around it:
+/// AdaptiveGroundController in adaptive_ground_controller.hpp.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -50,9 +55,10 @@ namespace hyfcq::ground_control {
 
 /// Parameters of the terrestrial law. Defaults: the paper's map and cap; gains and weights are
 /// ours, tuned in simulation (vehicle_sim defaults: noise, lags, slip) on the paper's circle and
-/// lemniscate (README "The paper's experiments"). K_y = 8: the law has no yaw-rate feed-forward,
-/// so on a curve the turn rate comes from the yaw errors alone (steady e = ψ̇_d / K_y); K_p = 2:
-/// the along-track lag of the 0.2 s speed response is about τ_v a_d / K_p.
+/// lemniscate (README "The paper's experiments"). K_y = 8: the paper's law has no yaw-rate
+/// feed-forward (the improved mode adds one), so on a curve the turn rate comes from the yaw
+/// errors alone (steady e = ψ̇_d / K_y); K_p = 2: the along-track lag of the 0.2 s speed
+/// response is about τ_v a_d / K_p.
 struct Config {
   double yaw_gain_k_y{8.0};              ///< K_y [1/s]
   double position_gain_k_p{2.0};         ///< K_p in V_t [1/s]
@@ -94,6 +100,18 @@ struct State {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
   Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
   double yaw_rad{0.0};
+  /// Measured yaw rate [rad/s]; not used by the paper's law (compute() ignores it), only by the
+  /// improved law's latency prediction (adaptive_ground_controller.hpp).
+  double yaw_rate_radps{0.0};
+};
+
+/// Inputs of the law that the paper fixes and the improved law adapts online
+/// (adaptive_ground_controller.hpp). GroundController::compute(sp, st) uses
+/// {0, config.speed_per_throttle_mps, config.speed_offset_mps}.
+struct Adaptation {
+  double yaw_rate_feedforward_radps{0.0};  ///< ψ̇_ff added before the |ψ̇| limit [rad/s]
+  double speed_per_throttle_mps{6.838};    ///< a of V = a·F_thr + b used for F_thr [m/s]
+  double speed_offset_mps{0.0016};         ///< b of that map [m/s]
 };
 
 enum class Status : uint8_t {
@@ -131,8 +149,15 @@ class GroundController {
   /// @throws std::invalid_argument if config.validate() is not empty.
   explicit GroundController(const Config& config = Config{});
 
-  /// One evaluation of the law. Never returns non-finite values.
+  /// One evaluation of the paper's law. Never returns non-finite values.
   Command compute(const Setpoint& setpoint, const State& state) const;
+
+  /// The law with a yaw-rate feed-forward and another crawl map (the improved mode):
+  ///   ψ̇ = clamp(ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)),  F_thr = K_thr (V_t - b') / a'.
+  /// With {0, config a, config b} this is compute(setpoint, state), bit for bit. A non-finite
+  /// or non-positive a' or non-finite b' / ψ̇_ff gives kNonFiniteSetpoint and zero output.
+  Command compute(const Setpoint& setpoint, const State& state,
+                  const Adaptation& adaptation) const;
 
   /// λ_p as a function of the x-y position error norm [m] (the schedule documented above).
   double lambda_p(double position_error_m) const;
