@@ -9,10 +9,11 @@ namespace hyfcq::experiments {
 
 inline CurveConfig declare_curve(hyfcq::runtime::Parameters& p) {
   CurveConfig c;
-  c.shape = p.declare_string("shape", c.shape, "reference curve", {"circle", "lemniscate"});
+  c.shape = p.declare_string("shape", c.shape, "reference curve (random: seeded, bounded curvature)",
+                             {"circle", "lemniscate", "random"});
   c.radius_m = p.declare_double("radius_m", c.radius_m, {0.05, 100.0}, "m", "circle radius (paper: 1.2)");
   c.length_m = p.declare_double("length_m", c.length_m, {0.05, 100.0}, "m",
-                                "lemniscate length along its axis (paper: 3.6)");
+                                "lemniscate length along its axis (paper: 3.6); random: arc length");
   c.width_m = p.declare_double("width_m", c.width_m, {0.05, 100.0}, "m",
                                "lemniscate width across (paper: 1.4)");
   c.v_max_mps = p.declare_double("v_max_mps", c.v_max_mps, {0.01, 5.0}, "m/s",
@@ -23,6 +24,10 @@ inline CurveConfig declare_curve(hyfcq::runtime::Parameters& p) {
   c.lead_in_m = p.declare_double("lead_in_m", c.lead_in_m, {0.0, 20.0}, "m",
                                  "straight lead-in / lead-out to reach speed before the curve "
                                  "(0 = ramp_s ramps on the curve); metrics judge the curve only");
+  c.seed = static_cast<uint64_t>(p.declare_int("seed", static_cast<int64_t>(c.seed), {0, 2147483647}, "",
+                                                "random: seed of the curve (same seed, same curve)"));
+  c.max_curvature_1pm = p.declare_double("max_curvature_1pm", c.max_curvature_1pm, {0.01, 10.0}, "1/m",
+                                         "random: bound on |curvature| (1.0 = half of 1/R_min, R_min 0.5 m)");
   c.start_time_s = p.declare_double("start_time_s", c.start_time_s, {0.0, 600.0}, "s",
                                     "the reference starts moving (arming, offboard first)");
   const std::string scenario = p.declare_string("scenario_file", "config/scenarios/open_floor.yaml",

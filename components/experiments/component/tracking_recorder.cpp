@@ -1,8 +1,12 @@
 // tracking_recorder: judges ground tracking of the analytic reference against vehicle_sim's
 // ground truth (sim_status): x-y position error and wrapped yaw error versus the reference at
-// the same time, while the reference is on the curve proper (paper Table II: E_ap, E_mp, E_ay,
-// E_my; with a lead-in, the straights are judged separately as *_with_lead_in). Ends the
-// run `settle_s` after the reference stops and writes a metrics JSON (and a CSV for plots).
+// the same time (paper Table II: E_ap, E_mp, E_ay, E_my), twice:
+//   E_ap, E_mp, E_ay, E_my                the whole run: from the moment the reference starts
+//                                         from rest, through lead-in, curve and lead-out, to the
+//                                         end of the run `settle_s` after it stopped (the robot
+//                                         stops too);
+//   E_ap_curve, ... E_my_curve            the curve proper only (no lead-in / lead-out).
+// Ends the run `settle_s` after the reference stops and writes a metrics JSON (and a CSV).
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -67,9 +71,9 @@ class TrackingRecorder final : public rt::Component {
     const ReferenceSample r = curve_.sample(t_s);
     const Eigen::Vector3d p = to_eigen(s.true_position_m());
     const double yaw = yaw_of(to_eigen(s.true_orientation()).normalized());
-    if (r.moving) {
-      metrics_all_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
-      if (r.in_curve) metrics_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
+    if (t_s >= curve_.start_time_s() && !done_) {
+      whole_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
+      if (r.in_curve) curve_only_.add(r.position_m, p, r.yaw_rad, yaw, /*ground=*/true);
       if (rows_.size() < 100000) {
         rows_.push_back({t_s, p.x(), p.y(), yaw, r.position_m.x(), r.position_m.y(), r.yaw_rad,
                          to_eigen(s.true_velocity_mps()).head<2>().norm(), r.speed_mps, throttle_,
@@ -100,14 +104,16 @@ class TrackingRecorder final : public rt::Component {
     std::filesystem::create_directories(std::filesystem::path(out_file_).parent_path(), ec);
     std::ofstream json(out_file_);
     json << std::setprecision(6) << "{\"shape\": \"" << curve_.config().shape << "\", \"completed\": "
-         << (done_ ? "true" : "false") << ", \"E_ap\": " << metrics_.e_ap_m() << ", \"E_mp\": "
-         << metrics_.e_mp_m() << ", \"E_ay\": " << metrics_.e_ay_rad() << ", \"E_my\": "
-         << metrics_.e_my_rad() << ", \"samples\": " << metrics_.samples()
-         << ", \"collisions\": " << collisions_ << ", \"distance_m\": " << curve_.total_distance_m()
+         << (done_ ? "true" : "false") << ", \"E_ap\": " << whole_.e_ap_m() << ", \"E_mp\": "
+         << whole_.e_mp_m() << ", \"E_ay\": " << whole_.e_ay_rad() << ", \"E_my\": "
+         << whole_.e_my_rad() << ", \"samples\": " << whole_.samples()
+         << ", \"whole_duration_s\": " << curve_.end_time_s() + settle_s_ - curve_.start_time_s()
+         << ", \"E_ap_curve\": " << curve_only_.e_ap_m() << ", \"E_mp_curve\": " << curve_only_.e_mp_m()
+         << ", \"E_ay_curve\": " << curve_only_.e_ay_rad() << ", \"E_my_curve\": " << curve_only_.e_my_rad()
+         << ", \"samples_curve\": " << curve_only_.samples()
          << ", \"duration_s\": " << curve_.curve_end_time_s() - curve_.curve_start_time_s()
-         << ", \"lead_in_m\": " << curve_.config().lead_in_m
-         << ", \"E_ap_with_lead_in\": " << metrics_all_.e_ap_m()
-         << ", \"E_mp_with_lead_in\": " << metrics_all_.e_mp_m()
+         << ", \"collisions\": " << collisions_ << ", \"distance_m\": " << curve_.total_distance_m()
+         << ", \"lead_in_m\": " << curve_.config().lead_in_m << ", \"seed\": " << curve_.config().seed
          << ", \"max_truth_delivery_delay_s\": " << max_delivery_delay_s_ << "}\n";
   }
 
@@ -120,8 +126,8 @@ class TrackingRecorder final : public rt::Component {
   int64_t start_ns_{0};
   bool done_{false};
   uint32_t collisions_{0};
-  metrics::TrackingMetrics metrics_;      ///< on the curve proper (the paper's table)
-  metrics::TrackingMetrics metrics_all_;  ///< whole reference, lead-in and lead-out included
+  metrics::TrackingMetrics whole_;       ///< start from rest to the end of the run (headline)
+  metrics::TrackingMetrics curve_only_;  ///< on the curve proper
   std::vector<Row> rows_;
   double max_delivery_delay_s_{0.0};  ///< largest (arrival - stamp) of sim_status seen
   double throttle_{0.0};           ///< last ground_command (for the CSV)

@@ -10,7 +10,27 @@ namespace hyfcq::experiments {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kTable = 20000;  ///< samples for the perimeter and max |p'(u)|
+// Random curves: three curvature waves of wavelength 2-6 m (several turns on a 6-10 m curve,
+// none tighter than max_curvature_1pm), amplitudes summing to 70-100 % of the bound (est.).
+constexpr int kRandomWaves = 3;
+constexpr double kRandomMinWavelengthM = 2.0;
+constexpr double kRandomMaxWavelengthM = 6.0;
+constexpr double kRandomMinBoundFraction = 0.7;
+constexpr double kRandomBoundMargin = 0.999;
+constexpr double kRandomStepM = 0.005;  ///< position table spacing (Simpson's rule per step)
 }  // namespace
+
+uint64_t SeededRandom::next() {
+  // splitmix64 (Steele, Lea, Flood: "Fast splittable pseudorandom number generators", 2014).
+  uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double SeededRandom::uniform(double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53;
+}
 
 double wrap_angle(double a) {
   a = std::fmod(a + kPi, 2.0 * kPi);
@@ -19,7 +39,13 @@ double wrap_angle(double a) {
 }
 
 std::string CurveConfig::validate() const {
-  if (shape != "circle" && shape != "lemniscate") return "shape must be circle or lemniscate";
+  if (shape != "circle" && shape != "lemniscate" && shape != "random") {
+    return "shape must be circle, lemniscate or random";
+  }
+  if (shape == "random" && laps != 1.0) return "a random curve is open: laps must be 1";
+  if (!(max_curvature_1pm > 0.0) || !std::isfinite(max_curvature_1pm)) {
+    return "max_curvature_1pm must be finite and > 0";
+  }
   if (!(radius_m > 0.0)) return "radius_m must be > 0";
   if (!(length_m > 0.0) || !(width_m > 0.0)) return "length_m and width_m must be > 0";
   if (!(v_max_mps > 0.0)) return "v_max_mps must be > 0";
@@ -47,8 +73,69 @@ void ReferenceCurve::world(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) co
   dp = rotation_ * dpl;
 }
 
+void ReferenceCurve::make_random() {
+  SeededRandom rng(config_.seed);
+  for (int k = 0; k < kRandomWaves; ++k) {
+    Wave w;
+    w.wavenumber_radpm = 2.0 * kPi / rng.uniform(kRandomMinWavelengthM, kRandomMaxWavelengthM);
+    w.phase_rad = rng.uniform(0.0, 2.0 * kPi);
+    w.amplitude_1pm = rng.uniform(-1.0, 1.0);
+    waves_.push_back(w);
+  }
+  // Scale so the largest |kappa| on this curve (on the table grid; between grid points it
+  // exceeds that by < 1e-4 relative for wavelengths >= 2 m) is 70-100 % of the bound, less a
+  // 0.1 % margin: bounded, and every curve turns that tightly somewhere.
+  double peak = 0.0;
+  for (double s = 0.0; s <= config_.length_m; s += kRandomStepM) peak = std::max(peak, std::abs(curvature_1pm(s)));
+  const double target = config_.max_curvature_1pm * kRandomBoundMargin * rng.uniform(kRandomMinBoundFraction, 1.0);
+  for (Wave& w : waves_) w.amplitude_1pm *= target / std::max(peak, 1e-12);
+  const int steps = static_cast<int>(std::ceil(config_.length_m / kRandomStepM));
+  positions_.assign(1, Eigen::Vector2d::Zero());
+  for (int k = 0; k < steps; ++k) {
+    positions_.push_back(random_step(positions_.back(), k * kRandomStepM, (k + 1) * kRandomStepM));
+  }
+}
+
+double ReferenceCurve::curvature_1pm(double s_m) const {
+  double kappa = 0.0;
+  for (const Wave& w : waves_) kappa += w.amplitude_1pm * std::sin(w.wavenumber_radpm * s_m + w.phase_rad);
+  return kappa;
+}
+
+double ReferenceCurve::random_heading(double s_m) const {
+  // The integral of curvature_1pm from 0 to s.
+  double heading = 0.0;
+  for (const Wave& w : waves_) {
+    heading += w.amplitude_1pm / w.wavenumber_radpm *
+               (std::cos(w.phase_rad) - std::cos(w.wavenumber_radpm * s_m + w.phase_rad));
+  }
+  return heading;
+}
+
+Eigen::Vector2d ReferenceCurve::random_step(const Eigen::Vector2d& p0, double s0_m, double s1_m) const {
+  // Simpson's rule on the unit tangent.
+  auto tangent = [this](double s) {
+    const double heading = random_heading(s);
+    return Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  };
+  return p0 + (s1_m - s0_m) / 6.0 * (tangent(s0_m) + 4.0 * tangent(0.5 * (s0_m + s1_m)) + tangent(s1_m));
+}
+
+Eigen::Vector2d ReferenceCurve::random_position(double s_m) const {
+  // From the last tabulated point at or below s.
+  const int last = static_cast<int>(positions_.size()) - 1;
+  const int k = std::clamp(static_cast<int>(std::floor(s_m / kRandomStepM)), 0, last);
+  return random_step(positions_[k], k * kRandomStepM, s_m);
+}
+
 void ReferenceCurve::local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const {
-  if (config_.shape == "circle") {
+  if (config_.shape == "random") {
+    // u in [0, 2 pi] maps linearly onto the arc length: |p'(u)| = length / 2 pi everywhere.
+    const double s = std::clamp(u / (2.0 * kPi), 0.0, 1.0) * config_.length_m;
+    const double heading = random_heading(s);
+    p = random_position(s);
+    dp = config_.length_m / (2.0 * kPi) * Eigen::Vector2d(std::cos(heading), std::sin(heading));
+  } else if (config_.shape == "circle") {
     // Counter-clockwise circle through the origin, centre on the left: tangent +x at u = 0.
     const double r = config_.radius_m;
     p = {r * std::sin(u), r * (1.0 - std::cos(u))};
@@ -65,6 +152,7 @@ void ReferenceCurve::local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) co
 ReferenceCurve::ReferenceCurve(const CurveConfig& config) : config_(config) {
   const std::string problem = config.validate();
   if (!problem.empty()) throw std::invalid_argument("reference curve: " + problem);
+  if (config.shape == "random") make_random();
   Eigen::Vector2d p, dp, p_prev;
   local(0.0, p_prev, dp);
   double max_rate = dp.norm();

@@ -87,6 +87,16 @@ class HybridPlannerComponent final : public rt::Component {
                                                 "optional wall-clock search budget; 0 = off (deterministic)");
     c.optimizer.clearance_m =
         p.declare_double("clearance_m", c.optimizer.clearance_m, {0.0, 3.0}, "m", "optimizer clearance d0");
+    // Ablation switches of our additions to the paper's planner (proposed only; default on).
+    c.search.crawl_limit_check = p.declare_bool(
+        "crawl_limit_check", c.search.crawl_limit_check,
+        "R_min check of every ground primitive and shot in the search (false: alpha alone)");
+    c.optimizer.start_heading_term = p.declare_bool(
+        "start_heading_term", c.optimizer.start_heading_term,
+        "optimizer term pulling the ground start tangent onto the robot's yaw");
+    c.optimizer.curvature_retry = p.declare_bool(
+        "curvature_retry", c.optimizer.curvature_retry,
+        "reject a trajectory over the crawl curvature (1 + tolerance) / R_min, so it is re-planned");
     return c;
   }
 

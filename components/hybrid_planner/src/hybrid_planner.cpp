@@ -60,8 +60,8 @@ OptimizationProblem HybridPlanner::make_problem(const SearchPath& path, const St
   problem.start = start;
   problem.end_position_m = goal;
   problem.ground_height_m = kGroundHeightM;
-  problem.align_start_heading =
-      s.variant == PlannerVariant::kHyfcq && start.position_m.z() < s.z_threshold_m;
+  problem.align_start_heading = s.variant == PlannerVariant::kHyfcq && o.start_heading_term &&
+                                start.position_m.z() < s.z_threshold_m;
   const double duration = path.duration_s();
   const double target_span = o.control_point_distance_m / s.max_velocity_mps;
   const int segments = std::max(o.min_segments, static_cast<int>(std::floor(duration / target_span)));
@@ -161,7 +161,7 @@ PlanResult HybridPlanner::plan(const StartState& raw_start, const Eigen::Vector3
     result.reason = "velocity/acceleration limits not met after time reallocation (v " +
                     std::to_string(optimized.max_control_speed_mps) + " m/s, a " +
                     std::to_string(optimized.max_control_acceleration_mps2) + " m/s^2)";
-  } else if (config_.search.variant == PlannerVariant::kHyfcq &&
+  } else if (config_.search.variant == PlannerVariant::kHyfcq && config_.optimizer.curvature_retry &&
              result.metrics.max_ground_curvature_1pm >
                  (1.0 + config_.optimizer.curvature_tolerance) /
                      config_.search.min_turning_radius_m) {

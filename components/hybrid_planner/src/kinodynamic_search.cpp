@@ -416,7 +416,9 @@ SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eige
     samples.push_back(child.position_m);
     if (hyfcq && !(parent.airborne && child.airborne)) {
       std::optional<double> heading = parent.airborne ? std::nullopt : parent.heading_rad;
-      if (!crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) return false;
+      if (c.crawl_limit_check && !crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) {
+        return false;
+      }
       const Eigen::Vector2d vxy = child.velocity_mps.head<2>();
       if (!child.airborne && vxy.norm() >= kHeadingFromVelocityMps) {
         child.heading_rad = std::atan2(vxy.y(), vxy.x());
@@ -483,7 +485,9 @@ SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eige
       if (!ok) continue;
       if (hyfcq) {
         std::optional<double> heading = n.airborne ? std::nullopt : n.heading_rad;
-        if (!crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) continue;
+        if (c.crawl_limit_check && !crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) {
+          continue;
+        }
       }
       found_shot = shot;
       return true;

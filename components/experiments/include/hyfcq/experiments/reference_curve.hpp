@@ -14,16 +14,24 @@
 /// ramps down to rest within another lead_in_m. `in_curve` marks the samples on the curve
 /// proper: the part that the tracking metrics judge. With lead_in_m = 0 the ramps are on the
 /// curve (ramp_s) and in_curve equals moving.
+///
+/// shape "random" (held-out references that were never used for tuning): an open curve of arc
+/// length length_m whose curvature is a seeded sum of three sinusoids of arc length,
+/// kappa(s) = sum_k a_k sin(w_k s + phi_k), scaled so that its peak on the curve is 70-100 % of
+/// max_curvature_1pm: bounded by construction, heading and curvature continuous (C2); the
+/// heading is the closed-form integral of kappa, the position its numerical integral. Travelled
+/// once (laps = 1) at constant speed v_max_mps. Same seed, same curve on every platform.
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace hyfcq::experiments {
 
 struct CurveConfig {
-  std::string shape{"circle"};   ///< circle | lemniscate
+  std::string shape{"circle"};   ///< circle | lemniscate | random
   double radius_m{1.2};          ///< circle radius
-  double length_m{3.6};          ///< lemniscate extent along its long axis
+  double length_m{3.6};          ///< lemniscate extent along its long axis; random: arc length
   double width_m{1.4};           ///< lemniscate extent across
   double v_max_mps{0.8};         ///< peak speed
   double ramp_s{2.0};            ///< duration of each speed ramp (up and down)
@@ -32,6 +40,10 @@ struct CurveConfig {
   double lead_in_m{0.0};         ///< straight lead-in / lead-out length; 0 = ramps on the curve
   Eigen::Vector2d start_xy_m{Eigen::Vector2d::Zero()};
   double start_yaw_rad{0.0};
+  uint64_t seed{1};                ///< random: the curve's seed
+  /// random: bound on |curvature|. 1.0 1/m = half the crawler's 1 / R_min (R_min 0.5 m, paper
+  /// Sect. II; a margin of 2 for the tracker's lag).
+  double max_curvature_1pm{1.0};
   /// Empty if consistent, else what is wrong.
   std::string validate() const;
 };
@@ -58,6 +70,8 @@ class ReferenceCurve {
   /// Parameter rate du/dt at time t [rad/s].
   double parameter_rate(double t_s) const;
   double perimeter_m() const { return perimeter_m_; }
+  /// random: the curvature at arc length s [1/m] (0 for the analytic shapes).
+  double curvature_1pm(double s_m) const;
   double total_distance_m() const { return perimeter_m_ * config_.laps; }
   /// The reference moves from start_time_s() to end_time_s() (lead-in and lead-out included).
   double start_time_s() const { return config_.start_time_s; }
@@ -72,6 +86,17 @@ class ReferenceCurve {
   void local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const;
   /// Curve point / derivative in the world frame.
   void world(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) const;
+  /// random: heading at arc length s (0 at s = 0) and position in the local frame.
+  double random_heading(double s_m) const;
+  Eigen::Vector2d random_position(double s_m) const;
+  /// random: p0 (at s0) integrated along the curve to s1.
+  Eigen::Vector2d random_step(const Eigen::Vector2d& p0, double s0_m, double s1_m) const;
+  void make_random();
+  struct Wave {
+    double amplitude_1pm, wavenumber_radpm, phase_rad;
+  };
+  std::vector<Wave> waves_;                ///< random: curvature terms
+  std::vector<Eigen::Vector2d> positions_;  ///< random: local position every kRandomStepM
   CurveConfig config_;
   double ramp_s_{0.0};      ///< effective ramp (shortened if the path is short)
   double cruise_s_{0.0};
@@ -88,5 +113,18 @@ class ReferenceCurve {
 
 /// Smallest signed difference a - b wrapped to (-pi, pi].
 double wrap_angle(double a_rad);
+
+/// Portable seeded generator (splitmix64, Steele et al. 2014): the same numbers on every
+/// platform and standard library, unlike std::uniform_real_distribution.
+class SeededRandom {
+ public:
+  explicit SeededRandom(uint64_t seed) : state_(seed) {}
+  uint64_t next();
+  /// Uniform in [lo, hi).
+  double uniform(double lo, double hi);
+
+ private:
+  uint64_t state_;
+};
 
 }  // namespace hyfcq::experiments

@@ -46,6 +46,9 @@ struct SearchConfig {
   double heuristic_weight{5.0};        ///< f = g + w * J*(T*) (Fast-Planner's effective ~10)
   double min_time_speed_fraction{0.5}; ///< T >= |dp| / (fraction * v_max) in heuristic and shot
   double min_turning_radius_m{0.5};    ///< R_min of the crawler (crawl limit)
+  /// Extension (kHyfcq; ablation switch): the R_min check of CheckFeasible / AnalyticExpand
+  /// (crawl_limit_ok on every ground primitive and shot). false: alpha alone limits the turn.
+  bool crawl_limit_check{true};
   double resolution_m{0.1};            ///< voxel size of the node hash
   int yaw_bin_count{8};                ///< yaw bins of ground nodes in the prune key
   double collision_step_m{0.1};        ///< max spacing of collision samples along a primitive
@@ -76,11 +79,16 @@ struct OptimizerConfig {
   double curvature_weight{10.0};         ///< ground control polygon curvature over 1/R_min
   double curvature_margin{0.85};         ///< kappa_max = margin / R_min
   double start_heading_weight{20.0};     ///< ground start tangent along the robot's yaw
+  /// Extension (kHyfcq, ground start; ablation switch): the start-heading term above.
+  bool start_heading_term{true};
   int max_evaluations{300};
   double max_wall_time_s{0.0};           ///< NLopt maxtime, 0 disables (keeps determinism)
   int max_reallocation_iterations{4};
   double limit_tolerance{0.03};          ///< relative tolerance on v/a after reallocation
   double curvature_tolerance{0.15};      ///< kHyfcq result: ground curvature <= (1 + tol) / R_min
+  /// Extension (kHyfcq; ablation switch): reject a result over that curvature (kOptimizationFailed,
+  /// so the mode manager re-plans: the curvature retry). false: accept it.
+  bool curvature_retry{true};
   int max_safety_retries{2};             ///< re-optimize with more clearance weight on collision
   double validation_step_m{0.01};        ///< spacing of the final collision check
 };
