@@ -4,12 +4,15 @@
 usage: tools/plot_experiment.py tracking DIR TITLE
        tools/plot_experiment.py mission DIR SCENARIO.yaml TITLE
 
-tracking: DIR/seed*.csv of tracking_recorder (circle / lemniscate). Writes DIR/top_view.png
-  (reference vs ground truth, every seed) and DIR/errors.png (position and yaw error versus
-  time; the shaded part is the lead-in / lead-out that the metrics do not judge).
-mission: DIR/seed*.csv of mission_monitor (lateral-goal cell, wall, channels). Writes
-  DIR/top_view.png (obstacles, reference where tracked, ground truth, airborne part) and
-  DIR/errors.png (x-y position error versus time while a tracker follows the trajectory).
+tracking: DIR/seed*.csv of tracking_recorder (circle / lemniscate / suite curves). Writes
+  DIR/top_view.png (reference vs ground truth, every seed) and DIR/errors.png (position and yaw
+  error versus time: every run faint, the median over runs and the band up to the p90; the
+  shaded part is the lead-in / lead-out that the whole-run metrics include and the curve-only
+  ones leave out).
+mission: DIR/seed*.csv of mission_monitor (lateral-goal cell, ablation row, wall, channels,
+  suite goals). Writes DIR/top_view.png (obstacles, reference where tracked, ground truth,
+  airborne part) and DIR/errors.png (x-y position error versus time while a tracker follows the
+  trajectory; every run faint, median and p90 over runs).
 """
 import csv
 import glob
@@ -19,6 +22,7 @@ import re
 import sys
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -41,6 +45,32 @@ def wrap(a):
     return math.atan2(math.sin(a), math.cos(a))
 
 
+BIN_S = 0.05  # time bins of the spread across runs (sim_status comes at 20 Hz or faster)
+
+
+def spread(ax, series, color):
+    """Median and p90 over runs per time bin of [(t, e), ...] lists (NaN = not judged)."""
+    bins = {}
+    for pts in series:
+        seen = set()
+        for t, e in pts:
+            k = int(round(t / BIN_S))
+            if k in seen or not math.isfinite(e):
+                continue
+            seen.add(k)
+            bins.setdefault(k, []).append(e)
+    if not bins:
+        return
+    keys = sorted(k for k in bins if len(bins[k]) * 2 >= len(series))  # most runs still there
+    if not keys:
+        return
+    t = np.array(keys) * BIN_S
+    med = np.array([np.median(bins[k]) for k in keys])
+    p90 = np.array([np.percentile(bins[k], 90) for k in keys])
+    ax.fill_between(t, med, p90, color=color, alpha=0.25, lw=0, label="median to p90 over runs")
+    ax.plot(t, med, color=color, lw=1.5, label="median over runs")
+
+
 def tracking(d, title):
     files = seed_files(d)
     if not files:
@@ -48,6 +78,7 @@ def tracking(d, title):
         return 1
     fig, top = plt.subplots(figsize=(7, 6))
     fig2, (ep, ey) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    pos_runs, yaw_runs = [], []
     for i, f in enumerate(files):
         rows = load(f)
         if not rows:
@@ -58,8 +89,12 @@ def tracking(d, title):
                      label="reference", zorder=3)
         top.plot([r["x"] for r in rows], [r["y"] for r in rows], lw=0.8, alpha=0.8, label=label)
         t = [r["t_s"] for r in rows]
-        ep.plot(t, [math.hypot(r["x"] - r["ref_x"], r["y"] - r["ref_y"]) for r in rows], lw=0.8)
-        ey.plot(t, [abs(wrap(r["yaw"] - r["ref_yaw"])) for r in rows], lw=0.8)
+        pos = [math.hypot(r["x"] - r["ref_x"], r["y"] - r["ref_y"]) for r in rows]
+        yaw = [abs(wrap(r["yaw"] - r["ref_yaw"])) for r in rows]
+        ep.plot(t, pos, lw=0.6, color="0.5", alpha=0.35)
+        ey.plot(t, yaw, lw=0.6, color="0.5", alpha=0.35)
+        pos_runs.append(list(zip(t, pos)))
+        yaw_runs.append(list(zip(t, yaw)))
         if i == 0 and "in_curve" in rows[0]:
             for ax in (ep, ey):
                 for r0, r1 in zip(rows, rows[1:]):
@@ -70,10 +105,13 @@ def tracking(d, title):
     top.set_ylabel("y [m]")
     top.set_title(f"{title}: reference vs ground truth ({len(files)} runs)")
     top.legend(loc="best", fontsize=7)
+    spread(ep, pos_runs, "tab:blue")
+    spread(ey, yaw_runs, "tab:blue")
+    ep.legend(loc="upper right", fontsize=7)
     ep.set_ylabel("position error [m]")
     ey.set_ylabel("|yaw error| [rad]")
-    ey.set_xlabel("t [s] (grey: lead-in / lead-out, not judged)")
-    ep.set_title(f"{title}: errors against ground truth")
+    ey.set_xlabel("t [s] (grey: lead-in / lead-out, in the whole-run metrics, not in the curve-only ones)")
+    ep.set_title(f"{title}: errors against ground truth ({len(files)} runs, faint: each run)")
     for fg, name in ((fig, "top_view.png"), (fig2, "errors.png")):
         fg.tight_layout()
         fg.savefig(os.path.join(d, name), dpi=110)
@@ -89,6 +127,7 @@ def mission(d, scenario, title):
     fig, top = plt.subplots(figsize=(8, 7))
     draw_scenario(top, scenario)
     fig2, ep = plt.subplots(figsize=(9, 4))
+    err_runs = []
     for i, f in enumerate(files):
         rows = load(f)
         if not rows:
@@ -101,14 +140,18 @@ def mission(d, scenario, title):
         air = [r for r in rows if r["z"] > 0.2]
         if air:
             top.scatter([r["x"] for r in air], [r["y"] for r in air], s=2, color=line.get_color(), zorder=4)
-        ep.plot([r["t_s"] for r in rows],
-                [math.hypot(r["x"] - r["ref_x"], r["y"] - r["ref_y"]) if r["tracking"] else math.nan
-                 for r in rows], lw=0.8, color=line.get_color())
+        t = [r["t_s"] for r in rows]
+        err = [math.hypot(r["x"] - r["ref_x"], r["y"] - r["ref_y"]) if r["tracking"] else math.nan
+               for r in rows]
+        ep.plot(t, err, lw=0.6, color=line.get_color(), alpha=0.35)
+        err_runs.append(list(zip(t, err)))
     top.set_aspect("equal")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
     top.set_title(f"{title}: top view ({len(files)} runs; dots: airborne)")
     top.legend(loc="best", fontsize=7)
+    spread(ep, err_runs, "black")
+    ep.legend(loc="upper right", fontsize=7)
     ep.set_xlabel("t [s]")
     ep.set_ylabel("x-y error [m]")
     ep.set_title(f"{title}: tracking error while a tracker follows the trajectory")

@@ -1,4 +1,4 @@
-# Ground tracking experiment of the paper : a held-out random smooth curve (seeded, |curvature| <= 1 1/m), 8 m, 0.8 m/s.
+# Ground tracking of a held-out random smooth curve (seeded, |curvature| <= 1 1/m), 8 m, 0.8 m/s.
 # vehicle_sim (open floor, seeded noise) + actuator_bridge + ground_tracker, driven by
 # reference_player; tracking_recorder judges the ground truth against the reference and ends
 # the run. `hyfcq experiment suite` runs such curves (other seeds) over vehicle seeds (vehicle_sim seed = run index);
