@@ -734,7 +734,10 @@ std::vector<SuiteCase> suite_cases() {
     c.name = name;
     curve["v_max_mps"] = YAML::Node(std::round(v * 100.0) / 100.0);
     std::ostringstream what;
-    for (const auto& [k, val] : curve) what << k << " " << val.as<std::string>() << ", ";
+    for (const auto& [k, val] : curve) {
+      double d = 0.0;
+      what << k << " " << (YAML::convert<double>::decode(val, d) ? jnum(d) : val.as<std::string>()) << ", ";
+    }
     c.what = what.str().substr(0, what.str().size() - 2);
     c.track.curve = std::move(curve);
     c.track.tag = "suite/" + name;
@@ -775,7 +778,7 @@ std::vector<SuiteCase> suite_cases() {
     c.what = what.str();
     cases.push_back(std::move(c));
   };
-  auto rounded = [](double x) { return std::round(x * 10.0) / 10.0; };
+  auto rounded = [](double x) { return std::round(x * 10.0) / 10.0 + 0.0; };  // + 0.0: no -0
   auto goal_series = [&](int n) {
     // Each goal 2-3 m from the previous in any direction, inside the open floor's +-4 m.
     std::vector<std::array<double, 3>> goals;
@@ -844,7 +847,7 @@ int suite_experiment(const Options& o) {
   } else {
     std::cout << "\n== held-out suite (suite seed " << kSuiteSeed << ", " << cases.size() << " cases, " << o.runs
               << " seeded runs each, " << profile_note(o) << "; E whole run / whole mission)\n"
-              << "case              E_ap [m] mean   p90  worst   E_mp [m] mean  worst   success   case\n";
+              << "case              E_ap [m] mean   p90  worst   E_mp [m] mean  worst   success   definition\n";
     for (size_t i = 0; i < cases.size(); ++i) {
       const Summary& s = results[i];
       std::cout << std::left << std::setw(18) << cases[i].name << std::right << std::setw(8) << num(s.mean(kEap))
