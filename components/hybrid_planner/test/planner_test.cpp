@@ -111,6 +111,50 @@ TEST(HybridPlanner, YawLimitedStartVersusTabvAtALateralGoal) {
   }
 }
 
+/// Heading of the first motion (first 0.3 m travelled) against the start yaw, worst case [rad].
+double first_heading_deviation(const UniformBspline& s, const StartState& start) {
+  double worst = 0.0;
+  for (double t = 0.0; t < s.duration_s(); t += 0.01) {
+    if ((s.position(t) - start.position_m).head<2>().norm() > 0.3) break;
+    const Eigen::Vector3d v = s.velocity(t);
+    if (v.head<2>().norm() < 1e-3) continue;
+    worst = std::max(worst, std::abs(angle_diff(std::atan2(v.y(), v.x()), start.yaw_rad)));
+  }
+  return worst;
+}
+
+TEST(HybridPlanner, AblationSwitchesTurnOffOurAdditionsAtARearGoal) {
+  AnalyticEnvironmentConfig field;
+  field.bounds_min_m = {-6.0, -6.0, 0.0};
+  field.bounds_max_m = {6.0, 6.0, 3.0};
+  const AnalyticBoxEnvironment env({}, field);
+  const StartState start;  // yaw 0
+  const Eigen::Vector3d goal(-3.0, 0.5, 0.0);  // behind the robot
+
+  PlannerConfig full;
+  const PlanResult ours = HybridPlanner(full).plan(start, goal, env, kStartTimeNs);
+  expect_valid(ours, env, full, start, goal);  // within the crawl curvature
+  EXPECT_LT(first_heading_deviation(ours.trajectory.spline, start), 0.5);
+
+  // alpha alone (R_min check, start-heading term and curvature retry off): alpha limits the
+  // search's primitives, but the analytic shot from the root is then accepted as it is --
+  // straight back at the goal, as tabv plans it.
+  PlannerConfig alpha_only;
+  alpha_only.search.crawl_limit_check = false;
+  alpha_only.optimizer.start_heading_term = false;
+  alpha_only.optimizer.curvature_retry = false;
+  const PlanResult alone = HybridPlanner(alpha_only).plan(start, goal, env, kStartTimeNs);
+  ASSERT_EQ(alone.status, PlanStatus::kSolved) << alone.reason;
+  EXPECT_GT(first_heading_deviation(alone.trajectory.spline, start), kPi / 2);
+
+  // The R_min check alone brings the crawl limit back.
+  PlannerConfig with_check = alpha_only;
+  with_check.search.crawl_limit_check = true;
+  const PlanResult checked = HybridPlanner(with_check).plan(start, goal, env, kStartTimeNs);
+  ASSERT_EQ(checked.status, PlanStatus::kSolved) << checked.reason;
+  EXPECT_LT(first_heading_deviation(checked.trajectory.spline, start), kPi / 2);
+}
+
 TEST(HybridPlanner, InvalidQueriesReturnStatusWithoutTrajectory) {
   const auto scene = scenes::block_and_wall();
   const ScenarioEnvironment env(scene, kInflationM);
