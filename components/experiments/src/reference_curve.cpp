@@ -16,6 +16,7 @@ constexpr int kRandomWaves = 3;
 constexpr double kRandomMinWavelengthM = 2.0;
 constexpr double kRandomMaxWavelengthM = 6.0;
 constexpr double kRandomMinBoundFraction = 0.7;
+constexpr double kRandomMaxBias = 0.6;  ///< constant term, relative to the waves' raw amplitudes <= 1
 constexpr double kRandomBoundMargin = 0.999;
 constexpr double kRandomStepM = 0.005;  ///< position table spacing (Simpson's rule per step)
 }  // namespace
@@ -82,6 +83,8 @@ void ReferenceCurve::make_random() {
     w.amplitude_1pm = rng.uniform(-1.0, 1.0);
     waves_.push_back(w);
   }
+  // A constant term (wavenumber 0: kappa = a) so that curves also loop round, not only weave.
+  bias_1pm_ = rng.uniform(-kRandomMaxBias, kRandomMaxBias);
   // Scale so the largest |kappa| on this curve (on the table grid; between grid points it
   // exceeds that by < 1e-4 relative for wavelengths >= 2 m) is 70-100 % of the bound, less a
   // 0.1 % margin: bounded, and every curve turns that tightly somewhere.
@@ -89,6 +92,7 @@ void ReferenceCurve::make_random() {
   for (double s = 0.0; s <= config_.length_m; s += kRandomStepM) peak = std::max(peak, std::abs(curvature_1pm(s)));
   const double target = config_.max_curvature_1pm * kRandomBoundMargin * rng.uniform(kRandomMinBoundFraction, 1.0);
   for (Wave& w : waves_) w.amplitude_1pm *= target / std::max(peak, 1e-12);
+  bias_1pm_ *= target / std::max(peak, 1e-12);
   const int steps = static_cast<int>(std::ceil(config_.length_m / kRandomStepM));
   positions_.assign(1, Eigen::Vector2d::Zero());
   for (int k = 0; k < steps; ++k) {
@@ -97,14 +101,14 @@ void ReferenceCurve::make_random() {
 }
 
 double ReferenceCurve::curvature_1pm(double s_m) const {
-  double kappa = 0.0;
+  double kappa = bias_1pm_;
   for (const Wave& w : waves_) kappa += w.amplitude_1pm * std::sin(w.wavenumber_radpm * s_m + w.phase_rad);
   return kappa;
 }
 
 double ReferenceCurve::random_heading(double s_m) const {
   // The integral of curvature_1pm from 0 to s.
-  double heading = 0.0;
+  double heading = bias_1pm_ * s_m;
   for (const Wave& w : waves_) {
     heading += w.amplitude_1pm / w.wavenumber_radpm *
                (std::cos(w.phase_rad) - std::cos(w.wavenumber_radpm * s_m + w.phase_rad));

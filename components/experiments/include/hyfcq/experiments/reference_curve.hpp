@@ -16,8 +16,8 @@
 /// curve (ramp_s) and in_curve equals moving.
 ///
 /// shape "random" (held-out references that were never used for tuning): an open curve of arc
-/// length length_m whose curvature is a seeded sum of three sinusoids of arc length,
-/// kappa(s) = sum_k a_k sin(w_k s + phi_k), scaled so that its peak on the curve is 70-100 % of
+/// length length_m whose curvature is a seeded constant plus three sinusoids of arc length,
+/// kappa(s) = a_0 + sum_k a_k sin(w_k s + phi_k) (it weaves and loops), scaled so that its peak on the curve is 70-100 % of
 /// max_curvature_1pm: bounded by construction, heading and curvature continuous (C2); the
 /// heading is the closed-form integral of kappa, the position its numerical integral. Travelled
 /// once (laps = 1) at constant speed v_max_mps. Same seed, same curve on every platform.
@@ -96,6 +96,7 @@ class ReferenceCurve {
     double amplitude_1pm, wavenumber_radpm, phase_rad;
   };
   std::vector<Wave> waves_;                ///< random: curvature terms
+  double bias_1pm_{0.0};                   ///< random: constant curvature term
   std::vector<Eigen::Vector2d> positions_;  ///< random: local position every kRandomStepM
   CurveConfig config_;
   double ramp_s_{0.0};      ///< effective ramp (shortened if the path is short)
