@@ -70,11 +70,16 @@ TEST(HybridPlanner, TwoChannelsLayoutIsSolvedSafely) {
   EXPECT_GT(r.metrics.air_length_m, 0.5);  // both channels are blocked on the ground
 }
 
-TEST(HybridPlanner, YawLimitedStartVersusTabvAtALateralGoal) {
+/// An empty 12 m x 12 m floor.
+AnalyticBoxEnvironment open_floor() {
   AnalyticEnvironmentConfig field;
   field.bounds_min_m = {-6.0, -6.0, 0.0};
   field.bounds_max_m = {6.0, 6.0, 3.0};
-  const AnalyticBoxEnvironment env({}, field);
+  return AnalyticBoxEnvironment({}, field);
+}
+
+TEST(HybridPlanner, YawLimitedStartVersusTabvAtALateralGoal) {
+  const AnalyticBoxEnvironment env = open_floor();
   const StartState start;  // yaw 0
   const Eigen::Vector3d goal(0.0, 3.0, 0.0);
 
@@ -124,10 +129,7 @@ double first_heading_deviation(const UniformBspline& s, const StartState& start)
 }
 
 TEST(HybridPlanner, AblationSwitchesTurnOffOurAdditionsAtARearGoal) {
-  AnalyticEnvironmentConfig field;
-  field.bounds_min_m = {-6.0, -6.0, 0.0};
-  field.bounds_max_m = {6.0, 6.0, 3.0};
-  const AnalyticBoxEnvironment env({}, field);
+  const AnalyticBoxEnvironment env = open_floor();
   const StartState start;  // yaw 0
   const Eigen::Vector3d goal(-3.0, 0.5, 0.0);  // behind the robot
 
