@@ -113,7 +113,7 @@ class TrackingRecorder final : public rt::Component {
          << ", \"samples_curve\": " << curve_only_.samples()
          << ", \"duration_s\": " << curve_.curve_end_time_s() - curve_.curve_start_time_s()
          << ", \"collisions\": " << collisions_ << ", \"distance_m\": " << curve_.total_distance_m()
-         << ", \"lead_in_m\": " << curve_.config().lead_in_m << ", \"seed\": " << curve_.config().seed
+         << ", \"lead_in_m\": " << curve_.config().lead_in_m << ", \"curve_seed\": " << curve_.config().seed
          << ", \"max_truth_delivery_delay_s\": " << max_delivery_delay_s_ << "}\n";
   }
 
