@@ -12,6 +12,7 @@ add_library(hyfcq_runtime SHARED
   ${CMAKE_CURRENT_LIST_DIR}/src/container.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/launcher.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/raw_type.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/validate.cpp
 )
 target_include_directories(hyfcq_runtime PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(hyfcq_runtime PUBLIC hyfcq_msgs fastrtps fastcdr yaml-cpp spdlog::spdlog

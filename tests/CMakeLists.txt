@@ -46,3 +46,12 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/security/CMakeLists.txt)
   add_subdirectory(security)
 endif()
+# Operator mistakes and bad input (issue 20): table-driven CLI cases and safe defaults.
+if(TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
+  hyfcq_add_gtest(NAME cli_operator_test NETNS TIMEOUT 400 SOURCES cli/operator_test.cpp
+                  LIBS hyfcq_runtime hyfcq_mcap)
+  if(TARGET cli_operator_test)
+    target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    add_dependencies(cli_operator_test hyfcq hyfcq-talker)
+  endif()
+endif()

@@ -1,5 +1,5 @@
 # The hyfcq command line: run, launch, topic, component, bench (and more as they land).
-set(cli_sources main.cpp topic.cpp bench.cpp experiment.cpp security.cpp faults.cpp)
+set(cli_sources main.cpp cli_util.cpp topic.cpp bench.cpp experiment.cpp security.cpp faults.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record.cpp AND TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
   list(APPEND cli_sources record.cpp record_util.cpp)
   set(HYFCQ_HAVE_RECORD ON)

@@ -71,6 +71,8 @@
 #include "cli.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/launcher.hpp"
+#include "hyfcq/runtime/validate.hpp"
 
 namespace hyfcq::cli {
 
@@ -145,6 +147,44 @@ void check_keys(const YAML::Node& n, const std::vector<std::string>& allowed,
   }
 }
 
+namespace v = hyfcq::runtime::validate;
+
+/// The mode manager's mission states (components/mode_manager/src/mission_fsm.cpp, to_string):
+/// a `when_state` outside this list would never trigger.
+const std::vector<std::string> kMissionStates = {
+    "IDLE", "PLANNING", "CRAWL_TRACKING", "FLY_TRACKING", "STOP_FOR_TAKEOFF", "CRAWL_TO_FLY", "TAKEOFF",
+    "HOVER", "LAND", "FLY_TO_CRAWL", "REPLAN", "GOAL_REACHED", "HOLD"};
+
+/// Scenario run times [s]: a timeout must leave time to run (> 0).
+const v::Bounds kTimeoutS{0, 1e6, true};
+
+std::string join(const std::vector<std::string>& items) {
+  std::string list;
+  for (const auto& a : items) list += (list.empty() ? "" : ", ") + a;
+  return list;
+}
+
+/// Process names of a deployment file (signals go to these), plus "recorder" when recording.
+std::vector<std::string> signal_targets(const std::string& deployment, bool record) {
+  std::vector<std::string> names;
+  for (const auto& p : rt::load_deployment_file(deployment, bin_dir()).processes) names.push_back(p.name);
+  if (record) names.push_back("recorder");
+  return names;
+}
+
+/// A fault must be able to trigger: its process exists, its state is a mission state.
+void check_fault_action(const FaultAction& a, const std::vector<std::string>& targets, const std::string& deployment,
+                        const std::string& w) {
+  if (std::find(targets.begin(), targets.end(), a.process) == targets.end()) {
+    throw std::runtime_error(w + ": process '" + a.process + "' is not a process of " + deployment +
+                             v::did_you_mean(a.process, targets) + " (allowed: " + join(targets) + ")");
+  }
+  if (!a.when_state.empty() && std::find(kMissionStates.begin(), kMissionStates.end(), a.when_state) == kMissionStates.end()) {
+    throw std::runtime_error(w + ": when_state '" + a.when_state + "' is not a mission state" +
+                             v::did_you_mean(a.when_state, kMissionStates) + " (allowed: " + join(kMissionStates) + ")");
+  }
+}
+
 Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std::string& where) {
   check_keys(n, {"name", "deployment", "timeout_s", "record", "hold", "deadline_s",
                  "max_ground_speed_mps", "max_air_speed_mps", "min_air_z_m", "faults",
@@ -157,28 +197,41 @@ Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std:
   if (!fs::exists(s.deployment)) {
     throw std::runtime_error(where + ": deployment '" + s.deployment + "' not found");
   }
-  if (n["timeout_s"]) s.timeout_s = n["timeout_s"].as<double>();
-  if (n["record"]) s.record = n["record"].as<bool>();
-  if (n["hold"]) s.hold = n["hold"].as<bool>();
-  if (n["deadline_s"]) s.deadline_s = n["deadline_s"].as<double>();
-  if (n["max_ground_speed_mps"]) s.max_ground_speed_mps = n["max_ground_speed_mps"].as<double>();
-  if (n["max_air_speed_mps"]) s.max_air_speed_mps = n["max_air_speed_mps"].as<double>();
-  if (n["min_air_z_m"]) s.min_air_z_m = n["min_air_z_m"].as<double>();
+  // Every value is checked up front (file, key, value, allowed range).
+  if (n["timeout_s"]) s.timeout_s = v::yaml_number(n["timeout_s"], where, "timeout_s", kTimeoutS, "s");
+  if (n["record"]) s.record = v::yaml_bool(n["record"], where, "record");
+  if (n["hold"]) s.hold = v::yaml_bool(n["hold"], where, "hold");
+  if (n["deadline_s"]) s.deadline_s = v::yaml_number(n["deadline_s"], where, "deadline_s", kTimeoutS, "s");
+  if (n["max_ground_speed_mps"]) {
+    s.max_ground_speed_mps = v::yaml_number(n["max_ground_speed_mps"], where, "max_ground_speed_mps", {0, 100}, "m/s");
+  }
+  if (n["max_air_speed_mps"]) {
+    s.max_air_speed_mps = v::yaml_number(n["max_air_speed_mps"], where, "max_air_speed_mps", {0, 100}, "m/s");
+  }
+  if (n["min_air_z_m"]) s.min_air_z_m = v::yaml_number(n["min_air_z_m"], where, "min_air_z_m", {0, 1000}, "m");
   if (const YAML::Node f = n["faults"]) {
+    if (!f.IsSequence()) throw std::runtime_error(where + ": faults must be a list");
+    const std::vector<std::string> targets = signal_targets(s.deployment, s.record);
     for (size_t i = 0; i < f.size(); ++i) {
       const std::string w = where + ".faults[" + std::to_string(i) + "]";
+      if (!f[i].IsMap()) throw std::runtime_error(w + " must be a map");
       check_keys(f[i], {"process", "signal", "at_s", "when_state", "delay_s", "duration_s"}, w);
       FaultAction a;
       if (!f[i]["process"] || !f[i]["signal"]) throw std::runtime_error(w + ": needs process and signal");
-      a.process = f[i]["process"].as<std::string>();
-      a.signal = parse_signal_name(w, f[i]["signal"].as<std::string>());
-      if (f[i]["at_s"]) a.at_s = f[i]["at_s"].as<double>();
-      if (f[i]["when_state"]) a.when_state = f[i]["when_state"].as<std::string>();
-      if (f[i]["delay_s"]) a.delay_s = f[i]["delay_s"].as<double>();
-      if (f[i]["duration_s"]) a.duration_s = f[i]["duration_s"].as<double>();
+      a.process = v::yaml_string(f[i]["process"], w, "process");
+      a.signal = parse_signal_name(w, v::yaml_string(f[i]["signal"], w, "signal"));
+      if (f[i]["at_s"]) a.at_s = v::yaml_number(f[i]["at_s"], w, "at_s", v::limits::kDelayS, "s");
+      if (f[i]["when_state"]) a.when_state = v::yaml_string(f[i]["when_state"], w, "when_state");
+      if (f[i]["delay_s"]) a.delay_s = v::yaml_number(f[i]["delay_s"], w, "delay_s", v::limits::kDelayS, "s");
+      if (f[i]["duration_s"]) a.duration_s = v::yaml_number(f[i]["duration_s"], w, "duration_s", v::limits::kDelayS, "s");
       if ((a.at_s >= 0) == !a.when_state.empty()) {
         throw std::runtime_error(w + ": give exactly one of at_s and when_state");
       }
+      if (a.at_s >= s.timeout_s) {
+        throw std::runtime_error(w + ": at_s = " + v::format_number(a.at_s) + " is not before the scenario's timeout_s = " +
+                                 v::format_number(s.timeout_s) + " s (it would never trigger)");
+      }
+      check_fault_action(a, targets, s.deployment, w);
       s.faults.push_back(a);
     }
   }
@@ -187,7 +240,13 @@ Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std:
 
 Campaign load_campaign(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error("campaign file '" + path + "' not found");
-  const YAML::Node root = YAML::LoadFile(path);
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": invalid YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw std::runtime_error(path + ": a campaign file must be a YAML map");
   check_keys(root, {"name", "description", "out_dir", "scenarios", "random"}, path);
   Campaign c;
   c.base = fs::path(path).parent_path().string();
@@ -214,25 +273,58 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
              where);
   std::mt19937_64 rng(seed);
   auto pick = [&rng](size_t n) { return std::uniform_int_distribution<size_t>(0, n - 1)(rng); };
-  auto uniform = [&rng](const YAML::Node& range, double lo, double hi) {
-    if (range) {
-      lo = range[0].as<double>();
-      hi = range[1].as<double>();
-    }
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  // Everything is checked before the first draw: a draw that cannot trigger is an error now,
+  // not a "(not triggered)" run later.
+  auto range_of = [&where](const YAML::Node& range, const std::string& key, double lo, double hi) {
+    if (!range) return std::make_pair(lo, hi);
+    if (!range.IsSequence() || range.size() != 2) throw std::runtime_error(where + ": " + key + " must be [MIN, MAX]");
+    lo = v::yaml_number(range[0], where, key + "[0]", v::limits::kDelayS, "s");
+    hi = v::yaml_number(range[1], where, key + "[1]", {lo, v::limits::kDelayS.max}, "s");
+    return std::make_pair(lo, hi);
   };
-  const auto processes = r["processes"].as<std::vector<std::string>>();
-  const auto signals = r["signals"] ? r["signals"].as<std::vector<std::string>>()
+  const auto delay_range = range_of(r["delay_s"], "delay_s", 0.0, 3.0);
+  const auto stop_range = range_of(r["stop_duration_s"], "stop_duration_s", 0.3, 2.0);
+  auto uniform = [&rng](const std::pair<double, double>& range) {
+    return std::uniform_real_distribution<double>(range.first, range.second)(rng);
+  };
+  const auto processes = v::yaml_strings(r["processes"], where, "processes");
+  const auto signals = r["signals"] ? v::yaml_strings(r["signals"], where, "signals")
                                     : std::vector<std::string>{"KILL", "STOP"};
+  if (processes.empty() || signals.empty()) throw std::runtime_error(where + ": processes and signals must not be empty");
+  for (const auto& sig : signals) parse_signal_name(where, sig);
+  const double timeout_s = r["timeout_s"] ? v::yaml_number(r["timeout_s"], where, "timeout_s", kTimeoutS, "s") : 120.0;
+  const double deadline_s = r["deadline_s"] ? v::yaml_number(r["deadline_s"], where, "deadline_s", kTimeoutS, "s") : 2.0;
+  const bool record = r["record"] ? v::yaml_bool(r["record"], where, "record") : true;
+  if (!r["deployments"].IsSequence() || r["deployments"].size() == 0) {
+    throw std::runtime_error(where + ": deployments must be a non-empty list of {file, states}");
+  }
+  for (size_t k = 0; k < r["deployments"].size(); ++k) {
+    const YAML::Node d = r["deployments"][k];
+    const std::string w = where + ".deployments[" + std::to_string(k) + "]";
+    if (!d.IsMap() || !d["file"] || !d["states"]) throw std::runtime_error(w + " must be {file: DEPLOYMENT, states: [...]}");
+    const std::string file = resolve(c.base, v::yaml_string(d["file"], w, "file"));
+    if (!fs::exists(file)) throw std::runtime_error(w + ": deployment '" + file + "' not found");
+    const auto targets = signal_targets(file, record);
+    const auto states = v::yaml_strings(d["states"], w, "states");
+    if (states.empty()) throw std::runtime_error(w + ": states must not be empty");
+    for (const auto& p : processes) {
+      for (const auto& st : states) {
+        FaultAction a;
+        a.process = p;
+        a.when_state = st;
+        check_fault_action(a, targets, file, w);
+      }
+    }
+  }
   std::vector<Scenario> out;
   for (int i = 0; i < runs; ++i) {
     const YAML::Node d = r["deployments"][pick(r["deployments"].size())];
     const auto states = d["states"].as<std::vector<std::string>>();
     Scenario s;
     s.deployment = resolve(c.base, d["file"].as<std::string>());
-    s.timeout_s = r["timeout_s"] ? r["timeout_s"].as<double>() : 120.0;
-    s.deadline_s = r["deadline_s"] ? r["deadline_s"].as<double>() : 2.0;
-    s.record = r["record"] ? r["record"].as<bool>() : true;
+    s.timeout_s = timeout_s;
+    s.deadline_s = deadline_s;
+    s.record = record;
     FaultAction a;
     a.process = processes[pick(processes.size())];
     a.signal = parse_signal_name(where, signals[pick(signals.size())]);
@@ -243,8 +335,8 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     s.hold = a.process == "hybrid_planner" || a.process == "mode_manager" ||
              a.process == "actuator_bridge" || (a.process == "ground_tracker" && on_ground) ||
              (a.process == "aerial_tracker" && !on_ground);
-    a.delay_s = uniform(r["delay_s"], 0.0, 3.0);
-    if (a.signal == SIGSTOP) a.duration_s = uniform(r["stop_duration_s"], 0.3, 2.0);
+    a.delay_s = uniform(delay_range);
+    if (a.signal == SIGSTOP) a.duration_s = uniform(stop_range);
     s.faults.push_back(a);
     std::ostringstream name;
     name << "r" << std::setw(3) << std::setfill('0') << i << "_" << a.process << "_"
@@ -438,6 +530,7 @@ int run_quiet(const std::vector<std::string>& args, std::string* output) {
 struct Result {
   std::string name;
   bool triggered{false};
+  int faults_not_triggered{0};  ///< faults of the scenario never sent: the run fails
   double fault_s{-1}, clear_s{-1};
   int64_t fault_epoch_ns{0};  ///< wall clock of the fault (recordings are stamped on it)
   std::string fault;
@@ -614,6 +707,7 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  res.faults_not_triggered = static_cast<int>(std::count(sent.begin(), sent.end(), false));
   for (const std::string& line : read_lines(launch)) {
     log << line << "\n";
     if (std::regex_search(line, success_re)) res.mission_success = true;
@@ -716,6 +810,7 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
                   (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
   if (res.recorder_killed && !res.recording.empty()) {
     res.recovered_recording = (out_dir / (sc.name + "_recovered.mcap")).string();
+    fs::remove(res.recovered_recording);  // this run's repair replaces an earlier run's
     res.bag_recover_exit = run_quiet({hyfcq, "bag", "recover", res.recording, res.recovered_recording},
                                      nullptr);
     run_quiet({hyfcq, "bag", "info", res.recovered_recording}, &res.bag_info);
@@ -743,7 +838,8 @@ std::string to_json(const Result& r) {
     return s.str();
   };
   o << "{\"name\": " << json_string(r.name) << ", \"fault\": " << json_string(r.fault)
-    << ", \"triggered\": " << (r.triggered ? "true" : "false") << ", \"fault_s\": " << num(r.fault_s)
+    << ", \"triggered\": " << (r.triggered ? "true" : "false")
+    << ", \"faults_not_triggered\": " << r.faults_not_triggered << ", \"fault_s\": " << num(r.fault_s)
     << ", \"fault_epoch_ns\": " << r.fault_epoch_ns << ", \"clear_s\": " << num(r.clear_s) << ", \"survived\": " << (r.survived ? "true" : "false")
     << ", \"recovered\": " << (r.recovered ? "true" : "false")
     << ", \"hold_required\": " << (r.hold_required ? "true" : "false")
@@ -821,7 +917,8 @@ int run_campaign(const RunOptions& o) {
     std::ostringstream d, rc;
     d << std::fixed << std::setprecision(2) << r.detect_s;
     rc << std::fixed << std::setprecision(2) << r.recover_s;
-    std::cout << std::left << std::setw(44) << r.name << std::setw(38) << (r.triggered ? r.fault : "(not triggered)")
+    std::cout << std::left << std::setw(44) << r.name << std::setw(38)
+              << (r.faults_not_triggered > 0 ? "NOT TRIGGERED (" + std::to_string(r.faults_not_triggered) + " fault(s))" : r.fault)
               << std::setw(9) << (r.survived ? "yes" : "NO") << std::setw(10) << (r.recovered ? "yes" : "NO")
               << std::setw(10) << (r.detect_s >= 0 ? d.str() : "-") << (r.recover_s >= 0 ? rc.str() : "-") << "\n";
     survived += r.survived;
@@ -846,7 +943,17 @@ int run_campaign(const RunOptions& o) {
             << 100.0 * recovered / n << " %), triggered " << triggered << "\n"
             << "time to detect  " << stats(detects) << " (faults that need a reaction)" << "\ntime to recover " << stats(recovers) << "\n"
             << "results: " << json_path.string() << "\n";
-  return survived == static_cast<int>(results.size()) ? 0 : 1;
+  // A scenario whose fault was never injected tested nothing: it fails the campaign.
+  int untriggered = 0;
+  for (const Result& r : results) untriggered += r.faults_not_triggered > 0 ? 1 : 0;
+  if (untriggered > 0) {
+    std::cout << "FAIL: " << untriggered << " scenario(s) ended before their fault(s) triggered:";
+    for (const Result& r : results) {
+      if (r.faults_not_triggered > 0) std::cout << " " << r.name;
+    }
+    std::cout << "\n";
+  }
+  return survived == static_cast<int>(results.size()) && untriggered == 0 ? 0 : 1;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "cli_util.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/launcher.hpp"
 #include "hyfcq/runtime/security.hpp"
@@ -45,9 +46,12 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->add_option("--enclave", *enclave, "enclave in the keystore (default: the file's, $HYFCQ_SECURITY_ENCLAVE, the system name)");
   cmd->add_flag("--describe-topics", *describe_topics,
                 "print the DDS topics the components publish/subscribe and exit (security off)");
-  cmd->add_option("--duration", *duration, "stop after S seconds (sim or wall time); overrides the file");
-  cmd->add_option("--rate", *rate, "lockstep real-time factor (0 = as fast as possible)");
-  cmd->add_option("-d,--domain", *domain, "DDS domain id (default: file, $HYFCQ_DOMAIN_ID, 0)");
+  namespace lim = rt::validate::limits;
+  cmd->add_option("--duration", *duration, "stop after S seconds (sim or wall time); overrides the file")
+      ->check(number_in(lim::kDurationS, "s"));
+  cmd->add_option("--rate", *rate, "lockstep real-time factor (0 = as fast as possible)")
+      ->check(number_in(lim::kRealTimeFactor));
+  cmd->add_option("-d,--domain", *domain, "DDS domain id (default: file, $HYFCQ_DOMAIN_ID, 0)")->check(domain_id());
   cmd->add_option("--fault", *faults, "fault hook TOPIC[@COMPONENT]:drop=P,delay_ms=D,jitter_ms=J,duplicate=P,corrupt=P,seed=N");
   cmd->add_option("-l,--log-level", *level, "log level for every component");
   cmd->callback([=, &action] {
@@ -56,7 +60,11 @@ void add_run_command(CLI::App& app, Action& action) {
       if (*duration >= 0) sys.duration_s = *duration;
       if (*rate >= 0) sys.real_time_factor = *rate;
       if (*domain >= -1) sys.domain_id = *domain;
-      for (const auto& f : *faults) sys.faults.specs.push_back(rt::parse_fault_flag(f));
+      for (const auto& f : *faults) {
+        rt::FaultSpec spec = rt::parse_fault_flag(f);
+        rt::check_fault_target(spec, sys, "--fault '" + f + "'", true);
+        sys.faults.specs.push_back(spec);
+      }
       if (!level->empty()) {
         for (auto& c : sys.components) c.log_level = *level;
       }
@@ -86,7 +94,7 @@ void add_launch_command(CLI::App& app, Action& action) {
   auto domain = std::make_shared<int>(-2);
   auto keystore = std::make_shared<std::string>();
   cmd->add_option("deployment", *file, "deployment YAML (e.g. deploy/sim.yaml)")->required();
-  cmd->add_option("-d,--domain", *domain, "DDS domain id exported to every process");
+  cmd->add_option("-d,--domain", *domain, "DDS domain id exported to every process")->check(domain_id());
   cmd->add_option("--keystore", *keystore,
                   "DDS-Security keystore for every process (overrides the file's security:)");
   cmd->callback([=, &action] {

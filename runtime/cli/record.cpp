@@ -19,6 +19,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -29,6 +30,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "cli_util.hpp"
 #include "embedded_idl.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
 #include "hyfcq/mcap/reader.hpp"
@@ -51,24 +53,7 @@ using record::ChannelQos;
 
 namespace {
 
-/// Set by SIGINT/SIGTERM (through watch_termination_signals' thread).
-std::atomic<bool> g_stop{false};
-std::mutex g_stop_mutex;
-std::condition_variable g_stop_cv;
-
-void install_stop_signals() {
-  rt::watch_termination_signals([](int) {
-    g_stop = true;
-    std::lock_guard<std::mutex> lock(g_stop_mutex);
-    g_stop_cv.notify_all();
-  });
-}
-
-/// Sleeps up to `d`; returns early (false) when a stop was requested.
-bool sleep_unless_stopped(std::chrono::steady_clock::duration d) {
-  std::unique_lock<std::mutex> lock(g_stop_mutex);
-  return !g_stop_cv.wait_for(lock, d, [] { return g_stop.load(); });
-}
+namespace v = hyfcq::runtime::validate;
 
 std::string megabytes(uint64_t bytes) {
   std::ostringstream out;
@@ -101,7 +86,37 @@ struct RecordOptions {
   std::string compression{"zstd"};
   int zstd_level{kDefaultZstdLevel};
   int domain{-1};
+  bool force{false};  ///< replace existing output files
 };
+
+/// Every file a recording may write: the output, or its split parts (checked up front so a
+/// split never fails half-way on an old part).
+constexpr unsigned kSplitPartsChecked = 1000;
+
+/// Refuses existing outputs unless `force` (outputs never overwrite).
+void check_record_outputs(const RecordOptions& o) {
+  const bool split = o.max_size_mb > 0 || o.max_duration_s > 0;
+  if (!split) {
+    refuse_to_overwrite(o.output, o.force, "recording");
+    return;
+  }
+  for (unsigned i = 0; i < kSplitPartsChecked; ++i) refuse_to_overwrite(record::split_path(o.output, i), o.force, "recording part");
+}
+
+/// Topic names that are not in the table but close to a table name are typos ("odomtery"):
+/// an error with the nearest names. Other names are topics outside the table (recorded when a
+/// writer appears), said once.
+void check_record_topics(const std::vector<std::string>& topics) {
+  for (const auto& t : topics) {
+    if (rt::find_topic(t) != nullptr) continue;
+    const std::string hint = topic_hint(t);
+    if (!hint.empty()) {
+      throw std::invalid_argument("topic '" + t + "' is not in the topic table" + hint +
+                                  "; give a topic outside the table by its DDS name (rt/...)");
+    }
+    std::cerr << "hyfcq record: note: '" << t << "' is not in the topic table; it is recorded when a writer of it appears\n";
+  }
+}
 
 /// The writer thread's batch period, and the queued bytes that wake it earlier.
 constexpr std::chrono::milliseconds kWriterPeriod{20};
@@ -247,6 +262,8 @@ class Recorder {
     if (!options_.all && options_.topics.empty()) {
       throw std::invalid_argument("nothing to record: name topics or pass --all");
     }
+    check_record_topics(options_.topics);
+    check_record_outputs(options_);
     if (options_.compression != "zstd" && options_.compression != "none") {
       throw std::invalid_argument("--compression must be zstd or none, not '" + options_.compression + "'");
     }
@@ -259,6 +276,7 @@ class Recorder {
     writer_options_.zstd_level = options_.zstd_level;
     writer_options_.chunk_interval_ns = static_cast<uint64_t>(options_.chunk_interval_s * 1e9);
     writer_options_.library = "hyfcq record";
+    writer_options_.exclusive = !options_.force;  // and O_EXCL against a file that appeared since
     if (options_.max_size_mb > 0) {
       // Files grow by whole chunks: keep chunks small against the split size.
       const auto split_bytes = static_cast<uint64_t>(options_.max_size_mb * 1e6);
@@ -309,7 +327,7 @@ class Recorder {
 
     const auto start = std::chrono::steady_clock::now();
     auto next_progress = start + std::chrono::seconds(1);
-    while (!g_stop && !writer_failed_) {
+    while (!stop_requested() && !writer_failed_) {
       handle_discovery();
       const auto now = std::chrono::steady_clock::now();
       if (options_.duration_s > 0 && now - start >= std::chrono::duration<double>(options_.duration_s)) break;
@@ -545,8 +563,7 @@ class Recorder {
       total_bytes_ = closed_bytes_;
     } catch (const std::exception& e) {
       writer_error_ = std::string("writing ") + current_path_ + ": " + e.what();
-      writer_failed_ = true;
-      g_stop_cv.notify_all();
+      writer_failed_ = true;  // the main loop sees it within its 50 ms sleep
     }
   }
 
@@ -600,6 +617,8 @@ struct ReplayOptions {
   bool allow_truncated{false};
   double wait_s{2.0};
   int domain{-1};
+  bool include_commands{false};  ///< also replay command channels (rt::is_command_topic)
+  bool force{false};             ///< replay command channels even beside a live writer
 };
 
 /// Thrown inside for_each_message to end a replay early.
@@ -609,12 +628,39 @@ struct ReplayChannel {
   std::string topic;
   dds::DataWriter* writer{nullptr};
   bool reliable{false};
+  bool command{false};
+};
+
+/// Writers of other participants, by DDS topic (from discovery).
+class LiveWriters {
+ public:
+  void on_event(const rt::DiscoveryEvent& e) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!own_prefix_.empty() && e.guid.rfind(own_prefix_, 0) == 0) return;
+    if (e.kind == rt::DiscoveryEvent::Kind::kWriterDiscovered) writers_[e.topic_name].insert(e.guid);
+    if (e.kind == rt::DiscoveryEvent::Kind::kWriterRemoved) writers_[e.topic_name].erase(e.guid);
+  }
+  void set_own_prefix(const std::string& prefix) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    own_prefix_ = prefix;
+  }
+  size_t count(const std::string& topic) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = writers_.find(topic);
+    return it == writers_.end() ? 0 : it->second.size();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::string own_prefix_;
+  std::map<std::string, std::set<std::string>> writers_;
 };
 
 int replay(const ReplayOptions& o) {
-  if (o.rate < 0) throw std::invalid_argument("--rate must be >= 0 (0 = as fast as possible)");
   install_stop_signals();
-  const mc::McapReader reader(o.input);
+  mc::McapReaderOptions read_options;
+  read_options.salvage_damaged_tail = true;  // only used with --allow-truncated (below)
+  const mc::McapReader reader(o.input, read_options);
   if (reader.truncated()) {
     if (!o.allow_truncated) {
       std::cerr << "hyfcq replay: error: " << o.input << " is cut short: " << reader.truncation_reason()
@@ -622,17 +668,31 @@ int replay(const ReplayOptions& o) {
       return 3;
     }
     std::cerr << "hyfcq replay: warning: " << o.input << " is cut short (" << reader.truncation_reason()
-              << "); replaying its complete chunks\n";
+              << "); replaying its complete chunks (" << reader.file_size() - reader.truncation_offset()
+              << " bytes at the end lost)\n";
   }
   const record::TopicSelection selection(o.topics, o.topics.empty(), "");
 
+  LiveWriters live;
   rt::ParticipantConfig pc;
   pc.name = "hyfcq_replay";
   pc.domain_id = o.domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(pc, [&live](const rt::DiscoveryEvent& e) { live.on_event(e); });
+  {
+    std::ostringstream prefix;
+    prefix << participant.guid_prefix();
+    live.set_own_prefix(prefix.str());
+  }
   std::map<uint16_t, ReplayChannel> writers;
+  std::vector<std::string> skipped_commands;
   for (const auto& [id, channel] : reader.channels()) {
     if (!selection.matches(channel.topic)) continue;
+    const bool command = rt::is_command_topic(channel.topic);
+    if (command && !o.include_commands) {
+      // Replaying a recorded flight's commands beside a live vehicle would fly it again.
+      skipped_commands.push_back(channel.topic);
+      continue;
+    }
     if (channel.message_encoding != "cdr") {
       std::cerr << "hyfcq replay: skipping " << channel.topic << " (message encoding '" << channel.message_encoding
                 << "', not cdr)\n";
@@ -661,22 +721,51 @@ int replay(const ReplayOptions& o) {
     if (writer == nullptr) {
       throw std::runtime_error(rt::security::endpoint_error(participant, "a writer", channel.topic));
     }
-    writers[id] = ReplayChannel{channel.topic, writer, qos.reliable};
+    writers[id] = ReplayChannel{channel.topic, writer, qos.reliable, command};
   }
-  if (writers.empty()) throw std::runtime_error("no channel of " + o.input + " matches the selected topics");
+  if (!skipped_commands.empty()) {
+    std::cerr << "hyfcq replay: not replaying " << skipped_commands.size()
+              << " command channel(s) (they would move a live vehicle; --include-commands replays them):";
+    for (const auto& t : skipped_commands) std::cerr << " " << t;
+    std::cerr << "\n";
+  }
+  if (writers.empty()) {
+    throw std::runtime_error("no channel of " + o.input + " to replay" +
+                             (skipped_commands.empty() ? std::string(" matches the selected topics")
+                                                       : std::string(" (only command channels matched; see above)")));
+  }
 
   // Give subscribers a moment to match, so the first messages are not sent into the void.
+  // With command channels the whole wait is used: it is also how long live writers of those
+  // topics have to be discovered (checked below).
+  const bool any_command = std::any_of(writers.begin(), writers.end(), [](const auto& w) { return w.second.command; });
   const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
-  while (!g_stop && std::chrono::steady_clock::now() < wait_end) {
+  while (!stop_requested() && std::chrono::steady_clock::now() < wait_end) {
     bool all = true;
     for (auto& [id, w] : writers) {
       dds::PublicationMatchedStatus st;
       w.writer->get_publication_matched_status(st);
       all = all && st.current_count > 0;
     }
-    if (all) break;
+    if (all && !any_command) break;
     sleep_unless_stopped(std::chrono::milliseconds(10));
   }
+
+  // Command channels never replay beside a live writer of the same topic (a running stack or
+  // vehicle) unless --force: the wait above gave discovery time to see them.
+  for (auto it = writers.begin(); it != writers.end();) {
+    const size_t n = it->second.command ? live.count(it->second.topic) : 0;
+    if (n == 0 || o.force) {
+      if (n > 0) std::cerr << "hyfcq replay: warning: --force: replaying " << it->second.topic << " beside " << n << " live writer(s)\n";
+      ++it;
+      continue;
+    }
+    std::cerr << "hyfcq replay: not replaying " << it->second.topic << ": " << n
+              << " live writer(s) of it on the domain (a running vehicle or stack; --force overrides)\n";
+    participant.publisher()->delete_datawriter(it->second.writer);
+    it = writers.erase(it);
+  }
+  if (writers.empty()) throw std::runtime_error("nothing left to replay (see above)");
 
   const uint64_t first_ns = reader.statistics().message_start_time_ns;
   const uint64_t begin_ns = first_ns + static_cast<uint64_t>(std::max(0.0, o.start_s) * 1e9);
@@ -688,7 +777,7 @@ int replay(const ReplayOptions& o) {
       uint64_t t0_log = 0;
       std::chrono::steady_clock::time_point t0_wall;
       reader.for_each_message([&](const mc::MessageView& v) {
-        if (g_stop) throw ReplayStopped{};
+        if (stop_requested()) throw ReplayStopped{};
         auto it = writers.find(v.message.channel_id);
         if (it == writers.end() || v.message.log_time_ns < begin_ns) return;
         if (!started) {
@@ -700,11 +789,9 @@ int replay(const ReplayOptions& o) {
           const auto offset = std::chrono::nanoseconds(
               static_cast<int64_t>(static_cast<double>(v.message.log_time_ns - t0_log) / o.rate));
           const auto target = t0_wall + offset;
-          // Sleep in slices so Ctrl-C stays responsive during long pauses.
-          while (std::chrono::steady_clock::now() < target) {
-            if (g_stop) throw ReplayStopped{};
-            std::this_thread::sleep_until(std::min(target, std::chrono::steady_clock::now() + std::chrono::milliseconds(100)));
-          }
+          // Ctrl-C ends even a long pause in the recording at once.
+          const auto now = std::chrono::steady_clock::now();
+          if (now < target && !sleep_unless_stopped(target - now)) throw ReplayStopped{};
         }
         rt::RawSample sample;
         sample.bytes = v.message.data;
@@ -719,7 +806,7 @@ int replay(const ReplayOptions& o) {
         }
         ++sent;
       });
-    } while (o.loop && !g_stop);
+    } while (o.loop && !stop_requested());
   } catch (const ReplayStopped&) {
   }
   // Let reliable writers deliver what they hold before they are deleted.
@@ -727,7 +814,8 @@ int replay(const ReplayOptions& o) {
     if (w.reliable) w.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
     participant.publisher()->delete_datawriter(w.writer);
   }
-  std::cerr << "hyfcq replay: sent " << sent << " message(s)" << (g_stop ? " (interrupted)" : "") << "\n";
+  std::cerr << "hyfcq replay: sent " << sent << " message(s) on " << writers.size() << " topic(s)"
+            << (stop_requested() ? " (interrupted)" : "") << "\n";
   return 0;
 }
 
@@ -762,11 +850,27 @@ int bag_info(const std::string& path) {
   return 0;
 }
 
-int bag_recover(const std::string& in, const std::string& out) {
-  const mc::RecoverResult r = mc::recover(in, out);
+int bag_recover(const std::string& in, const std::string& out, bool force) {
+  refuse_to_overwrite(out, force, "output");
+  // Written beside the output and renamed at the end: a failed recovery leaves no half file
+  // and never destroys an existing one.
+  const std::string partial = out + ".partial";
+  mc::RecoverResult r;
+  try {
+    r = mc::recover(in, partial);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(partial, ec);
+    throw;
+  }
+  std::filesystem::rename(partial, out);
   std::cout << "recovered " << r.messages << " message(s) from " << r.chunks_read << " chunk(s), " << r.channels
             << " channel(s), " << r.schemas << " schema(s) into " << out << "\n";
-  if (r.input_truncated) {
+  if (r.input_damaged) {
+    std::cout << "input was damaged: kept the " << r.input_usable_bytes << " bytes before the damage, lost "
+              << r.input_dropped_bytes << " bytes (" << r.input_reason
+              << "); messages in the lost part: unknown (the file has no summary)\n";
+  } else if (r.input_truncated) {
     std::cout << "input was cut short: " << r.input_usable_bytes << " bytes usable, " << r.input_dropped_bytes
               << " trailing bytes of an incomplete record dropped\n";
   } else {
@@ -793,6 +897,7 @@ void add_record_commands(CLI::App& app, Action& action) {
   rec->add_option("--duration", ro->duration_s, "stop after S seconds (0 = until Ctrl-C)")->check(CLI::NonNegativeNumber);
   rec->add_option("--chunk-interval", ro->chunk_interval_s,
                   "close and flush a chunk at least every S seconds (what a crash can lose)")
+      ->check(number_in({0, 3600, true}, "s"))
       ->capture_default_str();
   rec->add_option("--compression", ro->compression, "chunk compression")
       ->check(CLI::IsMember({"zstd", "none"}))
@@ -800,7 +905,8 @@ void add_record_commands(CLI::App& app, Action& action) {
   rec->add_option("--zstd-level", ro->zstd_level, "zstd level, 1 (fastest) .. 19")
       ->check(CLI::Range(1, 19))
       ->capture_default_str();
-  rec->add_option("-d,--domain", ro->domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
+  rec->add_option("-d,--domain", ro->domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)")->check(domain_id());
+  rec->add_flag("-f,--force", ro->force, "replace existing output files (default: refuse)");
   rec->callback([ro, &action] {
     action = [ro] {
       install_stop_signals();  // before any DDS thread exists, so they all block the signals
@@ -816,14 +922,22 @@ void add_record_commands(CLI::App& app, Action& action) {
   auto po = std::make_shared<ReplayOptions>();
   rep->add_option("file", po->input, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   rep->add_option("-r,--rate", po->rate, "speed factor (2 = twice as fast, 0 = as fast as possible)")
+      ->check(number_in(rt::validate::limits::kRealTimeFactor))
       ->capture_default_str();
   rep->add_option("-t,--topics", po->topics, "replay only these topics (logical or DDS names)");
   rep->add_option("-s,--start", po->start_s, "skip the first S seconds of the recording")->check(CLI::NonNegativeNumber);
   rep->add_flag("-l,--loop", po->loop, "start over at the end until Ctrl-C");
-  rep->add_flag("--allow-truncated", po->allow_truncated, "replay the complete chunks of a file cut short");
-  rep->add_option("--wait", po->wait_s, "seconds to wait for subscribers to match before the first message")
+  rep->add_flag("--allow-truncated", po->allow_truncated,
+                "replay the complete chunks of a file cut short or with a damaged tail");
+  rep->add_option("--wait", po->wait_s, "seconds to wait for subscribers (and live writers) before the first message")
+      ->check(number_in({0, 3600}, "s"))
       ->capture_default_str();
-  rep->add_option("-d,--domain", po->domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
+  rep->add_option("-d,--domain", po->domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)")->check(domain_id());
+  rep->add_flag("--include-commands", po->include_commands,
+                "also replay command channels (goal, plans, setpoints, commands, servo, fmu/in/*); "
+                "default: skipped, they would move a live vehicle");
+  rep->add_flag("--force", po->force,
+                "with --include-commands: replay a command channel even while a live writer of it is on the domain");
   rep->callback([po, &action] {
     action = [po] { return guarded("replay", [&] { return replay(*po); }); };
   });
@@ -841,9 +955,13 @@ void add_record_commands(CLI::App& app, Action& action) {
   auto in_path = std::make_shared<std::string>();
   auto out_path = std::make_shared<std::string>();
   recover->add_option("input", *in_path, "damaged recording")->required()->check(CLI::ExistingFile);
-  recover->add_option("output", *out_path, "repaired recording to write")->required();
-  recover->callback([in_path, out_path, &action] {
-    action = [in_path, out_path] { return guarded("bag recover", [&] { return bag_recover(*in_path, *out_path); }); };
+  recover->add_option("output", *out_path, "repaired recording to write (must not exist unless --force)")->required();
+  auto recover_force = std::make_shared<bool>(false);
+  recover->add_flag("-f,--force", *recover_force, "replace an existing output");
+  recover->callback([in_path, out_path, recover_force, &action] {
+    action = [in_path, out_path, recover_force] {
+      return guarded("bag recover", [&] { return bag_recover(*in_path, *out_path, *recover_force); });
+    };
   });
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "cli_util.hpp"
 #include "hyfcq/runtime/launcher.hpp"
 #include "hyfcq/runtime/security.hpp"
 #include "hyfcq/runtime/topics.hpp"
@@ -105,7 +106,7 @@ void add_security_commands(CLI::App& app, Action& action) {
   auto ca_days = std::make_shared<int>(3650);
   auto domains_init = std::make_shared<std::string>("0-230");
   init->add_option("keystore", *ks_init, "keystore directory (created; must not be a keystore yet)")->required();
-  init->add_option("--days", *ca_days, "validity of the CA certificates [days]");
+  init->add_option("--days", *ca_days, "validity of the CA certificates [days]")->check(number_in({1, 36500}, "days", true));
   init->add_option("--domains", *domains_init, "DDS domain ids the governance covers, MIN-MAX");
   init->callback([=, &action] {
     action = [=] {
@@ -143,9 +144,10 @@ void add_security_commands(CLI::App& app, Action& action) {
   enc->add_option("--system", *system, "derive the topics from this system file (all its components)");
   enc->add_option("--publish", *pubs, "also allow publishing this topic (logical or rt/... name; repeatable)");
   enc->add_option("--subscribe", *subs, "also allow subscribing this topic (repeatable)");
-  enc->add_option("--days", *days, "certificate and permissions validity [days]");
+  enc->add_option("--days", *days, "certificate and permissions validity [days]")->check(number_in({0, 36500}, "days", true));
   enc->add_option("--backdate-days", *backdate,
-                  "validity starts this many days ago (with --days smaller: an expired enclave, for tests)");
+                  "validity starts this many days ago (with --days smaller: an expired enclave, for tests)")
+      ->check(number_in({0, 36500}, "days", true));
   enc->add_option("--domains", *domains, "DDS domain ids the permissions allow, MIN-MAX");
   enc->callback([=, &action] {
     action = [=] {

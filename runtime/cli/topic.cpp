@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "cli_util.hpp"
 #include "hyfcq/runtime/security.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/container.hpp"
@@ -35,11 +36,14 @@ namespace dds = eprosima::fastdds::dds;
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
+namespace v = hyfcq::runtime::validate;
 
-void install_interrupt_flag() {
-  rt::watch_termination_signals([](int) { g_interrupted = true; });
-}
+/// `topic pub --rate` [Hz]: one message per 100 s up to 1 kHz (the CLI writes from one thread).
+const v::Bounds kPubRateHz{0.01, 1000.0};
+/// `topic hz --window`: periods averaged.
+const v::Bounds kHzWindow{1, 1e6};
+/// Seconds of waits and timeouts given on the command line.
+const v::Bounds kWaitS{0, 1e6};
 
 /// Where a topic lives on DDS and how to read it.
 struct Endpoint {
@@ -68,11 +72,14 @@ Endpoint resolve_endpoint(const std::string& name, double wait_s, int domain) {
     found.type_name = e.type_name;
     cv.notify_all();
   });
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   std::unique_lock<std::mutex> lock(mutex);
-  cv.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return !found.dds_name.empty(); });
+  while (found.dds_name.empty() && !stop_requested() && std::chrono::steady_clock::now() < end) {
+    cv.wait_for(lock, std::chrono::milliseconds(50));
+  }
   if (found.dds_name.empty()) {
     throw std::runtime_error("topic '" + name + "' is not in the topic table and no writer of it was discovered within " +
-                             std::to_string(wait_s).substr(0, 4) + " s (see `hyfcq topic list`)");
+                             v::format_number(wait_s) + " s" + topic_hint(name) + " (see `hyfcq topic list`)");
   }
   found.qos = rt::QosProfile{rt::Reliability::kBestEffort, rt::Durability::kVolatile, 10, 0, 0, false};
   return found;
@@ -142,7 +149,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
     if (e.kind == K::kReaderDiscovered) c.readers.insert(e.guid);
     if (e.kind == K::kReaderRemoved) c.readers.erase(e.guid);
   });
-  std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+  sleep_unless_stopped(std::chrono::duration<double>(wait_s));
   std::lock_guard<std::mutex> lock(mutex);
   if (topics.empty()) {
     std::cerr << "no topics discovered on domain " << participant.domain_id() << " within " << wait_s << " s\n";
@@ -162,7 +169,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
 // ---------------------------------------------------------------- hz
 
 int topic_hz(const std::string& name, double duration_s, int window, int domain) {
-  install_interrupt_flag();
+  install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
   rt::ParticipantConfig pc;
   pc.name = "hyfcq_cli_hz";
@@ -178,8 +185,8 @@ int topic_hz(const std::string& name, double duration_s, int window, int domain)
     if (arrivals.size() > static_cast<size_t>(window) + 1) arrivals.erase(arrivals.begin());
   });
   const int64_t end = duration_s > 0 ? rt::steady_now_ns() + static_cast<int64_t>(duration_s * 1e9) : INT64_MAX;
-  while (!g_interrupted && rt::steady_now_ns() < end) {
-    std::this_thread::sleep_for(std::chrono::seconds(1));
+  while (!stop_requested() && rt::steady_now_ns() < end) {
+    if (!sleep_unless_stopped(std::chrono::seconds(1))) break;
     std::lock_guard<std::mutex> lock(mutex);
     if (arrivals.size() < 2) {
       std::cout << "no messages yet on " << ep.dds_name << "\n" << std::flush;
@@ -204,7 +211,7 @@ int topic_hz(const std::string& name, double duration_s, int window, int domain)
 // ---------------------------------------------------------------- echo
 
 int topic_echo(const std::string& name, int count, double timeout_s, bool raw, int domain) {
-  install_interrupt_flag();
+  install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
   rt::ParticipantConfig pc;
   pc.name = "hyfcq_cli_echo";
@@ -245,7 +252,7 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
                         (timeout_s > 0 ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(timeout_s))
                                        : std::chrono::hours(24 * 365));
-  while (!g_interrupted && (count <= 0 || printed < count)) {
+  while (!stop_requested() && (count <= 0 || printed < count)) {
     if (cv.wait_until(lock, std::min(deadline, std::chrono::steady_clock::now() + std::chrono::milliseconds(100))) ==
             std::cv_status::timeout &&
         std::chrono::steady_clock::now() >= deadline) {
@@ -261,11 +268,17 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
 int topic_pub(const std::string& name, const std::string& yaml_text, double rate_hz, int count,
               double linger_s, int domain) {
 #if HYFCQ_HAVE_INTROSPECTION
-  install_interrupt_flag();
+  install_stop_signals();
+  // No default message: an empty one would be a real command (a goal at the origin, zero
+  // thrust); `'{}'` says "all fields zero" on purpose.
+  if (yaml_text.empty()) {
+    throw std::runtime_error("topic pub " + name + ": give the message as YAML, e.g. "
+                             "'{goal_id: 1, position_m: {x: 4, y: 0, z: 0}}' (or '{}' for all fields zero)");
+  }
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
   YAML::Node fields;
   try {
-    fields = YAML::Load(yaml_text.empty() ? "{}" : yaml_text);
+    fields = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(std::string("message is not valid YAML: ") + e.what());
   }
@@ -280,23 +293,25 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
   dds::DataWriter* writer = participant.publisher()->create_datawriter(topic, rt::make_writer_qos(ep.qos));
   if (!writer) throw std::runtime_error(rt::security::endpoint_error(participant, "a writer", ep.dds_name));
   // Give discovery a moment so a single message is not sent into the void.
-  for (int i = 0; i < 200 && !g_interrupted; ++i) {
+  for (int i = 0; i < 200 && !stop_requested(); ++i) {
     dds::PublicationMatchedStatus st;
     writer->get_publication_matched_status(st);
     if (st.current_count > 0) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    sleep_unless_stopped(std::chrono::milliseconds(10));
   }
+  // rate_hz is 0 (publish once) or within kPubRateHz (checked when parsed).
   const int total = count > 0 ? count : (rate_hz > 0 ? 0 : 1);
   int sent = 0;
-  while (!g_interrupted && (total == 0 || sent < total)) {
+  while (!stop_requested() && (total == 0 || sent < total)) {
     writer->write(&sample);
     ++sent;
     std::cerr << "publishing #" << sent << " on " << ep.dds_name << "\n";
     if (total != 0 && sent >= total) break;
-    std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / std::max(rate_hz, 1e-3)));
+    // --count without --rate: one message per second.
+    if (!sleep_unless_stopped(std::chrono::duration<double>(1.0 / (rate_hz > 0 ? rate_hz : 1.0)))) break;
   }
-  // Let reliable delivery finish before the writer goes away.
-  std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
+  // Let reliable delivery finish before the writer goes away (a signal cuts it short).
+  sleep_unless_stopped(std::chrono::duration<double>(linger_s));
   participant.publisher()->delete_datawriter(writer);
   return 0;
 #else
@@ -311,12 +326,12 @@ void add_topic_commands(CLI::App& app, Action& action) {
   auto* topic = app.add_subcommand("topic", "Inspect and publish topics (any project or PX4 type)");
   topic->require_subcommand(1);
   auto domain = std::make_shared<int>(-1);
-  topic->add_option("-d,--domain", *domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
+  topic->add_option("-d,--domain", *domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)")->check(domain_id());
 
   auto* list = topic->add_subcommand("list", "Topics discovered on the domain with writer/reader counts");
   auto wait = std::make_shared<double>(2.0);
   auto types = std::make_shared<bool>(true);
-  list->add_option("--wait", *wait, "seconds to listen to discovery");
+  list->add_option("--wait", *wait, "seconds to listen to discovery")->check(number_in(kWaitS, "s"));
   list->add_flag("--types,!--no-types", *types, "show type names");
   list->callback([=, &action] { action = [=] { return topic_list(*wait, *domain, *types); }; });
 
@@ -327,10 +342,11 @@ void add_topic_commands(CLI::App& app, Action& action) {
   auto raw = std::make_shared<bool>(false);
   auto timeout = std::make_shared<double>(0.0);
   echo->add_option("topic", *name, "logical name (odometry) or DDS name (rt/fmu/out/vehicle_status)")->required();
-  echo->add_option("-n,--count", *count, "exit after N messages");
+  echo->add_option("-n,--count", *count, "exit after N messages")->check(number_in({0, 1e9}, "", true));
   echo->add_flag("--once", *once, "exit after the first message");
   echo->add_flag("--raw", *raw, "print bytes instead of decoding");
-  echo->add_option("--timeout", *timeout, "give up after S seconds (exit 2 if --count not reached)");
+  echo->add_option("--timeout", *timeout, "give up after S seconds (exit 2 if --count not reached)")
+      ->check(number_in(kWaitS, "s"));
   echo->callback([=, &action] {
     action = [=] { return topic_echo(*name, *once ? 1 : *count, *timeout, *raw, *domain); };
   });
@@ -340,11 +356,12 @@ void add_topic_commands(CLI::App& app, Action& action) {
   auto duration = std::make_shared<double>(0.0);
   auto window = std::make_shared<int>(1000);
   hz->add_option("topic", *hz_name, "topic name")->required();
-  hz->add_option("--duration", *duration, "stop after S seconds (0 = until Ctrl-C)");
-  hz->add_option("--window", *window, "number of periods averaged");
+  hz->add_option("--duration", *duration, "stop after S seconds (0 = until Ctrl-C)")->check(number_in(kWaitS, "s"));
+  hz->add_option("--window", *window, "number of periods averaged")->check(number_in(kHzWindow, "", true));
   hz->callback([=, &action] { action = [=] { return topic_hz(*hz_name, *duration, *window, *domain); }; });
 
-  auto* pub = topic->add_subcommand("pub", "Publish a message given as YAML (fields not given are zero)");
+  auto* pub = topic->add_subcommand(
+      "pub", "Publish a message given as YAML (required; fields not given are zero); once unless --rate");
   auto pub_name = std::make_shared<std::string>();
   auto text = std::make_shared<std::string>();
   auto rate = std::make_shared<double>(0.0);
@@ -352,11 +369,14 @@ void add_topic_commands(CLI::App& app, Action& action) {
   auto pub_once = std::make_shared<bool>(false);
   auto linger = std::make_shared<double>(0.5);
   pub->add_option("topic", *pub_name, "topic name")->required();
-  pub->add_option("message", *text, "YAML, e.g. '{goal_id: 1, position_m: {x: 4, y: 0, z: 0}}'");
-  pub->add_option("-r,--rate", *rate, "publish repeatedly at this rate [Hz] until Ctrl-C or --count");
-  pub->add_option("-n,--count", *pub_count, "number of messages");
+  pub->add_option("message", *text, "YAML, e.g. '{goal_id: 1, position_m: {x: 4, y: 0, z: 0}}' (required)")
+      ->required();
+  pub->add_option("-r,--rate", *rate, "publish repeatedly at this rate [Hz] until Ctrl-C or --count")
+      ->check(number_in(kPubRateHz, "Hz"));
+  pub->add_option("-n,--count", *pub_count, "number of messages (at --rate, else 1 Hz)")->check(number_in({1, 1e9}, "", true));
   pub->add_flag("--once", *pub_once, "publish one message and exit (default without --rate)");
-  pub->add_option("--linger", *linger, "seconds to keep the writer after the last message");
+  pub->add_option("--linger", *linger, "seconds to keep the writer after the last message")
+      ->check(number_in({0, 3600}, "s"));
   pub->callback([=, &action] {
     action = [=] {
       return topic_pub(*pub_name, *text, *pub_once ? 0.0 : *rate, *pub_once ? 1 : *pub_count, *linger, *domain);

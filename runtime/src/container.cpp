@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include <thread>
 
 #include "hyfcq/runtime/security.hpp"
+#include "hyfcq/runtime/validate.hpp"
 #include "publish_stats.hpp"
 
 namespace hyfcq::runtime {
@@ -39,7 +41,52 @@ std::string resolve(const std::string& base_dir, const std::string& path) {
   if (path.empty() || fs::path(path).is_absolute()) return path;
   return (fs::path(base_dir) / path).lexically_normal().string();
 }
+
+/// Input files named by parameters (`*_file` keys, e.g. scenario_file) are written relative to
+/// the repository root, where the tools run. So that a system file works from any working
+/// directory, a relative `*_file` value that does not exist relative to the working directory
+/// is looked up relative to `base_dir` (the directory of the file that set it) and its parent
+/// directories; the first match replaces it (absolute). Values found nowhere are left as they
+/// are (outputs, or the component's own "not found" error).
+void resolve_file_params(YAML::Node params, const std::string& base_dir) {
+  if (!params || !params.IsMap()) return;
+  const std::string suffix = "_file";
+  for (auto kv : params) {
+    const std::string key = kv.first.as<std::string>();
+    if (key.size() <= suffix.size() || key.compare(key.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    if (!kv.second.IsScalar()) continue;
+    const std::string value = kv.second.Scalar();
+    std::error_code ec;
+    if (value.empty() || fs::path(value).is_absolute() || fs::exists(value, ec)) continue;
+    for (fs::path dir = fs::absolute(base_dir.empty() ? "." : base_dir, ec).lexically_normal();;
+         dir = dir.parent_path()) {
+      if (fs::exists(dir / value, ec)) {
+        params[key] = (dir / value).lexically_normal().string();
+        break;
+      }
+      if (dir == dir.root_path() || dir.empty()) break;
+    }
+  }
+}
 }  // namespace
+
+void check_fault_target(const FaultSpec& spec, const SystemConfig& sys, const std::string& where,
+                        bool check_component) {
+  if (spec.topic != "*" && find_topic(spec.topic) == nullptr) {
+    std::vector<std::string> names;
+    for (const TopicInfo* t : all_topics()) names.insert(names.end(), {t->name, t->dds_name});
+    throw std::runtime_error(where + ": topic '" + spec.topic + "' is not in the topic table" +
+                             validate::did_you_mean(spec.topic, names) +
+                             " (`hyfcq run FILE --describe-topics` lists a system's topics)");
+  }
+  if (!check_component || spec.component.empty() || spec.component == "*") return;
+  std::vector<std::string> names;
+  for (const auto& c : sys.components) names.push_back(c.name);
+  if (std::find(names.begin(), names.end(), spec.component) == names.end()) {
+    throw std::runtime_error(where + ": component '" + spec.component + "' is not in " + sys.source +
+                             validate::did_you_mean(spec.component, names));
+  }
+}
 
 ExecutorKind parse_executor_kind(const std::string& text) {
   if (text == "isolated") return ExecutorKind::kIsolated;
@@ -78,19 +125,24 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
   SystemConfig c;
   c.source = origin;
   try {
-    if (root["executor"]) c.executor = parse_executor_kind(root["executor"].as<std::string>());
-    if (root["rate"]) c.real_time_factor = root["rate"].as<double>();
-    if (root["duration_s"]) c.duration_s = root["duration_s"].as<double>();
-    if (root["domain_id"]) c.domain_id = root["domain_id"].as<int>();
-    if (root["log_level"]) c.log_level = root["log_level"].as<std::string>();
-    if (root["name"]) c.participant_name = root["name"].as<std::string>();
-  } catch (const YAML::Exception& e) {
-    fail(origin, std::string("bad value: ") + e.what());
+    namespace v = validate;
+    if (root["executor"]) c.executor = parse_executor_kind(v::yaml_string(root["executor"], origin, "executor"));
+    if (root["rate"]) c.real_time_factor = v::yaml_number(root["rate"], origin, "rate", v::limits::kRealTimeFactor);
+    if (root["duration_s"]) {
+      c.duration_s = v::yaml_number(root["duration_s"], origin, "duration_s", v::limits::kDurationS, "s");
+    }
+    if (root["domain_id"]) {
+      // -1: $HYFCQ_DOMAIN_ID or 0.
+      c.domain_id = static_cast<int>(v::yaml_integer(root["domain_id"], origin, "domain_id",
+                                                     {-1, v::limits::kDomainId.max}));
+    }
+    if (root["log_level"]) c.log_level = v::yaml_string(root["log_level"], origin, "log_level");
+    if (root["name"]) c.participant_name = v::yaml_string(root["name"], origin, "name");
+  } catch (const validate::ValueError& e) {
+    throw std::runtime_error(e.what());
   } catch (const std::invalid_argument& e) {
     fail(origin, e.what());
   }
-  if (c.real_time_factor < 0) fail(origin, "rate must be >= 0");
-  if (c.duration_s < 0) fail(origin, "duration_s must be >= 0");
   c.transport = parse_transport(root["transport"], origin, base_dir);
   if (const YAML::Node sec = root["security"]) {
     // security: {keystore: DIR (relative to the file), enclave: NAME (default: name)}
@@ -104,7 +156,9 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
     if (!faults.IsSequence()) fail(origin, "faults must be a list");
     for (size_t i = 0; i < faults.size(); ++i) {
       try {
-        c.faults.specs.push_back(parse_fault_yaml(faults[i], origin + " faults[" + std::to_string(i) + "]"));
+        const std::string where = origin + " faults[" + std::to_string(i) + "]";
+        c.faults.specs.push_back(parse_fault_yaml(faults[i], where));
+        check_fault_target(c.faults.specs.back(), c, where, false);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error(e.what());
       }
@@ -136,8 +190,10 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
           fail(file, std::string("invalid YAML: ") + ex.what());
         }
         e.params_source = file;
+        resolve_file_params(e.params, fs::path(file).parent_path().string());
       } else if (p.IsMap()) {
-        e.params = p;
+        e.params = YAML::Clone(p);
+        resolve_file_params(e.params, base_dir);
         e.params_source = origin + " (" + where + ".params)";
       } else if (!p.IsNull()) {
         fail(origin, where + ".params must be a file name or a map");
@@ -147,7 +203,9 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
       // `set:` overrides single keys of the params file (e.g. the scenario of every component).
       if (!overrides.IsMap()) fail(origin, where + ".set must be a map");
       YAML::Node merged = e.params ? YAML::Clone(e.params) : YAML::Node(YAML::NodeType::Map);
-      for (const auto& kv : overrides) merged[kv.first.as<std::string>()] = kv.second;
+      YAML::Node set = YAML::Clone(overrides);
+      resolve_file_params(set, base_dir);
+      for (const auto& kv : set) merged[kv.first.as<std::string>()] = kv.second;
       e.params = merged;
       e.params_source = (e.params_source.empty() ? std::string("defaults") : e.params_source) +
                         " + " + origin + " (" + where + ".set)";
@@ -305,6 +363,7 @@ int print_topic_uses(SystemConfig sys) {
   unsetenv(security::kKeystoreEnv);
   unsetenv(security::kEnclaveEnv);
   sys.transport.security = SecurityConfig{};
+  sys.transport.kind = TransportConfig::Kind::kNoNetwork;  // nothing is sent or bound
   sys.domain_id = 232;
   sys.duration_s = 0;
   for (auto& e : sys.components) e.log_level = "warn";
@@ -395,8 +454,13 @@ int standalone_main(int argc, char** argv, const char* component) {
     sys.components.push_back(e);
     if (describe_topics) return print_topic_uses(sys);
     if (describe) {
-      // Construct the component on an isolated executor to collect its declarations.
+      // Construct the component on an isolated executor to collect its declarations, on a
+      // participant without network or discovery (describing opens no socket).
       sys.duration_s = 0;
+      sys.transport = TransportConfig{};
+      sys.transport.kind = TransportConfig::Kind::kNoNetwork;
+      unsetenv(security::kKeystoreEnv);
+      unsetenv(security::kEnclaveEnv);
       Container container(sys);
       std::cout << container.node(name)->params().describe();
       return 0;

@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "hyfcq/runtime/clock.hpp"
+#include "hyfcq/runtime/validate.hpp"
 
 namespace hyfcq::runtime {
 
@@ -49,7 +50,24 @@ std::string resolve(const std::string& base, const std::string& p) {
 }
 }  // namespace
 
+namespace {
+DeploymentConfig parse_deployment_file(const std::string& path, const std::string& bin_dir);
+}  // namespace
+
 DeploymentConfig load_deployment_file(const std::string& path, const std::string& bin_dir) {
+  try {
+    return parse_deployment_file(path, bin_dir);
+  } catch (const validate::ValueError& e) {
+    throw std::runtime_error(e.what());
+  } catch (const YAML::Exception& e) {
+    // Every conversion below goes through validate::yaml_*; this is the last net.
+    fail(path, std::string("bad value: ") + e.what());
+  }
+}
+
+namespace {
+DeploymentConfig parse_deployment_file(const std::string& path, const std::string& bin_dir) {
+  namespace v = validate;
   if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
   YAML::Node root;
   try {
@@ -68,13 +86,18 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
                      "' (allowed: domain_id, stop_timeout_s, processes, signals, security)");
     }
   }
-  if (root["domain_id"]) c.domain_id = root["domain_id"].as<int>();
-  if (root["stop_timeout_s"]) c.stop_timeout_s = root["stop_timeout_s"].as<double>();
+  if (!root.IsMap()) fail(path, "a deployment file must be a YAML map");
+  if (root["domain_id"]) {
+    c.domain_id = static_cast<int>(v::yaml_integer(root["domain_id"], path, "domain_id", {-1, v::limits::kDomainId.max}));
+  }
+  if (root["stop_timeout_s"]) {
+    c.stop_timeout_s = v::yaml_number(root["stop_timeout_s"], path, "stop_timeout_s", {0, 3600}, "s");
+  }
   if (const YAML::Node sec = root["security"]) {
     if (!sec.IsMap() || !sec["keystore"] || sec.size() != 1) {
       fail(path, "security must be {keystore: DIR} (DIR relative to the file)");
     }
-    c.keystore = resolve(base, sec["keystore"].as<std::string>());
+    c.keystore = resolve(base, v::yaml_string(sec["keystore"], path, "security.keystore"));
   }
   const YAML::Node procs = root["processes"];
   if (!procs || !procs.IsSequence() || procs.size() == 0) fail(path, "'processes' must be a non-empty list");
@@ -86,6 +109,8 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
   for (size_t i = 0; i < procs.size(); ++i) {
     const YAML::Node n = procs[i];
     const std::string where = "processes[" + std::to_string(i) + "]";
+    if (!n.IsMap()) fail(path, where + " must be a map");
+    auto str = [&](const char* key) { return v::yaml_string(n[key], path, where + "." + key); };
     for (const auto& kv : n) {
       if (!keys.count(kv.first.as<std::string>())) {
         fail(path, "unknown key '" + kv.first.as<std::string>() + "' in " + where);
@@ -95,53 +120,70 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
     const int kinds = (n["component"] ? 1 : 0) + (n["system"] ? 1 : 0) + (n["command"] ? 1 : 0);
     if (kinds != 1) fail(path, where + " needs exactly one of component, system, command");
     if (n["component"]) {
-      const std::string comp = n["component"].as<std::string>();
-      p.name = n["name"] ? n["name"].as<std::string>() : comp;
+      const std::string comp = str("component");
+      p.name = n["name"] ? str("name") : comp;
       p.argv = {(fs::path(bin_dir) / ("hyfcq-" + comp)).string(), "--name", p.name};
       if (n["params"]) {
-        const std::string file = resolve(base, n["params"].as<std::string>());
+        const std::string file = resolve(base, str("params"));
         if (!fs::exists(file)) fail(path, where + " params file '" + file + "' not found");
         p.argv.insert(p.argv.end(), {"--params", file});
       }
-      if (n["log_level"]) p.argv.insert(p.argv.end(), {"--log-level", n["log_level"].as<std::string>()});
+      if (n["log_level"]) p.argv.insert(p.argv.end(), {"--log-level", str("log_level")});
     } else if (n["system"]) {
-      const std::string file = resolve(base, n["system"].as<std::string>());
+      const std::string file = resolve(base, str("system"));
       if (!fs::exists(file)) fail(path, where + " system file '" + file + "' not found");
-      p.name = n["name"] ? n["name"].as<std::string>() : fs::path(file).stem().string();
+      p.name = n["name"] ? str("name") : fs::path(file).stem().string();
       p.argv = {(fs::path(bin_dir) / "hyfcq").string(), "run", file};
     } else {
-      p.argv = n["command"].as<std::vector<std::string>>();
+      p.argv = v::yaml_strings(n["command"], path, where + ".command");
       if (p.argv.empty()) fail(path, where + ".command is empty");
-      p.name = n["name"] ? n["name"].as<std::string>() : fs::path(p.argv[0]).filename().string();
+      p.name = n["name"] ? str("name") : fs::path(p.argv[0]).filename().string();
     }
     if (n["args"]) {
-      for (const auto& a : n["args"].as<std::vector<std::string>>()) p.argv.push_back(a);
+      for (const auto& a : v::yaml_strings(n["args"], path, where + ".args")) p.argv.push_back(a);
     }
     try {
-      if (n["restart"]) p.restart = parse_restart_policy(n["restart"].as<std::string>());
+      if (n["restart"]) p.restart = parse_restart_policy(str("restart"));
     } catch (const std::invalid_argument& e) {
       fail(path, where + ": " + e.what());
     }
-    if (n["restart_backoff_s"]) p.restart_backoff_s = n["restart_backoff_s"].as<double>();
-    if (n["max_restarts"]) p.max_restarts = n["max_restarts"].as<int>();
-    if (n["start_delay_s"]) p.start_delay_s = n["start_delay_s"].as<double>();
-    if (n["stop_all_on_exit"]) p.stop_all_on_exit = n["stop_all_on_exit"].as<bool>();
-    p.enclave = n["enclave"] ? n["enclave"].as<std::string>() : p.name;
+    if (n["restart_backoff_s"]) {
+      p.restart_backoff_s = v::yaml_number(n["restart_backoff_s"], path, where + ".restart_backoff_s", {0, 3600}, "s");
+    }
+    if (n["max_restarts"]) {
+      p.max_restarts = static_cast<int>(v::yaml_integer(n["max_restarts"], path, where + ".max_restarts", {0, 1e6}));
+    }
+    // One check for every start delay (1e300, .inf, .nan are errors, not "never start").
+    if (n["start_delay_s"]) {
+      p.start_delay_s = v::yaml_number(n["start_delay_s"], path, where + ".start_delay_s", v::limits::kDelayS, "s");
+    }
+    if (n["stop_all_on_exit"]) p.stop_all_on_exit = v::yaml_bool(n["stop_all_on_exit"], path, where + ".stop_all_on_exit");
+    p.enclave = n["enclave"] ? str("enclave") : p.name;
     if (!names.insert(p.name).second) fail(path, "process name '" + p.name + "' used twice");
     c.processes.push_back(std::move(p));
   }
   if (const YAML::Node sigs = root["signals"]) {
+    if (!sigs.IsSequence()) fail(path, "signals must be a list");
     for (size_t i = 0; i < sigs.size(); ++i) {
+      const std::string where = "signals[" + std::to_string(i) + "]";
+      const YAML::Node n = sigs[i];
+      if (!n.IsMap() || !n["process"] || !n["at_s"] || !n["signal"]) {
+        fail(path, where + " must be {process: NAME, at_s: S, signal: KILL|TERM|INT|STOP|CONT}");
+      }
       ScheduledSignal s;
-      s.process = sigs[i]["process"].as<std::string>();
-      if (!names.count(s.process)) fail(path, "signals[" + std::to_string(i) + "] names unknown process '" + s.process + "'");
-      s.at_s = sigs[i]["at_s"].as<double>();
-      s.signal = parse_signal(path, sigs[i]["signal"].as<std::string>());
+      s.process = v::yaml_string(n["process"], path, where + ".process");
+      if (!names.count(s.process)) {
+        fail(path, where + " names unknown process '" + s.process + "'" +
+                       v::did_you_mean(s.process, std::vector<std::string>(names.begin(), names.end())));
+      }
+      s.at_s = v::yaml_number(n["at_s"], path, where + ".at_s", v::limits::kDelayS, "s");
+      s.signal = parse_signal(path, v::yaml_string(n["signal"], path, where + ".signal"));
       c.signals.push_back(s);
     }
   }
   return c;
 }
+}  // namespace
 
 Launcher::Launcher(DeploymentConfig config) : config_(std::move(config)) {}
 

@@ -5,14 +5,11 @@
 #include <iomanip>
 #include <sstream>
 
+#include "hyfcq/runtime/validate.hpp"
+
 namespace hyfcq::runtime {
 namespace {
-std::string format_number(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
+using validate::format_number;
 std::string format_range(Range r) {
   return "[" + format_number(r.min) + ", " + format_number(r.max) + "]";
 }
@@ -42,10 +39,11 @@ YAML::Node Parameters::lookup(const std::string& name) {
   return node;
 }
 
-void Parameters::check_range(const std::string& name, double value, Range range) const {
-  if (!std::isfinite(value)) fail(name, "must be finite, got " + format_number(value));
-  if (value < range.min || value > range.max) {
-    fail(name, "= " + format_number(value) + " is out of range " + format_range(range));
+void Parameters::check_range(const std::string& name, double value, Range range,
+                             const std::string& unit) const {
+  // The shared number validation (hyfcq/runtime/validate.hpp): finite, within [min, max].
+  if (auto problem = validate::problem(value, validate::Bounds{range.min, range.max}, unit)) {
+    fail(name, "= " + *problem);
   }
 }
 
@@ -60,7 +58,7 @@ double Parameters::declare_double(const std::string& name, double default_value,
       fail(name, "must be a number, got '" + YAML::Dump(node) + "'");
     }
   }
-  check_range(name, value, range);
+  check_range(name, value, range, unit);
   declared_.push_back({name, "double", format_number(default_value), format_number(value), range,
                        unit, description});
   return value;
@@ -77,7 +75,7 @@ int64_t Parameters::declare_int(const std::string& name, int64_t default_value, 
       fail(name, "must be an integer, got '" + YAML::Dump(node) + "'");
     }
   }
-  check_range(name, static_cast<double>(value), range);
+  check_range(name, static_cast<double>(value), range, unit);
   declared_.push_back({name, "int", std::to_string(default_value), std::to_string(value), range,
                        unit, description});
   return value;
@@ -131,7 +129,7 @@ std::vector<double> Parameters::declare_doubles(const std::string& name,
       fail(name, "must be a list of numbers, got '" + YAML::Dump(node) + "'");
     }
   }
-  for (double v : value) check_range(name, v, range);
+  for (double v : value) check_range(name, v, range, unit);
   auto text = [](const std::vector<double>& v) {
     std::string s = "[";
     for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format_number(v[i]);

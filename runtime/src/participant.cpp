@@ -324,6 +324,16 @@ Participant::Participant(const ParticipantConfig& config, DiscoveryCallback on_d
         config.transport.kind == TransportConfig::Kind::kUnsafeFastDdsDefaults
             ? dds::DomainParticipantQos()
             : make_localhost_participant_qos(config.name, config.transport);
+    if (config.transport.kind == TransportConfig::Kind::kNoNetwork) {
+      // Keep only the shared-memory transport (no socket) and switch discovery off: nothing is
+      // announced, nobody is contacted.
+      auto& transports = qos.transport().user_transports;
+      transports.resize(1);  // SHM, first in make_localhost_participant_qos
+      auto& builtin = qos.wire_protocol().builtin;
+      builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::NONE;
+      builtin.initialPeersList.clear();
+      builtin.metatrafficUnicastLocatorList.clear();
+    }
     if (sec.enabled()) enable_security(qos, sec);
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(domain_id_), qos,
                                                listener_.get(), mask);

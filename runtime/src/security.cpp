@@ -24,6 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 constexpr int64_t kSecondsPerDay = 86400;
+/// Longest validity accepted for CAs and enclaves [days] (100 years).
+constexpr int kMaxValidityDays = 36500;
 constexpr const char* kIdentityCaCert = "identity_ca.cert.pem";
 constexpr const char* kPermissionsCaCert = "permissions_ca.cert.pem";
 constexpr const char* kIdentityCaKey = "identity_ca.key.pem";
@@ -150,6 +152,12 @@ void sign_document(const std::string& in, const std::string& out, const std::str
   openssl({"smime", "-sign", "-in", in, "-text", "-out", out, "-signer", ca_cert, "-inkey", ca_key,
            "-md", "sha256"},
           out);
+}
+
+/// `text` without carriage returns (S/MIME text content comes back with CRLF line ends).
+std::string without_cr(std::string text) {
+  text.erase(std::remove(text.begin(), text.end(), '\r'), text.end());
+  return text;
 }
 
 CheckResult problem(Status s, const std::string& file, const std::string& reason) {
@@ -290,25 +298,47 @@ void init_keystore(const std::string& keystore, const InitOptions& options) {
   if (fs::exists(join(pub, kIdentityCaCert)) || fs::exists(join(priv, kIdentityCaKey))) {
     throw SecurityError(keystore + ": already a keystore (remove it first to start over)");
   }
+  // Everything is checked before anything is made, and the keystore is built in a staging
+  // directory renamed into place at the end: a failure leaves nothing behind to refuse a retry.
   if (options.domains.min < 0 || options.domains.max > 232 || options.domains.min > options.domains.max) {
     throw SecurityError("domain range " + std::to_string(options.domains.min) + "-" +
                         std::to_string(options.domains.max) + " is not within 0-232");
   }
-  make_dir(keystore, 0755);
-  make_dir(pub, 0755);
-  make_dir(priv, 0700);
-  make_dir(join(priv, "ca"), 0700);
-  make_dir(join(keystore, "enclaves"), 0755);
-  make_ca(join(priv, kIdentityCaKey), join(pub, kIdentityCaCert), "hyfcq identity CA",
-          options.ca_validity_days);
-  make_ca(join(priv, kPermissionsCaKey), join(pub, kPermissionsCaCert), "hyfcq permissions CA",
-          options.ca_validity_days);
-  write_text(join(pub, "governance.xml"), governance_xml(options.domains));
-  sign_document(join(pub, "governance.xml"), join(pub, "governance.p7s"),
-                join(pub, kPermissionsCaCert), join(priv, kPermissionsCaKey));
-  write_text(join(join(priv, "ca"), "ca.cnf"), ca_config(keystore), 0600);
-  write_text(join(join(priv, "ca"), "index.txt"), "", 0600);
-  write_text(join(join(priv, "ca"), "serial"), "1000\n", 0600);
+  if (options.ca_validity_days < 1 || options.ca_validity_days > kMaxValidityDays) {
+    throw SecurityError("CA validity = " + std::to_string(options.ca_validity_days) + " days is outside [1, " +
+                        std::to_string(kMaxValidityDays) + "] days");
+  }
+  std::error_code ec;
+  if (fs::exists(keystore, ec) && !(fs::is_directory(keystore, ec) && fs::is_empty(keystore, ec))) {
+    throw SecurityError(keystore + ": exists and is not an empty directory (not a keystore: remove it or choose another)");
+  }
+  const std::string staging = fs::path(keystore).lexically_normal().string() + ".partial";
+  fs::remove_all(staging, ec);
+  const std::string spub = public_dir(staging), spriv = private_dir(staging);
+  try {
+    make_dir(staging, 0755);
+    make_dir(spub, 0755);
+    make_dir(spriv, 0700);
+    make_dir(join(spriv, "ca"), 0700);
+    make_dir(join(staging, "enclaves"), 0755);
+    make_ca(join(spriv, kIdentityCaKey), join(spub, kIdentityCaCert), "hyfcq identity CA",
+            options.ca_validity_days);
+    make_ca(join(spriv, kPermissionsCaKey), join(spub, kPermissionsCaCert), "hyfcq permissions CA",
+            options.ca_validity_days);
+    write_text(join(spub, "governance.xml"), governance_xml(options.domains));
+    sign_document(join(spub, "governance.xml"), join(spub, "governance.p7s"),
+                  join(spub, kPermissionsCaCert), join(spriv, kPermissionsCaKey));
+    // The CA configuration names the final paths.
+    write_text(join(join(spriv, "ca"), "ca.cnf"), ca_config(keystore), 0600);
+    write_text(join(join(spriv, "ca"), "index.txt"), "", 0600);
+    write_text(join(join(spriv, "ca"), "serial"), "1000\n", 0600);
+    if (fs::exists(keystore, ec)) fs::remove(keystore, ec);  // the empty directory
+    fs::rename(staging, keystore, ec);
+    if (ec) throw SecurityError(keystore + ": cannot create: " + ec.message());
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
 }
 
 void create_enclave(const std::string& keystore, const std::string& enclave,
@@ -317,8 +347,9 @@ void create_enclave(const std::string& keystore, const std::string& enclave,
     throw SecurityError("enclave name '" + enclave +
                         "' must be 1-64 letters, digits, '_', '-' or '.' (not starting with '.')");
   }
-  if (options.validity_days < 0 || options.backdate_days < 0) {
-    throw SecurityError("validity and backdate days must be >= 0");
+  if (options.validity_days < 0 || options.backdate_days < 0 || options.validity_days > kMaxValidityDays ||
+      options.backdate_days > kMaxValidityDays) {
+    throw SecurityError("validity and backdate days must be in [0, " + std::to_string(kMaxValidityDays) + "]");
   }
   const std::string pub = public_dir(keystore), priv = private_dir(keystore);
   for (const std::string& f : {join(pub, kIdentityCaCert), join(pub, kPermissionsCaCert),
@@ -418,6 +449,14 @@ CheckResult check_enclave(const std::string& keystore, const std::string& enclav
     const std::string perm = join(d, "permissions.p7s");
     r = verify_signed(perm, perm_ca, &content);
     if (!r.ok()) return r;
+    // permissions.xml (what `list` shows and people edit) must be what was signed: an edit
+    // without re-signing is not in force (Fast DDS reads the .p7s) and must not look valid.
+    const std::string perm_xml = join(d, "permissions.xml");
+    if (without_cr(read_text(perm_xml)) != without_cr(content)) {
+      return problem(Status::kMismatch, perm_xml,
+                     "differs from the signed " + perm + " (edited without re-signing: re-create the enclave "
+                     "with `hyfcq security enclave`)");
+    }
     const ToolResult subj =
         run_tool({"openssl", "x509", "-in", cert, "-noout", "-subject", "-nameopt", "RFC2253"});
     std::string subject = subj.out;
@@ -447,6 +486,10 @@ CheckResult check_enclave(const std::string& keystore, const std::string& enclav
 std::vector<std::string> list_enclaves(const std::string& keystore) {
   std::vector<std::string> names;
   std::error_code ec;
+  if (!fs::is_directory(join(keystore, "enclaves"), ec)) {
+    throw SecurityError(keystore + ": not a keystore (no " + join(keystore, "enclaves") +
+                        "; create one with `hyfcq security init " + keystore + "`)");
+  }
   for (const auto& e : fs::directory_iterator(join(keystore, "enclaves"), ec)) {
     const std::string n = e.path().filename().string();
     const bool staging = n.size() > 4 && n.compare(n.size() - 4, 4, ".new") == 0;

@@ -1,5 +1,6 @@
 #include "hyfcq/runtime/topics.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include "hyfcq/runtime/clock.hpp"
@@ -141,6 +142,22 @@ const TopicInfo* find_topic(std::string_view name) {
     }
   }
   return nullptr;
+}
+
+bool is_command_topic(std::string_view name) {
+  using namespace topics;
+  // What makes the vehicle move when it arrives: mission input, plans, setpoints, commands.
+  static const std::vector<const TopicInfo*> commands = {
+      &kGoal_info, &kPlanRequest_info, &kTrajectory_info, &kGroundSetpoint_info,
+      &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
+      &kMorphCommand_info, &kServoCommand_info};
+  const TopicInfo* info = find_topic(name);
+  if (info != nullptr && std::find(commands.begin(), commands.end(), info) != commands.end()) return true;
+  // Every PX4 input (fmu/in/...), in the table or not.
+  std::string_view bare = name;
+  if (bare.substr(0, 1) == "/") bare.remove_prefix(1);
+  if (bare.substr(0, 3) == "rt/") bare.remove_prefix(3);
+  return bare.substr(0, 7) == "fmu/in/";
 }
 
 }  // namespace hyfcq::runtime

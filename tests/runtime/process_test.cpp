@@ -74,7 +74,7 @@ TEST(Processes, RunRejectsMissingPluginAndBadParameter) {
   const int sb = b.wait_exit(20000);
   EXPECT_NE(sb, 0);
   EXPECT_NE(b.output.find("'rate_hz'"), std::string::npos) << b.output;
-  EXPECT_NE(b.output.find("out of range"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("is outside"), std::string::npos) << b.output;
 
   const std::string unknown = write_file("unknown.yaml", "components: [{plugin: talker, params: {rate: 3}}]\n");
   Child c({bin("hyfcq"), "run", unknown});

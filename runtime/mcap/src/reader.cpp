@@ -170,6 +170,7 @@ struct McapReader::ScanState {
   bool truncated{false};
   uint64_t truncation_offset{0};
   std::string truncation_reason;
+  bool damaged_tail{false};
   uint64_t data_end_offset{0};
 };
 
@@ -202,6 +203,7 @@ McapReader::McapReader(const std::string& path, McapReaderOptions options)
   truncated_ = st.truncated;
   truncation_offset_ = st.truncation_offset;
   truncation_reason_ = std::move(st.truncation_reason);
+  damaged_tail_ = st.damaged_tail;
   data_end_offset_ = st.data_end_offset;
   check_summary_against_data();
 }
@@ -544,7 +546,11 @@ void McapReader::scan(ScanState* st, const std::function<void(const MessageView&
   }
 
   std::vector<uint8_t> content;
+  // A damaged record in a file cut short ends the usable data (salvage_damaged_tail).
+  const bool salvage = options_.salvage_damaged_tail && options_.allow_truncated && !has_footer_;
   while (pos < limit) {
+    const uint64_t record_offset = pos;
+    try {
     if (limit - pos < kRecordPrefixSize) {
       truncate("record header", pos);
       return;
@@ -641,6 +647,15 @@ void McapReader::scan(ScanState* st, const std::function<void(const MessageView&
         break;  // application extension: ignored
     }
     pos += kRecordPrefixSize + len;
+    } catch (const McapError& e) {
+      if (!salvage) throw;
+      st->truncated = true;
+      st->damaged_tail = true;
+      st->truncation_offset = record_offset;
+      st->truncation_reason = std::string("damaged data from offset ") + std::to_string(record_offset) +
+                              " to the end (" + std::to_string(size) + "): " + e.what();
+      return;
+    }
   }
   if (!has_footer_) {
     if (data_end_seen) {

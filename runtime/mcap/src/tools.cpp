@@ -26,10 +26,13 @@ RecoverResult recover(const std::string& in_path, const std::string& out_path,
   }
   McapReaderOptions ropts;
   ropts.allow_truncated = true;
+  ropts.salvage_damaged_tail = true;
   const McapReader reader(in_path, ropts);
 
   RecoverResult result;
   result.input_truncated = reader.truncated();
+  result.input_damaged = reader.damaged_tail();
+  result.input_reason = reader.truncation_reason();
   result.input_usable_bytes = reader.truncated() ? reader.truncation_offset() : reader.file_size();
   result.input_dropped_bytes = reader.file_size() - result.input_usable_bytes;
   result.chunks_read = reader.chunks().size();

@@ -174,7 +174,8 @@ McapWriter::McapWriter(const std::string& path, McapWriterOptions options)
   if (impl_->options.chunk_size_bytes == 0) {
     throw std::invalid_argument("McapWriterOptions: chunk_size_bytes must be > 0");
   }
-  impl_->file = std::fopen(path.c_str(), "wb");
+  // "x" (glibc, C11): O_EXCL, so an existing recording is never replaced by accident.
+  impl_->file = std::fopen(path.c_str(), impl_->options.exclusive ? "wbx" : "wb");
   if (!impl_->file) impl_->io_error("cannot create");
   impl_->write_out(kMagic.data(), kMagic.size());
   std::vector<uint8_t> buf;

@@ -269,6 +269,55 @@ TEST(Corruption, MagicOnlyFileIsTruncatedHeader) {
   expect_mcap_error([&] { McapReader r(dir.file("m"), strict); }, "truncated Header at offset 8");
 }
 
+/// A power loss can leave zeros or garbage over the end of the last chunks (the file was
+/// extended, its data never written): salvage keeps every complete chunk before the damage;
+/// the strict default still reports it; recover() says how much it dropped.
+TEST_P(FlippedByte, DamagedTailIsSalvagedOnlyWhenAsked) {
+  TempDir dir;
+  const std::string path = dir.file("a.mcap");
+  test::write_sample(path, options(GetParam()), 600);
+  const McapReader whole(path);
+  ASSERT_GE(whole.chunks().size(), 4u);
+  const size_t k = whole.chunks().size() / 2;
+  const ChunkInfo& c = whole.chunks()[k];
+  uint64_t expected = 0;
+  for (size_t i = 0; i < k; ++i) expected += whole.chunks()[i].message_count;
+  for (const bool garbage : {false, true}) {
+    std::vector<uint8_t> bytes = test::read_bytes(path);
+    std::mt19937 rng(7);
+    for (size_t i = c.offset + c.length / 2; i < bytes.size(); ++i) bytes[i] = garbage ? static_cast<uint8_t>(rng()) : 0;
+    const std::string bad = dir.file(garbage ? "garbage.mcap" : "zeros.mcap");
+    test::write_bytes(bad, bytes);
+    expect_mcap_error([&] { McapReader r(bad); }, "Chunk at offset " + std::to_string(c.offset));
+    McapReaderOptions salvage;
+    salvage.salvage_damaged_tail = true;
+    const McapReader r(bad, salvage);
+    EXPECT_TRUE(r.truncated());
+    EXPECT_TRUE(r.damaged_tail());
+    EXPECT_EQ(r.truncation_offset(), c.offset);
+    EXPECT_NE(r.truncation_reason().find("Chunk at offset " + std::to_string(c.offset)), std::string::npos)
+        << r.truncation_reason();
+    EXPECT_EQ(r.statistics().message_count, expected);
+    const RecoverResult res = recover(bad, dir.file("out.mcap"));
+    EXPECT_TRUE(res.input_damaged);
+    EXPECT_EQ(res.messages, expected);
+    EXPECT_EQ(res.input_dropped_bytes, bytes.size() - c.offset);
+    EXPECT_EQ(McapReader(dir.file("out.mcap")).statistics().message_count, expected);
+  }
+}
+
+TEST(Corruption, ExclusiveWriterRefusesAnExistingFile) {
+  TempDir dir;
+  test::write_sample(dir.file("a.mcap"), options(Compression::kZstd), 10);
+  const auto before = test::read_bytes(dir.file("a.mcap"));
+  McapWriterOptions o;
+  o.exclusive = true;
+  EXPECT_THROW(McapWriter(dir.file("a.mcap"), o), std::system_error);
+  EXPECT_EQ(test::read_bytes(dir.file("a.mcap")), before);
+  McapWriter fresh(dir.file("b.mcap"), o);
+  fresh.close();
+}
+
 TEST(Corruption, RecoverRefusesToOverwriteItsInput) {
   TempDir dir;
   test::write_sample(dir.file("a.mcap"), options(Compression::kZstd), 10);

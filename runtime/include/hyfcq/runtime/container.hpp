@@ -59,6 +59,11 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
 TransportConfig parse_transport(const YAML::Node& node, const std::string& origin,
                                 const std::string& base_dir);
 ExecutorKind parse_executor_kind(const std::string& text);
+/// A fault must name a table topic (or '*') and, with `check_component`, a component of `sys`
+/// (a typo would otherwise inject nothing, silently). @throws std::runtime_error naming `where`,
+/// the name and the nearest valid names.
+void check_fault_target(const FaultSpec& spec, const SystemConfig& sys, const std::string& where,
+                        bool check_component);
 
 /// One process hosting components on one participant and one executor.
 class Container {

@@ -70,7 +70,7 @@ class Parameters {
  private:
   YAML::Node lookup(const std::string& name);
   [[noreturn]] void fail(const std::string& name, const std::string& what) const;
-  void check_range(const std::string& name, double value, Range range) const;
+  void check_range(const std::string& name, double value, Range range, const std::string& unit) const;
 
   std::string owner_;
   YAML::Node values_;

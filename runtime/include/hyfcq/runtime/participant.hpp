@@ -40,6 +40,9 @@ struct TransportConfig {
   enum class Kind {
     kLocalhost,  ///< default: SHM + UDPv4 on 127.0.0.1 only, initial peers 127.0.0.1, no multicast
     kXmlProfile,  ///< opt-in: a Fast DDS XML profile (LAN, Discovery Server) from deploy/
+    /// No network and no discovery: shared memory only, no announcements, no peers. For tools
+    /// that build components without running them (--describe, --describe-topics).
+    kNoNetwork,
     /// Fast DDS's own defaults (multicast on every interface). Never use it on these machines:
     /// it exists only as the positive control of the loopback-only packet-capture test.
     kUnsafeFastDdsDefaults

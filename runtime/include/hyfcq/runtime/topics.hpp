@@ -50,6 +50,9 @@ std::string dds_type_name(std::string_view package, std::string_view type);
 const std::vector<const TopicInfo*>& all_topics();
 /// Finds a topic by logical or DDS name (with or without the leading "rt/"); nullptr if none.
 const TopicInfo* find_topic(std::string_view name);
+/// True for topics that command or set the vehicle's motion (goals, plans, setpoints, actuator
+/// and servo commands, every PX4 input fmu/in/*): `hyfcq replay` leaves them out unless asked.
+bool is_command_topic(std::string_view name);
 
 namespace topics {
 namespace m = hyfcq_msgs::msg;

@@ -30,6 +30,11 @@ namespace hyfcq::mcap {
 struct McapReaderOptions {
   bool allow_truncated{true};  ///< read a file cut short up to its last complete record
   bool verify_crcs{true};      ///< chunk, data-section and summary CRCs
+  /// In a file without Footer (cut short), a damaged record (CRC mismatch, bad framing, zeros
+  /// or garbage where a record should be: what a power loss leaves) ends the usable data
+  /// instead of failing: every complete record before it is read and `damaged_tail()` says
+  /// where the damage starts. Needs allow_truncated. Files with a Footer stay strict.
+  bool salvage_damaged_tail{false};
 };
 
 /// A chunk found in the data section.
@@ -93,6 +98,9 @@ class McapReader {
   uint64_t truncation_offset() const { return truncation_offset_; }
   /// What was cut, e.g. "truncated Chunk at offset 12345".
   const std::string& truncation_reason() const { return truncation_reason_; }
+  /// True when truncated() because of a damaged record (salvage_damaged_tail), not just an
+  /// incomplete last record.
+  bool damaged_tail() const { return damaged_tail_; }
 
   /// Calls `fn` for every message in file order (re-reads the file).
   /// @throws McapError if the file changed into something invalid since opening.
@@ -132,6 +140,7 @@ class McapReader {
   bool truncated_{false};
   uint64_t truncation_offset_{0};
   std::string truncation_reason_;
+  bool damaged_tail_{false};
   uint64_t data_end_offset_{0};
 };
 

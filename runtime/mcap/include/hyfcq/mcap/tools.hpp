@@ -13,7 +13,9 @@ namespace hyfcq::mcap {
 struct RecoverResult {
   bool input_truncated{false};    ///< the input had no Footer
   uint64_t input_usable_bytes{0};  ///< bytes of the input that were read (== size if complete)
-  uint64_t input_dropped_bytes{0};  ///< trailing bytes of an incomplete record
+  uint64_t input_dropped_bytes{0};  ///< trailing bytes of an incomplete or damaged record
+  bool input_damaged{false};      ///< the tail was damaged (not only cut short): see reason
+  std::string input_reason;       ///< where and why the usable data ends (empty if complete)
   uint64_t chunks_read{0};        ///< complete chunks found in the input
   uint64_t messages{0};           ///< messages written to the output
   uint64_t schemas{0};
@@ -25,8 +27,11 @@ struct RecoverResult {
 /// `out_path` holding every message of every complete chunk (and complete records outside
 /// chunks), with the same schema and channel ids and a fresh summary. The output Header keeps
 /// the input's profile. Messages are re-chunked with `options`.
-/// @throws McapError if the input is not MCAP or is corrupt (CRC mismatch, bad framing) before
-/// its truncation point; std::system_error on I/O errors. `in_path` == `out_path` is refused.
+/// In an input without Footer, a damaged record (CRC mismatch, bad framing, zeros or garbage:
+/// what a power loss leaves) ends the usable data: every complete record before it is kept and
+/// the result says how many bytes were dropped from where (McapReaderOptions::salvage_damaged_tail).
+/// @throws McapError if the input is not MCAP, or has a Footer and is corrupt;
+/// std::system_error on I/O errors. `in_path` == `out_path` is refused.
 RecoverResult recover(const std::string& in_path, const std::string& out_path,
                       McapWriterOptions options = {});
 

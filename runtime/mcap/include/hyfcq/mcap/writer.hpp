@@ -36,13 +36,14 @@ struct McapWriterOptions {
   bool chunk_crc{true};                          ///< CRC of each chunk's uncompressed records
   bool data_section_crc{true};                   ///< CRC in DataEnd
   bool summary_crc{true};                        ///< CRC in Footer
+  bool exclusive{false};                         ///< refuse to replace an existing file (O_EXCL)
 };
 
 /// Chunked MCAP writer. Not thread-safe. Movable, not copyable.
 class McapWriter {
  public:
-  /// Creates (truncates) `path` and writes the magic and the Header.
-  /// @throws std::system_error naming the path if it cannot be created.
+  /// Creates (truncates; with options.exclusive: only a new file) `path` and writes the magic
+  /// and the Header. @throws std::system_error naming the path if it cannot be created.
   explicit McapWriter(const std::string& path, McapWriterOptions options = {});
   /// Closes the file (writing the summary) if still open; errors are swallowed.
   ~McapWriter();
