@@ -53,5 +53,12 @@ if(TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
   if(TARGET cli_operator_test)
     target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     add_dependencies(cli_operator_test hyfcq hyfcq-talker)
+    # config/systems/sim.yaml, built from another working directory.
+    if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
+      add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
+        hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
+        hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
+        hyfcq_component_mission_monitor)
+    endif()
   endif()
 endif()

@@ -5,3 +5,4 @@ hyfcq_add_gtest(NAME runtime_topics_test SOURCES topics_test.cpp LIBS hyfcq_runt
 hyfcq_add_gtest(NAME runtime_executor_test SOURCES executor_test.cpp LIBS hyfcq_runtime)
 hyfcq_add_gtest(NAME runtime_system_test SOURCES system_test.cpp LIBS hyfcq_runtime)
 hyfcq_add_gtest(NAME runtime_bus_test NETNS SOURCES bus_test.cpp LIBS hyfcq_runtime)
+hyfcq_add_gtest(NAME runtime_validate_test SOURCES validate_test.cpp LIBS hyfcq_runtime)

@@ -55,12 +55,12 @@ std::string read_all(const std::string& path) {
   return s.str();
 }
 
-struct Run {
+struct CliResult {
   int code;
   std::string output;
 };
 
-Run run(std::vector<std::string> args, int timeout_ms = 60000) {
+CliResult run(std::vector<std::string> args, int timeout_ms = 60000) {
   args.insert(args.begin(), bin("hyfcq"));
   Child c(args);
   const int code = c.wait_exit(timeout_ms);
@@ -155,7 +155,7 @@ TEST_P(BadInputTest, IsAClearError) {
       if (a == "@FILE") a = file;
     }
   }
-  const Run r = run(argv, 60000);
+  const CliResult r = run(argv, 60000);
   EXPECT_NE(r.code, 0) << r.output;
   EXPECT_NE(r.code, -1) << "did not exit: " << r.output;
   EXPECT_LT(r.code, 128) << "crashed: " << r.output;
@@ -207,17 +207,17 @@ std::string write_command_recording() {
 
 TEST(SafeBehaviour, ReplaySkipsCommandChannelsByDefault) {
   const std::string rec = write_command_recording();
-  const Run r = run({"replay", rec, "--rate", "0", "--wait", "0.2"});
+  const CliResult r = run({"replay", rec, "--rate", "0", "--wait", "0.2"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("not replaying 1 command channel(s)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("rt/fmu/in/vehicle_command"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sent 5 message(s) on 1 topic(s)"), std::string::npos) << r.output;
   // Asked for explicitly: both channels.
-  const Run all = run({"replay", rec, "--rate", "0", "--wait", "0.2", "--include-commands"});
+  const CliResult all = run({"replay", rec, "--rate", "0", "--wait", "0.2", "--include-commands"});
   EXPECT_EQ(all.code, 0) << all.output;
   EXPECT_NE(all.output.find("sent 10 message(s) on 2 topic(s)"), std::string::npos) << all.output;
   // Only command channels selected, without the flag: nothing to do, an error.
-  const Run only = run({"replay", rec, "--topics", "fmu/in/vehicle_command", "--wait", "0.2"});
+  const CliResult only = run({"replay", rec, "--topics", "fmu/in/vehicle_command", "--wait", "0.2"});
   EXPECT_NE(only.code, 0) << only.output;
   EXPECT_NE(only.output.find("only command channels"), std::string::npos) << only.output;
 }
@@ -226,11 +226,11 @@ TEST(SafeBehaviour, ReplayNeverJoinsALiveCommandWriterUnlessForced) {
   const std::string rec = write_command_recording();
   Child live({bin("hyfcq"), "topic", "pub", "fmu/in/vehicle_command", "{command: 400}", "--rate", "5"});
   ASSERT_TRUE(live.wait_output("publishing #1", 30000)) << live.output;
-  const Run r = run({"replay", rec, "--rate", "0", "--wait", "3", "--include-commands"});
+  const CliResult r = run({"replay", rec, "--rate", "0", "--wait", "3", "--include-commands"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("not replaying rt/fmu/in/vehicle_command: 1 live writer(s)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("sent 5 message(s) on 1 topic(s)"), std::string::npos) << r.output;
-  const Run forced = run({"replay", rec, "--rate", "0", "--wait", "3", "--include-commands", "--force"});
+  const CliResult forced = run({"replay", rec, "--rate", "0", "--wait", "3", "--include-commands", "--force"});
   EXPECT_EQ(forced.code, 0) << forced.output;
   EXPECT_NE(forced.output.find("sent 10 message(s) on 2 topic(s)"), std::string::npos) << forced.output;
 }
@@ -279,7 +279,7 @@ TEST(SafeBehaviour, BagRecoverKeepsCompleteChunksBeforeADamagedTail) {
     const std::string tag = garbage ? "garbage" : "zeros";
     const std::string bad = damage_tail(good, tag + ".mcap", c.offset + c.length / 2, garbage);
     const std::string out = (work_dir() / (tag + "_recovered.mcap")).string();
-    const Run r = run({"bag", "recover", bad, out});
+    const CliResult r = run({"bag", "recover", bad, out});
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_NE(r.output.find("recovered " + std::to_string(expected) + " message(s)"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("lost " + std::to_string(whole.file_size() - c.offset) + " bytes"), std::string::npos)
@@ -288,9 +288,9 @@ TEST(SafeBehaviour, BagRecoverKeepsCompleteChunksBeforeADamagedTail) {
     EXPECT_FALSE(fixed.truncated());
     EXPECT_EQ(fixed.statistics().message_count, expected);
     // The same file replays with --allow-truncated (its complete chunks), not without.
-    const Run strict = run({"replay", bad, "--rate", "0", "--wait", "0"});
+    const CliResult strict = run({"replay", bad, "--rate", "0", "--wait", "0"});
     EXPECT_EQ(strict.code, 3) << strict.output;
-    const Run lenient = run({"replay", bad, "--rate", "0", "--wait", "0", "--allow-truncated"});
+    const CliResult lenient = run({"replay", bad, "--rate", "0", "--wait", "0", "--allow-truncated"});
     EXPECT_EQ(lenient.code, 0) << lenient.output;
     EXPECT_NE(lenient.output.find("sent " + std::to_string(expected) + " message(s)"), std::string::npos)
         << lenient.output;
@@ -300,42 +300,42 @@ TEST(SafeBehaviour, BagRecoverKeepsCompleteChunksBeforeADamagedTail) {
 TEST(SafeBehaviour, OutputsAreNeverOverwrittenWithoutForce) {
   const std::string existing = write_chunked("existing.mcap", 50);
   const std::string before = read_all(existing);
-  const Run rec = run({"record", "ping", "-o", existing, "--duration", "1"});
+  const CliResult rec = run({"record", "ping", "-o", existing, "--duration", "1"});
   EXPECT_NE(rec.code, 0) << rec.output;
   EXPECT_NE(rec.output.find("exists; pass --force"), std::string::npos) << rec.output;
   EXPECT_EQ(read_all(existing), before);
   // Split parts are checked up front too.
   const std::string stem = (work_dir() / "parts.mcap").string();
   std::ofstream((work_dir() / "parts_2.mcap").string()) << "old part";
-  const Run split = run({"record", "ping", "-o", stem, "--max-size", "1", "--duration", "1"});
+  const CliResult split = run({"record", "ping", "-o", stem, "--max-size", "1", "--duration", "1"});
   EXPECT_NE(split.code, 0) << split.output;
   EXPECT_NE(split.output.find("parts_2.mcap"), std::string::npos) << split.output;
 
   const std::string input = write_chunked("recover_in.mcap", 50);
-  const Run rcv = run({"bag", "recover", input, existing});
+  const CliResult rcv = run({"bag", "recover", input, existing});
   EXPECT_NE(rcv.code, 0) << rcv.output;
   EXPECT_NE(rcv.output.find("exists; pass --force"), std::string::npos) << rcv.output;
   EXPECT_EQ(read_all(existing), before);
-  const Run forced = run({"bag", "recover", input, existing, "--force"});
+  const CliResult forced = run({"bag", "recover", input, existing, "--force"});
   EXPECT_EQ(forced.code, 0) << forced.output;
   EXPECT_EQ(mc::McapReader(existing).statistics().message_count, 50u);
 }
 
 TEST(SafeBehaviour, FailedKeystoreInitLeavesNothingAndARetryWorks) {
   const std::string ks = (work_dir() / "ks_retry").string();
-  const Run bad = run({"security", "init", ks, "--days", "-1"});
+  const CliResult bad = run({"security", "init", ks, "--days", "-1"});
   EXPECT_NE(bad.code, 0) << bad.output;
   EXPECT_FALSE(fs::exists(ks));
-  const Run ok = run({"security", "init", ks});
+  const CliResult ok = run({"security", "init", ks});
   ASSERT_EQ(ok.code, 0) << ok.output;
-  const Run empty = run({"security", "list", ks});
+  const CliResult empty = run({"security", "list", ks});
   EXPECT_EQ(empty.code, 0) << empty.output;
 }
 
 TEST(SafeBehaviour, EditedPermissionsFailCheck) {
   const std::string ks = (work_dir() / "ks_edit").string();
   ASSERT_EQ(run({"security", "init", ks}).code, 0);
-  const Run enc = run({"security", "enclave", ks, "talker", "--publish", "ping"});
+  const CliResult enc = run({"security", "enclave", ks, "talker", "--publish", "ping"});
   ASSERT_EQ(enc.code, 0) << enc.output;
   EXPECT_EQ(run({"security", "check", ks}).code, 0);
   const fs::path xml = fs::path(ks) / "enclaves" / "talker" / "permissions.xml";
@@ -344,7 +344,7 @@ TEST(SafeBehaviour, EditedPermissionsFailCheck) {
   ASSERT_NE(at, std::string::npos);
   text.replace(at, 13, "rt/hyfcq/goal");  // grant a command topic without re-signing
   std::ofstream(xml, std::ios::binary | std::ios::trunc) << text;
-  const Run check = run({"security", "check", ks});
+  const CliResult check = run({"security", "check", ks});
   EXPECT_NE(check.code, 0) << check.output;
   EXPECT_NE(check.output.find("differs from the signed"), std::string::npos) << check.output;
 }
@@ -353,7 +353,7 @@ TEST(SafeBehaviour, SystemFileRunsFromAnotherDirectory) {
   // config/systems/sim.yaml names config/scenarios/... relative to the repository root.
   const std::string cwd = fs::current_path().string();
   ASSERT_EQ(chdir(work_dir().c_str()), 0);
-  const Run r = run({"run", source_path("config/systems/sim.yaml"), "--describe-topics"}, 120000);
+  const CliResult r = run({"run", source_path("config/systems/sim.yaml"), "--describe-topics"}, 120000);
   ASSERT_EQ(chdir(cwd.c_str()), 0);
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("rt/hyfcq/goal"), std::string::npos) << r.output;
@@ -362,7 +362,7 @@ TEST(SafeBehaviour, SystemFileRunsFromAnotherDirectory) {
 TEST(SafeBehaviour, ComponentDescribeNeedsNoNetwork) {
   // Bound sockets of the child would show in /proc/net/udp; describe must open none. The test
   // checks the simpler observable: it works and lists the parameters.
-  const Run r = run({"component", "describe", "talker"});
+  const CliResult r = run({"component", "describe", "talker"});
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("rate_hz"), std::string::npos) << r.output;
 }
