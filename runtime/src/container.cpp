@@ -176,10 +176,14 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
     check_keys(n, origin, where, {"name", "plugin", "params", "set", "log_level"});
     ComponentEntry e;
     if (!n["plugin"]) fail(origin, where + " needs 'plugin'");
-    e.plugin = n["plugin"].as<std::string>();
-    e.name = n["name"] ? n["name"].as<std::string>() : e.plugin;
+    try {
+      e.plugin = validate::yaml_string(n["plugin"], origin, where + ".plugin");
+      e.name = n["name"] ? validate::yaml_string(n["name"], origin, where + ".name") : e.plugin;
+      e.log_level = n["log_level"] ? validate::yaml_string(n["log_level"], origin, where + ".log_level") : c.log_level;
+    } catch (const validate::ValueError& ex) {
+      throw std::runtime_error(ex.what());
+    }
     if (!names.insert(e.name).second) fail(origin, "component name '" + e.name + "' used twice");
-    e.log_level = n["log_level"] ? n["log_level"].as<std::string>() : c.log_level;
     if (const YAML::Node p = n["params"]) {
       if (p.IsScalar()) {
         const std::string file = resolve(base_dir, p.as<std::string>());
@@ -390,9 +394,18 @@ int standalone_main(int argc, char** argv, const char* component) {
   std::string keystore, enclave;
   app.add_option("-p,--params", params_file, "YAML parameter file of this component");
   app.add_option("-n,--name", name, "instance name (log prefix, fault targeting)");
-  app.add_option("-d,--domain", domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)");
+  // The shared validation (validate.hpp) for the numbers of the command line, as in `hyfcq`.
+  auto number_check = [](validate::Bounds bounds, std::string unit, bool integer) {
+    return [=](const std::string& text) {
+      const auto problem = validate::problem(text, bounds, unit, integer);
+      return problem ? *problem : std::string();
+    };
+  };
+  app.add_option("-d,--domain", domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)")
+      ->check(number_check(validate::limits::kDomainId, "", true));
   app.add_option("-l,--log-level", log_level, "trace|debug|info|warn|error|off");
-  app.add_option("--duration", duration, "exit after this many seconds (0 = until SIGINT/SIGTERM)");
+  app.add_option("--duration", duration, "exit after this many seconds (0 = until SIGINT/SIGTERM)")
+      ->check(number_check(validate::limits::kDurationS, "s", false));
   app.add_option("--fault", faults, "fault hook TOPIC[@COMPONENT]:drop=P,delay_ms=D,... (repeatable)");
   app.add_option("--set", overrides, "override one parameter: KEY=VALUE (YAML value; repeatable)");
   app.add_option("--transport-xml", transport_xml, "opt-in Fast DDS XML profile file (deploy/)");
@@ -427,7 +440,10 @@ int standalone_main(int argc, char** argv, const char* component) {
     if (unsafe_defaults) sys.transport.kind = TransportConfig::Kind::kUnsafeFastDdsDefaults;
     sys.transport.security.keystore = keystore;
     sys.transport.security.enclave = enclave;
-    for (const auto& f : faults) sys.faults.specs.push_back(parse_fault_flag(f));
+    for (const auto& f : faults) {
+      sys.faults.specs.push_back(parse_fault_flag(f));
+      check_fault_target(sys.faults.specs.back(), sys, "--fault '" + f + "'", false);
+    }
     ComponentEntry e;
     e.name = name;
     e.plugin = component;
