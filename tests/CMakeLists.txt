@@ -50,3 +50,19 @@ endif()
 if(TARGET hyfcq_component_vehicle_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
   add_subdirectory(sim)
 endif()
+# Operator mistakes and bad input (issue 20): table-driven CLI cases and safe defaults.
+if(TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
+  hyfcq_add_gtest(NAME cli_operator_test NETNS TIMEOUT 400 SOURCES cli/operator_test.cpp
+                  LIBS hyfcq_runtime hyfcq_mcap)
+  if(TARGET cli_operator_test)
+    target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    add_dependencies(cli_operator_test hyfcq hyfcq-talker)
+    # config/systems/sim.yaml, built from another working directory.
+    if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
+      add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
+        hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
+        hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
+        hyfcq_component_mission_monitor)
+    endif()
+  endif()
+endif()
