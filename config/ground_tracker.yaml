@@ -55,6 +55,21 @@ speed_map_steady_tolerance: 0.6     # [-] allowed (max - min) / lagged throttle 
 speed_map_max_age_s: 0.5            # [s] odometry older than this vs the newest command: not paired, [0.01, 5]
 speed_map_outlier_mps: 0.3          # [m/s] |speed residual| above: refused, [0.001, 10]
 speed_map_outlier_reset_count: 50   # [-] outliers in a row that reset the covariance, [1, 100000]
+# online yaw-rate effectiveness k (measured yaw rate = k x lagged commanded yaw rate; skid-steer
+# slip gives k < 1): RLS, prior 1, quasi-steady samples only; the commanded yaw rate is divided by k
+yaw_gain_estimation: false          # identify k online (false: k = 1, the law as before). Off: README "Ground tracker: paper law and improved law"
+yaw_gain_min: 0.3                   # [-] lower bound on the identified k, [0.05, 1]
+yaw_gain_max: 1.5                   # [-] upper bound on the identified k, [1, 5]
+yaw_gain_forgetting_factor: 0.998   # [-] RLS forgetting per accepted sample (~5 s memory at 100 Hz), [0.5, 1]
+yaw_gain_initial_covariance: 1.0    # [s^2/rad^2] RLS covariance at start and on reset, [1e-6, 1e6]
+yaw_gain_max_covariance: 2.0        # [s^2/rad^2] cap on the RLS covariance, [1e-6, 1e6]
+yaw_gain_min_rate_radps: 0.2        # [rad/s] |lagged commanded yaw rate| below: no update (no excitation), [0.001, 10]
+yaw_gain_time_constant_s: 0.2       # [s] yaw-rate lag that pairs command with measured yaw rate, [0.001, 5]
+yaw_gain_steady_window_s: 0.3       # [s] yaw-rate command must have been steady this long, [0, 5]
+yaw_gain_steady_tolerance: 0.6      # [-] allowed (max - min) / |lagged command| in that window, [0, 10]
+yaw_gain_max_age_s: 0.5             # [s] odometry older than this vs the newest command: not paired, [0.01, 5]
+yaw_gain_outlier_radps: 0.6         # [rad/s] |yaw-rate residual| above: refused, [0.001, 10]
+yaw_gain_outlier_reset_count: 50    # [-] outliers in a row that reset the covariance, [1, 100000]
 # yaw-rate feed-forward psi_dot_d, differenced from successive setpoint yaws
 yaw_rate_feedforward: true
 feedforward_time_constant_s: 0.05   # [s] low-pass on the differenced rate and acceleration, [0, 5]

@@ -160,6 +160,43 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
   m.outlier_reset_count = static_cast<int>(p.declare_int(
       "speed_map_outlier_reset_count", m.outlier_reset_count, {1, 100000}, "-",
       "improved: refused outliers in a row that reset the RLS covariance"));
+  gc::YawGainEstimatorConfig& k = c.yaw_gain;
+  c.estimate_yaw_gain = p.declare_bool(
+      "yaw_gain_estimation", c.estimate_yaw_gain,
+      "improved: identify the yaw-rate effectiveness k (measured = k x commanded) online and "
+      "divide the commanded yaw rate by it (prior 1)");
+  k.gain_min = p.declare_double("yaw_gain_min", k.gain_min, {0.05, 1.0}, "-",
+                                "improved: lower bound on the identified k");
+  k.gain_max = p.declare_double("yaw_gain_max", k.gain_max, {1.0, 5.0}, "-",
+                                "improved: upper bound on the identified k");
+  k.forgetting_factor = p.declare_double("yaw_gain_forgetting_factor", k.forgetting_factor,
+                                         {0.5, 1.0}, "-",
+                                         "improved: k RLS forgetting factor per accepted sample");
+  k.initial_covariance = p.declare_double("yaw_gain_initial_covariance", k.initial_covariance,
+                                          {1e-6, 1e6}, "s^2/rad^2",
+                                          "improved: k RLS covariance at start and on reset");
+  k.max_covariance = p.declare_double("yaw_gain_max_covariance", k.max_covariance, {1e-6, 1e6},
+                                      "s^2/rad^2", "improved: cap on the k RLS covariance");
+  k.min_yaw_rate_radps = p.declare_double(
+      "yaw_gain_min_rate_radps", k.min_yaw_rate_radps, {1e-3, 10.0}, "rad/s",
+      "improved: |lagged commanded yaw rate| below this carries no information (no update)");
+  k.yaw_rate_time_constant_s = p.declare_double(
+      "yaw_gain_time_constant_s", k.yaw_rate_time_constant_s, {1e-3, 5.0}, "s",
+      "improved: yaw-rate lag used to pair commanded and measured yaw rate");
+  k.steady_window_s = p.declare_double("yaw_gain_steady_window_s", k.steady_window_s,
+                                       {0.0, 5.0}, "s",
+                                       "improved: yaw-rate command must have been steady this long");
+  k.steady_tolerance = p.declare_double(
+      "yaw_gain_steady_tolerance", k.steady_tolerance, {0.0, 10.0}, "-",
+      "improved: allowed (max - min) / |lagged yaw-rate command| within the steady window");
+  k.max_measurement_age_s = p.declare_double(
+      "yaw_gain_max_age_s", k.max_measurement_age_s, {0.01, 5.0}, "s",
+      "improved: odometry older than this (vs the newest command) is not paired for k");
+  k.outlier_radps = p.declare_double("yaw_gain_outlier_radps", k.outlier_radps, {1e-3, 10.0},
+                                     "rad/s", "improved: |yaw-rate residual| above this is refused");
+  k.outlier_reset_count = static_cast<int>(p.declare_int(
+      "yaw_gain_outlier_reset_count", k.outlier_reset_count, {1, 100000}, "-",
+      "improved: refused k outliers in a row that reset its RLS covariance"));
   c.yaw_rate_feedforward = p.declare_bool(
       "yaw_rate_feedforward", c.yaw_rate_feedforward,
       "improved: add the reference yaw rate (differenced from successive setpoints)");
@@ -255,6 +292,9 @@ class GroundTracker final : public rt::Component {
     }
     if (m.max_covariance < m.initial_covariance) {
       throw inconsistent(params, "need speed_map_initial_covariance <= speed_map_max_covariance");
+    }
+    if (config.yaw_gain.max_covariance < config.yaw_gain.initial_covariance) {
+      throw inconsistent(params, "need yaw_gain_initial_covariance <= yaw_gain_max_covariance");
     }
     const std::string problem = config.validate();
     if (!problem.empty()) {
@@ -421,6 +461,11 @@ class GroundTracker final : public rt::Component {
                  {"speed_map_used", "speed_map_refused", "speed_map_covariance_resets"});
     values.insert(values.end(),
                   {map.used_count(), map.refused_count(), map.covariance_resets()});
+    const gc::SpeedMapEstimator& yaw_gain = improved_.yaw_gain();
+    names.insert(names.end(),
+                 {"yaw_gain_used", "yaw_gain_refused", "yaw_gain_covariance_resets"});
+    values.insert(values.end(), {yaw_gain.used_count(), yaw_gain.refused_count(),
+                                 yaw_gain.covariance_resets()});
     append_gate_counters(gate_, names, values);
     status.counter_names(names);
     status.counter_values(values);
@@ -430,10 +475,13 @@ class GroundTracker final : public rt::Component {
   /// "tracking", with the improved law's current crawl map slope.
   std::string tracking_message() const {
     if (mode_ == Mode::kPaper) return "tracking (paper law)";
-    char text[96];
-    std::snprintf(text, sizeof text, "tracking (improved law, crawl map a %.3f m/s, %s)",
+    char text[128];
+    std::snprintf(text, sizeof text,
+                  "tracking (improved law, crawl map a %.3f m/s, %s, yaw gain %.3f, %s)",
                   improved_.adaptation().speed_per_throttle_mps,
-                  improved_.config().estimate_speed_map ? "online" : "fixed");
+                  improved_.config().estimate_speed_map ? "online" : "fixed",
+                  improved_.adaptation().yaw_rate_effectiveness,
+                  improved_.config().estimate_yaw_gain ? "online" : "fixed");
     return text;
   }
 

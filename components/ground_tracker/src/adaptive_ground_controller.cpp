@@ -17,6 +17,9 @@ bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
 
 std::string ImprovedConfig::validate() const {
   if (const std::string p = speed_map.validate(); !p.empty()) return "speed_map: " + p;
+  if (const std::string p = yaw_gain_estimator_config(yaw_gain).validate(); !p.empty()) {
+    return "yaw_gain: " + p;
+  }
   if (!finite_nonneg(feedforward_time_constant_s)) {
     return "feedforward_time_constant_s must be finite and >= 0";
   }
@@ -106,6 +109,7 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
         if (!problem.empty()) throw std::invalid_argument("ImprovedConfig: " + problem);
         return improved.speed_map;
       }()),
+      yaw_gain_(yaw_gain_estimator_config(improved.yaw_gain)),
       reference_(improved.feedforward_time_constant_s, improved.feedforward_max_gap_s,
                  law.yaw_rate_max_radps, law.setpoint_rest_speed_mps,
                  improved.acceleration_limit_mps2) {
@@ -114,6 +118,7 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
 
 void AdaptiveGroundController::reset() {
   speed_map_.reset();
+  yaw_gain_.reset();
   reference_.reset();
   last_measurement_stamp_ns_.reset();
   adaptation_ = Adaptation{};
@@ -122,11 +127,14 @@ void AdaptiveGroundController::reset() {
       config_.estimate_speed_map ? speed_map_.speed_per_throttle_mps() : law.speed_per_throttle_mps;
   adaptation_.speed_offset_mps =
       config_.estimate_speed_map ? speed_map_.speed_offset_mps() : law.speed_offset_mps;
+  adaptation_.yaw_rate_effectiveness =
+      config_.estimate_yaw_gain ? yaw_gain_.speed_per_throttle_mps() : 1.0;
   last_prediction_s_ = 0.0;
 }
 
 void AdaptiveGroundController::record_idle(int64_t now_ns) {
   speed_map_.record_command(now_ns, 0.0);
+  yaw_gain_.record_command(now_ns, 0.0);
 }
 
 Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoint,
@@ -139,13 +147,19 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
   adaptation_.yaw_rate_feedforward_radps =
       config_.yaw_rate_feedforward ? reference_.yaw_rate_radps() : 0.0;
 
-  if (config_.estimate_speed_map && state_finite &&
+  if ((config_.estimate_speed_map || config_.estimate_yaw_gain) && state_finite &&
       (!last_measurement_stamp_ns_ || state_stamp_ns > *last_measurement_stamp_ns_)) {
     last_measurement_stamp_ns_ = state_stamp_ns;
-    const double forward_speed_mps = state.velocity_mps.x() * std::cos(state.yaw_rad) +
-                                     state.velocity_mps.y() * std::sin(state.yaw_rad);
-    speed_map_.add_measurement(state_stamp_ns, forward_speed_mps);
-    adaptation_.speed_per_throttle_mps = speed_map_.speed_per_throttle_mps();
+    if (config_.estimate_speed_map) {
+      const double forward_speed_mps = state.velocity_mps.x() * std::cos(state.yaw_rad) +
+                                       state.velocity_mps.y() * std::sin(state.yaw_rad);
+      speed_map_.add_measurement(state_stamp_ns, forward_speed_mps);
+      adaptation_.speed_per_throttle_mps = speed_map_.speed_per_throttle_mps();
+    }
+    if (config_.estimate_yaw_gain) {
+      yaw_gain_.add_measurement(state_stamp_ns, state.yaw_rate_radps);
+      adaptation_.yaw_rate_effectiveness = yaw_gain_.speed_per_throttle_mps();
+    }
   }
 
   State predicted = state;
@@ -170,6 +184,7 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
 
   const Command cmd = law_.compute(aimed, predicted, adaptation_);
   speed_map_.record_command(now_ns, cmd.throttle);
+  yaw_gain_.record_command(now_ns, cmd.body_rates_radps.z());
   return cmd;
 }
 

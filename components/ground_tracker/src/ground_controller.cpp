@@ -91,7 +91,9 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state,
   if (!std::isfinite(adaptation.yaw_rate_feedforward_radps) ||
       !(std::isfinite(adaptation.speed_per_throttle_mps) &&
         adaptation.speed_per_throttle_mps > 0.0) ||
-      !std::isfinite(adaptation.speed_offset_mps)) {
+      !std::isfinite(adaptation.speed_offset_mps) ||
+      !(std::isfinite(adaptation.yaw_rate_effectiveness) &&
+        adaptation.yaw_rate_effectiveness > 0.0)) {
     cmd.status = Status::kNonFiniteSetpoint;
     return cmd;
   }
@@ -132,6 +134,9 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state,
   // Skipped when 0 so the paper's law keeps its exact arithmetic (also the sign of a zero).
   if (adaptation.yaw_rate_feedforward_radps != 0.0) {
     yaw_rate_raw += adaptation.yaw_rate_feedforward_radps;
+  }
+  if (adaptation.yaw_rate_effectiveness != 1.0) {
+    yaw_rate_raw /= adaptation.yaw_rate_effectiveness;
   }
   const double yaw_rate =
       std::clamp(yaw_rate_raw, -config_.yaw_rate_max_radps, config_.yaw_rate_max_radps);

@@ -110,7 +110,10 @@ SpeedSampleVerdict SpeedMapEstimator::add_measurement(int64_t stamp_ns, double f
                              [](int64_t t, const Entry& e) { return t < e.t_ns; });
   --at;  // stamp_ns >= front().t_ns, so `at` was not begin()
   const double lagged = at->lagged;
-  if (lagged < config_.min_throttle_for_update) return refuse(SpeedSampleVerdict::kLowThrottle);
+  // |F_lag|: a throttle is >= 0, a yaw rate (the yaw-gain use) has either sign.
+  if (std::abs(lagged) < config_.min_throttle_for_update) {
+    return refuse(SpeedSampleVerdict::kLowThrottle);
+  }
   // Steadiness of the commands that shaped F_lag: those in [stamp - window, stamp].
   const auto window_ns = static_cast<int64_t>(config_.steady_window_s * kNsPerS);
   if (history_.front().t_ns > stamp_ns - window_ns) return refuse(SpeedSampleVerdict::kNotSteady);
@@ -121,7 +124,7 @@ SpeedSampleVerdict SpeedMapEstimator::add_measurement(int64_t stamp_ns, double f
     hi = std::max(hi, it->throttle);
     if (it == history_.begin()) break;
   }
-  if (hi - lo > config_.steady_throttle_tolerance * lagged) {
+  if (hi - lo > config_.steady_throttle_tolerance * std::abs(lagged)) {
     return refuse(SpeedSampleVerdict::kNotSteady);
   }
   return update(lagged, forward_speed_mps);
@@ -132,7 +135,7 @@ SpeedSampleVerdict SpeedMapEstimator::update(double lagged_throttle, double forw
     return refuse(SpeedSampleVerdict::kNonFinite);
   }
   const double f = lagged_throttle;
-  if (f < config_.min_throttle_for_update) return refuse(SpeedSampleVerdict::kLowThrottle);
+  if (std::abs(f) < config_.min_throttle_for_update) return refuse(SpeedSampleVerdict::kLowThrottle);
   const double residual = (forward_speed_mps - config_.speed_offset_mps) - slope_mps_ * f;
   if (std::abs(residual) > config_.outlier_speed_mps) {
     if (++outliers_in_row_ < config_.outlier_reset_count) return refuse(SpeedSampleVerdict::kOutlier);
@@ -156,6 +159,25 @@ SpeedSampleVerdict SpeedMapEstimator::update(double lagged_throttle, double forw
   }
   ++used_;
   return SpeedSampleVerdict::kUsed;
+}
+
+SpeedMapEstimatorConfig yaw_gain_estimator_config(const YawGainEstimatorConfig& c) {
+  SpeedMapEstimatorConfig m;
+  m.prior_speed_per_throttle_mps = c.prior_gain;
+  m.speed_offset_mps = 0.0;
+  m.speed_per_throttle_min_mps = c.gain_min;
+  m.speed_per_throttle_max_mps = c.gain_max;
+  m.forgetting_factor = c.forgetting_factor;
+  m.initial_covariance = c.initial_covariance;
+  m.max_covariance = c.max_covariance;
+  m.min_throttle_for_update = c.min_yaw_rate_radps;
+  m.speed_time_constant_s = c.yaw_rate_time_constant_s;
+  m.steady_window_s = c.steady_window_s;
+  m.steady_throttle_tolerance = c.steady_tolerance;
+  m.max_measurement_age_s = c.max_measurement_age_s;
+  m.outlier_speed_mps = c.outlier_radps;
+  m.outlier_reset_count = c.outlier_reset_count;
+  return m;
 }
 
 }  // namespace hyfcq::ground_control

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <utility>
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
@@ -193,6 +194,97 @@ TEST(SpeedMapEstimator, NonFiniteInputIsRefused) {
 
 // ------------------------------------------------------------------ feed-forward
 
+// ------------------------------------------------------------------ the yaw-gain RLS
+
+/// Runs `seconds` of yaw-rate command steps (both signs, |u| 0.4-1.2 rad/s) through a plant
+/// that turns at `gain` x the command through a 0.2 s lag, measured with 0.02 rad/s noise.
+uint64_t drive_yaw(SpeedMapEstimator& est, double gain, double seconds, int64_t& t_ns,
+                   double level_scale = 1.0) {
+  const double levels[] = {0.6, -0.9, 1.2, -0.4, 0.8};
+  std::mt19937 rng{11};
+  std::normal_distribution<double> noise(0.0, 0.02);
+  double rate = 0.0;
+  const uint64_t used_before = est.used_count();
+  const int ticks = static_cast<int>(seconds / kTickS);
+  for (int k = 0; k < ticks; ++k) {
+    const double command = level_scale * levels[static_cast<int>(k * kTickS / 1.5) % 5];
+    est.record_command(t_ns, command);
+    t_ns += kTickNs;
+    rate += (1.0 - std::exp(-kTickS / 0.2)) * (gain * command - rate);
+    est.add_measurement(t_ns, rate + noise(rng));
+  }
+  return est.used_count() - used_before;
+}
+
+TEST(YawGainEstimator, StartsAtOneAndConvergesFromLaggedNoisyData) {
+  EXPECT_DOUBLE_EQ(SpeedMapEstimator(yaw_gain_estimator_config({})).speed_per_throttle_mps(), 1.0);
+  for (const double true_gain : {0.6, 1.0}) {
+    SpeedMapEstimator est(yaw_gain_estimator_config({}));
+    int64_t t_ns = 0;
+    const uint64_t used = drive_yaw(est, true_gain, 30.0, t_ns);
+    EXPECT_GT(used, 1000u) << "quasi-steady samples of both signs must be used";
+    EXPECT_NEAR(est.speed_per_throttle_mps(), true_gain, 0.02 * true_gain)
+        << "true gain " << true_gain;
+  }
+}
+
+TEST(YawGainEstimator, NoUpdateWithoutExcitation) {
+  SpeedMapEstimator est(yaw_gain_estimator_config({}));
+  int64_t t_ns = 0;
+  // Commands of |u| <= 0.12 rad/s, below the 0.2 rad/s threshold, on a robot with gain 0.5.
+  EXPECT_EQ(drive_yaw(est, 0.5, 20.0, t_ns, 0.1), 0u);
+  EXPECT_DOUBLE_EQ(est.speed_per_throttle_mps(), 1.0);
+  EXPECT_DOUBLE_EQ(est.covariance(), est.config().initial_covariance);
+}
+
+TEST(YawGainEstimator, StaysWithinItsBounds) {
+  YawGainEstimatorConfig c;
+  c.outlier_reset_count = 1;  // follow any disagreement at once: only the bounds hold it
+  for (const auto& [true_gain, bound] : {std::pair{0.1, c.gain_min}, std::pair{3.0, c.gain_max}}) {
+    SpeedMapEstimator est(yaw_gain_estimator_config(c));
+    int64_t t_ns = 0;
+    drive_yaw(est, true_gain, 20.0, t_ns);
+    EXPECT_DOUBLE_EQ(est.speed_per_throttle_mps(), bound) << "true gain " << true_gain;
+    EXPECT_LE(est.covariance(), c.max_covariance);
+  }
+}
+
+TEST(YawGainEstimator, NonFiniteInputIsRefused) {
+  SpeedMapEstimator est(yaw_gain_estimator_config({}));
+  int64_t t_ns = 0;
+  drive_yaw(est, 0.7, 5.0, t_ns);
+  const double before = est.speed_per_throttle_mps();
+  ASSERT_LT(before, 0.9) << "the estimate moved towards 0.7 first";
+  EXPECT_FALSE(est.record_command(t_ns + kTickNs, kNaN));
+  EXPECT_EQ(est.add_measurement(t_ns, kNaN), SpeedSampleVerdict::kNonFinite);
+  EXPECT_EQ(est.update(kNaN, 0.5), SpeedSampleVerdict::kNonFinite);
+  EXPECT_EQ(est.update(0.5, std::numeric_limits<double>::infinity()),
+            SpeedSampleVerdict::kNonFinite);
+  EXPECT_DOUBLE_EQ(est.speed_per_throttle_mps(), before);
+  YawGainEstimatorConfig bad;
+  bad.gain_min = kNaN;
+  EXPECT_THROW(SpeedMapEstimator{yaw_gain_estimator_config(bad)}, std::invalid_argument);
+}
+
+TEST(YawGainAdaptation, DividesTheCommandedYawRateAndRefusesBadValues) {
+  const GroundController law;
+  Setpoint sp;
+  sp.yaw_rad = 0.05;  // small yaw error, no saturation
+  const State st;
+  Adaptation a;
+  const double unit = law.compute(sp, st, a).body_rates_radps.z();
+  a.yaw_rate_effectiveness = 0.5;
+  EXPECT_DOUBLE_EQ(law.compute(sp, st, a).body_rates_radps.z(), 2.0 * unit);
+  sp.yaw_rad = 1.0;  // 8 rad/s / 0.5: clamped to yaw_rate_max
+  EXPECT_DOUBLE_EQ(law.compute(sp, st, a).body_rates_radps.z(), law.config().yaw_rate_max_radps);
+  for (const double bad : {kNaN, 0.0, -1.0}) {
+    a.yaw_rate_effectiveness = bad;
+    const Command c = law.compute(sp, st, a);
+    EXPECT_EQ(c.status, Status::kNonFiniteSetpoint);
+    EXPECT_EQ(c.body_rates_radps.z(), 0.0);
+  }
+}
+
 TEST(ReferenceRates, RecoversAConstantYawRateAndStopsAtRest) {
   ReferenceRates ff(0.05, 0.1, 2.0, 0.05, 3.0);
   const Eigen::Vector2d moving(0.8, 0.0);
@@ -246,6 +338,8 @@ struct Unicycle {
   double slope_mps{6.838};
   double offset_mps{0.0016};
   double speed_tau_s{0.0};
+  double yaw_gain{1.0};    ///< the robot turns at yaw_gain x the commanded rate (track slip)
+  double yaw_tau_s{0.0};   ///< first-order lag of the yaw rate (0 = instantaneous)
   Eigen::Vector2d p{Eigen::Vector2d::Zero()};
   double yaw{0.0};
   double v{0.0};
@@ -255,7 +349,8 @@ struct Unicycle {
     const double v_target = c.throttle > 0.0 ? slope_mps * c.throttle + offset_mps : 0.0;
     v = speed_tau_s > 0.0 ? v + (1.0 - std::exp(-kTickS / speed_tau_s)) * (v_target - v)
                           : v_target;
-    r = c.body_rates_radps.z();
+    const double r_target = yaw_gain * c.body_rates_radps.z();
+    r = yaw_tau_s > 0.0 ? r + (1.0 - std::exp(-kTickS / yaw_tau_s)) * (r_target - r) : r_target;
     p += kTickS * v * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
     yaw = wrap_angle(yaw + kTickS * r);
   }
@@ -284,6 +379,8 @@ struct ArcResult {
   double yaw_error_rad{0.0};       ///< max |ψ_d - ψ| over the last 5 s
   double position_error_m{0.0};    ///< max ‖p_d - p‖ over the last 5 s
   double slope_estimate_mps{0.0};  ///< identified a at the end (improved only)
+  double yaw_gain_estimate{1.0};   ///< identified k_ψ at the end (improved only)
+  double mean_position_error_m{0.0};  ///< mean ‖p_d - p‖ over the whole run
 };
 
 /// Runs the law (paper, or the improved tracker with `improved`) on the arc for 25 s starting on
@@ -305,6 +402,7 @@ ArcResult run_arc(Unicycle plant, const ImprovedConfig* improved) {
     const State st = plant.state();
     const Command c = adaptive ? adaptive->compute(t_ns, sp, t_ns, st, t_ns) : paper.compute(sp, st);
     EXPECT_EQ(c.status, Status::kOk);
+    out.mean_position_error_m += (sp.position_m - st.position_m).head<2>().norm() / 2500.0;
     if (k >= 2000) {
       out.yaw_error_rad = std::max(out.yaw_error_rad, std::abs(angle_diff(sp.yaw_rad, st.yaw_rad)));
       out.position_error_m =
@@ -312,7 +410,10 @@ ArcResult run_arc(Unicycle plant, const ImprovedConfig* improved) {
     }
     plant.step(c);
   }
-  if (adaptive) out.slope_estimate_mps = adaptive->speed_map().speed_per_throttle_mps();
+  if (adaptive) {
+    out.slope_estimate_mps = adaptive->speed_map().speed_per_throttle_mps();
+    out.yaw_gain_estimate = adaptive->adaptation().yaw_rate_effectiveness;
+  }
   return out;
 }
 
@@ -343,6 +444,24 @@ TEST(AdaptiveGroundController, IdentifiesAWrongMapInClosedLoopAndRemovesTheLag) 
   // Paper: a steady along-track lag ≈ 0.15 v_d / (0.85 K_p) ≈ 0.07 m.
   EXPECT_GT(paper.position_error_m, 0.04);
   EXPECT_LT(adaptive.position_error_m, 0.5 * paper.position_error_m);
+}
+
+TEST(AdaptiveGroundController, IdentifiedYawGainTracksAnArcBetterOnASlippingRobot) {
+  Unicycle slipping;  // turns at 0.65 of the command (track slip), 0.2 s speed and yaw lags
+  slipping.yaw_gain = 0.65;
+  slipping.yaw_tau_s = 0.2;
+  slipping.speed_tau_s = 0.2;
+  ImprovedConfig without;
+  without.estimate_yaw_gain = false;
+  ImprovedConfig with = without;
+  with.estimate_yaw_gain = true;
+  const ArcResult fixed = run_arc(slipping, &without);
+  const ArcResult identified = run_arc(slipping, &with);
+  EXPECT_DOUBLE_EQ(fixed.yaw_gain_estimate, 1.0);
+  EXPECT_NEAR(identified.yaw_gain_estimate, 0.65, 0.05);
+  EXPECT_LT(identified.position_error_m, 0.7 * fixed.position_error_m);
+  EXPECT_LT(identified.mean_position_error_m, fixed.mean_position_error_m);
+  EXPECT_LT(identified.yaw_error_rad, fixed.yaw_error_rad);
 }
 
 // ------------------------------------------------------------------ prediction

@@ -9,6 +9,12 @@
 ///    instead of the paper's fixed 6.838. A wrong a leaves a steady along-track lag
 ///    ≈ (1 - a_true/a) v_d / K_p (e.g. 0.05 m at 0.8 m/s for a 12 % error), which the paper's
 ///    law cannot remove.
+///  - Yaw-rate effectiveness (estimate_yaw_gain): skid-steer tracks slip in a turn, so the
+///    robot turns at k_ψ < 1 times the commanded yaw rate (ICR model, vehicle_sim crawl_model).
+///    k_ψ is identified online by a second SpeedMapEstimator (yaw_gain_estimator_config():
+///    commanded yaw rate lagged, against the measured yaw rate ψ̂̇ of each new odometry sample;
+///    prior 1, bounded, excitation and steadiness gates on |ψ̇_cmd|), and the commanded yaw rate
+///    (feed-forward + feedback) is divided by it before the |ψ̇| limit.
 ///  - Yaw-rate feed-forward (yaw_rate_feedforward): ψ̇ = ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e) with
 ///    ψ̇_ff = ψ̇_d, the rate of the reference yaw. The ground setpoint carries no yaw rate and no
 ///    acceleration (idl control.idl GroundSetpoint), so ψ̇_d is differenced from successive
@@ -46,6 +52,8 @@ namespace hyfcq::ground_control {
 struct ImprovedConfig {
   bool estimate_speed_map{true};             ///< online crawl map slope
   SpeedMapEstimatorConfig speed_map;         ///< its estimator
+  bool estimate_yaw_gain{false};             ///< online yaw-rate effectiveness k_ψ
+  YawGainEstimatorConfig yaw_gain;           ///< its estimator
   bool yaw_rate_feedforward{true};           ///< ψ̇_ff = ψ̇_d
   double feedforward_time_constant_s{0.05};  ///< low-pass on the differenced ψ̇_d, a_d [s], est.
   double acceleration_limit_mps2{3.0};       ///< bound on ‖a_d‖ [m/s²], est.
@@ -113,6 +121,8 @@ class AdaptiveGroundController {
   /// Prediction horizon used by the last compute() [s].
   double last_prediction_s() const { return last_prediction_s_; }
   const SpeedMapEstimator& speed_map() const { return speed_map_; }
+  /// The k_ψ estimator (a SpeedMapEstimator on yaw rates; its "speed_per_throttle" is k_ψ).
+  const SpeedMapEstimator& yaw_gain() const { return yaw_gain_; }
   const GroundController& law() const { return law_; }
   const ImprovedConfig& config() const { return config_; }
 
@@ -120,6 +130,7 @@ class AdaptiveGroundController {
   GroundController law_;
   ImprovedConfig config_;
   SpeedMapEstimator speed_map_;
+  SpeedMapEstimator yaw_gain_;
   ReferenceRates reference_;
   Adaptation adaptation_;
   std::optional<int64_t> last_measurement_stamp_ns_;

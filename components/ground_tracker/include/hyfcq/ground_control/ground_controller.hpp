@@ -112,6 +112,9 @@ struct Adaptation {
   double yaw_rate_feedforward_radps{0.0};  ///< ψ̇_ff added before the |ψ̇| limit [rad/s]
   double speed_per_throttle_mps{6.838};    ///< a of V = a·F_thr + b used for F_thr [m/s]
   double speed_offset_mps{0.0016};         ///< b of that map [m/s]
+  /// k_ψ: the robot turns at k_ψ times the commanded yaw rate; ψ̇_ff + K_y(...) is divided by
+  /// it before the |ψ̇| limit [-] (1 = the paper's law; must be finite and > 0).
+  double yaw_rate_effectiveness{1.0};
 };
 
 enum class Status : uint8_t {
@@ -153,9 +156,9 @@ class GroundController {
   Command compute(const Setpoint& setpoint, const State& state) const;
 
   /// The law with a yaw-rate feed-forward and another crawl map (the improved mode):
-  ///   ψ̇ = clamp(ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)),  F_thr = K_thr (V_t - b') / a'.
+  ///   ψ̇ = clamp((ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)) / k_ψ),  F_thr = K_thr (V_t - b') / a'.
   /// With {0, config a, config b} this is compute(setpoint, state), bit for bit. A non-finite
-  /// or non-positive a' or non-finite b' / ψ̇_ff gives kNonFiniteSetpoint and zero output.
+  /// or non-positive a' / k_ψ or non-finite b' / ψ̇_ff gives kNonFiniteSetpoint and zero output.
   Command compute(const Setpoint& setpoint, const State& state,
                   const Adaptation& adaptation) const;
 

@@ -26,6 +26,12 @@
 ///    sample is used, so a moves most of the way at once and the next samples pass the gate;
 ///  - bounds: a is clamped to [speed_per_throttle_min_mps, speed_per_throttle_max_mps], P to
 ///    max_covariance; non-finite input is refused; a and P are never NaN.
+///
+/// The same estimator identifies the yaw-rate effectiveness k_ψ of the improved law (measured
+/// yaw rate ≈ k_ψ · commanded yaw rate lagged; skid-steer slip makes k_ψ < 1): "throttle" is
+/// then the commanded yaw rate [rad/s], "speed" the measured one, b = 0, and the excitation and
+/// steadiness gates use |F_lag| (a yaw rate has either sign; a throttle is never negative, so
+/// the speed map is unchanged). yaw_gain_estimator_config() maps its parameters.
 #include <cstdint>
 #include <deque>
 #include <string>
@@ -116,5 +122,28 @@ class SpeedMapEstimator {
   uint64_t refused_{0};
   uint64_t covariance_resets_{0};
 };
+
+/// Parameters of the yaw-rate effectiveness estimator (a SpeedMapEstimator with
+/// u = commanded yaw rate, y = measured yaw rate, y ≈ k_ψ u_lag). Defaults est.: the bounds
+/// cover vehicle_sim's `harsh` profile (0.5–0.75) with margin; the lag is the middle of its
+/// crawl yaw-rate time constants.
+struct YawGainEstimatorConfig {
+  double prior_gain{1.0};                 ///< k_ψ at (re)start: the tracks turn as commanded [-]
+  double gain_min{0.3};                   ///< lower bound on k_ψ [-], est.
+  double gain_max{1.5};                   ///< upper bound on k_ψ [-], est.
+  double forgetting_factor{0.998};        ///< ρ per accepted sample (≈ 5 s at 100 Hz) [-]
+  double initial_covariance{1.0};         ///< P at (re)start [s²/rad²], est. (P u² ≈ 0.5 at 0.7 rad/s)
+  double max_covariance{2.0};             ///< cap on P [s²/rad²], est.
+  double min_yaw_rate_radps{0.2};         ///< |lagged command| below: no update [rad/s], est.
+  double yaw_rate_time_constant_s{0.2};   ///< yaw-rate lag that pairs command and measurement [s]
+  double steady_window_s{0.3};            ///< command must have been steady this long [s]
+  double steady_tolerance{0.6};           ///< allowed (max - min) / |lagged command| [-]
+  double max_measurement_age_s{0.5};      ///< command history kept behind the newest [s]
+  double outlier_radps{0.6};              ///< |yaw-rate residual| above: refused [rad/s], est.
+  int outlier_reset_count{50};            ///< refusals in a row that reset P [-]
+};
+
+/// The SpeedMapEstimatorConfig that makes a SpeedMapEstimator identify k_ψ.
+SpeedMapEstimatorConfig yaw_gain_estimator_config(const YawGainEstimatorConfig& config);
 
 }  // namespace hyfcq::ground_control
