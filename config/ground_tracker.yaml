@@ -9,7 +9,8 @@
 # mode: paper runs exactly this. mode: improved adds (each switchable, README "Ground tracker:
 # paper law and improved law"): psi_dot += psi_dot_d (feed-forward of the reference yaw rate),
 # a identified online by RLS (prior: speed_per_throttle_mps), the odometry pose predicted over
-# its age, and a lead of the reference velocity against the speed lag.
+# its age, a lead of the reference velocity against the speed lag, and (off by default) the
+# yaw-rate effectiveness k identified online, psi_dot divided by it.
 
 mode: improved               # paper | improved
 # --- loop and safety

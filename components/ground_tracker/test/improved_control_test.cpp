@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 #include <utility>
+#include <vector>
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
@@ -44,20 +45,28 @@ struct SyntheticCrawler {
   }
 };
 
-/// Runs `seconds` of throttle steps through the estimator; returns the number of used samples.
-uint64_t drive(SpeedMapEstimator& est, SyntheticCrawler& crawler, double seconds,
-               int64_t& t_ns, double hold_s = 1.5) {
-  const double levels[] = {0.08, 0.12, 0.15, 0.10, 0.13};
+/// Runs `seconds` of command steps (the levels in turn, each held `hold_s`) through the
+/// estimator; `plant(command)` gives the measurement one tick later. Returns the used samples.
+template <class Plant>
+uint64_t drive_levels(SpeedMapEstimator& est, const std::vector<double>& levels, double hold_s,
+                      double seconds, int64_t& t_ns, Plant&& plant) {
   const uint64_t used_before = est.used_count();
   const int ticks = static_cast<int>(seconds / kTickS);
   for (int k = 0; k < ticks; ++k) {
-    const double throttle = levels[static_cast<int>(k * kTickS / hold_s) % 5];
-    // Command at t, speed measured at t + 1 tick (it reflects the command held over the tick).
-    est.record_command(t_ns, throttle);
+    const double command = levels[static_cast<size_t>(k * kTickS / hold_s) % levels.size()];
+    // Command at t, measured at t + 1 tick (it reflects the command held over the tick).
+    est.record_command(t_ns, command);
     t_ns += kTickNs;
-    est.add_measurement(t_ns, crawler.step(throttle));
+    est.add_measurement(t_ns, plant(command));
   }
   return est.used_count() - used_before;
+}
+
+/// Runs `seconds` of throttle steps through the estimator; returns the number of used samples.
+uint64_t drive(SpeedMapEstimator& est, SyntheticCrawler& crawler, double seconds,
+               int64_t& t_ns, double hold_s = 1.5) {
+  return drive_levels(est, {0.08, 0.12, 0.15, 0.10, 0.13}, hold_s, seconds, t_ns,
+                      [&](double throttle) { return crawler.step(throttle); });
 }
 
 TEST(SpeedMapEstimator, StartsAtThePaperPrior) {
@@ -200,20 +209,15 @@ TEST(SpeedMapEstimator, NonFiniteInputIsRefused) {
 /// that turns at `gain` x the command through a 0.2 s lag, measured with 0.02 rad/s noise.
 uint64_t drive_yaw(SpeedMapEstimator& est, double gain, double seconds, int64_t& t_ns,
                    double level_scale = 1.0) {
-  const double levels[] = {0.6, -0.9, 1.2, -0.4, 0.8};
+  std::vector<double> levels{0.6, -0.9, 1.2, -0.4, 0.8};
+  for (double& level : levels) level *= level_scale;
   std::mt19937 rng{11};
   std::normal_distribution<double> noise(0.0, 0.02);
   double rate = 0.0;
-  const uint64_t used_before = est.used_count();
-  const int ticks = static_cast<int>(seconds / kTickS);
-  for (int k = 0; k < ticks; ++k) {
-    const double command = level_scale * levels[static_cast<int>(k * kTickS / 1.5) % 5];
-    est.record_command(t_ns, command);
-    t_ns += kTickNs;
+  return drive_levels(est, levels, 1.5, seconds, t_ns, [&](double command) {
     rate += (1.0 - std::exp(-kTickS / 0.2)) * (gain * command - rate);
-    est.add_measurement(t_ns, rate + noise(rng));
-  }
-  return est.used_count() - used_before;
+    return rate + noise(rng);
+  });
 }
 
 TEST(YawGainEstimator, StartsAtOneAndConvergesFromLaggedNoisyData) {
