@@ -33,9 +33,9 @@ std::string last_json_line(const std::string& output) {
   return found;
 }
 
-/// vehicle_sim profile of these runs. "none" leaves vehicle_sim's `profile` parameter unset (its
-/// own params, no random draws); "ideal" once vehicle_sim has profiles.
-constexpr const char* kProfile = "none";
+/// vehicle_sim profile of these runs: ideal (vehicle_sim's built-in values, no random draws), so
+/// the bounds below are those measured without a profile.
+constexpr const char* kProfile = "ideal";
 
 fs::path out_dir(const std::string& what) {
   return fs::temp_directory_path() / ("hyfcq_experiment_" + what + "_" + std::to_string(getpid()));
@@ -97,9 +97,12 @@ TEST(ExperimentCli, CircleGivesWholeRunAndCurveErrorsWithTheirSpread) {
     ASSERT_TRUE(m[key]) << key << " missing";
   }
   ASSERT_EQ(m["per_run"].size(), 2u);
+  EXPECT_EQ(m["profile"].as<std::string>(), kProfile);
   for (const auto& r : m["per_run"]) {
     EXPECT_GE(r["E_mp"].as<double>(), r["E_mp_curve"].as<double>()) << "seed " << r["seed"].as<int>();
-    EXPECT_TRUE(r["profile_drawn"]);
+    // vehicle_sim's profile report, copied in: the values this run used.
+    ASSERT_TRUE(r["profile_drawn"].IsMap()) << "seed " << r["seed"].as<int>();
+    EXPECT_GT(r["profile_drawn"]["mass_kg"].as<double>(), 0.0);
   }
   EXPECT_GE(m["E_mp"].as<double>(), m["E_mp_curve"].as<double>());
   const double e_ap = m["E_ap_curve"].as<double>(), e_mp = m["E_mp_curve"].as<double>();
