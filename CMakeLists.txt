@@ -14,6 +14,11 @@ option(HYFCQ_WITH_DDS "Build the DDS runtime, IDL types, components and CLI" ON)
 option(HYFCQ_BUILD_TESTS "Build unit, bus and mission tests" ON)
 option(HYFCQ_BUILD_BENCHMARKS "Build Google Benchmark targets" ON)
 option(HYFCQ_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+# Fuzz build (clang only; preset `fuzz`, run with tools/fuzz): the fuzz targets of tests/fuzz are
+# linked with libFuzzer, the libraries under test are instrumented (ASan + UBSan + coverage) and
+# the components and the other tests are not configured. OFF: the same targets are built as
+# plain executables that replay their seed corpus as CTest tests.
+option(HYFCQ_FUZZ "Build the tests/fuzz targets with libFuzzer (clang)" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
@@ -60,8 +65,15 @@ if(HYFCQ_WITH_DDS)
   add_subdirectory(runtime)
 endif()
 
-add_subdirectory(components)
+if(NOT HYFCQ_FUZZ)
+  add_subdirectory(components)
+endif()
 
-if(HYFCQ_BUILD_TESTS AND HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+if(NOT HYFCQ_FUZZ AND HYFCQ_BUILD_TESTS AND HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
   add_subdirectory(tests)
+endif()
+# Bad-input suite: libFuzzer targets (HYFCQ_FUZZ) or seed-corpus replay tests (otherwise).
+if(HYFCQ_WITH_DDS AND (HYFCQ_FUZZ OR HYFCQ_BUILD_TESTS) AND TARGET hyfcq_introspection
+   AND TARGET hyfcq_mcap)
+  add_subdirectory(tests/fuzz)
 endif()
