@@ -6,7 +6,7 @@
 //   fuzz_mcap_reader/     small recordings written by McapWriter (zstd, plain, cut short)
 // usage: fuzz_make_seeds OUT_DIR [--large]   (--large: also a bigger recording, not committed)
 // The committed corpora under tests/fuzz/corpus/ were made with
-//   build/tests/fuzz_make_seeds tests/fuzz/corpus
+//   build/bin/fuzz_make_seeds tests/fuzz/corpus
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
@@ -30,9 +30,14 @@ void write(const fs::path& path, const std::string& bytes) {
 }
 
 std::string file_stem(const std::string& relative) {
-  std::string s = relative;
-  for (char& c : s) {
-    if (c == '/') c = '_';
+  std::string s;
+  for (std::size_t i = 0; i < relative.size(); ++i) {
+    if (relative.compare(i, 2, "::") == 0) {
+      s += '.';
+      ++i;
+    } else {
+      s += relative[i] == '/' ? '_' : relative[i];
+    }
   }
   return s;
 }

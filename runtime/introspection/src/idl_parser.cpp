@@ -379,9 +379,13 @@ class Parser {
     next();  // typedef
     const TypeSpec base = parse_type();
     while (true) {
+      const Token& name_token = peek();
       const std::string name = expect_identifier("typedef name");
       TypeSpec type = parse_array_dims(base);
       const std::string full = scoped(name);
+      if (auto it = local_typedefs_.find(full); it != local_typedefs_.end() && it->second != type) {
+        fail(name_token, "conflicting redefinition of typedef " + full);
+      }
       local_typedefs_[full] = type;
       result_.typedefs.emplace_back(full, std::move(type));
       if (is_punct(",")) {
@@ -396,6 +400,7 @@ class Parser {
   void parse_const() {
     const Token& keyword = next();  // const
     const TypeSpec type = parse_type();
+    const Token& name_token = peek();
     const std::string name = expect_identifier("constant name");
     expect_punct("=", "after the constant name");
     const bool integral =
@@ -403,6 +408,10 @@ class Parser {
         (is_signed_integer(type.primitive) || is_unsigned_integer(type.primitive));
     if (integral) {
       const std::int64_t v = parse_const_expr();
+      if (auto it = local_constants_.find(scoped(name));
+          it != local_constants_.end() && it->second != v) {
+        fail(name_token, "conflicting redefinition of constant " + scoped(name));
+      }
       local_constants_[scoped(name)] = v;
       result_.constants.emplace_back(scoped(name), v);
     } else {
@@ -561,9 +570,11 @@ class Parser {
   std::int64_t parse_const_expr() {
     std::int64_t v = parse_term();
     while (is_punct("+") || is_punct("-")) {
-      const bool plus = next().text == "+";
+      const Token& op = next();
       const std::int64_t rhs = parse_term();
-      v = plus ? v + rhs : v - rhs;
+      const bool overflow = op.text == "+" ? __builtin_add_overflow(v, rhs, &v)
+                                           : __builtin_sub_overflow(v, rhs, &v);
+      if (overflow) fail(op, "constant expression overflows int64");
     }
     return v;
   }
@@ -574,9 +585,12 @@ class Parser {
       const Token& op = next();
       const std::int64_t rhs = parse_unary();
       if (op.text == "*") {
-        v *= rhs;
+        if (__builtin_mul_overflow(v, rhs, &v)) fail(op, "constant expression overflows int64");
       } else {
         if (rhs == 0) fail(op, "division by zero in a constant expression");
+        if (rhs == -1 && v == std::numeric_limits<std::int64_t>::min()) {
+          fail(op, "constant expression overflows int64");
+        }
         v = op.text == "/" ? v / rhs : v % rhs;
       }
     }
@@ -585,8 +599,12 @@ class Parser {
 
   std::int64_t parse_unary() {
     if (is_punct("-")) {
-      next();
-      return -parse_unary();
+      const Token& op = next();
+      const std::int64_t v = parse_unary();
+      if (v == std::numeric_limits<std::int64_t>::min()) {
+        fail(op, "constant expression overflows int64");
+      }
+      return -v;
     }
     if (is_punct("+")) {
       next();

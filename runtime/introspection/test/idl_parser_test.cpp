@@ -210,6 +210,13 @@ TEST(IdlParser, IdenticalDuplicatesAcceptedConflictsRejected) {
   }
   EXPECT_FALSE(r.contains("m::Z"));  // atomic: nothing of the failing text was added
   expect_idl_error("struct A { double x; };\nstruct A { int32 x; };", 2, "conflicting");
+  // Constants and typedefs too (found by fuzz_idl_parser: the second value was silently
+  // dropped by the registry while later structs of the same text had used it).
+  expect_idl_error("const uint32 N = 4;\nconst uint32 N = 2;", 2,
+                   "conflicting redefinition of constant N");
+  expect_idl_error("typedef double T;\ntypedef float T;", 2, "conflicting redefinition of typedef T");
+  r.add_idl("const uint32 K = 3; const uint32 K = 3; typedef double D; typedef double D;", "d.idl");
+  EXPECT_EQ(r.find_constant("K"), 3);
 }
 
 TEST(IdlParser, ErrorsNameTheLine) {
@@ -227,6 +234,12 @@ TEST(IdlParser, ErrorsNameTheLine) {
   expect_idl_error("struct S { double a[M]; };", 1, "unknown integer constant 'M'");
   expect_idl_error("struct S : Base { double a; };", 1, "inheritance");
   expect_idl_error("struct S { double a; } $", 1, "unexpected character '$'");
+  // Constant expressions outside int64 are errors, not undefined behaviour.
+  expect_idl_error("const int64 A = 9223372036854775807 + 1;", 1, "overflows int64");
+  expect_idl_error("const int64 A = 4611686018427387904 * 2;", 1, "overflows int64");
+  expect_idl_error("const int64 A = -9223372036854775807 - 2;", 1, "overflows int64");
+  expect_idl_error("const int64 A = (-9223372036854775807 - 1) / -1;", 1, "overflows int64");
+  expect_idl_error("const int64 A = -(-9223372036854775807 - 1);", 1, "overflows int64");
 }
 
 TEST(IdlParser, ForwardDeclarationsAndEmptyInput) {

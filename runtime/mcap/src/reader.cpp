@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <system_error>
 
 #include "codec.hpp"
@@ -57,6 +58,44 @@ namespace {
 constexpr uint64_t kMaxChunkUncompressedBytes = uint64_t{4} << 30;
 
 std::string at(uint64_t offset) { return " at offset " + std::to_string(offset); }
+
+/// First output buffer of a chunk's decompression: the writer's default chunk (768 KiB) fits.
+constexpr uint64_t kInitialDecompressBytes = uint64_t{1} << 20;
+
+/// Decompresses the zstd frame(s) of a Chunk into exactly `uncompressed_size` bytes. The output
+/// buffer grows with what the frames really produce (starting at 1 MiB, doubling), so a tiny
+/// corrupt chunk whose header claims gigabytes cannot make the reader allocate them (found by
+/// fuzz_mcap_reader: a 95-byte file allocated 4 GiB).
+std::vector<uint8_t> decompress_zstd(const uint8_t* payload, uint64_t compressed_size,
+                                     uint64_t uncompressed_size, uint64_t offset) {
+  const auto fail = [&](const std::string& what) -> McapError {
+    return McapError("zstd error in Chunk" + at(offset) + ": " + what, offset, "Chunk");
+  };
+  std::unique_ptr<ZSTD_DStream, size_t (*)(ZSTD_DStream*)> stream(ZSTD_createDStream(),
+                                                                   ZSTD_freeDStream);
+  if (!stream) throw fail("cannot create a decompression stream");
+  // One byte more than expected: producing it proves the frame is too large.
+  const uint64_t limit = uncompressed_size + 1;
+  std::vector<uint8_t> out(std::min(limit, std::max(kInitialDecompressBytes, 16 * compressed_size)));
+  ZSTD_inBuffer in{payload, compressed_size, 0};
+  size_t produced = 0;
+  while (true) {
+    ZSTD_outBuffer buffer{out.data(), out.size(), produced};
+    const size_t ret = ZSTD_decompressStream(stream.get(), &buffer, &in);
+    if (ZSTD_isError(ret)) throw fail(ZSTD_getErrorName(ret));
+    produced = buffer.pos;
+    if (produced > uncompressed_size) {
+      throw McapError("malformed Chunk" + at(offset) + ": decompresses to more than " +
+                          "uncompressed_size " + std::to_string(uncompressed_size) + " bytes",
+                      offset, "Chunk");
+    }
+    if (ret == 0 && in.pos == in.size) break;
+    if (in.pos == in.size && buffer.pos < buffer.size) throw fail("truncated zstd frame");
+    if (buffer.pos == buffer.size) out.resize(std::min<uint64_t>(limit, 2 * out.size()));
+  }
+  out.resize(produced);
+  return out;
+}
 
 /// Read-only file with positional reads.
 class File {
@@ -458,13 +497,9 @@ void McapReader::scan(ScanState* st, const std::function<void(const MessageView&
                             std::to_string(info.uncompressed_size),
                         offset, "Chunk");
       }
-      decompressed.resize(info.uncompressed_size);
-      const size_t n = ZSTD_decompress(decompressed.data(), decompressed.size(), payload,
-                                       info.compressed_size);
-      if (ZSTD_isError(n)) {
-        throw McapError("zstd error in Chunk" + at(offset) + ": " + ZSTD_getErrorName(n), offset,
-                        "Chunk");
-      }
+      decompressed =
+          decompress_zstd(payload, info.compressed_size, info.uncompressed_size, offset);
+      const size_t n = decompressed.size();
       if (n != info.uncompressed_size) {
         throw McapError("malformed Chunk" + at(offset) + ": decompressed to " +
                             std::to_string(n) + " bytes, uncompressed_size says " +

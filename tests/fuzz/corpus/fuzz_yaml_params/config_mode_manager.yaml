@@ -1,0 +1,67 @@
+# Parameters of the mode_manager component (paper Alg. 2, Sect. V-C: hybrid mission state
+# machine), with their defaults written out. `hyfcq component describe mode_manager` prints types
+# and ranges. Unknown keys are an error. Used as `params: ../mode_manager.yaml` in a system file.
+#
+# Per update, with setpoint i sampled at the current time and i+1 lookahead_step_s later:
+#   z_i < z_thr <= z_i+1  -> STOP_FOR_TAKEOFF -> CRAWL_TO_FLY -> TAKEOFF -> HOVER -> REPLAN
+#   z_i >= z_thr > z_i+1  -> LAND -> FLY_TO_CRAWL -> REPLAN
+# Failsafes (stale odometry, silent/failing/lost planner, refused trajectory, tracking error,
+# timeouts) -> HOLD with a reason on mission_status.
+
+# --- component loop and outputs
+rate_hz: 50.0                      # [Hz] state machine update / setpoint rate, [1, 1000]
+status_rate_hz: 5.0                # [Hz] mission_status rate (also on every transition), [0.1, 100]
+active_tracker_rate_hz: 2.0        # [Hz] active_tracker republish rate (also on change), [0.1, 100]
+plan_start_delay_s: 0.0            # [s] PlanRequest.start_time_ns = request time + this, [0, 10]
+planner_lost_grace_s: 1.0          # [s] with planner_status liveliness lost, a request unanswered this
+                                   #     long fails with "planner lost" (-> retries -> HOLD), [0, 60]
+trajectory_start_tolerance_s: 5.0  # [s] trajectories starting further in the past/future are refused, [0.01, 3600]
+goal_clearance_m: 0.0              # [m] goals with an occupied map voxel within this box are refused, [0, 5]
+exit_on_goal_reached: false        # request process shutdown (exit code 0) when the goal is reached
+mission_timeout_s: 0.0             # [s] request shutdown (exit code 3) this long after start; 0 = never
+
+# --- trajectory sampling
+lookahead_step_s: 0.1              # [s] time from setpoint i to i+1 (junction test)
+min_speed_for_yaw_mps: 0.05        # [m/s] below this setpoint speed the yaw is held
+max_yaw_rate_radps: 3.141592653589793  # [rad/s] clamp on the setpoint yaw rate
+
+# --- goal
+bounds_min_m: [-50.0, -50.0, -0.5]  # [m] accepted goal box (world); goals outside the map's
+bounds_max_m: [50.0, 50.0, 5.0]     #     bounds are refused as well once a map arrived
+goal_tolerance_m: 0.15             # [m] x-y distance for GOAL_REACHED
+goal_height_tolerance_m: 0.3       # [m] |dz| for GOAL_REACHED
+
+# --- safety
+odom_timeout_s: 0.5                # [s] odometry older than this -> HOLD (recovers by itself)
+plan_timeout_s: 2.0                # [s] planner answer deadline per request
+max_plan_retries: 2                # [-] extra requests after the first before HOLD
+max_tracking_error_ground_m: 0.5   # [m] x-y tracking error limit on the ground -> HOLD
+max_tracking_error_air_m: 1.0      # [m] 3-D tracking error limit in the air -> HOLD
+trajectory_end_grace_s: 3.0        # [s] after the trajectory end without the goal -> REPLAN
+hold_recover_delay_s: 1.0          # [s] time in a recoverable HOLD before REPLAN
+max_hold_recoveries: 2             # [-] automatic recoveries per goal
+hold_on_planner_lost: true         # HOLD while the planner is lost, REPLAN when it is back
+planner_probe_period_s: 1.0        # [s] probe plan requests while the planner is lost
+airborne_z_m: 0.3                  # [m] in IDLE (after a restart): morph FLY and z above = in the air
+
+# --- ground <-> air transitions
+stop_speed_mps: 0.05               # [m/s] "stopped" for STOP_FOR_TAKEOFF
+stop_timeout_s: 3.0                # [s]
+morph_timeout_s: 5.0               # [s] servo fold/unfold deadline
+takeoff_height_m: 1.0              # [m] climb above the morph point
+takeoff_speed_mps: 0.3             # [m/s] climb rate (px4ctrl's takeoff_land_speed)
+takeoff_tolerance_m: 0.1           # [m] take-off reached when z >= target - this
+takeoff_timeout_s: 15.0            # [s]
+hover_duration_s: 1.0              # [s] HOVER before REPLAN
+land_speed_mps: 0.3                # [m/s] descent rate
+land_ref_undershoot_m: 0.3         # [m] the descent reference stops this far below z
+touchdown_ref_gap_m: 0.2           # [m] touchdown needs z - z_ref >= this ...
+touchdown_speed_mps: 0.1           # [m/s] ... and |v_z| < this ...
+touchdown_hold_s: 0.5              # [s] ... both held this long
+land_timeout_s: 20.0               # [s]
+max_transition_log: 1000           # [-] transitions kept in memory
+# Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
+odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]
+odometry_gate_jump_margin_m: 0.3         # [m] step allowed beyond max speed x dt, [0, 100]
+odometry_gate_quaternion_tolerance: 0.05 # [-] allowed | |q| - 1 |, [1e-6, 0.5]
+odometry_gate_reanchor_after: 5          # [-] consecutive consistent jumps that re-anchor, [1, 1000]
