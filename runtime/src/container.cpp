@@ -166,7 +166,12 @@ SystemConfig load_system_file(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": invalid YAML: " + e.what());
   }
-  return parse_system(root, path, fs::path(path).parent_path().string());
+  try {
+    return parse_system(root, path, fs::path(path).parent_path().string());
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong kind (found by fuzz_yaml_loaders): name the file too.
+    throw std::runtime_error(path + ": bad value: " + e.what());
+  }
 }
 
 // ---------------------------------------------------------------- Container

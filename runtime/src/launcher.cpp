@@ -49,14 +49,9 @@ std::string resolve(const std::string& base, const std::string& p) {
 }
 }  // namespace
 
-DeploymentConfig load_deployment_file(const std::string& path, const std::string& bin_dir) {
-  if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    fail(path, std::string("invalid YAML: ") + e.what());
-  }
+namespace {
+DeploymentConfig parse_deployment(const YAML::Node& root, const std::string& path,
+                                  const std::string& bin_dir) {
   const std::string base = fs::path(path).parent_path().string();
   DeploymentConfig c;
   c.source = path;
@@ -141,6 +136,24 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
     }
   }
   return c;
+}
+}  // namespace
+
+DeploymentConfig load_deployment_file(const std::string& path, const std::string& bin_dir) {
+  if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    fail(path, std::string("invalid YAML: ") + e.what());
+  }
+  try {
+    return parse_deployment(root, path, bin_dir);
+  } catch (const YAML::Exception& e) {
+    // A value of the wrong kind (found by fuzz_yaml_loaders): yaml-cpp's message names the
+    // line, column and often the key, but not the file.
+    fail(path, std::string("bad value: ") + e.what());
+  }
 }
 
 Launcher::Launcher(DeploymentConfig config) : config_(std::move(config)) {}
