@@ -130,6 +130,10 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
       if (p.IsScalar()) {
         const std::string file = resolve(base_dir, p.as<std::string>());
         if (!fs::exists(file)) fail(origin, where + " params file '" + file + "' not found");
+        // A directory or a device (found by fuzz_yaml_loaders: `params: .`) is not a file.
+        if (!fs::is_regular_file(file)) {
+          fail(origin, where + " params file '" + file + "' is not a regular file");
+        }
         try {
           e.params = YAML::LoadFile(file);
         } catch (const YAML::Exception& ex) {
@@ -160,6 +164,9 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
 
 SystemConfig load_system_file(const std::string& path) {
   if (!fs::exists(path)) throw std::runtime_error("system file '" + path + "' not found");
+  if (!fs::is_regular_file(path)) {
+    throw std::runtime_error("system file '" + path + "' is not a regular file");
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -96,12 +96,18 @@ DeploymentConfig parse_deployment(const YAML::Node& root, const std::string& pat
       if (n["params"]) {
         const std::string file = resolve(base, n["params"].as<std::string>());
         if (!fs::exists(file)) fail(path, where + " params file '" + file + "' not found");
+        if (!fs::is_regular_file(file)) {
+          fail(path, where + " params file '" + file + "' is not a regular file");
+        }
         p.argv.insert(p.argv.end(), {"--params", file});
       }
       if (n["log_level"]) p.argv.insert(p.argv.end(), {"--log-level", n["log_level"].as<std::string>()});
     } else if (n["system"]) {
       const std::string file = resolve(base, n["system"].as<std::string>());
       if (!fs::exists(file)) fail(path, where + " system file '" + file + "' not found");
+      if (!fs::is_regular_file(file)) {
+        fail(path, where + " system file '" + file + "' is not a regular file");
+      }
       p.name = n["name"] ? n["name"].as<std::string>() : fs::path(file).stem().string();
       p.argv = {(fs::path(bin_dir) / "hyfcq").string(), "run", file};
     } else {
@@ -141,6 +147,9 @@ DeploymentConfig parse_deployment(const YAML::Node& root, const std::string& pat
 
 DeploymentConfig load_deployment_file(const std::string& path, const std::string& bin_dir) {
   if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
+  if (!fs::is_regular_file(path)) {
+    throw std::runtime_error("deployment file '" + path + "' is not a regular file");
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
