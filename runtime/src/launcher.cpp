@@ -69,6 +69,9 @@ namespace {
 DeploymentConfig parse_deployment_file(const std::string& path, const std::string& bin_dir) {
   namespace v = validate;
   if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
+  if (!fs::is_regular_file(path)) {
+    throw std::runtime_error("deployment file '" + path + "' is not a regular file");
+  }
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -126,12 +129,18 @@ DeploymentConfig parse_deployment_file(const std::string& path, const std::strin
       if (n["params"]) {
         const std::string file = resolve(base, str("params"));
         if (!fs::exists(file)) fail(path, where + " params file '" + file + "' not found");
+        if (!fs::is_regular_file(file)) {
+          fail(path, where + " params file '" + file + "' is not a regular file");
+        }
         p.argv.insert(p.argv.end(), {"--params", file});
       }
       if (n["log_level"]) p.argv.insert(p.argv.end(), {"--log-level", str("log_level")});
     } else if (n["system"]) {
       const std::string file = resolve(base, str("system"));
       if (!fs::exists(file)) fail(path, where + " system file '" + file + "' not found");
+      if (!fs::is_regular_file(file)) {
+        fail(path, where + " system file '" + file + "' is not a regular file");
+      }
       p.name = n["name"] ? str("name") : fs::path(file).stem().string();
       p.argv = {(fs::path(bin_dir) / "hyfcq").string(), "run", file};
     } else {
