@@ -154,7 +154,8 @@ namespace v = hyfcq::runtime::validate;
 /// a `when_state` outside this list would never trigger.
 const std::vector<std::string> kMissionStates = {
     "IDLE", "PLANNING", "CRAWL_TRACKING", "FLY_TRACKING", "STOP_FOR_TAKEOFF", "CRAWL_TO_FLY", "TAKEOFF",
-    "HOVER", "LAND", "FLY_TO_CRAWL", "REPLAN", "GOAL_REACHED", "HOLD"};
+    "HOVER", "LAND", "FLY_TO_CRAWL", "REPLAN", "GOAL_REACHED", "HOLD", "STOP_FOR_LANDING",
+    "TURN_AROUND", "FLY_TO_LANDING_SPOT", "GOAL_FAILED"};
 
 /// Scenario run times [s]: a timeout must leave time to run (> 0).
 const v::Bounds kTimeoutS{0, 1e6, true};
