@@ -42,8 +42,9 @@ servo_fly_angle_rad: 1.5707963267948966
 # PX4 emulation
 offboard_warmup_s: 1.0         # OffboardControlMode stream time before OFFBOARD is accepted
 offboard_loss_timeout_s: 0.5   # COM_OF_LOSS_T as the robot must set it (PX4 default 1.0) [s]
-global_position_valid: false   # indoor, no GPS / EKF origin: PX4 refuses Hold (AUTO_LOITER)
-offboard_loss_action: 4        # COM_OBL_RC_ACT as the robot must set it: 4 = Land
+global_position_valid: true    # the robot sets the EKF origin at bring-up (README); false =
+                               # no origin: PX4 refuses Hold, falls back to Land
+offboard_loss_action: 5        # COM_OBL_RC_ACT as the robot must set it: 5 = Hold
 
 # Odometry (VIO-like noise and latency)
 odometry_rate_hz: 100

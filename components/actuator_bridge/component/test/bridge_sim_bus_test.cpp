@@ -143,6 +143,7 @@ struct RigOptions {
   bool with_sim{true};
   bool with_bridge{true};
   YAML::Node bridge_overrides;  ///< keys replacing config/actuator_bridge.yaml values
+  YAML::Node sim_overrides;     ///< keys replacing config/vehicle_sim.yaml values
   YAML::Node check_params;      ///< set: also run px4_check with these parameters
   std::string extra_plugin;     ///< set: also run this plugin (named "extra")
 };
@@ -156,6 +157,7 @@ class Rig {
     const std::string src = source_dir();
     YAML::Node sim_params = YAML::LoadFile(src + "/config/vehicle_sim.yaml");
     sim_params["scenario_file"] = src + "/config/scenarios/open_floor.yaml";
+    for (const auto& kv : options.sim_overrides) sim_params[kv.first.as<std::string>()] = kv.second;
     YAML::Node bridge_params = YAML::LoadFile(src + "/config/actuator_bridge.yaml");
     for (const auto& kv : options.bridge_overrides) {
       bridge_params[kv.first.as<std::string>()] = kv.second;
@@ -331,7 +333,7 @@ TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
   EXPECT_TRUE(last_sim().offboard()) << "COM_OF_LOSS_T is 0.5 s (config/vehicle_sim.yaml)";
   rig.run_for(0.5);
   EXPECT_FALSE(last_sim().offboard());
-  EXPECT_TRUE(last_sim().armed());  // failsafe Land (COM_OBL_RC_ACT 4), not a disarm
+  EXPECT_TRUE(last_sim().armed());  // failsafe Hold (COM_OBL_RC_ACT 5), not a disarm
   rig.run_for(1.0);
   rig.run_for(1.5);
   EXPECT_LT(planar_speed(last_sim()), 0.02);  // hold on the ground = stop
@@ -448,8 +450,16 @@ void take_off(Rig& rig, double z_m) {
   ASSERT_FALSE(g.autopilot->landed()) << "the bridge's airborne detector: in the air";
 }
 
+/// PX4 without an EKF origin (indoor, nobody set it): Hold refused, offboard loss -> Land.
+RigOptions no_origin() {
+  RigOptions o;
+  o.sim_overrides["global_position_valid"] = false;
+  o.sim_overrides["offboard_loss_action"] = 4;
+  return o;
+}
+
 TEST(BridgeSimPx4, RefusedHoldFallsBackToLandThenLandedArmedMorphsAndCrawls) {
-  Rig rig;
+  Rig rig(no_origin());
   take_off(rig, 1.0);
   // vehicle_status at PX4 v1.14's rate: 2 Hz (+ on change) during a steady hover.
   const uint64_t status_before = g.px4_status_count;

@@ -77,8 +77,9 @@ struct Px4Config {
   double hold_max_rate_radps{3.0};
   double land_speed_mps{0.5};  ///< MPC_LAND_SPEED default 0.7; slower here (est.)
   // ---- PX4 v1.14 rules (see px4_emulator.hpp for the sources) ----
-  /// EKF2 has a global position / origin (GPS or a set origin). false = indoor, VIO only:
-  /// AUTO_LOITER (Hold) and Return cannot run.
+  /// EKF2 has a global position / origin (GPS or a set origin). false = indoor, VIO only, no
+  /// origin set: AUTO_LOITER (Hold) and Return cannot run. (config/vehicle_sim.yaml sets true:
+  /// the robot sets the origin at bring-up.)
   bool global_position_valid{false};
   /// EKF2 has a valid local position (VIO fused). OFFBOARD needs a valid estimate.
   bool local_position_valid{true};
