@@ -34,8 +34,12 @@ reengage_min_interval_s: 5.0      # at most one in-air re-engage per this
 
 # Airborne detection (PX4 v1.14: no vehicle_land_detected over DDS, takeoff_time kept until
 # disarm): odometry height above the ground reference, vertical speed, forwarded throttle
-airborne_takeoff_height_m: 0.12
-airborne_landed_height_m: 0.06
+# The heights must cover the VIO's height drift over a flight (a real VIO drifts a few cm in
+# z; vehicle_sim's nominal profile 0.002-0.005 m/sqrt(s), ~3 cm after 30 s): with 0.06 m a
+# landed robot was still "airborne" for the bridge, which refused the morph to CRAWL
+# (`hyfcq experiment wall --profile nominal`: 9 of 20 runs held after landing).
+airborne_takeoff_height_m: 0.20
+airborne_landed_height_m: 0.10
 airborne_landed_speed_mps: 0.15
 airborne_landed_throttle: 0.25
 airborne_landed_time_s: 0.5

@@ -40,6 +40,7 @@ goal_height_tolerance_m: 0.3       # [m] |dz| for GOAL_REACHED
 odom_timeout_s: 0.5                # [s] odometry older than this -> HOLD (recovers by itself)
 plan_timeout_s: 2.0                # [s] planner answer deadline per request
 max_plan_retries: 2                # [-] extra requests after the first before HOLD
+plan_retry_delay_s: 0.5          # [s] wait after a planner failure answer before the retry, [0, 10]
 max_tracking_error_ground_m: 0.5   # [m] x-y tracking error limit on the ground -> HOLD
 max_tracking_error_air_m: 1.0      # [m] 3-D tracking error limit in the air -> HOLD
 trajectory_end_grace_s: 3.0        # [s] after the trajectory end without the goal -> REPLAN

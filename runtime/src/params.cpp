@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -149,7 +150,19 @@ void Parameters::check_unknown_keys() const {
     if (!known) {
       std::string names;
       for (const auto& d : declared_) names += (names.empty() ? "" : ", ") + d.name;
-      throw ParameterError("component '" + owner_ + "': unknown parameter '" + key + "' (" +
+      // Control characters (a NUL cuts the message short) are shown escaped (fuzz_yaml_params).
+      std::string shown;
+      for (const char ch : key) {
+        const auto u = static_cast<unsigned char>(ch);
+        if (u < 0x20 || u == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\x%02x", u);
+          shown += buf;
+        } else {
+          shown += ch;
+        }
+      }
+      throw ParameterError("component '" + owner_ + "': unknown parameter '" + shown + "' (" +
                            source_ + "); known parameters: " + (names.empty() ? "none" : names));
     }
   }

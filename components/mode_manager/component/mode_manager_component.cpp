@@ -127,6 +127,8 @@ ms::Config declare_config(rt::Parameters& p) {
                                       "planner answer deadline per request");
   c.max_plan_retries = int_param(p, "max_plan_retries", c.max_plan_retries, 100,
                                  "extra plan requests after the first before HOLD");
+  c.plan_retry_delay_s = p.declare_double("plan_retry_delay_s", c.plan_retry_delay_s, {0.0, 10.0},
+                                          "s", "wait after a planner failure before the retry");
   c.max_tracking_error_ground_m =
       p.declare_double("max_tracking_error_ground_m", c.max_tracking_error_ground_m, positive, "m",
                        "x-y tracking error limit on the ground -> HOLD");

@@ -228,6 +228,9 @@ std::string Config::validate() const {
   if (touchdown_ref_gap_m > land_ref_undershoot_m) {
     return "touchdown_ref_gap_m must not exceed land_ref_undershoot_m";
   }
+  if (!(plan_retry_delay_s >= 0.0) || !std::isfinite(plan_retry_delay_s)) {
+    return "plan_retry_delay_s must be finite and >= 0";
+  }
   if (max_plan_retries < 0 || max_hold_recoveries < 0 || max_turn_arounds < 0) {
     return "retry counts must be >= 0";
   }
@@ -445,7 +448,12 @@ void MissionFsm::step(int64_t now_ns) {
       break;
     case MissionState::kPlanning:
     case MissionState::kReplan:
-      if (to_s(now_ns - request_sent_ns_) > config_.plan_timeout_s) {
+      if (retry_due_ns_) {
+        if (now_ns >= *retry_due_ns_) {
+          retry_due_ns_.reset();
+          send_request(now_ns);
+        }
+      } else if (to_s(now_ns - request_sent_ns_) > config_.plan_timeout_s) {
         retry_or_hold(HoldCause::kPlannerTimeout, now_ns,
                       fmt("planner did not answer within %.2f s", config_.plan_timeout_s));
       }
@@ -877,6 +885,7 @@ void MissionFsm::request_plan(MissionState planning_state, int64_t now_ns, const
   planning_state_ = planning_state;
   enter(planning_state, now_ns, why);
   plan_attempts_ = 0;
+  retry_due_ns_.reset();
   first_request_id_of_cycle_ = next_request_id_;
   send_request(now_ns);
 }
@@ -905,7 +914,11 @@ void MissionFsm::retry_or_hold(HoldCause cause, int64_t now_ns, const std::strin
   const std::string note = turn_around_note_.empty() ? "" : "; " + turn_around_note_;
   if (plan_attempts_ <= config_.max_plan_retries && odometry_fresh(now_ns)) {
     set_reason(what + note + fmt("; retry %.0f of %.0f", plan_attempts_, config_.max_plan_retries));
-    send_request(now_ns);
+    if (cause == HoldCause::kPlannerFailure && config_.plan_retry_delay_s > 0.0) {
+      retry_due_ns_ = now_ns + static_cast<int64_t>(config_.plan_retry_delay_s * 1e9);
+    } else {
+      send_request(now_ns);
+    }
     return;
   }
   const std::string final_what = what + note + fmt(" (after %.0f attempts)", plan_attempts_);

@@ -539,6 +539,27 @@ TEST(MissionFsm, AGroundGoalIsReachedOnTheGroundNotInFlight) {
   EXPECT_EQ(w.morph.configuration, MorphConfiguration::kCrawl);
 }
 
+TEST(MissionFsm, PlannerFailureAnswersAreRetriedAfterTheRetryDelay) {
+  // A planner that fails at once (a restarted planner without its map) must not use up every
+  // retry before its map can arrive: retries go out plan_retry_delay_s after each failure.
+  World w;
+  w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>(); };
+  w.planner_delay_s = 0.01;
+  w.step();
+  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0)) << w.out.status.reason;
+  const Config& c = w.fsm.config();
+  ASSERT_GT(c.plan_retry_delay_s, 0.0);
+  ASSERT_EQ(w.requests.size(), static_cast<size_t>(1 + c.max_plan_retries));
+  for (size_t i = 1; i < w.requests.size(); ++i) {
+    const double gap_s =
+        static_cast<double>(w.requests[i].stamp_ns - w.requests[i - 1].stamp_ns) / kNsPerS;
+    EXPECT_NEAR(gap_s, w.planner_delay_s + c.plan_retry_delay_s, 3.0 * w.dt_s);
+  }
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+  EXPECT_TRUE(contains(w.out.status.reason, "after 3 attempts")) << w.out.status.reason;
+}
+
 TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {
   World w;  // no planner: requests are never answered
   w.step();

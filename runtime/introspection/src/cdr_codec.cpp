@@ -645,7 +645,10 @@ class YamlReader {
       }
     }
     if (p == Primitive::kFloat32) {
-      if (std::isfinite(v) && std::fabs(v) > std::numeric_limits<float>::max()) {
+      // Out of range only if it does not round to a finite float: FLT_MAX printed with 9
+      // significant digits (3.40282347e+38) reads back as a double a little above FLT_MAX
+      // (found by fuzz_cdr_codec: a YAML round trip of -FLT_MAX failed).
+      if (std::isfinite(v) && std::isinf(static_cast<float>(v))) {
         fail("'" + text + "' is out of range for float");
       }
       v = static_cast<double>(static_cast<float>(v));

@@ -132,6 +132,10 @@ struct Config {
   double odom_timeout_s{0.5};               ///< odometry age limit [s]
   double plan_timeout_s{2.0};               ///< planner answer deadline per request [s]
   int max_plan_retries{2};                  ///< extra requests after the first [-]
+  /// Wait between a planner's failure answer and the retry [s]. A planner that answers at once
+  /// (e.g. "no map received yet" right after a restart) would otherwise use up every retry
+  /// within a few milliseconds, before its map arrives (seen in the planner-kill fault test).
+  double plan_retry_delay_s{0.5};
   double max_tracking_error_ground_m{0.5};  ///< x-y error limit on the ground [m]
   double max_tracking_error_air_m{1.0};     ///< 3-D error limit in the air [m]
   double trajectory_end_grace_s{3.0};       ///< after the end without the goal → replan [s]
@@ -400,6 +404,7 @@ class MissionFsm {
   uint64_t pending_request_id_{0};
   uint64_t first_request_id_of_cycle_{0};
   int64_t request_sent_ns_{0};
+  std::optional<int64_t> retry_due_ns_;  ///< a delayed retry after a planner failure
   int plan_attempts_{0};
   std::optional<PlanRequest> request_to_emit_;
 
