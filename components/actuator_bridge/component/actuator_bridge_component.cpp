@@ -613,6 +613,7 @@ class ActuatorBridge final : public rt::Component {
     const int64_t now = node_.now_ns();
     const GateOutput gate = gate_.step(vehicle_condition(), now);
     send_gate_output(gate, now);
+    resend_servo_if_not_followed(now);
     const OffboardState before = sequencer_.state();
     const OffboardStep step = sequencer_.step(now, /*offboard_wanted=*/!gate_.hold_latched(),
                                               /*stream_wanted=*/!gate.stop_offboard_stream);
@@ -729,18 +730,38 @@ class ActuatorBridge final : public rt::Component {
       return;
     }
     commanded_target_ = msg.target();
-    if (servo_pub_) {
-      m::ServoCommand sc;
-      sc.header().stamp_ns(now);
-      sc.header().seq(servo_seq_++);
-      sc.angle_rad(target == MorphTarget::kFly ? servo_->config().fly_angle_rad
-                                               : servo_->config().crawl_angle_rad);
-      sc.travel_time_s(servo_travel_time_s_);
-      servo_pub_.publish(std::move(sc));
-    }
+    publish_servo_command(now);
     node_.logger().info("morph -> {} (servo {} backend)", msg.target() == 1 ? "fly" : "crawl",
                         servo_backend_);
     publish_morph_state(/*force=*/true);
+  }
+
+  /// The `sim` backend's servo command for the commanded target (a PWM level on the robot).
+  void publish_servo_command(int64_t now) {
+    if (!servo_pub_ || !commanded_target_) return;
+    m::ServoCommand sc;
+    sc.header().stamp_ns(now);
+    sc.header().seq(servo_seq_++);
+    sc.angle_rad(*commanded_target_ == 1 ? servo_->config().fly_angle_rad
+                                         : servo_->config().crawl_angle_rad);
+    sc.travel_time_s(servo_travel_time_s_);
+    servo_pub_.publish(std::move(sc));
+    last_servo_publish_ns_ = now;
+  }
+
+  /// A real servo holds its PWM level; the `sim` backend's command is one message, which
+  /// vehicle_sim refuses while it is (still, or again after a bounce on touchdown) airborne.
+  /// So while the simulated morph state is neither the target nor under way, the command is
+  /// repeated every kServoResendPeriodNs (seen: touchdown bounces under the nominal profile's
+  /// ground effect left the arms in FLY and the mode manager in a morph-timeout HOLD).
+  void resend_servo_if_not_followed(int64_t now) {
+    constexpr int64_t kServoResendPeriodNs = 500'000'000;
+    if (!servo_pub_ || !commanded_target_ || !sim_morph_state_ || in_air()) return;
+    const uint8_t wanted = *commanded_target_ == 1 ? kMorphFly : kMorphCrawl;
+    if (*sim_morph_state_ == wanted || *sim_morph_state_ == kMorphMorphing) return;
+    if (now - last_servo_publish_ns_ < kServoResendPeriodNs) return;
+    node_.logger().info("servo command repeated: vehicle_sim has not followed it");
+    publish_servo_command(now);
   }
 
   void on_sim_status(const m::SimStatus& msg) {
@@ -851,6 +872,7 @@ class ActuatorBridge final : public rt::Component {
   rt::Publisher<m::MorphState> morph_pub_;
   rt::Publisher<m::BridgeStatus> status_pub_;
   rt::Publisher<m::ServoCommand> servo_pub_;
+  int64_t last_servo_publish_ns_{0};
   rt::Publisher<px4m::VehicleOdometry> vio_pub_;
   rt::SubscriptionPtr<m::Odometry> vio_sub_;
 
