@@ -55,11 +55,7 @@ using hyfcq::testing::bin;
 
 /// A fresh directory for this test process.
 const fs::path& work_dir() {
-  static const fs::path dir = [] {
-    std::string tmpl = (fs::temp_directory_path() / "hyfcq_record_test_XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    return fs::path(tmpl);
-  }();
+  static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_record_test");
   return dir;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ inline bool enter_source_dir() {
 }
 
 /// Writes `text` to <temp>/<tag>_<pid>/<name> (directories created) and returns its path.
+/// A fresh directory (mkdtemp) for this test process, named TAG_XXXXXX under the temp dir.
+inline std::filesystem::path make_unique_temp_dir(const std::string& tag) {
+  std::string tmpl = (std::filesystem::temp_directory_path() / (tag + "_XXXXXX")).string();
+  if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + tmpl);
+  return std::filesystem::path(tmpl);
+}
+
 inline std::string write_temp_file(const std::string& tag, const std::string& name,
                                    const std::string& text) {
   const std::filesystem::path dir =
