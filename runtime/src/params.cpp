@@ -144,6 +144,12 @@ std::vector<double> Parameters::declare_doubles(const std::string& name,
 void Parameters::check_unknown_keys() const {
   if (!values_ || !values_.IsMap()) return;
   for (const auto& kv : values_) {
+    // A key that is not a plain scalar (`? [.nan, 110] :`, found by fuzz_yaml_params) cannot
+    // name a parameter; as<std::string>() would throw yaml-cpp's error without the file.
+    if (!kv.first.IsScalar()) {
+      throw ParameterError("component '" + owner_ + "': a parameter name must be a plain string (" +
+                           source_ + ")");
+    }
     const std::string key = kv.first.as<std::string>();
     const bool known = std::any_of(declared_.begin(), declared_.end(),
                                    [&](const ParameterDescriptor& d) { return d.name == key; });
