@@ -58,11 +58,12 @@ scenarios:
 
   # 5. Mapper killed: the planner keeps the last map (the mission goes on); the restarted
   #    mapper publishes its map again.
-  - name: mapper_kill_ground
-    deployment: ../../deploy/faults/ground.yaml
-    timeout_s: 60
-    # Killed as crawling starts, so the restarted mapper (2 s backoff + start-up) has time to
-    # publish before the short ground mission ends (with delay_s 2 it once ended first).
+  #    Run on the air deployment (~40 s): on the short ground goal the mission twice ended
+  #    before the restarted mapper (2 s backoff + start-up) had published (even when killed as
+  #    crawling started); here the crawl to the wall, the flight and the landing follow the kill.
+  - name: mapper_kill_crawling
+    deployment: ../../deploy/faults/air.yaml
+    timeout_s: 90
     faults: [{process: mapper, signal: KILL, when_state: CRAWL_TRACKING, delay_s: 0.0}]
 
   # 9. The recorder killed during a fault run: `hyfcq bag recover` repairs the file, which holds

@@ -115,7 +115,7 @@ TEST(ProcessFaults, BridgeKilledInFlightTheSimFailsafeHoversThenItContinues) {
 }
 
 TEST(ProcessFaults, MapperKilledThePlannerKeepsItsMapAndTheNewMapFlows) {
-  const YAML::Node r = run_scenario("mapper_kill_ground");
+  const YAML::Node r = run_scenario("mapper_kill_crawling");
   ASSERT_TRUE(r.IsMap());
   EXPECT_TRUE(r["survived"].as<bool>());
   EXPECT_TRUE(r["recovered"].as<bool>());
