@@ -749,17 +749,17 @@ class ActuatorBridge final : public rt::Component {
     last_servo_publish_ns_ = now;
   }
 
-  /// A real servo holds its PWM level; the `sim` backend's command is one message, which
-  /// vehicle_sim refuses while it is (still, or again after a bounce on touchdown) airborne.
-  /// So while the simulated morph state is neither the target nor under way, the command is
-  /// repeated every kServoResendPeriodNs (seen: touchdown bounces under the nominal profile's
-  /// ground effect left the arms in FLY and the mode manager in a morph-timeout HOLD).
+  /// Repeats the `sim` backend's command while vehicle_sim has not followed it (see
+  /// should_repeat_sim_servo_command).
   void resend_servo_if_not_followed(int64_t now) {
-    constexpr int64_t kServoResendPeriodNs = 500'000'000;
-    if (!servo_pub_ || !commanded_target_ || !sim_morph_state_ || in_air()) return;
-    const uint8_t wanted = *commanded_target_ == 1 ? kMorphFly : kMorphCrawl;
-    if (*sim_morph_state_ == wanted || *sim_morph_state_ == kMorphMorphing) return;
-    if (now - last_servo_publish_ns_ < kServoResendPeriodNs) return;
+    if (!servo_pub_ || !commanded_target_ || !sim_morph_state_) return;
+    const MorphTarget commanded = *commanded_target_ == 1 ? MorphTarget::kFly : MorphTarget::kCrawl;
+    const MorphState simulated = *sim_morph_state_ == kMorphCrawl      ? MorphState::kCrawl
+                                 : *sim_morph_state_ == kMorphMorphing ? MorphState::kMorphing
+                                 : *sim_morph_state_ == kMorphFly      ? MorphState::kFly
+                                                                       : MorphState::kUnknown;
+    if (!should_repeat_sim_servo_command(commanded, simulated, in_air(), now - last_servo_publish_ns_))
+      return;
     node_.logger().info("servo command repeated: vehicle_sim has not followed it");
     publish_servo_command(now);
   }

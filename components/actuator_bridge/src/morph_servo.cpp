@@ -74,4 +74,13 @@ MorphEstimate MorphServo::estimate(int64_t now_ns) const {
   return est;
 }
 
+bool should_repeat_sim_servo_command(MorphTarget commanded, std::optional<MorphState> simulated,
+                                     bool in_air, int64_t since_last_publish_ns,
+                                     int64_t repeat_period_ns) {
+  if (!simulated || in_air) return false;
+  const MorphState wanted = commanded == MorphTarget::kFly ? MorphState::kFly : MorphState::kCrawl;
+  if (*simulated == wanted || *simulated == MorphState::kMorphing) return false;
+  return since_last_publish_ns >= repeat_period_ns;
+}
+
 }  // namespace hyfcq::bridge

@@ -66,6 +66,11 @@ TEST(AirborneDetector, HeightAboveTheGroundNotTakeoffTime) {
     z += 0.005;
     d.on_odometry(z, 0.5, 0.55, t);
   }
+  EXPECT_FALSE(d.airborne()) << "0.15 m above the step is within the take-off height";
+  for (; z < 0.3; t += 10 * kMs) {
+    z += 0.005;
+    d.on_odometry(z, 0.5, 0.55, t);
+  }
   EXPECT_TRUE(d.airborne());
   // Hover at 1 m, then touch down on the floor again: landed after 0.5 s still.
   for (; z < 1.0; t += 10 * kMs) {

@@ -182,5 +182,22 @@ TEST(LinuxI2cBus, MissingDeviceErrorNamesIt) {
   }
 }
 
+TEST(SimServoRepeat, RepeatsOnlyWhileOnTheGroundTheArmsAreNotFollowing) {
+  constexpr int64_t kPeriod = kSimServoRepeatPeriodNs;
+  // Arms still in FLY after a CRAWL command, on the ground: repeat once the period has passed.
+  EXPECT_TRUE(should_repeat_sim_servo_command(MorphTarget::kCrawl, MorphState::kFly, false, kPeriod));
+  EXPECT_FALSE(should_repeat_sim_servo_command(MorphTarget::kCrawl, MorphState::kFly, false,
+                                               kPeriod - 1));
+  EXPECT_TRUE(should_repeat_sim_servo_command(MorphTarget::kFly, MorphState::kCrawl, false, 10 * kPeriod));
+  EXPECT_TRUE(should_repeat_sim_servo_command(MorphTarget::kFly, MorphState::kUnknown, false, kPeriod));
+  // Followed (at the target or moving), in the air, or no simulated state yet: never.
+  EXPECT_FALSE(should_repeat_sim_servo_command(MorphTarget::kCrawl, MorphState::kCrawl, false, 10 * kPeriod));
+  EXPECT_FALSE(should_repeat_sim_servo_command(MorphTarget::kFly, MorphState::kMorphing, false, 10 * kPeriod));
+  EXPECT_FALSE(should_repeat_sim_servo_command(MorphTarget::kCrawl, MorphState::kFly, true, 10 * kPeriod));
+  EXPECT_FALSE(should_repeat_sim_servo_command(MorphTarget::kCrawl, std::nullopt, false, 10 * kPeriod));
+  // A custom period.
+  EXPECT_TRUE(should_repeat_sim_servo_command(MorphTarget::kCrawl, MorphState::kFly, false, 2 * kMs, 2 * kMs));
+}
+
 }  // namespace
 }  // namespace hyfcq::bridge

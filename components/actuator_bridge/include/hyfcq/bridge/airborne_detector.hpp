@@ -18,10 +18,12 @@
 
 namespace hyfcq::bridge {
 
-/// Detector configuration (est. values for a 1-kg class vehicle with ~1 cm VIO noise).
+/// Detector configuration (est. values for a 1-kg class vehicle with a VIO). The heights
+/// cover the VIO's height drift over a flight and a touchdown bounce (0.12 / 0.06 m were too
+/// tight under the simulator's nominal profile: a bounce read as a new take-off).
 struct AirborneDetectorConfig {
-  double takeoff_height_m{0.12};  ///< above the ground reference = airborne
-  double landed_height_m{0.06};   ///< within this of the reference counts as on the ground
+  double takeoff_height_m{0.20};  ///< above the ground reference = airborne
+  double landed_height_m{0.10};   ///< within this of the reference counts as on the ground
   double landed_speed_mps{0.15};  ///< |vz| below this counts as still
   double landed_throttle{0.25};   ///< commanded throttle below this counts as low thrust
   int64_t landed_time_ns{500'000'000};  ///< conditions held this long = landed

@@ -68,4 +68,19 @@ class MorphServo {
   int64_t start_ns_{0};
 };
 
+/// Default repeat period of the simulated servo's command [ns] (est.: a few per morph of 1.5 s).
+constexpr int64_t kSimServoRepeatPeriodNs = 500'000'000;
+
+/// Whether the `sim` servo backend sends its command again. A real servo holds its PWM level;
+/// the simulated one is a single message, which vehicle_sim refuses while it is (still, or again
+/// after a bounce on touchdown) airborne. So the command is repeated every `repeat_period_ns`
+/// while the simulated arms are neither at `commanded` nor moving, and the vehicle is not in
+/// the air (seen: touchdown bounces under the nominal profile's ground effect left the arms in
+/// FLY and the mode manager in a morph-timeout HOLD).
+/// @param simulated  vehicle_sim's last reported state; nullopt when none was received
+/// @param since_last_publish_ns  time since the command was last sent [ns]
+bool should_repeat_sim_servo_command(MorphTarget commanded, std::optional<MorphState> simulated,
+                                     bool in_air, int64_t since_last_publish_ns,
+                                     int64_t repeat_period_ns = kSimServoRepeatPeriodNs);
+
 }  // namespace hyfcq::bridge
