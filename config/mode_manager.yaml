@@ -80,6 +80,7 @@ turn_around_speed_mps: 0.25        # [m/s] loop speed, [0.01, 2]
 turn_around_acceleration_mps2: 0.5 # [m/s^2] loop speed ramp, [0.01, 5]
 turn_around_check_spacing_m: 0.1   # [m] map checks along the loop, [0.01, 1]
 max_turn_arounds: 2                # [-] per goal, then GOAL_FAILED, [0, 10]
+final_approach_max_m: 0.5          # [m] planner failed for a ground goal ahead within this -> crawl the final arc, [0, 5]
 
 # --- every HOLD in the air ends in a safe landing (then GOAL_FAILED with the reason)
 air_hold_timeout_s: 15.0           # [s] [1, 600]

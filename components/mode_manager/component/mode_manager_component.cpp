@@ -214,6 +214,9 @@ ms::Config declare_config(rt::Parameters& p) {
                        "m", "map checks along the loop this often");
   c.max_turn_arounds = int_param(p, "max_turn_arounds", c.max_turn_arounds, 10,
                                  "turn-arounds per goal before GOAL_FAILED");
+  c.final_approach_max_m = p.declare_double(
+      "final_approach_max_m", c.final_approach_max_m, {0.0, 5.0}, "m",
+      "planner failed for a ground goal ahead within this: crawl the final arc to it (0 = off)");
   // Air HOLD timeout and safe landing (issue 20).
   c.air_hold_timeout_s = p.declare_double(
       "air_hold_timeout_s", c.air_hold_timeout_s, {1.0, 600.0}, "s",

@@ -152,6 +152,32 @@ std::vector<TurnAroundPath> turn_around_candidates(const Pose2d& pose,
   return out;
 }
 
+std::optional<TurnAroundPath> final_approach_path(const Pose2d& pose, const Eigen::Vector2d& goal_m,
+                                                  double min_radius_m, double max_distance_m) {
+  if (!pose.position_m.allFinite() || !std::isfinite(pose.yaw_rad) || !goal_m.allFinite() ||
+      !(min_radius_m > 0.0)) {
+    return std::nullopt;
+  }
+  const Eigen::Vector2d g = rotate(goal_m - pose.position_m, -pose.yaw_rad);
+  const double d = g.norm();
+  if (d > max_distance_m || !(g.x() > 0.0)) return std::nullopt;
+  TurnAroundPath path;
+  path.start = pose;
+  path.direction = g.y() >= 0.0 ? 1 : -1;
+  path.goal_distance_m = 0.0;
+  const double sin_bearing = std::abs(g.y()) / d;
+  constexpr double kStraightSinBearing = 1e-6;  // below: a straight (radius ~1e6 d)
+  if (sin_bearing < kStraightSinBearing) {
+    path.radius_m = min_radius_m;
+    path.straight_m = d;
+    return path;
+  }
+  path.radius_m = d / (2.0 * sin_bearing);
+  if (path.radius_m < min_radius_m) return std::nullopt;
+  path.arc_rad = 2.0 * std::asin(sin_bearing);
+  return path;
+}
+
 // ---- Polyline ----------------------------------------------------------------------------------
 
 Polyline::Polyline(std::vector<Eigen::Vector3d> points) : points_(std::move(points)) {

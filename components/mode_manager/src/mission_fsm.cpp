@@ -222,7 +222,7 @@ std::string Config::validate() const {
     if (!positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
   }
   for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s,
-                   touchdown_hold_s, return_timeout_margin_s}) {
+                   touchdown_hold_s, return_timeout_margin_s, final_approach_max_m}) {
     if (!(std::isfinite(v) && v >= 0.0)) return "durations must be finite and >= 0";
   }
   if (touchdown_ref_gap_m > land_ref_undershoot_m) {
@@ -430,8 +430,10 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
     } else if (!r.success) {
       const std::string what =
           "planner failed: " + (r.reason.empty() ? std::string("no reason") : r.reason);
-      // A ground goal behind a robot that cannot pivot: turn around instead of retrying.
-      if (!maybe_turn_around(now_ns, std::numeric_limits<double>::infinity(), what)) {
+      // A ground goal a short way ahead: crawl the final arc; behind a robot that cannot
+      // pivot: turn around instead of retrying.
+      if (!maybe_final_approach(now_ns, what) &&
+          !maybe_turn_around(now_ns, std::numeric_limits<double>::infinity(), what)) {
         retry_or_hold(HoldCause::kPlannerFailure, now_ns, what);
       }
     }
@@ -753,13 +755,49 @@ bool MissionFsm::goal_on_ground() const {
   return goal_ && goal_->z() < z_thr;
 }
 
-bool MissionFsm::maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why) {
-  turn_around_note_.clear();
-  if (!config_.turn_around_enabled || in_air_ || !goal_ || !odom_ || !goal_on_ground() ||
-      !odometry_fresh(now_ns) || morph_.configuration == MorphConfiguration::kFly ||
-      morph_.configuration == MorphConfiguration::kMorphing) {
+bool MissionFsm::crawl_manoeuvre_possible(int64_t now_ns) const {
+  return config_.turn_around_enabled && !in_air_ && goal_ && odom_ && goal_on_ground() &&
+         odometry_fresh(now_ns) && morph_.configuration != MorphConfiguration::kFly &&
+         morph_.configuration != MorphConfiguration::kMorphing;
+}
+
+bool MissionFsm::manoeuvre_free(const TurnAroundPath& path) const {
+  if (!occupied_) return true;
+  for (const Eigen::Vector2d& p : path.sample(config_.turn_around_check_spacing_m)) {
+    if (occupied_(Eigen::Vector3d(p.x(), p.y(), odom_->position_m.z()))) return false;
+  }
+  return true;
+}
+
+void MissionFsm::start_manoeuvre(const TurnAroundPath& path, int64_t now_ns, std::string reason) {
+  ++turn_arounds_;
+  turn_around_ = path;
+  manoeuvre_profile_ = {path.length_m(), config_.turn_around_speed_mps,
+                        config_.turn_around_acceleration_mps2};
+  enter(MissionState::kTurnAround, now_ns, std::move(reason));
+}
+
+bool MissionFsm::maybe_final_approach(int64_t now_ns, const std::string& why) {
+  if (!(config_.final_approach_max_m > 0.0) || !crawl_manoeuvre_possible(now_ns) ||
+      turn_arounds_ >= config_.max_turn_arounds) {
     return false;
   }
+  const Pose2d pose{odom_->position_m.head<2>(), yaw_of(odom_->orientation)};
+  const std::optional<TurnAroundPath> path = final_approach_path(
+      pose, goal_->head<2>(), config_.turn_around_radius_m, config_.final_approach_max_m);
+  if (!path || !manoeuvre_free(*path)) return false;
+  start_manoeuvre(*path, now_ns,
+                  why + "; final approach: goal " + point(*goal_) + " " +
+                      num((goal_->head<2>() - pose.position_m).norm()) + " m ahead, arc R " +
+                      num(path->radius_m) + " m (" + num(path->length_m()) + " m); turn-around " +
+                      std::to_string(turn_arounds_ + 1) + " of " +
+                      std::to_string(config_.max_turn_arounds));
+  return true;
+}
+
+bool MissionFsm::maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why) {
+  turn_around_note_.clear();
+  if (!crawl_manoeuvre_possible(now_ns)) return false;
   const Pose2d pose{odom_->position_m.head<2>(), yaw_of(odom_->orientation)};
   const TurnAroundConfig tc{config_.turn_around_radius_m, config_.turn_around_goal_distance_m,
                             trigger_m};
@@ -776,29 +814,17 @@ bool MissionFsm::maybe_turn_around(int64_t now_ns, double trigger_m, const std::
   }
   std::string blocked;
   for (const TurnAroundPath& path : turn_around_candidates(pose, goal_->head<2>(), tc)) {
-    bool free = true;
-    if (occupied_) {
-      for (const Eigen::Vector2d& p : path.sample(config_.turn_around_check_spacing_m)) {
-        if (occupied_(Eigen::Vector3d(p.x(), p.y(), odom_->position_m.z()))) {
-          free = false;
-          break;
-        }
-      }
-    }
     const std::string side = path.direction > 0 ? "left" : "right";
-    if (!free) {
+    if (!manoeuvre_free(path)) {
       blocked += (blocked.empty() ? "" : ", ") + side;
       continue;
     }
-    ++turn_arounds_;
-    turn_around_ = path;
-    manoeuvre_profile_ = {path.length_m(), config_.turn_around_speed_mps,
-                          config_.turn_around_acceleration_mps2};
-    enter(MissionState::kTurnAround, now_ns,
-          why + (why.empty() ? "" : "; ") + where + ": " + side + " loop (straight " +
-              num(path.straight_m) + " m, arc " + num(path.arc_rad * 180.0 / kPi) +
-              " deg), goal then " + num(path.goal_distance_m) + " m ahead; turn-around " +
-              std::to_string(turn_arounds_) + " of " + std::to_string(config_.max_turn_arounds));
+    start_manoeuvre(path, now_ns,
+                    why + (why.empty() ? "" : "; ") + where + ": " + side + " loop (straight " +
+                        num(path.straight_m) + " m, arc " + num(path.arc_rad * 180.0 / kPi) +
+                        " deg), goal then " + num(path.goal_distance_m) +
+                        " m ahead; turn-around " + std::to_string(turn_arounds_ + 1) + " of " +
+                        std::to_string(config_.max_turn_arounds));
     return true;
   }
   turn_around_note_ = where + "; turn-around blocked by the map (" + blocked + " loop)";

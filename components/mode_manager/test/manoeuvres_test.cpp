@@ -122,6 +122,41 @@ TEST(TurnAround, InvalidInputGivesNoPath) {
   EXPECT_TRUE(turn_around_candidates({{0.0, 0.0}, 0.0}, {-0.3, 0.0}, {0.0, 0.8, 1.0}).empty());
 }
 
+TEST(FinalApproach, OneForwardArcTangentToTheHeadingEndsOnTheGoal) {
+  // Seen in a fault campaign: landed 0.16 m short of the goal, heading 20° right of +x; every
+  // ground plan broke the crawl limit and the mission held.
+  const Pose2d pose{{8.85, 0.04}, -20.0 * kPi / 180.0};
+  const Eigen::Vector2d goal(9.0, 0.0);
+  const auto path = final_approach_path(pose, goal, 0.5, 0.5);
+  ASSERT_TRUE(path);
+  EXPECT_NEAR((path->end().position_m - goal).norm(), 0.0, kEps);
+  EXPECT_GE(path->radius_m, 0.5);
+  EXPECT_DOUBLE_EQ(path->straight_m, 0.0);
+  for (double s = 0.0; s <= path->length_m(); s += 0.01) {
+    EXPECT_LE(std::abs(path->curvature_at(s)), 1.0 / 0.5 + kEps);
+  }
+  // The start is tangent to the heading: a short step moves along it.
+  const Eigen::Vector2d step = body_frame(pose, path->pose_at(1e-4).position_m);
+  EXPECT_NEAR(step.y() / step.x(), 0.0, 1e-3);
+  // Dead ahead: a straight of the distance.
+  const auto straight = final_approach_path({{0.0, 0.0}, 0.0}, {0.3, 0.0}, 0.5, 0.5);
+  ASSERT_TRUE(straight);
+  EXPECT_NEAR(straight->length_m(), 0.3, kEps);
+  EXPECT_NEAR((straight->end().position_m - Eigen::Vector2d(0.3, 0.0)).norm(), 0.0, kEps);
+}
+
+TEST(FinalApproach, NoneWhenTooFarBehindOrInsideATurningCircle) {
+  const Pose2d pose{{0.0, 0.0}, 0.0};
+  EXPECT_FALSE(final_approach_path(pose, {0.8, 0.0}, 0.5, 0.5)) << "farther than the maximum";
+  EXPECT_FALSE(final_approach_path(pose, {-0.2, 0.0}, 0.5, 0.5)) << "behind";
+  EXPECT_FALSE(final_approach_path(pose, {0.0, 0.2}, 0.5, 0.5)) << "abeam";
+  // 0.16 m at 15°: the arc would need R 0.31 m < R_min (inside the right turning circle).
+  EXPECT_FALSE(final_approach_path(pose, {0.155, -0.04}, 0.5, 0.5));
+  EXPECT_TRUE(goal_needs_turn_around(pose, {0.155, -0.04}, TurnAroundConfig{}))
+      << "the turn-around covers the goals the final approach cannot";
+  EXPECT_FALSE(final_approach_path(pose, {0.1, std::nan("")}, 0.5, 0.5));
+}
+
 TEST(SpeedProfile, RestToRestWithinSpeedAndAccelerationLimits) {
   for (const SpeedProfile p : {SpeedProfile{2.5, 0.25, 0.5}, SpeedProfile{0.05, 0.25, 0.5}}) {
     const double total = p.duration_s();

@@ -832,6 +832,50 @@ TEST(MissionFsm, PlannerFailureForAGoalBehindTurnsAround) {
   EXPECT_EQ(w.requests.size(), 2u);
 }
 
+/// The real planner's failure seen in a fault campaign: no ground fit to a goal closer than
+/// 0.3 m ("ground part violates the crawl limit"); otherwise forward-only.
+std::optional<TrajectoryUpdate> no_short_plan_planner(const PlanRequest& r, int index) {
+  if ((r.goal_m - r.start_position_m).head<2>().norm() < 0.3) return std::nullopt;
+  return forward_only_planner(r, index);
+}
+
+/// Landed 0.16 m short of the goal (outside the 0.15 m tolerance), heading 20° right of it.
+World landed_short_of_the_goal(const Config& cfg) {
+  World w(cfg);
+  w.planner = no_short_plan_planner;
+  w.robot.position_m = {8.85, 0.04, 0.0};
+  w.robot.orientation = Eigen::AngleAxisd(-20.0 * kPi / 180.0, Eigen::Vector3d::UnitZ());
+  w.step();
+  w.step(Eigen::Vector3d(9.0, 0.0, 0.0));
+  return w;
+}
+
+TEST(MissionFsm, PlannerFailureForAGoalJustAheadCrawlsTheFinalArc) {
+  World w = landed_short_of_the_goal(Config{});
+  ASSERT_TRUE(w.run_until_state(MissionState::kTurnAround, 2.0)) << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "final approach")) << w.out.status.reason;
+  EXPECT_EQ(w.requests.size(), 1u) << "the first failure starts it, no retries first";
+  double max_speed = 0.0;
+  while (w.fsm.state() == MissionState::kTurnAround) {
+    w.step();
+    max_speed = std::max(max_speed, w.out.ground.velocity_mps.norm());
+  }
+  EXPECT_GT(max_speed, 0.0);
+  EXPECT_LE(max_speed, w.fsm.config().turn_around_speed_mps + 1e-9);
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 5.0)) << w.out.status.reason;
+  EXPECT_LT((w.robot.position_m - Eigen::Vector3d(9.0, 0.0, 0.0)).head<2>().norm(),
+            w.fsm.config().goal_tolerance_m);
+  EXPECT_EQ(w.out.status.turn_arounds, 1);
+}
+
+TEST(MissionFsm, WithoutTheFinalApproachAGoalJustAheadHolds) {
+  Config cfg;
+  cfg.final_approach_max_m = 0.0;
+  World w = landed_short_of_the_goal(cfg);
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0)) << w.out.status.reason;
+  EXPECT_TRUE(contains(w.out.status.reason, "planner failed")) << w.out.status.reason;
+}
+
 TEST(MissionFsm, TurnAroundsAreBoundedThenTheGoalFails) {
   Config cfg;
   cfg.max_tracking_error_ground_m = 10.0;

@@ -10,6 +10,7 @@
 /// ground search only drives forward, so a ground goal a few decimetres behind the robot has no
 /// feasible ground plan. A forward loop of radius R_min turns the robot until the goal is ahead.
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 namespace hyfcq::mission {
@@ -72,6 +73,15 @@ bool goal_needs_turn_around(const Pose2d& pose, const Eigen::Vector2d& goal_m,
 std::vector<TurnAroundPath> turn_around_candidates(const Pose2d& pose,
                                                    const Eigen::Vector2d& goal_m,
                                                    const TurnAroundConfig& config);
+
+/// The final approach to a goal a short way ahead: the one forward arc tangent to the robot's
+/// heading that ends on the goal (radius d / (2 |sin β|) for distance d at bearing β; a
+/// straight for β = 0). Used when the planner cannot fit a ground trajectory to a goal this
+/// close (a B-spline over a few centimetres breaks the crawl limit). nullopt when the goal is
+/// farther than max_distance_m, not ahead (|β| ≥ 90°), or the arc would be tighter than
+/// min_radius_m (the goal is inside a turning circle: a turn-around is needed instead).
+std::optional<TurnAroundPath> final_approach_path(const Pose2d& pose, const Eigen::Vector2d& goal_m,
+                                                  double min_radius_m, double max_distance_m);
 
 /// Polyline through 3-D points, sampled by arc length.
 class Polyline {

@@ -22,6 +22,10 @@
 /// turn_around_goal_distance_m away, then REPLANs. The loop is checked against the occupancy
 /// check (with its clearance) every turn_around_check_spacing_m; at most max_turn_arounds per
 /// goal, then the planner's failure ends in GOAL_FAILED (stopped on the ground).
+/// Final approach: when the planner fails for a ground goal ahead within final_approach_max_m
+/// (a B-spline over a few centimetres breaks the crawl limit; seen after a landing 0.16 m short
+/// of the goal), the FSM crawls the one forward arc of radius ≥ turn_around_radius_m that ends
+/// on the goal, in the TURN_AROUND state, and counts it as one of the goal's turn-arounds.
 ///
 /// Failsafes → HOLD (ground: ground setpoint at the held position with zero velocity; air: aerial
 /// setpoint at the held position; while morphing: no tracker). HOLD carries a cause and a reason:
@@ -175,6 +179,9 @@ struct Config {
   double turn_around_acceleration_mps2{0.5};  ///< loop speed ramp [m/s²] (est.)
   double turn_around_check_spacing_m{0.1};    ///< occupancy checks along the loop [m]
   int max_turn_arounds{2};                    ///< per goal [-]
+  /// Planner failed for a ground goal ahead within this: crawl the final arc to it [m] (est.:
+  /// the planner fitted every goal of 0.3 m and more in a heading sweep; 0 = off).
+  double final_approach_max_m{0.5};
   // Air HOLD timeout and safe landing (issue 20).
   double air_hold_timeout_s{15.0};      ///< every HOLD in the air ends in a safe landing [s]
   double landing_column_step_m{0.1};    ///< occupancy checks below the vehicle [m]
@@ -342,6 +349,15 @@ class MissionFsm {
   /// Starts a turn-around if the geometry needs one (a goal behind within trigger_m) and a loop
   /// is free; true if started.
   bool maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why);
+  /// Starts the final approach arc if the goal is a short way ahead and the arc is free; true
+  /// if started.
+  bool maybe_final_approach(int64_t now_ns, const std::string& why);
+  /// On the ground, in CRAWL, with fresh odometry and a ground goal: a crawl manoeuvre may start.
+  bool crawl_manoeuvre_possible(int64_t now_ns) const;
+  /// The path is clear of the occupancy check every turn_around_check_spacing_m.
+  bool manoeuvre_free(const TurnAroundPath& path) const;
+  /// Enters TURN_AROUND along `path`.
+  void start_manoeuvre(const TurnAroundPath& path, int64_t now_ns, std::string reason);
   /// Ends the mission safely from the air: land in place, or fly back to a free spot first.
   void land_safely(int64_t now_ns, const std::string& why);
   bool column_free(const Eigen::Vector3d& top_m) const;
