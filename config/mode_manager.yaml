@@ -54,6 +54,8 @@ airborne_z_m: 0.3                  # [m] in IDLE (after a restart): morph FLY an
 stop_speed_mps: 0.05               # [m/s] "stopped" for STOP_FOR_TAKEOFF
 stop_timeout_s: 3.0                # [s]
 morph_timeout_s: 5.0               # [s] servo fold/unfold deadline
+morph_command_repeat_s: 0.5        # [s] morph command repeated while not started (the bridge
+                                   #     refuses it while it still thinks "airborne"), [0.05, 10]
 takeoff_height_m: 1.0              # [m] climb above the morph point
 takeoff_speed_mps: 0.3             # [m/s] climb rate (px4ctrl's takeoff_land_speed)
 takeoff_tolerance_m: 0.1           # [m] take-off reached when z >= target - this

@@ -158,6 +158,9 @@ ms::Config declare_config(rt::Parameters& p) {
                                       "STOP_FOR_TAKEOFF deadline");
   c.morph_timeout_s = p.declare_double("morph_timeout_s", c.morph_timeout_s, positive, "s",
                                        "servo fold/unfold deadline");
+  c.morph_command_repeat_s = p.declare_double(
+      "morph_command_repeat_s", c.morph_command_repeat_s, {0.05, 10.0}, "s",
+      "morph command repeated this often while the mechanism has not started (refused, lost)");
   c.takeoff_height_m = p.declare_double("takeoff_height_m", c.takeoff_height_m, positive, "m",
                                         "climb above the morph point");
   c.takeoff_speed_mps = p.declare_double("takeoff_speed_mps", c.takeoff_speed_mps, positive,
@@ -616,7 +619,7 @@ class ModeManager final : public rt::Component {
       active_tracker_ = out.active_tracker;
       publish_active_tracker();
     }
-    publish_morph_command(out.morph_command, now);
+    publish_morph_command(out.morph_command, out.morph_command_issue, now);
     if (out.plan_request) {
       last_request_id_ = out.plan_request->request_id;
       last_request_ns_ = now;
@@ -717,19 +720,24 @@ class ModeManager final : public rt::Component {
     active_pub_.publish(std::move(m));
   }
 
-  void publish_morph_command(ms::MorphCommand command, int64_t now) {
+  /// Publishes the FSM's morph command when it or its issue number changes (the FSM issues it
+  /// again when the mechanism did not follow, e.g. the bridge refused it as airborne).
+  void publish_morph_command(ms::MorphCommand command, uint32_t issue, int64_t now) {
     if (command == ms::MorphCommand::kNone) {
       last_morph_command_ = command;  // the next request is a new morph
       return;
     }
-    if (command == last_morph_command_) return;
+    if (command == last_morph_command_ && issue == last_morph_issue_) return;
+    const bool repeated = command == last_morph_command_;
     last_morph_command_ = command;
+    last_morph_issue_ = issue;
     msg::MorphCommand m;
     m.header().stamp_ns(now);
     m.header().seq(morph_seq_++);
     m.target(command == ms::MorphCommand::kFly ? kMorphTargetFly : kMorphTargetCrawl);
     morph_pub_.publish(std::move(m));
-    node_.logger().info("morph command: {}", ms::to_string(command));
+    node_.logger().info("morph command: {}{}", ms::to_string(command),
+                        repeated ? " (repeated: not followed yet)" : "");
   }
 
   void publish_plan_request(const ms::PlanRequest& r) {
@@ -825,6 +833,7 @@ class ModeManager final : public rt::Component {
   ms::Status last_status_;
   ms::ActiveTracker active_tracker_{ms::ActiveTracker::kNone};
   ms::MorphCommand last_morph_command_{ms::MorphCommand::kNone};
+  uint32_t last_morph_issue_{0};
   uint32_t goal_id_{0};
   ms::Transition last_seen_transition_;
   bool has_seen_transition_{false};

@@ -211,7 +211,7 @@ std::string Config::validate() const {
   }
   for (double v : {goal_tolerance_m, goal_height_tolerance_m, odom_timeout_s, plan_timeout_s,
                    max_tracking_error_ground_m, max_tracking_error_air_m, stop_speed_mps,
-                   stop_timeout_s, morph_timeout_s, takeoff_height_m, takeoff_speed_mps,
+                   stop_timeout_s, morph_timeout_s, morph_command_repeat_s, takeoff_height_m, takeoff_speed_mps,
                    takeoff_tolerance_m, takeoff_timeout_s, land_speed_mps, land_ref_undershoot_m,
                    touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s, land_brake_speed_mps,
                    land_brake_tolerance_m, land_brake_timeout_s, turn_around_radius_m,
@@ -474,7 +474,10 @@ void MissionFsm::step(int64_t now_ns) {
     case MissionState::kCrawlToFly:
       if (morph_.configuration == MorphConfiguration::kFly) {
         enter(MissionState::kTakeoff, now_ns, "morphed to FLY");
-      } else if (in_state_s > config_.morph_timeout_s) {
+        break;
+      }
+      repeat_morph_command_if_not_followed(MorphConfiguration::kFly, now_ns);
+      if (in_state_s > config_.morph_timeout_s) {
         hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("FLY"));
       }
       break;
@@ -523,7 +526,10 @@ void MissionFsm::step(int64_t now_ns) {
         } else {
           request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
         }
-      } else if (in_state_s > config_.morph_timeout_s) {
+        break;
+      }
+      repeat_morph_command_if_not_followed(MorphConfiguration::kCrawl, now_ns);
+      if (in_state_s > config_.morph_timeout_s) {
         hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("CRAWL"));
       }
       break;
@@ -588,6 +594,17 @@ void MissionFsm::step_return(int64_t now_ns) {
     hold(HoldCause::kReturnTimeout, now_ns,
          "did not reach the landing spot " + point(spot) + " (" + num(dist) + " m away)");
   }
+}
+
+void MissionFsm::repeat_morph_command_if_not_followed(MorphConfiguration target, int64_t now_ns) {
+  if (morph_.configuration == target || morph_.configuration == MorphConfiguration::kMorphing) {
+    return;
+  }
+  if (to_s(now_ns - morph_issued_ns_) < config_.morph_command_repeat_s) return;
+  ++morph_issue_;
+  morph_issued_ns_ = now_ns;
+  set_reason(std::string("morph to ") + (target == MorphConfiguration::kFly ? "FLY" : "CRAWL") +
+             " not started: command repeated");
 }
 
 std::string MissionFsm::morph_timeout_reason(const char* target) const {
@@ -840,6 +857,11 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
     case MissionState::kStopForLanding:
       hold_tracker_ = ActiveTracker::kAerial;  // position and yaw set by the caller
       break;
+    case MissionState::kCrawlToFly:
+    case MissionState::kFlyToCrawl:
+      ++morph_issue_;
+      morph_issued_ns_ = now_ns;
+      break;
     case MissionState::kFlyToLandingSpot:
       capture_hold_pose();  // yaw held during the flight back
       break;
@@ -991,6 +1013,7 @@ void MissionFsm::capture_hold_pose() {
 
 Outputs MissionFsm::make_outputs(int64_t now_ns) {
   Outputs out;
+  out.morph_command_issue = morph_issue_;
   auto hold_outputs = [&]() {
     out.active_tracker = hold_tracker_;
     if (hold_tracker_ == ActiveTracker::kGround) {

@@ -57,6 +57,11 @@ struct World {
   double morph_elapsed_s{0.0};
   double morph_duration_s{1.5};
   double morph_stuck_at{-1.0};  ///< ≥ 0: the servo stalls at this progress
+  int refuse_morph_commands{0};  ///< the first this many commands of each target are refused
+  int refused_of_target{0};
+  int morph_commands_sent{0};
+  MorphCommand last_sent_command{MorphCommand::kNone};
+  uint32_t last_sent_issue{0};
   PlannerFn planner;
   double planner_delay_s{0.2};
   std::optional<bool> planner_alive;  ///< sent (once) with the next step
@@ -112,10 +117,22 @@ struct World {
     } else {
       robot.velocity_mps.setZero();
     }
-    // Morph servo.
-    if (o.morph_command != MorphCommand::kNone && o.morph_command != morph_target) {
-      morph_target = o.morph_command;
-      morph_elapsed_s = 0.0;
+    // Morph servo. A command goes out when it or its issue number changes (as the component
+    // publishes it); the first refuse_morph_commands of each new target are refused (as the
+    // bridge does while it still thinks the vehicle is airborne).
+    if (o.morph_command == MorphCommand::kNone) {
+      last_sent_command = MorphCommand::kNone;
+    } else if (o.morph_command != last_sent_command || o.morph_command_issue != last_sent_issue) {
+      if (o.morph_command != last_sent_command) refused_of_target = 0;
+      last_sent_command = o.morph_command;
+      last_sent_issue = o.morph_command_issue;
+      ++morph_commands_sent;
+      if (refused_of_target < refuse_morph_commands) {
+        ++refused_of_target;
+      } else if (o.morph_command != morph_target) {
+        morph_target = o.morph_command;
+        morph_elapsed_s = 0.0;
+      }
     }
     const bool done =
         (morph_target == MorphCommand::kFly && morph.configuration == MorphConfiguration::kFly) ||
@@ -655,6 +672,40 @@ TEST(MissionFsm, MorphThatNeverFinishesHoldsWithReason) {
   EXPECT_FALSE(w.out.status.in_air);
   w.run_for(3.0);
   EXPECT_EQ(w.fsm.state(), MissionState::kHold);  // not recovered automatically
+}
+
+// Issue 13 (wall seed 13 on `nominal`): the bridge refused the CRAWL command sent at the
+// FSM's touchdown because its own airborne detector had not yet seen the landing; the command
+// was never sent again and the FSM held after the morph timeout.
+TEST(MissionFsm, RefusedMorphCommandsAreRepeatedUntilTheMechanismFollows) {
+  World w;
+  w.planner = hybrid_planner;
+  w.refuse_morph_commands = 2;  // the FLY and the CRAWL command are each refused twice
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlToFly, 20.0));
+  const int64_t fly_start = w.now_ns;
+  ASSERT_TRUE(w.run_until_state(MissionState::kTakeoff, w.fsm.config().morph_timeout_s));
+  const double fly_wait_s = static_cast<double>(w.now_ns - fly_start) / kNsPerS;
+  // Two repeats 0.5 s apart, then the 1.5 s morph.
+  EXPECT_NEAR(fly_wait_s, 2.0 * w.fsm.config().morph_command_repeat_s + w.morph_duration_s,
+              3.0 * w.dt_s);
+  EXPECT_EQ(w.morph_commands_sent, 3);
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyToCrawl, 30.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0));
+  EXPECT_EQ(w.morph_commands_sent, 6);
+  for (const Transition& t : w.fsm.transitions()) EXPECT_NE(t.to, MissionState::kHold) << t.reason;
+}
+
+TEST(MissionFsm, MorphUnderWayIsNotCommandedAgain) {
+  World w;
+  w.planner = hybrid_planner;
+  w.morph_stuck_at = 0.4;  // started, never finishes: MORPHING until the timeout
+  w.step();
+  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 30.0));
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kMorphTimeout);
+  EXPECT_EQ(w.morph_commands_sent, 1);
 }
 
 TEST(MissionFsm, LargeTrackingErrorHoldsThenReplans) {

@@ -71,6 +71,7 @@ struct MorphScript {
   uint8_t target{0};  // 0 crawl, 1 fly
   int64_t morph_started_ns{-1};
   double morph_duration_s{0.4};
+  int refuse_commands{0};  ///< the first this many commands are refused (bridge: "airborne")
   std::vector<m::MorphCommand> commands;
 };
 MorphScript g_morph;
@@ -171,6 +172,10 @@ class FakeMorph final : public rt::Component {
         command_sub_(node.create_subscription(rt::topics::kMorphCommand,
                                               [this](const m::MorphCommand& c) {
                                                 g_morph.commands.push_back(c);
+                                                if (g_morph.refuse_commands > 0) {
+                                                  --g_morph.refuse_commands;
+                                                  return;
+                                                }
                                                 g_morph.target = c.target();
                                                 g_morph.state = 1;
                                                 g_morph.morph_started_ns = node_.now_ns();
@@ -698,6 +703,22 @@ TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
       << last_status().reason();
 }
 
+// Issue 13 (wall seed 13, `nominal`): a morph command refused by the bridge (still "airborne"
+// for its detector) is published again until the mechanism follows; no morph-timeout HOLD.
+TEST(ModeManagerBus, RefusedMorphCommandIsPublishedAgainAndTheMissionGoesOn) {
+  reset_world();
+  g_morph.refuse_commands = 1;
+  auto c = make_container();
+  run_until_s(*c, 0.2);
+  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  run_until_s(*c, 40.0);
+  const auto seq = state_sequence();
+  EXPECT_TRUE(contains_in_order(seq, {"CRAWL_TO_FLY", "TAKEOFF", "FLY_TRACKING", "GOAL_REACHED"}))
+      << join(seq);
+  EXPECT_EQ(std::count(seq.begin(), seq.end(), "HOLD"), 0) << join(seq);
+  ASSERT_EQ(g_morph.commands.size(), 2u);  // refused, then repeated and followed
+  EXPECT_EQ(g_morph.commands.back().target(), 1);
+}
 
 // ---- issue 13: turn-around; issue 20: every refused goal / planner failure in flight lands ----
 

@@ -151,6 +151,12 @@ struct Config {
   double stop_speed_mps{0.05};  ///< "stopped" for STOP_FOR_TAKEOFF [m/s]
   double stop_timeout_s{3.0};
   double morph_timeout_s{5.0};      ///< servo fold/unfold deadline [s]
+  /// While morphing, the morph command is issued again this often as long as the mechanism
+  /// has neither started nor finished (the command was refused or lost): the bridge refuses a
+  /// morph while its airborne detector still says "airborne", which after a touchdown can lag
+  /// the FSM's own touchdown detection (issue 13, wall seed 13 on `nominal`) [s] (est.: the
+  /// bridge's landed time 0.5 s).
+  double morph_command_repeat_s{0.5};
   double takeoff_height_m{1.0};     ///< climb above the morph point [m]
   double takeoff_speed_mps{0.3};    ///< px4ctrl's takeoff_land_speed [m/s]
   double takeoff_tolerance_m{0.1};  ///< reached when z ≥ target - this [m]
@@ -294,6 +300,10 @@ struct Outputs {
   GroundSetpoint ground;                            ///< valid when active_tracker == kGround
   AerialSetpoint aerial;                            ///< valid when active_tracker == kAerial
   MorphCommand morph_command{MorphCommand::kNone};  ///< desired configuration while morphing
+  /// Incremented each time morph_command must go out (again): on entering CRAWL_TO_FLY /
+  /// FLY_TO_CRAWL, and every morph_command_repeat_s while the morph state is neither the
+  /// target nor MORPHING. Publish the command when it or this number changes.
+  uint32_t morph_command_issue{0};
   std::optional<PlanRequest> plan_request;          ///< set on the update that issues it
   Status status;
 };
@@ -349,6 +359,8 @@ class MissionFsm {
   bool goal_on_ground() const;
   void set_reason(std::string reason);
   std::string morph_timeout_reason(const char* target) const;
+  /// In CRAWL_TO_FLY / FLY_TO_CRAWL: issues the command again if it was not followed.
+  void repeat_morph_command_if_not_followed(MorphConfiguration target, int64_t now_ns);
 
   void enter(MissionState to, int64_t now_ns, std::string reason);
   void hold(HoldCause cause, int64_t now_ns, std::string reason);
@@ -421,6 +433,8 @@ class MissionFsm {
   ActiveTracker hold_tracker_{ActiveTracker::kNone};
   double takeoff_target_z_m_{0.0};
   int64_t touchdown_since_ns_{-1};
+  uint32_t morph_issue_{0};        ///< see Outputs::morph_command_issue
+  int64_t morph_issued_ns_{0};     ///< when the morph command was last issued
   std::optional<TurnAroundPath> turn_around_;
   std::string turn_around_note_;  ///< why the last maybe_turn_around() did not start one
   SpeedProfile manoeuvre_profile_;
