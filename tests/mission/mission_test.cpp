@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,27 @@ struct MissionResult {
   YAML::Node metrics;
   std::string log;
 };
+
+// ---- the mode manager's states as seen on mission_status (issue 13: turn-around) ------------
+
+std::vector<std::string> g_states;  ///< consecutive duplicates removed
+
+class StateRecorder final : public rt::Component {
+ public:
+  explicit StateRecorder(rt::Node& node)
+      : status_sub_(node.create_subscription(rt::topics::kMissionStatus,
+                                             [](const hyfcq_msgs::msg::MissionStatus& s) {
+                                               if (g_states.empty() || g_states.back() != s.state()) {
+                                                 g_states.push_back(s.state());
+                                               }
+                                             })) {
+    g_states.clear();
+  }
+
+ private:
+  rt::SubscriptionPtr<hyfcq_msgs::msg::MissionStatus> status_sub_;
+};
+HYFCQ_REGISTER_COMPONENT(StateRecorder, "test_state_recorder")
 
 // ---- an operator that sends a bad goal once the vehicle is airborne (issue 20) -----------------
 
@@ -200,6 +222,52 @@ TEST(Mission, OpenFloorGoalIsReachedOnTheGround) {
   EXPECT_EQ(r.metrics["trajectories"].as<int>(), 1);  // no take-off: one ground plan
   EXPECT_LE(r.metrics["transitions"].as<int>(), 3);   // IDLE -> PLANNING -> CRAWL_TRACKING -> GOAL_REACHED
   EXPECT_LT(r.metrics["E_ap"].as<double>(), 0.15);
+}
+
+/// Issue 13: a ground goal 0.7 m straight behind the crawler (it cannot pivot; the planner's
+/// ground search only drives forward). The mode manager must reach it through TURN_AROUND (a
+/// forward loop, then a plan with the goal ahead), without a HOLD or the mission timeout and
+/// without a collision, on the `nominal` vehicle profile (seed 5: slip, lag, VIO drift).
+TEST(Mission, GoalBehindTheCrawlerIsReachedThroughATurnAround) {
+  const fs::path scenario = fs::temp_directory_path() / ("hyfcq_goal_behind_" + std::to_string(getpid()) + ".yaml");
+  {
+    const char* src = std::getenv("HYFCQ_SOURCE_DIR");
+    ASSERT_NE(src, nullptr);
+    YAML::Node open_floor = YAML::LoadFile(std::string(src) + "/config/scenarios/open_floor.yaml");
+    open_floor["goals_m"] = YAML::Load("[[-0.7, 0.0, 0.0]]");
+    std::ofstream(scenario) << open_floor << "\n";
+  }
+  const MissionResult r = run_mission(scenario.string(), "goal_behind", [](rt::SystemConfig& sys) {
+    for (auto& c : sys.components) {
+      if (c.plugin == "vehicle_sim") {
+        c.params["profile"] = "nominal";
+        c.params["seed"] = 5;
+      }
+      if (c.plugin == "goal_sequencer") c.params["timeout_s"] = 60.0;
+    }
+    rt::ComponentEntry recorder;
+    recorder.name = "state_recorder";
+    recorder.plugin = "test_state_recorder";
+    recorder.params = YAML::Node(YAML::NodeType::Map);
+    recorder.params_source = "mission_test (inline)";
+    recorder.log_level = "warn";
+    sys.components.push_back(recorder);
+  });
+  fs::remove(scenario);
+  std::string states;
+  for (const auto& s : g_states) states += " " + s;
+  EXPECT_EQ(r.exit_code, 0) << states;  // the goal sequencer ended the run: no timeout
+  ASSERT_TRUE(r.metrics);
+  EXPECT_TRUE(r.metrics["success"].as<bool>()) << states;
+  EXPECT_EQ(r.metrics["final_state"].as<std::string>(), "GOAL_REACHED") << states;
+  EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
+  const auto seen = [&](const std::string& s) { return std::find(g_states.begin(), g_states.end(), s); };
+  ASSERT_NE(seen("TURN_AROUND"), g_states.end()) << "no TURN_AROUND:" << states;
+  EXPECT_LT(seen("TURN_AROUND"), seen("GOAL_REACHED")) << states;
+  EXPECT_EQ(seen("HOLD"), g_states.end()) << states;
+  EXPECT_EQ(seen("GOAL_FAILED"), g_states.end()) << states;
+  std::cout << "[mission_test] goal behind: states" << states << "; time " << r.metrics["time_s"].as<double>()
+            << " s, E_ap " << r.metrics["E_ap"].as<double>() << " m" << std::endl;
 }
 
 }  // namespace
