@@ -117,6 +117,18 @@ class BadGoalInjector final : public rt::Component {
 };
 HYFCQ_REGISTER_COMPONENT(BadGoalInjector, "test_bad_goal_injector")
 
+/// Appends a component of this test (registered above) with inline params (YAML map).
+void add_test_component(rt::SystemConfig& sys, const std::string& name, const std::string& plugin,
+                        const std::string& params_yaml) {
+  rt::ComponentEntry e;
+  e.name = name;
+  e.plugin = plugin;
+  e.params = YAML::Load(params_yaml);
+  e.params_source = "mission_test (inline)";
+  e.log_level = "warn";
+  sys.components.push_back(e);
+}
+
 /// Runs config/systems/sim.yaml with every scenario_file replaced by `scenario`; `adjust` may
 /// change the system (parameters, extra components) before it starts.
 MissionResult run_mission(const std::string& scenario, const std::string& name,
@@ -175,13 +187,7 @@ void expect_bad_goal_in_flight_lands_safely(double goal_clearance_m, const std::
         for (auto& c : sys.components) {
           if (c.plugin == "mode_manager") c.params["goal_clearance_m"] = goal_clearance_m;
         }
-        rt::ComponentEntry injector;
-        injector.name = "operator";
-        injector.plugin = "test_bad_goal_injector";
-        injector.params = YAML::Load("{goal_m: [5.95, 0.0, 0.5]}");
-        injector.params_source = "mission_test (inline)";
-        injector.log_level = "warn";
-        sys.components.push_back(injector);
+        add_test_component(sys, "operator", "test_bad_goal_injector", "{goal_m: [5.95, 0.0, 0.5]}");
       });
   const InjectorLog& log = g_injector;
   std::string trace;
@@ -245,13 +251,7 @@ TEST(Mission, GoalBehindTheCrawlerIsReachedThroughATurnAround) {
       }
       if (c.plugin == "goal_sequencer") c.params["timeout_s"] = 60.0;
     }
-    rt::ComponentEntry recorder;
-    recorder.name = "state_recorder";
-    recorder.plugin = "test_state_recorder";
-    recorder.params = YAML::Node(YAML::NodeType::Map);
-    recorder.params_source = "mission_test (inline)";
-    recorder.log_level = "warn";
-    sys.components.push_back(recorder);
+    add_test_component(sys, "state_recorder", "test_state_recorder", "{}");
   });
   fs::remove(scenario);
   std::string states;
