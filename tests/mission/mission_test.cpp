@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,27 @@ struct MissionResult {
   YAML::Node metrics;
   std::string log;
 };
+
+// ---- the mode manager's states as seen on mission_status (issue 13: turn-around) ------------
+
+std::vector<std::string> g_states;  ///< consecutive duplicates removed
+
+class StateRecorder final : public rt::Component {
+ public:
+  explicit StateRecorder(rt::Node& node)
+      : status_sub_(node.create_subscription(rt::topics::kMissionStatus,
+                                             [](const hyfcq_msgs::msg::MissionStatus& s) {
+                                               if (g_states.empty() || g_states.back() != s.state()) {
+                                                 g_states.push_back(s.state());
+                                               }
+                                             })) {
+    g_states.clear();
+  }
+
+ private:
+  rt::SubscriptionPtr<hyfcq_msgs::msg::MissionStatus> status_sub_;
+};
+HYFCQ_REGISTER_COMPONENT(StateRecorder, "test_state_recorder")
 
 // ---- an operator that sends a bad goal once the vehicle is airborne (issue 20) -----------------
 
@@ -95,6 +117,18 @@ class BadGoalInjector final : public rt::Component {
 };
 HYFCQ_REGISTER_COMPONENT(BadGoalInjector, "test_bad_goal_injector")
 
+/// Appends a component of this test (registered above) with inline params (YAML map).
+void add_test_component(rt::SystemConfig& sys, const std::string& name, const std::string& plugin,
+                        const std::string& params_yaml) {
+  rt::ComponentEntry e;
+  e.name = name;
+  e.plugin = plugin;
+  e.params = YAML::Load(params_yaml);
+  e.params_source = "mission_test (inline)";
+  e.log_level = "warn";
+  sys.components.push_back(e);
+}
+
 /// Runs config/systems/sim.yaml with every scenario_file replaced by `scenario`; `adjust` may
 /// change the system (parameters, extra components) before it starts.
 MissionResult run_mission(const std::string& scenario, const std::string& name,
@@ -153,13 +187,7 @@ void expect_bad_goal_in_flight_lands_safely(double goal_clearance_m, const std::
         for (auto& c : sys.components) {
           if (c.plugin == "mode_manager") c.params["goal_clearance_m"] = goal_clearance_m;
         }
-        rt::ComponentEntry injector;
-        injector.name = "operator";
-        injector.plugin = "test_bad_goal_injector";
-        injector.params = YAML::Load("{goal_m: [5.95, 0.0, 0.5]}");
-        injector.params_source = "mission_test (inline)";
-        injector.log_level = "warn";
-        sys.components.push_back(injector);
+        add_test_component(sys, "operator", "test_bad_goal_injector", "{goal_m: [5.95, 0.0, 0.5]}");
       });
   const InjectorLog& log = g_injector;
   std::string trace;
@@ -200,6 +228,46 @@ TEST(Mission, OpenFloorGoalIsReachedOnTheGround) {
   EXPECT_EQ(r.metrics["trajectories"].as<int>(), 1);  // no take-off: one ground plan
   EXPECT_LE(r.metrics["transitions"].as<int>(), 3);   // IDLE -> PLANNING -> CRAWL_TRACKING -> GOAL_REACHED
   EXPECT_LT(r.metrics["E_ap"].as<double>(), 0.15);
+}
+
+/// Issue 13: a ground goal 0.7 m straight behind the crawler (it cannot pivot; the planner's
+/// ground search only drives forward). The mode manager must reach it through TURN_AROUND (a
+/// forward loop, then a plan with the goal ahead), without a HOLD or the mission timeout and
+/// without a collision, on the `nominal` vehicle profile (seed 5: slip, lag, VIO drift).
+TEST(Mission, GoalBehindTheCrawlerIsReachedThroughATurnAround) {
+  const fs::path scenario = fs::temp_directory_path() / ("hyfcq_goal_behind_" + std::to_string(getpid()) + ".yaml");
+  {
+    const char* src = std::getenv("HYFCQ_SOURCE_DIR");
+    ASSERT_NE(src, nullptr);
+    YAML::Node open_floor = YAML::LoadFile(std::string(src) + "/config/scenarios/open_floor.yaml");
+    open_floor["goals_m"] = YAML::Load("[[-0.7, 0.0, 0.0]]");
+    std::ofstream(scenario) << open_floor << "\n";
+  }
+  const MissionResult r = run_mission(scenario.string(), "goal_behind", [](rt::SystemConfig& sys) {
+    for (auto& c : sys.components) {
+      if (c.plugin == "vehicle_sim") {
+        c.params["profile"] = "nominal";
+        c.params["seed"] = 5;
+      }
+      if (c.plugin == "goal_sequencer") c.params["timeout_s"] = 60.0;
+    }
+    add_test_component(sys, "state_recorder", "test_state_recorder", "{}");
+  });
+  fs::remove(scenario);
+  std::string states;
+  for (const auto& s : g_states) states += " " + s;
+  EXPECT_EQ(r.exit_code, 0) << states;  // the goal sequencer ended the run: no timeout
+  ASSERT_TRUE(r.metrics);
+  EXPECT_TRUE(r.metrics["success"].as<bool>()) << states;
+  EXPECT_EQ(r.metrics["final_state"].as<std::string>(), "GOAL_REACHED") << states;
+  EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
+  const auto seen = [&](const std::string& s) { return std::find(g_states.begin(), g_states.end(), s); };
+  ASSERT_NE(seen("TURN_AROUND"), g_states.end()) << "no TURN_AROUND:" << states;
+  EXPECT_LT(seen("TURN_AROUND"), seen("GOAL_REACHED")) << states;
+  EXPECT_EQ(seen("HOLD"), g_states.end()) << states;
+  EXPECT_EQ(seen("GOAL_FAILED"), g_states.end()) << states;
+  std::cout << "[mission_test] goal behind: states" << states << "; time " << r.metrics["time_s"].as<double>()
+            << " s, E_ap " << r.metrics["E_ap"].as<double>() << " m" << std::endl;
 }
 
 }  // namespace
