@@ -67,6 +67,8 @@ touchdown_ref_gap_m: 0.2           # [m] touchdown needs z - z_ref >= this ...
 touchdown_speed_mps: 0.1           # [m/s] ... and |v_z| < this ...
 touchdown_hold_s: 0.5              # [s] ... both held this long
 land_timeout_s: 20.0               # [s]
+touchdown_needs_autopilot_landed: true  # LAND: touchdown also needs the bridge's autopilot_state.landed while fresh
+autopilot_state_timeout_s: 1.5     # [s] older = unknown (PX4 status at 2 Hz), [0.1, 60]
 
 # --- braking before the descent at the air-ground junction (STOP_FOR_LANDING)
 land_brake_speed_mps: 0.1          # [m/s] braked below this horizontal speed ..., [0.01, 5]

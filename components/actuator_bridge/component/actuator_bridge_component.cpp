@@ -435,6 +435,9 @@ class ActuatorBridge final : public rt::Component {
     odometry_pub_.publish(std::move(out));
     airborne_.on_odometry(odom.position_m.z(), odom.velocity_mps.z(), last_throttle_,
                           node_.now_ns());
+    // The mode manager's touchdown waits for "landed": say it when it changes, not only with
+    // PX4's 2 Hz status.
+    if (published_landed_ != !in_air()) publish_autopilot_state();
   }
 
   /// vio_odometry (world ENU / body FLU) -> fmu/in/vehicle_visual_odometry (NED / FRD).
@@ -543,6 +546,7 @@ class ActuatorBridge final : public rt::Component {
       out.px4_nav_state(px4_status_->nav_state());
     }
     out.landed(!in_air());
+    published_landed_ = out.landed();
     published_connected_ = connected;
     autopilot_pub_.publish(std::move(out));
   }
@@ -872,6 +876,7 @@ class ActuatorBridge final : public rt::Component {
   rt::Publisher<m::MorphState> morph_pub_;
   rt::Publisher<m::BridgeStatus> status_pub_;
   rt::Publisher<m::ServoCommand> servo_pub_;
+  std::optional<bool> published_landed_;  ///< "landed" of the last autopilot_state
   int64_t last_servo_publish_ns_{0};
   rt::Publisher<px4m::VehicleOdometry> vio_pub_;
   rt::SubscriptionPtr<m::Odometry> vio_sub_;

@@ -217,6 +217,12 @@ ms::Config declare_config(rt::Parameters& p) {
                        "m", "map checks along the loop this often");
   c.max_turn_arounds = int_param(p, "max_turn_arounds", c.max_turn_arounds, 10,
                                  "turn-arounds per goal before GOAL_FAILED");
+  c.touchdown_needs_autopilot_landed = p.declare_bool(
+      "touchdown_needs_autopilot_landed", c.touchdown_needs_autopilot_landed,
+      "LAND: touchdown also needs autopilot_state.landed while it is fresh");
+  c.autopilot_state_timeout_s = p.declare_double(
+      "autopilot_state_timeout_s", c.autopilot_state_timeout_s, {0.1, 60.0}, "s",
+      "autopilot_state older than this counts as unknown (does not block the touchdown)");
   c.final_approach_max_m = p.declare_double(
       "final_approach_max_m", c.final_approach_max_m, {0.0, 5.0}, "m",
       "planner failed for a ground goal ahead within this: crawl the final arc to it (0 = off)");
@@ -347,6 +353,10 @@ class ModeManager final : public rt::Component {
         std::move(odometry_options));
     morph_sub_ = node.create_subscription(
         rt::topics::kMorphState, [this](const msg::MorphState& m) { on_morph_state(m); });
+    // The bridge's "landed" (its airborne detector): LAND's touchdown also needs it.
+    autopilot_sub_ = node.create_subscription(
+        rt::topics::kAutopilotState,
+        [this](const msg::AutopilotState& m) { pending_autopilot_landed_ = m.landed(); });
     map_sub_ = node.create_subscription(rt::topics::kMap, [this](const msg::OccupancyMap& m) {
       pending_map_ = std::make_shared<const msg::OccupancyMap>(m);
     });
@@ -580,6 +590,7 @@ class ModeManager final : public rt::Component {
     }
     in.odometry = std::exchange(pending_odometry_, std::nullopt);
     in.morph = std::exchange(pending_morph_, std::nullopt);
+    in.autopilot_landed = std::exchange(pending_autopilot_landed_, std::nullopt);
     in.trajectory = std::exchange(pending_trajectory_, std::nullopt);
     in.planner_reply = std::exchange(pending_reply_, std::nullopt);
     if (planner_alive_ != planner_alive_reported_) {
@@ -817,6 +828,7 @@ class ModeManager final : public rt::Component {
   std::optional<msg::Goal> pending_goal_;
   std::optional<ms::Odometry> pending_odometry_;
   std::optional<ms::MorphState> pending_morph_;
+  std::optional<bool> pending_autopilot_landed_;
   std::optional<ms::TrajectoryUpdate> pending_trajectory_;
   std::optional<ms::PlannerReply> pending_reply_;
   std::shared_ptr<const msg::OccupancyMap> pending_map_;
@@ -863,6 +875,7 @@ class ModeManager final : public rt::Component {
   rt::SubscriptionPtr<msg::PlannerStatus> planner_sub_;
   rt::SubscriptionPtr<msg::Odometry> odometry_sub_;
   rt::SubscriptionPtr<msg::MorphState> morph_sub_;
+  rt::SubscriptionPtr<msg::AutopilotState> autopilot_sub_;
   rt::SubscriptionPtr<msg::OccupancyMap> map_sub_;
   rt::TimerHandle update_timer_;
   rt::TimerHandle status_timer_;

@@ -218,7 +218,8 @@ std::string Config::validate() const {
                    turn_around_goal_distance_m, turn_around_trigger_m, turn_around_speed_mps,
                    turn_around_acceleration_mps2, turn_around_check_spacing_m,
                    air_hold_timeout_s, landing_column_step_m, breadcrumb_spacing_m,
-                   return_speed_mps, return_acceleration_mps2, return_tolerance_m}) {
+                   return_speed_mps, return_acceleration_mps2, return_tolerance_m,
+                   autopilot_state_timeout_s}) {
     if (!positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
   }
   for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s,
@@ -293,6 +294,10 @@ void MissionFsm::ingest(const Inputs& in, int64_t now_ns) {
       odom_ = o;
       odom_->orientation.normalize();
     }
+  }
+  if (in.autopilot_landed) {
+    autopilot_landed_ = *in.autopilot_landed;
+    autopilot_landed_ns_ = now_ns;
   }
   if (in.planner_alive) {
     if (*in.planner_alive && !planner_alive_) planner_alive_since_ns_ = now_ns;
@@ -508,7 +513,17 @@ void MissionFsm::step(int64_t now_ns) {
       } else if (touchdown_since_ns_ < 0) {
         touchdown_since_ns_ = now_ns;
       }
-      if (resting && to_s(now_ns - touchdown_since_ns_) >= config_.touchdown_hold_s) {
+      const bool autopilot_fresh =
+          autopilot_landed_ && to_s(now_ns - autopilot_landed_ns_) <= config_.autopilot_state_timeout_s;
+      const bool autopilot_airborne = config_.touchdown_needs_autopilot_landed && autopilot_fresh &&
+                                      !*autopilot_landed_;
+      static const std::string kWaitingForAutopilot =
+          "at rest, but the autopilot side still counts the vehicle airborne: waiting";
+      if (resting && autopilot_airborne && reason_ != kWaitingForAutopilot) {
+        set_reason(kWaitingForAutopilot);
+      }
+      if (resting && !autopilot_airborne &&
+          to_s(now_ns - touchdown_since_ns_) >= config_.touchdown_hold_s) {
         in_air_ = false;
         enter(MissionState::kFlyToCrawl, now_ns,
               fmt("touchdown at z %.2f m", odom_->position_m.z()));

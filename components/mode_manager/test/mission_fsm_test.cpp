@@ -65,6 +65,7 @@ struct World {
   PlannerFn planner;
   double planner_delay_s{0.2};
   std::optional<bool> planner_alive;  ///< sent (once) with the next step
+  std::optional<bool> autopilot_landed;  ///< the bridge's "landed", sent with every step if set
   std::deque<std::pair<int64_t, TrajectoryUpdate>> pending_trajectories;
   std::deque<std::pair<int64_t, PlannerReply>> pending_replies;
   std::vector<PlanRequest> requests;
@@ -83,6 +84,7 @@ struct World {
     }
     in.morph = morph;
     in.planner_alive = std::exchange(planner_alive, std::nullopt);
+    in.autopilot_landed = autopilot_landed;
     if (!pending_trajectories.empty() && pending_trajectories.front().first <= now_ns) {
       in.trajectory = pending_trajectories.front().second;
       pending_trajectories.pop_front();
@@ -806,6 +808,39 @@ TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
   EXPECT_NEAR(w.out.aerial.position_m.x(), junction.x(), 1e-9);
   EXPECT_LT(w.out.aerial.position_m.z(), junction.z());
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0));
+}
+
+TEST(MissionFsm, TouchdownWaitsWhileTheAutopilotSideCountsTheVehicleAirborne) {
+  World w;
+  start_route(w);
+  ASSERT_TRUE(w.run_until_state(MissionState::kLand, 40.0));
+  // The bridge still counts the vehicle airborne (e.g. PX4 holding it just above the floor):
+  // at rest under the descending reference is not a touchdown.
+  w.autopilot_landed = false;
+  w.run_for(4.0);
+  ASSERT_EQ(w.fsm.state(), MissionState::kLand) << w.out.status.reason;
+  EXPECT_NEAR(w.robot.position_m.z(), 0.0, 1e-9) << "the simulated robot is down";
+  EXPECT_TRUE(contains(w.out.status.reason, "autopilot side still counts")) << w.out.status.reason;
+  // The bridge agrees: touchdown, then the morph.
+  w.autopilot_landed = true;
+  ASSERT_TRUE(w.run_until_state(MissionState::kFlyToCrawl, 1.0)) << w.out.status.reason;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0)) << w.out.status.reason;
+}
+
+TEST(MissionFsm, StaleOrDisabledAutopilotStateDoesNotBlockTheTouchdown) {
+  for (const bool needs : {true, false}) {
+    Config cfg;
+    cfg.touchdown_needs_autopilot_landed = needs;
+    World w(cfg);
+    start_route(w);
+    ASSERT_TRUE(w.run_until_state(MissionState::kLand, 40.0));
+    w.autopilot_landed = false;
+    if (needs) {
+      w.step();
+      w.autopilot_landed.reset();  // the bridge went silent: its last "airborne" goes stale
+    }
+    ASSERT_TRUE(w.run_until_state(MissionState::kFlyToCrawl, 10.0)) << w.out.status.reason;
+  }
 }
 
 TEST(MissionFsm, BrakeTimeoutDescendsAnyway) {

@@ -172,6 +172,12 @@ struct Config {
   double touchdown_speed_mps{0.1};    ///< ... and |v_z| < this ... [m/s]
   double touchdown_hold_s{0.5};       ///< ... both held this long [s]
   double land_timeout_s{20.0};
+  /// Touchdown also needs the autopilot side to say "landed" while its state is fresh: the
+  /// bridge refuses the morph while it counts the vehicle airborne, and a vehicle held by PX4
+  /// a few cm above the floor (its tracker dead) looks at rest under the descending reference
+  /// (fault campaign seed 2027 run 15: the FSM "landed" at z 0.12 m, the morph was refused).
+  bool touchdown_needs_autopilot_landed{true};
+  double autopilot_state_timeout_s{1.5};  ///< older = unknown (PX4 status at 2 Hz: 3 samples) [s]
   // Braking before the descent at the air-ground junction (issue 13).
   double land_brake_speed_mps{0.1};     ///< "braked": horizontal speed below this ... [m/s] (est.)
   double land_brake_tolerance_m{0.15};  ///< ... within this x-y distance of the junction [m] (est.)
@@ -238,6 +244,10 @@ struct Inputs {
   std::optional<PlannerReply> planner_reply;
   std::optional<TrajectoryUpdate> trajectory;
   std::optional<bool> planner_alive;      ///< planner liveliness, when it changed
+  /// The autopilot side's "on the ground" (the bridge's airborne detector, autopilot_state),
+  /// when a sample arrived. While fresh, LAND's touchdown also needs it (see
+  /// Config::touchdown_needs_autopilot_landed).
+  std::optional<bool> autopilot_landed;
   /// A goal the caller refused before the FSM (e.g. outside the map), with the reason: counts
   /// as the latest goal command (see HoldCause::kGoalRefused).
   std::optional<std::string> refused_goal;
@@ -449,6 +459,8 @@ class MissionFsm {
   ActiveTracker hold_tracker_{ActiveTracker::kNone};
   double takeoff_target_z_m_{0.0};
   int64_t touchdown_since_ns_{-1};
+  std::optional<bool> autopilot_landed_;  ///< last autopilot_state "landed"
+  int64_t autopilot_landed_ns_{0};        ///< when it arrived
   uint32_t morph_issue_{0};        ///< see Outputs::morph_command_issue
   int64_t morph_issued_ns_{0};     ///< when the morph command was last issued
   std::optional<TurnAroundPath> turn_around_;
