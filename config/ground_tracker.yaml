@@ -82,6 +82,32 @@ max_prediction_s: 0.2               # [s] limit on the prediction horizon, [0, 1
 # speed lead: V_t = |v_d + T (d|v_d|/dt) v_d/|v_d| + K_p p_e|, rates differenced from successive setpoints
 speed_lead_time_s: 0.3              # [s] lead T (about speed lag + odometry latency), [0, 2]
 acceleration_limit_mps2: 3.0        # [m/s^2] bound on the differenced a_d, [0.01, 100]
+# turn-capability governor (issue 13): the achievable yaw rate per direction, identified online
+# as what the robot reaches while the command sits near yaw_rate_max_radps; the speed target is
+# limited to margin x that / curvature, and the reference is retimed (tracked at a virtual time
+# that slows down where it needs more turn rate, and catches up where it can)
+turn_governor: true
+turn_capability_prior_radps: 1.2              # [rad/s] before anything is identified (= yaw_rate_max_radps: none known), [0.05, 10]
+turn_capability_min_radps: 0.2                # [rad/s] lower bound on the identified value, [0.01, 10]
+turn_capability_saturated_fraction: 0.9       # [-] |lagged command| from this x yaw_rate_max_radps on is "the largest command", [0.05, 1]
+turn_capability_min_speed_mps: 0.3            # [m/s] learn only above this forward speed (no-pivot limit below), [0, 5]
+turn_capability_time_constant_s: 0.2          # [s] yaw-rate lag the command is compared through, [0, 5]
+turn_capability_shortfall_radps: 0.1          # [rad/s] not following: |lagged cmd| - |measured| > max(this, fraction x |lagged cmd|), [0, 10]
+turn_capability_shortfall_fraction: 0.15      # [-] relative part of that test, [0, 0.99]
+turn_capability_window_s: 0.15                # [s] the shortfall must last this long, [0, 5]
+turn_capability_filter_time_constant_s: 0.3   # [s] low-pass of the estimate towards the measured rate, [0, 10]
+turn_capability_measurement_time_constant_s: 0.1  # [s] low-pass of the measured yaw rate, [0, 5]
+retime_turn_margin: 0.85         # [-] fraction of the achievable yaw rate the reference may ask for, [0.05, 1]
+retime_speed_margin: 0.9         # [-] fraction of the speed at the throttle cap the reference may ask for, [0.05, 1]
+retime_max_rate: 1.5             # [-] bound on d tau/dt while catching up, [1, 5]
+retime_min_rate: 0.1             # [-] bound below on d tau/dt while the reference moves, [0.01, 1]
+retime_catch_up_time_s: 1.0      # [s] the time lag closes with this time constant, [0.05, 60]
+retime_preview_s: 0.5            # [s] look-ahead over the known setpoints while lagging, [0, 10]
+retime_history_s: 30.0           # [s] setpoints kept, [0.1, 600]
+retime_max_lag_s: 0.0            # [s] bound on the time lag (0: speed limit only, no retiming), [0, 600]
+retime_max_gap_s: 0.2            # [s] setpoint gap that restarts the retiming, [0.001, 10]
+retime_jump_m: 0.3               # [m] setpoint step beyond |v| dt + this (a new plan) restarts it, [0, 100]
+retime_snap_lag_s: 0.02          # [s] a lag below this closes at once when not limited, [0, 1]
 
 # Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
 odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]

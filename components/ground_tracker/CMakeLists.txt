@@ -3,6 +3,7 @@ add_library(hyfcq_ground_control
   src/ground_controller.cpp
   src/speed_map_estimator.cpp
   src/adaptive_ground_controller.cpp
+  src/turn_governor.cpp
 )
 target_include_directories(hyfcq_ground_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_ground_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS

@@ -24,6 +24,7 @@
 //    hyfcq::ground_control::AdaptiveGroundController (online crawl map, yaw-rate feed-forward
 //    from successive setpoints, odometry latency prediction, reference speed lead); the estimate
 //    is reported in the status message and its sample counts as counters speed_map_*.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -114,6 +115,78 @@ Mode declare_mode(rt::Parameters& p) {
                           {"paper", "improved"}) == "paper"
              ? Mode::kPaper
              : Mode::kImproved;
+}
+
+/// Reads the turn-capability governor (turn_governor.hpp) into `c`.
+void declare_turn_governor(rt::Parameters& p, const gc::Config& law, gc::ImprovedConfig& c) {
+  c.turn_governor = p.declare_bool(
+      "turn_governor", c.turn_governor,
+      "improved: identify the achievable yaw rate per direction online and slow the reference "
+      "down where it needs more (catching up where it can)");
+  gc::TurnCapabilityConfig& t = c.turn_capability;
+  t.prior_radps = p.declare_double("turn_capability_prior_radps", law.yaw_rate_max_radps,
+                                   {0.05, 10.0}, "rad/s",
+                                   "improved: achievable yaw rate before any is identified "
+                                   "(default: yaw_rate_max_radps, i.e. no limit known)");
+  // Nothing above the law's own limit is ever commanded, so nothing above it can be shown.
+  t.max_radps = std::max(law.yaw_rate_max_radps, t.prior_radps);
+  t.min_radps = p.declare_double("turn_capability_min_radps", t.min_radps, {0.01, 10.0}, "rad/s",
+                                 "improved: lower bound on the identified achievable yaw rate");
+  t.saturated_fraction = p.declare_double(
+      "turn_capability_saturated_fraction", t.saturated_fraction, {0.05, 1.0}, "-",
+      "improved: a lagged yaw-rate command from this fraction of yaw_rate_max_radps on counts as "
+      "the largest the law can give (only then is the robot's turn rate its limit)");
+  t.min_speed_mps = p.declare_double("turn_capability_min_speed_mps", t.min_speed_mps,
+                                     {0.0, 5.0}, "m/s",
+                                     "improved: learn the achievable yaw rate only above this speed");
+  t.command_time_constant_s = p.declare_double(
+      "turn_capability_time_constant_s", t.command_time_constant_s, {0.0, 5.0}, "s",
+      "improved: first-order yaw-rate lag the command is compared through");
+  t.shortfall_radps = p.declare_double(
+      "turn_capability_shortfall_radps", t.shortfall_radps, {0.0, 10.0}, "rad/s",
+      "improved: the robot does not follow when |lagged command| - |measured| exceeds "
+      "max(this, fraction x |lagged command|)");
+  t.shortfall_fraction = p.declare_double("turn_capability_shortfall_fraction",
+                                          t.shortfall_fraction, {0.0, 0.99}, "-",
+                                          "improved: relative part of that test");
+  t.saturation_window_s = p.declare_double(
+      "turn_capability_window_s", t.saturation_window_s, {0.0, 5.0}, "s",
+      "improved: the shortfall must last this long before the estimate moves");
+  t.filter_time_constant_s = p.declare_double(
+      "turn_capability_filter_time_constant_s", t.filter_time_constant_s, {0.0, 10.0}, "s",
+      "improved: low-pass of the estimate towards the measured yaw rate");
+  t.measurement_time_constant_s = p.declare_double(
+      "turn_capability_measurement_time_constant_s", t.measurement_time_constant_s, {0.0, 5.0},
+      "s", "improved: low-pass of the measured yaw rate");
+  gc::RetimerConfig& r = c.retimer;
+  r.rest_speed_mps = law.setpoint_rest_speed_mps;
+  r.turn_margin = p.declare_double("retime_turn_margin", r.turn_margin, {0.05, 1.0}, "-",
+                                   "improved: fraction of the achievable yaw rate the retimed "
+                                   "reference may ask for (the rest is left to the feedback)");
+  r.speed_margin = p.declare_double("retime_speed_margin", r.speed_margin, {0.05, 1.0}, "-",
+                                    "improved: fraction of the speed at the throttle cap the "
+                                    "retimed reference may ask for");
+  r.max_rate = p.declare_double("retime_max_rate", r.max_rate, {1.0, 5.0}, "-",
+                                "improved: bound on d tau/dt while catching up");
+  r.min_rate = p.declare_double("retime_min_rate", r.min_rate, {0.01, 1.0}, "-",
+                                "improved: bound below on d tau/dt while the reference moves");
+  r.catch_up_time_s = p.declare_double("retime_catch_up_time_s", r.catch_up_time_s,
+                                       {0.05, 60.0}, "s",
+                                       "improved: the time lag closes with this time constant");
+  r.preview_s = p.declare_double("retime_preview_s", r.preview_s, {0.0, 10.0}, "s",
+                                 "improved: look-ahead over the known setpoints while lagging");
+  r.history_s = p.declare_double("retime_history_s", r.history_s, {0.1, 600.0}, "s",
+                                 "improved: setpoints kept (the largest possible time lag)");
+  r.max_lag_s = p.declare_double("retime_max_lag_s", r.max_lag_s, {0.0, 600.0}, "s",
+                                 "improved: bound on the time lag of the retimed reference "
+                                 "(0: never retime, only limit the speed on curves)");
+  r.max_gap_s = p.declare_double("retime_max_gap_s", r.max_gap_s, {0.001, 10.0}, "s",
+                                 "improved: a setpoint gap above this restarts the retiming");
+  r.jump_m = p.declare_double("retime_jump_m", r.jump_m, {0.0, 100.0}, "m",
+                              "improved: a setpoint position step beyond |v| dt + this (a new "
+                              "plan) restarts the retiming");
+  r.snap_lag_s = p.declare_double("retime_snap_lag_s", r.snap_lag_s, {0.0, 1.0}, "s",
+                                  "improved: a lag below this closes at once when not limited");
 }
 
 /// Reads the improved law's additions; the estimator's prior is the law's crawl map.
@@ -220,6 +293,7 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
   c.acceleration_limit_mps2 = p.declare_double(
       "acceleration_limit_mps2", c.acceleration_limit_mps2, {0.01, 100.0}, "m/s^2",
       "improved: bound on the differenced reference acceleration a_d");
+  declare_turn_governor(p, law, c);
   return c;
 }
 
@@ -466,6 +540,9 @@ class GroundTracker final : public rt::Component {
                  {"yaw_gain_used", "yaw_gain_refused", "yaw_gain_covariance_resets"});
     values.insert(values.end(), {yaw_gain.used_count(), yaw_gain.refused_count(),
                                  yaw_gain.covariance_resets()});
+    const gc::TurnCapabilityEstimator& turn = improved_.turn_capability();
+    names.insert(names.end(), {"turn_capability_saturated", "turn_capability_refused"});
+    values.insert(values.end(), {turn.saturated_count(), turn.refused_count()});
     append_gate_counters(gate_, names, values);
     status.counter_names(names);
     status.counter_values(values);
@@ -475,13 +552,17 @@ class GroundTracker final : public rt::Component {
   /// "tracking", with the improved law's current crawl map slope.
   std::string tracking_message() const {
     if (mode_ == Mode::kPaper) return "tracking (paper law)";
-    char text[128];
+    char text[224];
+    const gc::TurnCapabilityEstimator& turn = improved_.turn_capability();
     std::snprintf(text, sizeof text,
-                  "tracking (improved law, crawl map a %.3f m/s, %s, yaw gain %.3f, %s)",
+                  "tracking (improved law, crawl map a %.3f m/s, %s, yaw gain %.3f, %s, "
+                  "turn cap L/R %.2f/%.2f rad/s, lag %.2f s)",
                   improved_.adaptation().speed_per_throttle_mps,
                   improved_.config().estimate_speed_map ? "online" : "fixed",
                   improved_.adaptation().yaw_rate_effectiveness,
-                  improved_.config().estimate_yaw_gain ? "online" : "fixed");
+                  improved_.config().estimate_yaw_gain ? "online" : "fixed",
+                  turn.capability_radps(1.0), turn.capability_radps(-1.0),
+                  improved_.retimer().lag_s());
     return text;
   }
 

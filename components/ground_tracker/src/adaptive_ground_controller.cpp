@@ -32,6 +32,8 @@ std::string ImprovedConfig::validate() const {
   if (!(std::isfinite(acceleration_limit_mps2) && acceleration_limit_mps2 > 0.0)) {
     return "acceleration_limit_mps2 must be finite and > 0";
   }
+  if (const std::string p = turn_capability.validate(); !p.empty()) return "turn_capability: " + p;
+  if (const std::string p = retimer.validate(); !p.empty()) return "retimer: " + p;
   return {};
 }
 
@@ -110,6 +112,12 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
         return improved.speed_map;
       }()),
       yaw_gain_(yaw_gain_estimator_config(improved.yaw_gain)),
+      turn_capability_([&] {
+        TurnCapabilityConfig c = improved.turn_capability;
+        c.command_limit_radps = law.yaw_rate_max_radps;
+        return c;
+      }()),
+      retimer_(improved.retimer),
       reference_(improved.feedforward_time_constant_s, improved.feedforward_max_gap_s,
                  law.yaw_rate_max_radps, law.setpoint_rest_speed_mps,
                  improved.acceleration_limit_mps2) {
@@ -119,6 +127,8 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
 void AdaptiveGroundController::reset() {
   speed_map_.reset();
   yaw_gain_.reset();
+  turn_capability_.reset();
+  retimer_.reset();
   reference_.reset();
   last_measurement_stamp_ns_.reset();
   adaptation_ = Adaptation{};
@@ -135,6 +145,7 @@ void AdaptiveGroundController::reset() {
 void AdaptiveGroundController::record_idle(int64_t now_ns) {
   speed_map_.record_command(now_ns, 0.0);
   yaw_gain_.record_command(now_ns, 0.0);
+  turn_capability_.record_command(now_ns, 0.0);
 }
 
 Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoint,
@@ -143,16 +154,50 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
   const bool state_finite = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
                             std::isfinite(state.yaw_rad) && std::isfinite(state.yaw_rate_radps);
 
-  reference_.update(setpoint_stamp_ns, setpoint.yaw_rad, setpoint.velocity_mps.head<2>());
+  // Turn-capability governor: the setpoint at the virtual time τ while the reference is
+  // retimed (rates per virtual time, scaled by ρ below), else the setpoint as it comes.
+  Setpoint reference_setpoint = setpoint;
+  int64_t reference_stamp_ns = setpoint_stamp_ns;
+  double rate = 1.0;
+  if (config_.turn_governor) {
+    retimer_.add_setpoint(setpoint_stamp_ns, setpoint);
+    const Config& law = law_.config();
+    const double max_speed_mps =
+        adaptation_.speed_per_throttle_mps * law.throttle_max + adaptation_.speed_offset_mps;
+    retimer_.advance(now_ns, turn_capability_.capability_radps(1.0),
+                     turn_capability_.capability_radps(-1.0), max_speed_mps);
+    if (retimer_.lagging()) {
+      reference_setpoint = retimer_.setpoint();
+      reference_stamp_ns = retimer_.virtual_stamp_ns();
+      rate = retimer_.rate();
+    }
+  }
+
+  reference_.update(reference_stamp_ns, reference_setpoint.yaw_rad,
+                    reference_setpoint.velocity_mps.head<2>());
   adaptation_.yaw_rate_feedforward_radps =
       config_.yaw_rate_feedforward ? reference_.yaw_rate_radps() : 0.0;
+  if (rate != 1.0) {
+    adaptation_.yaw_rate_feedforward_radps *= rate;
+    reference_setpoint.velocity_mps *= rate;
+  }
+  if (config_.turn_governor) {
+    // The feedback may not add speed beyond what the curve allows; the (retimed) reference
+    // speed itself stays reachable.
+    adaptation_.speed_limit_mps =
+        std::max(retimer_.speed_limit_mps(), reference_setpoint.velocity_mps.head<2>().norm());
+  }
 
-  if ((config_.estimate_speed_map || config_.estimate_yaw_gain) && state_finite &&
+  if ((config_.estimate_speed_map || config_.estimate_yaw_gain || config_.turn_governor) &&
+      state_finite &&
       (!last_measurement_stamp_ns_ || state_stamp_ns > *last_measurement_stamp_ns_)) {
     last_measurement_stamp_ns_ = state_stamp_ns;
+    const double forward_speed_mps = state.velocity_mps.x() * std::cos(state.yaw_rad) +
+                                     state.velocity_mps.y() * std::sin(state.yaw_rad);
+    if (config_.turn_governor) {
+      turn_capability_.add_measurement(state_stamp_ns, state.yaw_rate_radps, forward_speed_mps);
+    }
     if (config_.estimate_speed_map) {
-      const double forward_speed_mps = state.velocity_mps.x() * std::cos(state.yaw_rad) +
-                                       state.velocity_mps.y() * std::sin(state.yaw_rad);
       speed_map_.add_measurement(state_stamp_ns, forward_speed_mps);
       adaptation_.speed_per_throttle_mps = speed_map_.speed_per_throttle_mps();
     }
@@ -171,20 +216,22 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
     predicted = predict_state(state, last_prediction_s_);
   }
 
-  Setpoint aimed = setpoint;
+  Setpoint aimed = reference_setpoint;
   if (config_.speed_lead_time_s > 0.0) {
     // Only the rate of the speed: the lag is in the speed; the normal part of a_d (centripetal
     // on a curve) would inflate the speed target.
-    const Eigen::Vector2d v_d = setpoint.velocity_mps.head<2>();
+    const Eigen::Vector2d v_d = reference_setpoint.velocity_mps.head<2>();
     const double speed = v_d.norm();
-    const Eigen::Vector2d a_t = speed > 1e-6 ? Eigen::Vector2d(reference_.speed_rate_mps2() / speed * v_d)
-                                             : reference_.acceleration_mps2();  // from rest
+    Eigen::Vector2d a_t = speed > 1e-6 ? Eigen::Vector2d(reference_.speed_rate_mps2() / speed * v_d)
+                                       : reference_.acceleration_mps2();  // from rest
+    if (rate != 1.0) a_t *= rate * rate;  // d/dt of ρ v(τ) at constant ρ
     aimed.velocity_mps.head<2>() += config_.speed_lead_time_s * a_t;
   }
 
   const Command cmd = law_.compute(aimed, predicted, adaptation_);
   speed_map_.record_command(now_ns, cmd.throttle);
   yaw_gain_.record_command(now_ns, cmd.body_rates_radps.z());
+  turn_capability_.record_command(now_ns, cmd.body_rates_radps.z());
   return cmd;
 }
 

@@ -93,7 +93,8 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state,
         adaptation.speed_per_throttle_mps > 0.0) ||
       !std::isfinite(adaptation.speed_offset_mps) ||
       !(std::isfinite(adaptation.yaw_rate_effectiveness) &&
-        adaptation.yaw_rate_effectiveness > 0.0)) {
+        adaptation.yaw_rate_effectiveness > 0.0) ||
+      !(adaptation.speed_limit_mps >= 0.0)) {
     cmd.status = Status::kNonFiniteSetpoint;
     return cmd;
   }
@@ -146,6 +147,10 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state,
   // Adaptive throttle.
   const Eigen::Vector2d u = setpoint.velocity_mps.head<2>() + config_.position_gain_k_p * p_e;
   cmd.speed_target_mps = u.norm();
+  // Skipped while infinite so the paper's law keeps its exact arithmetic.
+  if (cmd.speed_target_mps > adaptation.speed_limit_mps) {
+    cmd.speed_target_mps = adaptation.speed_limit_mps;
+  }
   const double throttle_raw = config_.throttle_gain_k_thr *
                               (cmd.speed_target_mps - speed_offset) / speed_per_throttle;
 

@@ -36,6 +36,12 @@
 ///    ≈ τ_v ‖a_d‖ / K_p wherever the reference speed changes (lead-in ramps, lemniscate); a lead
 ///    T ≈ τ_v + odometry latency cancels most of it. (Aiming the position a preview time ahead,
 ///    p_d + v_d T, was tried and measured worse: the robot then runs ahead by v_d T.)
+///  - Turn-capability governor (turn_governor): the robot's achievable yaw rate per direction
+///    is identified online (TurnCapabilityEstimator) and the reference is retimed where it
+///    needs more (ReferenceRetimer, turn_governor.hpp): the law then tracks the setpoint at a
+///    virtual time τ ≤ t, velocity, ψ̇_ff and the speed lead scaled by ρ = dτ/dt, so the robot
+///    slows down on a curve it cannot turn at the reference's speed, stays on the path, and
+///    catches up where it can. While it does not lag, everything is as without it.
 ///
 /// Pure library: times are passed in (ns), no clocks, no DDS.
 #include <cstdint>
@@ -44,6 +50,7 @@
 
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/ground_control/speed_map_estimator.hpp"
+#include "hyfcq/ground_control/turn_governor.hpp"
 
 namespace hyfcq::ground_control {
 
@@ -62,6 +69,9 @@ struct ImprovedConfig {
   double extra_prediction_s{0.0};            ///< added to the odometry age [s]
   double max_prediction_s{0.2};              ///< limit on the prediction horizon [s]
   double speed_lead_time_s{0.3};             ///< lead T of the reference velocity [s], est.
+  bool turn_governor{true};                  ///< identify ω_cap and retime the reference
+  TurnCapabilityConfig turn_capability;      ///< its estimator
+  RetimerConfig retimer;                     ///< its retimer
 
   /// Empty string if usable, else a description of the first problem.
   std::string validate() const;
@@ -123,6 +133,8 @@ class AdaptiveGroundController {
   const SpeedMapEstimator& speed_map() const { return speed_map_; }
   /// The k_ψ estimator (a SpeedMapEstimator on yaw rates; its "speed_per_throttle" is k_ψ).
   const SpeedMapEstimator& yaw_gain() const { return yaw_gain_; }
+  const TurnCapabilityEstimator& turn_capability() const { return turn_capability_; }
+  const ReferenceRetimer& retimer() const { return retimer_; }
   const GroundController& law() const { return law_; }
   const ImprovedConfig& config() const { return config_; }
 
@@ -131,6 +143,8 @@ class AdaptiveGroundController {
   ImprovedConfig config_;
   SpeedMapEstimator speed_map_;
   SpeedMapEstimator yaw_gain_;
+  TurnCapabilityEstimator turn_capability_;
+  ReferenceRetimer retimer_;
   ReferenceRates reference_;
   Adaptation adaptation_;
   std::optional<int64_t> last_measurement_stamp_ns_;

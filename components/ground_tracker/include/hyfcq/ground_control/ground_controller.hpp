@@ -49,6 +49,7 @@
 /// AdaptiveGroundController in adaptive_ground_controller.hpp.
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace hyfcq::ground_control {
@@ -115,6 +116,10 @@ struct Adaptation {
   /// k_ψ: the robot turns at k_ψ times the commanded yaw rate; ψ̇_ff + K_y(...) is divided by
   /// it before the |ψ̇| limit [-] (1 = the paper's law; must be finite and > 0).
   double yaw_rate_effectiveness{1.0};
+  /// Upper bound on V_t before the throttle map [m/s] (∞ = none, the paper's law; the improved
+  /// law's turn governor sets it where the path's curvature needs more turn rate than the robot
+  /// has; must not be NaN or negative).
+  double speed_limit_mps{std::numeric_limits<double>::infinity()};
 };
 
 enum class Status : uint8_t {
@@ -156,9 +161,11 @@ class GroundController {
   Command compute(const Setpoint& setpoint, const State& state) const;
 
   /// The law with a yaw-rate feed-forward and another crawl map (the improved mode):
-  ///   ψ̇ = clamp((ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)) / k_ψ),  F_thr = K_thr (V_t - b') / a'.
+  ///   ψ̇ = clamp((ψ̇_ff + K_y (λ_d ψ_d^e + λ_p ψ_p^e)) / k_ψ),  F_thr = K_thr (V_t - b') / a',
+  ///   V_t = min(‖v_d + K_p p_e‖, speed_limit).
   /// With {0, config a, config b} this is compute(setpoint, state), bit for bit. A non-finite
-  /// or non-positive a' / k_ψ or non-finite b' / ψ̇_ff gives kNonFiniteSetpoint and zero output.
+  /// or non-positive a' / k_ψ, non-finite b' / ψ̇_ff or a NaN or negative speed limit gives
+  /// kNonFiniteSetpoint and zero output.
   Command compute(const Setpoint& setpoint, const State& state,
                   const Adaptation& adaptation) const;
 
