@@ -84,10 +84,11 @@ speed_lead_time_s: 0.3              # [s] lead T (about speed lag + odometry lat
 acceleration_limit_mps2: 3.0        # [m/s^2] bound on the differenced a_d, [0.01, 100]
 # turn-capability governor (issue 13): the achievable yaw rate per direction, identified online
 # as what the robot reaches while the command sits near yaw_rate_max_radps; the speed target is
-# limited to margin x that / curvature, and the reference is retimed (tracked at a virtual time
-# that slows down where it needs more turn rate, and catches up where it can)
+# limited to max(|v_d|, margin x that / curvature); with retime_max_lag_s > 0 the reference is
+# also retimed (tracked at a virtual time that slows down where it needs more turn rate, and
+# catches up where it can): on the path, but late
 turn_governor: true
-turn_capability_prior_radps: 1.2              # [rad/s] before anything is identified (= yaw_rate_max_radps: none known), [0.05, 10]
+turn_capability_prior_radps: 1.2              # [rad/s] before anything is identified (est., README), [0.05, 10]
 turn_capability_min_radps: 0.2                # [rad/s] lower bound on the identified value, [0.01, 10]
 turn_capability_saturated_fraction: 0.9       # [-] |lagged command| from this x yaw_rate_max_radps on is "the largest command", [0.05, 1]
 turn_capability_min_speed_mps: 0.3            # [m/s] learn only above this forward speed (no-pivot limit below), [0, 5]
@@ -104,9 +105,11 @@ retime_min_rate: 0.1             # [-] bound below on d tau/dt while the referen
 retime_catch_up_time_s: 1.0      # [s] the time lag closes with this time constant, [0.05, 60]
 retime_preview_s: 0.5            # [s] look-ahead over the known setpoints while lagging, [0, 10]
 retime_history_s: 30.0           # [s] setpoints kept, [0.1, 600]
-retime_max_lag_s: 0.0            # [s] bound on the time lag (0: speed limit only, no retiming), [0, 600]
+retime_max_lag_s: 0.0            # [s] bound on the time lag; 0 = no retiming, speed limit only (README), [0, 600]
 retime_max_gap_s: 0.2            # [s] setpoint gap that restarts the retiming, [0.001, 10]
 retime_jump_m: 0.3               # [m] setpoint step beyond |v| dt + this (a new plan) restarts it, [0, 100]
+retime_follow_gain: 2.0          # [1/s] pull of the retimed reference point to the robot while it lags, [0, 50]
+retime_follow_lead_m: 0.1        # [m] the retimed point may lead the robot by this along the path, [0, 10]
 retime_snap_lag_s: 0.02          # [s] a lag below this closes at once when not limited, [0, 1]
 
 # Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)

@@ -12,6 +12,8 @@ hyfcq_add_gtest(NAME ground_control_test SOURCES test/ground_control_test.cpp
   LIBS hyfcq_ground_control)
 hyfcq_add_gtest(NAME ground_control_improved_test SOURCES test/improved_control_test.cpp
   LIBS hyfcq_ground_control)
+hyfcq_add_gtest(NAME ground_control_turn_governor_test SOURCES test/turn_governor_test.cpp
+  LIBS hyfcq_ground_control)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)

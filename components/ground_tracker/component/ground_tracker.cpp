@@ -124,10 +124,9 @@ void declare_turn_governor(rt::Parameters& p, const gc::Config& law, gc::Improve
       "improved: identify the achievable yaw rate per direction online and slow the reference "
       "down where it needs more (catching up where it can)");
   gc::TurnCapabilityConfig& t = c.turn_capability;
-  t.prior_radps = p.declare_double("turn_capability_prior_radps", law.yaw_rate_max_radps,
-                                   {0.05, 10.0}, "rad/s",
-                                   "improved: achievable yaw rate before any is identified "
-                                   "(default: yaw_rate_max_radps, i.e. no limit known)");
+  t.prior_radps = p.declare_double("turn_capability_prior_radps", t.prior_radps, {0.05, 10.0},
+                                   "rad/s",
+                                   "improved: achievable yaw rate before any is identified");
   // Nothing above the law's own limit is ever commanded, so nothing above it can be shown.
   t.max_radps = std::max(law.yaw_rate_max_radps, t.prior_radps);
   t.min_radps = p.declare_double("turn_capability_min_radps", t.min_radps, {0.01, 10.0}, "rad/s",
@@ -185,6 +184,12 @@ void declare_turn_governor(rt::Parameters& p, const gc::Config& law, gc::Improve
   r.jump_m = p.declare_double("retime_jump_m", r.jump_m, {0.0, 100.0}, "m",
                               "improved: a setpoint position step beyond |v| dt + this (a new "
                               "plan) restarts the retiming");
+  r.follow_gain = p.declare_double("retime_follow_gain", r.follow_gain, {0.0, 50.0}, "1/s",
+                                   "improved: pull of the retimed reference point to the robot "
+                                   "while it lags");
+  r.follow_lead_m = p.declare_double("retime_follow_lead_m", r.follow_lead_m, {0.0, 10.0}, "m",
+                                     "improved: the retimed reference point may lead the robot "
+                                     "by this along the path");
   r.snap_lag_s = p.declare_double("retime_snap_lag_s", r.snap_lag_s, {0.0, 1.0}, "s",
                                   "improved: a lag below this closes at once when not limited");
 }

@@ -165,7 +165,8 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
     const double max_speed_mps =
         adaptation_.speed_per_throttle_mps * law.throttle_max + adaptation_.speed_offset_mps;
     retimer_.advance(now_ns, turn_capability_.capability_radps(1.0),
-                     turn_capability_.capability_radps(-1.0), max_speed_mps);
+                     turn_capability_.capability_radps(-1.0), max_speed_mps,
+                     state.position_m.head<2>(), state.velocity_mps.head<2>());
     if (retimer_.lagging()) {
       reference_setpoint = retimer_.setpoint();
       reference_stamp_ns = retimer_.virtual_stamp_ns();

@@ -153,6 +153,8 @@ std::string RetimerConfig::validate() const {
   if (!finite_nonneg(max_lag_s)) return "max_lag_s must be finite and >= 0";
   if (!finite_nonneg(snap_lag_s)) return "snap_lag_s must be finite and >= 0";
   if (!finite_nonneg(rest_speed_mps)) return "rest_speed_mps must be finite and >= 0";
+  if (!finite_nonneg(follow_gain)) return "follow_gain must be finite and >= 0";
+  if (!finite_nonneg(follow_lead_m)) return "follow_lead_m must be finite and >= 0";
   return {};
 }
 
@@ -246,7 +248,9 @@ void ReferenceRetimer::scan_ahead(double tau_ns, double left_capability_radps,
 }
 
 double ReferenceRetimer::advance(int64_t now_ns, double left_capability_radps,
-                                 double right_capability_radps, double max_speed_mps) {
+                                 double right_capability_radps, double max_speed_mps,
+                                 const Eigen::Vector2d& robot_position_m,
+                                 const Eigen::Vector2d& robot_velocity_mps) {
   const double dt_s =
       have_now_ && now_ns > last_now_ns_
           ? std::min(static_cast<double>(now_ns - last_now_ns_) / kNsPerS, kMaxStepS)
@@ -282,6 +286,15 @@ double ReferenceRetimer::advance(int64_t now_ns, double left_capability_radps,
   const double catch_up = std::min(1.0 + lag_s / config_.catch_up_time_s, config_.max_rate);
   rate_ = std::min(catch_up, limit);
   if (speed_mps > config_.rest_speed_mps) rate_ = std::max(rate_, config_.min_rate);
+  if (config_.follow_gain > 0.0 && speed_mps > config_.rest_speed_mps &&
+      robot_position_m.allFinite() && robot_velocity_mps.allFinite()) {
+    const Eigen::Vector2d tangent = at_tau.velocity_mps.head<2>() / speed_mps;
+    const double along_m = (robot_position_m - at_tau.position_m.head<2>()).dot(tangent);
+    const double follow = (std::max(0.0, robot_velocity_mps.dot(tangent)) +
+                           config_.follow_gain * (along_m + config_.follow_lead_m)) /
+                          speed_mps;
+    rate_ = std::min(rate_, std::max(0.0, follow));  // a robot that cannot follow is waited for
+  }
   tau_ns_ = std::clamp(tau_ns_ + rate_ * dt_s * kNsPerS, latest_ns - config_.max_lag_s * kNsPerS,
                        latest_ns);
   if (!lagging()) rate_ = 1.0;

@@ -2,6 +2,7 @@
 // feed-forward, the latency prediction, and that the paper's law is unchanged by the new path.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -344,6 +345,7 @@ struct Unicycle {
   double speed_tau_s{0.0};
   double yaw_gain{1.0};    ///< the robot turns at yaw_gain x the commanded rate (track slip)
   double yaw_tau_s{0.0};   ///< first-order lag of the yaw rate (0 = instantaneous)
+  double max_yaw_rate_radps{std::numeric_limits<double>::infinity()};  ///< the robot's own limit
   Eigen::Vector2d p{Eigen::Vector2d::Zero()};
   double yaw{0.0};
   double v{0.0};
@@ -353,7 +355,8 @@ struct Unicycle {
     const double v_target = c.throttle > 0.0 ? slope_mps * c.throttle + offset_mps : 0.0;
     v = speed_tau_s > 0.0 ? v + (1.0 - std::exp(-kTickS / speed_tau_s)) * (v_target - v)
                           : v_target;
-    const double r_target = yaw_gain * c.body_rates_radps.z();
+    const double r_target =
+        std::clamp(yaw_gain * c.body_rates_radps.z(), -max_yaw_rate_radps, max_yaw_rate_radps);
     r = yaw_tau_s > 0.0 ? r + (1.0 - std::exp(-kTickS / yaw_tau_s)) * (r_target - r) : r_target;
     p += kTickS * v * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
     yaw = wrap_angle(yaw + kTickS * r);
@@ -385,6 +388,9 @@ struct ArcResult {
   double slope_estimate_mps{0.0};  ///< identified a at the end (improved only)
   double yaw_gain_estimate{1.0};   ///< identified k_ψ at the end (improved only)
   double mean_position_error_m{0.0};  ///< mean ‖p_d - p‖ over the whole run
+  double max_cross_track_m{0.0};      ///< max | ‖p‖ - R | (distance from the circle) over the run
+  double max_position_error_m{0.0};   ///< max ‖p_d - p‖ over the whole run
+  double late_cross_track_m{0.0};     ///< max | ‖p‖ - R | over the last 5 s
 };
 
 /// Runs the law (paper, or the improved tracker with `improved`) on the arc for 25 s starting on
@@ -407,7 +413,13 @@ ArcResult run_arc(Unicycle plant, const ImprovedConfig* improved) {
     const Command c = adaptive ? adaptive->compute(t_ns, sp, t_ns, st, t_ns) : paper.compute(sp, st);
     EXPECT_EQ(c.status, Status::kOk);
     out.mean_position_error_m += (sp.position_m - st.position_m).head<2>().norm() / 2500.0;
+    out.max_position_error_m =
+        std::max(out.max_position_error_m, (sp.position_m - st.position_m).head<2>().norm());
+    out.max_cross_track_m =
+        std::max(out.max_cross_track_m, std::abs(st.position_m.head<2>().norm() - kRadius));
     if (k >= 2000) {
+      out.late_cross_track_m =
+          std::max(out.late_cross_track_m, std::abs(st.position_m.head<2>().norm() - kRadius));
       out.yaw_error_rad = std::max(out.yaw_error_rad, std::abs(angle_diff(sp.yaw_rad, st.yaw_rad)));
       out.position_error_m =
           std::max(out.position_error_m, (sp.position_m - st.position_m).head<2>().norm());
@@ -469,6 +481,29 @@ TEST(AdaptiveGroundController, IdentifiedYawGainTracksAnArcBetterOnASlippingRobo
 }
 
 // ------------------------------------------------------------------ prediction
+
+TEST(TurnGovernor, ATurnLimitedRobotRunsLessWideAndWithRetimingStaysOnTheCircle) {
+  Unicycle limited;  // the arc needs 0.667 rad/s; this robot turns at most 0.55 rad/s
+  limited.max_yaw_rate_radps = 0.55;
+  limited.yaw_tau_s = 0.2;
+  limited.speed_tau_s = 0.2;
+  ImprovedConfig without;
+  without.turn_governor = false;
+  const ImprovedConfig speed_limit_only;  // the default: no retiming
+  ImprovedConfig retimed;
+  retimed.retimer.max_lag_s = 30.0;
+  const ArcResult free_run = run_arc(limited, &without);
+  const ArcResult capped = run_arc(limited, &speed_limit_only);
+  const ArcResult on_path = run_arc(limited, &retimed);
+  // Without the governor K_p p_e speeds the robot up as it runs wide (a wider circle still).
+  EXPECT_GT(free_run.max_cross_track_m, 0.3);
+  EXPECT_LT(capped.max_position_error_m, free_run.max_position_error_m);
+  EXPECT_LT(capped.max_cross_track_m, free_run.max_cross_track_m);
+  // Retimed: back on the circle once the limit is learnt (slower, so late in time).
+  EXPECT_LT(on_path.late_cross_track_m, 0.05);
+  EXPECT_LT(on_path.max_cross_track_m, 0.8 * free_run.max_cross_track_m);
+  EXPECT_GT(free_run.late_cross_track_m, 0.3);
+}
 
 TEST(PredictState, MovesAlongTheMeasuredVelocityAndYawRate) {
   State s;
@@ -557,6 +592,7 @@ TEST(PaperLaw, ImprovedWithEveryAdditionOffIsThePaperLaw) {
   off.yaw_rate_feedforward = false;
   off.predict_latency = false;
   off.speed_lead_time_s = 0.0;
+  off.turn_governor = false;
   const GroundController law;
   AdaptiveGroundController ctl(law.config(), off);
   Unicycle plant;

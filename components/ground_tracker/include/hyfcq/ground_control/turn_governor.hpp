@@ -26,21 +26,29 @@
 ///
 ///      dτ/dt = ρ = min(1 + (t − τ) / catch_up_time_s, max_rate,
 ///                      turn_margin · ω_cap(side) / |ψ̇_d(τ..τ+preview)|,
-///                      speed_margin · V_max / ‖v_d(τ)‖)
+///                      speed_margin · V_max / ‖v_d(τ)‖,
+///                      (max(0, v̂·t̂) + follow_gain · (e_along + follow_lead_m)) / ‖v_d(τ)‖)
 ///
 ///    with ψ̇_d the reference's own yaw rate over the setpoints between τ and τ + preview_s (the
 ///    part of the future that is known while lagging), V_max the speed at the throttle cap with
-///    the identified crawl map. The setpoint handed to the law is the one at τ (interpolated),
-///    its velocity and rates scaled by ρ (AdaptiveGroundController does the scaling). While τ = t
-///    the setpoint passes through untouched; a lag below snap_lag_s with limits that allow
-///    ρ ≥ 1 snaps τ to t. A position
-///    jump between successive setpoints (a new plan), a stamp going backwards or a gap
-///    restarts it at τ = t.
+///    the identified crawl map. The last term keeps the virtual point near the robot while it
+///    lags: t̂ is the reference's direction at τ, e_along = (p̂ − p_d(τ))·t̂ (> 0: the robot is
+///    ahead); without it a reference that catches up runs away from a robot that cannot follow
+///    and the bearing term then cuts across the curve (it may take ρ below min_rate, which
+///    bounds the other terms). The setpoint handed to the law is the one
+///    at τ (interpolated), its velocity and rates scaled by ρ (AdaptiveGroundController does the
+///    scaling). While τ = t the setpoint passes through untouched; a lag below snap_lag_s with
+///    limits that allow ρ ≥ 1 snaps τ to t. A position jump between successive setpoints (a new
+///    plan), a stamp going backwards or a gap restarts it at τ = t. Off by default
+///    (max_lag_s = 0).
 ///
-///    Besides, the speed target itself is limited to turn_margin · ω_cap / κ with κ the largest
-///    path curvature |Δψ_d| / ‖Δp_d‖ of the setpoints in that window (speed_limit_mps()):
-///    otherwise the position feedback K_p p_e of a robot outside the curve raises the speed
-///    exactly when it has to turn tighter.
+///    Besides (and by default only this, max_lag_s = 0), the speed target V_t is limited to
+///    max(‖v_d‖, turn_margin · ω_cap / κ) with κ the largest path curvature |Δψ_d| / ‖Δp_d‖ of
+///    the setpoints in that window (speed_limit_mps(); AdaptiveGroundController takes the
+///    max): otherwise the position feedback K_p p_e of a robot outside a curve raises the
+///    speed exactly when it has to turn tighter (measured on the `nominal` lemniscate: at the
+///    largest error the robot drove 10-35 % faster than the reference, yaw command at its
+///    limit). The reference speed itself is kept, so the robot does not fall behind in time.
 ///
 /// Pure library: times are passed in (ns), no clocks, no DDS.
 #include <array>
@@ -56,7 +64,10 @@ namespace hyfcq::ground_control {
 /// Parameters of TurnCapabilityEstimator. Defaults est.: chosen on the paper's circle and
 /// lemniscate in vehicle_sim (README "Ground tracker: paper law and improved law").
 struct TurnCapabilityConfig {
-  double prior_radps{2.0};                ///< ω_cap before anything was learnt [rad/s] (= law limit)
+  /// ω_cap before anything was learnt [rad/s]. est.: below vehicle_sim's default crawler
+  /// (1.5 rad/s) and inside the 0.85-1.3 rad/s the `nominal` profile's tracks reach under the
+  /// largest command; chosen on the paper's lemniscate (README), whose tightest turn needs 1.16.
+  double prior_radps{1.2};
   double min_radps{0.2};                  ///< lower bound on the identified ω_cap [rad/s]
   double max_radps{2.0};                  ///< upper bound on the identified ω_cap [rad/s]
   double command_limit_radps{2.0};        ///< the law's |ψ̇| limit (AdaptiveGroundController sets it) [rad/s]
@@ -65,7 +76,7 @@ struct TurnCapabilityConfig {
   double command_time_constant_s{0.2};    ///< first-order model of the yaw-rate lag [s]
   double shortfall_radps{0.1};            ///< absolute part of the "not following" test [rad/s]
   double shortfall_fraction{0.15};        ///< relative part of that test [-]
-  double saturation_window_s{0.3};        ///< the shortfall must last this long [s]
+  double saturation_window_s{0.15};       ///< the shortfall must last this long [s]
   double filter_time_constant_s{0.3};     ///< low-pass of ω_cap towards the measured rate [s]
   double measurement_time_constant_s{0.1};///< low-pass of the measured yaw rate [s]
 
@@ -115,11 +126,16 @@ struct RetimerConfig {
   double catch_up_time_s{1.0};       ///< the time lag closes with this time constant [s]
   double preview_s{0.5};             ///< look-ahead on the known setpoints for ψ̇_d [s]
   double history_s{30.0};            ///< setpoints kept [s]
-  double max_lag_s{30.0};            ///< bound on t − τ; 0 = never retime, speed limit only [s]
+  /// Bound on t − τ [s]; 0 (default) = never retime, only the speed limit. Retiming keeps a
+  /// turn-limited robot on the path but makes it late, and the paper's metrics judge the time
+  /// (README "Ground tracker: paper law and improved law").
+  double max_lag_s{0.0};
   double max_gap_s{0.2};             ///< setpoint gap that restarts [s]
   double jump_m{0.3};                ///< position step beyond ‖v‖ Δt that restarts [m]
   double snap_lag_s{0.02};           ///< a lag below this closes at once when ρ ≥ 1 is allowed [s]
   double rest_speed_mps{0.05};       ///< ‖v_d‖ up to this: at rest, its yaw does not count [m/s]
+  double follow_gain{2.0};           ///< pull of the virtual point to the robot [1/s] (= K_p; 0 = off), est.
+  double follow_lead_m{0.1};         ///< the virtual point may lead the robot by this [m], est.
 
   std::string validate() const;
 };
@@ -133,9 +149,10 @@ class ReferenceRetimer {
   /// Stores a setpoint (repeated stamps ignored; non-finite, backwards, gaps, jumps restart).
   void add_setpoint(int64_t stamp_ns, const Setpoint& setpoint);
   /// Advances τ to now_ns with the current limits. left/right_capability_radps: ω_cap;
-  /// max_speed_mps: V_max. Returns ρ.
+  /// max_speed_mps: V_max; robot_position_m / robot_velocity_mps: the robot (x-y). Returns ρ.
   double advance(int64_t now_ns, double left_capability_radps, double right_capability_radps,
-                 double max_speed_mps);
+                 double max_speed_mps, const Eigen::Vector2d& robot_position_m,
+                 const Eigen::Vector2d& robot_velocity_mps);
   /// True while τ lags the newest setpoint (the output differs from it).
   bool lagging() const;
   /// The setpoint at τ, interpolated, velocity NOT scaled by ρ (the newest setpoint itself while
