@@ -98,7 +98,7 @@ turn_capability_shortfall_fraction: 0.15      # [-] relative part of that test, 
 turn_capability_window_s: 0.15                # [s] the shortfall must last this long, [0, 5]
 turn_capability_filter_time_constant_s: 0.3   # [s] low-pass of the estimate towards the measured rate, [0, 10]
 turn_capability_measurement_time_constant_s: 0.1  # [s] low-pass of the measured yaw rate, [0, 5]
-retime_turn_margin: 0.85         # [-] fraction of the achievable yaw rate the reference may ask for, [0.05, 1]
+retime_turn_margin: 0.95         # [-] fraction of the achievable yaw rate the reference may ask for, [0.05, 1]
 retime_speed_margin: 0.9         # [-] fraction of the speed at the throttle cap the reference may ask for, [0.05, 1]
 retime_max_rate: 1.5             # [-] bound on d tau/dt while catching up, [1, 5]
 retime_min_rate: 0.1             # [-] bound below on d tau/dt while the reference moves, [0.01, 1]

@@ -106,8 +106,8 @@ TEST(ReferenceRetimer, SpeedLimitIsMarginTimesCapabilityOverCurvature) {
     EXPECT_FALSE(retimer.lagging());
     EXPECT_TRUE(same(retimer.setpoint(), sp));
   }
-  // κ = 1/1.2: 0.85 · 0.5 · 1.2 (left turn, the left capability).
-  EXPECT_NEAR(retimer.speed_limit_mps(), 0.85 * 0.5 * 1.2, 1e-3);
+  // κ = 1/1.2: margin · 0.5 · 1.2 (left turn, the left capability).
+  EXPECT_NEAR(retimer.speed_limit_mps(), RetimerConfig{}.turn_margin * 0.5 * 1.2, 1e-3);
   EXPECT_NEAR(retimer.reference_yaw_rate_radps(), 0.8 / 1.2, 1e-3);
 }
 
@@ -117,14 +117,14 @@ TEST(ReferenceRetimer, LagsWhereTheTurnIsTooTightAndCatchesUpOnAStraight) {
   c.follow_gain = 0.0;  // the robot's position is not part of this test
   c.follow_lead_m = 0.0;
   ReferenceRetimer retimer(c);
-  // 5 s of circle needing 0.667 rad/s with a 0.4 rad/s robot: ρ = 0.85 · 0.4 / 0.667.
+  // 5 s of circle needing 0.667 rad/s with a 0.4 rad/s robot: ρ = margin · 0.4 / 0.667.
   int k = 0;
   for (; k < 500; ++k) {
     retimer.add_setpoint(k * kTickNs, circle_at(k * kTickS, 1.2, 0.8));
     retimer.advance(k * kTickNs, 0.4, 0.4, 1.3, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
   }
   EXPECT_TRUE(retimer.lagging());
-  EXPECT_NEAR(retimer.rate(), 0.85 * 0.4 / (0.8 / 1.2), 0.02);
+  EXPECT_NEAR(retimer.rate(), c.turn_margin * 0.4 / (0.8 / 1.2), 0.02);
   const double lag_after_circle = retimer.lag_s();
   EXPECT_GT(lag_after_circle, 1.5);
   // The retimed setpoint lies on the circle, behind the newest one.

@@ -119,7 +119,7 @@ class TurnCapabilityEstimator {
 
 /// Parameters of ReferenceRetimer. Defaults est. (see TurnCapabilityConfig).
 struct RetimerConfig {
-  double turn_margin{0.85};          ///< fraction of ω_cap the reference may ask for [-]
+  double turn_margin{0.95};          ///< fraction of ω_cap the reference may ask for [-], est. (lemniscate)
   double speed_margin{0.9};          ///< fraction of the speed at the throttle cap [-]
   double max_rate{1.5};              ///< bound on ρ while catching up [-]
   double min_rate{0.1};              ///< bound below on ρ while the reference moves [-]
