@@ -3,6 +3,7 @@ add_library(hyfcq_ground_control
   src/ground_controller.cpp
   src/speed_map_estimator.cpp
   src/adaptive_ground_controller.cpp
+  src/turn_governor.cpp
 )
 target_include_directories(hyfcq_ground_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_ground_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
@@ -10,6 +11,8 @@ target_link_libraries(hyfcq_ground_control PUBLIC hyfcq_common Eigen3::Eigen)  #
 hyfcq_add_gtest(NAME ground_control_test SOURCES test/ground_control_test.cpp
   LIBS hyfcq_ground_control)
 hyfcq_add_gtest(NAME ground_control_improved_test SOURCES test/improved_control_test.cpp
+  LIBS hyfcq_ground_control)
+hyfcq_add_gtest(NAME ground_control_turn_governor_test SOURCES test/turn_governor_test.cpp
   LIBS hyfcq_ground_control)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
