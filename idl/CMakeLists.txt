@@ -30,13 +30,16 @@ foreach(idl ${HYFCQ_IDL_FILES})
     ${out_dir}/${stem}TypeObject.cxx ${out_dir}/${stem}TypeObject.h)
   # fastddsgen also regenerates the files of every included IDL, so each IDL is generated in a
   # directory of its own and only its own files are copied out (no two commands write one
-  # file). register<stem>Types() is patched to run once (see register_once.cmake).
+  # file). register<stem>Types() is patched to run once (see register_once.cmake). -t keeps the
+  # preprocessed IDL in that directory too: by default it is /tmp/<stem>.idl.cc, which two builds
+  # running at once overwrite for each other (a structure from the other tree then counts as an
+  # included one and <stem>PubSubTypes.* is silently not generated).
   set(tmp_dir ${gen_root}/tmp/${pkg}/${stem})
   add_custom_command(
     OUTPUT ${outs}
     COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp_dir}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp_dir} ${out_dir}
-    COMMAND ${FASTDDSGEN} -typeros2 -typeobject -replace -cs
+    COMMAND ${FASTDDSGEN} -typeros2 -typeobject -replace -cs -t ${tmp_dir}
             -I ${CMAKE_CURRENT_SOURCE_DIR}/${pkg} -d ${tmp_dir}
             ${CMAKE_CURRENT_SOURCE_DIR}/${idl} > ${out_dir}/${stem}.log
     COMMAND ${CMAKE_COMMAND} -E copy ${tmp_dir}/${stem}.cxx ${tmp_dir}/${stem}.h
