@@ -287,18 +287,113 @@ KinodynamicHybridSearch::KinodynamicHybridSearch(const SearchConfig& config) : c
   }
 }
 
+/// One search() call: the query, the node pool with the open set P and the closed set C, and
+/// the steps of Alg. 1 as methods (search() below is the algorithm's loop).
+class KinodynamicHybridSearch::Run {
+ public:
+  Run(const KinodynamicHybridSearch& owner, const StartState& start, const Eigen::Vector3d& goal,
+      const EnvironmentQuery& env)
+      : c_(owner.config_),
+        aerial_inputs_(owner.aerial_inputs_),
+        terrestrial_inputs_(owner.terrestrial_inputs_),
+        start_(start),
+        goal_(goal),
+        env_(env),
+        wall_start_(std::chrono::steady_clock::now()) {}
+
+  /// Initialize(): validates the query, prepares the heuristic and puts the start node into P.
+  /// False if the query is invalid (result() says why).
+  bool initialize();
+  /// n_c <- P.pop(), C.insert(n_c), skipping stale entries; sets current(). False when P is
+  /// empty or a budget is exhausted (result() says which).
+  bool pop();
+  /// ReachGoal(n_c).
+  bool reach_goal() const { return (current_.position_m - goal_).norm() <= c_.goal_tolerance_m; }
+  /// AnalyticExpand(n_c): the minimum-effort shot to (goal, v = 0), checked like a primitive.
+  bool analytic_expand() { return analytic_expand(current_, current_index_ == 0); }
+  /// AerialExpand(n_c) or TerrestrialExpand(n_c): children states, costs and keys.
+  void expand();
+  /// Prune(): one child per key, the least f_c (ties by input order).
+  void prune();
+  /// The loop over the pruned children: C.contain, CheckFeasible, then P.add or a better g_c.
+  void add_feasible_children();
+  /// RetrievePath() from n_c.
+  SearchResult retrieve_path();
+  SearchResult result() const { return result_; }
+
+ private:
+  bool fail(SearchStatus status, std::string reason) {
+    result_.status = status;
+    result_.reason = std::move(reason);
+    return false;
+  }
+  bool validate_query();
+  bool key_of(const Eigen::Vector3d& p, bool airborne, double yaw, uint64_t* key) const;
+  double heuristic(const Node& n) const;
+  bool blocked(const Eigen::Vector3d& q) const {
+    if (c_.clearance_margin_m > 0.0) return !env_.inside(q) || env_.distance_m(q) < blocked_below_m_;
+    return env_.is_occupied(q);
+  }
+  /// CheckFeasible(): limits, ground, collision (ends first), crawl limit on ground parts.
+  bool check_feasible(const Node& parent, Node& child);
+  bool analytic_expand(const Node& n, bool is_root);
+  /// The shot's samples may change mode at most once, ground -> air only towards an airborne goal.
+  bool shot_mode_changes_ok(const Node& n) const;
+  bool shot_collision_free() const;
+
+  const SearchConfig& c_;
+  const std::vector<Eigen::Vector3d>& aerial_inputs_;
+  const std::vector<Eigen::Vector3d>& terrestrial_inputs_;
+  const StartState& start_;
+  const Eigen::Vector3d& goal_;
+  const EnvironmentQuery& env_;
+  const std::chrono::steady_clock::time_point wall_start_;
+  SearchResult result_;
+
+  // Set by initialize().
+  bool hyfcq_{false};
+  bool goal_airborne_{false};
+  double tau_{0.0};
+  double v_limit_{0.0};
+  double min_speed_{0.0};
+  Eigen::Vector3d origin_{Eigen::Vector3d::Zero()};
+  const Eigen::Vector3d zero_{Eigen::Vector3d::Zero()};
+  double blocked_below_m_{0.0};
+  double cut_off_cost_{0.0};
+  std::optional<GroundComponent> ground_component_;
+  bool use_cut_off_{false};
+
+  std::vector<Node> nodes_;
+  std::unordered_map<uint64_t, int32_t> table_;  // P and C: one node per key
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open_;
+  uint64_t sequence_{0};
+
+  Node current_;  // copy of n_c: nodes_ may reallocate while its children are added
+  int32_t current_index_{-1};
+  std::vector<Eigen::Vector3d> samples_;  // of the primitive or shot being checked
+  std::optional<CubicShot> found_shot_;
+  std::vector<Node> candidates_;  // generated children of n_c, in input order
+  std::vector<int32_t> order_;
+  std::vector<int32_t> survivors_;
+};
+
 SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eigen::Vector3d& goal,
                                              const EnvironmentQuery& env) const {
-  const auto& c = config_;
-  const auto wall_start = std::chrono::steady_clock::now();
-  SearchResult result;
-  auto fail = [&result](SearchStatus status, std::string reason) {
-    result.status = status;
-    result.reason = std::move(reason);
-    return result;
-  };
+  Run run(*this, start, goal, env);
+  if (!run.initialize()) return run.result();
+  while (run.pop()) {
+    if (run.reach_goal() || run.analytic_expand()) return run.retrieve_path();
+    run.expand();
+    run.prune();
+    run.add_feasible_children();
+  }
+  return run.result();
+}
 
-  // --- Initialize(): validate the query.
+bool KinodynamicHybridSearch::Run::validate_query() {
+  const StartState& start = start_;
+  const Eigen::Vector3d& goal = goal_;
+  const EnvironmentQuery& env = env_;
   if (!start.position_m.allFinite() || !start.velocity_mps.allFinite() ||
       !start.acceleration_mps2.allFinite() || !std::isfinite(start.yaw_rad)) {
     return fail(SearchStatus::kStartInvalid, "start state is not finite");
@@ -314,314 +409,317 @@ SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eige
   if (!env.inside(goal)) return fail(SearchStatus::kGoalInvalid, "goal outside the map");
   if (goal.z() < -kGroundToleranceM) return fail(SearchStatus::kGoalInvalid, "goal below the ground");
   if (env.is_occupied(goal)) return fail(SearchStatus::kGoalInvalid, "goal in an (inflated) obstacle");
+  return true;
+}
 
-  const bool hyfcq = c.variant == PlannerVariant::kHyfcq;
-  const bool goal_airborne = goal.z() >= c.z_threshold_m;
-  const double tau = c.primitive_duration_s;
-  const double v_limit = c.max_velocity_mps + c.velocity_margin_mps;
-  const double min_speed = c.min_time_speed_fraction * c.max_velocity_mps;
-  const Eigen::Vector3d origin = env.bounds_min_m();
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-
-  auto key_of = [&](const Eigen::Vector3d& p, bool airborne, double yaw, uint64_t* key) {
-    const Eigen::Vector3d idx = ((p - origin) / c.resolution_m).array().floor();
-    if ((idx.array() < 0.0).any() || (idx.array() >= static_cast<double>(kVoxelLimit)).any()) {
-      return false;
-    }
-    uint64_t yaw_bin = 0;
-    if (!airborne && c.yaw_bin_count > 1) {
-      const double frac = (wrap_angle(yaw) + kPi) / (2.0 * kPi);
-      yaw_bin = static_cast<uint64_t>(std::floor(frac * c.yaw_bin_count)) %
-                static_cast<uint64_t>(c.yaw_bin_count);
-    }
-    *key = static_cast<uint64_t>(idx.x()) | (static_cast<uint64_t>(idx.y()) << kVoxelBits) |
-           (static_cast<uint64_t>(idx.z()) << (2 * kVoxelBits)) |
-           (static_cast<uint64_t>(airborne) << (3 * kVoxelBits)) |
-           (yaw_bin << (3 * kVoxelBits + 1));
-    return true;
-  };
-  const double blocked_below_m = env.inflation_m() + c.clearance_margin_m;
+bool KinodynamicHybridSearch::Run::initialize() {
+  if (!validate_query()) return false;
+  const auto& c = c_;
+  hyfcq_ = c.variant == PlannerVariant::kHyfcq;
+  goal_airborne_ = goal_.z() >= c.z_threshold_m;
+  tau_ = c.primitive_duration_s;
+  v_limit_ = c.max_velocity_mps + c.velocity_margin_mps;
+  min_speed_ = c.min_time_speed_fraction * c.max_velocity_mps;
+  origin_ = env_.bounds_min_m();
+  blocked_below_m_ = env_.inflation_m() + c.clearance_margin_m;
   // Heuristic extension: ground nodes cut off from a ground goal must take off (see above).
-  const double cut_off_cost = hyfcq ? c.ground_connectivity_weight * (c.transition_cost + c.air_cost) : 0.0;
-  std::optional<GroundComponent> ground_component;
-  if (hyfcq && !goal_airborne && cut_off_cost > 0.0) {
-    ground_component.emplace(env, start.position_m, goal, blocked_below_m, c.z_threshold_m);
+  cut_off_cost_ = hyfcq_ ? c.ground_connectivity_weight * (c.transition_cost + c.air_cost) : 0.0;
+  if (hyfcq_ && !goal_airborne_ && cut_off_cost_ > 0.0) {
+    ground_component_.emplace(env_, start_.position_m, goal_, blocked_below_m_, c.z_threshold_m);
   }
-  const bool use_cut_off = ground_component && ground_component->active();
-  auto heuristic = [&](const Node& n) {
-    const double t_min = (goal - n.position_m).norm() / min_speed;
-    double h = c.heuristic_weight *
-               obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, t_min, nullptr);
-    if (use_cut_off && !n.airborne) {
-      const double d = ground_component->cut_off_distance_m(n.position_m);
-      if (d > 0.0) {
-        h += cut_off_cost *
-             std::clamp((c.cut_off_full_m + c.cut_off_ramp_m - d) / c.cut_off_ramp_m, 0.0, 1.0);
-      }
-    }
-    return h;
-  };
+  use_cut_off_ = ground_component_ && ground_component_->active();
 
-  std::vector<Node> nodes;
-  nodes.reserve(4096);
-  std::unordered_map<uint64_t, int32_t> table;  // P and C: one node per key
-  std::priority_queue<OpenEntry, std::vector<OpenEntry>, std::greater<OpenEntry>> open;
-  uint64_t sequence = 0;
-
-  {
-    Node root;
-    root.position_m = start.position_m;
-    root.velocity_mps = start.velocity_mps;
-    root.input_mps2 = start.acceleration_mps2;
-    root.yaw_rad = wrap_angle(start.yaw_rad);
-    root.airborne = root.position_m.z() >= c.z_threshold_m;
-    if (!root.airborne) {
-      const Eigen::Vector2d vxy = start.velocity_mps.head<2>();
-      root.heading_rad = vxy.norm() >= 2.0 * kHeadingFromVelocityMps
-                             ? std::atan2(vxy.y(), vxy.x())
-                             : root.yaw_rad;
-    }
-    if (!key_of(root.position_m, root.airborne, root.yaw_rad, &root.key)) {
-      return fail(SearchStatus::kStartInvalid, "start outside the search grid");
-    }
-    root.f_c = heuristic(root);
-    nodes.push_back(root);
-    table.emplace(root.key, 0);
-    open.push({root.f_c, sequence++, 0});
-    result.nodes_generated = 1;
+  nodes_.reserve(4096);
+  Node root;
+  root.position_m = start_.position_m;
+  root.velocity_mps = start_.velocity_mps;
+  root.input_mps2 = start_.acceleration_mps2;
+  root.yaw_rad = wrap_angle(start_.yaw_rad);
+  root.airborne = root.position_m.z() >= c.z_threshold_m;
+  if (!root.airborne) {
+    const Eigen::Vector2d vxy = start_.velocity_mps.head<2>();
+    root.heading_rad = vxy.norm() >= 2.0 * kHeadingFromVelocityMps
+                           ? std::atan2(vxy.y(), vxy.x())
+                           : root.yaw_rad;
   }
+  if (!key_of(root.position_m, root.airborne, root.yaw_rad, &root.key)) {
+    return fail(SearchStatus::kStartInvalid, "start outside the search grid");
+  }
+  root.f_c = heuristic(root);
+  nodes_.push_back(root);
+  table_.emplace(root.key, 0);
+  open_.push({root.f_c, sequence_++, 0});
+  result_.nodes_generated = 1;
+  return true;
+}
 
-  auto blocked = [&](const Eigen::Vector3d& q) {
-    if (c.clearance_margin_m > 0.0) return !env.inside(q) || env.distance_m(q) < blocked_below_m;
-    return env.is_occupied(q);
-  };
-
-  std::vector<Eigen::Vector3d> samples;
-  // CheckFeasible(): limits, ground, collision (ends first), crawl limit on ground parts.
-  auto check_feasible = [&](const Node& parent, Node& child) {
-    if (child.velocity_mps.norm() > v_limit) return false;
-    if (child.position_m.z() < -kGroundToleranceM || blocked(child.position_m)) return false;
-    const double length_bound = parent.velocity_mps.norm() * child.duration_s +
-                                0.5 * child.input_mps2.norm() * child.duration_s * child.duration_s;
-    const int n = std::max(2, static_cast<int>(std::ceil(length_bound / c.collision_step_m)));
-    samples.clear();
-    samples.push_back(parent.position_m);
-    for (int k = 1; k < n; ++k) {
-      const double t = child.duration_s * k / n;
-      const Eigen::Vector3d q =
-          parent.position_m + parent.velocity_mps * t + 0.5 * child.input_mps2 * t * t;
-      if (q.z() < -kGroundToleranceM || blocked(q)) return false;
-      samples.push_back(q);
-    }
-    samples.push_back(child.position_m);
-    if (hyfcq && !(parent.airborne && child.airborne)) {
-      std::optional<double> heading = parent.airborne ? std::nullopt : parent.heading_rad;
-      if (c.crawl_limit_check && !crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) {
-        return false;
-      }
-      const Eigen::Vector2d vxy = child.velocity_mps.head<2>();
-      if (!child.airborne && vxy.norm() >= kHeadingFromVelocityMps) {
-        child.heading_rad = std::atan2(vxy.y(), vxy.x());
-      } else {
-        child.heading_rad = child.airborne ? std::nullopt : heading;
-      }
-    }
-    return true;
-  };
-
-  // AnalyticExpand(): the minimum-effort shot to (goal, v = 0), checked like a primitive.
-  std::optional<CubicShot> found_shot;
-  auto analytic_expand = [&](const Node& n, bool is_root) {
-    const double distance = (goal - n.position_m).norm();
-    if (!is_root && distance > c.shot_trigger_distance_m) return false;
-    double t_star = 0.0;
-    obvp_min_cost(n.position_m, n.velocity_mps, goal, zero, c.time_weight, distance / min_speed,
-                  &t_star);
-    for (const double scale : kShotDurationScales) {
-      const CubicShot shot = make_cubic_shot(n.position_m, n.velocity_mps, goal, zero, t_star * scale);
-      const double T = shot.duration_s;
-      const double a_limit = c.max_acceleration_mps2 * (1.0 + 1e-6);
-      if (shot.acceleration(0.0).norm() > a_limit || shot.acceleration(T).norm() > a_limit) continue;
-      // Conservative path-length bound from sampled speeds (speed is a quadratic in t).
-      double max_speed = 0.0;
-      constexpr int kSpeedSamples = 16;
-      for (int k = 0; k <= kSpeedSamples; ++k) {
-        max_speed = std::max(max_speed, shot.velocity(T * k / kSpeedSamples).norm());
-      }
-      if (max_speed > v_limit) continue;
-      const int count = std::max(kSpeedSamples, static_cast<int>(std::ceil(max_speed * T / c.collision_step_m)));
-      samples.clear();
-      bool ok = true;
-      for (int k = 0; k <= count && ok; ++k) {
-        const double t = T * k / count;
-        const Eigen::Vector3d q = shot.position(t);
-        if (q.z() < -kGroundToleranceM || shot.velocity(t).norm() > v_limit) ok = false;
-        samples.push_back(q);
-      }
-      if (!ok) continue;
-      if (hyfcq) {
-        // The shot pays no g_air, so it may not take off on its own (a "hop" over the crawl
-        // limit): at most one mode change, and ground -> air only towards an airborne goal.
-        bool airborne = n.airborne;
-        int changes = 0;
-        for (const auto& q : samples) {
-          const bool now = q.z() >= c.z_threshold_m;
-          if (now != airborne) {
-            ++changes;
-            if (now && !goal_airborne) ok = false;
-            airborne = now;
-          }
-        }
-        if (!ok || changes > 1) continue;
-      }
-      for (size_t k = 0; k < samples.size(); ++k) {
-        // The goal may sit closer than the margin; only the last stretch is exempt from it.
-        const bool near_goal = (samples[k] - goal).norm() < c.clearance_margin_m + c.resolution_m;
-        if (near_goal ? env.is_occupied(samples[k]) : blocked(samples[k])) {
-          ok = false;
-          break;
-        }
-      }
-      if (!ok) continue;
-      if (hyfcq) {
-        std::optional<double> heading = n.airborne ? std::nullopt : n.heading_rad;
-        if (c.crawl_limit_check && !crawl_limit_ok(samples, c.z_threshold_m, c.min_turning_radius_m, heading)) {
-          continue;
-        }
-      }
-      found_shot = shot;
-      return true;
-    }
+bool KinodynamicHybridSearch::Run::key_of(const Eigen::Vector3d& p, bool airborne, double yaw,
+                                          uint64_t* key) const {
+  const auto& c = c_;
+  const Eigen::Vector3d idx = ((p - origin_) / c.resolution_m).array().floor();
+  if ((idx.array() < 0.0).any() || (idx.array() >= static_cast<double>(kVoxelLimit)).any()) {
     return false;
-  };
+  }
+  uint64_t yaw_bin = 0;
+  if (!airborne && c.yaw_bin_count > 1) {
+    const double frac = (wrap_angle(yaw) + kPi) / (2.0 * kPi);
+    yaw_bin = static_cast<uint64_t>(std::floor(frac * c.yaw_bin_count)) %
+              static_cast<uint64_t>(c.yaw_bin_count);
+  }
+  *key = static_cast<uint64_t>(idx.x()) | (static_cast<uint64_t>(idx.y()) << kVoxelBits) |
+         (static_cast<uint64_t>(idx.z()) << (2 * kVoxelBits)) |
+         (static_cast<uint64_t>(airborne) << (3 * kVoxelBits)) |
+         (yaw_bin << (3 * kVoxelBits + 1));
+  return true;
+}
 
-  auto retrieve = [&](int32_t last) {
-    std::vector<int32_t> chain;
-    for (int32_t i = last; i >= 0; i = nodes[i].parent) chain.push_back(i);
-    std::reverse(chain.begin(), chain.end());
-    for (size_t k = 1; k < chain.size(); ++k) {
-      const Node& parent = nodes[nodes[chain[k]].parent];
-      const Node& node = nodes[chain[k]];
-      result.path.primitives.push_back(
-          {parent.position_m, parent.velocity_mps, node.input_mps2, node.duration_s});
+double KinodynamicHybridSearch::Run::heuristic(const Node& n) const {
+  const auto& c = c_;
+  const double t_min = (goal_ - n.position_m).norm() / min_speed_;
+  double h = c.heuristic_weight *
+             obvp_min_cost(n.position_m, n.velocity_mps, goal_, zero_, c.time_weight, t_min, nullptr);
+  if (use_cut_off_ && !n.airborne) {
+    const double d = ground_component_->cut_off_distance_m(n.position_m);
+    if (d > 0.0) {
+      h += cut_off_cost_ *
+           std::clamp((c.cut_off_full_m + c.cut_off_ramp_m - d) / c.cut_off_ramp_m, 0.0, 1.0);
     }
-    result.path.shot = found_shot;
-    result.reached_by_shot = found_shot.has_value();
-    result.status = SearchStatus::kSolved;
-    result.reason = found_shot ? "reached by analytic expansion" : "reached goal voxel";
-    return result;
-  };
+  }
+  return h;
+}
 
-  std::vector<Node> candidates;  // generated children of the current node, in input order
-  std::vector<int32_t> order;
-  std::vector<int32_t> survivors;
-  while (!open.empty()) {
-    const OpenEntry entry = open.top();
-    open.pop();
-    Node& current_ref = nodes[entry.node];
+bool KinodynamicHybridSearch::Run::pop() {
+  const auto& c = c_;
+  while (!open_.empty()) {
+    const OpenEntry entry = open_.top();
+    open_.pop();
+    Node& current_ref = nodes_[entry.node];
     if (current_ref.closed || entry.f_c != current_ref.f_c) continue;  // stale
-    if (result.expansions >= c.max_expansions) {
+    if (result_.expansions >= c.max_expansions) {
       return fail(SearchStatus::kTimeout,
                   "expansion budget of " + std::to_string(c.max_expansions) + " exhausted");
     }
     current_ref.closed = true;  // C.insert(n_c)
-    ++result.expansions;
-    if (c.max_wall_time_s > 0.0 && result.expansions % kWallClockCheckPeriod == 0) {
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    ++result_.expansions;
+    if (c.max_wall_time_s > 0.0 && result_.expansions % kWallClockCheckPeriod == 0) {
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
       if (elapsed > c.max_wall_time_s) return fail(SearchStatus::kTimeout, "wall-time budget exhausted");
     }
-    const int32_t current_index = entry.node;
-    const Node current = current_ref;  // copy: nodes may reallocate below
-
-    if ((current.position_m - goal).norm() <= c.goal_tolerance_m ||
-        analytic_expand(current, current_index == 0)) {
-      return retrieve(current_index);
-    }
-
-    // AerialExpand() / TerrestrialExpand(): children states, costs and keys.
-    candidates.clear();
-    const bool aerial = current.position_m.z() >= c.z_threshold_m;
-    const auto& inputs = aerial ? aerial_inputs_ : terrestrial_inputs_;
-    const double cy = std::cos(current.yaw_rad);
-    const double sy = std::sin(current.yaw_rad);
-    const bool body_frame = !aerial && hyfcq;
-    const double forward_speed = cy * current.velocity_mps.x() + sy * current.velocity_mps.y();
-    const double min_forward_m = 0.5 * c.min_forward_input_steps * c.max_acceleration_mps2 /
-                                 c.input_resolution * tau * tau;
-    const double parent_penalty = tan_penalty(c, current);
-    for (size_t i = 0; i < inputs.size(); ++i) {
-      const Eigen::Vector3d& u_in = inputs[i];
-      Eigen::Vector3d u = u_in;
-      if (body_frame) {
-        if (!c.literal_forward_inputs &&
-            forward_speed * tau + 0.5 * u_in.x() * tau * tau < min_forward_m - 1e-12) {
-          continue;  // body-frame forward displacement below the alpha minimum
-        }
-        u = Eigen::Vector3d(cy * u_in.x() - sy * u_in.y(), sy * u_in.x() + cy * u_in.y(), u_in.z());
-      }
-      Node n;
-      n.input_mps2 = u;
-      n.duration_s = tau;
-      n.position_m = current.position_m + current.velocity_mps * tau + 0.5 * u * tau * tau;
-      n.velocity_mps = current.velocity_mps + u * tau;
-      // Children no choice could make feasible (over v_max, end below the ground) are dropped
-      // here, before Prune(), so they cannot shadow a feasible sibling in the same key.
-      if (n.velocity_mps.norm() > v_limit || n.position_m.z() < -kGroundToleranceM) continue;
-      n.airborne = n.position_m.z() >= c.z_threshold_m;
-      const Eigen::Vector2d disp = (n.position_m - current.position_m).head<2>();
-      n.yaw_rad = disp.norm() > kYawFromDisplacementM ? std::atan2(disp.y(), disp.x())
-                                                      : current.yaw_rad;  // eq. 16D
-      if (!key_of(n.position_m, n.airborne, n.yaw_rad, &n.key)) continue;
-      if (n.key == current.key) continue;  // same voxel as the parent
-      const double edge = (u.squaredNorm() + c.time_weight) * tau;
-      if (hyfcq) {
-        n.g_air = n.airborne ? c.air_cost : 0.0;
-        n.g_c = n.g_air + current.g_c + edge;
-        if (n.airborne != current.airborne) n.g_c += c.transition_cost;
-      } else {
-        n.g_c = current.g_c + edge - parent_penalty + tan_penalty(c, n);
-      }
-      n.parent = current_index;
-      n.f_c = n.g_c + heuristic(n);
-      candidates.push_back(n);
-    }
-    // Prune(): one candidate per key, the least f_c (ties by input order).
-    order.resize(candidates.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int32_t>(i);
-    std::sort(order.begin(), order.end(), [&candidates](int32_t a, int32_t b) {
-      const Node& na = candidates[a];
-      const Node& nb = candidates[b];
-      if (na.key != nb.key) return na.key < nb.key;
-      if (na.f_c != nb.f_c) return na.f_c < nb.f_c;
-      return a < b;
-    });
-    survivors.clear();
-    for (size_t i = 0; i < order.size(); ++i) {
-      if (i == 0 || candidates[order[i]].key != candidates[order[i - 1]].key) {
-        survivors.push_back(order[i]);
-      }
-    }
-    std::sort(survivors.begin(), survivors.end());
-
-    for (const int32_t survivor : survivors) {
-      Node& n = candidates[survivor];
-      const auto it = table.find(n.key);
-      if (it != table.end() && nodes[it->second].closed) continue;  // C.contain(n_i)
-      if (!check_feasible(current, n)) continue;
-      if (it == table.end()) {  // P.add(n_i)
-        nodes.push_back(n);
-        const int32_t index = static_cast<int32_t>(nodes.size() - 1);
-        table.emplace(n.key, index);
-        open.push({n.f_c, sequence++, index});
-        ++result.nodes_generated;
-      } else if (n.g_c < nodes[it->second].g_c) {  // better path to an open node
-        nodes[it->second] = n;
-        open.push({n.f_c, sequence++, it->second});
-      }
-    }
+    current_index_ = entry.node;
+    current_ = current_ref;
+    return true;
   }
   return fail(SearchStatus::kNoPath, "open set exhausted after " +
-                                         std::to_string(result.expansions) + " expansions");
+                                         std::to_string(result_.expansions) + " expansions");
+}
+
+bool KinodynamicHybridSearch::Run::check_feasible(const Node& parent, Node& child) {
+  const auto& c = c_;
+  if (child.velocity_mps.norm() > v_limit_) return false;
+  if (child.position_m.z() < -kGroundToleranceM || blocked(child.position_m)) return false;
+  const double length_bound = parent.velocity_mps.norm() * child.duration_s +
+                              0.5 * child.input_mps2.norm() * child.duration_s * child.duration_s;
+  const int n = std::max(2, static_cast<int>(std::ceil(length_bound / c.collision_step_m)));
+  samples_.clear();
+  samples_.push_back(parent.position_m);
+  for (int k = 1; k < n; ++k) {
+    const double t = child.duration_s * k / n;
+    const Eigen::Vector3d q =
+        parent.position_m + parent.velocity_mps * t + 0.5 * child.input_mps2 * t * t;
+    if (q.z() < -kGroundToleranceM || blocked(q)) return false;
+    samples_.push_back(q);
+  }
+  samples_.push_back(child.position_m);
+  if (hyfcq_ && !(parent.airborne && child.airborne)) {
+    std::optional<double> heading = parent.airborne ? std::nullopt : parent.heading_rad;
+    if (c.crawl_limit_check && !crawl_limit_ok(samples_, c.z_threshold_m, c.min_turning_radius_m, heading)) {
+      return false;
+    }
+    const Eigen::Vector2d vxy = child.velocity_mps.head<2>();
+    if (!child.airborne && vxy.norm() >= kHeadingFromVelocityMps) {
+      child.heading_rad = std::atan2(vxy.y(), vxy.x());
+    } else {
+      child.heading_rad = child.airborne ? std::nullopt : heading;
+    }
+  }
+  return true;
+}
+
+bool KinodynamicHybridSearch::Run::shot_mode_changes_ok(const Node& n) const {
+  // The shot pays no g_air, so it may not take off on its own (a "hop" over the crawl
+  // limit): at most one mode change, and ground -> air only towards an airborne goal.
+  bool ok = true;
+  bool airborne = n.airborne;
+  int changes = 0;
+  for (const auto& q : samples_) {
+    const bool now = q.z() >= c_.z_threshold_m;
+    if (now != airborne) {
+      ++changes;
+      if (now && !goal_airborne_) ok = false;
+      airborne = now;
+    }
+  }
+  return ok && changes <= 1;
+}
+
+bool KinodynamicHybridSearch::Run::shot_collision_free() const {
+  for (size_t k = 0; k < samples_.size(); ++k) {
+    // The goal may sit closer than the margin; only the last stretch is exempt from it.
+    const bool near_goal = (samples_[k] - goal_).norm() < c_.clearance_margin_m + c_.resolution_m;
+    if (near_goal ? env_.is_occupied(samples_[k]) : blocked(samples_[k])) return false;
+  }
+  return true;
+}
+
+bool KinodynamicHybridSearch::Run::analytic_expand(const Node& n, bool is_root) {
+  const auto& c = c_;
+  const double distance = (goal_ - n.position_m).norm();
+  if (!is_root && distance > c.shot_trigger_distance_m) return false;
+  double t_star = 0.0;
+  obvp_min_cost(n.position_m, n.velocity_mps, goal_, zero_, c.time_weight, distance / min_speed_,
+                &t_star);
+  for (const double scale : kShotDurationScales) {
+    const CubicShot shot = make_cubic_shot(n.position_m, n.velocity_mps, goal_, zero_, t_star * scale);
+    const double T = shot.duration_s;
+    const double a_limit = c.max_acceleration_mps2 * (1.0 + 1e-6);
+    if (shot.acceleration(0.0).norm() > a_limit || shot.acceleration(T).norm() > a_limit) continue;
+    // Conservative path-length bound from sampled speeds (speed is a quadratic in t).
+    double max_speed = 0.0;
+    constexpr int kSpeedSamples = 16;
+    for (int k = 0; k <= kSpeedSamples; ++k) {
+      max_speed = std::max(max_speed, shot.velocity(T * k / kSpeedSamples).norm());
+    }
+    if (max_speed > v_limit_) continue;
+    const int count = std::max(kSpeedSamples, static_cast<int>(std::ceil(max_speed * T / c.collision_step_m)));
+    samples_.clear();
+    bool ok = true;
+    for (int k = 0; k <= count && ok; ++k) {
+      const double t = T * k / count;
+      const Eigen::Vector3d q = shot.position(t);
+      if (q.z() < -kGroundToleranceM || shot.velocity(t).norm() > v_limit_) ok = false;
+      samples_.push_back(q);
+    }
+    if (!ok) continue;
+    if (hyfcq_ && !shot_mode_changes_ok(n)) continue;
+    if (!shot_collision_free()) continue;
+    if (hyfcq_) {
+      std::optional<double> heading = n.airborne ? std::nullopt : n.heading_rad;
+      if (c.crawl_limit_check && !crawl_limit_ok(samples_, c.z_threshold_m, c.min_turning_radius_m, heading)) {
+        continue;
+      }
+    }
+    found_shot_ = shot;
+    return true;
+  }
+  return false;
+}
+
+void KinodynamicHybridSearch::Run::expand() {
+  const auto& c = c_;
+  const Node& current = current_;
+  const double tau = tau_;
+  candidates_.clear();
+  const bool aerial = current.position_m.z() >= c.z_threshold_m;
+  const auto& inputs = aerial ? aerial_inputs_ : terrestrial_inputs_;
+  const double cy = std::cos(current.yaw_rad);
+  const double sy = std::sin(current.yaw_rad);
+  const bool body_frame = !aerial && hyfcq_;
+  const double forward_speed = cy * current.velocity_mps.x() + sy * current.velocity_mps.y();
+  const double min_forward_m = 0.5 * c.min_forward_input_steps * c.max_acceleration_mps2 /
+                               c.input_resolution * tau * tau;
+  const double parent_penalty = tan_penalty(c, current);
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const Eigen::Vector3d& u_in = inputs[i];
+    Eigen::Vector3d u = u_in;
+    if (body_frame) {
+      if (!c.literal_forward_inputs &&
+          forward_speed * tau + 0.5 * u_in.x() * tau * tau < min_forward_m - 1e-12) {
+        continue;  // body-frame forward displacement below the alpha minimum
+      }
+      u = Eigen::Vector3d(cy * u_in.x() - sy * u_in.y(), sy * u_in.x() + cy * u_in.y(), u_in.z());
+    }
+    Node n;
+    n.input_mps2 = u;
+    n.duration_s = tau;
+    n.position_m = current.position_m + current.velocity_mps * tau + 0.5 * u * tau * tau;
+    n.velocity_mps = current.velocity_mps + u * tau;
+    // Children no choice could make feasible (over v_max, end below the ground) are dropped
+    // here, before Prune(), so they cannot shadow a feasible sibling in the same key.
+    if (n.velocity_mps.norm() > v_limit_ || n.position_m.z() < -kGroundToleranceM) continue;
+    n.airborne = n.position_m.z() >= c.z_threshold_m;
+    const Eigen::Vector2d disp = (n.position_m - current.position_m).head<2>();
+    n.yaw_rad = disp.norm() > kYawFromDisplacementM ? std::atan2(disp.y(), disp.x())
+                                                    : current.yaw_rad;  // eq. 16D
+    if (!key_of(n.position_m, n.airborne, n.yaw_rad, &n.key)) continue;
+    if (n.key == current.key) continue;  // same voxel as the parent
+    const double edge = (u.squaredNorm() + c.time_weight) * tau;
+    if (hyfcq_) {
+      n.g_air = n.airborne ? c.air_cost : 0.0;
+      n.g_c = n.g_air + current.g_c + edge;
+      if (n.airborne != current.airborne) n.g_c += c.transition_cost;
+    } else {
+      n.g_c = current.g_c + edge - parent_penalty + tan_penalty(c, n);
+    }
+    n.parent = current_index_;
+    n.f_c = n.g_c + heuristic(n);
+    candidates_.push_back(n);
+  }
+}
+
+void KinodynamicHybridSearch::Run::prune() {
+  const auto& candidates = candidates_;
+  order_.resize(candidates.size());
+  for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int32_t>(i);
+  std::sort(order_.begin(), order_.end(), [&candidates](int32_t a, int32_t b) {
+    const Node& na = candidates[a];
+    const Node& nb = candidates[b];
+    if (na.key != nb.key) return na.key < nb.key;
+    if (na.f_c != nb.f_c) return na.f_c < nb.f_c;
+    return a < b;
+  });
+  survivors_.clear();
+  for (size_t i = 0; i < order_.size(); ++i) {
+    if (i == 0 || candidates[order_[i]].key != candidates[order_[i - 1]].key) {
+      survivors_.push_back(order_[i]);
+    }
+  }
+  std::sort(survivors_.begin(), survivors_.end());
+}
+
+void KinodynamicHybridSearch::Run::add_feasible_children() {
+  for (const int32_t survivor : survivors_) {
+    Node& n = candidates_[survivor];
+    const auto it = table_.find(n.key);
+    if (it != table_.end() && nodes_[it->second].closed) continue;  // C.contain(n_i)
+    if (!check_feasible(current_, n)) continue;
+    if (it == table_.end()) {  // P.add(n_i)
+      nodes_.push_back(n);
+      const int32_t index = static_cast<int32_t>(nodes_.size() - 1);
+      table_.emplace(n.key, index);
+      open_.push({n.f_c, sequence_++, index});
+      ++result_.nodes_generated;
+    } else if (n.g_c < nodes_[it->second].g_c) {  // better path to an open node
+      nodes_[it->second] = n;
+      open_.push({n.f_c, sequence_++, it->second});
+    }
+  }
+}
+
+SearchResult KinodynamicHybridSearch::Run::retrieve_path() {
+  std::vector<int32_t> chain;
+  for (int32_t i = current_index_; i >= 0; i = nodes_[i].parent) chain.push_back(i);
+  std::reverse(chain.begin(), chain.end());
+  for (size_t k = 1; k < chain.size(); ++k) {
+    const Node& parent = nodes_[nodes_[chain[k]].parent];
+    const Node& node = nodes_[chain[k]];
+    result_.path.primitives.push_back(
+        {parent.position_m, parent.velocity_mps, node.input_mps2, node.duration_s});
+  }
+  result_.path.shot = found_shot_;
+  result_.reached_by_shot = found_shot_.has_value();
+  result_.status = SearchStatus::kSolved;
+  result_.reason = found_shot_ ? "reached by analytic expansion" : "reached goal voxel";
+  return result_;
 }
 
 }  // namespace hyfcq::planning

@@ -70,7 +70,9 @@ struct SearchResult {
 bool crawl_limit_ok(const std::vector<Eigen::Vector3d>& samples, double z_threshold_m,
                     double min_turning_radius_m, std::optional<double>& heading_rad);
 
-/// Alg. 1. Stateless between calls; search() is const and may run concurrently.
+/// Alg. 1. Stateless between calls; search() is const and may run concurrently. search() is
+/// the algorithm's loop; its steps (Initialize, ReachGoal, AnalyticExpand, Aerial/Terrestrial
+/// Expand, Prune, CheckFeasible, RetrievePath) are methods of the private class Run.
 class KinodynamicHybridSearch {
  public:
   /// @throws std::invalid_argument for an inconsistent config (r < 1, alpha outside [0, r], ...).
@@ -82,6 +84,8 @@ class KinodynamicHybridSearch {
   const SearchConfig& config() const { return config_; }
 
  private:
+  class Run;  ///< one search() call and the steps of Alg. 1 (kinodynamic_search.cpp)
+
   SearchConfig config_;
   std::vector<Eigen::Vector3d> aerial_inputs_;       ///< world frame (eq. 17)
   std::vector<Eigen::Vector3d> terrestrial_inputs_;  ///< body frame (eq. 16), or world for kTabv
