@@ -240,6 +240,15 @@ std::int64_t truncation_cap(double max_d, std::int64_t lower, std::int64_t limit
   return lo;
 }
 
+/// lut[v] below the table's end, `truncated` from the cap on, else exact(v).
+template <typename Exact>
+float lookup(const std::vector<float>& lut, std::int64_t cap, std::int64_t v, float truncated,
+             Exact exact) {
+  if (v >= cap) return truncated;
+  if (v < static_cast<std::int64_t>(lut.size())) return lut[static_cast<std::size_t>(v)];
+  return exact(v);
+}
+
 }  // namespace
 
 void validate(const EsdfConfig& c) {
@@ -388,170 +397,226 @@ void EsdfMap::mark_from_map(const OccupancyMap& map, const VoxelIndex& lo, const
   map.for_each_occupied_leaf(box, mark_leaf);
 }
 
-void EsdfMap::compute(const VoxelIndex& lo, const VoxelIndex& hi, const VoxelIndex& write_lo,
-                      const VoxelIndex& write_hi) {
-  const double res = config_.resolution_m;
-  const double max_d = config_.max_distance_m;
-  const float max_f = static_cast<float>(max_d);
-  const double radius_sq_vox =
-      (config_.robot_radius_m / res) * (config_.robot_radius_m / res) + kRadiusSlack;
-  // Squared center distances are integers: inflated iff v ≤ floor(radius²).
-  const auto inflate_max = static_cast<std::int64_t>(std::floor(radius_sq_vox));
-  const Box write{write_lo, write_hi};
-  if (write.empty()) return;
+/// One compute() call: from the obstacles in [lo, hi), the signed truncated distances and the
+/// inflation of the voxels in `write`. Steps: the obstacle box, the truncation caps and lookup
+/// tables, the free-space transform, the inside-obstacle transform.
+class EsdfMap::FieldUpdate {
+ public:
+  FieldUpdate(EsdfMap& map, const VoxelIndex& lo, const VoxelIndex& hi, const Box& write)
+      : map_(map),
+        lo_(lo),
+        hi_(hi),
+        write_(write),
+        res_(map.config_.resolution_m),
+        max_d_(map.config_.max_distance_m),
+        max_f_(static_cast<float>(max_d_)) {
+    const double radius_sq_vox =
+        (map.config_.robot_radius_m / res_) * (map.config_.robot_radius_m / res_) + kRadiusSlack;
+    // Squared center distances are integers: inflated iff v ≤ floor(radius²).
+    inflate_max_ = static_cast<std::int64_t>(std::floor(radius_sq_vox));
+  }
 
-  // Bounding box of the obstacles in [lo, hi).
-  Box obst{hi, lo};
-  const int row_len = hi.x() - lo.x();
-  for (int z = lo.z(); z < hi.z(); ++z) {
-    for (int y = lo.y(); y < hi.y(); ++y) {
-      const uint8_t* row = obstacle_.data() + linear(VoxelIndex(lo.x(), y, z));
+  /// Bounding box of the obstacles in [lo, hi); false if there are none.
+  bool find_obstacles();
+  /// No sites: every voxel of the write box reads max_distance_m and is not inflated.
+  void fill_write_box_free() {
+    for (int z = write_.lo.z(); z < write_.hi.z(); ++z) {
+      for (int y = write_.lo.y(); y < write_.hi.y(); ++y) {
+        fill_free(map_.linear(VoxelIndex(write_.lo.x(), y, z)), write_.hi.x() - write_.lo.x());
+      }
+    }
+  }
+  /// Truncation caps and squared-distance → metres tables of both transforms.
+  void make_tables();
+  /// Free space: distance to the nearest obstacle voxel center, and the inflation.
+  void free_space();
+  /// Inside obstacles: distance to the nearest free voxel center.
+  void inside_obstacles();
+
+ private:
+  double pos_metres(std::int64_t v) const { return std::sqrt(static_cast<double>(v)) * res_; }
+  double neg_metres(std::int64_t v) const {
+    return (std::sqrt(static_cast<double>(v)) - 1.0) * res_;
+  }
+  void fill_free(std::size_t g, int n) {
+    if (n <= 0) return;
+    std::fill_n(map_.distance_.begin() + static_cast<std::ptrdiff_t>(g), n, max_f_);
+    std::fill_n(map_.inflated_.begin() + static_cast<std::ptrdiff_t>(g), n, uint8_t{0});
+  }
+  /// Squared distance → stored metres. With a small cap the table covers [0, cap], entry cap
+  /// standing for every truncated (or infinite) value; otherwise it covers [0, kMaxLut).
+  template <typename Metres>
+  std::vector<float> make_lut(std::int64_t cap, Metres metres, double sign) const {
+    const bool full = cap <= kMaxLut;
+    std::vector<float> lut(static_cast<std::size_t>(full ? cap + 1 : kMaxLut));
+    for (std::size_t v = 0; v < lut.size(); ++v) {
+      const double d = sign * metres(static_cast<std::int64_t>(v));
+      lut[v] = static_cast<float>(std::clamp(d, -max_d_, max_d_));
+    }
+    if (full) lut.back() = static_cast<float>(sign * max_d_);
+    return lut;
+  }
+  /// Runs the squared EDT of `box`, handing each finished row to `row_done` (a generic lambda
+  /// over the storage type: 16 bits when the cap allows, else 32 or 64).
+  template <typename RowDone>
+  void transform(const Box& box, bool site_is_obstacle, std::int64_t cap, RowDone&& row_done) {
+    const VoxelIndex s = box.size();
+    const std::size_t n = static_cast<std::size_t>(s.x()) * s.y() * s.z();
+    const bool short_lines = s.maxCoeff() <= (1 << 20);
+    if (short_lines && cap < std::numeric_limits<uint16_t>::max()) {
+      if (map_.scratch16_.size() < n) map_.scratch16_.resize(n);
+      squared_edt<uint16_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+                                          static_cast<uint16_t>(cap), map_.scratch16_.data(),
+                                          row_done);
+    } else if (short_lines && cap < std::numeric_limits<int32_t>::max()) {
+      if (map_.scratch32_.size() < n) map_.scratch32_.resize(n);
+      squared_edt<int32_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+                                         static_cast<int32_t>(cap), map_.scratch32_.data(),
+                                         row_done);
+    } else {
+      std::vector<std::int64_t> wide(n);
+      squared_edt<std::int64_t, Int128>(map_.obstacle_, map_.dims_, box, site_is_obstacle, cap,
+                                        wide.data(), row_done);
+    }
+  }
+
+  EsdfMap& map_;
+  const VoxelIndex lo_;
+  const VoxelIndex hi_;
+  const Box write_;
+  const double res_;
+  const double max_d_;
+  const float max_f_;
+  std::int64_t inflate_max_{0};
+  Box obst_;
+  std::int64_t pos_cap_{0};
+  std::int64_t neg_cap_{0};
+  std::vector<float> pos_lut_;
+  std::vector<float> neg_lut_;
+};
+
+bool EsdfMap::FieldUpdate::find_obstacles() {
+  obst_ = Box{hi_, lo_};
+  const int row_len = hi_.x() - lo_.x();
+  for (int z = lo_.z(); z < hi_.z(); ++z) {
+    for (int y = lo_.y(); y < hi_.y(); ++y) {
+      const uint8_t* row = map_.obstacle_.data() + map_.linear(VoxelIndex(lo_.x(), y, z));
       const void* first = std::memchr(row, 1, static_cast<std::size_t>(row_len));
       if (first == nullptr) continue;
       int x0 = static_cast<int>(static_cast<const uint8_t*>(first) - row);
       int x1 = row_len - 1;
       while (row[x1] == 0) --x1;
-      obst.lo = obst.lo.cwiseMin(VoxelIndex(lo.x() + x0, y, z));
-      obst.hi = obst.hi.cwiseMax(VoxelIndex(lo.x() + x1 + 1, y + 1, z + 1));
+      obst_.lo = obst_.lo.cwiseMin(VoxelIndex(lo_.x() + x0, y, z));
+      obst_.hi = obst_.hi.cwiseMax(VoxelIndex(lo_.x() + x1 + 1, y + 1, z + 1));
     }
   }
-  auto fill_free = [&](std::size_t g, int n) {
-    if (n <= 0) return;
-    std::fill_n(distance_.begin() + static_cast<std::ptrdiff_t>(g), n, max_f);
-    std::fill_n(inflated_.begin() + static_cast<std::ptrdiff_t>(g), n, uint8_t{0});
-  };
-  if (obst.empty()) {  // no sites: everything reads max_distance_m, nothing is inflated
-    for (int z = write.lo.z(); z < write.hi.z(); ++z) {
-      for (int y = write.lo.y(); y < write.hi.y(); ++y) {
-        fill_free(linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
-      }
-    }
-    return;
-  }
+  return !obst_.empty();
+}
 
+void EsdfMap::FieldUpdate::make_tables() {
   // Values in [lo, hi) are below `limit`; values ≥ a transform's cap all read as truncated.
-  const VoxelIndex span = hi - lo - VoxelIndex::Ones();
+  const VoxelIndex span = hi_ - lo_ - VoxelIndex::Ones();
   const std::int64_t limit = static_cast<std::int64_t>(span.x()) * span.x() +
                              static_cast<std::int64_t>(span.y()) * span.y() +
                              static_cast<std::int64_t>(span.z()) * span.z() + 1;
-  auto pos_metres = [&](std::int64_t v) { return std::sqrt(static_cast<double>(v)) * res; };
-  auto neg_metres = [&](std::int64_t v) { return (std::sqrt(static_cast<double>(v)) - 1.0) * res; };
-  const std::int64_t pos_cap = truncation_cap(max_d, inflate_max + 1, limit, pos_metres);
-  const std::int64_t neg_cap = truncation_cap(max_d, 0, limit, neg_metres);
-  // Squared distance → stored metres. With a small cap the table covers [0, cap], entry cap
-  // standing for every truncated (or infinite) value; otherwise it covers [0, kMaxLut).
-  auto make_lut = [&](std::int64_t cap, auto metres, double sign) {
-    const bool full = cap <= kMaxLut;
-    std::vector<float> lut(static_cast<std::size_t>(full ? cap + 1 : kMaxLut));
-    for (std::size_t v = 0; v < lut.size(); ++v) {
-      const double d = sign * metres(static_cast<std::int64_t>(v));
-      lut[v] = static_cast<float>(std::clamp(d, -max_d, max_d));
-    }
-    if (full) lut.back() = static_cast<float>(sign * max_d);
-    return lut;
-  };
-  const std::vector<float> pos_lut = make_lut(pos_cap, pos_metres, 1.0);
-  const std::vector<float> neg_lut = make_lut(neg_cap, neg_metres, -1.0);
-  auto lookup = [](const std::vector<float>& lut, std::int64_t cap, std::int64_t v, float truncated,
-                   auto exact) {
-    if (v >= cap) return truncated;
-    if (v < static_cast<std::int64_t>(lut.size())) return lut[static_cast<std::size_t>(v)];
-    return exact(v);
-  };
+  auto pos = [this](std::int64_t v) { return pos_metres(v); };
+  auto neg = [this](std::int64_t v) { return neg_metres(v); };
+  pos_cap_ = truncation_cap(max_d_, inflate_max_ + 1, limit, pos);
+  neg_cap_ = truncation_cap(max_d_, 0, limit, neg);
+  pos_lut_ = make_lut(pos_cap_, pos, 1.0);
+  neg_lut_ = make_lut(neg_cap_, neg, -1.0);
+}
 
-  // Runs the squared EDT of `box`, handing each finished row to `row_done` (a generic lambda
-  // over the storage type: 16 bits when the cap allows, else 32 or 64).
-  auto transform = [&](const Box& box, bool site_is_obstacle, std::int64_t cap, auto&& row_done) {
-    const VoxelIndex s = box.size();
-    const std::size_t n = static_cast<std::size_t>(s.x()) * s.y() * s.z();
-    const bool short_lines = s.maxCoeff() <= (1 << 20);
-    if (short_lines && cap < std::numeric_limits<uint16_t>::max()) {
-      if (scratch16_.size() < n) scratch16_.resize(n);
-      squared_edt<uint16_t, std::int64_t>(obstacle_, dims_, box, site_is_obstacle,
-                                          static_cast<uint16_t>(cap), scratch16_.data(), row_done);
-    } else if (short_lines && cap < std::numeric_limits<int32_t>::max()) {
-      if (scratch32_.size() < n) scratch32_.resize(n);
-      squared_edt<int32_t, std::int64_t>(obstacle_, dims_, box, site_is_obstacle,
-                                         static_cast<int32_t>(cap), scratch32_.data(), row_done);
-    } else {
-      std::vector<std::int64_t> wide(n);
-      squared_edt<std::int64_t, Int128>(obstacle_, dims_, box, site_is_obstacle, cap, wide.data(),
-                                        row_done);
-    }
-  };
-
-  // Free space: distance to the nearest obstacle voxel center. With reach the smallest r with
-  // r² ≥ pos_cap, a voxel more than reach − 1 voxels outside the obstacle box along any axis reads
-  // truncated (and is not inflated: pos_cap > radius²), so the transform runs only over the
-  // obstacle box grown by reach − 1.
+void EsdfMap::FieldUpdate::free_space() {
+  // With reach the smallest r with r² ≥ pos_cap, a voxel more than reach − 1 voxels outside the
+  // obstacle box along any axis reads truncated (and is not inflated: pos_cap > radius²), so the
+  // transform runs only over the obstacle box grown by reach − 1.
+  const std::int64_t pos_cap = pos_cap_;
   std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(pos_cap)));
   while (reach * reach < pos_cap) ++reach;
   while (reach > 0 && (reach - 1) * (reach - 1) >= pos_cap) --reach;
   const int grow = static_cast<int>(std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0),
-                                                           dims_.maxCoeff()));
-  const Box pos_box{(obst.lo - VoxelIndex::Constant(grow)).cwiseMax(lo),
-                    (obst.hi + VoxelIndex::Constant(grow)).cwiseMin(hi)};
+                                                           map_.dims_.maxCoeff()));
+  const Box pos_box{(obst_.lo - VoxelIndex::Constant(grow)).cwiseMax(lo_),
+                    (obst_.hi + VoxelIndex::Constant(grow)).cwiseMin(hi_)};
+  const Box& write = write_;
   for (int z = write.lo.z(); z < write.hi.z(); ++z) {  // rows the transform does not reach
     for (int y = write.lo.y(); y < write.hi.y(); ++y) {
       if (y < pos_box.lo.y() || y >= pos_box.hi.y() || z < pos_box.lo.z() || z >= pos_box.hi.z()) {
-        fill_free(linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
+        fill_free(map_.linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
       }
     }
   }
   transform(pos_box, true, pos_cap, [&](int y, int z, const auto* grid_row) {
     if (y < write.lo.y() || y >= write.hi.y() || z < write.lo.z() || z >= write.hi.z()) return;
-    const std::size_t row = linear(VoxelIndex(write.lo.x(), y, z));
+    const std::size_t row = map_.linear(VoxelIndex(write.lo.x(), y, z));
     const int x0 = std::clamp(pos_box.lo.x(), write.lo.x(), write.hi.x());
     const int x1 = std::clamp(pos_box.hi.x(), x0, write.hi.x());
     fill_free(row, x0 - write.lo.x());
     fill_free(row + static_cast<std::size_t>(x1 - write.lo.x()), write.hi.x() - x1);
-    const std::size_t g0 = linear(VoxelIndex(x0, y, z));
+    const std::size_t g0 = map_.linear(VoxelIndex(x0, y, z));
     const auto* src = grid_row + (x0 - pos_box.lo.x());
     const int n = x1 - x0;
-    float* dist = distance_.data() + g0;
-    uint8_t* infl = inflated_.data() + g0;
+    float* dist = map_.distance_.data() + g0;
+    uint8_t* infl = map_.inflated_.data() + g0;
     // Obstacle voxels read 0 here (inflated); the inside transform overwrites their distance.
-    if (pos_lut.size() == static_cast<std::size_t>(pos_cap) + 1) {
-      const float* lut = pos_lut.data();
+    if (pos_lut_.size() == static_cast<std::size_t>(pos_cap) + 1) {
+      const float* lut = pos_lut_.data();
       for (int k = 0; k < n; ++k) {
         const std::int64_t v = src[k];
         dist[k] = lut[std::min(v, pos_cap)];
-        infl[k] = v <= inflate_max ? 1 : 0;
+        infl[k] = v <= inflate_max_ ? 1 : 0;
       }
     } else {
       for (int k = 0; k < n; ++k) {
         const std::int64_t v = src[k];
-        dist[k] = lookup(pos_lut, pos_cap, v, max_f, [&](std::int64_t w) {
-          return static_cast<float>(std::clamp(pos_metres(w), -max_d, max_d));
+        dist[k] = lookup(pos_lut_, pos_cap, v, max_f_, [&](std::int64_t w) {
+          return static_cast<float>(std::clamp(pos_metres(w), -max_d_, max_d_));
         });
-        infl[k] = v <= inflate_max ? 1 : 0;
+        infl[k] = v <= inflate_max_ ? 1 : 0;
       }
     }
   });
+}
 
-  // Inside obstacles: distance to the nearest free voxel center. Restricting the transform to
-  // the obstacle box grown by one voxel (within [lo, hi)) is exact: clamping any free voxel onto
-  // that box moves it closer to every obstacle and leaves it outside the obstacle box, i.e. free.
-  const Box neg_box{(obst.lo - VoxelIndex::Ones()).cwiseMax(lo),
-                    (obst.hi + VoxelIndex::Ones()).cwiseMin(hi)};
-  const Box inner{obst.lo.cwiseMax(write.lo), obst.hi.cwiseMin(write.hi)};
+void EsdfMap::FieldUpdate::inside_obstacles() {
+  // Restricting the transform to the obstacle box grown by one voxel (within [lo, hi)) is exact:
+  // clamping any free voxel onto that box moves it closer to every obstacle and leaves it
+  // outside the obstacle box, i.e. free.
+  const Box neg_box{(obst_.lo - VoxelIndex::Ones()).cwiseMax(lo_),
+                    (obst_.hi + VoxelIndex::Ones()).cwiseMin(hi_)};
+  const Box inner{obst_.lo.cwiseMax(write_.lo), obst_.hi.cwiseMin(write_.hi)};
   if (inner.empty()) return;
-  transform(neg_box, false, neg_cap, [&](int y, int z, const auto* grid_row) {
+  transform(neg_box, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
     if (y < inner.lo.y() || y >= inner.hi.y() || z < inner.lo.z() || z >= inner.hi.z()) return;
-    const std::size_t g0 = linear(VoxelIndex(inner.lo.x(), y, z));
+    const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
     const int n = inner.hi.x() - inner.lo.x();
-    if (std::memchr(obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;
+    if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;
     const auto* src = grid_row + (inner.lo.x() - neg_box.lo.x());
     for (int k = 0; k < n; ++k) {
       const std::size_t g = g0 + static_cast<std::size_t>(k);
-      if (obstacle_[g] == 0) continue;
+      if (map_.obstacle_[g] == 0) continue;
       const std::int64_t v = src[k];
-      distance_[g] = lookup(neg_lut, neg_cap, v, -max_f, [&](std::int64_t w) {
-        return static_cast<float>(std::clamp(-neg_metres(w), -max_d, max_d));
+      map_.distance_[g] = lookup(neg_lut_, neg_cap_, v, -max_f_, [&](std::int64_t w) {
+        return static_cast<float>(std::clamp(-neg_metres(w), -max_d_, max_d_));
       });
-      inflated_[g] = 1;
+      map_.inflated_[g] = 1;
     }
   });
+}
+
+void EsdfMap::compute(const VoxelIndex& lo, const VoxelIndex& hi, const VoxelIndex& write_lo,
+                      const VoxelIndex& write_hi) {
+  const Box write{write_lo, write_hi};
+  if (write.empty()) return;
+  FieldUpdate field(*this, lo, hi, write);
+  if (!field.find_obstacles()) {  // no sites: everything reads max_distance_m, nothing inflated
+    field.fill_write_box_free();
+    return;
+  }
+  field.make_tables();
+  field.free_space();
+  field.inside_obstacles();
 }
 
 void EsdfMap::build(const OccupancyMap& map) {

@@ -106,8 +106,10 @@ class EsdfMap {
   }
   bool is_ground_layer(int z_index) const;
   void mark_from_map(const OccupancyMap& map, const VoxelIndex& lo, const VoxelIndex& hi);
+  /// Recomputes distances and inflation in [write_lo, write_hi) from the obstacles in [lo, hi).
   void compute(const VoxelIndex& lo, const VoxelIndex& hi, const VoxelIndex& write_lo,
                const VoxelIndex& write_hi);
+  class FieldUpdate;  ///< the steps of one compute() (esdf_map.cpp)
 
   EsdfConfig config_;
   VoxelIndex dims_{VoxelIndex::Zero()};
