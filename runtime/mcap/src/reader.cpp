@@ -368,340 +368,404 @@ void McapReader::read_footer_and_summary() {
   has_summary_ = true;
 }
 
-void McapReader::scan(ScanState* st, const std::function<void(const MessageView&)>* fn) const {
-  File file(path_);
-  const uint64_t size = file.size();
-  // Where the data section must end.
-  const uint64_t limit = has_footer_ ? (summary_start_ != 0 ? summary_start_ : footer_offset_)
-                                     : size;
-  uint32_t data_crc = detail::crc32_update(0, kMagic.data(), kMagic.size());
+/// One pass over the data section (scan()): the Header, then record by record up to DataEnd,
+/// with the record handlers shared by the data section and the contents of Chunks.
+class McapReader::Scanner {
+ public:
+  Scanner(const McapReader& reader, ScanState* st, const std::function<void(const MessageView&)>* fn)
+      : r_(reader),
+        st_(st),
+        fn_(fn),
+        file_(reader.path_),
+        size_(file_.size()),
+        // Where the data section must end.
+        limit_(reader.has_footer_
+                   ? (reader.summary_start_ != 0 ? reader.summary_start_ : reader.footer_offset_)
+                   : size_),
+        data_crc_(detail::crc32_update(0, kMagic.data(), kMagic.size())) {}
 
-  auto truncate = [&](const std::string& what, uint64_t offset) {
-    const std::string msg = "truncated " + what + at(offset) + " (" + path_ + " ends at " +
-                            std::to_string(size) + ")";
-    if (has_footer_) {
+  void run() {
+    if (!read_header()) return;
+    // A damaged record in a file cut short ends the usable data (salvage_damaged_tail).
+    const bool salvage =
+        r_.options_.salvage_damaged_tail && r_.options_.allow_truncated && !r_.has_footer_;
+    while (pos_ < limit_) {
+      const uint64_t record_offset = pos_;
+      Step step = Step::kNext;
+      try {
+        step = read_record();
+      } catch (const McapError& e) {
+        if (!salvage) throw;
+        st_->truncated = true;
+        st_->damaged_tail = true;
+        st_->truncation_offset = record_offset;
+        st_->truncation_reason = std::string("damaged data from offset ") +
+                                 std::to_string(record_offset) + " to the end (" +
+                                 std::to_string(size_) + "): " + e.what();
+        return;
+      }
+      if (step == Step::kStop) return;
+      if (step == Step::kDataEnd) break;
+    }
+    if (!r_.has_footer_) {
+      if (data_end_seen_) {
+        // The data section is complete; the file was cut in the summary or footer.
+        truncate("summary section (no Footer)", pos_);
+      } else {
+        truncate("file (no DataEnd/Footer)", pos_);
+      }
+    }
+    st_->stats.schema_count = static_cast<uint16_t>(st_->schemas.size());
+    st_->stats.channel_count = static_cast<uint32_t>(st_->channels.size());
+  }
+
+ private:
+  enum class Step { kNext, kDataEnd, kStop };
+
+  /// A record cut short: an error with a Footer or without allow_truncated, else the end of
+  /// the usable data.
+  void truncate(const std::string& what, uint64_t offset) {
+    const std::string msg = "truncated " + what + at(offset) + " (" + r_.path_ + " ends at " +
+                            std::to_string(size_) + ")";
+    if (r_.has_footer_) {
       throw McapError(what + at(offset) + " overruns the data section, which ends at " +
-                          std::to_string(limit),
+                          std::to_string(limit_),
                       offset, what);
     }
-    if (!options_.allow_truncated) throw McapError(msg, offset, what);
-    st->truncated = true;
-    st->truncation_offset = offset;
-    st->truncation_reason = msg;
-  };
-
-  // Record handlers (shared by the data section and chunk contents).
-  auto on_schema = [&](Decoder& d, uint64_t offset) {
-    Schema s = parse_schema(d);
-    if (s.id == 0) return;  // invalid per spec; ignored
-    auto it = st->schemas.find(s.id);
-    if (it == st->schemas.end()) {
-      st->schemas.emplace(s.id, std::move(s));
-    } else if (!(it->second == s)) {
-      throw McapError("Schema " + std::to_string(s.id) + at(offset) +
-                          " differs from an earlier Schema with the same id",
-                      offset, "Schema");
-    }
-  };
-  auto on_channel = [&](Decoder& d, uint64_t offset) {
-    Channel c = parse_channel(d);
-    if (c.schema_id != 0 && st->schemas.count(c.schema_id) == 0) {
-      throw McapError("Channel " + std::to_string(c.id) + at(offset) +
-                          " refers to unknown schema " + std::to_string(c.schema_id),
-                      offset, "Channel");
-    }
-    auto it = st->channels.find(c.id);
-    if (it == st->channels.end()) {
-      st->channels.emplace(c.id, std::move(c));
-    } else if (!(it->second == c)) {
-      throw McapError("Channel " + std::to_string(c.id) + at(offset) +
-                          " differs from an earlier Channel with the same id",
-                      offset, "Channel");
-    }
-  };
-  auto on_message = [&](Decoder& d, uint64_t offset, ChunkInfo* chunk) {
-    Message m;
-    m.channel_id = d.u16();
-    m.sequence = d.u32();
-    m.log_time_ns = d.u64();
-    m.publish_time_ns = d.u64();
-    auto ch = st->channels.find(m.channel_id);
-    if (ch == st->channels.end()) {
-      throw McapError("Message" + at(offset) + " refers to unknown channel " +
-                          std::to_string(m.channel_id),
-                      offset, "Message");
-    }
-    Statistics& s = st->stats;
-    if (s.message_count == 0) {
-      s.message_start_time_ns = s.message_end_time_ns = m.log_time_ns;
-    } else {
-      s.message_start_time_ns = std::min(s.message_start_time_ns, m.log_time_ns);
-      s.message_end_time_ns = std::max(s.message_end_time_ns, m.log_time_ns);
-    }
-    ++s.message_count;
-    ++s.channel_message_counts[m.channel_id];
-    ChannelStats& cs = st->channel_stats[m.channel_id];
-    if (cs.message_count == 0) {
-      cs.first_log_time_ns = cs.last_log_time_ns = m.log_time_ns;
-    } else {
-      cs.first_log_time_ns = std::min(cs.first_log_time_ns, m.log_time_ns);
-      cs.last_log_time_ns = std::max(cs.last_log_time_ns, m.log_time_ns);
-    }
-    ++cs.message_count;
-    if (chunk) ++chunk->message_count;
-    if (fn) {
-      m.data = d.bytes(d.remaining());
-      const Schema* schema = nullptr;
-      if (ch->second.schema_id != 0) schema = &st->schemas.at(ch->second.schema_id);
-      (*fn)(MessageView{m, ch->second, schema});
-    }
-  };
-  auto on_chunk = [&](const std::vector<uint8_t>& content, uint64_t offset) {
-    Decoder d(content.data(), content.size(), offset, "Chunk");
-    ChunkInfo info;
-    info.offset = offset;
-    info.length = kRecordPrefixSize + content.size();
-    info.message_start_time_ns = d.u64();
-    info.message_end_time_ns = d.u64();
-    info.uncompressed_size = d.u64();
-    const uint32_t stored_crc = d.u32();
-    info.compression = d.string();
-    info.compressed_size = d.u64();
-    const uint8_t* payload = d.view(info.compressed_size);
-
-    std::vector<uint8_t> decompressed;
-    const uint8_t* records = payload;
-    if (info.compression.empty()) {
-      if (info.compressed_size != info.uncompressed_size) {
-        throw McapError("malformed Chunk" + at(offset) + ": uncompressed records are " +
-                            std::to_string(info.compressed_size) +
-                            " bytes but uncompressed_size says " +
-                            std::to_string(info.uncompressed_size),
-                        offset, "Chunk");
-      }
-    } else if (info.compression == "zstd") {
-      if (info.uncompressed_size > kMaxChunkUncompressedBytes) {
-        throw McapError("malformed Chunk" + at(offset) + ": uncompressed_size " +
-                            std::to_string(info.uncompressed_size) + " is implausible",
-                        offset, "Chunk");
-      }
-      // Check the frame's declared size before allocating (a corrupt header must not make us
-      // allocate gigabytes).
-      const unsigned long long declared =
-          ZSTD_getFrameContentSize(payload, info.compressed_size);
-      if (declared == ZSTD_CONTENTSIZE_ERROR) {
-        throw McapError("zstd error in Chunk" + at(offset) + ": not a zstd frame", offset,
-                        "Chunk");
-      }
-      if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != info.uncompressed_size) {
-        throw McapError("malformed Chunk" + at(offset) + ": zstd frame holds " +
-                            std::to_string(declared) + " bytes, uncompressed_size says " +
-                            std::to_string(info.uncompressed_size),
-                        offset, "Chunk");
-      }
-      decompressed =
-          decompress_zstd(payload, info.compressed_size, info.uncompressed_size, offset);
-      const size_t n = decompressed.size();
-      if (n != info.uncompressed_size) {
-        throw McapError("malformed Chunk" + at(offset) + ": decompressed to " +
-                            std::to_string(n) + " bytes, uncompressed_size says " +
-                            std::to_string(info.uncompressed_size),
-                        offset, "Chunk");
-      }
-      records = decompressed.data();
-    } else {
-      throw McapError("unsupported compression '" + info.compression + "' in Chunk" + at(offset),
-                      offset, "Chunk");
-    }
-    if (options_.verify_crcs && stored_crc != 0) {
-      const uint32_t crc = detail::crc32_update(0, records, info.uncompressed_size);
-      if (crc != stored_crc) {
-        throw McapError("CRC mismatch in Chunk" + at(offset) + " (stored " +
-                            detail::hex32(stored_crc) + ", computed " + detail::hex32(crc) + ")",
-                        offset, "Chunk");
-      }
-    }
-    uint64_t pos = 0;
-    while (pos < info.uncompressed_size) {
-      if (info.uncompressed_size - pos < kRecordPrefixSize) {
-        throw McapError("malformed Chunk" + at(offset) + ": partial record header at inner offset " +
-                            std::to_string(pos),
-                        offset, "Chunk");
-      }
-      const uint8_t op = records[pos];
-      const uint64_t len = detail::load_u64(records + pos + 1);
-      if (len > info.uncompressed_size - pos - kRecordPrefixSize) {
-        throw McapError("malformed Chunk" + at(offset) + ": " + opcode_name(op) +
-                            " at inner offset " + std::to_string(pos) + " overruns the chunk",
-                        offset, "Chunk");
-      }
-      Decoder inner(records + pos + kRecordPrefixSize, len, offset,
-                    opcode_name(op) + " in Chunk");
-      switch (static_cast<Opcode>(op)) {
-        case Opcode::kSchema: on_schema(inner, offset); break;
-        case Opcode::kChannel: on_channel(inner, offset); break;
-        case Opcode::kMessage: on_message(inner, offset, &info); break;
-        default:
-          throw McapError("unexpected " + opcode_name(op) + " record inside Chunk" + at(offset) +
-                              " (inner offset " + std::to_string(pos) + ")",
-                          offset, "Chunk");
-      }
-      pos += kRecordPrefixSize + len;
-    }
-    ++st->stats.chunk_count;
-    st->chunks.push_back(std::move(info));
-  };
-
-  // Header.
-  uint64_t pos = kMagic.size();
-  bool data_end_seen = false;
-  {
-    if (limit - pos < kRecordPrefixSize) {
-      truncate("Header", pos);
-      return;
-    }
-    uint8_t prefix[kRecordPrefixSize];
-    file.read(pos, sizeof(prefix), prefix);
-    if (prefix[0] != static_cast<uint8_t>(Opcode::kHeader)) {
-      throw McapError("expected Header" + at(pos) + ", found " + opcode_name(prefix[0]), pos,
-                      "Header");
-    }
-    const uint64_t len = detail::load_u64(prefix + 1);
-    if (len > limit - pos - kRecordPrefixSize) {
-      truncate("Header", pos);
-      return;
-    }
-    const std::vector<uint8_t> content = file.read(pos + kRecordPrefixSize, len);
-    Decoder d(content.data(), content.size(), pos, "Header");
-    st->header.profile = d.string();
-    st->header.library = d.string();
-    data_crc = detail::crc32_update(data_crc, prefix, sizeof(prefix));
-    data_crc = detail::crc32_update(data_crc, content.data(), content.size());
-    pos += kRecordPrefixSize + len;
+    if (!r_.options_.allow_truncated) throw McapError(msg, offset, what);
+    st_->truncated = true;
+    st_->truncation_offset = offset;
+    st_->truncation_reason = msg;
   }
 
-  std::vector<uint8_t> content;
-  // A damaged record in a file cut short ends the usable data (salvage_damaged_tail).
-  const bool salvage = options_.salvage_damaged_tail && options_.allow_truncated && !has_footer_;
-  while (pos < limit) {
-    const uint64_t record_offset = pos;
-    try {
-    if (limit - pos < kRecordPrefixSize) {
-      truncate("record header", pos);
-      return;
-    }
-    uint8_t prefix[kRecordPrefixSize];
-    file.read(pos, sizeof(prefix), prefix);
-    const uint8_t op = prefix[0];
-    const uint64_t len = detail::load_u64(prefix + 1);
-    const std::string name = opcode_name(op);
-    if (op == 0 && !has_footer_) {
-      // A crash can leave a zero-filled tail (file extended, data never written).
-      truncate("record (zero-filled tail)", pos);
-      return;
-    }
-    if (len > limit - pos - kRecordPrefixSize) {
-      truncate(name, pos);
-      return;
-    }
-    content.resize(len);
-    file.read(pos + kRecordPrefixSize, len, content.data());
-    Decoder d(content.data(), content.size(), pos, name);
+  bool read_header();
+  Step read_record();
+  void on_data_record(uint8_t op, Decoder& d, const std::string& name);
+  void on_schema(Decoder& d, uint64_t offset);
+  void on_channel(Decoder& d, uint64_t offset);
+  void on_message(Decoder& d, uint64_t offset, ChunkInfo* chunk);
+  void on_chunk(const std::vector<uint8_t>& content, uint64_t offset);
+  /// The records of a Chunk, decompressed into `decompressed` if needed and CRC-checked.
+  const uint8_t* chunk_records(const ChunkInfo& info, const uint8_t* payload, uint32_t stored_crc,
+                               std::vector<uint8_t>* decompressed) const;
+  void on_attachment(Decoder& d, const std::string& name);
 
-    if (static_cast<Opcode>(op) == Opcode::kDataEnd) {
-      const uint32_t stored = d.u32();
-      if (options_.verify_crcs && stored != 0 && stored != data_crc) {
-        throw McapError("CRC mismatch in data section: DataEnd" + at(pos) + " stores " +
-                            detail::hex32(stored) + ", computed " + detail::hex32(data_crc),
+  const McapReader& r_;
+  ScanState* st_;
+  const std::function<void(const MessageView&)>* fn_;
+  File file_;
+  const uint64_t size_;
+  const uint64_t limit_;
+  uint32_t data_crc_;
+  uint64_t pos_{kMagic.size()};
+  bool data_end_seen_{false};
+  std::vector<uint8_t> content_;  // of the current data-section record
+};
+
+bool McapReader::Scanner::read_header() {
+  const uint64_t pos = pos_;
+  if (limit_ - pos < kRecordPrefixSize) {
+    truncate("Header", pos);
+    return false;
+  }
+  uint8_t prefix[kRecordPrefixSize];
+  file_.read(pos, sizeof(prefix), prefix);
+  if (prefix[0] != static_cast<uint8_t>(Opcode::kHeader)) {
+    throw McapError("expected Header" + at(pos) + ", found " + opcode_name(prefix[0]), pos,
+                    "Header");
+  }
+  const uint64_t len = detail::load_u64(prefix + 1);
+  if (len > limit_ - pos - kRecordPrefixSize) {
+    truncate("Header", pos);
+    return false;
+  }
+  const std::vector<uint8_t> content = file_.read(pos + kRecordPrefixSize, len);
+  Decoder d(content.data(), content.size(), pos, "Header");
+  st_->header.profile = d.string();
+  st_->header.library = d.string();
+  data_crc_ = detail::crc32_update(data_crc_, prefix, sizeof(prefix));
+  data_crc_ = detail::crc32_update(data_crc_, content.data(), content.size());
+  pos_ += kRecordPrefixSize + len;
+  return true;
+}
+
+McapReader::Scanner::Step McapReader::Scanner::read_record() {
+  const uint64_t pos = pos_;
+  if (limit_ - pos < kRecordPrefixSize) {
+    truncate("record header", pos);
+    return Step::kStop;
+  }
+  uint8_t prefix[kRecordPrefixSize];
+  file_.read(pos, sizeof(prefix), prefix);
+  const uint8_t op = prefix[0];
+  const uint64_t len = detail::load_u64(prefix + 1);
+  const std::string name = opcode_name(op);
+  if (op == 0 && !r_.has_footer_) {
+    // A crash can leave a zero-filled tail (file extended, data never written).
+    truncate("record (zero-filled tail)", pos);
+    return Step::kStop;
+  }
+  if (len > limit_ - pos - kRecordPrefixSize) {
+    truncate(name, pos);
+    return Step::kStop;
+  }
+  content_.resize(len);
+  file_.read(pos + kRecordPrefixSize, len, content_.data());
+  Decoder d(content_.data(), content_.size(), pos, name);
+
+  if (static_cast<Opcode>(op) == Opcode::kDataEnd) {
+    const uint32_t stored = d.u32();
+    if (r_.options_.verify_crcs && stored != 0 && stored != data_crc_) {
+      throw McapError("CRC mismatch in data section: DataEnd" + at(pos) + " stores " +
+                          detail::hex32(stored) + ", computed " + detail::hex32(data_crc_),
+                      pos, name);
+    }
+    st_->data_end_offset = pos;
+    data_end_seen_ = true;
+    pos_ += kRecordPrefixSize + len;
+    return Step::kDataEnd;
+  }
+  data_crc_ = detail::crc32_update(data_crc_, prefix, sizeof(prefix));
+  data_crc_ = detail::crc32_update(data_crc_, content_.data(), content_.size());
+  on_data_record(op, d, name);
+  pos_ += kRecordPrefixSize + len;
+  return Step::kNext;
+}
+
+void McapReader::Scanner::on_data_record(uint8_t op, Decoder& d, const std::string& name) {
+  const uint64_t pos = pos_;
+  switch (static_cast<Opcode>(op)) {
+    case Opcode::kSchema: on_schema(d, pos); break;
+    case Opcode::kChannel: on_channel(d, pos); break;
+    case Opcode::kMessage: on_message(d, pos, nullptr); break;
+    case Opcode::kChunk: on_chunk(content_, pos); break;
+    case Opcode::kMessageIndex: {
+      const uint16_t channel_id = d.u16();
+      const uint32_t n = d.u32();
+      if (n % 16 != 0 || n != d.remaining()) {
+        throw McapError("malformed MessageIndex" + at(pos) + " for channel " +
+                            std::to_string(channel_id) + ": array of " + std::to_string(n) +
+                            " bytes",
                         pos, name);
       }
-      st->data_end_offset = pos;
-      data_end_seen = true;
-      pos += kRecordPrefixSize + len;
       break;
     }
-    data_crc = detail::crc32_update(data_crc, prefix, sizeof(prefix));
-    data_crc = detail::crc32_update(data_crc, content.data(), content.size());
+    case Opcode::kAttachment: on_attachment(d, name); break;
+    case Opcode::kMetadata: {
+      Metadata m;
+      m.name = d.string();
+      m.entries = d.string_map();
+      st_->metadata.push_back(std::move(m));
+      ++st_->stats.metadata_count;
+      break;
+    }
+    case Opcode::kHeader:
+    case Opcode::kFooter:
+    case Opcode::kChunkIndex:
+    case Opcode::kAttachmentIndex:
+    case Opcode::kStatistics:
+    case Opcode::kMetadataIndex:
+    case Opcode::kSummaryOffset:
+      throw McapError("unexpected " + name + " in the data section" + at(pos), pos, name);
+    default:
+      if (op < 0x80) {
+        throw McapError("invalid record " + name + at(pos), pos, name);
+      }
+      break;  // application extension: ignored
+  }
+}
 
+void McapReader::Scanner::on_attachment(Decoder& d, const std::string& name) {
+  const uint64_t pos = pos_;
+  d.u64();  // log_time
+  d.u64();  // create_time
+  d.string();
+  d.string();
+  const uint64_t n = d.u64();
+  d.view(n);
+  const size_t covered = d.position();
+  const uint32_t stored = d.u32();
+  if (r_.options_.verify_crcs && stored != 0) {
+    const uint32_t crc = detail::crc32_update(0, content_.data(), covered);
+    if (crc != stored) {
+      throw McapError("CRC mismatch in Attachment" + at(pos) + " (stored " +
+                          detail::hex32(stored) + ", computed " + detail::hex32(crc) + ")",
+                      pos, name);
+    }
+  }
+  ++st_->stats.attachment_count;
+}
+
+void McapReader::Scanner::on_schema(Decoder& d, uint64_t offset) {
+  Schema s = parse_schema(d);
+  if (s.id == 0) return;  // invalid per spec; ignored
+  auto it = st_->schemas.find(s.id);
+  if (it == st_->schemas.end()) {
+    st_->schemas.emplace(s.id, std::move(s));
+  } else if (!(it->second == s)) {
+    throw McapError("Schema " + std::to_string(s.id) + at(offset) +
+                        " differs from an earlier Schema with the same id",
+                    offset, "Schema");
+  }
+}
+
+void McapReader::Scanner::on_channel(Decoder& d, uint64_t offset) {
+  Channel c = parse_channel(d);
+  if (c.schema_id != 0 && st_->schemas.count(c.schema_id) == 0) {
+    throw McapError("Channel " + std::to_string(c.id) + at(offset) +
+                        " refers to unknown schema " + std::to_string(c.schema_id),
+                    offset, "Channel");
+  }
+  auto it = st_->channels.find(c.id);
+  if (it == st_->channels.end()) {
+    st_->channels.emplace(c.id, std::move(c));
+  } else if (!(it->second == c)) {
+    throw McapError("Channel " + std::to_string(c.id) + at(offset) +
+                        " differs from an earlier Channel with the same id",
+                    offset, "Channel");
+  }
+}
+
+void McapReader::Scanner::on_message(Decoder& d, uint64_t offset, ChunkInfo* chunk) {
+  Message m;
+  m.channel_id = d.u16();
+  m.sequence = d.u32();
+  m.log_time_ns = d.u64();
+  m.publish_time_ns = d.u64();
+  auto ch = st_->channels.find(m.channel_id);
+  if (ch == st_->channels.end()) {
+    throw McapError("Message" + at(offset) + " refers to unknown channel " +
+                        std::to_string(m.channel_id),
+                    offset, "Message");
+  }
+  Statistics& s = st_->stats;
+  if (s.message_count == 0) {
+    s.message_start_time_ns = s.message_end_time_ns = m.log_time_ns;
+  } else {
+    s.message_start_time_ns = std::min(s.message_start_time_ns, m.log_time_ns);
+    s.message_end_time_ns = std::max(s.message_end_time_ns, m.log_time_ns);
+  }
+  ++s.message_count;
+  ++s.channel_message_counts[m.channel_id];
+  ChannelStats& cs = st_->channel_stats[m.channel_id];
+  if (cs.message_count == 0) {
+    cs.first_log_time_ns = cs.last_log_time_ns = m.log_time_ns;
+  } else {
+    cs.first_log_time_ns = std::min(cs.first_log_time_ns, m.log_time_ns);
+    cs.last_log_time_ns = std::max(cs.last_log_time_ns, m.log_time_ns);
+  }
+  ++cs.message_count;
+  if (chunk) ++chunk->message_count;
+  if (fn_) {
+    m.data = d.bytes(d.remaining());
+    const Schema* schema = nullptr;
+    if (ch->second.schema_id != 0) schema = &st_->schemas.at(ch->second.schema_id);
+    (*fn_)(MessageView{m, ch->second, schema});
+  }
+}
+
+const uint8_t* McapReader::Scanner::chunk_records(const ChunkInfo& info, const uint8_t* payload,
+                                                  uint32_t stored_crc,
+                                                  std::vector<uint8_t>* decompressed) const {
+  const uint64_t offset = info.offset;
+  const uint8_t* records = payload;
+  if (info.compression.empty()) {
+    if (info.compressed_size != info.uncompressed_size) {
+      throw McapError("malformed Chunk" + at(offset) + ": uncompressed records are " +
+                          std::to_string(info.compressed_size) +
+                          " bytes but uncompressed_size says " +
+                          std::to_string(info.uncompressed_size),
+                      offset, "Chunk");
+    }
+  } else if (info.compression == "zstd") {
+    if (info.uncompressed_size > kMaxChunkUncompressedBytes) {
+      throw McapError("malformed Chunk" + at(offset) + ": uncompressed_size " +
+                          std::to_string(info.uncompressed_size) + " is implausible",
+                      offset, "Chunk");
+    }
+    // Check the frame's declared size before allocating (a corrupt header must not make us
+    // allocate gigabytes).
+    const unsigned long long declared = ZSTD_getFrameContentSize(payload, info.compressed_size);
+    if (declared == ZSTD_CONTENTSIZE_ERROR) {
+      throw McapError("zstd error in Chunk" + at(offset) + ": not a zstd frame", offset, "Chunk");
+    }
+    if (declared != ZSTD_CONTENTSIZE_UNKNOWN && declared != info.uncompressed_size) {
+      throw McapError("malformed Chunk" + at(offset) + ": zstd frame holds " +
+                          std::to_string(declared) + " bytes, uncompressed_size says " +
+                          std::to_string(info.uncompressed_size),
+                      offset, "Chunk");
+    }
+    *decompressed = decompress_zstd(payload, info.compressed_size, info.uncompressed_size, offset);
+    const size_t n = decompressed->size();
+    if (n != info.uncompressed_size) {
+      throw McapError("malformed Chunk" + at(offset) + ": decompressed to " + std::to_string(n) +
+                          " bytes, uncompressed_size says " +
+                          std::to_string(info.uncompressed_size),
+                      offset, "Chunk");
+    }
+    records = decompressed->data();
+  } else {
+    throw McapError("unsupported compression '" + info.compression + "' in Chunk" + at(offset),
+                    offset, "Chunk");
+  }
+  if (r_.options_.verify_crcs && stored_crc != 0) {
+    const uint32_t crc = detail::crc32_update(0, records, info.uncompressed_size);
+    if (crc != stored_crc) {
+      throw McapError("CRC mismatch in Chunk" + at(offset) + " (stored " +
+                          detail::hex32(stored_crc) + ", computed " + detail::hex32(crc) + ")",
+                      offset, "Chunk");
+    }
+  }
+  return records;
+}
+
+void McapReader::Scanner::on_chunk(const std::vector<uint8_t>& content, uint64_t offset) {
+  Decoder d(content.data(), content.size(), offset, "Chunk");
+  ChunkInfo info;
+  info.offset = offset;
+  info.length = kRecordPrefixSize + content.size();
+  info.message_start_time_ns = d.u64();
+  info.message_end_time_ns = d.u64();
+  info.uncompressed_size = d.u64();
+  const uint32_t stored_crc = d.u32();
+  info.compression = d.string();
+  info.compressed_size = d.u64();
+  const uint8_t* payload = d.view(info.compressed_size);
+  std::vector<uint8_t> decompressed;
+  const uint8_t* records = chunk_records(info, payload, stored_crc, &decompressed);
+
+  uint64_t pos = 0;
+  while (pos < info.uncompressed_size) {
+    if (info.uncompressed_size - pos < kRecordPrefixSize) {
+      throw McapError("malformed Chunk" + at(offset) + ": partial record header at inner offset " +
+                          std::to_string(pos),
+                      offset, "Chunk");
+    }
+    const uint8_t op = records[pos];
+    const uint64_t len = detail::load_u64(records + pos + 1);
+    if (len > info.uncompressed_size - pos - kRecordPrefixSize) {
+      throw McapError("malformed Chunk" + at(offset) + ": " + opcode_name(op) +
+                          " at inner offset " + std::to_string(pos) + " overruns the chunk",
+                      offset, "Chunk");
+    }
+    Decoder inner(records + pos + kRecordPrefixSize, len, offset, opcode_name(op) + " in Chunk");
     switch (static_cast<Opcode>(op)) {
-      case Opcode::kSchema: on_schema(d, pos); break;
-      case Opcode::kChannel: on_channel(d, pos); break;
-      case Opcode::kMessage: on_message(d, pos, nullptr); break;
-      case Opcode::kChunk: on_chunk(content, pos); break;
-      case Opcode::kMessageIndex: {
-        const uint16_t channel_id = d.u16();
-        const uint32_t n = d.u32();
-        if (n % 16 != 0 || n != d.remaining()) {
-          throw McapError("malformed MessageIndex" + at(pos) + " for channel " +
-                              std::to_string(channel_id) + ": array of " + std::to_string(n) +
-                              " bytes",
-                          pos, name);
-        }
-        break;
-      }
-      case Opcode::kAttachment: {
-        d.u64();  // log_time
-        d.u64();  // create_time
-        d.string();
-        d.string();
-        const uint64_t n = d.u64();
-        d.view(n);
-        const size_t covered = d.position();
-        const uint32_t stored = d.u32();
-        if (options_.verify_crcs && stored != 0) {
-          const uint32_t crc = detail::crc32_update(0, content.data(), covered);
-          if (crc != stored) {
-            throw McapError("CRC mismatch in Attachment" + at(pos) + " (stored " +
-                                detail::hex32(stored) + ", computed " + detail::hex32(crc) + ")",
-                            pos, name);
-          }
-        }
-        ++st->stats.attachment_count;
-        break;
-      }
-      case Opcode::kMetadata: {
-        Metadata m;
-        m.name = d.string();
-        m.entries = d.string_map();
-        st->metadata.push_back(std::move(m));
-        ++st->stats.metadata_count;
-        break;
-      }
-      case Opcode::kHeader:
-      case Opcode::kFooter:
-      case Opcode::kChunkIndex:
-      case Opcode::kAttachmentIndex:
-      case Opcode::kStatistics:
-      case Opcode::kMetadataIndex:
-      case Opcode::kSummaryOffset:
-        throw McapError("unexpected " + name + " in the data section" + at(pos), pos, name);
+      case Opcode::kSchema: on_schema(inner, offset); break;
+      case Opcode::kChannel: on_channel(inner, offset); break;
+      case Opcode::kMessage: on_message(inner, offset, &info); break;
       default:
-        if (op < 0x80) {
-          throw McapError("invalid record " + name + at(pos), pos, name);
-        }
-        break;  // application extension: ignored
+        throw McapError("unexpected " + opcode_name(op) + " record inside Chunk" + at(offset) +
+                            " (inner offset " + std::to_string(pos) + ")",
+                        offset, "Chunk");
     }
     pos += kRecordPrefixSize + len;
-    } catch (const McapError& e) {
-      if (!salvage) throw;
-      st->truncated = true;
-      st->damaged_tail = true;
-      st->truncation_offset = record_offset;
-      st->truncation_reason = std::string("damaged data from offset ") + std::to_string(record_offset) +
-                              " to the end (" + std::to_string(size) + "): " + e.what();
-      return;
-    }
   }
-  if (!has_footer_) {
-    if (data_end_seen) {
-      // The data section is complete; the file was cut in the summary or footer.
-      truncate("summary section (no Footer)", pos);
-    } else {
-      truncate("file (no DataEnd/Footer)", pos);
-    }
-  }
-  st->stats.schema_count = static_cast<uint16_t>(st->schemas.size());
-  st->stats.channel_count = static_cast<uint32_t>(st->channels.size());
+  ++st_->stats.chunk_count;
+  st_->chunks.push_back(std::move(info));
+}
+
+void McapReader::scan(ScanState* st, const std::function<void(const MessageView&)>* fn) const {
+  Scanner(*this, st, fn).run();
 }
 
 void McapReader::check_summary_against_data() {

@@ -110,6 +110,7 @@ class McapReader {
 
  private:
   struct ScanState;
+  class Scanner;  ///< the steps of one scan() (reader.cpp)
   void scan(ScanState* state, const std::function<void(const MessageView&)>* fn) const;
   void read_footer_and_summary();
   void check_summary_against_data();
