@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "hyfcq/common/units.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
 
@@ -31,8 +32,6 @@ namespace m = hyfcq_msgs::msg;
 namespace px4m = px4_msgs::msg;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kNsPerS = 1e9;
-double to_s(int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
 // ---- what the judge sees (the lockstep executor runs on the test thread: no locks needed) ----
 
@@ -71,11 +70,11 @@ class Judge final : public rt::Component {
       : node_(node),
         status_sub_(node.create_subscription(rt::topics::kMissionStatus,
                                              [this](const m::MissionStatus& s) {
-                                               g_obs.status.push_back({to_s(node_.now_ns()), s});
+                                               g_obs.status.push_back({ns_to_seconds(node_.now_ns()), s});
                                              })),
         sim_sub_(node.create_subscription(rt::topics::kSimStatus,
                                           [this](const m::SimStatus& s) {
-                                            g_obs.sim.push_back({to_s(node_.now_ns()), s});
+                                            g_obs.sim.push_back({ns_to_seconds(node_.now_ns()), s});
                                           })),
         bridge_sub_(node.create_subscription(rt::topics::kBridgeStatus,
                                              [](const m::BridgeStatus& s) { g_obs.bridge = s; })),
@@ -226,7 +225,7 @@ class Saboteur final : public rt::Component {
 
  private:
   void tick() {
-    const double t = to_s(node_.now_ns());
+    const double t = ns_to_seconds(node_.now_ns());
     for (Action& a : g_actions) {
       if (!a.done && t >= a.at_s) {
         a.done = true;
@@ -395,7 +394,7 @@ void expect_nothing_unsafe_reached_the_vehicle() {
   if (final_collisions() > 0) {
     const m::SimStatus& s = g_obs.sim.back().sim;
     std::cout << "[fault_test] " << s.collision_count() << " collision(s), the last at "
-              << to_s(s.last_collision_ns()) << " s at (" << s.last_collision_m().x() << ", "
+              << ns_to_seconds(s.last_collision_ns()) << " s at (" << s.last_collision_m().x() << ", "
               << s.last_collision_m().y() << ", " << s.last_collision_m().z() << ")" << std::endl;
   }
   EXPECT_GT(g_obs.rates_setpoints, 0u);

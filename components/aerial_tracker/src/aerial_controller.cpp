@@ -4,10 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/units.hpp"
+
 namespace hyfcq::aerial_control {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 constexpr double kMaxTiltAllowedRad = 1.4;  ///< keeps z_B away from the horizon (~80°)
 constexpr double kMinQuaternionNorm = 0.5;  ///< below: the orientation is garbage
 constexpr int64_t kHistoryHorizonNs = 1'000'000'000;

@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/units.hpp"
 
 namespace hyfcq::aerial_control {
 
 namespace {
 
-constexpr double kNsPerS = 1e9;
 
 /// q ⊗ exp(½ ω dt) for a body rate ω.
 Eigen::Quaterniond rotate_body(const Eigen::Quaterniond& q, const Eigen::Vector3d& rates_radps,

@@ -3,18 +3,18 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hyfcq/common/units.hpp"
+
 namespace hyfcq {
 
 namespace {
 
-constexpr double kNsPerS = 1e9;
 
 bool all_finite(const OdometrySample& s) {
   return s.position_m.allFinite() && s.orientation_wxyz.allFinite() && s.velocity_mps.allFinite() &&
          s.angular_velocity_radps.allFinite();
 }
 
-double seconds(int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
 }  // namespace
 
@@ -55,7 +55,7 @@ uint64_t OdometryGate::rejected() const {
 }
 
 double OdometryGate::step_bound_m(int64_t dt_ns) const {
-  return config_.max_speed_mps * seconds(dt_ns) + config_.jump_margin_m;
+  return config_.max_speed_mps * ns_to_seconds(dt_ns) + config_.jump_margin_m;
 }
 
 OdometryVerdict OdometryGate::reject(OdometryVerdict verdict) {
@@ -77,8 +77,8 @@ OdometryVerdict OdometryGate::check(const OdometrySample& s, int64_t now_ns) {
     return reject(OdometryVerdict::kBadQuaternion);
   }
   const int64_t ahead_ns = s.stamp_ns - now_ns;
-  if (seconds(ahead_ns) > config_.max_future_s) {
-    std::snprintf(buf, sizeof buf, "stamp %.3f s in the future (limit %.3f s)", seconds(ahead_ns),
+  if (ns_to_seconds(ahead_ns) > config_.max_future_s) {
+    std::snprintf(buf, sizeof buf, "stamp %.3f s in the future (limit %.3f s)", ns_to_seconds(ahead_ns),
                   config_.max_future_s);
     last_reason_ = buf;
     return reject(OdometryVerdict::kFromTheFuture);
@@ -89,7 +89,7 @@ OdometryVerdict OdometryGate::check(const OdometrySample& s, int64_t now_ns) {
       return reject(OdometryVerdict::kDuplicate);
     }
     std::snprintf(buf, sizeof buf, "out of order: %.3f s older than the last accepted sample",
-                  seconds(last_->stamp_ns - s.stamp_ns));
+                  ns_to_seconds(last_->stamp_ns - s.stamp_ns));
     last_reason_ = buf;
     return reject(OdometryVerdict::kOutOfOrder);
   }
@@ -119,7 +119,7 @@ OdometryVerdict OdometryGate::check(const OdometrySample& s, int64_t now_ns) {
       candidate_ = s;
       if (candidate_count_ < config_.reanchor_after) {
         std::snprintf(buf, sizeof buf, "position jumped %.2f m in %.3f s (limit %.2f m)", step,
-                      seconds(dt_ns), bound);
+                      ns_to_seconds(dt_ns), bound);
         last_reason_ = buf;
         return reject(OdometryVerdict::kJump);
       }

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/splitmix64.hpp"
+
 namespace hyfcq::experiments {
 
 namespace {
@@ -21,13 +23,7 @@ constexpr double kRandomBoundMargin = 0.999;
 constexpr double kRandomStepM = 0.005;  ///< position table spacing (Simpson's rule per step)
 }  // namespace
 
-uint64_t SeededRandom::next() {
-  // splitmix64 (Steele, Lea, Flood: "Fast splittable pseudorandom number generators", 2014).
-  uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+uint64_t SeededRandom::next() { return splitmix64_next(state_); }
 
 double SeededRandom::uniform(double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(next() >> 11) * 0x1.0p-53;

@@ -5,11 +5,11 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/units.hpp"
 
 namespace hyfcq::ground_control {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 
 bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
 

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/units.hpp"
+
 namespace hyfcq::ground_control {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 
 bool positive(double x) { return std::isfinite(x) && x > 0.0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }

@@ -55,6 +55,7 @@
 
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/odometry_gate_msg.hpp"
+#include "hyfcq/common/units.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/mission/mission_fsm.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -67,7 +68,6 @@ namespace ms = hyfcq::mission;
 
 namespace {
 
-constexpr double kNsPerS = 1e9;
 /// PlannerStatus.status of a solved request.
 constexpr uint8_t kPlannerSolved = 0;
 /// MorphState.state values.

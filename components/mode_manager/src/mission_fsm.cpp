@@ -7,11 +7,11 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/units.hpp"
 
 namespace hyfcq::mission {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 constexpr double kMinQuaternionNorm = 0.5;
 
 double yaw_of(const Eigen::Quaterniond& q) {
@@ -19,7 +19,6 @@ double yaw_of(const Eigen::Quaterniond& q) {
                     1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
 }
 
-double to_s(int64_t ns) { return static_cast<double>(ns) / kNsPerS; }
 
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   char buf[160];
@@ -269,7 +268,7 @@ Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
                              state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
   if (active && !odometry_fresh(now_ns)) {
     hold(HoldCause::kOdometryStale, now_ns,
-         odom_ ? fmt("odometry stale: %.2f s old (limit %.2f s)", to_s(now_ns - odom_->stamp_ns),
+         odom_ ? fmt("odometry stale: %.2f s old (limit %.2f s)", ns_to_seconds(now_ns - odom_->stamp_ns),
                      config_.odom_timeout_s)
                : std::string("no odometry"));
   } else if (needs_planner && !planner_alive_ && config_.hold_on_planner_lost) {
@@ -401,7 +400,7 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
       } else if (!odom_) {
         problem = "no odometry to check the trajectory start";
       } else {
-        const double t = to_s(now_ns - traj.start_time_ns);
+        const double t = ns_to_seconds(now_ns - traj.start_time_ns);
         const Eigen::Vector3d p0 = traj.spline.position(t);
         const double dist = (p0 - odom_->position_m).norm();
         const double limit =
@@ -453,7 +452,7 @@ void MissionFsm::step(int64_t now_ns) {
           retry_due_ns_.reset();
           send_request(now_ns);
         }
-      } else if (to_s(now_ns - request_sent_ns_) > config_.plan_timeout_s) {
+      } else if (ns_to_seconds(now_ns - request_sent_ns_) > config_.plan_timeout_s) {
         retry_or_hold(HoldCause::kPlannerTimeout, now_ns,
                       fmt("planner did not answer within %.2f s", config_.plan_timeout_s));
       }
@@ -503,7 +502,7 @@ void MissionFsm::step(int64_t now_ns) {
       } else if (touchdown_since_ns_ < 0) {
         touchdown_since_ns_ = now_ns;
       }
-      if (resting && to_s(now_ns - touchdown_since_ns_) >= config_.touchdown_hold_s) {
+      if (resting && ns_to_seconds(now_ns - touchdown_since_ns_) >= config_.touchdown_hold_s) {
         in_air_ = false;
         enter(MissionState::kFlyToCrawl, now_ns,
               fmt("touchdown at z %.2f m", odom_->position_m.z()));
@@ -672,10 +671,10 @@ void MissionFsm::step_hold(int64_t now_ns) {
     if (planner_alive_) {
       if (goal_ && odometry_fresh(now_ns) &&
           seconds_in_state(now_ns) >= config_.hold_recover_delay_s &&
-          to_s(now_ns - planner_alive_since_ns_) >= config_.hold_recover_delay_s) {
+          ns_to_seconds(now_ns - planner_alive_since_ns_) >= config_.hold_recover_delay_s) {
         request_plan(MissionState::kReplan, now_ns, "recovering from HOLD (planner alive again)");
       }
-    } else if (goal_ && odom_ && (last_probe_ns_ < 0 || to_s(now_ns - last_probe_ns_) >=
+    } else if (goal_ && odom_ && (last_probe_ns_ < 0 || ns_to_seconds(now_ns - last_probe_ns_) >=
                                                             config_.planner_probe_period_s)) {
       // Probe: a plan request whose answer only proves the planner is alive.
       const PlanRequest req = make_request(now_ns);
@@ -956,7 +955,7 @@ void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) 
 }
 
 bool MissionFsm::odometry_fresh(int64_t now_ns) const {
-  return odom_ && to_s(now_ns - odom_->stamp_ns) <= config_.odom_timeout_s;
+  return odom_ && ns_to_seconds(now_ns - odom_->stamp_ns) <= config_.odom_timeout_s;
 }
 
 bool MissionFsm::goal_reached() const {
@@ -967,11 +966,11 @@ bool MissionFsm::goal_reached() const {
 }
 
 double MissionFsm::seconds_in_state(int64_t now_ns) const {
-  return to_s(now_ns - state_entered_ns_);
+  return ns_to_seconds(now_ns - state_entered_ns_);
 }
 
 double MissionFsm::trajectory_time_s(int64_t now_ns) const {
-  return trajectory_ ? to_s(now_ns - trajectory_->start_time_ns) : 0.0;
+  return trajectory_ ? ns_to_seconds(now_ns - trajectory_->start_time_ns) : 0.0;
 }
 
 void MissionFsm::capture_hold_pose() {
@@ -1071,7 +1070,7 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
   st.hold_recoveries = hold_recoveries_;
   st.in_air = in_air_;
   st.morph = morph_.configuration;
-  st.odometry_age_s = odom_ ? to_s(now_ns - odom_->stamp_ns) : -1.0;
+  st.odometry_age_s = odom_ ? ns_to_seconds(now_ns - odom_->stamp_ns) : -1.0;
   st.rejected_inputs = rejected_inputs_;
   return out;
 }

@@ -10,10 +10,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hyfcq/common/units.hpp"
+
 namespace hyfcq::mission {
 namespace {
 
-constexpr int64_t kNsPerS = 1'000'000'000;
 constexpr double kZThreshold = 0.2;
 
 /// Straight-line polyline through `waypoints`, resampled every spacing_m, used as B-spline

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hyfcq/common/units.hpp"
 #include "px4_frames.hpp"
 
 namespace hyfcq::sim {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 
-int64_t seconds_to_ns(double s) { return static_cast<int64_t>(std::llround(s * kNsPerS)); }
 
 bool finite(const RatesSetpointIn& m) {
   return std::isfinite(m.roll_radps) && std::isfinite(m.pitch_radps) &&

@@ -6,11 +6,12 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/splitmix64.hpp"
+#include "hyfcq/common/units.hpp"
 
 namespace hyfcq::sim {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 constexpr uint64_t kTwoTo53 = uint64_t{1} << 53;
 /// Sub-stream ids (derive_seed of the sensor's own seed) of the optional effects.
 constexpr uint64_t kVioEffectsStream = 1001;
@@ -40,10 +41,7 @@ Eigen::Quaterniond small_rotation(const Eigen::Vector3d& delta_rad) {
 }  // namespace
 
 uint64_t derive_seed(uint64_t master_seed, uint64_t stream_id) {
-  uint64_t z = master_seed + 0x9E3779B97F4A7C15ull * (stream_id + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+  return splitmix64_mix(master_seed + kSplitmix64Gamma * (stream_id + 1));
 }
 
 double NoiseSource::uniform01() {

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/units.hpp"
+
 namespace hyfcq::sim {
 namespace {
 
-constexpr double kNsPerS = 1e9;
 constexpr double kMinDynamicsRate_hz = 500.0;
 constexpr double kMaxDynamicsRate_hz = 100000.0;
 /// Undrained queues are capped (oldest dropped) so a forgotten consumer cannot exhaust memory.
