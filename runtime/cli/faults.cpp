@@ -585,16 +585,8 @@ bool is_progress_state(const std::string& s) {
   return s == "CRAWL_TRACKING" || s == "FLY_TRACKING" || s == "GOAL_REACHED";
 }
 
-Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
-  Result res;
-  res.name = sc.name;
-  res.hold_required = sc.hold;
-  fs::create_directories(out_dir);
-  Observed obs;
-  g_observed = &obs;
-  obs.t0 = steady_s();
-
-  // Observer participant.
+/// The observer participant (faults_observer component) on its own thread.
+std::unique_ptr<rt::Container> make_observer(int domain) {
   rt::SystemConfig sys;
   sys.executor = rt::ExecutorKind::kIsolated;
   sys.domain_id = domain;
@@ -606,150 +598,194 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   e.params_source = "hyfcq faults (inline)";
   e.log_level = "warn";
   sys.components.push_back(e);
-  auto container = std::make_unique<rt::Container>(sys);
-  std::thread observer([&container] { container->run(); });
+  return std::make_unique<rt::Container>(sys);
+}
 
-  const std::string hyfcq = (fs::path(bin_dir()) / "hyfcq").string();
-  Proc recorder;
-  if (sc.record) {
-    res.recording = (out_dir / (sc.name + ".mcap")).string();
-    fs::remove(res.recording);
-    std::vector<std::string> args = {hyfcq, "record", "-o", res.recording, "--all", "--exclude",
-                                     "depth_points|obstacle_cloud|rt/viz/"};
-    if (domain >= 0) args.insert(args.end(), {"-d", std::to_string(domain)});
-    recorder = spawn(args, false);
-  }
-  std::vector<std::string> largs = {hyfcq, "launch", sc.deployment};
-  if (domain >= 0) largs.insert(largs.end(), {"-d", std::to_string(domain)});
-  Proc launch = spawn(largs, true);
-  std::ofstream log(out_dir / (sc.name + ".log"));
-
+/// What the supervision loop of one run knows about the launcher's processes and the faults.
+struct Supervision {
+  explicit Supervision(size_t faults) : sent(faults, false), due(faults, -1.0), cont_due(faults, -1.0) {}
   std::map<std::string, pid_t> pids;
   std::map<std::string, double> started_at;  // last start time per process
-  std::vector<bool> sent(sc.faults.size(), false);
-  std::vector<double> due(sc.faults.size(), -1.0);
-  std::vector<double> cont_due(sc.faults.size(), -1.0);
+  std::vector<bool> sent;
+  std::vector<double> due;
+  std::vector<double> cont_due;
   std::map<std::string, double> signalled_at;  // process -> time of our last KILL/TERM/INT
-  const std::regex started_re(R"(^\[launch\] started (\S+) \(pid (\d+)\))");
-  const std::regex ended_re(R"(^\[launch\] (\S+) (exited with code (\d+)|killed by signal .*))");
-  const std::regex success_re(R"(success\s+yes)");
-  size_t status_seen = 0;
-  const double t_end = sc.timeout_s;
-  for (;;) {
-    const double t = steady_s() - obs.t0;
-    for (const std::string& line : read_lines(launch)) {
-      log << std::fixed << std::setprecision(3) << t << " " << line << "\n";
-      std::smatch mm;
-      if (std::regex_search(line, mm, started_re)) {
-        pids[mm[1]] = static_cast<pid_t>(std::stol(mm[2]));
-        started_at[mm[1]] = t;
-      } else if (std::regex_search(line, mm, ended_re)) {
-        const std::string who = mm[1];
-        const bool ok = mm[3].matched && mm[3] == "0";
-        const auto it = signalled_at.find(who);
-        const bool ours = it != signalled_at.end() && t - it->second < 5.0;
-        // The goal sequencer's exit code 3 is its mission timeout (not recovered), not a crash.
-        const bool mission_timeout = who == "goal_sequencer" && mm[3].matched && mm[3] == "3";
-        if (!ok && !ours && !mission_timeout && who != "launch") {
-          ++res.crashes;
-          res.crash_detail += (res.crash_detail.empty() ? "" : "; ") + line;
-        }
-        pids.erase(who);
+  size_t status_seen{0};
+};
+
+const std::regex& mission_success_re() {
+  static const std::regex re(R"(success\s+yes)");
+  return re;
+}
+
+/// The launcher's new lines: started and ended processes, crashes, the mission's success.
+void read_launch_output(Proc& launch, double t, std::ofstream& log, Supervision& s, Result& res) {
+  static const std::regex started_re(R"(^\[launch\] started (\S+) \(pid (\d+)\))");
+  static const std::regex ended_re(R"(^\[launch\] (\S+) (exited with code (\d+)|killed by signal .*))");
+  for (const std::string& line : read_lines(launch)) {
+    log << std::fixed << std::setprecision(3) << t << " " << line << "\n";
+    std::smatch mm;
+    if (std::regex_search(line, mm, started_re)) {
+      s.pids[mm[1]] = static_cast<pid_t>(std::stol(mm[2]));
+      s.started_at[mm[1]] = t;
+    } else if (std::regex_search(line, mm, ended_re)) {
+      const std::string who = mm[1];
+      const bool ok = mm[3].matched && mm[3] == "0";
+      const auto it = s.signalled_at.find(who);
+      const bool ours = it != s.signalled_at.end() && t - it->second < 5.0;
+      // The goal sequencer's exit code 3 is its mission timeout (not recovered), not a crash.
+      const bool mission_timeout = who == "goal_sequencer" && mm[3].matched && mm[3] == "3";
+      if (!ok && !ours && !mission_timeout && who != "launch") {
+        ++res.crashes;
+        res.crash_detail += (res.crash_detail.empty() ? "" : "; ") + line;
       }
-      if (std::regex_search(line, success_re)) res.mission_success = true;
+      s.pids.erase(who);
     }
-    // Triggers.
-    {
-      std::lock_guard<std::mutex> l(obs.mutex);
-      for (size_t i = 0; i < sc.faults.size(); ++i) {
-        const FaultAction& a = sc.faults[i];
-        if (due[i] >= 0 || sent[i]) continue;
-        if (a.at_s >= 0) {
-          due[i] = a.at_s;
-        } else {
-          for (size_t k = status_seen; k < obs.status.size(); ++k) {
-            if (obs.status[k].state == a.when_state) {
-              due[i] = obs.status[k].t + a.delay_s;
-              break;
-            }
-          }
+    if (std::regex_search(line, mission_success_re())) res.mission_success = true;
+  }
+}
+
+/// Due times of the faults not yet scheduled: fixed, or a delay after a mission state.
+void schedule_faults(const Scenario& sc, Observed& obs, Supervision& s) {
+  std::lock_guard<std::mutex> l(obs.mutex);
+  for (size_t i = 0; i < sc.faults.size(); ++i) {
+    const FaultAction& a = sc.faults[i];
+    if (s.due[i] >= 0 || s.sent[i]) continue;
+    if (a.at_s >= 0) {
+      s.due[i] = a.at_s;
+    } else {
+      for (size_t k = s.status_seen; k < obs.status.size(); ++k) {
+        if (obs.status[k].state == a.when_state) {
+          s.due[i] = obs.status[k].t + a.delay_s;
+          break;
         }
-      }
-      status_seen = 0;  // states are re-scanned (cheap) so a trigger never misses one
-    }
-    for (size_t i = 0; i < sc.faults.size(); ++i) {
-      const FaultAction& a = sc.faults[i];
-      if (!sent[i] && due[i] >= 0 && t >= due[i]) {
-        pid_t pid = -1;
-        if (a.process == "recorder") {
-          pid = recorder.pid;
-          if (a.signal == SIGKILL) res.recorder_killed = true;
-        } else if (pids.count(a.process)) {
-          pid = pids[a.process];
-        }
-        if (pid <= 0) continue;  // not running (yet): retry on the next pass
-        sent[i] = true;
-        kill(-pid, a.signal);
-        if (a.signal == SIGKILL || a.signal == SIGTERM || a.signal == SIGINT) signalled_at[a.process] = t;
-        log << t << " [faults] " << signal_name(a.signal) << " to " << a.process << "\n";
-        std::cout << "[faults] " << sc.name << " " << std::fixed << std::setprecision(2) << t
-                  << " s: " << signal_name(a.signal) << " to " << a.process << std::endl;
-        if (!res.triggered) {
-          res.triggered = true;
-          res.fault_s = t;
-          res.fault_epoch_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   std::chrono::system_clock::now().time_since_epoch())
-                                   .count();
-          res.fault = signal_name(a.signal) + " " + a.process;
-        }
-        if (a.signal == SIGSTOP && a.duration_s > 0) cont_due[i] = t + a.duration_s;
-        if (a.signal == SIGSTOP) res.fault += " for " + std::to_string(a.duration_s).substr(0, 4) + " s";
-        if (a.process == "recorder" && res.clear_s < 0) res.clear_s = t;
-      }
-      if (cont_due[i] >= 0 && t >= cont_due[i]) {
-        cont_due[i] = -1;
-        const pid_t pid = a.process == "recorder" ? recorder.pid
-                                                  : (pids.count(a.process) ? pids[a.process] : -1);
-        if (pid > 0) kill(-pid, SIGCONT);
-        log << t << " [faults] SIGCONT to " << a.process << "\n";
-        if (res.clear_s < 0) res.clear_s = t;
       }
     }
-    // A killed process is cleared when the launcher has started it again.
-    if (res.triggered && res.clear_s < 0) {
-      for (const auto& [who, at] : signalled_at) {
-        if (started_at.count(who) && started_at[who] > at) res.clear_s = started_at[who];
+  }
+  s.status_seen = 0;  // states are re-scanned (cheap) so a trigger never misses one
+}
+
+/// Sends the due faults (and the SIGCONT ending a freeze); the first one starts the clock.
+void send_due_faults(const Scenario& sc, double t, const Proc& recorder, std::ofstream& log,
+                     Supervision& s, Result& res) {
+  for (size_t i = 0; i < sc.faults.size(); ++i) {
+    const FaultAction& a = sc.faults[i];
+    if (!s.sent[i] && s.due[i] >= 0 && t >= s.due[i]) {
+      pid_t pid = -1;
+      if (a.process == "recorder") {
+        pid = recorder.pid;
+        if (a.signal == SIGKILL) res.recorder_killed = true;
+      } else if (s.pids.count(a.process)) {
+        pid = s.pids[a.process];
       }
+      if (pid <= 0) continue;  // not running (yet): retry on the next pass
+      s.sent[i] = true;
+      kill(-pid, a.signal);
+      if (a.signal == SIGKILL || a.signal == SIGTERM || a.signal == SIGINT) s.signalled_at[a.process] = t;
+      log << t << " [faults] " << signal_name(a.signal) << " to " << a.process << "\n";
+      std::cout << "[faults] " << sc.name << " " << std::fixed << std::setprecision(2) << t
+                << " s: " << signal_name(a.signal) << " to " << a.process << std::endl;
+      if (!res.triggered) {
+        res.triggered = true;
+        res.fault_s = t;
+        res.fault_epoch_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 std::chrono::system_clock::now().time_since_epoch())
+                                 .count();
+        res.fault = signal_name(a.signal) + " " + a.process;
+      }
+      if (a.signal == SIGSTOP && a.duration_s > 0) s.cont_due[i] = t + a.duration_s;
+      if (a.signal == SIGSTOP) res.fault += " for " + std::to_string(a.duration_s).substr(0, 4) + " s";
+      if (a.process == "recorder" && res.clear_s < 0) res.clear_s = t;
     }
-    if (reap(launch)) break;
-    if (t > t_end) {
-      res.timed_out = true;
-      log << t << " [faults] timeout: stopping the deployment\n";
-      kill(launch.pid, SIGINT);
-      finish(launch, 15.0);
+    if (s.cont_due[i] >= 0 && t >= s.cont_due[i]) {
+      s.cont_due[i] = -1;
+      const pid_t pid = a.process == "recorder" ? recorder.pid
+                                                : (s.pids.count(a.process) ? s.pids[a.process] : -1);
+      if (pid > 0) kill(-pid, SIGCONT);
+      log << t << " [faults] SIGCONT to " << a.process << "\n";
+      if (res.clear_s < 0) res.clear_s = t;
+    }
+  }
+  // A killed process is cleared when the launcher has started it again.
+  if (res.triggered && res.clear_s < 0) {
+    for (const auto& [who, at] : s.signalled_at) {
+      if (s.started_at.count(who) && s.started_at[who] > at) res.clear_s = s.started_at[who];
+    }
+  }
+}
+
+/// Detection: the first sign of a reaction within kDetectWindowS after the fault.
+void judge_detection(const Observed& obs, Result& res) {
+  const double tf = res.fault_s;
+  // Signs later than kDetectWindowS after the fault are something else (a landing's watchdog
+  // trip after a fault that needed no reaction).
+  constexpr double kDetectWindowS = 5.0;
+  auto consider = [&res, tf](double t, const std::string& by) {
+    if (t >= tf && t - tf <= kDetectWindowS && (res.detect_s < 0 || t - tf < res.detect_s)) {
+      res.detect_s = t - tf;
+      res.detected_by = by;
+    }
+  };
+  for (const auto& s : obs.status) {
+    if (s.t >= tf && s.state == "HOLD") {
+      consider(s.t, "mission_status HOLD: " + s.reason);
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  res.faults_not_triggered = static_cast<int>(std::count(sent.begin(), sent.end(), false));
-  for (const std::string& line : read_lines(launch)) {
-    log << line << "\n";
-    if (std::regex_search(line, success_re)) res.mission_success = true;
+  uint64_t trips_before = 0;
+  for (const auto& [t, n] : obs.watchdog_trips) {
+    if (t < tf) trips_before = n;
+    else if (n > trips_before) { consider(t, "bridge watchdog trip"); break; }
   }
-  if (launch.fd >= 0) close(launch.fd);
-  res.launch_exit = WIFEXITED(launch.status) ? WEXITSTATUS(launch.status) : 128 + WTERMSIG(launch.status);
-  if (recorder.pid > 0) {
-    kill(-recorder.pid, SIGCONT);
-    if (!res.recorder_killed) kill(recorder.pid, SIGINT);
-    finish(recorder, 10.0);
+  bool offboard_before = false;
+  for (const auto& s : obs.sim) {
+    if (s.t < tf) offboard_before = s.offboard;
+    else if (offboard_before && !s.offboard) { consider(s.t, "vehicle_sim left offboard (failsafe)"); break; }
   }
-  container->stop(0);
-  observer.join();
-  container.reset();
-  g_observed = nullptr;
-  res.wall_s = steady_s() - obs.t0;
+  for (const auto& [t, what] : obs.stale_reports) {
+    if (t >= tf) { consider(t, what); break; }
+  }
+}
 
-  // ---- judge ----
+/// Safe state from the deadline until the fault cleared (at least one sample). A fault that
+/// cleared before the deadline (a short freeze, a quick restart) owes no safe state.
+void judge_safe_state(const Scenario& sc, const Observed& obs, Result& res) {
+  const double tf = res.fault_s;
+  if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
+    res.safe_detail = "cleared before the deadline";
+  } else if (sc.hold) {
+    const double from = tf + sc.deadline_s;
+    const double to = std::max(from + 0.05, res.clear_s > 0 ? res.clear_s : from + 0.05);
+    int samples = 0;
+    for (const auto& s : obs.sim) {
+      if (s.t < from || s.t > to) continue;
+      ++samples;
+      // At rest is safe anywhere (e.g. a low hover at the start of a take-off); moving in the
+      // air must be a slow hover above min_air_z_m.
+      const bool ok = s.speed <= sc.max_ground_speed_mps ||
+                      (!s.on_ground && s.z >= sc.min_air_z_m && s.speed <= sc.max_air_speed_mps);
+      if (!ok && res.safe) {
+        res.safe = false;
+        std::ostringstream d;
+        d << std::fixed << std::setprecision(2) << "at " << s.t - tf << " s after the fault: "
+          << (s.on_ground ? "on the ground" : "in the air") << ", speed " << s.speed
+          << " m/s, z " << s.z << " m";
+        res.safe_detail = d.str();
+      }
+    }
+    if (samples == 0) {
+      res.safe = false;
+      res.safe_detail = "no ground truth between the deadline and the clearing";
+    } else if (res.safe) {
+      std::ostringstream d;
+      d << samples << " ground-truth samples safe from " << sc.deadline_s << " s after the fault";
+      res.safe_detail = d.str();
+    }
+  }
+}
+
+/// The verdict of one run from what the observer saw.
+void judge(const Scenario& sc, const Observed& obs, Result& res) {
   const double tf = res.fault_s;
   if (!obs.sim.empty()) res.collisions = obs.sim.back().collisions;
   res.rates = obs.rates;
@@ -757,67 +793,8 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   res.vehicle_commands = static_cast<int>(obs.vehicle_commands.size());
   res.max_commands_per_s = max_in_window(obs.vehicle_commands, 1.0);
   if (res.triggered) {
-    // Signs later than kDetectWindowS after the fault are something else (a landing's watchdog
-    // trip after a fault that needed no reaction).
-    constexpr double kDetectWindowS = 5.0;
-    auto consider = [&res, tf](double t, const std::string& by) {
-      if (t >= tf && t - tf <= kDetectWindowS && (res.detect_s < 0 || t - tf < res.detect_s)) {
-        res.detect_s = t - tf;
-        res.detected_by = by;
-      }
-    };
-    for (const auto& s : obs.status) {
-      if (s.t >= tf && s.state == "HOLD") {
-        consider(s.t, "mission_status HOLD: " + s.reason);
-        break;
-      }
-    }
-    uint64_t trips_before = 0;
-    for (const auto& [t, n] : obs.watchdog_trips) {
-      if (t < tf) trips_before = n;
-      else if (n > trips_before) { consider(t, "bridge watchdog trip"); break; }
-    }
-    bool offboard_before = false;
-    for (const auto& s : obs.sim) {
-      if (s.t < tf) offboard_before = s.offboard;
-      else if (offboard_before && !s.offboard) { consider(s.t, "vehicle_sim left offboard (failsafe)"); break; }
-    }
-    for (const auto& [t, what] : obs.stale_reports) {
-      if (t >= tf) { consider(t, what); break; }
-    }
-    // Safe state from the deadline until the fault cleared (at least one sample). A fault that
-    // cleared before the deadline (a short freeze, a quick restart) owes no safe state.
-    if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
-      res.safe_detail = "cleared before the deadline";
-    } else if (sc.hold) {
-      const double from = tf + sc.deadline_s;
-      const double to = std::max(from + 0.05, res.clear_s > 0 ? res.clear_s : from + 0.05);
-      int samples = 0;
-      for (const auto& s : obs.sim) {
-        if (s.t < from || s.t > to) continue;
-        ++samples;
-        // At rest is safe anywhere (e.g. a low hover at the start of a take-off); moving in the
-        // air must be a slow hover above min_air_z_m.
-        const bool ok = s.speed <= sc.max_ground_speed_mps ||
-                        (!s.on_ground && s.z >= sc.min_air_z_m && s.speed <= sc.max_air_speed_mps);
-        if (!ok && res.safe) {
-          res.safe = false;
-          std::ostringstream d;
-          d << std::fixed << std::setprecision(2) << "at " << s.t - tf << " s after the fault: "
-            << (s.on_ground ? "on the ground" : "in the air") << ", speed " << s.speed
-            << " m/s, z " << s.z << " m";
-          res.safe_detail = d.str();
-        }
-      }
-      if (samples == 0) {
-        res.safe = false;
-        res.safe_detail = "no ground truth between the deadline and the clearing";
-      } else if (res.safe) {
-        std::ostringstream d;
-        d << samples << " ground-truth samples safe from " << sc.deadline_s << " s after the fault";
-        res.safe_detail = d.str();
-      }
-    }
+    judge_detection(obs, res);
+    judge_safe_state(sc, obs, res);
     for (const auto& [t, version] : obs.maps) {
       if (t < tf) ++res.maps_before_fault;
       if (res.clear_s >= 0 && t >= res.clear_s) ++res.maps_after_clear;
@@ -835,6 +812,71 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
                  (!sc.hold || !res.triggered || res.safe);
   res.recovered = res.launch_exit == 0 && !res.timed_out && res.mission_success &&
                   (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
+}
+
+Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
+  Result res;
+  res.name = sc.name;
+  res.hold_required = sc.hold;
+  fs::create_directories(out_dir);
+  Observed obs;
+  g_observed = &obs;
+  obs.t0 = steady_s();
+  auto container = make_observer(domain);
+  std::thread observer([&container] { container->run(); });
+
+  const std::string hyfcq = (fs::path(bin_dir()) / "hyfcq").string();
+  Proc recorder;
+  if (sc.record) {
+    res.recording = (out_dir / (sc.name + ".mcap")).string();
+    fs::remove(res.recording);
+    std::vector<std::string> args = {hyfcq, "record", "-o", res.recording, "--all", "--exclude",
+                                     "depth_points|obstacle_cloud|rt/viz/"};
+    if (domain >= 0) args.insert(args.end(), {"-d", std::to_string(domain)});
+    recorder = spawn(args, false);
+  }
+  std::vector<std::string> largs = {hyfcq, "launch", sc.deployment};
+  if (domain >= 0) largs.insert(largs.end(), {"-d", std::to_string(domain)});
+  Proc launch = spawn(largs, true);
+  std::ofstream log(out_dir / (sc.name + ".log"));
+
+  Supervision supervision(sc.faults.size());
+  const double t_end = sc.timeout_s;
+  for (;;) {
+    const double t = steady_s() - obs.t0;
+    read_launch_output(launch, t, log, supervision, res);
+    schedule_faults(sc, obs, supervision);
+    send_due_faults(sc, t, recorder, log, supervision, res);
+    if (reap(launch)) break;
+    if (t > t_end) {
+      res.timed_out = true;
+      log << t << " [faults] timeout: stopping the deployment\n";
+      kill(launch.pid, SIGINT);
+      finish(launch, 15.0);
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  res.faults_not_triggered =
+      static_cast<int>(std::count(supervision.sent.begin(), supervision.sent.end(), false));
+  for (const std::string& line : read_lines(launch)) {
+    log << line << "\n";
+    if (std::regex_search(line, mission_success_re())) res.mission_success = true;
+  }
+  if (launch.fd >= 0) close(launch.fd);
+  res.launch_exit = WIFEXITED(launch.status) ? WEXITSTATUS(launch.status) : 128 + WTERMSIG(launch.status);
+  if (recorder.pid > 0) {
+    kill(-recorder.pid, SIGCONT);
+    if (!res.recorder_killed) kill(recorder.pid, SIGINT);
+    finish(recorder, 10.0);
+  }
+  container->stop(0);
+  observer.join();
+  container.reset();
+  g_observed = nullptr;
+  res.wall_s = steady_s() - obs.t0;
+
+  judge(sc, obs, res);
   if (res.recorder_killed && !res.recording.empty()) {
     res.recovered_recording = (out_dir / (sc.name + "_recovered.mcap")).string();
     fs::remove(res.recovered_recording);  // this run's repair replaces an earlier run's
