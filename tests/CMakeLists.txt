@@ -10,6 +10,10 @@ if(TARGET hyfcq_introspection)
   add_dependencies(cli_topic_test hyfcq hyfcq-talker)
 endif()
 
+# Layering (README "Architecture"): no component includes another component's header.
+add_test(NAME layers_check COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+
 # Packet capture: the default transport sends nothing off loopback (with a positive control).
 add_test(NAME runtime_loopback_only_test
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runtime/loopback_only_test.sh ${CMAKE_BINARY_DIR}/bin)

@@ -1,8 +1,8 @@
-# actuator_bridge: the only part of hyfcq that knows PX4's frames (NED/FRD), message fields and
-# offboard rules, plus the morph servo on a PCA9685. hyfcq_bridge_logic is pure (no DDS headers);
+# actuator_bridge: the only component that talks to PX4 (offboard rules, commands, status; the
+# message types and frames are the shared hyfcq_px4), plus the morph servo on a PCA9685.
+# hyfcq_bridge_logic is pure (no DDS headers);
 # the DDS glue lives in component/ and is built only with HYFCQ_WITH_DDS.
 add_library(hyfcq_bridge_logic
-  src/frames.cpp
   src/command_gate.cpp
   src/offboard_sequencer.cpp
   src/linux_i2c_bus.cpp
@@ -13,9 +13,8 @@ add_library(hyfcq_bridge_logic
   src/px4_link_check.cpp
 )
 target_include_directories(hyfcq_bridge_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_bridge_logic PUBLIC Eigen3::Eigen)
+target_link_libraries(hyfcq_bridge_logic PUBLIC hyfcq_px4 Eigen3::Eigen)
 
-hyfcq_add_gtest(NAME bridge_frames_test SOURCES test/frames_test.cpp LIBS hyfcq_bridge_logic)
 hyfcq_add_gtest(NAME bridge_command_gate_test SOURCES test/command_gate_test.cpp
   LIBS hyfcq_bridge_logic)
 hyfcq_add_gtest(NAME bridge_offboard_sequencer_test SOURCES test/offboard_sequencer_test.cpp

@@ -15,6 +15,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/scenario_test.cpp)
   hyfcq_add_gtest(NAME common_scenario_test SOURCES test/scenario_test.cpp LIBS hyfcq_common)
 endif()
 
+# The shared library layer: libraries that several components use. A component includes
+# these and never another component's headers (tests/check_layers.cmake enforces it).
+add_subdirectory(map)
+add_subdirectory(metrics)
+add_subdirectory(px4)
+
 if(HYFCQ_WITH_DDS)
   add_subdirectory(dds)
 endif()

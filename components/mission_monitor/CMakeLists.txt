@@ -1,10 +1,6 @@
 # mission_monitor: records the mission for the demo and the experiments (progress lines,
-# summary, metrics JSON, CSV for plots). Pure metrics library + component glue.
-add_library(hyfcq_metrics src/tracking_metrics.cpp)
-target_include_directories(hyfcq_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_metrics PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
-hyfcq_add_gtest(NAME metrics_test SOURCES test/tracking_metrics_test.cpp LIBS hyfcq_metrics)
-
+# summary, metrics JSON, CSV for plots) and the goal sequencer. The metrics themselves are the
+# shared library hyfcq_metrics (components/common/metrics).
 if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
   add_subdirectory(component)
 endif()

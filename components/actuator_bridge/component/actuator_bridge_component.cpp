@@ -36,8 +36,8 @@
 #include "hyfcq/bridge/airborne_detector.hpp"
 #include "hyfcq/bridge/command_gate.hpp"
 #include "hyfcq/bridge/command_limiter.hpp"
-#include "hyfcq/bridge/frames.hpp"
-#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/px4/frames.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/bridge/i2c_bus.hpp"
 #include "hyfcq/bridge/morph_servo.hpp"
@@ -157,12 +157,12 @@ px4::VehicleOdometry from_dds(const px4m::VehicleOdometry& msg) {
   return o;
 }
 
-const char* to_string(OdometryStatus s) {
+const char* to_string(px4::OdometryStatus s) {
   switch (s) {
-    case OdometryStatus::kOk: return "ok";
-    case OdometryStatus::kInvalidPose: return "invalid pose (NaN or zero quaternion)";
-    case OdometryStatus::kInvalidVelocity: return "invalid velocity (NaN)";
-    case OdometryStatus::kUnsupportedFrame: return "unsupported frame";
+    case px4::OdometryStatus::kOk: return "ok";
+    case px4::OdometryStatus::kInvalidPose: return "invalid pose (NaN or zero quaternion)";
+    case px4::OdometryStatus::kInvalidVelocity: return "invalid velocity (NaN)";
+    case px4::OdometryStatus::kUnsupportedFrame: return "unsupported frame";
   }
   return "unknown";
 }
@@ -409,9 +409,9 @@ class ActuatorBridge final : public rt::Component {
   // ------------------------------------------------------------------------- PX4 -> hyfcq
 
   void on_px4_odometry(const px4m::VehicleOdometry& msg) {
-    OdometryEnu odom;
-    const OdometryStatus s = convert_odometry(from_dds(msg), &odom);
-    if (s != OdometryStatus::kOk) {
+    px4::OdometryEnu odom;
+    const px4::OdometryStatus s = px4::convert_odometry(from_dds(msg), &odom);
+    if (s != px4::OdometryStatus::kOk) {
       ++odometry_rejected_;
       set_fault(std::string("odometry rejected: ") + to_string(s));
       if (worth_logging(odometry_rejected_)) {
@@ -458,17 +458,17 @@ class ActuatorBridge final : public rt::Component {
     out.timestamp(px4::ns_to_us(node_.now_ns()));
     out.timestamp_sample(px4::ns_to_us(msg.header().stamp_ns()));
     out.pose_frame(kPx4PoseFrameNed);
-    out.position(to_f3(enu_to_ned(p)));
-    out.q(quaternion_to_px4(enu_flu_to_ned_frd(q.normalized())));
+    out.position(to_f3(px4::enu_to_ned(p)));
+    out.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(q.normalized())));
     out.velocity_frame(kPx4VelocityFrameNed);
-    out.velocity(to_f3(enu_to_ned(v)));
-    out.angular_velocity(to_f3(flu_to_frd(to_eigen(msg.angular_velocity_radps()))));
+    out.velocity(to_f3(px4::enu_to_ned(v)));
+    out.angular_velocity(to_f3(px4::flu_to_frd(to_eigen(msg.angular_velocity_radps()))));
     const auto& pv = msg.position_variance_m2();
     const auto& ov = msg.orientation_variance_rad2();
     const auto& vv = msg.velocity_variance_m2ps2();
-    out.position_variance(to_f3(enu_variance_to_ned({pv[0], pv[1], pv[2]})));
+    out.position_variance(to_f3(px4::enu_variance_to_ned({pv[0], pv[1], pv[2]})));
     out.orientation_variance(to_f3(Eigen::Vector3d(ov[0], ov[1], ov[2])));
-    out.velocity_variance(to_f3(enu_variance_to_ned({vv[0], vv[1], vv[2]})));
+    out.velocity_variance(to_f3(px4::enu_variance_to_ned({vv[0], vv[1], vv[2]})));
     out.reset_counter(static_cast<uint8_t>(msg.reset_counter()));
     out.quality(0);  // unknown
     vio_pub_.publish(std::move(out));
@@ -489,8 +489,8 @@ class ActuatorBridge final : public rt::Component {
     out.header().stamp_ns(static_cast<int64_t>(msg.timestamp()) * 1000);
     out.header().seq(imu_seq_++);
     out.header().frame_id("body");
-    out.angular_velocity_radps(to_msg(frd_to_flu(gyro)));
-    out.linear_acceleration_mps2(to_msg(frd_to_flu(accel)));
+    out.angular_velocity_radps(to_msg(px4::frd_to_flu(gyro)));
+    out.linear_acceleration_mps2(to_msg(px4::frd_to_flu(accel)));
     imu_pub_.publish(std::move(out));
   }
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/px4/frames.hpp"
 
 namespace hyfcq::bridge {
 namespace {
@@ -186,7 +186,7 @@ GateOutput CommandGate::step(const VehicleCondition& vehicle, int64_t now_ns) {
     out.status = GateStatus::kClamped;
     ++stats_.clamped;
   }
-  const Eigen::Vector3d rates_frd = flu_to_frd(last_->body_rates_flu_radps);
+  const Eigen::Vector3d rates_frd = px4::flu_to_frd(last_->body_rates_flu_radps);
   out.rates.roll = static_cast<float>(rates_frd.x());
   out.rates.pitch = static_cast<float>(rates_frd.y());
   out.rates.yaw = static_cast<float>(rates_frd.z());

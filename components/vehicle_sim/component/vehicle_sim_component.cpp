@@ -20,8 +20,8 @@
 #include <memory>
 #include <string>
 
-#include "hyfcq/bridge/frames.hpp"
-#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/px4/frames.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/scenario.hpp"
@@ -560,17 +560,17 @@ class VehicleSimComponent final : public rt::Component {
 
   void publish_odometry(const OdometrySample& s) {
     px4m::VehicleOdometry msg;
-    msg.timestamp(bridge::px4::ns_to_us(s.timestamp_ns));
-    msg.timestamp_sample(bridge::px4::ns_to_us(s.timestamp_sample_ns));
+    msg.timestamp(px4::ns_to_us(s.timestamp_ns));
+    msg.timestamp_sample(px4::ns_to_us(s.timestamp_sample_ns));
     msg.pose_frame(kPoseFrameNed);
-    msg.position(to_f3(bridge::enu_to_ned(s.position_m)));
-    msg.q(bridge::quaternion_to_px4(bridge::enu_flu_to_ned_frd(s.attitude)));
+    msg.position(to_f3(px4::enu_to_ned(s.position_m)));
+    msg.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(s.attitude)));
     msg.velocity_frame(kVelocityFrameNed);
-    msg.velocity(to_f3(bridge::enu_to_ned(s.velocity_mps)));
-    msg.angular_velocity(to_f3(bridge::flu_to_frd(s.body_rates_radps)));
-    msg.position_variance(to_f3(bridge::enu_variance_to_ned(s.position_variance_m2)));
+    msg.velocity(to_f3(px4::enu_to_ned(s.velocity_mps)));
+    msg.angular_velocity(to_f3(px4::flu_to_frd(s.body_rates_radps)));
+    msg.position_variance(to_f3(px4::enu_variance_to_ned(s.position_variance_m2)));
     msg.orientation_variance(to_f3(s.orientation_variance_rad2));  // roll, pitch, yaw
-    msg.velocity_variance(to_f3(bridge::enu_variance_to_ned(s.velocity_variance_m2ps2)));
+    msg.velocity_variance(to_f3(px4::enu_variance_to_ned(s.velocity_variance_m2ps2)));
     msg.reset_counter(0);
     msg.quality(0);
     odometry_pub_.publish(std::move(msg));
@@ -578,12 +578,12 @@ class VehicleSimComponent final : public rt::Component {
 
   void publish_imu(const ImuSample& s) {
     px4m::SensorCombined msg;
-    msg.timestamp(bridge::px4::ns_to_us(s.timestamp_ns));
-    msg.gyro_rad(to_f3(bridge::flu_to_frd(s.angular_velocity_radps)));
+    msg.timestamp(px4::ns_to_us(s.timestamp_ns));
+    msg.gyro_rad(to_f3(px4::flu_to_frd(s.angular_velocity_radps)));
     const auto dt_us = static_cast<uint32_t>(1e6 / config_.imu.rate_hz);
     msg.gyro_integral_dt(dt_us);
     msg.accelerometer_timestamp_relative(0);
-    msg.accelerometer_m_s2(to_f3(bridge::flu_to_frd(s.specific_force_mps2)));
+    msg.accelerometer_m_s2(to_f3(px4::flu_to_frd(s.specific_force_mps2)));
     msg.accelerometer_integral_dt(dt_us);
     imu_pub_.publish(std::move(msg));
   }
@@ -592,11 +592,11 @@ class VehicleSimComponent final : public rt::Component {
     const int64_t now = node_.now_ns();
     const Px4Status px4 = sim_->status().px4;
     px4m::VehicleStatus msg;
-    msg.timestamp(bridge::px4::ns_to_us(now));
-    msg.armed_time(bridge::px4::ns_to_us(px4.armed_time_ns));
-    msg.takeoff_time(bridge::px4::ns_to_us(px4.takeoff_time_ns));
+    msg.timestamp(px4::ns_to_us(now));
+    msg.armed_time(px4::ns_to_us(px4.armed_time_ns));
+    msg.takeoff_time(px4::ns_to_us(px4.takeoff_time_ns));
     msg.arming_state(static_cast<uint8_t>(px4.arming_state));
-    msg.nav_state_timestamp(bridge::px4::ns_to_us(px4.nav_state_timestamp_ns));
+    msg.nav_state_timestamp(px4::ns_to_us(px4.nav_state_timestamp_ns));
     msg.nav_state_user_intention(static_cast<uint8_t>(px4.nav_state));
     msg.nav_state(static_cast<uint8_t>(px4.nav_state));
     msg.vehicle_type(kVehicleTypeRotaryWing);

@@ -29,7 +29,7 @@
 #include <cstdint>
 #include <optional>
 
-#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 
 namespace hyfcq::bridge {
 

@@ -21,7 +21,7 @@
 #include <optional>
 #include <vector>
 
-#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 
 namespace hyfcq::bridge {
 

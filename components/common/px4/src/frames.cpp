@@ -1,8 +1,8 @@
-#include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/px4/frames.hpp"
 
 #include <cmath>
 
-namespace hyfcq::bridge {
+namespace hyfcq::px4 {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -158,4 +158,4 @@ OdometryStatus convert_odometry(const px4::VehicleOdometry& in, OdometryEnu* out
   return OdometryStatus::kOk;
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::px4

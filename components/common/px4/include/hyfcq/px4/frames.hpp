@@ -17,9 +17,9 @@
 #include <array>
 #include <cstdint>
 
-#include "hyfcq/bridge/px4_types.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::px4 {
 
 /// NED vector -> ENU vector (positions, velocities, accelerations).
 Eigen::Vector3d ned_to_enu(const Eigen::Vector3d& v_ned);
@@ -95,4 +95,4 @@ struct OdometryEnu {
 /// @returns kOk and fills `out`, or the reason the message cannot be used (`out` unchanged).
 OdometryStatus convert_odometry(const px4::VehicleOdometry& in, OdometryEnu* out);
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::px4

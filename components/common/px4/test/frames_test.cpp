@@ -1,4 +1,4 @@
-#include "hyfcq/bridge/frames.hpp"
+#include "hyfcq/px4/frames.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <limits>
 #include <random>
 
-namespace hyfcq::bridge {
+namespace hyfcq::px4 {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -199,4 +199,4 @@ TEST(Frames, ConvertOdometryRejectsInvalid) {
 }
 
 }  // namespace
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::px4

@@ -7,7 +7,7 @@
 #include <array>
 #include <cstdint>
 
-namespace hyfcq::bridge::px4 {
+namespace hyfcq::px4 {
 
 /// Node-clock nanoseconds -> PX4 timestamp microseconds (never negative).
 inline uint64_t ns_to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
@@ -109,4 +109,4 @@ struct VehicleOdometry {
   int8_t quality{0};
 };
 
-}  // namespace hyfcq::bridge::px4
+}  // namespace hyfcq::px4
