@@ -1,14 +1,17 @@
 # Integration, multi-process, mission and fault tests (all in private network namespaces).
 hyfcq_add_gtest(NAME runtime_process_test NETNS TIMEOUT 300 SOURCES runtime/process_test.cpp
-                LIBS hyfcq_runtime)
+                LIBS hyfcq_topics)
 target_include_directories(runtime_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(runtime_process_test hyfcq hyfcq-talker hyfcq-listener hyfcq-heartbeat
                  hyfcq-crasher hyfcq-pong)
-if(TARGET hyfcq_introspection)
-  hyfcq_add_gtest(NAME cli_topic_test NETNS TIMEOUT 300 SOURCES cli/topic_test.cpp LIBS hyfcq_runtime)
-  target_include_directories(cli_topic_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_dependencies(cli_topic_test hyfcq hyfcq-talker)
-endif()
+hyfcq_add_gtest(NAME cli_topic_test NETNS TIMEOUT 300 SOURCES cli/topic_test.cpp LIBS hyfcq_runtime)
+target_include_directories(cli_topic_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(cli_topic_test hyfcq hyfcq-talker)
+
+# Architecture: the runtime defines no topic (`grep -rl PubSubTypes runtime/` finds nothing).
+add_test(NAME runtime_knows_no_topic
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/runtime_knows_no_topic.cmake)
 
 # Packet capture: the default transport sends nothing off loopback (with a positive control).
 add_test(NAME runtime_loopback_only_test
@@ -16,14 +19,12 @@ add_test(NAME runtime_loopback_only_test
 hyfcq_next_domain_id(leak_domain)
 set_tests_properties(runtime_loopback_only_test PROPERTIES LABELS netns TIMEOUT 120
                      ENVIRONMENT "HYFCQ_DOMAIN_ID=${leak_domain}")
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record/CMakeLists.txt)
-  add_subdirectory(record)
-endif()
+add_subdirectory(record)
 
 # Composed lockstep missions of the full stack.
 if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
   hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp
-    LIBS hyfcq_runtime hyfcq_msg_conversions)
+    LIBS hyfcq_topics hyfcq_msg_conversions)
   add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
     hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
     hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
@@ -38,31 +39,25 @@ if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
     hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
     hyfcq-goal_sequencer hyfcq-mission_monitor)
 endif()
-if(TARGET hyfcq_component_reference_player AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/experiments/CMakeLists.txt)
+if(TARGET hyfcq_component_reference_player)
   add_subdirectory(experiments)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/faults/CMakeLists.txt)
-  add_subdirectory(faults)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/security/CMakeLists.txt)
-  add_subdirectory(security)
-endif()
-if(TARGET hyfcq_component_vehicle_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+add_subdirectory(faults)
+add_subdirectory(security)
+if(TARGET hyfcq_component_vehicle_sim)
   add_subdirectory(sim)
 endif()
 # Operator mistakes and bad input (issue 20): table-driven CLI cases and safe defaults.
-if(TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
-  hyfcq_add_gtest(NAME cli_operator_test NETNS TIMEOUT 400 SOURCES cli/operator_test.cpp
-                  LIBS hyfcq_runtime hyfcq_mcap)
-  if(TARGET cli_operator_test)
-    target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    add_dependencies(cli_operator_test hyfcq hyfcq-talker)
-    # config/systems/sim.yaml, built from another working directory.
-    if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-      add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-        hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-        hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
-        hyfcq_component_mission_monitor)
-    endif()
+hyfcq_add_gtest(NAME cli_operator_test NETNS TIMEOUT 400 SOURCES cli/operator_test.cpp
+                LIBS hyfcq_runtime hyfcq_mcap)
+if(TARGET cli_operator_test)
+  target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(cli_operator_test hyfcq hyfcq-talker)
+  # config/systems/sim.yaml, built from another working directory.
+  if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
+    add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
+      hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
+      hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
+      hyfcq_component_mission_monitor)
   endif()
 endif()

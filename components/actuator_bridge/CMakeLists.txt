@@ -23,6 +23,6 @@ hyfcq_add_gtest(NAME bridge_offboard_sequencer_test SOURCES test/offboard_sequen
 hyfcq_add_gtest(NAME bridge_servo_test SOURCES test/servo_test.cpp LIBS hyfcq_bridge_logic)
 hyfcq_add_gtest(NAME bridge_safety_test SOURCES test/safety_test.cpp LIBS hyfcq_bridge_logic)
 
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

@@ -2,18 +2,14 @@
 add_library(hyfcq_common
   src/bspline.cpp
   src/odometry_gate.cpp
+  src/scenario.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/scenario.cpp)
-  target_sources(hyfcq_common PRIVATE src/scenario.cpp)
-endif()
 target_include_directories(hyfcq_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(hyfcq_common PUBLIC Eigen3::Eigen yaml-cpp)
 
 hyfcq_add_gtest(NAME common_bspline_test SOURCES test/bspline_test.cpp LIBS hyfcq_common)
 hyfcq_add_gtest(NAME common_odometry_gate_test SOURCES test/odometry_gate_test.cpp LIBS hyfcq_common)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/scenario_test.cpp)
-  hyfcq_add_gtest(NAME common_scenario_test SOURCES test/scenario_test.cpp LIBS hyfcq_common)
-endif()
+hyfcq_add_gtest(NAME common_scenario_test SOURCES test/scenario_test.cpp LIBS hyfcq_common)
 
 if(HYFCQ_WITH_DDS)
   add_subdirectory(dds)

@@ -1,6 +1,7 @@
 // heartbeat: publishes PlannerStatus on "planner_status" periodically. The topic has a
 // liveliness lease, so readers see this process die (tests of QoS events).
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::diagnostics {
 

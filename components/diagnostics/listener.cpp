@@ -1,6 +1,7 @@
 // listener: counts hyfcq_msgs::Ping on "ping" and reports the count on "component_status".
 // With `expect` > 0 it asks its process to exit (code 0) once that many arrived.
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::diagnostics {
 

@@ -1,5 +1,6 @@
 // pong: answers every Ping on "ping" with the same Ping on "pong" (latency benchmark).
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::diagnostics {
 

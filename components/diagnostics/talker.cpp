@@ -1,5 +1,6 @@
 // talker: publishes hyfcq_msgs::Ping on "ping" at a fixed rate (diagnostics and tests).
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::diagnostics {
 

@@ -6,6 +6,6 @@ target_link_libraries(hyfcq_experiments PUBLIC Eigen3::Eigen)  # never DDS
 hyfcq_add_gtest(NAME experiments_reference_test SOURCES test/reference_curve_test.cpp
                 LIBS hyfcq_experiments)
 
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

@@ -31,6 +31,6 @@ hyfcq_add_gtest(NAME map_preprocess_test SOURCES test/preprocess_test.cpp LIBS h
 hyfcq_add_benchmark(NAME map_bench SOURCES bench/map_bench.cpp LIBS hyfcq_map)
 
 # DDS glue (later) lives in component/ and is built only with the runtime.
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

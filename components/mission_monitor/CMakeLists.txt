@@ -5,6 +5,6 @@ target_include_directories(hyfcq_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(hyfcq_metrics PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
 hyfcq_add_gtest(NAME metrics_test SOURCES test/tracking_metrics_test.cpp LIBS hyfcq_metrics)
 
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

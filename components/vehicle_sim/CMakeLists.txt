@@ -23,6 +23,6 @@ hyfcq_add_gtest(NAME sim_effects_test SOURCES test/effects_test.cpp LIBS hyfcq_v
 
 hyfcq_add_benchmark(NAME sim_bench SOURCES bench/sim_bench.cpp LIBS hyfcq_vehicle_model)
 
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

@@ -1,21 +1,7 @@
-# The hyfcq command line: run, launch, topic, component, bench (and more as they land).
-set(cli_sources main.cpp cli_util.cpp topic.cpp bench.cpp experiment.cpp security.cpp faults.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/record.cpp AND TARGET hyfcq_mcap AND TARGET hyfcq_introspection)
-  list(APPEND cli_sources record.cpp record_util.cpp)
-  set(HYFCQ_HAVE_RECORD ON)
-endif()
-add_executable(hyfcq ${cli_sources})
-target_link_libraries(hyfcq PRIVATE hyfcq_runtime CLI11::CLI11)
-if(TARGET hyfcq_introspection)
-  target_link_libraries(hyfcq PRIVATE hyfcq_introspection)
-  target_compile_definitions(hyfcq PRIVATE HYFCQ_HAVE_INTROSPECTION=1)
-endif()
-if(HYFCQ_HAVE_RECORD)
-  target_link_libraries(hyfcq PRIVATE hyfcq_mcap)
-  target_compile_definitions(hyfcq PRIVATE HYFCQ_HAVE_RECORD=1)
-endif()
-# Recorder throughput benchmark (not a test): bin/record_throughput.
-if(HYFCQ_HAVE_RECORD)
-  add_executable(record_throughput record_throughput.cpp)
-  target_link_libraries(record_throughput PRIVATE hyfcq_runtime hyfcq_mcap CLI11::CLI11)
-endif()
+# hyfcq_cli: the command-line framework an application's executable is built from (cli.hpp:
+# verb registry, run_cli) with the runtime's verbs: run, launch, topic, component, security,
+# record, replay, bag. hyfcq's executable and verbs: components/cli.
+add_library(hyfcq_cli STATIC cli_app.cpp cli_util.cpp topic.cpp security.cpp record.cpp record_util.cpp)
+target_include_directories(hyfcq_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hyfcq_cli PUBLIC hyfcq_runtime CLI11::CLI11 PRIVATE hyfcq_introspection hyfcq_mcap)
+target_compile_definitions(hyfcq_cli PRIVATE HYFCQ_HAVE_INTROSPECTION=1 HYFCQ_HAVE_RECORD=1)

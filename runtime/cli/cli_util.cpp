@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "hyfcq/runtime/container.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::cli {
 

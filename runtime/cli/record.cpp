@@ -31,7 +31,6 @@
 
 #include "cli.hpp"
 #include "cli_util.hpp"
-#include "embedded_idl.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
 #include "hyfcq/mcap/reader.hpp"
 #include "hyfcq/mcap/tools.hpp"
@@ -40,7 +39,7 @@
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 #include "record_util.hpp"
 
 namespace hyfcq::cli {
@@ -430,7 +429,7 @@ class Recorder {
     def.channel.message_encoding = "cdr";
     def.channel.metadata = {{"dds_type", type_name}, {"qos", record::format_qos(qos)}};
     def.counters = std::make_shared<TopicCounters>();
-    if (auto schema = record::find_schema(record::embedded_registry(), hyfcq::idl::embedded_idl(), type_name)) {
+    if (auto schema = record::find_schema(record::embedded_registry(), rt::registered_idl(), type_name)) {
       auto sit = schema_ids_.find(schema->name);
       if (sit == schema_ids_.end()) sit = schema_ids_.emplace(schema->name, static_cast<uint16_t>(schema_ids_.size() + 1)).first;
       def.schema = mc::Schema{sit->second, schema->name, schema->encoding,
@@ -881,9 +880,7 @@ int bag_recover(const std::string& in, const std::string& out, bool force) {
 
 }  // namespace
 
-void add_record_commands(CLI::App& app, Action& action) {
-  // ---- record
-  auto* rec = app.add_subcommand("record", "Record DDS topics into an MCAP file (serialized CDR, viewable in Foxglove)");
+void configure_record(CLI::App* rec, Action& action) {
   auto ro = std::make_shared<RecordOptions>();
   rec->add_option("-o,--output", ro->output, "output file, e.g. run.mcap (split parts: run_0.mcap, run_1.mcap, ...)")
       ->required();
@@ -916,9 +913,9 @@ void add_record_commands(CLI::App& app, Action& action) {
       });
     };
   });
+}
 
-  // ---- replay
-  auto* rep = app.add_subcommand("replay", "Republish an MCAP recording on DDS with its timing, types and QoS");
+void configure_replay(CLI::App* rep, Action& action) {
   auto po = std::make_shared<ReplayOptions>();
   rep->add_option("file", po->input, "recording (.mcap)")->required()->check(CLI::ExistingFile);
   rep->add_option("-r,--rate", po->rate, "speed factor (2 = twice as fast, 0 = as fast as possible)")
@@ -941,9 +938,9 @@ void add_record_commands(CLI::App& app, Action& action) {
   rep->callback([po, &action] {
     action = [po] { return guarded("replay", [&] { return replay(*po); }); };
   });
+}
 
-  // ---- bag
-  auto* bag = app.add_subcommand("bag", "Inspect and repair MCAP recordings");
+void configure_bag(CLI::App* bag, Action& action) {
   bag->require_subcommand(1);
   auto* info = bag->add_subcommand("info", "Duration, topics, types, counts, rates, compression, size, lost samples");
   auto info_path = std::make_shared<std::string>();

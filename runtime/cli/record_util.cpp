@@ -5,9 +5,8 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "embedded_idl.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::cli::record {
 
@@ -105,7 +104,7 @@ std::optional<SchemaText> find_schema(const in::TypeRegistry& registry,
 const in::TypeRegistry& embedded_registry() {
   static const in::TypeRegistry registry = [] {
     in::TypeRegistry r;
-    r.add_idl_bundle(hyfcq::idl::embedded_idl());
+    r.add_idl_bundle(rt::registered_idl());
     return r;
   }();
   return registry;

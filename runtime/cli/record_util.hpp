@@ -59,12 +59,12 @@ struct SchemaText {
 
 /// Looks the DDS type name ("pkg::msg::dds_::T_", or a plain scoped name) up in `registry`
 /// and returns its schema, the IDL text coming from `idl_files` (file name -> flattened text,
-/// i.e. hyfcq::idl::embedded_idl()). nullopt for types the project does not define.
+/// i.e. runtime::registered_idl()). nullopt for types no registered table defines.
 std::optional<SchemaText> find_schema(const introspection::TypeRegistry& registry,
                                       const std::map<std::string, std::string>& idl_files,
                                       const std::string& dds_type_name);
 
-/// The registry of every embedded IDL file (built once).
+/// The registry of every registered IDL file (built once, on first use).
 const introspection::TypeRegistry& embedded_registry();
 
 /// Name of split part `index`: "run.mcap" -> "run_3.mcap" ("run" -> "run_3.mcap").

@@ -7,7 +7,7 @@
 #include "cli_util.hpp"
 #include "hyfcq/runtime/launcher.hpp"
 #include "hyfcq/runtime/security.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::cli {
 
@@ -84,10 +84,7 @@ void print_topics(const std::string& name, const sec::TopicPermissions& t) {
 
 }  // namespace
 
-void add_security_commands(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand(
-      "security",
-      "DDS-Security keystores: CAs, governance, per-process enclaves (identity + permissions)");
+void configure_security(CLI::App* cmd, Action& action) {
   cmd->require_subcommand(1);
   cmd->footer(
       "Typical use:\n"

@@ -22,9 +22,8 @@
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 #if HYFCQ_HAVE_INTROSPECTION
-#include "embedded_idl.hpp"
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
 #endif
@@ -119,7 +118,7 @@ class RawReader : public dds::DataReaderListener {
 const introspection::TypeRegistry& registry() {
   static const introspection::TypeRegistry r = [] {
     introspection::TypeRegistry reg;
-    reg.add_idl_bundle(hyfcq::idl::embedded_idl());
+    reg.add_idl_bundle(rt::registered_idl());
     return reg;
   }();
   return r;
@@ -322,8 +321,7 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
 
 }  // namespace
 
-void add_topic_commands(CLI::App& app, Action& action) {
-  auto* topic = app.add_subcommand("topic", "Inspect and publish topics (any project or PX4 type)");
+void configure_topic(CLI::App* topic, Action& action) {
   topic->require_subcommand(1);
   auto domain = std::make_shared<int>(-1);
   topic->add_option("-d,--domain", *domain, "DDS domain id (default: $HYFCQ_DOMAIN_ID or 0)")->check(domain_id());

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime::validate {
 namespace {
@@ -67,16 +67,6 @@ TEST(Validate, NearestNames) {
   EXPECT_EQ(did_you_mean("odomtery", names), " (did you mean 'odometry'?)");
   EXPECT_EQ(did_you_mean("zzzzzzzzzz", names), "");
   EXPECT_EQ(nearest("mpa", names).front(), "map");
-}
-
-TEST(Topics, CommandCategory) {
-  for (const char* t : {"goal", "rt/hyfcq/trajectory", "ground_setpoint", "aerial_command", "servo_command",
-                        "fmu/in/vehicle_command", "rt/fmu/in/offboard_control_mode", "/fmu/in/anything_new"}) {
-    EXPECT_TRUE(is_command_topic(t)) << t;
-  }
-  for (const char* t : {"odometry", "map", "mission_status", "rt/fmu/out/vehicle_status", "viz/scene", "rt/other"}) {
-    EXPECT_FALSE(is_command_topic(t)) << t;
-  }
 }
 
 }  // namespace

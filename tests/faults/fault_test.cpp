@@ -21,6 +21,7 @@
 
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq {
 namespace {

@@ -13,6 +13,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq {
 namespace {

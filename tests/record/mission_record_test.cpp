@@ -41,6 +41,7 @@
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
 #include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/topics/topics.hpp"
 #include "record_util.hpp"
 #include "support/child_process.hpp"
 

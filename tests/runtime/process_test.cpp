@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 #include "support/child_process.hpp"
 
 namespace hyfcq::runtime {

@@ -46,6 +46,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::bridge {
 namespace {

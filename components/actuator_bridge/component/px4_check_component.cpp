@@ -10,6 +10,7 @@
 #include "hyfcq/bridge/px4_link_check.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::bridge {
 namespace {

@@ -44,6 +44,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::aerial_tracker {
 

@@ -7,6 +7,7 @@
 #include "curve_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::experiments {
 

@@ -37,6 +37,7 @@
 #include "hyfcq/ground_control/adaptive_ground_controller.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::ground_tracker {
 

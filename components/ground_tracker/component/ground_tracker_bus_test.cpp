@@ -15,6 +15,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {

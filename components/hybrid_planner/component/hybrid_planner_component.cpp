@@ -13,6 +13,7 @@
 #include "hyfcq/planning/environment.hpp"
 #include "hyfcq/planning/hybrid_planner.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::planner_component {
 

@@ -16,6 +16,7 @@
 #include "hyfcq/map/preprocess.hpp"
 #include "hyfcq/map/types.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::mapper {
 

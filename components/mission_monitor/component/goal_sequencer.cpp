@@ -6,6 +6,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::monitor {
 

@@ -16,6 +16,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/metrics/tracking_metrics.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::monitor {
 

@@ -7,4 +7,4 @@ hyfcq_add_component(NAME mode_manager SOURCES mode_manager_component.cpp
 # Container (participants inside a private network namespace).
 hyfcq_add_gtest(NAME mode_manager_bus_test NETNS SOURCES test/mode_manager_bus_test.cpp
   LIBS -Wl,--no-as-needed hyfcq_component_mode_manager -Wl,--as-needed
-       hyfcq_mission hyfcq_map hyfcq_msg_conversions hyfcq_runtime TIMEOUT 300)
+       hyfcq_mission hyfcq_map hyfcq_msg_conversions hyfcq_topics TIMEOUT 300)

@@ -58,6 +58,7 @@
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/mission/mission_fsm.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::mode_manager {
 

@@ -26,6 +26,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 #include "hyfcq/sim/vehicle_profile.hpp"
 #include "hyfcq/sim/vehicle_sim.hpp"
 

@@ -25,6 +25,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/component.hpp"
+#include "hyfcq/topics/topics.hpp"
 #include "hyfcq/viz/voxel_boxes.hpp"
 
 namespace hyfcq::viz {

@@ -19,6 +19,7 @@
 #include "hyfcq/introspection/introspection.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq {
 namespace {

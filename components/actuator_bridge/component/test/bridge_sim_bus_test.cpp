@@ -19,6 +19,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq {
 namespace {

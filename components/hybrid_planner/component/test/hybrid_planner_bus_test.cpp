@@ -9,6 +9,7 @@
 
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq {
 namespace {

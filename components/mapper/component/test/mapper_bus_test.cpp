@@ -21,6 +21,7 @@
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/map/pcd_io.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 #include "mapper_component.hpp"
 
 namespace hyfcq::mapper {

@@ -22,6 +22,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::mode_manager {
 namespace {

@@ -12,7 +12,7 @@
 #include "hyfcq/runtime/params.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/pubsub.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime {
 

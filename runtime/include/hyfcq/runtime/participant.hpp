@@ -22,7 +22,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "hyfcq/runtime/qos.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime {
 

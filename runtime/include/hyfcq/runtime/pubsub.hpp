@@ -19,7 +19,7 @@
 #include "hyfcq/runtime/executor.hpp"
 #include "hyfcq/runtime/fault.hpp"
 #include "hyfcq/runtime/participant.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime {
 

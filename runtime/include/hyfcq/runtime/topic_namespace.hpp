@@ -1,11 +1,11 @@
 #pragma once
-/// @file PX4 topic namespaces and the PX4 topics only the bridge uses (part of the topic table
-/// in topics.cpp / all_topics(); declared here so that adding them does not touch topics.hpp).
+/// @file DDS namespaces for topics: a copy of a table entry whose DDS name carries a namespace
+/// (e.g. PX4's uxrce_dds_client `-n NS`).
 #include <deque>
 #include <string>
 #include <string_view>
 
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime {
 
@@ -40,15 +40,5 @@ class NamespacedTopics {
   std::string ns_;
   std::deque<TopicInfo> infos_;
 };
-
-namespace topics {
-// VIO odometry (world ENU / body FLU) that the bridge forwards to PX4's external vision input.
-extern const TopicInfo kVioOdometry_info;
-inline const Topic<m::Odometry, m::OdometryPubSubType> kVioOdometry{&kVioOdometry_info};
-// PX4 v1.14 subscribes fmu/in/vehicle_visual_odometry (dds_topics.yaml): EKF2 external vision.
-extern const TopicInfo kPx4VisualOdometry_info;
-inline const Topic<px4::VehicleOdometry, px4::VehicleOdometryPubSubType> kPx4VisualOdometry{
-    &kPx4VisualOdometry_info};
-}  // namespace topics
 
 }  // namespace hyfcq::runtime

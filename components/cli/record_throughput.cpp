@@ -27,7 +27,7 @@
 #include "hyfcq/mcap/reader.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/pubsub.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace {
 
@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
     Stream& cloud = add(*rt::topics::kDepthPoints.info, eprosima::fastdds::dds::TypeSupport(new m::PointCloudPubSubType()));
     std::vector<Stream*> other;
     for (int i = 0; i < others; ++i) {
-      rt::TopicInfo info{"bench_" + std::to_string(i), rt::project_dds_name("bench_" + std::to_string(i)),
+      rt::TopicInfo info{"bench_" + std::to_string(i), rt::topics::project_dds_name("bench_" + std::to_string(i)),
                          rt::dds_type_name("hyfcq_msgs", "Ping"), rt::qos::events(10), "benchmark"};
       other.push_back(&add(info, eprosima::fastdds::dds::TypeSupport(new m::PingPubSubType())));
     }

@@ -1,4 +1,4 @@
-// hyfcq: the project's command line. `hyfcq --help` lists the subcommands.
+// The CLI framework (verb registry, run_cli) and the runtime's verbs run, launch, component.
 #include <signal.h>
 #include <unistd.h>
 
@@ -30,8 +30,7 @@ std::string bin_dir() {
 
 namespace {
 
-void add_run_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("run", "Compose the components of a system file into this process");
+void configure_run(CLI::App* cmd, Action& action) {
   auto file = std::make_shared<std::string>();
   auto duration = std::make_shared<double>(-1.0);
   auto rate = std::make_shared<double>(-1.0);
@@ -88,8 +87,7 @@ void add_run_command(CLI::App& app, Action& action) {
 
 rt::Launcher* g_launcher = nullptr;
 
-void add_launch_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("launch", "Start and supervise a multi-process deployment file");
+void configure_launch(CLI::App* cmd, Action& action) {
   auto file = std::make_shared<std::string>();
   auto domain = std::make_shared<int>(-2);
   auto keystore = std::make_shared<std::string>();
@@ -131,8 +129,7 @@ void add_launch_command(CLI::App& app, Action& action) {
   });
 }
 
-void add_component_commands(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("component", "List installed component plugins, describe parameters");
+void configure_component(CLI::App* cmd, Action& action) {
   cmd->require_subcommand(1);
   auto* list = cmd->add_subcommand("list", "Component plugins found beside this executable");
   list->callback([&action] {
@@ -169,33 +166,41 @@ void add_component_commands(CLI::App& app, Action& action) {
 }
 
 }  // namespace
-/// faults run (runtime/cli/faults.cpp): fault campaigns over multi-process deployments.
-void add_faults_commands(CLI::App& app, Action& action);
 
-}  // namespace hyfcq::cli
+std::vector<Verb> runtime_verbs() {
+  return {
+      {"run", "Compose the components of a system file into this process", configure_run},
+      {"launch", "Start and supervise a multi-process deployment file", configure_launch},
+      {"topic", "Inspect and publish topics (any project or PX4 type)", configure_topic},
+      {"component", "List installed component plugins, describe parameters", configure_component},
+      {"security", "DDS-Security keystores: CAs, governance, per-process enclaves (identity + permissions)",
+       configure_security},
+      {"record", "Record DDS topics into an MCAP file (serialized CDR, viewable in Foxglove)", configure_record},
+      {"replay", "Republish an MCAP recording on DDS with its timing, types and QoS", configure_replay},
+      {"bag", "Inspect and repair MCAP recordings", configure_bag},
+  };
+}
 
-int main(int argc, char** argv) {
-  using namespace hyfcq::cli;
-  CLI::App app{"hyfcq: autonomy stack for hybrid flying-crawling quadrotors (DDS, no ROS 2)"};
+void insert_verbs(std::vector<Verb>& list, const std::string& after, const std::vector<Verb>& verbs) {
+  auto at = std::find_if(list.begin(), list.end(), [&](const Verb& v) { return v.name == after; });
+  if (at != list.end()) ++at;
+  list.insert(at, verbs.begin(), verbs.end());
+}
+
+int run_cli(const std::string& program, const std::string& description, const std::vector<Verb>& verbs,
+            int argc, char** argv) {
+  CLI::App app{description};
   app.require_subcommand(1);
   Action action;
-  add_run_command(app, action);
-  add_launch_command(app, action);
-  add_topic_commands(app, action);
-  add_component_commands(app, action);
-  add_bench_commands(app, action);
-  add_experiment_commands(app, action);
-  add_security_commands(app, action);
-  add_faults_commands(app, action);
-#if HYFCQ_HAVE_RECORD
-  add_record_commands(app, action);
-#endif
+  for (const Verb& verb : verbs) verb.configure(app.add_subcommand(verb.name, verb.help), action);
   CLI11_PARSE(app, argc, argv);
   if (!action) return 0;
   try {
     return action();
   } catch (const std::exception& e) {
-    std::cerr << "hyfcq: error: " << e.what() << "\n";
+    std::cerr << program << ": error: " << e.what() << "\n";
     return 1;
   }
 }
+
+}  // namespace hyfcq::cli

@@ -1,4 +1,4 @@
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -124,6 +124,16 @@ TEST(ParticipantQos, DomainIdFromEnvironment) {
   unsetenv("HYFCQ_DOMAIN_ID");
   EXPECT_EQ(resolve_domain_id(-1), 0);
   EXPECT_THROW(resolve_domain_id(500), std::invalid_argument);
+}
+
+TEST(Topics, CommandCategory) {
+  for (const char* t : {"goal", "rt/hyfcq/trajectory", "ground_setpoint", "aerial_command", "servo_command",
+                        "fmu/in/vehicle_command", "rt/fmu/in/offboard_control_mode", "/fmu/in/anything_new"}) {
+    EXPECT_TRUE(is_command_topic(t)) << t;
+  }
+  for (const char* t : {"odometry", "map", "mission_status", "rt/fmu/out/vehicle_status", "viz/scene", "rt/other"}) {
+    EXPECT_FALSE(is_command_topic(t)) << t;
+  }
 }
 
 }  // namespace

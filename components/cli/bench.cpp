@@ -20,9 +20,11 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "verbs.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/security.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::cli {
 
@@ -402,8 +404,7 @@ int raw_pong_main() {
 
 }  // namespace
 
-void add_bench_commands(CLI::App& app, Action& action) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks (not tests): latency");
+void configure_bench(CLI::App* bench, Action& action) {
   bench->require_subcommand(1);
   auto* latency = bench->add_subcommand("latency", "Ping-pong round trip: runtime vs raw Fast DDS, composed and two processes");
   auto small = std::make_shared<int>(2000);

@@ -1,33 +1,21 @@
-#include "hyfcq/runtime/topics.hpp"
-#include "hyfcq/runtime/topic_namespace.hpp"
+#include "hyfcq/topics/topics.hpp"
 
-#include <algorithm>
-#include <sstream>
-
+#include "embedded_idl.hpp"
 #include "hyfcq/runtime/clock.hpp"
 
-namespace hyfcq::runtime {
+namespace hyfcq::topics {
+
+using runtime::dds_type_name;
+using runtime::QosProfile;
+using runtime::kNsPerMs;
+namespace qos = runtime::qos;
+using runtime::Durability;
+using runtime::Reliability;
 
 std::string project_dds_name(std::string_view logical) {
   return "rt/hyfcq/" + std::string(logical);
 }
 
-std::string dds_type_name(std::string_view package, std::string_view type) {
-  return std::string(package) + "::msg::dds_::" + std::string(type) + "_";
-}
-
-std::string QosProfile::describe() const {
-  std::ostringstream out;
-  out << (reliability == Reliability::kReliable ? "reliable" : "best_effort") << ", "
-      << (durability == Durability::kTransientLocal ? "transient_local" : "volatile")
-      << ", depth " << history_depth;
-  if (deadline_ns > 0) out << ", deadline " << deadline_ns / 1e6 << " ms";
-  if (liveliness_lease_ns > 0) out << ", lease " << liveliness_lease_ns / 1e6 << " ms";
-  if (large_data) out << ", large";
-  return out.str();
-}
-
-namespace topics {
 namespace {
 TopicInfo project(const char* name, const char* type, QosProfile qos, const char* description) {
   return TopicInfo{name, project_dds_name(name), dds_type_name("hyfcq_msgs", type), qos,
@@ -123,49 +111,37 @@ const TopicInfo kFoxglovePose_info =
     foxglove_topic("viz/pose", "PoseInFrame", qos::sensor(5), "Foxglove robot pose in world");
 const TopicInfo kFoxgloveTf_info =
     foxglove_topic("viz/tf", "FrameTransform", qos::sensor(5), "Foxglove transform world -> base_link");
-}  // namespace topics
+namespace {
+const std::vector<const TopicInfo*> kTable = {
+    &kGoal_info, &kMissionStatus_info, &kPlanRequest_info, &kTrajectory_info,
+    &kPlannerStatus_info, &kMap_info, &kObstacleCloud_info, &kDepthPoints_info,
+    &kOdometry_info, &kVioOdometry_info, &kImu_info, &kAutopilotState_info, &kGroundSetpoint_info,
+    &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
+    &kMorphCommand_info, &kMorphState_info, &kServoCommand_info, &kBridgeStatus_info,
+    &kSimStatus_info, &kComponentStatus_info, &kPing_info, &kPong_info,
+    &kPx4OffboardControlMode_info, &kPx4RatesSetpoint_info, &kPx4VehicleCommand_info,
+    &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info,
+    &kPx4VisualOdometry_info,
+    &kFoxgloveScene_info, &kFoxgloveMapCloud_info, &kFoxglovePose_info, &kFoxgloveTf_info};
+// What makes the vehicle move when it arrives: mission input, plans, setpoints, commands.
+const std::vector<const TopicInfo*> kCommands = {
+    &kGoal_info, &kPlanRequest_info, &kTrajectory_info, &kGroundSetpoint_info,
+    &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
+    &kMorphCommand_info, &kServoCommand_info};
+}  // namespace
 
-const std::vector<const TopicInfo*>& all_topics() {
-  using namespace topics;
-  static const std::vector<const TopicInfo*> table = {
-      &kGoal_info, &kMissionStatus_info, &kPlanRequest_info, &kTrajectory_info,
-      &kPlannerStatus_info, &kMap_info, &kObstacleCloud_info, &kDepthPoints_info,
-      &kOdometry_info, &kVioOdometry_info, &kImu_info, &kAutopilotState_info, &kGroundSetpoint_info,
-      &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
-      &kMorphCommand_info, &kMorphState_info, &kServoCommand_info, &kBridgeStatus_info,
-      &kSimStatus_info, &kComponentStatus_info, &kPing_info, &kPong_info,
-      &kPx4OffboardControlMode_info, &kPx4RatesSetpoint_info, &kPx4VehicleCommand_info,
-      &kPx4Odometry_info, &kPx4Status_info, &kPx4SensorCombined_info,
-      &kPx4VisualOdometry_info,
-      &kFoxgloveScene_info, &kFoxgloveMapCloud_info, &kFoxglovePose_info, &kFoxgloveTf_info};
-  return table;
+void register_topics() {
+  runtime::TopicTable table;
+  table.topics = kTable;
+  table.command_topics = kCommands;
+  table.command_prefixes = {"fmu/in/"};  // every PX4 input, in the table or not
+  table.idl_files = &hyfcq::idl::embedded_idl();
+  runtime::register_topic_table(table);
 }
 
-const TopicInfo* find_topic(std::string_view name) {
-  std::string_view bare = name;
-  if (bare.substr(0, 1) == "/") bare.remove_prefix(1);
-  for (const TopicInfo* t : all_topics()) {
-    if (t->name == bare || t->dds_name == bare || t->dds_name == "rt/" + std::string(bare)) {
-      return t;
-    }
-  }
-  return nullptr;
-}
+namespace {
+// Loading the library registers the table (defined after every entry of this file).
+[[maybe_unused]] const bool kRegistered = (register_topics(), true);
+}  // namespace
 
-bool is_command_topic(std::string_view name) {
-  using namespace topics;
-  // What makes the vehicle move when it arrives: mission input, plans, setpoints, commands.
-  static const std::vector<const TopicInfo*> commands = {
-      &kGoal_info, &kPlanRequest_info, &kTrajectory_info, &kGroundSetpoint_info,
-      &kAerialSetpoint_info, &kGroundCommand_info, &kAerialCommand_info, &kActiveTracker_info,
-      &kMorphCommand_info, &kServoCommand_info};
-  const TopicInfo* info = find_topic(name);
-  if (info != nullptr && std::find(commands.begin(), commands.end(), info) != commands.end()) return true;
-  // Every PX4 input (fmu/in/...), in the table or not.
-  std::string_view bare = name;
-  if (bare.substr(0, 1) == "/") bare.remove_prefix(1);
-  if (bare.substr(0, 3) == "rt/") bare.remove_prefix(3);
-  return bare.substr(0, 7) == "fmu/in/";
-}
-
-}  // namespace hyfcq::runtime
+}  // namespace hyfcq::topics

@@ -1,14 +1,14 @@
 #pragma once
-/// @file The one table of topics: logical name -> DDS name, type and QoS.
+/// @file hyfcq's table of topics: logical name -> DDS name, type and QoS, registered with the
+/// runtime's topic registry (hyfcq/runtime/topic_registry.hpp).
 ///
 /// Components refer to topics only through the constants below (never by string literals).
 /// DDS names follow ROS 2's mapping: topic "rt/<name>", type "<pkg>::msg::dds_::<Name>_", so
 /// ROS 2 tools can read them; PX4 topics use PX4's exact names (fmu/in/..., fmu/out/...).
 #include <string>
 #include <string_view>
-#include <vector>
 
-#include "hyfcq/runtime/qos.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 #include "hyfcq_msgs/commonPubSubTypes.h"
 #include "hyfcq_msgs/controlPubSubTypes.h"
 #include "hyfcq_msgs/diagnosticsPubSubTypes.h"
@@ -22,39 +22,18 @@
 #include "px4_msgs/px4PubSubTypes.h"
 #include "foxglove/foxglovePubSubTypes.h"
 
-namespace hyfcq::runtime {
+namespace hyfcq::topics {
 
-/// Untyped description of a topic (what the CLI and the recorder see).
-struct TopicInfo {
-  std::string name;         ///< logical name used in configs and the CLI, e.g. "odometry"
-  std::string dds_name;     ///< DDS topic name, e.g. "rt/hyfcq/odometry"
-  std::string type_name;    ///< DDS type name, e.g. "hyfcq_msgs::msg::dds_::Odometry_"
-  QosProfile qos;
-  std::string description;
-};
-
-/// A typed handle on a table entry: binds the message class and its generated TopicDataType.
-template <typename MsgT, typename PubSubT>
-struct Topic {
-  using Message = MsgT;
-  using PubSubType = PubSubT;
-  const TopicInfo* info;
-};
+using runtime::Topic;
+using runtime::TopicInfo;
 
 /// DDS topic name for a logical project topic ("odometry" -> "rt/hyfcq/odometry").
 std::string project_dds_name(std::string_view logical);
-/// DDS type name of a generated type; the ROS 2 mapping (checked by the topic-table test).
-std::string dds_type_name(std::string_view package, std::string_view type);
 
-/// Every topic of the system.
-const std::vector<const TopicInfo*>& all_topics();
-/// Finds a topic by logical or DDS name (with or without the leading "rt/"); nullptr if none.
-const TopicInfo* find_topic(std::string_view name);
-/// True for topics that command or set the vehicle's motion (goals, plans, setpoints, actuator
-/// and servo commands, every PX4 input fmu/in/*): `hyfcq replay` leaves them out unless asked.
-bool is_command_topic(std::string_view name);
+/// Registers the table below (and the IDL of every hyfcq, PX4 and Foxglove type) with the
+/// runtime's topic registry. Loading this library does it; calling it again changes nothing.
+void register_topics();
 
-namespace topics {
 namespace m = hyfcq_msgs::msg;
 namespace px4 = px4_msgs::msg;
 
@@ -107,7 +86,16 @@ HYFCQ_TOPIC_DECL(kFoxgloveMapCloud, fg::PointCloud)
 HYFCQ_TOPIC_DECL(kFoxglovePose, fg::PoseInFrame)
 HYFCQ_TOPIC_DECL(kFoxgloveTf, fg::FrameTransform)
 
-#undef HYFCQ_TOPIC_DECL
-}  // namespace topics
+// VIO odometry (world ENU / body FLU) that the bridge forwards to PX4's external vision input.
+HYFCQ_TOPIC_DECL(kVioOdometry, m::Odometry)
+// PX4 v1.14 subscribes fmu/in/vehicle_visual_odometry (dds_topics.yaml): EKF2 external vision.
+HYFCQ_TOPIC_DECL(kPx4VisualOdometry, px4::VehicleOdometry)
 
+#undef HYFCQ_TOPIC_DECL
+
+}  // namespace hyfcq::topics
+
+namespace hyfcq::runtime {
+/// Component code written before the runtime split names the table `runtime::topics::k...`.
+namespace topics = ::hyfcq::topics;
 }  // namespace hyfcq::runtime

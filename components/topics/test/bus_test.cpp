@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::runtime {
 namespace {

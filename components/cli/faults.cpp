@@ -70,10 +70,12 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "verbs.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/launcher.hpp"
 #include "hyfcq/runtime/validate.hpp"
+#include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::cli {
 
@@ -991,8 +993,7 @@ int run_campaign(const RunOptions& o) {
 
 }  // namespace
 
-void add_faults_commands(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("faults", "Fault campaigns over multi-process deployments");
+void configure_faults(CLI::App* cmd, Action& action) {
   cmd->require_subcommand(1);
   auto* run = cmd->add_subcommand(
       "run", "Run each scenario of CAMPAIGN.yaml (deployment + signals), record it, judge survived/recovered");

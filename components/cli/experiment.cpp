@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "verbs.hpp"
 #include "hyfcq/runtime/container.hpp"
 
 namespace hyfcq::cli {
@@ -864,10 +865,7 @@ int suite_experiment(const Options& o) {
 
 }  // namespace
 
-void add_experiment_commands(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand(
-      "experiment",
-      "Run one of the paper's experiments (Sect. VI) as seeded lockstep simulations");
+void configure_experiment(CLI::App* cmd, Action& action) {
   cmd->footer(
       "Experiments:\n"
       "  circle        ground tracking, circle r = 1.2 m, v_max 0.8 m/s (Table II)\n"
