@@ -11,6 +11,7 @@ add_library(hyfcq_runtime SHARED
   ${CMAKE_CURRENT_LIST_DIR}/src/component.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/container.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/launcher.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/child_process.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/raw_type.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/validate.cpp
 )

@@ -5,7 +5,6 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -21,6 +20,7 @@
 
 #include "cli.hpp"
 #include "verbs.hpp"
+#include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/security.hpp"
@@ -256,27 +256,16 @@ Result bench_raw_remote(size_t bytes, int samples) {
   return r;
 }
 
-/// Forks `argv`; the child dies with us.
-pid_t spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  return pid;
+/// Starts `argv`; the child dies with us.
+rt::ChildProcess spawn(const std::vector<std::string>& args) {
+  rt::SpawnOptions options;
+  options.parent_death_signal = SIGTERM;
+  return rt::ChildProcess::spawn(args, options);
 }
 
-void reap(pid_t pid) {
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
+void reap(rt::ChildProcess& child) {
+  child.signal(SIGTERM);
+  child.wait();
 }
 
 /// A throw-away keystore for the secure mode: enclaves bench_pinger and pong.
@@ -327,17 +316,17 @@ int bench_latency(int samples_small, int samples_large, const std::vector<size_t
     results.push_back(bench_runtime("runtime composed, isolated executor", rt::ExecutorKind::kIsolated, true, bytes, samples));
     results.push_back(bench_raw_inprocess(bytes, samples));
     {
-      const pid_t pong = spawn({bin + "/hyfcq-pong", "--log-level", "warn"});
+      rt::ChildProcess pong = spawn({bin + "/hyfcq-pong", "--log-level", "warn"});
       results.push_back(bench_runtime("runtime, two processes", rt::ExecutorKind::kIsolated, false, bytes, samples));
       reap(pong);
     }
     {
-      const pid_t pong = spawn({bin + "/hyfcq", "bench", "raw-pong"});
+      rt::ChildProcess pong = spawn({bin + "/hyfcq", "bench", "raw-pong"});
       results.push_back(bench_raw_remote(bytes, samples));
       reap(pong);
     }
     if (keys) {
-      const pid_t pong = spawn({"/usr/bin/env", std::string(rt::security::kKeystoreEnv) + "=" + keys->keystore,
+      rt::ChildProcess pong = spawn({"/usr/bin/env", std::string(rt::security::kKeystoreEnv) + "=" + keys->keystore,
                                 std::string(rt::security::kEnclaveEnv) + "=pong", bin + "/hyfcq-pong",
                                 "--log-level", "warn"});
       results.push_back(bench_runtime("runtime, two processes, DDS-Security", rt::ExecutorKind::kIsolated,

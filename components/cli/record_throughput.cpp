@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "hyfcq/mcap/reader.hpp"
+#include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/pubsub.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -81,22 +82,15 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::filesystem::remove(output);
-  const pid_t recorder = fork();
-  if (recorder < 0) {
-    std::perror("fork");
+  std::vector<std::string> recorder_args = {hyfcq_bin, "record", "--all", "-o", output, "--compression",
+                                            compression};
+  if (zstd_level > 0) recorder_args.insert(recorder_args.end(), {"--zstd-level", std::to_string(zstd_level)});
+  rt::ChildProcess recorder;
+  try {
+    recorder = rt::ChildProcess::spawn(recorder_args);
+  } catch (const std::exception& e) {
+    std::cerr << "record_throughput: " << e.what() << "\n";
     return 1;
-  }
-  if (recorder == 0) {
-    const std::string level = std::to_string(zstd_level);
-    if (zstd_level > 0) {
-      execl(hyfcq_bin.c_str(), hyfcq_bin.c_str(), "record", "--all", "-o", output.c_str(), "--compression",
-            compression.c_str(), "--zstd-level", level.c_str(), static_cast<char*>(nullptr));
-    } else {
-      execl(hyfcq_bin.c_str(), hyfcq_bin.c_str(), "record", "--all", "-o", output.c_str(), "--compression",
-            compression.c_str(), static_cast<char*>(nullptr));
-    }
-    std::perror(("exec " + hyfcq_bin).c_str());
-    _exit(127);
   }
 
   int code = 0;
@@ -151,7 +145,7 @@ int main(int argc, char** argv) {
     m::Ping ping;
     ping.payload(std::vector<uint8_t>(100, 0x5a));
 
-    const double cpu0 = cpu_seconds(recorder);
+    const double cpu0 = cpu_seconds(recorder.pid());
     const auto t0 = Clock::now();
     const int64_t ticks = static_cast<int64_t>(std::llround(duration_s * odom_hz));
     const double cloud_every = odom_hz / cloud_hz, other_every = odom_hz / other_hz;
@@ -192,11 +186,11 @@ int main(int argc, char** argv) {
       }
     }
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double cpu1 = cpu_seconds(recorder);
+    const double cpu1 = cpu_seconds(recorder.pid());
     std::this_thread::sleep_for(std::chrono::seconds(2));  // let the recorder drain its queue
-    kill(recorder, SIGINT);
-    int status = 0;
-    waitpid(recorder, &status, 0);
+    recorder.signal(SIGINT);
+    recorder.wait();
+    const int status = recorder.status();
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
       std::cerr << "record_throughput: recorder exited with status " << status << "\n";
       if (code == 0) code = 3;

@@ -1,11 +1,7 @@
 #include "hyfcq/runtime/launcher.hpp"
 
-#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,6 +13,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/clock.hpp"
 #include "hyfcq/runtime/validate.hpp"
 
@@ -201,9 +198,7 @@ void Launcher::request_stop() { stop_requested_ = 1; }
 namespace {
 struct Child {
   const ProcessSpec* spec;
-  pid_t pid{-1};
-  int out_fd{-1};
-  std::string buffer;
+  ChildProcess proc;       // stdout + stderr in a pipe, own process group
   int restarts{0};
   int64_t start_at_ns{0};  // when to (re)start; -1 = never again
   bool finished{false};
@@ -214,71 +209,21 @@ void log_line(const std::string& name, const std::string& line) {
   std::cout << "[" << name << "] " << line << "\n" << std::flush;
 }
 
-pid_t spawn(Child& c, int domain_id, const std::string& keystore) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + strerror(errno));
-  const pid_t parent = getpid();
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
-  if (pid == 0) {
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);  // no orphans if the launcher dies
-    if (getppid() != parent) _exit(127);
-    dup2(fds[1], STDOUT_FILENO);
-    dup2(fds[1], STDERR_FILENO);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    if (domain_id >= 0) setenv("HYFCQ_DOMAIN_ID", std::to_string(domain_id).c_str(), 1);
-    if (!keystore.empty()) {  // DDS-Security: the participant picks these up
-      setenv("HYFCQ_SECURITY_KEYSTORE", keystore.c_str(), 1);
-      setenv("HYFCQ_SECURITY_ENCLAVE", c.spec->enclave.c_str(), 1);
-    }
-    std::vector<char*> argv;
-    for (const auto& a : c.spec->argv) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(argv[0], argv.data());
-    dprintf(STDERR_FILENO, "cannot exec %s: %s\n", argv[0], strerror(errno));
-    _exit(127);
+void spawn(Child& c, int domain_id, const std::string& keystore) {
+  SpawnOptions options;
+  options.output = SpawnOptions::Output::kPipe;
+  options.own_process_group = true;
+  options.parent_death_signal = SIGTERM;  // no orphans if the launcher dies
+  if (domain_id >= 0) options.env.emplace_back("HYFCQ_DOMAIN_ID", std::to_string(domain_id));
+  if (!keystore.empty()) {  // DDS-Security: the participant picks these up
+    options.env.emplace_back("HYFCQ_SECURITY_KEYSTORE", keystore);
+    options.env.emplace_back("HYFCQ_SECURITY_ENCLAVE", c.spec->enclave);
   }
-  setpgid(pid, pid);
-  close(fds[1]);
-  fcntl(fds[0], F_SETFL, O_NONBLOCK);
-  c.pid = pid;
-  c.out_fd = fds[0];
-  return pid;
+  c.proc = ChildProcess::spawn(c.spec->argv, options);
 }
 
 void drain(Child& c, bool flush_partial) {
-  if (c.out_fd < 0) return;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(c.out_fd, buf, sizeof(buf));
-    if (n > 0) {
-      c.buffer.append(buf, static_cast<size_t>(n));
-      continue;
-    }
-    if (n == 0) {
-      close(c.out_fd);
-      c.out_fd = -1;
-    }
-    break;
-  }
-  size_t pos;
-  while ((pos = c.buffer.find('\n')) != std::string::npos) {
-    log_line(c.spec->name, c.buffer.substr(0, pos));
-    c.buffer.erase(0, pos + 1);
-  }
-  if (flush_partial && !c.buffer.empty()) {
-    log_line(c.spec->name, c.buffer);
-    c.buffer.clear();
-  }
-}
-
-std::string describe_status(int status) {
-  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
-  return "ended";
+  for (const std::string& line : c.proc.read_lines(flush_partial)) log_line(c.spec->name, line);
 }
 }  // namespace
 
@@ -306,24 +251,24 @@ int Launcher::run() {
       log_line("launch", "stopping all processes");
       for (auto& c : children) {
         c.start_at_ns = -1;
-        if (c.pid > 0) kill(-c.pid, SIGTERM);
+        if (c.proc.running()) c.proc.signal_group(SIGTERM);
       }
     }
     if (stopping && now > stop_deadline) {
       for (auto& c : children) {
-        if (c.pid > 0) {
+        if (c.proc.running()) {
           log_line("launch", c.spec->name + " did not stop in time: SIGKILL");
-          kill(-c.pid, SIGKILL);
+          c.proc.signal_group(SIGKILL);
         }
       }
       stop_deadline = now + 10 * kNsPerS;
     }
     // Start due processes.
     for (auto& c : children) {
-      if (!stopping && c.pid < 0 && c.start_at_ns >= 0 && now >= c.start_at_ns && !c.finished) {
+      if (!stopping && !c.proc.running() && c.start_at_ns >= 0 && now >= c.start_at_ns && !c.finished) {
         try {
           spawn(c, config_.domain_id, config_.keystore);
-          log_line("launch", "started " + c.spec->name + " (pid " + std::to_string(c.pid) + ")");
+          log_line("launch", "started " + c.spec->name + " (pid " + std::to_string(c.proc.pid()) + ")");
         } catch (const std::exception& e) {
           log_line("launch", "cannot start " + c.spec->name + ": " + e.what());
           c.finished = true;
@@ -338,34 +283,28 @@ int Launcher::run() {
       if (signal_sent[i] || now - t0 < static_cast<int64_t>(s.at_s * 1e9)) continue;
       signal_sent[i] = true;
       for (auto& c : children) {
-        if (c.spec->name == s.process && c.pid > 0) {
+        if (c.spec->name == s.process && c.proc.running()) {
           log_line("launch", std::string("sending SIG") + sigabbrev_np(s.signal) + " to " + s.process);
-          kill(-c.pid, s.signal);
+          c.proc.signal_group(s.signal);
         }
       }
     }
     // Output.
     std::vector<pollfd> fds;
     for (auto& c : children) {
-      if (c.out_fd >= 0) fds.push_back({c.out_fd, POLLIN, 0});
+      if (c.proc.output_fd() >= 0) fds.push_back({c.proc.output_fd(), POLLIN, 0});
     }
     poll(fds.data(), fds.size(), 20);
     for (auto& c : children) drain(c, false);
     // Reap.
     for (auto& c : children) {
-      if (c.pid <= 0) continue;
-      int status = 0;
-      const pid_t r = waitpid(c.pid, &status, WNOHANG);
-      if (r != c.pid) continue;
+      if (!c.proc.running() || !c.proc.poll()) continue;
+      const int status = c.proc.status();
       drain(c, true);
-      if (c.out_fd >= 0) {
-        close(c.out_fd);
-        c.out_fd = -1;
-      }
-      kill(-c.pid, SIGKILL);  // anything the process left in its group
-      c.pid = -1;
+      c.proc.close_output();
+      c.proc.signal_group(SIGKILL);  // anything the process left in its group
       const bool success = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-      log_line("launch", c.spec->name + " " + describe_status(status));
+      log_line("launch", c.spec->name + " " + describe_wait_status(status));
       if (stopping) {
         c.finished = true;
         continue;
@@ -399,7 +338,7 @@ int Launcher::run() {
       }
     }
     const bool all_done = std::all_of(children.begin(), children.end(), [](const Child& c) {
-      return c.pid < 0 && (c.finished || c.start_at_ns < 0);
+      return !c.proc.running() && (c.finished || c.start_at_ns < 0);
     });
     if (all_done) break;
   }

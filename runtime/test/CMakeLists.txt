@@ -5,3 +5,4 @@ hyfcq_add_gtest(NAME runtime_executor_test SOURCES executor_test.cpp LIBS hyfcq_
 hyfcq_add_gtest(NAME runtime_system_test SOURCES system_test.cpp LIBS hyfcq_runtime)
 hyfcq_add_gtest(NAME runtime_validate_test SOURCES validate_test.cpp LIBS hyfcq_runtime)
 hyfcq_add_gtest(NAME runtime_topic_registry_test SOURCES topic_registry_test.cpp LIBS hyfcq_runtime)
+hyfcq_add_gtest(NAME runtime_child_process_test SOURCES child_process_test.cpp LIBS hyfcq_runtime)
