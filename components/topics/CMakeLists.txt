@@ -30,7 +30,8 @@ if(HYFCQ_BUILD_TESTS)
   target_include_directories(introspection_edge_types PUBLIC ${edge_out})
   target_link_libraries(introspection_edge_types PUBLIC fastrtps fastcdr)
   target_compile_options(introspection_edge_types PRIVATE -w)
-  hyfcq_add_gtest(NAME introspection_generated_test SOURCES test/generated_roundtrip_test.cpp
+  hyfcq_add_gtest(NAME introspection_generated_test
+    SOURCES test/generated_roundtrip_test.cpp test/embedded_idl_test.cpp
     LIBS hyfcq_introspection hyfcq_msgs introspection_edge_types)
   target_compile_definitions(introspection_generated_test PRIVATE
     HYFCQ_INTROSPECTION_EDGE_IDL="${edge_idl}")

@@ -12,9 +12,9 @@ target_link_libraries(hyfcq_introspection PUBLIC yaml-cpp)
 target_compile_features(hyfcq_introspection PUBLIC cxx_std_17)
 
 if(HYFCQ_BUILD_TESTS)
-  # The parser on the project's embedded IDL text and on edge cases, the codec on hand-built
-  # types. The codec against fastddsgen's generated types: components/topics/test.
+  # The parser on edge cases, the codec on hand-built types. On the project's IDL and against
+  # fastddsgen's generated types: components/topics/test (introspection_generated_test).
   hyfcq_add_gtest(NAME introspection_test
     SOURCES test/idl_parser_test.cpp test/cdr_codec_test.cpp
-    LIBS hyfcq_introspection hyfcq_msgs)
+    LIBS hyfcq_introspection)
 endif()

@@ -1,11 +1,17 @@
 #include <gtest/gtest.h>
 
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 
 namespace hyfcq::runtime {
 namespace {
 
+// The runtime defines no topic: fault specs below name this test's own.
+const TopicInfo kOdometry{"odometry", "rt/hyfcq/odometry", dds_type_name("test_msgs", "Odometry"), qos::sensor(),
+                          "test topic"};
+
 SystemConfig parse(const std::string& text) {
+  register_topic_table(TopicTable{{&kOdometry}, {}, {}, nullptr});
   return parse_system(YAML::Load(text), "sys.yaml", ".");
 }
 
