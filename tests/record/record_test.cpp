@@ -35,7 +35,7 @@
 #include "hyfcq/mcap/writer.hpp"
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
-#include "hyfcq/runtime/topics.hpp"
+#include "hyfcq/runtime/topic_registry.hpp"
 #include "hyfcq/topics/topics.hpp"
 #include "record_util.hpp"
 
@@ -45,6 +45,8 @@ namespace fs = std::filesystem;
 namespace rt = hyfcq::runtime;
 namespace dds = eprosima::fastdds::dds;
 namespace mc = hyfcq::mcap;
+// The test looks topics up by name only: register hyfcq's table (no symbol of it is used).
+[[maybe_unused]] const bool kTopicsRegistered = (hyfcq::topics::register_topics(), true);
 namespace in = hyfcq::introspection;
 namespace rec = hyfcq::cli::record;
 
