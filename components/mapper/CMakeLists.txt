@@ -8,6 +8,6 @@ target_link_libraries(hyfcq-scene2pcd PRIVATE hyfcq_map hyfcq_common)
 hyfcq_add_benchmark(NAME map_bench SOURCES bench/map_bench.cpp LIBS hyfcq_map)
 
 # DDS glue (later) lives in component/ and is built only with the runtime.
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()
