@@ -1,6 +1,7 @@
 # The layering rule of the README's Architecture section, checked on the source tree:
 # no file under components/X/ includes a header that lives under components/Y/ (Y != X), unless
-# Y is components/common (the shared library layer, which itself includes no component).
+# Y is in the shared library layer (components/common, components/topics; these include only
+# each other) or X is the application layer (components/cli: the hyfcq executable).
 # Run: cmake -DSOURCE_DIR=<repo> -P tests/layers/check_layers.cmake (CTest: layers_check).
 cmake_minimum_required(VERSION 3.22)
 if(NOT SOURCE_DIR)
@@ -14,6 +15,8 @@ foreach(entry ${entries})
     list(APPEND components "${entry}")
   endif()
 endforeach()
+set(shared_layer common topics)
+set(application_layer cli)
 if(NOT "common" IN_LIST components OR NOT "mapper" IN_LIST components)
   message(FATAL_ERROR "check_layers: ${components_dir} does not look like hyfcq's components")
 endif()
@@ -45,7 +48,15 @@ foreach(component ${components})
       set(header "${CMAKE_MATCH_1}")
       if(DEFINED owner_of_${header})
         set(owner "${owner_of_${header}}")
-        if(NOT owner STREQUAL component AND (NOT owner STREQUAL "common" OR component STREQUAL "common"))
+        set(allowed FALSE)
+        if(owner STREQUAL component OR component IN_LIST application_layer)
+          set(allowed TRUE)
+        elseif(owner IN_LIST shared_layer AND NOT component IN_LIST shared_layer)
+          set(allowed TRUE)  # a component (or app) uses the shared layer
+        elseif(owner IN_LIST shared_layer AND component IN_LIST shared_layer)
+          set(allowed TRUE)  # shared libraries use each other
+        endif()
+        if(NOT allowed)
           file(RELATIVE_PATH rel "${SOURCE_DIR}" "${source}")
           message(SEND_ERROR "${rel} (component ${component}) includes ${header} of component ${owner}")
           math(EXPR violations "${violations} + 1")
@@ -56,7 +67,7 @@ foreach(component ${components})
 endforeach()
 if(violations GREATER 0)
   message(FATAL_ERROR "check_layers: ${violations} include(s) across components; move the shared "
-                      "code into components/common (the shared library layer)")
+                      "code into the shared library layer (components/common)")
 endif()
 list(LENGTH components component_count)
 message(STATUS "check_layers: ${checked} files in ${component_count} component folders include no "
