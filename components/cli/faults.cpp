@@ -43,7 +43,6 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -71,6 +70,7 @@
 
 #include "cli.hpp"
 #include "verbs.hpp"
+#include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/launcher.hpp"
@@ -463,91 +463,29 @@ namespace {
 
 // ---- child processes -----------------------------------------------------------------------
 
-struct Proc {
-  pid_t pid{-1};
-  int fd{-1};
-  std::string partial;
-  int status{0};
-  bool exited{false};
-};
+using rt::ChildProcess;
 
-/// Starts `args` in its own process group, stdout+stderr into a pipe (or /dev/null).
-Proc spawn(const std::vector<std::string>& args, bool capture) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  int fds[2] = {-1, -1};
-  if (capture && pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
-  const int devnull = open("/dev/null", O_WRONLY | O_CLOEXEC);
-  Proc p;
-  p.pid = fork();
-  if (p.pid < 0) throw std::runtime_error("fork failed");
-  if (p.pid == 0) {
-    setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);  // nothing outlives `hyfcq faults`
-    const int out = capture ? fds[1] : devnull;
-    dup2(out, STDOUT_FILENO);
-    dup2(out, STDERR_FILENO);
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  setpgid(p.pid, p.pid);
-  close(devnull);
-  if (capture) {
-    close(fds[1]);
-    p.fd = fds[0];
-    fcntl(p.fd, F_SETFL, O_NONBLOCK);
-  }
-  return p;
-}
-
-/// Reads complete lines from p (non-blocking).
-std::vector<std::string> read_lines(Proc& p) {
-  std::vector<std::string> lines;
-  if (p.fd < 0) return lines;
-  char buf[8192];
-  ssize_t n;
-  while ((n = read(p.fd, buf, sizeof buf)) > 0) p.partial.append(buf, static_cast<size_t>(n));
-  size_t pos;
-  while ((pos = p.partial.find('\n')) != std::string::npos) {
-    lines.push_back(p.partial.substr(0, pos));
-    p.partial.erase(0, pos + 1);
-  }
-  return lines;
-}
-
-bool reap(Proc& p) {
-  if (p.exited || p.pid <= 0) return p.exited;
-  if (waitpid(p.pid, &p.status, WNOHANG) == p.pid) p.exited = true;
-  return p.exited;
-}
-
-/// Waits for p up to timeout_s, then SIGKILLs its group.
-void finish(Proc& p, double timeout_s) {
-  const double end = steady_s() + timeout_s;
-  while (!reap(p) && steady_s() < end) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (!p.exited) {
-    kill(-p.pid, SIGKILL);
-    waitpid(p.pid, &p.status, 0);
-    p.exited = true;
-  }
+/// Starts `args` in its own process group (signals reach what it starts), stdout+stderr into a
+/// pipe (or /dev/null); SIGTERM when `hyfcq faults` dies, so nothing outlives it.
+ChildProcess spawn(const std::vector<std::string>& args, bool capture) {
+  rt::SpawnOptions options;
+  options.output = capture ? rt::SpawnOptions::Output::kPipe : rt::SpawnOptions::Output::kDevNull;
+  options.own_process_group = true;
+  options.parent_death_signal = SIGTERM;
+  return ChildProcess::spawn(args, options);
 }
 
 int run_quiet(const std::vector<std::string>& args, std::string* output) {
-  Proc p = spawn(args, true);
+  ChildProcess p = spawn(args, true);
   std::string all;
-  while (!reap(p)) {
-    for (auto& l : read_lines(p)) all += l + "\n";
+  while (!p.poll()) {
+    for (auto& l : p.read_lines()) all += l + "\n";
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  for (auto& l : read_lines(p)) all += l + "\n";
-  all += p.partial;
-  if (p.fd >= 0) close(p.fd);
+  for (auto& l : p.read_lines(true)) all += l + "\n";
+  p.close_output();
   if (output) *output = all;
-  return WIFEXITED(p.status) ? WEXITSTATUS(p.status) : 128 + WTERMSIG(p.status);
+  return p.exit_code();
 }
 
 // ---- one run -------------------------------------------------------------------------------
@@ -621,10 +559,10 @@ const std::regex& mission_success_re() {
 }
 
 /// The launcher's new lines: started and ended processes, crashes, the mission's success.
-void read_launch_output(Proc& launch, double t, std::ofstream& log, Supervision& s, Result& res) {
+void read_launch_output(ChildProcess& launch, double t, std::ofstream& log, Supervision& s, Result& res) {
   static const std::regex started_re(R"(^\[launch\] started (\S+) \(pid (\d+)\))");
   static const std::regex ended_re(R"(^\[launch\] (\S+) (exited with code (\d+)|killed by signal .*))");
-  for (const std::string& line : read_lines(launch)) {
+  for (const std::string& line : launch.read_lines()) {
     log << std::fixed << std::setprecision(3) << t << " " << line << "\n";
     std::smatch mm;
     if (std::regex_search(line, mm, started_re)) {
@@ -668,14 +606,14 @@ void schedule_faults(const Scenario& sc, Observed& obs, Supervision& s) {
 }
 
 /// Sends the due faults (and the SIGCONT ending a freeze); the first one starts the clock.
-void send_due_faults(const Scenario& sc, double t, const Proc& recorder, std::ofstream& log,
+void send_due_faults(const Scenario& sc, double t, const ChildProcess& recorder, std::ofstream& log,
                      Supervision& s, Result& res) {
   for (size_t i = 0; i < sc.faults.size(); ++i) {
     const FaultAction& a = sc.faults[i];
     if (!s.sent[i] && s.due[i] >= 0 && t >= s.due[i]) {
       pid_t pid = -1;
       if (a.process == "recorder") {
-        pid = recorder.pid;
+        pid = recorder.pid();
         if (a.signal == SIGKILL) res.recorder_killed = true;
       } else if (s.pids.count(a.process)) {
         pid = s.pids[a.process];
@@ -701,7 +639,7 @@ void send_due_faults(const Scenario& sc, double t, const Proc& recorder, std::of
     }
     if (s.cont_due[i] >= 0 && t >= s.cont_due[i]) {
       s.cont_due[i] = -1;
-      const pid_t pid = a.process == "recorder" ? recorder.pid
+      const pid_t pid = a.process == "recorder" ? recorder.pid()
                                                 : (s.pids.count(a.process) ? s.pids[a.process] : -1);
       if (pid > 0) kill(-pid, SIGCONT);
       log << t << " [faults] SIGCONT to " << a.process << "\n";
@@ -828,7 +766,7 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   std::thread observer([&container] { container->run(); });
 
   const std::string hyfcq = (fs::path(bin_dir()) / "hyfcq").string();
-  Proc recorder;
+  ChildProcess recorder;
   if (sc.record) {
     res.recording = (out_dir / (sc.name + ".mcap")).string();
     fs::remove(res.recording);
@@ -839,7 +777,7 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   }
   std::vector<std::string> largs = {hyfcq, "launch", sc.deployment};
   if (domain >= 0) largs.insert(largs.end(), {"-d", std::to_string(domain)});
-  Proc launch = spawn(largs, true);
+  ChildProcess launch = spawn(largs, true);
   std::ofstream log(out_dir / (sc.name + ".log"));
 
   Supervision supervision(sc.faults.size());
@@ -849,28 +787,28 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
     read_launch_output(launch, t, log, supervision, res);
     schedule_faults(sc, obs, supervision);
     send_due_faults(sc, t, recorder, log, supervision, res);
-    if (reap(launch)) break;
+    if (launch.poll()) break;
     if (t > t_end) {
       res.timed_out = true;
       log << t << " [faults] timeout: stopping the deployment\n";
-      kill(launch.pid, SIGINT);
-      finish(launch, 15.0);
+      launch.signal(SIGINT);
+      launch.finish(15.0);
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   res.faults_not_triggered =
       static_cast<int>(std::count(supervision.sent.begin(), supervision.sent.end(), false));
-  for (const std::string& line : read_lines(launch)) {
+  for (const std::string& line : launch.read_lines()) {
     log << line << "\n";
     if (std::regex_search(line, mission_success_re())) res.mission_success = true;
   }
-  if (launch.fd >= 0) close(launch.fd);
-  res.launch_exit = WIFEXITED(launch.status) ? WEXITSTATUS(launch.status) : 128 + WTERMSIG(launch.status);
-  if (recorder.pid > 0) {
-    kill(-recorder.pid, SIGCONT);
-    if (!res.recorder_killed) kill(recorder.pid, SIGINT);
-    finish(recorder, 10.0);
+  launch.close_output();
+  res.launch_exit = launch.exit_code();
+  if (recorder.pid() > 0) {
+    recorder.signal_group(SIGCONT);
+    if (!res.recorder_killed) recorder.signal(SIGINT);
+    recorder.finish(10.0);
   }
   container->stop(0);
   observer.join();
