@@ -14,8 +14,8 @@ add_test(NAME runtime_knows_no_topic
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/runtime_knows_no_topic.cmake)
 
 # Layering (README "Architecture"): no component includes another component's header.
-add_test(NAME layers_check COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+add_test(NAME layers_check COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
 
 # Packet capture: the default transport sends nothing off loopback (with a positive control).
 add_test(NAME runtime_loopback_only_test

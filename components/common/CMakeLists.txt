@@ -12,7 +12,7 @@ hyfcq_add_gtest(NAME common_odometry_gate_test SOURCES test/odometry_gate_test.c
 hyfcq_add_gtest(NAME common_scenario_test SOURCES test/scenario_test.cpp LIBS hyfcq_common)
 
 # The shared library layer: libraries that several components use. A component includes
-# these and never another component's headers (tests/check_layers.cmake enforces it).
+# these and never another component's headers (tests/architecture/check_layers.cmake enforces it).
 add_subdirectory(map)
 add_subdirectory(metrics)
 add_subdirectory(px4)

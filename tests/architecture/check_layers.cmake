@@ -2,7 +2,7 @@
 # no file under components/X/ includes a header that lives under components/Y/ (Y != X), unless
 # Y is in the shared library layer (components/common, components/topics; these include only
 # each other) or X is the application layer (components/cli: the hyfcq executable).
-# Run: cmake -DSOURCE_DIR=<repo> -P tests/layers/check_layers.cmake (CTest: layers_check).
+# Run: cmake -DSOURCE_DIR=<repo> -P tests/architecture/check_layers.cmake (CTest: layers_check).
 cmake_minimum_required(VERSION 3.22)
 if(NOT SOURCE_DIR)
   message(FATAL_ERROR "usage: cmake -DSOURCE_DIR=<repository> -P check_layers.cmake")
