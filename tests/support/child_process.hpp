@@ -6,11 +6,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace hyfcq::testing {
@@ -50,6 +52,7 @@ struct Child {
   pid_t pid{-1};
   int fd{-1};
   std::string output;
+  bool output_closed{false};  ///< the child closed its end of the pipe (read returned 0)
 
   explicit Child(const std::vector<std::string>& args) {
     // Everything the child needs is prepared before fork(): the test process runs DDS
@@ -80,17 +83,26 @@ struct Child {
     }
     if (fd >= 0) close(fd);
   }
-  /// Reads what the child printed, waiting up to `timeout_ms` for something.
+  /// Reads what the child printed, waiting up to `timeout_ms` for something. After the end of
+  /// the output (the child closed it, e.g. while exiting) it just waits: poll() would return at
+  /// once and turn the callers' loops into a spin.
   void pump(int timeout_ms = 10) {
+    if (output_closed) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+      return;
+    }
     pollfd p{fd, POLLIN, 0};
     poll(&p, 1, timeout_ms);
     char buf[4096];
     ssize_t n;
     while ((n = read(fd, buf, sizeof(buf))) > 0) output.append(buf, static_cast<size_t>(n));
+    if (n == 0) output_closed = true;
   }
   /// Waits for the exit; returns the exit code (128 + signal if killed) or -1 on timeout.
+  /// The timeout is wall-clock time.
   int wait_exit(int timeout_ms) {
-    for (int waited = 0; waited < timeout_ms; waited += 10) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    do {
       pump(10);
       int status = 0;
       if (waitpid(pid, &status, WNOHANG) == pid) {
@@ -98,7 +110,7 @@ struct Child {
         pid = -1;
         return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       }
-    }
+    } while (std::chrono::steady_clock::now() < deadline);
     return -1;
   }
   /// Sends a signal to the child.
@@ -107,10 +119,11 @@ struct Child {
   }
   /// Waits until the output contains `needle`.
   bool wait_output(const std::string& needle, int timeout_ms) {
-    for (int waited = 0; waited < timeout_ms; waited += 10) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    do {
       pump(10);
       if (output.find(needle) != std::string::npos) return true;
-    }
+    } while (std::chrono::steady_clock::now() < deadline);
     return false;
   }
 };
