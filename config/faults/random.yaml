@@ -2,7 +2,7 @@
 # real-time multi-process deployment (deploy/faults/*.yaml) with one SIGKILL or SIGSTOP/SIGCONT
 # of a random stack process, sent a random delay after the mission first reaches a random state.
 #   tools/netns-run build/bin/hyfcq faults run config/faults/random.yaml --runs 50 --seed 1
-# Judged like config/faults/process_ci.yaml (runtime/cli/faults.cpp); a safe state is required
+# Judged like config/faults/process_ci.yaml (components/cli/faults.cpp); a safe state is required
 # when the planner, the mode manager, the bridge or the active tracker is hit.
 name: random
 out_dir: ../../out/faults

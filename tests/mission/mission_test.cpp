@@ -31,17 +31,26 @@ struct MissionResult {
 // ---- the mode manager's states as seen on mission_status (issue 13: turn-around) ------------
 
 std::vector<std::string> g_states;  ///< consecutive duplicates removed
+double g_first_goal_reached_s{-1.0};  ///< node time of the first GOAL_REACHED
+double g_last_status_s{-1.0};         ///< node time of the last mission_status
 
 class StateRecorder final : public rt::Component {
  public:
   explicit StateRecorder(rt::Node& node)
       : status_sub_(node.create_subscription(rt::topics::kMissionStatus,
-                                             [](const hyfcq_msgs::msg::MissionStatus& s) {
+                                             [&node](const hyfcq_msgs::msg::MissionStatus& s) {
+                                               const double t_s = static_cast<double>(node.now_ns()) / 1e9;
+                                               g_last_status_s = t_s;
+                                               if (s.state() == "GOAL_REACHED" && g_first_goal_reached_s < 0) {
+                                                 g_first_goal_reached_s = t_s;
+                                               }
                                                if (g_states.empty() || g_states.back() != s.state()) {
                                                  g_states.push_back(s.state());
                                                }
                                              })) {
     g_states.clear();
+    g_first_goal_reached_s = -1.0;
+    g_last_status_s = -1.0;
   }
 
  private:
@@ -229,6 +238,26 @@ TEST(Mission, OpenFloorGoalIsReachedOnTheGround) {
   EXPECT_EQ(r.metrics["trajectories"].as<int>(), 1);  // no take-off: one ground plan
   EXPECT_LE(r.metrics["transitions"].as<int>(), 3);   // IDLE -> PLANNING -> CRAWL_TRACKING -> GOAL_REACHED
   EXPECT_LT(r.metrics["E_ap"].as<double>(), 0.15);
+}
+
+/// The goal sequencer's exit_delay_s keeps the run going after the last goal (fault campaigns:
+/// a restart or SIGCONT after an early goal is still seen); the exit code stays 0.
+TEST(Mission, GoalSequencerEndsTheRunExitDelayAfterTheLastGoal) {
+  static constexpr double kExitDelayS = 2.0;
+  const MissionResult r = run_mission("config/scenarios/open_floor.yaml", "exit_delay", [](rt::SystemConfig& sys) {
+    for (auto& c : sys.components) {
+      if (c.plugin == "goal_sequencer") c.params["exit_delay_s"] = kExitDelayS;
+    }
+    add_test_component(sys, "state_recorder", "test_state_recorder", "{}");
+  });
+  EXPECT_EQ(r.exit_code, 0);
+  ASSERT_TRUE(r.metrics);
+  EXPECT_TRUE(r.metrics["success"].as<bool>());
+  ASSERT_GE(g_first_goal_reached_s, 0.0);
+  // mission_status comes at 5 Hz: the last one at most a period (plus a margin) before the end.
+  EXPECT_GE(g_last_status_s - g_first_goal_reached_s, kExitDelayS - 0.3);
+  EXPECT_LT(g_last_status_s - g_first_goal_reached_s, kExitDelayS + 1.0);
+  EXPECT_EQ(g_states.back(), "GOAL_REACHED");
 }
 
 /// Issue 13: a ground goal 0.7 m straight behind the crawler (it cannot pivot; the planner's
