@@ -69,6 +69,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cli_util.hpp"
 #include "verbs.hpp"
 #include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -389,6 +390,11 @@ int max_in_window(std::vector<double> t, double window_s) {
 }
 /// A run that sends more vehicle_commands than this in any 1 s does not survive (issue 14).
 constexpr int kMaxVehicleCommandsPerS = 5;
+/// The safe-state window is at least this long: a fault cleared just after the deadline (a
+/// restart 2.0 s after a kill, deadline 2.0 s) leaves a window shorter than sim_status's period
+/// (20 Hz), which then held no sample and was judged "no ground truth". Extending it can only
+/// add samples that must be safe, never drop one [s].
+constexpr double kMinSafeWindowS = 0.25;
 Observed* g_observed = nullptr;
 
 class FaultObserver final : public rt::Component {
@@ -508,6 +514,7 @@ struct Result {
   std::string crash_detail;
   int launch_exit{-1};
   bool timed_out{false};
+  bool interrupted{false};  ///< SIGINT/SIGTERM to the campaign stopped this run
   bool mission_success{false};
   bool goal_after_clear{false};
   bool survived{false}, recovered{false};
@@ -695,7 +702,7 @@ void judge_safe_state(const Scenario& sc, const Observed& obs, Result& res) {
     res.safe_detail = "cleared before the deadline";
   } else if (sc.hold) {
     const double from = tf + sc.deadline_s;
-    const double to = std::max(from + 0.05, res.clear_s > 0 ? res.clear_s : from + 0.05);
+    const double to = std::max(from + kMinSafeWindowS, res.clear_s);
     int samples = 0;
     for (const auto& s : obs.sim) {
       if (s.t < from || s.t > to) continue;
@@ -788,6 +795,14 @@ Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
     schedule_faults(sc, obs, supervision);
     send_due_faults(sc, t, recorder, log, supervision, res);
     if (launch.poll()) break;
+    if (stop_requested()) {
+      res.interrupted = true;
+      log << t << " [faults] interrupted: stopping the deployment\n";
+      for (const auto& [name, pid] : supervision.pids) kill(pid, SIGCONT);  // a stopped process can stop
+      launch.signal(SIGINT);
+      launch.finish(15.0);
+      break;
+    }
     if (t > t_end) {
       res.timed_out = true;
       log << t << " [faults] timeout: stopping the deployment\n";
@@ -909,9 +924,20 @@ int run_campaign(const RunOptions& o) {
     for (size_t i = 0; i < results.size(); ++i) j << "  " << to_json(results[i]) << (i + 1 < results.size() ? ",\n" : "\n");
     j << "]}\n";
   };
+  // Ctrl-C / SIGTERM: the current run's deployment and recorder are stopped, the runs so far
+  // are reported (the interrupted one is left out), exit 130.
+  install_stop_signals();
+  bool interrupted = false;
   for (const Scenario& s : scenarios) {
+    if (stop_requested()) break;
     std::cout << "[faults] " << s.name << ": " << s.deployment << std::endl;
     results.push_back(run_scenario(s, out, o.domain));
+    if (results.back().interrupted) {
+      std::cout << "[faults] " << s.name << ": interrupted (not judged)" << std::endl;
+      results.pop_back();
+      interrupted = true;
+      break;
+    }
     const Result& r = results.back();
     std::cout << "[faults] " << r.name << ": survived " << (r.survived ? "yes" : "NO") << ", recovered "
               << (r.recovered ? "yes" : "NO") << ", detect " << r.detect_s << " s (" << r.detected_by
@@ -921,6 +947,9 @@ int run_campaign(const RunOptions& o) {
               << (r.crash_detail.empty() ? "" : ", crashes: " + r.crash_detail) << std::endl;
     write_json();  // after every run: a long campaign can be read while it runs
   }
+  interrupted = interrupted || stop_requested();
+  if (interrupted) std::cout << "[faults] interrupted: " << results.size() << " of " << scenarios.size() << " run(s) judged\n";
+  if (results.empty()) return 130;
   // Table.
   std::cout << "\n" << std::left << std::setw(44) << "scenario" << std::setw(38) << "fault" << std::setw(9)
             << "survived" << std::setw(10) << "recovered" << std::setw(10) << "detect_s" << "recover_s\n";
@@ -968,6 +997,7 @@ int run_campaign(const RunOptions& o) {
     }
     std::cout << "\n";
   }
+  if (interrupted) return 130;
   return survived == static_cast<int>(results.size()) && untriggered == 0 ? 0 : 1;
 }
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -176,6 +177,34 @@ TEST(SafeBehaviour, PubAtLowRateEndsPromptlyOnSigterm) {
   EXPECT_EQ(code, 0) << pub.output;
   EXPECT_LT(waited_s, 2.0) << pub.output;
   EXPECT_EQ(pub.output.find("publishing #2"), std::string::npos) << pub.output;
+}
+
+/// Ctrl-C or SIGTERM to a fault campaign stops the run's deployment (a SIGSTOPped process
+/// included) instead of leaving it running, and exits 130 without judging the cut run.
+TEST(SafeBehaviour, CampaignStopsItsDeploymentOnSigterm) {
+  ASSERT_TRUE(hyfcq::testing::enter_source_dir());  // the deployment's paths are repository-relative
+  const fs::path out = work_dir() / "interrupted_campaign";
+  const std::string file = write_file(
+      "interrupt.yaml", "name: interrupt\nscenarios:\n  - name: s\n    deployment: " +
+                            source_path("deploy/faults/ground.yaml") +
+                            "\n    timeout_s: 60\n    record: false\n"
+                            "    faults: [{process: mapper, signal: STOP, at_s: 4, duration_s: 20}]\n");
+  Child campaign({bin("hyfcq"), "faults", "run", file, "--out", out.string()});
+  ASSERT_TRUE(campaign.wait_output("SIGSTOP to mapper", 60000)) << campaign.output;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  campaign.signal(SIGTERM);
+  EXPECT_EQ(campaign.wait_exit(40000), 130) << campaign.output;
+  EXPECT_NE(campaign.output.find("interrupted"), std::string::npos) << campaign.output;
+  EXPECT_EQ(campaign.output.find("survived"), std::string::npos) << campaign.output;  // not judged
+  const std::string log = read_all((out / "s.log").string());
+  const std::regex started(R"(\[launch\] started (\S+) \(pid (\d+)\))");
+  int processes = 0;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), started); it != std::sregex_iterator(); ++it) {
+    ++processes;
+    const pid_t pid = static_cast<pid_t>(std::stol((*it)[2]));
+    EXPECT_NE(kill(pid, 0), 0) << (*it)[1] << " (pid " << pid << ") still runs";
+  }
+  EXPECT_GE(processes, 5) << log;
 }
 
 /// A recording with a command channel (fmu/in/vehicle_command) and a plain one (ping).
