@@ -53,6 +53,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/common/units.hpp"
@@ -82,19 +83,6 @@ constexpr uint8_t kMorphTargetFly = 1;
 constexpr double kRefusalLogPeriodS = 1.0;
 
 
-Eigen::Vector3d vector_param(rt::Parameters& p, const std::string& name,
-                             const Eigen::Vector3d& default_value, const std::string& description) {
-  const std::vector<double> v =
-      p.declare_doubles(name, {default_value.x(), default_value.y(), default_value.z()},
-                        {-1e4, 1e4}, "m", description);
-  if (v.size() != 3) {
-    throw rt::ParameterError("component '" + p.owner() + "': parameter '" + name +
-                             "' needs 3 values [x, y, z], got " + std::to_string(v.size()) + " (" +
-                             p.source() + ")");
-  }
-  return {v[0], v[1], v[2]};
-}
-
 int int_param(rt::Parameters& p, const std::string& name, int default_value, double max,
               const std::string& description) {
   return static_cast<int>(p.declare_int(name, default_value, {0.0, max}, "", description));
@@ -114,8 +102,11 @@ ms::Config declare_config(rt::Parameters& p) {
   c.max_yaw_rate_radps = p.declare_double("max_yaw_rate_radps", c.max_yaw_rate_radps, positive,
                                           "rad/s", "clamp on the setpoint yaw rate");
   // Goal.
-  c.bounds_min_m = vector_param(p, "bounds_min_m", c.bounds_min_m, "accepted goal box, min corner");
-  c.bounds_max_m = vector_param(p, "bounds_max_m", c.bounds_max_m, "accepted goal box, max corner");
+  const rt::Range coordinate{-1e4, 1e4};
+  c.bounds_min_m = declare_vector3(p, "bounds_min_m", c.bounds_min_m, coordinate, "m",
+                                   "accepted goal box, min corner");
+  c.bounds_max_m = declare_vector3(p, "bounds_max_m", c.bounds_max_m, coordinate, "m",
+                                   "accepted goal box, max corner");
   c.goal_tolerance_m = p.declare_double("goal_tolerance_m", c.goal_tolerance_m, positive, "m",
                                         "x-y distance for GOAL_REACHED");
   c.goal_height_tolerance_m = p.declare_double("goal_height_tolerance_m",
@@ -255,8 +246,7 @@ ms::Config declare_config(rt::Parameters& p) {
                     "transitions kept in memory"));
   const std::string problem = c.validate();
   if (!problem.empty()) {
-    throw rt::ParameterError("component '" + p.owner() + "': inconsistent mission parameters: " +
-                             problem + " (" + p.source() + ")");
+    throw parameter_error(p, "inconsistent mission parameters: " + problem);
   }
   return c;
 }
@@ -305,16 +295,16 @@ class ModeManager final : public rt::Component {
         active_tracker_rate_hz_(node.params().declare_double(
             "active_tracker_rate_hz", 2.0, {0.1, 100.0}, "Hz",
             "active_tracker republish rate (also published on change)")),
-        trajectory_start_tolerance_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "trajectory_start_tolerance_s", 5.0, {0.01, 3600.0}, "s",
-            "trajectories starting further than this in the past/future are refused"))),
-        plan_start_delay_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "plan_start_delay_s", 0.0, {0.0, 10.0}, "s",
-            "PlanRequest.start_time_ns = request time + this"))),
-        planner_lost_grace_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "planner_lost_grace_s", 1.0, {0.0, 60.0}, "s",
+        trajectory_start_tolerance_ns_(declare_duration_ns(
+            node.params(), "trajectory_start_tolerance_s", 5.0, {0.01, 3600.0},
+            "trajectories starting further than this in the past/future are refused")),
+        plan_start_delay_ns_(declare_duration_ns(
+            node.params(), "plan_start_delay_s", 0.0, {0.0, 10.0},
+            "PlanRequest.start_time_ns = request time + this")),
+        planner_lost_grace_ns_(declare_duration_ns(
+            node.params(), "planner_lost_grace_s", 1.0, {0.0, 60.0},
             "a request unanswered this long while planner_status liveliness is lost fails with "
-            "'planner lost'"))),
+            "'planner lost'")),
         goal_clearance_m_(node.params().declare_double(
             "goal_clearance_m", 0.25, {0.0, 5.0}, "m",
             "goals with an occupied voxel within this distance (box) are refused; also the "
@@ -322,9 +312,9 @@ class ModeManager final : public rt::Component {
         exit_on_goal_reached_(node.params().declare_bool(
             "exit_on_goal_reached", false,
             "request process shutdown (exit code 0) when the last goal is reached")),
-        mission_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "mission_timeout_s", 0.0, {0.0, 1e6}, "s",
-            "request shutdown (exit code 3) this long after start; 0 = never"))),
+        mission_timeout_ns_(declare_duration_ns(
+            node.params(), "mission_timeout_s", 0.0, {0.0, 1e6},
+            "request shutdown (exit code 3) this long after start; 0 = never")),
         ground_pub_(node.create_publisher(rt::topics::kGroundSetpoint)),
         aerial_pub_(node.create_publisher(rt::topics::kAerialSetpoint)),
         active_pub_(node.create_publisher(rt::topics::kActiveTracker)),
