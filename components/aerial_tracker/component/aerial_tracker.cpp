@@ -31,6 +31,9 @@
 //  - setpoint.hold → hover at setpoint.position_m with setpoint.yaw_rad (no feed-forward);
 //  - otherwise the law's command for the full setpoint.
 // Stamps from the future by more than the limit are treated as stale too (inconsistent clocks).
+// The shell (loop and timeout parameters, odometry gate, counted rejections, freshness, the
+// active-tracker check, command and status publication) is hyfcq::TrackerShell
+// (common/tracker_shell.hpp), shared with the ground tracker.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -41,8 +44,9 @@
 
 #include "hyfcq/aerial_control/aerial_controller.hpp"
 #include "hyfcq/aerial_control/latency_compensation.hpp"
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
-#include "hyfcq/common/odometry_gate_msg.hpp"
+#include "hyfcq/common/tracker_shell.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
 
@@ -54,21 +58,6 @@ namespace ac = hyfcq::aerial_control;
 
 /// Tracker id of the aerial tracker in ActiveTracker / ActuatorCommand.source.
 constexpr uint8_t kAerialTrackerId = 2;
-
-/// Declares a 3-vector parameter (per-axis gain) and checks its length.
-Eigen::Vector3d declare_vector3(rt::Parameters& p, const std::string& name,
-                                const Eigen::Vector3d& default_value, rt::Range range,
-                                const std::string& unit, const std::string& description) {
-  const std::vector<double> v =
-      p.declare_doubles(name, {default_value.x(), default_value.y(), default_value.z()}, range,
-                        unit, description);
-  if (v.size() != 3) {
-    throw rt::ParameterError("component '" + p.owner() + "': parameter '" + name +
-                             "' must have 3 elements [x, y, z], got " + std::to_string(v.size()) +
-                             " (" + p.source() + ")");
-  }
-  return {v[0], v[1], v[2]};
-}
 
 /// Reads the law's Config (including the RLS thrust estimator's) from the parameters.
 ac::Config declare_config(rt::Parameters& p) {
@@ -131,16 +120,8 @@ class AerialTracker final : public rt::Component {
  public:
   explicit AerialTracker(rt::Node& node)
       : node_(node),
-        rate_hz_(node.params().declare_double("rate_hz", 100.0, {1.0, 1000.0}, "Hz",
-                                              "control loop rate")),
-        status_period_s_(node.params().declare_double("status_period_s", 0.5, {0.01, 60.0}, "s",
-                                                      "component_status publish period")),
-        setpoint_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "setpoint_timeout_s", 0.2, {0.001, 10.0}, "s",
-            "setpoint older than this (stamp vs now) -> hold position"))),
-        odometry_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
-            "odometry older than this (stamp vs now) -> zero rates, hover throttle"))),
+        shell_(node, {kAerialTrackerId, &rt::topics::kAerialCommand, "hold position",
+                      "zero rates, hover throttle"}),
         thrust_estimation_(node.params().declare_bool(
             "thrust_estimation", true,
             "run the RLS thrust-map estimator on IMU data while this tracker is active")),
@@ -149,31 +130,22 @@ class AerialTracker final : public rt::Component {
             "latency_compensation", true,
             "predict the odometry from its stamp to now (commanded rates and thrust) and sample "
             "the setpoint at now")),
-        gate_(declare_odometry_gate(node.params(), static_cast<double>(odometry_timeout_ns_) / 1e9)),
-        predictor_(make_predictor(controller_.config())),
-        command_pub_(node.create_publisher(rt::topics::kAerialCommand)),
-        status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
-        setpoint_sub_(node.create_subscription(
-            rt::topics::kAerialSetpoint,
-            [this](const msg::AerialSetpoint& m) { on_setpoint(m); })),
-        odometry_sub_(node.create_subscription(
-            rt::topics::kOdometry, [this](const msg::Odometry& m) { on_odometry(m); })),
-        imu_sub_(node.create_subscription(rt::topics::kImu,
-                                          [this](const msg::Imu& m) { on_imu(m); })),
-        active_sub_(node.create_subscription(
-            rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); })) {
-    control_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
-    status_timer_ = node.create_timer(rt::seconds_to_ns(status_period_s_), [this] { report(); });
+        predictor_(make_predictor(controller_.config())) {
+    shell_.declare_odometry_gate();
+    setpoint_sub_ = node.create_subscription(
+        rt::topics::kAerialSetpoint, [this](const msg::AerialSetpoint& m) { on_setpoint(m); });
+    odometry_sub_ = node.create_subscription(
+        rt::topics::kOdometry, [this](const msg::Odometry& m) { shell_.on_odometry(m); });
+    imu_sub_ = node.create_subscription(rt::topics::kImu, [this](const msg::Imu& m) { on_imu(m); });
+    active_sub_ = node.create_subscription(
+        rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); });
+    shell_.start({[this] { tick(); }, [this] { return status(); }, [this] { return counters(); }});
     node.logger().info("aerial tracker at {} Hz, hover throttle guess {}, thrust estimation {}",
-                       rate_hz_, controller_.config().thrust.hover_throttle_initial,
+                       shell_.rate_hz(), controller_.config().thrust.hover_throttle_initial,
                        thrust_estimation_ ? "on" : "off");
   }
 
  private:
-  /// Why the last tick produced what it did (for the status message).
-  enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
-
-
   static ac::StatePredictor make_predictor(const ac::Config& c) {
     ac::PredictorConfig pc;
     pc.gravity_mps2 = c.gravity_mps2;
@@ -184,9 +156,7 @@ class AerialTracker final : public rt::Component {
     const ac::Config config = declare_config(params);
     const std::string problem = config.validate();
     if (!problem.empty()) {
-      throw rt::ParameterError("component '" + params.owner() +
-                               "': inconsistent control parameters: " + problem + " (" +
-                               params.source() + ")");
+      throw parameter_error(params, "inconsistent control parameters: " + problem);
     }
     return ac::AerialController(config);
   }
@@ -195,68 +165,40 @@ class AerialTracker final : public rt::Component {
     if (!is_finite(m.position_m()) || !is_finite(m.velocity_mps()) ||
         !is_finite(m.acceleration_mps2()) || !is_finite(m.jerk_mps3()) ||
         !std::isfinite(m.yaw_rad()) || !std::isfinite(m.yaw_rate_radps())) {
-      reject("aerial setpoint has a non-finite field");
+      shell_.reject("aerial setpoint has a non-finite field");
       return;
     }
     setpoint_ = m;
     stale_hold_.reset();  // a fresh setpoint ends a stale-setpoint position hold
   }
 
-  void on_odometry(const msg::Odometry& m) {
-    const OdometryVerdict v = gate_.check(to_sample(m), node_.now_ns());
-    if (is_accepted(v)) {
-      if (v == OdometryVerdict::kAcceptedReanchored) {
-        node_.logger().warn("odometry gate re-anchored on a relocated estimate");
-      }
-      odometry_ = m;
-      return;
-    }
-    if (v == OdometryVerdict::kNonFinite || v == OdometryVerdict::kBadQuaternion) {
-      reject(v == OdometryVerdict::kNonFinite ? "odometry has a non-finite field"
-                                              : "odometry has a non-unit orientation quaternion");
-      return;
-    }
-    const uint64_t n = gate_.rejected() - gate_.count(OdometryVerdict::kNonFinite) -
-                       gate_.count(OdometryVerdict::kBadQuaternion);
-    if (n == 1 || n % 100 == 0) {
-      node_.logger().warn("odometry rejected: {} ({} implausible so far)", gate_.last_reason(), n);
-    }
-  }
-
   void on_imu(const msg::Imu& m) {
     if (!is_finite(m.linear_acceleration_mps2()) || !is_finite(m.angular_velocity_radps())) {
-      reject("IMU sample has a non-finite field");
+      shell_.reject("IMU sample has a non-finite field");
       return;
     }
-    if (active_) controller_.add_imu_sample(to_eigen(m.linear_acceleration_mps2()), m.header().stamp_ns());
+    if (shell_.active()) {
+      controller_.add_imu_sample(to_eigen(m.linear_acceleration_mps2()), m.header().stamp_ns());
+    }
   }
 
   void on_active(const msg::ActiveTracker& m) {
-    const bool active = m.tracker() == kAerialTrackerId;
-    if (active && !active_) {
-      controller_.reset_thrust_estimate();
-      predictor_.clear();
-      stale_hold_.reset();
-      node_.logger().info("aerial tracker active; thrust estimate reset to hover throttle {}",
-                          controller_.thrust_estimator().hover_throttle());
-    } else if (!active && active_) {
-      node_.logger().info("aerial tracker inactive; hover throttle estimate was {}",
-                          controller_.thrust_estimator().hover_throttle());
+    switch (shell_.on_active(m)) {
+      case TrackerShell::Activation::kActivated:
+        controller_.reset_thrust_estimate();
+        predictor_.clear();
+        stale_hold_.reset();
+        node_.logger().info("aerial tracker active; thrust estimate reset to hover throttle {}",
+                            controller_.thrust_estimator().hover_throttle());
+        break;
+      case TrackerShell::Activation::kDeactivated:
+        node_.logger().info("aerial tracker inactive; hover throttle estimate was {}",
+                            controller_.thrust_estimator().hover_throttle());
+        break;
+      case TrackerShell::Activation::kUnchanged:
+        break;
     }
-    active_ = active;
-    controller_.set_thrust_estimation_enabled(active_ && thrust_estimation_);
-  }
-
-  void reject(const char* what) {
-    ++rejected_non_finite_;
-    if (rejected_non_finite_ == 1 || rejected_non_finite_ % 100 == 0) {
-      node_.logger().warn("{}: rejected ({} so far)", what, rejected_non_finite_);
-    }
-  }
-
-  /// True if `stamp_ns` is within `limit_ns` of now (either direction).
-  bool fresh(int64_t stamp_ns, int64_t limit_ns) const {
-    return rt::is_fresh(stamp_ns, node_.now_ns(), limit_ns);
+    controller_.set_thrust_estimation_enabled(shell_.active() && thrust_estimation_);
   }
 
   /// The library's safe output without a usable state: zero rates, hover throttle estimate.
@@ -270,30 +212,28 @@ class AerialTracker final : public rt::Component {
   }
 
   void tick() {
-    if (!active_) {
-      ++inactive_ticks_;
-      set_output(Output::kNone);
+    if (!shell_.active()) {
+      set_output(TrackerOutput::kNone);
       return;
     }
     const int64_t now_ns = node_.now_ns();
     ac::Command law;
-    if (!odometry_ || !fresh(odometry_->header().stamp_ns(), odometry_timeout_ns_)) {
-      ++stale_odometry_;
-      set_output(Output::kStaleOdometry);
+    const std::optional<msg::Odometry>& odometry = shell_.odometry();
+    if (!shell_.odometry_fresh()) {
+      set_output(TrackerOutput::kStaleOdometry);
       law = safe_command();
     } else {
       ac::State state;
-      state.position_m = to_eigen(odometry_->position_m());
-      state.velocity_mps = to_eigen(odometry_->velocity_mps());
-      state.orientation = to_eigen(odometry_->orientation()).normalized();
+      state.position_m = to_eigen(odometry->position_m());
+      state.velocity_mps = to_eigen(odometry->velocity_mps());
+      state.orientation = to_eigen(odometry->orientation()).normalized();
       if (latency_compensation_) {
-        state = predictor_.predict(state, to_eigen(odometry_->angular_velocity_radps()),
-                                   odometry_->header().stamp_ns(), now_ns);
+        state = predictor_.predict(state, to_eigen(odometry->angular_velocity_radps()),
+                                   odometry->header().stamp_ns(), now_ns);
       }
       ac::Setpoint sp;
-      if (!setpoint_ || !fresh(setpoint_->header().stamp_ns(), setpoint_timeout_ns_)) {
-        ++stale_setpoint_;
-        set_output(Output::kStaleSetpoint);
+      if (!shell_.setpoint_fresh(setpoint_)) {
+        set_output(TrackerOutput::kStaleSetpoint);
         if (!stale_hold_) {
           ac::Setpoint hold;
           hold.position_m = state.position_m;
@@ -302,12 +242,11 @@ class AerialTracker final : public rt::Component {
         }
         sp = *stale_hold_;
       } else if (setpoint_->hold()) {
-        ++hold_ticks_;
-        set_output(Output::kHold);
+        set_output(TrackerOutput::kHold);
         sp.position_m = to_eigen(setpoint_->position_m());
         sp.yaw_rad = setpoint_->yaw_rad();
       } else {
-        set_output(Output::kTracking);
+        set_output(TrackerOutput::kTracking);
         sp.position_m = to_eigen(setpoint_->position_m());
         sp.velocity_mps = to_eigen(setpoint_->velocity_mps());
         sp.acceleration_mps2 = to_eigen(setpoint_->acceleration_mps2());
@@ -316,7 +255,7 @@ class AerialTracker final : public rt::Component {
         sp.yaw_rate_radps = setpoint_->yaw_rate_radps();
         if (latency_compensation_) {
           sp = ac::extrapolate_setpoint(sp, setpoint_->header().stamp_ns(), now_ns,
-                                        static_cast<double>(setpoint_timeout_ns_) / 1e9);
+                                        static_cast<double>(shell_.setpoint_timeout_ns()) / 1e9);
         }
       }
       law = controller_.compute(sp, state, now_ns);
@@ -324,112 +263,72 @@ class AerialTracker final : public rt::Component {
     }
     predictor_.record_command(now_ns, law.body_rates_radps,
                               law.throttle * controller_.thrust_estimator().thrust_to_acc_mps2());
-    msg::ActuatorCommand command;
-    command.header().stamp_ns(now_ns);
-    command.header().seq(static_cast<uint32_t>(command_pub_.published()));
-    command.header().frame_id("body");
-    command.source(kAerialTrackerId);
-    command.throttle(law.throttle);
-    command.body_rates_radps(to_msg(law.body_rates_radps));
-    command_pub_.publish(std::move(command));
+    shell_.publish_command(now_ns, law.throttle, law.body_rates_radps);
   }
 
   /// Records the output kind and logs transitions into and out of safe outputs.
-  void set_output(Output output) {
-    if (output == output_) return;
+  void set_output(TrackerOutput output) {
+    if (!shell_.record(output)) return;
     switch (output) {
-      case Output::kStaleSetpoint:
+      case TrackerOutput::kStaleSetpoint:
         node_.logger().warn("aerial setpoint missing or stale (limit {} ms): holding position",
-                            setpoint_timeout_ns_ / rt::kNsPerMs);
+                            shell_.setpoint_timeout_ns() / rt::kNsPerMs);
         break;
-      case Output::kStaleOdometry:
+      case TrackerOutput::kStaleOdometry:
         node_.logger().warn(
             "odometry missing or stale (limit {} ms): zero rates, hover throttle {:.3f}",
-            odometry_timeout_ns_ / rt::kNsPerMs, controller_.thrust_estimator().hover_throttle());
+            shell_.odometry_timeout_ns() / rt::kNsPerMs,
+            controller_.thrust_estimator().hover_throttle());
         break;
-      case Output::kTracking:
+      case TrackerOutput::kTracking:
         node_.logger().info("tracking");
         break;
-      case Output::kHold:
+      case TrackerOutput::kHold:
         node_.logger().info("setpoint says hold: hovering at the setpoint position");
         break;
-      case Output::kNone:
+      case TrackerOutput::kNone:
         break;
     }
-    output_ = output;
   }
 
-  void report() {
-    msg::ComponentStatus status;
-    status.header().stamp_ns(node_.now_ns());
-    status.header().seq(static_cast<uint32_t>(status_pub_.published()));
-    status.component_name(node_.name());
+  /// The status line while active.
+  TrackerShell::Status status() const {
     const std::string hover =
         " (hover throttle " + std::to_string(controller_.thrust_estimator().hover_throttle()) + ")";
-    switch (output_) {
-      case Output::kNone:
-        status.level(0);
-        status.message("inactive");
-        break;
-      case Output::kTracking:
-        status.level(0);
-        status.message("tracking" + hover);
-        break;
-      case Output::kHold:
-        status.level(0);
-        status.message("hold: hovering at setpoint" + hover);
-        break;
-      case Output::kStaleSetpoint:
-        status.level(1);
-        status.message("stale or no setpoint: holding position" + hover);
-        break;
-      case Output::kStaleOdometry:
-        status.level(2);
-        status.message("stale or no odometry: zero rates, hover throttle" + hover);
+    switch (shell_.output()) {
+      case TrackerOutput::kTracking:
+        return {0, "tracking" + hover};
+      case TrackerOutput::kHold:
+        return {0, "hold: hovering at setpoint" + hover};
+      case TrackerOutput::kStaleSetpoint:
+        return {1, "stale or no setpoint: holding position" + hover};
+      case TrackerOutput::kStaleOdometry:
+        return {2, "stale or no odometry: zero rates, hover throttle" + hover};
+      case TrackerOutput::kNone:
         break;
     }
-    std::vector<std::string> names{"commands_published", "rejected_non_finite", "stale_setpoint",
-                                   "stale_odometry", "inactive_ticks", "hold_ticks", "rls_updates"};
-    std::vector<uint64_t> values{command_pub_.published(), rejected_non_finite_, stale_setpoint_,
-                                 stale_odometry_, inactive_ticks_, hold_ticks_,
-                                 static_cast<uint64_t>(controller_.thrust_estimator().update_count())};
-    append_gate_counters(gate_, names, values);
-    status.counter_names(names);
-    status.counter_values(values);
-    status_pub_.publish(std::move(status));
+    return {0, "inactive"};
+  }
+
+  /// The thrust estimator's counter (after the shell's).
+  TrackerShell::Counters counters() const {
+    return {{"rls_updates", static_cast<uint64_t>(controller_.thrust_estimator().update_count())}};
   }
 
   rt::Node& node_;
-  double rate_hz_;
-  double status_period_s_;
-  int64_t setpoint_timeout_ns_;
-  int64_t odometry_timeout_ns_;
+  TrackerShell shell_;
   bool thrust_estimation_;
   ac::AerialController controller_;
   bool latency_compensation_;
-  OdometryGate gate_;
   ac::StatePredictor predictor_;
 
   std::optional<msg::AerialSetpoint> setpoint_;  ///< last finite setpoint
-  std::optional<msg::Odometry> odometry_;        ///< last finite odometry
   std::optional<ac::Setpoint> stale_hold_;       ///< position hold latched when the setpoint aged out
-  bool active_{false};
-  Output output_{Output::kNone};
 
-  uint64_t rejected_non_finite_{0};
-  uint64_t stale_setpoint_{0};  ///< ticks with a missing/stale setpoint (and fresh odometry)
-  uint64_t stale_odometry_{0};  ///< ticks with missing/stale odometry
-  uint64_t inactive_ticks_{0};
-  uint64_t hold_ticks_{0};
-
-  rt::Publisher<msg::ActuatorCommand> command_pub_;
-  rt::Publisher<msg::ComponentStatus> status_pub_;
   rt::SubscriptionPtr<msg::AerialSetpoint> setpoint_sub_;
   rt::SubscriptionPtr<msg::Odometry> odometry_sub_;
   rt::SubscriptionPtr<msg::Imu> imu_sub_;
   rt::SubscriptionPtr<msg::ActiveTracker> active_sub_;
-  rt::TimerHandle control_timer_;
-  rt::TimerHandle status_timer_;
 };
 
 }  // namespace hyfcq::aerial_tracker

@@ -1,6 +1,6 @@
 # ground_tracker component: DDS glue around hyfcq_ground_control (plugin + bin/hyfcq-ground_tracker).
 hyfcq_add_component(NAME ground_tracker SOURCES ground_tracker.cpp
-  LIBS hyfcq_ground_control hyfcq_msg_conversions)
+  LIBS hyfcq_ground_control hyfcq_tracker_shell)
 
 # Bus tests in lockstep Containers (participants inside a private network namespace).
 hyfcq_add_gtest(NAME ground_tracker_bus_test NETNS SOURCES ground_tracker_bus_test.cpp

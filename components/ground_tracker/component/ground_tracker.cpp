@@ -24,6 +24,10 @@
 //    hyfcq::ground_control::AdaptiveGroundController (online crawl map, yaw-rate feed-forward
 //    from successive setpoints, odometry latency prediction, reference speed lead); the estimate
 //    is reported in the status message and its sample counts as counters speed_map_*.
+//
+// The shell (loop and timeout parameters, odometry gate, counted rejections, freshness, the
+// active-tracker check, command and status publication) is hyfcq::TrackerShell
+// (common/tracker_shell.hpp), shared with the aerial tracker.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -33,8 +37,9 @@
 #include <string>
 #include <vector>
 
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
-#include "hyfcq/common/odometry_gate_msg.hpp"
+#include "hyfcq/common/tracker_shell.hpp"
 #include "hyfcq/ground_control/adaptive_ground_controller.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -308,54 +313,31 @@ class GroundTracker final : public rt::Component {
  public:
   explicit GroundTracker(rt::Node& node)
       : node_(node),
-        rate_hz_(node.params().declare_double("rate_hz", 100.0, {1.0, 1000.0}, "Hz",
-                                              "control loop rate")),
-        status_period_s_(node.params().declare_double("status_period_s", 0.5, {0.01, 60.0}, "s",
-                                                      "component_status publish period")),
-        setpoint_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "setpoint_timeout_s", 0.2, {0.001, 10.0}, "s",
-            "setpoint older than this (stamp vs now) -> zero command"))),
-        odometry_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "odometry_timeout_s", 0.1, {0.001, 10.0}, "s",
-            "odometry older than this (stamp vs now) -> zero command"))),
+        shell_(node, {kGroundTrackerId, &rt::topics::kGroundCommand, "zero command", "zero command"}),
         mode_(declare_mode(node.params())),
         controller_(make_controller(node.params())),
-        improved_(make_improved(node.params(), controller_.config())),
-        gate_(declare_odometry_gate(node.params(), static_cast<double>(odometry_timeout_ns_) / 1e9)),
-        command_pub_(node.create_publisher(rt::topics::kGroundCommand)),
-        status_pub_(node.create_publisher(rt::topics::kComponentStatus)),
-        setpoint_sub_(node.create_subscription(
-            rt::topics::kGroundSetpoint,
-            [this](const msg::GroundSetpoint& m) { on_setpoint(m); })),
-        odometry_sub_(node.create_subscription(
-            rt::topics::kOdometry, [this](const msg::Odometry& m) { on_odometry(m); })),
-        active_sub_(node.create_subscription(
-            rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); })) {
-    control_timer_ = node.create_timer(rt::seconds_to_ns(1.0 / rate_hz_), [this] { tick(); });
-    status_timer_ = node.create_timer(rt::seconds_to_ns(status_period_s_), [this] { report(); });
+        improved_(make_improved(node.params(), controller_.config())) {
+    shell_.declare_odometry_gate();
+    setpoint_sub_ = node.create_subscription(
+        rt::topics::kGroundSetpoint, [this](const msg::GroundSetpoint& m) { on_setpoint(m); });
+    odometry_sub_ = node.create_subscription(
+        rt::topics::kOdometry, [this](const msg::Odometry& m) { shell_.on_odometry(m); });
+    active_sub_ = node.create_subscription(
+        rt::topics::kActiveTracker, [this](const msg::ActiveTracker& m) { on_active(m); });
+    shell_.start({[this] { tick(); }, [this] { return status(); }, [this] { return counters(); }});
     node.logger().info("ground tracker ({} law) at {} Hz, K_y {}, K_p {}, K_thr {}, throttle cap {}",
-                       mode_ == Mode::kPaper ? "paper" : "improved", rate_hz_,
+                       mode_ == Mode::kPaper ? "paper" : "improved", shell_.rate_hz(),
                        controller_.config().yaw_gain_k_y,
                        controller_.config().position_gain_k_p,
                        controller_.config().throttle_gain_k_thr, controller_.config().throttle_max);
   }
 
  private:
-  /// Why the last tick produced what it did (for the status message).
-  enum class Output { kNone, kTracking, kHold, kStaleSetpoint, kStaleOdometry };
-
-
-  /// The start failure for parameters that are in range but do not fit together.
-  static rt::ParameterError inconsistent(const rt::Parameters& params, const std::string& what) {
-    return rt::ParameterError("component '" + params.owner() + "': " + what + " (" +
-                              params.source() + ")");
-  }
-
   static gc::GroundController make_controller(rt::Parameters& params) {
     const gc::Config config = declare_config(params);
     const std::string problem = config.validate();
     if (!problem.empty()) {
-      throw inconsistent(params, "inconsistent control parameters: " + problem);
+      throw parameter_error(params, "inconsistent control parameters: " + problem);
     }
     return gc::GroundController(config);
   }
@@ -366,193 +348,133 @@ class GroundTracker final : public rt::Component {
     const gc::SpeedMapEstimatorConfig& m = config.speed_map;
     if (!(m.speed_per_throttle_min_mps <= law.speed_per_throttle_mps &&
           law.speed_per_throttle_mps <= m.speed_per_throttle_max_mps)) {
-      throw inconsistent(params,
-                         "need speed_map_min_mps <= speed_per_throttle_mps <= speed_map_max_mps "
-                         "(the prior of the online map)");
+      throw parameter_error(params,
+                            "need speed_map_min_mps <= speed_per_throttle_mps <= speed_map_max_mps "
+                            "(the prior of the online map)");
     }
     if (m.max_covariance < m.initial_covariance) {
-      throw inconsistent(params, "need speed_map_initial_covariance <= speed_map_max_covariance");
+      throw parameter_error(params, "need speed_map_initial_covariance <= speed_map_max_covariance");
     }
     if (config.yaw_gain.max_covariance < config.yaw_gain.initial_covariance) {
-      throw inconsistent(params, "need yaw_gain_initial_covariance <= yaw_gain_max_covariance");
+      throw parameter_error(params, "need yaw_gain_initial_covariance <= yaw_gain_max_covariance");
     }
     const std::string problem = config.validate();
     if (!problem.empty()) {
-      throw inconsistent(params, "inconsistent improved-law parameters: " + problem);
+      throw parameter_error(params, "inconsistent improved-law parameters: " + problem);
     }
     return gc::AdaptiveGroundController(law, config);
   }
 
   void on_setpoint(const msg::GroundSetpoint& m) {
     if (!is_finite(m.position_m()) || !is_finite(m.velocity_mps()) || !std::isfinite(m.yaw_rad())) {
-      reject("ground setpoint has a non-finite field");
+      shell_.reject("ground setpoint has a non-finite field");
       return;
     }
     setpoint_ = m;
   }
 
-  void on_odometry(const msg::Odometry& m) {
-    const OdometryVerdict v = gate_.check(to_sample(m), node_.now_ns());
-    if (is_accepted(v)) {
-      odometry_ = m;
-      return;
-    }
-    if (v == OdometryVerdict::kNonFinite || v == OdometryVerdict::kBadQuaternion) {
-      reject(v == OdometryVerdict::kNonFinite ? "odometry has a non-finite field"
-                                              : "odometry has a non-unit orientation quaternion");
-      return;
-    }
-    const uint64_t n = gate_.rejected() - gate_.count(OdometryVerdict::kNonFinite) -
-                       gate_.count(OdometryVerdict::kBadQuaternion);
-    if (n == 1 || n % 100 == 0) {
-      node_.logger().warn("odometry rejected: {} ({} implausible so far)", gate_.last_reason(), n);
-    }
-  }
-
   void on_active(const msg::ActiveTracker& m) {
-    const bool active = m.tracker() == kGroundTrackerId;
-    if (active != active_) {
-      node_.logger().info("ground tracker {}", active ? "active" : "inactive");
+    if (shell_.on_active(m) != TrackerShell::Activation::kUnchanged) {
+      node_.logger().info("ground tracker {}", shell_.active() ? "active" : "inactive");
     }
-    active_ = active;
-  }
-
-  void reject(const char* what) {
-    ++rejected_non_finite_;
-    if (rejected_non_finite_ == 1 || rejected_non_finite_ % 100 == 0) {
-      node_.logger().warn("{}: rejected ({} so far)", what, rejected_non_finite_);
-    }
-  }
-
-  /// True if `stamp_ns` is within `limit_ns` of now (either direction).
-  bool fresh(int64_t stamp_ns, int64_t limit_ns) const {
-    return rt::is_fresh(stamp_ns, node_.now_ns(), limit_ns);
   }
 
   void tick() {
-    if (!active_) {
-      ++inactive_ticks_;
-      set_output(Output::kNone);
+    if (!shell_.active()) {
+      set_output(TrackerOutput::kNone);
       improved_.record_idle(node_.now_ns());
       return;
     }
-    msg::ActuatorCommand command;
-    command.source(kGroundTrackerId);
-    command.throttle(0.0);
-    command.body_rates_radps(to_msg(Eigen::Vector3d::Zero()));
-
-    if (!setpoint_ || !fresh(setpoint_->header().stamp_ns(), setpoint_timeout_ns_)) {
-      ++stale_setpoint_;
-      set_output(Output::kStaleSetpoint);
-    } else if (!odometry_ || !fresh(odometry_->header().stamp_ns(), odometry_timeout_ns_)) {
-      ++stale_odometry_;
-      set_output(Output::kStaleOdometry);
+    double throttle = 0.0;
+    double yaw_rate_radps = 0.0;
+    const std::optional<msg::Odometry>& odometry = shell_.odometry();
+    if (!shell_.setpoint_fresh(setpoint_)) {
+      set_output(TrackerOutput::kStaleSetpoint);
+    } else if (!shell_.odometry_fresh()) {
+      set_output(TrackerOutput::kStaleOdometry);
     } else if (setpoint_->hold()) {
-      ++hold_ticks_;
-      set_output(Output::kHold);
+      set_output(TrackerOutput::kHold);
     } else {
       gc::Setpoint sp;
       sp.position_m = to_eigen(setpoint_->position_m());
       sp.velocity_mps = to_eigen(setpoint_->velocity_mps());
       sp.yaw_rad = setpoint_->yaw_rad();
       gc::State state;
-      state.position_m = to_eigen(odometry_->position_m());
-      state.velocity_mps = to_eigen(odometry_->velocity_mps());
-      state.yaw_rad = yaw_of(to_eigen(odometry_->orientation()).normalized());
+      state.position_m = to_eigen(odometry->position_m());
+      state.velocity_mps = to_eigen(odometry->velocity_mps());
+      state.yaw_rad = yaw_of(to_eigen(odometry->orientation()).normalized());
       // Body z rate (FLU) = yaw rate on level ground; only the improved law uses it.
-      state.yaw_rate_radps = odometry_->angular_velocity_radps().z();
+      state.yaw_rate_radps = odometry->angular_velocity_radps().z();
       const gc::Command law =
           mode_ == Mode::kPaper
               ? controller_.compute(sp, state)
               : improved_.compute(node_.now_ns(), sp, setpoint_->header().stamp_ns(), state,
-                                  odometry_->header().stamp_ns());
+                                  odometry->header().stamp_ns());
       if (law.status == gc::Status::kOk) {
-        command.throttle(law.throttle);
-        command.body_rates_radps(to_msg(Eigen::Vector3d(0.0, 0.0, law.body_rates_radps.z())));
+        throttle = law.throttle;
+        yaw_rate_radps = law.body_rates_radps.z();
       }  // else: the law returns zero output; inputs were checked above, so this is defensive
-      set_output(Output::kTracking);
+      set_output(TrackerOutput::kTracking);
     }
-    if (output_ != Output::kTracking) improved_.record_idle(node_.now_ns());
-    command.header().stamp_ns(node_.now_ns());
-    command.header().seq(static_cast<uint32_t>(command_pub_.published()));
-    command.header().frame_id("body");
-    command_pub_.publish(std::move(command));
+    if (shell_.output() != TrackerOutput::kTracking) improved_.record_idle(node_.now_ns());
+    shell_.publish_command(node_.now_ns(), throttle, Eigen::Vector3d(0.0, 0.0, yaw_rate_radps));
   }
 
   /// Records the output kind and logs transitions into and out of safe outputs.
-  void set_output(Output output) {
-    if (output == output_) return;
+  void set_output(TrackerOutput output) {
+    if (!shell_.record(output)) return;
     switch (output) {
-      case Output::kStaleSetpoint:
+      case TrackerOutput::kStaleSetpoint:
         node_.logger().warn(setpoint_ ? "ground setpoint stale (> {} ms): zero command"
                                       : "no ground setpoint yet (limit {} ms): zero command",
-                            setpoint_timeout_ns_ / rt::kNsPerMs);
+                            shell_.setpoint_timeout_ns() / rt::kNsPerMs);
         break;
-      case Output::kStaleOdometry:
-        node_.logger().warn(odometry_ ? "odometry stale (> {} ms): zero command"
-                                      : "no odometry yet (limit {} ms): zero command",
-                            odometry_timeout_ns_ / rt::kNsPerMs);
+      case TrackerOutput::kStaleOdometry:
+        node_.logger().warn(shell_.odometry() ? "odometry stale (> {} ms): zero command"
+                                              : "no odometry yet (limit {} ms): zero command",
+                            shell_.odometry_timeout_ns() / rt::kNsPerMs);
         break;
-      case Output::kTracking:
+      case TrackerOutput::kTracking:
         node_.logger().info("tracking");
         break;
-      case Output::kHold:
+      case TrackerOutput::kHold:
         node_.logger().info("setpoint says hold: zero command");
         break;
-      case Output::kNone:
+      case TrackerOutput::kNone:
         break;
     }
-    output_ = output;
   }
 
-  void report() {
-    msg::ComponentStatus status;
-    status.header().stamp_ns(node_.now_ns());
-    status.header().seq(static_cast<uint32_t>(status_pub_.published()));
-    status.component_name(node_.name());
-    switch (output_) {
-      case Output::kNone:
-        status.level(0);
-        status.message("inactive");
-        break;
-      case Output::kTracking:
-        status.level(0);
-        status.message(tracking_message());
-        break;
-      case Output::kHold:
-        status.level(0);
-        status.message("hold: zero command");
-        break;
-      case Output::kStaleSetpoint:
-        status.level(1);
-        status.message(setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command");
-        break;
-      case Output::kStaleOdometry:
-        status.level(1);
-        status.message(odometry_ ? "stale odometry: zero command" : "no odometry: zero command");
+  /// The status line while active.
+  TrackerShell::Status status() const {
+    switch (shell_.output()) {
+      case TrackerOutput::kTracking:
+        return {0, tracking_message()};
+      case TrackerOutput::kHold:
+        return {0, "hold: zero command"};
+      case TrackerOutput::kStaleSetpoint:
+        return {1, setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command"};
+      case TrackerOutput::kStaleOdometry:
+        return {1, shell_.odometry() ? "stale odometry: zero command" : "no odometry: zero command"};
+      case TrackerOutput::kNone:
         break;
     }
-    std::vector<std::string> names{"commands_published", "rejected_non_finite", "stale_setpoint",
-                                   "stale_odometry", "inactive_ticks", "hold_ticks"};
-    std::vector<uint64_t> values{command_pub_.published(), rejected_non_finite_, stale_setpoint_,
-                                 stale_odometry_, inactive_ticks_, hold_ticks_};
+    return {0, "inactive"};
+  }
+
+  /// The improved law's counters (after the shell's).
+  TrackerShell::Counters counters() const {
     const gc::SpeedMapEstimator& map = improved_.speed_map();
-    names.insert(names.end(),
-                 {"speed_map_used", "speed_map_refused", "speed_map_covariance_resets"});
-    values.insert(values.end(),
-                  {map.used_count(), map.refused_count(), map.covariance_resets()});
     const gc::SpeedMapEstimator& yaw_gain = improved_.yaw_gain();
-    names.insert(names.end(),
-                 {"yaw_gain_used", "yaw_gain_refused", "yaw_gain_covariance_resets"});
-    values.insert(values.end(), {yaw_gain.used_count(), yaw_gain.refused_count(),
-                                 yaw_gain.covariance_resets()});
     const gc::TurnCapabilityEstimator& turn = improved_.turn_capability();
-    names.insert(names.end(), {"turn_capability_saturated", "turn_capability_refused"});
-    values.insert(values.end(), {turn.saturated_count(), turn.refused_count()});
-    append_gate_counters(gate_, names, values);
-    status.counter_names(names);
-    status.counter_values(values);
-    status_pub_.publish(std::move(status));
+    return {{"speed_map_used", map.used_count()},
+            {"speed_map_refused", map.refused_count()},
+            {"speed_map_covariance_resets", map.covariance_resets()},
+            {"yaw_gain_used", yaw_gain.used_count()},
+            {"yaw_gain_refused", yaw_gain.refused_count()},
+            {"yaw_gain_covariance_resets", yaw_gain.covariance_resets()},
+            {"turn_capability_saturated", turn.saturated_count()},
+            {"turn_capability_refused", turn.refused_count()}};
   }
 
   /// "tracking", with the improved law's current crawl map slope.
@@ -573,33 +495,16 @@ class GroundTracker final : public rt::Component {
   }
 
   rt::Node& node_;
-  double rate_hz_;
-  double status_period_s_;
-  int64_t setpoint_timeout_ns_;
-  int64_t odometry_timeout_ns_;
+  TrackerShell shell_;
   Mode mode_;
   gc::GroundController controller_;
   gc::AdaptiveGroundController improved_;  ///< used in Mode::kImproved only
-  OdometryGate gate_;
 
   std::optional<msg::GroundSetpoint> setpoint_;  ///< last finite setpoint
-  std::optional<msg::Odometry> odometry_;        ///< last finite odometry
-  bool active_{false};
-  Output output_{Output::kNone};
 
-  uint64_t rejected_non_finite_{0};
-  uint64_t stale_setpoint_{0};  ///< ticks with a missing/stale setpoint
-  uint64_t stale_odometry_{0};  ///< ticks with missing/stale odometry
-  uint64_t inactive_ticks_{0};
-  uint64_t hold_ticks_{0};
-
-  rt::Publisher<msg::ActuatorCommand> command_pub_;
-  rt::Publisher<msg::ComponentStatus> status_pub_;
   rt::SubscriptionPtr<msg::GroundSetpoint> setpoint_sub_;
   rt::SubscriptionPtr<msg::Odometry> odometry_sub_;
   rt::SubscriptionPtr<msg::ActiveTracker> active_sub_;
-  rt::TimerHandle control_timer_;
-  rt::TimerHandle status_timer_;
 };
 
 }  // namespace hyfcq::ground_tracker
