@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/tracker_bus_harness.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
 
@@ -20,117 +21,49 @@ namespace {
 
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
+using namespace hyfcq::tracker_bus;
 
-constexpr int64_t kMs = rt::kNsPerMs;
 constexpr double kG = 9.81;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// ---- scripted inputs (the lockstep executor runs on the test thread: no locks needed)
+// ---- scripted inputs
 
-struct Script {
-  uint8_t tracker{2};
-  bool publish_setpoint{true};
-  bool publish_odometry{true};
+struct Script : TrackerScript<m::AerialSetpoint> {
+  Script() { tracker = 2; }
   bool publish_imu{true};
   double true_hover_throttle{0.3};  ///< IMU a_z = g / true_hover_throttle * last throttle
-  m::AerialSetpoint setpoint;
-  m::Odometry odometry;
-  uint64_t odometries_published{0};
 };
 Script g_script;
 
-struct Recorded {
-  std::vector<std::pair<int64_t, m::ActuatorCommand>> commands;  // (receive time, command)
-  std::vector<m::ComponentStatus> statuses;                      // of "aerial_tracker" only
-  double last_throttle{-1.0};                                    // < 0: none yet
-  void clear() {
-    commands.clear();
-    statuses.clear();
-    last_throttle = -1.0;
-  }
-};
-Recorded g_recorded;
-
-/// Publishes g_script every 10 ms (stamped with now), the active tracker when it changes.
-class ScriptPublisher final : public rt::Component {
+/// The tracker's inputs and an IMU whose body-z specific force follows the last command.
+class ScriptPublisher final : public ScriptPublisherBase<m::AerialSetpoint> {
  public:
   explicit ScriptPublisher(rt::Node& node)
-      : node_(node),
-        setpoint_pub_(node.create_publisher(rt::topics::kAerialSetpoint)),
-        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
-        imu_pub_(node.create_publisher(rt::topics::kImu)),
-        active_pub_(node.create_publisher(rt::topics::kActiveTracker)) {
-    timer_ = node.create_timer(10 * kMs, [this] { tick(); });
-  }
+      : ScriptPublisherBase(node, rt::topics::kAerialSetpoint, g_script),
+        imu_pub_(node.create_publisher(rt::topics::kImu)) {}
 
  private:
-  void tick() {
-    const int64_t now = node_.now_ns();
-    if (g_script.tracker != last_tracker_) {
-      m::ActiveTracker a;
-      a.header().stamp_ns(now);
-      a.tracker(g_script.tracker);
-      active_pub_.publish(a);
-      last_tracker_ = g_script.tracker;
-    }
-    if (g_script.publish_setpoint) {
-      m::AerialSetpoint sp = g_script.setpoint;
-      sp.header().stamp_ns(now);
-      setpoint_pub_.publish(sp);
-    }
-    if (g_script.publish_odometry) {
-      m::Odometry odom = g_script.odometry;
-      odom.header().stamp_ns(now);
-      odometry_pub_.publish(odom);
-      ++g_script.odometries_published;
-    }
-    if (g_script.publish_imu) {
-      // A vehicle whose thrust map is g / true_hover_throttle per unit throttle.
-      const double u = g_recorded.last_throttle >= 0.0 ? g_recorded.last_throttle
-                                                       : g_script.true_hover_throttle;
-      m::Imu imu;
-      imu.header().stamp_ns(now);
-      imu.header().frame_id("body");
-      imu.angular_velocity_radps(to_msg(Eigen::Vector3d::Zero()));
-      imu.linear_acceleration_mps2(
-          to_msg(Eigen::Vector3d(0.0, 0.0, kG / g_script.true_hover_throttle * u)));
-      imu_pub_.publish(imu);
-    }
+  void publish_more(int64_t now_ns) override {
+    if (!g_script.publish_imu) return;
+    // A vehicle whose thrust map is g / true_hover_throttle per unit throttle.
+    const double u = g_recorded.last_throttle >= 0.0 ? g_recorded.last_throttle
+                                                     : g_script.true_hover_throttle;
+    m::Imu imu;
+    imu.header().stamp_ns(now_ns);
+    imu.header().frame_id("body");
+    imu.angular_velocity_radps(to_msg(Eigen::Vector3d::Zero()));
+    imu.linear_acceleration_mps2(
+        to_msg(Eigen::Vector3d(0.0, 0.0, kG / g_script.true_hover_throttle * u)));
+    imu_pub_.publish(imu);
   }
 
-  rt::Node& node_;
-  int last_tracker_{-1};
-  rt::Publisher<m::AerialSetpoint> setpoint_pub_;
-  rt::Publisher<m::Odometry> odometry_pub_;
   rt::Publisher<m::Imu> imu_pub_;
-  rt::Publisher<m::ActiveTracker> active_pub_;
-  rt::TimerHandle timer_;
 };
-HYFCQ_REGISTER_COMPONENT(ScriptPublisher, "test_aerial_script")
 
-/// Records aerial commands and the tracker's status.
-class Recorder final : public rt::Component {
- public:
-  explicit Recorder(rt::Node& node)
-      : node_(node),
-        command_sub_(node.create_subscription(rt::topics::kAerialCommand,
-                                              [this](const m::ActuatorCommand& c) {
-                                                g_recorded.commands.emplace_back(node_.now_ns(), c);
-                                                g_recorded.last_throttle = c.throttle();
-                                              })),
-        status_sub_(node.create_subscription(rt::topics::kComponentStatus,
-                                             [](const m::ComponentStatus& s) {
-                                               if (s.component_name() == "aerial_tracker") {
-                                                 g_recorded.statuses.push_back(s);
-                                               }
-                                             })) {}
+const Bus kBus{"aerial_tracker", &rt::topics::kAerialCommand, script_factory<ScriptPublisher>()};
 
- private:
-  rt::Node& node_;
-  rt::SubscriptionPtr<m::ActuatorCommand> command_sub_;
-  rt::SubscriptionPtr<m::ComponentStatus> status_sub_;
-};
-HYFCQ_REGISTER_COMPONENT(Recorder, "test_aerial_recorder")
+std::unique_ptr<rt::Container> make_container(const std::string& tracker_params = "{}") {
+  return tracker_bus::make_container(kBus, tracker_params);
+}
 
 // ---- helpers
 
@@ -152,44 +85,8 @@ void script_hover(const Eigen::Vector3d& position, double true_hover_throttle) {
   g_script.odometry.position_variance_m2({kNaN, kNaN, kNaN});  // NaN = unknown: allowed
 }
 
-std::unique_ptr<rt::Container> make_container(const std::string& tracker_params = "{}") {
-  g_recorded.clear();
-  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
-executor: lockstep
-components:
-  - {name: script, plugin: test_aerial_script}
-  - {name: aerial_tracker, plugin: aerial_tracker, params: )" + tracker_params + R"(}
-  - {name: recorder, plugin: test_aerial_recorder}
-)"),
-                                                          "aerial_tracker_bus_test", "."));
-}
-
-void run_until_s(rt::Container& c, double t_s) {
-  ASSERT_TRUE(c.lockstep()->run_until(static_cast<int64_t>(std::llround(t_s * 1e9))));
-}
-
-/// Counters of the latest status of the tracker.
-std::map<std::string, uint64_t> latest_counters() {
-  std::map<std::string, uint64_t> out;
-  if (g_recorded.statuses.empty()) return out;
-  const m::ComponentStatus& s = g_recorded.statuses.back();
-  for (size_t i = 0; i < s.counter_names().size() && i < s.counter_values().size(); ++i) {
-    out[s.counter_names()[i]] = s.counter_values()[i];
-  }
-  return out;
-}
-
 double max_abs_rate(const m::ActuatorCommand& c) {
   return to_eigen(c.body_rates_radps()).cwiseAbs().maxCoeff();
-}
-
-/// Commands received in (from_s, to_s].
-std::vector<m::ActuatorCommand> commands_between(double from_s, double to_s) {
-  std::vector<m::ActuatorCommand> out;
-  for (const auto& [t, c] : g_recorded.commands) {
-    if (t > from_s * 1e9 && t <= to_s * 1e9) out.push_back(c);
-  }
-  return out;
 }
 
 // ---- tests
@@ -314,17 +211,7 @@ TEST(AerialTrackerBus, HoldFlagHoversAtTheSetpointPosition) {
 }
 
 TEST(AerialTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
-  const char* source_dir = std::getenv("HYFCQ_SOURCE_DIR");
-  ASSERT_NE(source_dir, nullptr) << "CTest sets HYFCQ_SOURCE_DIR";
-  const std::string file = std::string(source_dir) + "/config/aerial_tracker.yaml";
-  auto c = make_container("\"" + file + "\"");
-  const YAML::Node yaml = YAML::LoadFile(file);
-  const auto& declared = c->node("aerial_tracker")->params().declared();
-  ASSERT_GE(declared.size(), 26u);
-  for (const auto& d : declared) {
-    EXPECT_TRUE(yaml[d.name]) << d.name << " is not written out in " << file;
-    EXPECT_EQ(d.value_text, d.default_text) << d.name << " in " << file << " is not the default";
-  }
+  expect_config_file_holds_every_default(kBus, 26);
 }
 
 TEST(AerialTrackerBus, BadParametersFailStartWithTheKeyNamed) {

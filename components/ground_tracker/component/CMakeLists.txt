@@ -5,4 +5,4 @@ hyfcq_add_component(NAME ground_tracker SOURCES ground_tracker.cpp
 # Bus tests in lockstep Containers (participants inside a private network namespace).
 hyfcq_add_gtest(NAME ground_tracker_bus_test NETNS SOURCES ground_tracker_bus_test.cpp
   LIBS -Wl,--no-as-needed hyfcq_component_ground_tracker -Wl,--as-needed
-       hyfcq_ground_control hyfcq_msg_conversions hyfcq_topics)
+       hyfcq_ground_control hyfcq_msg_conversions hyfcq_tracker_bus_harness)

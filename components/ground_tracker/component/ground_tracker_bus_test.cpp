@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/common/tracker_bus_harness.hpp"
 #include "hyfcq/ground_control/ground_controller.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -23,101 +24,32 @@ namespace {
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 namespace gc = hyfcq::ground_control;
+using namespace hyfcq::tracker_bus;
 
-constexpr int64_t kMs = rt::kNsPerMs;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// ---- scripted inputs
 
-// ---- scripted inputs (the lockstep executor runs on the test thread: no locks needed)
-
-struct Script {
-  uint8_t tracker{1};
-  bool publish_setpoint{true};
-  bool publish_odometry{true};
-  m::GroundSetpoint setpoint;
-  m::Odometry odometry;
+struct Script : TrackerScript<m::GroundSetpoint> {
+  Script() { tracker = 1; }
   double setpoint_yaw_rate_radps{0.0};  ///< the published yaw advances at this rate
-  uint64_t setpoints_published{0};
-  uint64_t odometries_published{0};
 };
 Script g_script;
 
-struct Recorded {
-  std::vector<std::pair<int64_t, m::ActuatorCommand>> commands;  // (receive time, command)
-  std::vector<m::ComponentStatus> statuses;                      // of "ground_tracker" only
-  void clear() {
-    commands.clear();
-    statuses.clear();
-  }
-};
-Recorded g_recorded;
-
-/// Publishes g_script every 10 ms (stamped with now), the active tracker when it changes.
-class ScriptPublisher final : public rt::Component {
+class ScriptPublisher final : public ScriptPublisherBase<m::GroundSetpoint> {
  public:
   explicit ScriptPublisher(rt::Node& node)
-      : node_(node),
-        setpoint_pub_(node.create_publisher(rt::topics::kGroundSetpoint)),
-        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
-        active_pub_(node.create_publisher(rt::topics::kActiveTracker)) {
-    timer_ = node.create_timer(10 * kMs, [this] { tick(); });
-  }
+      : ScriptPublisherBase(node, rt::topics::kGroundSetpoint, g_script) {}
 
  private:
-  void tick() {
-    if (g_script.tracker != last_tracker_) {
-      m::ActiveTracker a;
-      a.header().stamp_ns(node_.now_ns());
-      a.tracker(g_script.tracker);
-      active_pub_.publish(a);
-      last_tracker_ = g_script.tracker;
-    }
-    if (g_script.publish_setpoint) {
-      m::GroundSetpoint sp = g_script.setpoint;
-      sp.header().stamp_ns(node_.now_ns());
-      sp.yaw_rad(sp.yaw_rad() + g_script.setpoint_yaw_rate_radps * node_.now_ns() * 1e-9);
-      setpoint_pub_.publish(sp);
-      ++g_script.setpoints_published;
-    }
-    if (g_script.publish_odometry) {
-      m::Odometry odom = g_script.odometry;
-      odom.header().stamp_ns(node_.now_ns());
-      odometry_pub_.publish(odom);
-      ++g_script.odometries_published;
-    }
+  void shape(m::GroundSetpoint& sp, int64_t now_ns) override {
+    sp.yaw_rad(sp.yaw_rad() + g_script.setpoint_yaw_rate_radps * now_ns * 1e-9);
   }
-
-  rt::Node& node_;
-  int last_tracker_{-1};
-  rt::Publisher<m::GroundSetpoint> setpoint_pub_;
-  rt::Publisher<m::Odometry> odometry_pub_;
-  rt::Publisher<m::ActiveTracker> active_pub_;
-  rt::TimerHandle timer_;
 };
-HYFCQ_REGISTER_COMPONENT(ScriptPublisher, "test_ground_script")
 
-/// Records ground commands and the tracker's status.
-class Recorder final : public rt::Component {
- public:
-  explicit Recorder(rt::Node& node)
-      : node_(node),
-        command_sub_(node.create_subscription(
-            rt::topics::kGroundCommand,
-            [this](const m::ActuatorCommand& c) {
-              g_recorded.commands.emplace_back(node_.now_ns(), c);
-            })),
-        status_sub_(node.create_subscription(rt::topics::kComponentStatus,
-                                             [](const m::ComponentStatus& s) {
-                                               if (s.component_name() == "ground_tracker") {
-                                                 g_recorded.statuses.push_back(s);
-                                               }
-                                             })) {}
+const Bus kBus{"ground_tracker", &rt::topics::kGroundCommand, script_factory<ScriptPublisher>()};
 
- private:
-  rt::Node& node_;
-  rt::SubscriptionPtr<m::ActuatorCommand> command_sub_;
-  rt::SubscriptionPtr<m::ComponentStatus> status_sub_;
-};
-HYFCQ_REGISTER_COMPONENT(Recorder, "test_ground_recorder")
+std::unique_ptr<rt::Container> make_container(const std::string& tracker_params = "{}") {
+  return tracker_bus::make_container(kBus, tracker_params);
+}
 
 // ---- helpers
 
@@ -152,45 +84,9 @@ gc::Command expected_command(const gc::Config& config) {
   return gc::GroundController(config).compute(sp, state);
 }
 
-std::unique_ptr<rt::Container> make_container(const std::string& tracker_params = "{}") {
-  g_recorded.clear();
-  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
-executor: lockstep
-components:
-  - {name: script, plugin: test_ground_script}
-  - {name: ground_tracker, plugin: ground_tracker, params: )" + tracker_params + R"(}
-  - {name: recorder, plugin: test_ground_recorder}
-)"),
-                                                          "ground_tracker_bus_test", "."));
-}
-
-void run_until_s(rt::Container& c, double t_s) {
-  ASSERT_TRUE(c.lockstep()->run_until(static_cast<int64_t>(std::llround(t_s * 1e9))));
-}
-
-/// Counters of the latest status of the tracker.
-std::map<std::string, uint64_t> latest_counters() {
-  std::map<std::string, uint64_t> out;
-  if (g_recorded.statuses.empty()) return out;
-  const m::ComponentStatus& s = g_recorded.statuses.back();
-  for (size_t i = 0; i < s.counter_names().size() && i < s.counter_values().size(); ++i) {
-    out[s.counter_names()[i]] = s.counter_values()[i];
-  }
-  return out;
-}
-
 bool is_zero(const m::ActuatorCommand& c) {
   return c.throttle() == 0.0 && c.body_rates_radps().x() == 0.0 &&
          c.body_rates_radps().y() == 0.0 && c.body_rates_radps().z() == 0.0;
-}
-
-/// Commands received in (from_s, to_s].
-std::vector<m::ActuatorCommand> commands_between(double from_s, double to_s) {
-  std::vector<m::ActuatorCommand> out;
-  for (const auto& [t, c] : g_recorded.commands) {
-    if (t > from_s * 1e9 && t <= to_s * 1e9) out.push_back(c);
-  }
-  return out;
 }
 
 // ---- tests
@@ -348,17 +244,7 @@ TEST(GroundTrackerBus, HoldFlagGivesZeroCommand) {
 }
 
 TEST(GroundTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
-  const char* source_dir = std::getenv("HYFCQ_SOURCE_DIR");
-  ASSERT_NE(source_dir, nullptr) << "CTest sets HYFCQ_SOURCE_DIR";
-  const std::string file = std::string(source_dir) + "/config/ground_tracker.yaml";
-  auto c = make_container("\"" + file + "\"");
-  const YAML::Node yaml = YAML::LoadFile(file);
-  const auto& declared = c->node("ground_tracker")->params().declared();
-  ASSERT_GE(declared.size(), 19u);
-  for (const auto& d : declared) {
-    EXPECT_TRUE(yaml[d.name]) << d.name << " is not written out in " << file;
-    EXPECT_EQ(d.value_text, d.default_text) << d.name << " in " << file << " is not the default";
-  }
+  expect_config_file_holds_every_default(kBus, 19);
 }
 
 TEST(GroundTrackerBus, BadParametersFailStartWithTheKeyNamed) {
