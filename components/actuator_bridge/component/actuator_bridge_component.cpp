@@ -43,6 +43,7 @@
 #include "hyfcq/bridge/morph_servo.hpp"
 #include "hyfcq/bridge/offboard_sequencer.hpp"
 #include "hyfcq/bridge/pca9685.hpp"
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
@@ -178,10 +179,10 @@ class ActuatorBridge final : public rt::Component {
         px4_topic_(declare_namespace(node)),
         gate_(declare_gate_config(node.params())),
         sequencer_(declare_sequencer_config(node.params())),
-        px4_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "px4_status_timeout_s", 2.0, {0.1, 30}, "s",
+        px4_status_timeout_ns_(declare_duration_ns(
+            node.params(), "px4_status_timeout_s", 2.0, {0.1, 30},
             "PX4 vehicle_status older than this = autopilot disconnected (PX4 v1.14 sends "
-            "2 Hz + on change: 2 s = three lost samples)"))),
+            "2 Hz + on change: 2 s = three lost samples)")),
         limiter_(declare_limiter_config(node.params())),
         airborne_(declare_airborne_config(node.params())),
         forward_vio_(node.params().declare_bool(
@@ -193,9 +194,9 @@ class ActuatorBridge final : public rt::Component {
             "gate/watchdog step and rates-setpoint rate (also sent on every command)"))),
         status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "status_rate_hz", 10.0, {0.1, 100}, "Hz", "bridge_status rate"))),
-        sim_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "sim_status_timeout_s", 0.5, {0.05, 10}, "s",
-            "sim backend: sim_status older than this falls back to the travel-time estimate"))),
+        sim_status_timeout_ns_(declare_duration_ns(
+            node.params(), "sim_status_timeout_s", 0.5, {0.05, 10},
+            "sim backend: sim_status older than this falls back to the travel-time estimate")),
         servo_backend_(node.params().declare_string("servo_backend", "sim",
                                                     "morph servo backend", {"sim", "pca9685"})),
         assumed_fly_(node.params().declare_string(
@@ -289,38 +290,38 @@ class ActuatorBridge final : public rt::Component {
                                           {0.01, 2}, "m/s", "|vz| below this = still");
     c.landed_throttle = p.declare_double("airborne_landed_throttle", c.landed_throttle, {0, 1},
                                          "", "forwarded throttle below this = low thrust");
-    c.landed_time_ns = rt::seconds_to_ns(p.declare_double(
-        "airborne_landed_time_s", 0.5, {0, 10}, "s", "down and still this long = landed"));
+    c.landed_time_ns = declare_duration_ns(p, "airborne_landed_time_s", 0.5, {0, 10},
+                                           "down and still this long = landed");
     return c;
   }
 
   static CommandGateConfig declare_gate_config(rt::Parameters& p) {
     CommandGateConfig c;
-    c.stale_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "command_timeout_s", 0.1, {0.005, 5}, "s",
-        "watchdog: active command older than this -> ground zero / air hold"));
+    c.stale_timeout_ns =
+        declare_duration_ns(p, "command_timeout_s", 0.1, {0.005, 5},
+                            "watchdog: active command older than this -> ground zero / air hold");
     c.crawl_throttle_max = p.declare_double("crawl_throttle_max", 0.2, {0, 1}, "",
                                             "throttle clamp in crawl mode (paper: 0.2)");
     c.flight_throttle_max = p.declare_double("flight_throttle_max", 1.0, {0, 1}, "",
                                              "throttle clamp in flight");
     c.max_body_rate_radps = p.declare_double("max_body_rate_radps", 12.0, {0.1, 50}, "rad/s",
                                              "commands with a larger |rate| are rejected");
-    c.max_future_ns = rt::seconds_to_ns(p.declare_double(
-        "max_command_lead_s", 0.05, {0, 10}, "s", "tolerated command stamp lead over now"));
-    c.hold_retry_interval_ns = rt::seconds_to_ns(
-        p.declare_double("hold_retry_interval_s", 0.3, {0.01, 10}, "s",
-                         "hold request repetition while PX4 stays in OFFBOARD"));
-    c.hold_fallback_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "hold_fallback_timeout_s", 0.6, {0.05, 10}, "s",
-        "PX4 still in OFFBOARD this long after the hold request -> AUTO_LAND (NAV_LAND)"));
-    c.land_retry_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "land_retry_interval_s", 0.5, {0.05, 10}, "s",
-        "AUTO_LAND request repetition while PX4 stays in OFFBOARD"));
-    c.reengage_settle_ns = rt::seconds_to_ns(p.declare_double(
-        "reengage_settle_s", 1.0, {0, 30}, "s",
-        "after an in-air hold: command stream fresh this long before re-engaging offboard"));
-    c.reengage_min_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "reengage_min_interval_s", 5.0, {0, 300}, "s", "at most one in-air re-engage per this"));
+    c.max_future_ns = declare_duration_ns(p, "max_command_lead_s", 0.05, {0, 10},
+                                          "tolerated command stamp lead over now");
+    c.hold_retry_interval_ns =
+        declare_duration_ns(p, "hold_retry_interval_s", 0.3, {0.01, 10},
+                            "hold request repetition while PX4 stays in OFFBOARD");
+    c.hold_fallback_timeout_ns = declare_duration_ns(
+        p, "hold_fallback_timeout_s", 0.6, {0.05, 10},
+        "PX4 still in OFFBOARD this long after the hold request -> AUTO_LAND (NAV_LAND)");
+    c.land_retry_interval_ns =
+        declare_duration_ns(p, "land_retry_interval_s", 0.5, {0.05, 10},
+                            "AUTO_LAND request repetition while PX4 stays in OFFBOARD");
+    c.reengage_settle_ns = declare_duration_ns(
+        p, "reengage_settle_s", 1.0, {0, 30},
+        "after an in-air hold: command stream fresh this long before re-engaging offboard");
+    c.reengage_min_interval_ns = declare_duration_ns(p, "reengage_min_interval_s", 5.0, {0, 300},
+                                                     "at most one in-air re-engage per this");
     return c;
   }
 
@@ -336,13 +337,13 @@ class ActuatorBridge final : public rt::Component {
     c.setpoints_before_request = static_cast<int>(
         p.declare_int("offboard_setpoints_before_request", 12, {1, 1000}, "",
                       "stream length before the mode/arm request (PX4 wants ~1 s)"));
-    c.retry_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "offboard_retry_interval_s", 1.0, {0.1, 30}, "s", "re-send unconfirmed mode/arm"));
+    c.retry_interval_ns = declare_duration_ns(p, "offboard_retry_interval_s", 1.0, {0.1, 30},
+                                              "re-send unconfirmed mode/arm");
     c.max_attempts = static_cast<int>(p.declare_int("offboard_max_attempts", 5, {0, 1000}, "",
                                                     "request rounds before giving up; 0 = no limit"));
-    c.status_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "sequencer_status_timeout_s", 2.0, {0.1, 30}, "s",
-        "handshake restarts after PX4 status was lost this long"));
+    c.status_timeout_ns =
+        declare_duration_ns(p, "sequencer_status_timeout_s", 2.0, {0.1, 30},
+                            "handshake restarts after PX4 status was lost this long");
     c.target_system = static_cast<uint8_t>(
         p.declare_int("px4_target_system", 1, {0, 255}, "", "MAV_SYS_ID of PX4"));
     c.target_component = static_cast<uint8_t>(
