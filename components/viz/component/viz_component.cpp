@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -109,8 +110,9 @@ class Viz final : public rt::Component {
             "obstacle boxes (merged voxels) in the scene, the largest kept beyond (0 = none)")),
         max_cloud_points_(node.params().declare_int("max_cloud_points", 200000, {1, 5000000}, "",
                                                     "points of the map cloud")),
-        robot_size_m_(node.params().declare_doubles("robot_size_m", {0.4, 0.4, 0.15}, {0.01, 10.0},
-                                                    "m", "robot cube size x, y, z")),
+        robot_size_m_(declare_vector3(node.params(), "robot_size_m",
+                                      Eigen::Vector3d(0.4, 0.4, 0.15), {0.01, 10.0}, "m",
+                                      "robot cube size x, y, z")),
         scene_pub_(node.create_publisher(rt::topics::kFoxgloveScene)),
         cloud_pub_(node.create_publisher(rt::topics::kFoxgloveMapCloud)),
         pose_pub_(node.create_publisher(rt::topics::kFoxglovePose)),
@@ -119,7 +121,6 @@ class Viz final : public rt::Component {
             rt::topics::kTrajectory, [this](const m::Trajectory& t) { on_trajectory(t); })),
         map_sub_(node.create_subscription(rt::topics::kMap,
                                           [this](const m::OccupancyMap& msg) { on_map(msg); })) {
-    if (robot_size_m_.size() != 3) throw std::runtime_error("viz: robot_size_m needs 3 values");
     if (use_sim_truth_) {
       sim_sub_ = node.create_subscription(rt::topics::kSimStatus, [this](const m::SimStatus& s) {
         set_robot(s.header().stamp_ns(), to_eigen(s.true_position_m()), to_eigen(s.true_orientation()));
@@ -334,7 +335,7 @@ class Viz final : public rt::Component {
   int64_t trajectory_samples_;
   int64_t max_obstacle_cubes_;
   int64_t max_cloud_points_;
-  std::vector<double> robot_size_m_;
+  Eigen::Vector3d robot_size_m_;
 
   std::optional<Robot> robot_;
   std::vector<Eigen::Vector3d> trajectory_points_;
