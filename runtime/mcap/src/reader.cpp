@@ -197,22 +197,6 @@ ChunkIndex parse_chunk_index(Decoder& d) {
 
 }  // namespace
 
-/// Everything one pass over the data section produces.
-struct McapReader::ScanState {
-  Header header;
-  std::map<uint16_t, Schema> schemas;
-  std::map<uint16_t, Channel> channels;
-  std::vector<Metadata> metadata;
-  std::vector<ChunkInfo> chunks;
-  Statistics stats;
-  std::map<uint16_t, ChannelStats> channel_stats;
-  bool truncated{false};
-  uint64_t truncation_offset{0};
-  std::string truncation_reason;
-  bool damaged_tail{false};
-  uint64_t data_end_offset{0};
-};
-
 McapReader::McapReader(const std::string& path, McapReaderOptions options)
     : path_(path), options_(options) {
   {
@@ -230,20 +214,7 @@ McapReader::McapReader(const std::string& path, McapReaderOptions options)
     }
   }
   read_footer_and_summary();
-  ScanState st;
-  scan(&st, nullptr);
-  header_ = std::move(st.header);
-  schemas_ = std::move(st.schemas);
-  channels_ = std::move(st.channels);
-  metadata_ = std::move(st.metadata);
-  chunks_ = std::move(st.chunks);
-  scanned_stats_ = st.stats;
-  channel_stats_ = std::move(st.channel_stats);
-  truncated_ = st.truncated;
-  truncation_offset_ = st.truncation_offset;
-  truncation_reason_ = std::move(st.truncation_reason);
-  damaged_tail_ = st.damaged_tail;
-  data_end_offset_ = st.data_end_offset;
+  scan(&data_, nullptr);
   check_summary_against_data();
 }
 
@@ -771,9 +742,9 @@ void McapReader::scan(ScanState* st, const std::function<void(const MessageView&
 void McapReader::check_summary_against_data() {
   if (!has_summary_) return;
   for (const auto& [id, s] : summary_schemas_) {
-    auto it = schemas_.find(id);
-    if (it == schemas_.end()) {
-      schemas_.emplace(id, s);
+    auto it = data_.schemas.find(id);
+    if (it == data_.schemas.end()) {
+      data_.schemas.emplace(id, s);
     } else if (!(it->second == s)) {
       throw McapError("Schema " + std::to_string(id) + " in the summary" + at(summary_start_) +
                           " differs from the data section",
@@ -781,9 +752,9 @@ void McapReader::check_summary_against_data() {
     }
   }
   for (const auto& [id, c] : summary_channels_) {
-    auto it = channels_.find(id);
-    if (it == channels_.end()) {
-      channels_.emplace(id, c);
+    auto it = data_.channels.find(id);
+    if (it == data_.channels.end()) {
+      data_.channels.emplace(id, c);
     } else if (!(it->second == c)) {
       throw McapError("Channel " + std::to_string(id) + " in the summary" + at(summary_start_) +
                           " differs from the data section",
@@ -792,7 +763,7 @@ void McapReader::check_summary_against_data() {
   }
   if (summary_stats_) {
     const Statistics& s = *summary_stats_;
-    const Statistics& d = scanned_stats_;
+    const Statistics& d = data_.stats;
     auto mismatch = [&](const char* field, uint64_t summary, uint64_t data) {
       throw McapError("Statistics" + at(summary_statistics_offset_) + ": " + field + " is " +
                           std::to_string(summary) + " but the data section has " +
@@ -812,10 +783,10 @@ void McapReader::check_summary_against_data() {
     }
   }
   for (const ChunkIndex& ci : chunk_indexes_) {
-    const auto it = std::find_if(chunks_.begin(), chunks_.end(), [&](const ChunkInfo& c) {
+    const auto it = std::find_if(data_.chunks.begin(), data_.chunks.end(), [&](const ChunkInfo& c) {
       return c.offset == ci.chunk_start_offset;
     });
-    if (it == chunks_.end() || it->length != ci.chunk_length) {
+    if (it == data_.chunks.end() || it->length != ci.chunk_length) {
       throw McapError("ChunkIndex points to offset " + std::to_string(ci.chunk_start_offset) +
                           ", which is not a Chunk record of length " +
                           std::to_string(ci.chunk_length),
@@ -831,7 +802,7 @@ void McapReader::for_each_message(const std::function<void(const MessageView&)>&
 
 std::vector<Message> McapReader::read_messages() const {
   std::vector<Message> out;
-  out.reserve(scanned_stats_.message_count);
+  out.reserve(data_.stats.message_count);
   for_each_message([&](const MessageView& v) { out.push_back(v.message); });
   return out;
 }

@@ -72,18 +72,18 @@ class McapReader {
 
   const std::string& path() const { return path_; }
   uint64_t file_size() const { return file_size_; }
-  const Header& header() const { return header_; }
+  const Header& header() const { return data_.header; }
 
   /// All schemas and channels (data section, and summary copies).
-  const std::map<uint16_t, Schema>& schemas() const { return schemas_; }
-  const std::map<uint16_t, Channel>& channels() const { return channels_; }
+  const std::map<uint16_t, Schema>& schemas() const { return data_.schemas; }
+  const std::map<uint16_t, Channel>& channels() const { return data_.channels; }
   /// Metadata records in file order.
-  const std::vector<Metadata>& metadata() const { return metadata_; }
+  const std::vector<Metadata>& metadata() const { return data_.metadata; }
   /// Chunks found in the data section, in file order.
-  const std::vector<ChunkInfo>& chunks() const { return chunks_; }
+  const std::vector<ChunkInfo>& chunks() const { return data_.chunks; }
   /// Message counts and times computed from the data (whatever the summary says).
-  const Statistics& statistics() const { return scanned_stats_; }
-  const std::map<uint16_t, ChannelStats>& channel_stats() const { return channel_stats_; }
+  const Statistics& statistics() const { return data_.stats; }
+  const std::map<uint16_t, ChannelStats>& channel_stats() const { return data_.channel_stats; }
 
   /// True when a Footer and non-empty summary were found and validated.
   bool has_summary() const { return has_summary_; }
@@ -93,14 +93,14 @@ class McapReader {
   const std::vector<ChunkIndex>& chunk_indexes() const { return chunk_indexes_; }
 
   /// True when the file ends before its Footer (cut short).
-  bool truncated() const { return truncated_; }
+  bool truncated() const { return data_.truncated; }
   /// Offset of the first incomplete record (== usable length) when truncated().
-  uint64_t truncation_offset() const { return truncation_offset_; }
+  uint64_t truncation_offset() const { return data_.truncation_offset; }
   /// What was cut, e.g. "truncated Chunk at offset 12345".
-  const std::string& truncation_reason() const { return truncation_reason_; }
+  const std::string& truncation_reason() const { return data_.truncation_reason; }
   /// True when truncated() because of a damaged record (salvage_damaged_tail), not just an
   /// incomplete last record.
-  bool damaged_tail() const { return damaged_tail_; }
+  bool damaged_tail() const { return data_.damaged_tail; }
 
   /// Calls `fn` for every message in file order (re-reads the file).
   /// @throws McapError if the file changed into something invalid since opening.
@@ -109,7 +109,21 @@ class McapReader {
   std::vector<Message> read_messages() const;
 
  private:
-  struct ScanState;
+  /// Everything one pass over the data section produces.
+  struct ScanState {
+    Header header;
+    std::map<uint16_t, Schema> schemas;
+    std::map<uint16_t, Channel> channels;
+    std::vector<Metadata> metadata;
+    std::vector<ChunkInfo> chunks;
+    Statistics stats;
+    std::map<uint16_t, ChannelStats> channel_stats;
+    bool truncated{false};
+    uint64_t truncation_offset{0};
+    std::string truncation_reason;
+    bool damaged_tail{false};
+    uint64_t data_end_offset{0};
+  };
   class Scanner;  ///< the steps of one scan() (reader.cpp)
   void scan(ScanState* state, const std::function<void(const MessageView&)>* fn) const;
   void read_footer_and_summary();
@@ -118,13 +132,7 @@ class McapReader {
   std::string path_;
   McapReaderOptions options_;
   uint64_t file_size_{0};
-  Header header_;
-  std::map<uint16_t, Schema> schemas_;
-  std::map<uint16_t, Channel> channels_;
-  std::vector<Metadata> metadata_;
-  std::vector<ChunkInfo> chunks_;
-  Statistics scanned_stats_;
-  std::map<uint16_t, ChannelStats> channel_stats_;
+  ScanState data_;  ///< the scan at opening (plus the summary's extra Schemas and Channels)
 
   bool has_footer_{false};
   uint64_t footer_offset_{0};
@@ -138,11 +146,6 @@ class McapReader {
   std::vector<MetadataIndex> metadata_indexes_;
   uint64_t summary_statistics_offset_{0};
 
-  bool truncated_{false};
-  uint64_t truncation_offset_{0};
-  std::string truncation_reason_;
-  bool damaged_tail_{false};
-  uint64_t data_end_offset_{0};
 };
 
 }  // namespace hyfcq::mcap
