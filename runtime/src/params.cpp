@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "hyfcq/runtime/validate.hpp"
@@ -13,6 +14,17 @@ namespace {
 using validate::format_number;
 std::string format_range(Range r) {
   return "[" + format_number(r.min) + ", " + format_number(r.max) + "]";
+}
+
+/// `node` as a T, `fallback` when absent; nullopt when it is given but is no T.
+template <typename T>
+std::optional<T> value_as(const YAML::Node& node, T fallback) {
+  if (!node) return fallback;
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    return std::nullopt;
+  }
 }
 }  // namespace
 
@@ -50,15 +62,10 @@ void Parameters::check_range(const std::string& name, double value, Range range,
 
 double Parameters::declare_double(const std::string& name, double default_value, Range range,
                                   const std::string& unit, const std::string& description) {
-  YAML::Node node = lookup(name);
-  double value = default_value;
-  if (node) {
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(name, "must be a number, got '" + YAML::Dump(node) + "'");
-    }
-  }
+  const YAML::Node node = lookup(name);
+  const std::optional<double> parsed = value_as(node, default_value);
+  if (!parsed) fail(name, "must be a number, got '" + YAML::Dump(node) + "'");
+  const double value = *parsed;
   check_range(name, value, range, unit);
   declared_.push_back({name, "double", format_number(default_value), format_number(value), range,
                        unit, description});
@@ -67,15 +74,10 @@ double Parameters::declare_double(const std::string& name, double default_value,
 
 int64_t Parameters::declare_int(const std::string& name, int64_t default_value, Range range,
                                 const std::string& unit, const std::string& description) {
-  YAML::Node node = lookup(name);
-  int64_t value = default_value;
-  if (node) {
-    try {
-      value = node.as<int64_t>();
-    } catch (const YAML::Exception&) {
-      fail(name, "must be an integer, got '" + YAML::Dump(node) + "'");
-    }
-  }
+  const YAML::Node node = lookup(name);
+  const std::optional<int64_t> parsed = value_as(node, default_value);
+  if (!parsed) fail(name, "must be an integer, got '" + YAML::Dump(node) + "'");
+  const int64_t value = *parsed;
   check_range(name, static_cast<double>(value), range, unit);
   declared_.push_back({name, "int", std::to_string(default_value), std::to_string(value), range,
                        unit, description});
@@ -84,15 +86,10 @@ int64_t Parameters::declare_int(const std::string& name, int64_t default_value, 
 
 bool Parameters::declare_bool(const std::string& name, bool default_value,
                               const std::string& description) {
-  YAML::Node node = lookup(name);
-  bool value = default_value;
-  if (node) {
-    try {
-      value = node.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(name, "must be true or false, got '" + YAML::Dump(node) + "'");
-    }
-  }
+  const YAML::Node node = lookup(name);
+  const std::optional<bool> parsed = value_as(node, default_value);
+  if (!parsed) fail(name, "must be true or false, got '" + YAML::Dump(node) + "'");
+  const bool value = *parsed;
   declared_.push_back({name, "bool", default_value ? "true" : "false", value ? "true" : "false",
                        Range{}, "", description});
   return value;
@@ -120,16 +117,11 @@ std::vector<double> Parameters::declare_doubles(const std::string& name,
                                                 const std::vector<double>& default_value,
                                                 Range range, const std::string& unit,
                                                 const std::string& description) {
-  YAML::Node node = lookup(name);
-  std::vector<double> value = default_value;
-  if (node) {
-    if (!node.IsSequence()) fail(name, "must be a list of numbers");
-    try {
-      value = node.as<std::vector<double>>();
-    } catch (const YAML::Exception&) {
-      fail(name, "must be a list of numbers, got '" + YAML::Dump(node) + "'");
-    }
-  }
+  const YAML::Node node = lookup(name);
+  if (node && !node.IsSequence()) fail(name, "must be a list of numbers");
+  const std::optional<std::vector<double>> parsed = value_as(node, default_value);
+  if (!parsed) fail(name, "must be a list of numbers, got '" + YAML::Dump(node) + "'");
+  const std::vector<double>& value = *parsed;
   for (double v : value) check_range(name, v, range, unit);
   auto text = [](const std::vector<double>& v) {
     std::string s = "[";

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 namespace hyfcq::runtime::validate {
 
@@ -67,30 +68,27 @@ std::string node_text(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   return "nothing";
 }
+
+/// The scalar `node` read as a double, else "<source>: <key> must be <what>, got ...".
+double yaml_scalar_number(const YAML::Node& node, const std::string& source, const std::string& key,
+                          const char* what) {
+  try {
+    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    throw ValueError(source + ": " + key + " must be " + what + ", got " + node_text(node));
+  }
+}
 }  // namespace
 
 double yaml_number(const YAML::Node& node, const std::string& source, const std::string& key,
                    const Bounds& b, const std::string& unit) {
-  double value = 0.0;
-  try {
-    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ValueError(source + ": " + key + " must be a number, got " + node_text(node));
-  }
-  return check(source, key, value, b, unit);
+  return check(source, key, yaml_scalar_number(node, source, key, "a number"), b, unit);
 }
 
 int64_t yaml_integer(const YAML::Node& node, const std::string& source, const std::string& key,
                      const Bounds& b, const std::string& unit) {
-  double value = 0.0;
-  try {
-    if (!node.IsScalar()) throw YAML::Exception(YAML::Mark::null_mark(), "not a scalar");
-    value = node.as<double>();
-  } catch (const YAML::Exception&) {
-    throw ValueError(source + ": " + key + " must be an integer, got " + node_text(node));
-  }
-  return check_integer(source, key, value, b, unit);
+  return check_integer(source, key, yaml_scalar_number(node, source, key, "an integer"), b, unit);
 }
 
 bool yaml_bool(const YAML::Node& node, const std::string& source, const std::string& key) {
@@ -114,6 +112,19 @@ std::vector<std::string> yaml_strings(const YAML::Node& node, const std::string&
     out.push_back(yaml_string(node[i], source, key + "[" + std::to_string(i) + "]"));
   }
   return out;
+}
+
+YAML::Node load_yaml_file(const std::string& path, const std::string& kind) {
+  namespace fs = std::filesystem;
+  if (!fs::exists(path)) throw std::runtime_error(kind + " file '" + path + "' not found");
+  if (!fs::is_regular_file(path)) {
+    throw std::runtime_error(kind + " file '" + path + "' is not a regular file");
+  }
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": invalid YAML: " + e.what());
+  }
 }
 
 namespace {
