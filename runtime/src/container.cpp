@@ -225,16 +225,7 @@ SystemConfig parse_system(const YAML::Node& root, const std::string& origin,
 }
 
 SystemConfig load_system_file(const std::string& path) {
-  if (!fs::exists(path)) throw std::runtime_error("system file '" + path + "' not found");
-  if (!fs::is_regular_file(path)) {
-    throw std::runtime_error("system file '" + path + "' is not a regular file");
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(path + ": invalid YAML: " + e.what());
-  }
+  YAML::Node root = validate::load_yaml_file(path, "system");
   try {
     return parse_system(root, path, fs::path(path).parent_path().string());
   } catch (const YAML::Exception& e) {

@@ -65,16 +65,7 @@ DeploymentConfig load_deployment_file(const std::string& path, const std::string
 namespace {
 DeploymentConfig parse_deployment_file(const std::string& path, const std::string& bin_dir) {
   namespace v = validate;
-  if (!fs::exists(path)) throw std::runtime_error("deployment file '" + path + "' not found");
-  if (!fs::is_regular_file(path)) {
-    throw std::runtime_error("deployment file '" + path + "' is not a regular file");
-  }
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    fail(path, std::string("invalid YAML: ") + e.what());
-  }
+  YAML::Node root = v::load_yaml_file(path, "deployment");
   const std::string base = fs::path(path).parent_path().string();
   DeploymentConfig c;
   c.source = path;

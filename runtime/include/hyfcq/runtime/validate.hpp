@@ -75,6 +75,11 @@ std::string yaml_string(const YAML::Node& node, const std::string& source, const
 std::vector<std::string> yaml_strings(const YAML::Node& node, const std::string& source,
                                       const std::string& key);
 
+/// The YAML file at `path`, a `kind` file ("system", "deployment") in the errors:
+/// "<kind> file '<path>' not found" / "... is not a regular file", "<path>: invalid YAML: ...".
+/// @throws std::runtime_error
+YAML::Node load_yaml_file(const std::string& path, const std::string& kind);
+
 /// The entries of `candidates` closest to `name` (edit distance <= max(2, |name| / 3)), best
 /// first, for "did you mean ...?" hints.
 std::vector<std::string> nearest(const std::string& name, const std::vector<std::string>& candidates,
