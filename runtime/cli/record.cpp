@@ -285,15 +285,7 @@ class Recorder {
 
   /// Stops a recording left running by an exception (the file is still closed properly).
   ~Recorder() {
-    if (!writer_thread_.joinable()) return;
-    {
-      std::lock_guard<std::mutex> lock(readers_mutex_);
-      readers_.clear();
-    }
-    participant_.reset();
-    stopping_ = true;
-    queue_.close();
-    writer_thread_.join();
+    if (writer_thread_.joinable()) stop();
   }
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -315,9 +307,7 @@ class Recorder {
     // writer is being discovered; other topics are subscribed when a writer appears.
     for (const std::string& name : selection_.table_topics()) {
       const rt::TopicInfo* info = rt::find_topic(name);
-      ChannelQos qos{info->qos.reliability == rt::Reliability::kReliable,
-                     info->qos.durability == rt::Durability::kTransientLocal, info->qos.history_depth};
-      subscribe(info->dds_name, info->type_name, qos);
+      subscribe(info->dds_name, info->type_name, record::from_profile(info->qos));
     }
     std::cerr << "hyfcq record: recording " << (selection_.all() ? "all topics" : "the selected topics") << " on domain "
               << participant_->domain_id() << " to " << first_path << " (" << readers_.size()
@@ -336,15 +326,7 @@ class Recorder {
       }
       sleep_unless_stopped(std::chrono::milliseconds(50));
     }
-    // Stop the DDS side first, then let the writer drain the queue and close the file.
-    {
-      std::lock_guard<std::mutex> lock(readers_mutex_);
-      readers_.clear();
-    }
-    participant_.reset();
-    stopping_ = true;
-    queue_.close();
-    writer_thread_.join();
+    stop();
     print_progress(true);
     if (writer_failed_) {
       std::cerr << "hyfcq record: error: " << writer_error_ << "\n";
@@ -358,6 +340,18 @@ class Recorder {
   }
 
  private:
+  /// Stops the DDS side first, then lets the writer drain the queue and close the file.
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lock(readers_mutex_);
+      readers_.clear();
+    }
+    participant_.reset();
+    stopping_ = true;
+    queue_.close();
+    writer_thread_.join();
+  }
+
   // ------------------------------------------------------------ subscriptions (main thread)
 
   void handle_discovery() {
@@ -655,33 +649,12 @@ class LiveWriters {
   std::map<std::string, std::set<std::string>> writers_;
 };
 
-int replay(const ReplayOptions& o) {
-  install_stop_signals();
-  mc::McapReaderOptions read_options;
-  read_options.salvage_damaged_tail = true;  // only used with --allow-truncated (below)
-  const mc::McapReader reader(o.input, read_options);
-  if (reader.truncated()) {
-    if (!o.allow_truncated) {
-      std::cerr << "hyfcq replay: error: " << o.input << " is cut short: " << reader.truncation_reason()
-                << "; repair it with `hyfcq bag recover` or pass --allow-truncated\n";
-      return 3;
-    }
-    std::cerr << "hyfcq replay: warning: " << o.input << " is cut short (" << reader.truncation_reason()
-              << "); replaying its complete chunks (" << reader.file_size() - reader.truncation_offset()
-              << " bytes at the end lost)\n";
-  }
-  const record::TopicSelection selection(o.topics, o.topics.empty(), "");
-
-  LiveWriters live;
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_replay";
-  pc.domain_id = o.domain;
-  rt::Participant participant(pc, [&live](const rt::DiscoveryEvent& e) { live.on_event(e); });
-  {
-    std::ostringstream prefix;
-    prefix << participant.guid_prefix();
-    live.set_own_prefix(prefix.str());
-  }
+/// A writer for every channel of `reader` in `selection` that can be replayed (CDR, with a known
+/// DDS type); command channels only with --include-commands.
+/// @throws std::runtime_error when nothing is left to replay
+std::map<uint16_t, ReplayChannel> create_replay_writers(const mc::McapReader& reader, const ReplayOptions& o,
+                                                        const record::TopicSelection& selection,
+                                                        rt::Participant& participant) {
   std::map<uint16_t, ReplayChannel> writers;
   std::vector<std::string> skipped_commands;
   for (const auto& [id, channel] : reader.channels()) {
@@ -710,8 +683,7 @@ int replay(const ReplayOptions& o) {
     if (auto it = channel.metadata.find("qos"); it != channel.metadata.end()) {
       qos = record::parse_qos(it->second);
     } else if (const rt::TopicInfo* info = rt::find_topic(channel.topic)) {
-      qos = {info->qos.reliability == rt::Reliability::kReliable,
-             info->qos.durability == rt::Durability::kTransientLocal, info->qos.history_depth};
+      qos = record::from_profile(info->qos);
     }
     dds::TypeSupport type(new rt::RawPubSubType(type_name));
     dds::Topic* topic = participant.topic(channel.topic, type);
@@ -733,15 +705,19 @@ int replay(const ReplayOptions& o) {
                              (skipped_commands.empty() ? std::string(" matches the selected topics")
                                                        : std::string(" (only command channels matched; see above)")));
   }
+  return writers;
+}
 
-  // Give subscribers a moment to match, so the first messages are not sent into the void.
+/// Gives subscribers a moment (up to `wait_s`) to match, so the first messages are not sent into
+/// the void.
+void wait_for_subscribers(const std::map<uint16_t, ReplayChannel>& writers, double wait_s) {
   // With command channels the whole wait is used: it is also how long live writers of those
   // topics have to be discovered (checked below).
   const bool any_command = std::any_of(writers.begin(), writers.end(), [](const auto& w) { return w.second.command; });
-  const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_s);
+  const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   while (!stop_requested() && std::chrono::steady_clock::now() < wait_end) {
     bool all = true;
-    for (auto& [id, w] : writers) {
+    for (const auto& [id, w] : writers) {
       dds::PublicationMatchedStatus st;
       w.writer->get_publication_matched_status(st);
       all = all && st.current_count > 0;
@@ -749,12 +725,18 @@ int replay(const ReplayOptions& o) {
     if (all && !any_command) break;
     sleep_unless_stopped(std::chrono::milliseconds(10));
   }
+}
 
+/// Deletes the writers of command channels that have a live writer on the domain (unless
+/// `force`).
+void drop_commands_beside_live_writers(std::map<uint16_t, ReplayChannel>* replay_writers, LiveWriters& live,
+                                       bool force, rt::Participant& participant) {
+  std::map<uint16_t, ReplayChannel>& writers = *replay_writers;
   // Command channels never replay beside a live writer of the same topic (a running stack or
   // vehicle) unless --force: the wait above gave discovery time to see them.
   for (auto it = writers.begin(); it != writers.end();) {
     const size_t n = it->second.command ? live.count(it->second.topic) : 0;
-    if (n == 0 || o.force) {
+    if (n == 0 || force) {
       if (n > 0) std::cerr << "hyfcq replay: warning: --force: replaying " << it->second.topic << " beside " << n << " live writer(s)\n";
       ++it;
       continue;
@@ -764,8 +746,12 @@ int replay(const ReplayOptions& o) {
     participant.publisher()->delete_datawriter(it->second.writer);
     it = writers.erase(it);
   }
-  if (writers.empty()) throw std::runtime_error("nothing left to replay (see above)");
+}
 
+/// Sends the messages from --start on, paced by --rate (again and again with --loop) until done
+/// or stopped; returns how many were sent.
+uint64_t send_messages(const mc::McapReader& reader, const std::map<uint16_t, ReplayChannel>& writers,
+                       const ReplayOptions& o) {
   const uint64_t first_ns = reader.statistics().message_start_time_ns;
   const uint64_t begin_ns = first_ns + static_cast<uint64_t>(std::max(0.0, o.start_s) * 1e9);
   uint64_t sent = 0;
@@ -808,6 +794,41 @@ int replay(const ReplayOptions& o) {
     } while (o.loop && !stop_requested());
   } catch (const ReplayStopped&) {
   }
+  return sent;
+}
+
+int replay(const ReplayOptions& o) {
+  install_stop_signals();
+  mc::McapReaderOptions read_options;
+  read_options.salvage_damaged_tail = true;  // only used with --allow-truncated (below)
+  const mc::McapReader reader(o.input, read_options);
+  if (reader.truncated()) {
+    if (!o.allow_truncated) {
+      std::cerr << "hyfcq replay: error: " << o.input << " is cut short: " << reader.truncation_reason()
+                << "; repair it with `hyfcq bag recover` or pass --allow-truncated\n";
+      return 3;
+    }
+    std::cerr << "hyfcq replay: warning: " << o.input << " is cut short (" << reader.truncation_reason()
+              << "); replaying its complete chunks (" << reader.file_size() - reader.truncation_offset()
+              << " bytes at the end lost)\n";
+  }
+  const record::TopicSelection selection(o.topics, o.topics.empty(), "");
+
+  LiveWriters live;
+  rt::ParticipantConfig pc;
+  pc.name = "hyfcq_replay";
+  pc.domain_id = o.domain;
+  rt::Participant participant(pc, [&live](const rt::DiscoveryEvent& e) { live.on_event(e); });
+  {
+    std::ostringstream prefix;
+    prefix << participant.guid_prefix();
+    live.set_own_prefix(prefix.str());
+  }
+  std::map<uint16_t, ReplayChannel> writers = create_replay_writers(reader, o, selection, participant);
+  wait_for_subscribers(writers, o.wait_s);
+  drop_commands_beside_live_writers(&writers, live, o.force, participant);
+  if (writers.empty()) throw std::runtime_error("nothing left to replay (see above)");
+  const uint64_t sent = send_messages(reader, writers, o);
   // Let reliable writers deliver what they hold before they are deleted.
   for (auto& [id, w] : writers) {
     if (w.reliable) w.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));

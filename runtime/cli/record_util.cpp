@@ -91,6 +91,11 @@ rt::QosProfile to_profile(const ChannelQos& qos) {
   return p;
 }
 
+ChannelQos from_profile(const rt::QosProfile& profile) {
+  return {profile.reliability == rt::Reliability::kReliable,
+          profile.durability == rt::Durability::kTransientLocal, profile.history_depth};
+}
+
 std::optional<SchemaText> find_schema(const in::TypeRegistry& registry,
                                       const std::map<std::string, std::string>& idl_files,
                                       const std::string& dds_type_name) {

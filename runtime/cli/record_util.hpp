@@ -49,6 +49,8 @@ std::string format_qos(const ChannelQos& qos);
 ChannelQos parse_qos(const std::string& text);
 /// ChannelQos -> a topic-table QosProfile (deadline/liveliness off).
 runtime::QosProfile to_profile(const ChannelQos& qos);
+/// A topic-table QosProfile's reliability, durability and depth.
+ChannelQos from_profile(const runtime::QosProfile& profile);
 
 /// An MCAP schema for a DDS type.
 struct SchemaText {

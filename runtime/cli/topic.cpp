@@ -26,6 +26,7 @@
 #if HYFCQ_HAVE_INTROSPECTION
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
+#include "record_util.hpp"
 #endif
 
 namespace hyfcq::cli {
@@ -113,17 +114,6 @@ class RawReader : public dds::DataReaderListener {
   dds::Subscriber* subscriber_{nullptr};
   dds::DataReader* reader_{nullptr};
 };
-
-#if HYFCQ_HAVE_INTROSPECTION
-const introspection::TypeRegistry& registry() {
-  static const introspection::TypeRegistry r = [] {
-    introspection::TypeRegistry reg;
-    reg.add_idl_bundle(rt::registered_idl());
-    return reg;
-  }();
-  return r;
-}
-#endif
 
 // ---------------------------------------------------------------- list
 
@@ -227,7 +217,7 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
 #if HYFCQ_HAVE_INTROSPECTION
     if (!raw) {
       try {
-        const auto value = introspection::decode(registry(), ep.type_name, s.bytes.data(), s.bytes.size());
+        const auto value = introspection::decode(record::embedded_registry(), ep.type_name, s.bytes.data(), s.bytes.size());
         out << introspection::to_yaml(value) << "---\n";
       } catch (const std::exception& e) {
         out << "# cannot decode " << s.bytes.size() << " bytes as " << ep.type_name << ": " << e.what() << "\n---\n";
@@ -282,7 +272,7 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
     throw std::runtime_error(std::string("message is not valid YAML: ") + e.what());
   }
   rt::RawSample sample;
-  sample.bytes = introspection::encode(registry(), ep.type_name, fields);
+  sample.bytes = introspection::encode(record::embedded_registry(), ep.type_name, fields);
   rt::ParticipantConfig pc;
   pc.name = "hyfcq_cli_pub";
   pc.domain_id = domain;
