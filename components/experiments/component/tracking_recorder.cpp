@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "curve_params.hpp"
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/metrics/tracking_metrics.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -25,12 +26,6 @@ namespace hyfcq::experiments {
 
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
-
-namespace {
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-}  // namespace
 
 class TrackingRecorder final : public rt::Component {
  public:

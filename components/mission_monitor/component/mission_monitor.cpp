@@ -13,6 +13,7 @@
 #include <optional>
 #include <sstream>
 
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/metrics/tracking_metrics.hpp"
 #include "hyfcq/runtime/component.hpp"
@@ -24,9 +25,6 @@ namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 
 namespace {
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
 std::string fmt(double v, int precision = 2) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(precision) << v;

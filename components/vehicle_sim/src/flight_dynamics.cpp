@@ -15,11 +15,6 @@ double clamp01(double u) { return std::clamp(u, 0.0, 1.0); }
 
 }  // namespace
 
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
 Eigen::Quaterniond level_attitude(double yaw_rad) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
 }

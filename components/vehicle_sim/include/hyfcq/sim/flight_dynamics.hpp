@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <optional>
 
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/sim/vehicle_config.hpp"
 
 namespace hyfcq::sim {
@@ -89,8 +90,7 @@ class FlightDynamics {
   ThrustCurve thrust_curve_;
 };
 
-/// Yaw [rad] of a body->world quaternion (z-up, ZYX convention).
-double yaw_of(const Eigen::Quaterniond& q);
+using hyfcq::yaw_of;  ///< hyfcq/common/attitude.hpp
 /// Level attitude with the given yaw.
 Eigen::Quaterniond level_attitude(double yaw_rad);
 
