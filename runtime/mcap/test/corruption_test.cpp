@@ -120,9 +120,7 @@ TEST_P(Truncation, RecoverOfCompleteFileKeepsEverything) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, Truncation,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 class FlippedByte : public ::testing::TestWithParam<Compression> {};
 
@@ -163,9 +161,7 @@ TEST_P(FlippedByte, InChunkOfTruncatedFileIsStillAnError) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, FlippedByte,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 TEST(Corruption, FlippedByteInSummaryIsSummaryCrcError) {
   TempDir dir;

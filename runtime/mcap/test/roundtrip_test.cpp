@@ -92,9 +92,7 @@ TEST_P(RoundTrip, StrictReaderAcceptsCompleteFile) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, RoundTrip,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 TEST(McapWriter, ZstdActuallyCompresses) {
   TempDir dir;

@@ -74,9 +74,7 @@ TEST(SpecCheckSelfTest, RejectsFlippedChunkByte) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, SpecCheck,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 }  // namespace
 }  // namespace hyfcq::mcap

@@ -1,5 +1,6 @@
 #pragma once
 /// @file Helpers for the MCAP tests: temp files and a reproducible sample recording.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -15,6 +16,11 @@
 #include "hyfcq/mcap/writer.hpp"
 
 namespace hyfcq::mcap::test {
+
+/// Test name suffix of a suite run for both compressions ("none", "zstd").
+inline std::string compression_name(const ::testing::TestParamInfo<Compression>& info) {
+  return info.param == Compression::kZstd ? "zstd" : "none";
+}
 
 /// A fresh private directory under $TMPDIR (or /tmp), removed by the destructor.
 class TempDir {
