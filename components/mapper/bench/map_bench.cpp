@@ -199,8 +199,8 @@ void BM_DistanceAndGradientQuery(benchmark::State& state) {
 }
 BENCHMARK(BM_DistanceAndGradientQuery);
 
-void BM_MapSerialize20x20x5(benchmark::State& state) {
-  const OccupancyMap& map = field_map();
+/// Times map.serialize() and reports the size in the counter "bytes".
+void time_serialize(benchmark::State& state, const OccupancyMap& map) {
   std::size_t bytes = 0;
   for (auto _ : state) {
     const std::vector<uint8_t> out = map.serialize();
@@ -208,6 +208,11 @@ void BM_MapSerialize20x20x5(benchmark::State& state) {
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["bytes"] = static_cast<double>(bytes);
+}
+
+void BM_MapSerialize20x20x5(benchmark::State& state) {
+  const OccupancyMap& map = field_map();
+  time_serialize(state, map);
   state.counters["occupied_leaves"] = static_cast<double>(map.occupied_leaf_count());
   state.counters["occupied_voxels"] = static_cast<double>(map.occupied_voxel_centers().size());
 }
@@ -221,13 +226,7 @@ void BM_MapSerialize20x20x5WithFreeSpace(benchmark::State& state) {
     const Eigen::Vector3d origin(-8.0 + 2.0 * k, -8.0 + 2.0 * k, 1.0);
     map.insert_cloud(preprocess_cloud(d435i_cloud(origin), origin, {}).points_m, origin);
   }
-  std::size_t bytes = 0;
-  for (auto _ : state) {
-    const std::vector<uint8_t> out = map.serialize();
-    bytes = out.size();
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.counters["bytes"] = static_cast<double>(bytes);
+  time_serialize(state, map);
   state.counters["nodes"] = static_cast<double>(map.octree().size());
 }
 BENCHMARK(BM_MapSerialize20x20x5WithFreeSpace)->Unit(benchmark::kMillisecond);
