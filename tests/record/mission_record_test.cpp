@@ -17,9 +17,6 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -30,7 +27,6 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -39,17 +35,16 @@
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/mcap/reader.hpp"
 #include "hyfcq/runtime/participant.hpp"
-#include "hyfcq/runtime/raw_type.hpp"
 #include "hyfcq/runtime/topic_registry.hpp"
 #include "hyfcq/topics/topics.hpp"
 #include "record_util.hpp"
 #include "support/child_process.hpp"
+#include "support/raw_sink.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace rt = hyfcq::runtime;
-namespace dds = eprosima::fastdds::dds;
 namespace mc = hyfcq::mcap;
 // The test looks topics up by name only: register hyfcq's table (no symbol of it is used).
 [[maybe_unused]] const bool kTopicsRegistered = (hyfcq::topics::register_topics(), true);
@@ -57,6 +52,7 @@ namespace in = hyfcq::introspection;
 namespace rec = hyfcq::cli::record;
 using hyfcq::testing::bin;
 using hyfcq::testing::Child;
+using hyfcq::testing::RawSink;
 using Payloads = std::vector<std::vector<uint8_t>>;
 
 /// A fresh directory for this test process, removed at exit (the recordings are ~5 MB).
@@ -101,57 +97,19 @@ bool same_sample(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
                      [](uint8_t c) { return c == 0; });
 }
 
-/// Raw readers on every topic of the table, keeping each sample's bytes in arrival order.
-class Sink final : public dds::DataReaderListener {
- public:
-  struct Arrival {
-    int64_t steady_ns;
-    std::vector<uint8_t> bytes;
-  };
-
-  Sink(rt::Participant& p, const std::vector<const rt::TopicInfo*>& topics) : participant_(p) {
-    for (const rt::TopicInfo* t : topics) {
-      dds::TypeSupport type(new rt::RawPubSubType(t->type_name));
-      dds::Topic* topic = p.topic(t->dds_name, type);
-      rt::QosProfile qos = t->qos;
-      qos.history_depth = 10000;  // never the bottleneck
-      qos.deadline_ns = 0;
-      qos.liveliness_lease_ns = 0;
-      dds::DataReader* r = p.subscriber()->create_datareader(topic, rt::make_reader_qos(qos), this);
-      if (r == nullptr) throw std::runtime_error("sink: no reader for " + t->dds_name);
-      readers_[r] = t->dds_name;
-    }
+/// What the test's raw readers (support/raw_sink.hpp) subscribe to: `topics` with a history
+/// that is never the bottleneck and without deadline or liveliness.
+std::vector<RawSink::Topic> sink_topics(const std::vector<const rt::TopicInfo*>& topics) {
+  std::vector<RawSink::Topic> out;
+  for (const rt::TopicInfo* t : topics) {
+    rt::QosProfile qos = t->qos;
+    qos.history_depth = 10000;
+    qos.deadline_ns = 0;
+    qos.liveliness_lease_ns = 0;
+    out.push_back({t->dds_name, t->type_name, qos});
   }
-  ~Sink() override {
-    for (auto& [r, name] : readers_) {
-      r->set_listener(nullptr);
-      participant_.subscriber()->delete_datareader(r);
-    }
-  }
-  void on_data_available(dds::DataReader* reader) override {
-    rt::RawSample s;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::steady_clock::now().time_since_epoch())
-                              .count();
-      std::lock_guard<std::mutex> lock(mutex_);
-      got_[readers_.at(reader)].push_back({now, std::move(s.bytes)});
-      s.bytes.clear();
-    }
-  }
-  std::map<std::string, std::vector<Arrival>> received() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return got_;
-  }
-
- private:
-  rt::Participant& participant_;
-  std::map<dds::DataReader*, std::string> readers_;
-  std::mutex mutex_;
-  std::map<std::string, std::vector<Arrival>> got_;
-};
+  return out;
+}
 
 /// Per-topic message data of a file, read with the library's reader.
 std::map<std::string, Payloads> file_payloads(const std::string& path, mc::McapReaderOptions options = {}) {
@@ -204,7 +162,7 @@ struct MissionRun {
   int mission_code{-1}, recorder_code{-1}, killed_code{-1}, recover_code{-1};
   bool killed_mid_run{false};
   YAML::Node report;
-  std::map<std::string, std::vector<Sink::Arrival>> sink;
+  std::map<std::string, std::vector<RawSink::Arrival>> sink;
 };
 
 const MissionRun& mission() {
@@ -220,7 +178,7 @@ const MissionRun& mission() {
     rt::ParticipantConfig pc;
     pc.name = "mission_record_sink";
     rt::Participant participant(pc);
-    Sink sink(participant, rt::all_topics());
+    RawSink sink(participant, sink_topics(rt::all_topics()));
     Child recorder({bin("hyfcq"), "record", "-o", out.file, "--all"});
     Child killed({bin("hyfcq"), "record", "-o", out.killed, "--all", "--chunk-interval", "0.25"});
     EXPECT_TRUE(recorder.wait_output("recording ", 20000)) << recorder.output;
@@ -449,7 +407,7 @@ TEST(MissionRecord, ReplayReproducesOrderAndTiming) {
   rt::ParticipantConfig pc;
   pc.name = "mission_replay_sink";
   rt::Participant participant(pc);
-  Sink sink(participant, {rt::find_topic("mission_status"), rt::find_topic("sim_status")});
+  RawSink sink(participant, sink_topics({rt::find_topic("mission_status"), rt::find_topic("sim_status")}));
   // At 4x speed (the recorded gaps divided by 4): ~10 s instead of the mission's length.
   constexpr double kReplayRate = 4.0;
   Child replay({bin("hyfcq"), "replay", r.file, "--rate", "4", "--topics", "mission_status", "sim_status"});

@@ -9,9 +9,6 @@
 #include <unistd.h>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -21,7 +18,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <regex>
 #include <set>
 #include <string>
@@ -29,6 +25,7 @@
 #include <vector>
 
 #include "support/child_process.hpp"
+#include "support/raw_sink.hpp"
 #include "embedded_idl.hpp"
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/mcap/reader.hpp"
@@ -55,17 +52,13 @@ constexpr const char* kPingType = "hyfcq_msgs::msg::dds_::Ping_";
 constexpr const char* kLateTopic = "rt/test/late";
 
 using hyfcq::testing::bin;
+using hyfcq::testing::write_file_in;
+using hyfcq::testing::RawSink;
 
 /// A fresh directory for this test process.
 const fs::path& work_dir() {
   static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_record_test");
   return dir;
-}
-
-std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path p = work_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
 }
 
 /// A child process with stdout+stderr captured.
@@ -88,9 +81,10 @@ std::unique_ptr<Child> start_recorder(std::vector<std::string> args) {
 
 /// Runs the talker for `count` messages at `rate_hz` and waits for it to exit.
 void run_talker(int count, double rate_hz, int payload_bytes = 16) {
-  const std::string params = write_file("talker_" + std::to_string(count) + ".yaml",
-                                        "rate_hz: " + std::to_string(rate_hz) + "\ncount: " + std::to_string(count) +
-                                            "\npayload_bytes: " + std::to_string(payload_bytes) + "\n");
+  const std::string params =
+      write_file_in(work_dir(), "talker_" + std::to_string(count) + ".yaml",
+                    "rate_hz: " + std::to_string(rate_hz) + "\ncount: " + std::to_string(count) +
+                        "\npayload_bytes: " + std::to_string(payload_bytes) + "\n");
   const double duration = count / rate_hz + 2.0;
   Child talker({bin("hyfcq-talker"), "--params", params, "--duration", std::to_string(duration)});
   EXPECT_EQ(talker.wait_exit(static_cast<int>(duration * 1000) + 20000), 0) << talker.output;
@@ -351,7 +345,7 @@ TEST(Record, SigkilledRecordingIsRecoverableUpToItsLastChunk) {
   const std::string killed = (work_dir() / "killed.mcap").string();
   const std::string fixed = (work_dir() / "recovered.mcap").string();
   auto recorder = start_recorder({"-o", killed, "ping", "--chunk-interval", "0.5"});
-  const std::string params = write_file("talker_forever.yaml", "rate_hz: 20\ncount: 0\n");
+  const std::string params = write_file_in(work_dir(), "talker_forever.yaml", "rate_hz: 20\ncount: 0\n");
   Child talker({bin("hyfcq-talker"), "--params", params, "--duration", "30"});
   std::this_thread::sleep_for(std::chrono::milliseconds(3500));
   const uint64_t kill_ns = rec::wall_now_ns();
@@ -412,7 +406,7 @@ TEST(Bag, CorruptTruncatedAndForeignFilesFailClearly) {
     EXPECT_NE(out.find("Chunk"), std::string::npos) << out;
   }
 
-  const std::string foreign = write_file("foreign.mcap", "this is not a recording\n");
+  const std::string foreign = write_file_in(work_dir(), "foreign.mcap", "this is not a recording\n");
   const auto [fcode, fout] = run({bin("hyfcq"), "bag", "info", foreign});
   EXPECT_NE(fcode, 0);
   EXPECT_LT(fcode, 128) << fout;
@@ -444,46 +438,23 @@ TEST(Cli, HelpEverywhere) {
 
 // ---------------------------------------------------------------- replay
 
-/// Raw reader in this process recording arrival times.
-class Sink final : public dds::DataReaderListener {
+/// A participant of this process with a raw reader (support/raw_sink.hpp) on the ping topic.
+class Sink {
  public:
-  struct Arrival {
-    int64_t steady_ns;
-    int64_t source_ns;
-    std::vector<uint8_t> bytes;
-  };
-  explicit Sink(rt::Participant& p) : participant_(p) {
-    dds::TypeSupport type(new rt::RawPubSubType(kPingType));
-    dds::Topic* topic = p.topic(kPingTopic, type);
-    rt::QosProfile qos{rt::Reliability::kReliable, rt::Durability::kVolatile, 100, 0, 0, false};
-    reader_ = p.subscriber()->create_datareader(topic, rt::make_reader_qos(qos), this);
-  }
-  ~Sink() override {
-    reader_->set_listener(nullptr);
-    participant_.subscriber()->delete_datareader(reader_);
-  }
-  void on_data_available(dds::DataReader* reader) override {
-    rt::RawSample s;
-    dds::SampleInfo info;
-    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                              std::chrono::steady_clock::now().time_since_epoch())
-                              .count();
-      std::lock_guard<std::mutex> lock(mutex_);
-      arrivals_.push_back({now, info.source_timestamp.to_ns(), s.bytes});
-    }
-  }
-  std::vector<Arrival> arrivals() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return arrivals_;
-  }
+  explicit Sink(const std::string& participant_name)
+      : participant_(config(participant_name)),
+        raw_(participant_, {{kPingTopic, kPingType,
+                             {rt::Reliability::kReliable, rt::Durability::kVolatile, 100, 0, 0, false}}}) {}
+  std::vector<RawSink::Arrival> arrivals() { return raw_.received(kPingTopic); }
 
  private:
-  rt::Participant& participant_;
-  dds::DataReader* reader_{nullptr};
-  std::mutex mutex_;
-  std::vector<Arrival> arrivals_;
+  static rt::ParticipantConfig config(const std::string& name) {
+    rt::ParticipantConfig pc;
+    pc.name = name;
+    return pc;
+  }
+  rt::Participant participant_;
+  RawSink raw_;
 };
 
 TEST(Replay, ReproducesOrderTimingAndSourceTimestamps) {
@@ -493,10 +464,7 @@ TEST(Replay, ReproducesOrderTimingAndSourceTimestamps) {
   const auto recorded = ping_messages(reader);
   ASSERT_EQ(recorded.size(), static_cast<size_t>(kCount));
 
-  rt::ParticipantConfig pc;
-  pc.name = "record_test_sink";
-  rt::Participant participant(pc);
-  Sink sink(participant);
+  Sink sink("record_test_sink");
   const auto [code, out] = run({bin("hyfcq"), "replay", r.plain, "--rate", "1", "--topics", "ping"}, 60000);
   ASSERT_EQ(code, 0) << out;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -533,10 +501,7 @@ TEST(Replay, ReproducesOrderTimingAndSourceTimestamps) {
 
 TEST(Replay, StartSkipsTheBeginning) {
   const Recording& r = recording();
-  rt::ParticipantConfig pc;
-  pc.name = "record_test_sink_start";
-  rt::Participant participant(pc);
-  Sink sink(participant);
+  Sink sink("record_test_sink_start");
   // 40 messages over ~1.95 s; skipping 1 s leaves about half.
   const auto [code, out] = run({bin("hyfcq"), "replay", r.plain, "--rate", "4", "--start", "1"}, 60000);
   ASSERT_EQ(code, 0) << out;
