@@ -25,18 +25,13 @@ namespace {
 namespace fs = std::filesystem;
 namespace mc = hyfcq::mcap;
 using hyfcq::testing::bin;
+using hyfcq::testing::write_file_in;
 using hyfcq::testing::Child;
 
 /// A fresh directory for this test process.
 const fs::path& work_dir() {
   static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_operator_test");
   return dir;
-}
-
-std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path p = work_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
 }
 
 std::string source_path(const std::string& relative) {
@@ -146,7 +141,7 @@ TEST_P(BadInputTest, IsAClearError) {
   const BadInput& row = GetParam();
   std::vector<std::string> argv = row.argv;
   if (!row.file_text.empty()) {
-    const std::string file = write_file(row.name + ".yaml", row.file_text);
+    const std::string file = write_file_in(work_dir(), row.name + ".yaml", row.file_text);
     for (auto& a : argv) {
       if (a == "@FILE") a = file;
     }

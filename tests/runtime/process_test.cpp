@@ -13,7 +13,9 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -22,20 +24,11 @@
 namespace hyfcq::runtime {
 namespace {
 
-namespace fs = std::filesystem;
 using hyfcq::testing::bin;
 using hyfcq::testing::Child;
 
-fs::path temp_dir() {
-  fs::path dir = fs::temp_directory_path() / ("hyfcq_process_test_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return dir;
-}
-
 std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path p = temp_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
+  return hyfcq::testing::write_temp_file("hyfcq_process_test", name, text);
 }
 
 TEST(Processes, TwoStandaloneProcessesDiscoverEachOtherAndExchangeData) {
@@ -64,24 +57,23 @@ components:
 }
 
 TEST(Processes, RunRejectsMissingPluginAndBadParameter) {
-  const std::string missing = write_file("missing.yaml", "components: [{plugin: warp_drive}]\n");
-  Child a({bin("hyfcq"), "run", missing});
-  const int sa = a.wait_exit(20000);
-  EXPECT_NE(sa, 0);
-  EXPECT_NE(a.output.find("warp_drive"), std::string::npos) << a.output;
-
-  const std::string bad = write_file("bad.yaml", "components: [{plugin: talker, params: {rate_hz: -3}}]\n");
-  Child b({bin("hyfcq"), "run", bad});
-  const int sb = b.wait_exit(20000);
-  EXPECT_NE(sb, 0);
-  EXPECT_NE(b.output.find("'rate_hz'"), std::string::npos) << b.output;
-  EXPECT_NE(b.output.find("is outside"), std::string::npos) << b.output;
-
-  const std::string unknown = write_file("unknown.yaml", "components: [{plugin: talker, params: {rate: 3}}]\n");
-  Child c({bin("hyfcq"), "run", unknown});
-  const int sc = c.wait_exit(20000);
-  EXPECT_NE(sc, 0);
-  EXPECT_NE(c.output.find("unknown parameter 'rate'"), std::string::npos) << c.output;
+  struct Case {
+    const char* file;
+    const char* yaml;
+    std::vector<std::string> expected;  ///< in the output
+  };
+  const Case cases[] = {
+      {"missing.yaml", "components: [{plugin: warp_drive}]\n", {"warp_drive"}},
+      {"bad.yaml", "components: [{plugin: talker, params: {rate_hz: -3}}]\n", {"'rate_hz'", "is outside"}},
+      {"unknown.yaml", "components: [{plugin: talker, params: {rate: 3}}]\n", {"unknown parameter 'rate'"}},
+  };
+  for (const Case& c : cases) {
+    Child run({bin("hyfcq"), "run", write_file(c.file, c.yaml)});
+    EXPECT_NE(run.wait_exit(20000), 0) << c.file;
+    for (const std::string& e : c.expected) {
+      EXPECT_NE(run.output.find(e), std::string::npos) << c.file << ": " << run.output;
+    }
+  }
 }
 
 TEST(Launcher, RestartsACrashingProcessUpToItsLimit) {

@@ -28,7 +28,6 @@ inline bool enter_source_dir() {
   return dir != nullptr && chdir(dir) == 0;
 }
 
-/// Writes `text` to <temp>/<tag>_<pid>/<name> (directories created) and returns its path.
 /// A fresh directory (mkdtemp) for this test process, named TAG_XXXXXX under the temp dir.
 inline std::filesystem::path make_unique_temp_dir(const std::string& tag) {
   std::string tmpl = (std::filesystem::temp_directory_path() / (tag + "_XXXXXX")).string();
@@ -36,13 +35,20 @@ inline std::filesystem::path make_unique_temp_dir(const std::string& tag) {
   return std::filesystem::path(tmpl);
 }
 
+/// Writes `text` to <dir>/<name> and returns its path.
+inline std::string write_file_in(const std::filesystem::path& dir, const std::string& name,
+                                 const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
+}
+
+/// Writes `text` to <temp>/<tag>_<pid>/<name> (directories created) and returns its path.
 inline std::string write_temp_file(const std::string& tag, const std::string& name,
                                    const std::string& text) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / (tag + "_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / name) << text;
-  return (dir / name).string();
+  return write_file_in(dir, name, text);
 }
 
 /// Forks and execs `args`; SIGKILLs the process on destruction if it is still running.
