@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "support/child_process.hpp"
+#include "support/launch_scene1.hpp"
 
 namespace {
 
@@ -59,20 +60,12 @@ TEST(SecureMission, Scene1CompletesAcrossSecureProcesses) {
     Child check({bin("hyfcq"), "security", "check", ks});
     ASSERT_EQ(check.wait_exit(60000), 0) << check.output;
   }
-  Child launch({bin("hyfcq"), "launch", "deploy/sim_secure.yaml", "--keystore", ks});
-  const int code = launch.wait_exit(240000);
-  ASSERT_NE(code, -1) << "deployment did not finish in 240 s:\n" << launch.output;
-  EXPECT_EQ(code, 0) << launch.output;
-  EXPECT_NE(launch.output.find("success          yes"), std::string::npos) << launch.output;
-  EXPECT_NE(launch.output.find("collisions       0"), std::string::npos) << launch.output;
-  EXPECT_NE(launch.output.find("TAKEOFF -> HOVER"), std::string::npos) << launch.output;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(launch.output, m, std::regex("E_ap ([0-9.]+) m, E_mp ([0-9.]+) m over")))
-      << launch.output;
-  EXPECT_LT(std::stod(m[1]), 0.25);  // as the plain multi-process mission test
-  EXPECT_FALSE(std::regex_search(launch.output, std::regex("\\[launch\\] \\w+ failed"))) << launch.output;
-  EXPECT_EQ(launch.output.find("not permitted"), std::string::npos) << launch.output;
-  EXPECT_EQ(launch.output.find("is not usable"), std::string::npos) << launch.output;
+  std::string output;
+  // The same checks as the plain multi-process mission test.
+  ASSERT_NO_FATAL_FAILURE(
+      hyfcq::testing::launch_scene1({"deploy/sim_secure.yaml", "--keystore", ks}, &output));
+  EXPECT_EQ(output.find("not permitted"), std::string::npos) << output;
+  EXPECT_EQ(output.find("is not usable"), std::string::npos) << output;
 }
 
 }  // namespace
