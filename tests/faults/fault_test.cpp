@@ -348,23 +348,18 @@ const StatusSample* first_status(const std::string& state, double from_s) {
   }
   return nullptr;
 }
-/// The latest mission status at or before t_s.
-const StatusSample* status_at(double t_s) {
-  const StatusSample* last = nullptr;
-  for (const StatusSample& s : g_obs.status) {
+/// The latest of `samples` (in time order) at or before t_s (nullptr if none).
+template <typename Sample>
+const Sample* latest_at(const std::vector<Sample>& samples, double t_s) {
+  const Sample* last = nullptr;
+  for (const Sample& s : samples) {
     if (s.t_s > t_s) break;
     last = &s;
   }
   return last;
 }
-const SimSample* sim_at(double t_s) {
-  const SimSample* last = nullptr;
-  for (const SimSample& s : g_obs.sim) {
-    if (s.t_s > t_s) break;
-    last = &s;
-  }
-  return last;
-}
+const StatusSample* status_at(double t_s) { return latest_at(g_obs.status, t_s); }
+const SimSample* sim_at(double t_s) { return latest_at(g_obs.sim, t_s); }
 /// Ground-truth distance between two sim samples [m].
 double distance(const SimSample& a, const SimSample& b) {
   return std::hypot(a.sim.true_position_m().x() - b.sim.true_position_m().x(),
