@@ -1,4 +1,12 @@
 # Integration, multi-process, mission and fault tests (all in private network namespaces).
+
+# The components of the simulated mission (config/systems/sim.yaml, deploy/sim.yaml): the
+# plugins its lockstep runs load and the executables of its multi-process deployments.
+set(HYFCQ_MISSION_COMPONENTS vehicle_sim actuator_bridge mapper hybrid_planner mode_manager
+    ground_tracker aerial_tracker goal_sequencer mission_monitor)
+list(TRANSFORM HYFCQ_MISSION_COMPONENTS PREPEND hyfcq_component_ OUTPUT_VARIABLE HYFCQ_MISSION_PLUGINS)
+list(TRANSFORM HYFCQ_MISSION_COMPONENTS PREPEND hyfcq- OUTPUT_VARIABLE HYFCQ_MISSION_EXECUTABLES)
+
 hyfcq_add_gtest(NAME runtime_process_test NETNS TIMEOUT 300 SOURCES runtime/process_test.cpp
                 LIBS hyfcq_topics)
 target_include_directories(runtime_process_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -29,19 +37,14 @@ add_subdirectory(record)
 if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
   hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp
     LIBS hyfcq_topics hyfcq_msg_conversions)
-  add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-    hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-    hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
-    hyfcq_component_mission_monitor)
+  add_dependencies(mission_test ${HYFCQ_MISSION_PLUGINS})
 endif()
 if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
   hyfcq_add_gtest(NAME launch_mission_test NETNS TIMEOUT 300 SOURCES mission/launch_mission_test.cpp)
   target_include_directories(launch_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Nine real-time processes: do not share the two cores with other tests.
   set_tests_properties(launch_mission_test PROPERTIES RUN_SERIAL TRUE)
-  add_dependencies(launch_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge hyfcq-mapper
-    hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
-    hyfcq-goal_sequencer hyfcq-mission_monitor)
+  add_dependencies(launch_mission_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})
 endif()
 if(TARGET hyfcq_component_reference_player)
   add_subdirectory(experiments)
@@ -59,9 +62,6 @@ if(TARGET cli_operator_test)
   add_dependencies(cli_operator_test hyfcq hyfcq-talker)
   # config/systems/sim.yaml, built from another working directory.
   if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-    add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-      hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-      hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
-      hyfcq_component_mission_monitor)
+    add_dependencies(cli_operator_test ${HYFCQ_MISSION_PLUGINS})
   endif()
 endif()

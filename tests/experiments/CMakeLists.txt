@@ -3,8 +3,5 @@
 hyfcq_add_gtest(NAME experiment_cli_test NETNS TIMEOUT 900 SOURCES experiment_cli_test.cpp
                 LIBS yaml-cpp)
 target_include_directories(experiment_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-add_dependencies(experiment_cli_test hyfcq hyfcq_component_vehicle_sim
-  hyfcq_component_actuator_bridge hyfcq_component_ground_tracker
-  hyfcq_component_reference_player hyfcq_component_tracking_recorder
-  hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-  hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer hyfcq_component_mission_monitor)
+add_dependencies(experiment_cli_test hyfcq ${HYFCQ_MISSION_PLUGINS}
+  hyfcq_component_reference_player hyfcq_component_tracking_recorder)

@@ -5,10 +5,7 @@ if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner
   hyfcq_add_gtest(NAME fault_test NETNS TIMEOUT 600 SOURCES fault_test.cpp LIBS hyfcq_topics
                   hyfcq_common)
   if(TARGET fault_test)
-    add_dependencies(fault_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-      hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-      hyfcq_component_ground_tracker hyfcq_component_aerial_tracker
-      hyfcq_component_goal_sequencer hyfcq_component_mission_monitor)
+    add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
   endif()
 endif()
 
@@ -21,8 +18,6 @@ if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
   if(TARGET process_fault_test)
     target_include_directories(process_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
     set_tests_properties(process_fault_test PROPERTIES RUN_SERIAL TRUE)
-    add_dependencies(process_fault_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge
-      hyfcq-mapper hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker
-      hyfcq-aerial_tracker hyfcq-goal_sequencer hyfcq-mission_monitor)
+    add_dependencies(process_fault_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})
   endif()
 endif()

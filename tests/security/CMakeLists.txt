@@ -15,8 +15,6 @@ if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
     target_include_directories(security_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
     # Nine real-time processes with encryption: do not share the two cores with other tests.
     set_tests_properties(security_mission_test PROPERTIES RUN_SERIAL TRUE)
-    add_dependencies(security_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge
-      hyfcq-mapper hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker
-      hyfcq-aerial_tracker hyfcq-goal_sequencer hyfcq-mission_monitor)
+    add_dependencies(security_mission_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})
   endif()
 endif()
