@@ -71,6 +71,23 @@ def spread(ax, series, color):
     ax.plot(t, med, color=color, lw=1.5, label="median over runs")
 
 
+def label_top_view(ax, title):
+    """Equal axes in metres, the title and the legend of a top view."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=7)
+
+
+def save(d, top_view, errors):
+    """Writes the two figures of an experiment into d: top_view.png and errors.png."""
+    for fg, name in ((top_view, "top_view.png"), (errors, "errors.png")):
+        fg.tight_layout()
+        fg.savefig(os.path.join(d, name), dpi=110)
+        print(f"wrote {os.path.join(d, name)}")
+
+
 def tracking(d, title):
     files = seed_files(d)
     if not files:
@@ -100,11 +117,7 @@ def tracking(d, title):
                 for r0, r1 in zip(rows, rows[1:]):
                     if not r0["in_curve"]:
                         ax.axvspan(r0["t_s"], r1["t_s"], color="0.9", lw=0)
-    top.set_aspect("equal")
-    top.set_xlabel("x [m]")
-    top.set_ylabel("y [m]")
-    top.set_title(f"{title}: reference vs ground truth ({len(files)} runs)")
-    top.legend(loc="best", fontsize=7)
+    label_top_view(top, f"{title}: reference vs ground truth ({len(files)} runs)")
     spread(ep, pos_runs, "tab:blue")
     spread(ey, yaw_runs, "tab:blue")
     ep.legend(loc="upper right", fontsize=7)
@@ -112,10 +125,7 @@ def tracking(d, title):
     ey.set_ylabel("|yaw error| [rad]")
     ey.set_xlabel("t [s] (grey: lead-in / lead-out, in the whole-run metrics, not in the curve-only ones)")
     ep.set_title(f"{title}: errors against ground truth ({len(files)} runs, faint: each run)")
-    for fg, name in ((fig, "top_view.png"), (fig2, "errors.png")):
-        fg.tight_layout()
-        fg.savefig(os.path.join(d, name), dpi=110)
-        print(f"wrote {os.path.join(d, name)}")
+    save(d, fig, fig2)
     return 0
 
 
@@ -145,20 +155,13 @@ def mission(d, scenario, title):
                for r in rows]
         ep.plot(t, err, lw=0.6, color=line.get_color(), alpha=0.35)
         err_runs.append(list(zip(t, err)))
-    top.set_aspect("equal")
-    top.set_xlabel("x [m]")
-    top.set_ylabel("y [m]")
-    top.set_title(f"{title}: top view ({len(files)} runs; dots: airborne)")
-    top.legend(loc="best", fontsize=7)
+    label_top_view(top, f"{title}: top view ({len(files)} runs; dots: airborne)")
     spread(ep, err_runs, "black")
     ep.legend(loc="upper right", fontsize=7)
     ep.set_xlabel("t [s]")
     ep.set_ylabel("x-y error [m]")
     ep.set_title(f"{title}: tracking error while a tracker follows the trajectory")
-    for fg, name in ((fig, "top_view.png"), (fig2, "errors.png")):
-        fg.tight_layout()
-        fg.savefig(os.path.join(d, name), dpi=110)
-        print(f"wrote {os.path.join(d, name)}")
+    save(d, fig, fig2)
     return 0
 
 
