@@ -38,6 +38,14 @@ namespace {
 
 namespace v = hyfcq::runtime::validate;
 
+/// The configuration of a verb's participant: its name, on `domain`.
+rt::ParticipantConfig participant_config(const char* name, int domain) {
+  rt::ParticipantConfig pc;
+  pc.name = name;
+  pc.domain_id = domain;
+  return pc;
+}
+
 /// `topic pub --rate` [Hz]: one message per 100 s up to 1 kHz (the CLI writes from one thread).
 const v::Bounds kPubRateHz{0.01, 1000.0};
 /// `topic hz --window`: periods averaged.
@@ -61,10 +69,7 @@ Endpoint resolve_endpoint(const std::string& name, double wait_s, int domain) {
   std::condition_variable cv;
   Endpoint found;
   const std::string wanted = name.rfind("rt/", 0) == 0 ? name : "rt/" + name;
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_discovery";
-  pc.domain_id = domain;
-  rt::Participant participant(pc, [&](const rt::DiscoveryEvent& e) {
+  rt::Participant participant(participant_config("hyfcq_cli_discovery", domain), [&](const rt::DiscoveryEvent& e) {
     if (e.kind != rt::DiscoveryEvent::Kind::kWriterDiscovered) return;
     if (e.topic_name != wanted && e.topic_name != name) return;
     std::lock_guard<std::mutex> lock(mutex);
@@ -124,10 +129,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
   };
   std::mutex mutex;
   std::map<std::string, Counts> topics;
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_list";
-  pc.domain_id = domain;
-  rt::Participant participant(pc, [&](const rt::DiscoveryEvent& e) {
+  rt::Participant participant(participant_config("hyfcq_cli_list", domain), [&](const rt::DiscoveryEvent& e) {
     std::lock_guard<std::mutex> lock(mutex);
     using K = rt::DiscoveryEvent::Kind;
     if (e.topic_name.empty()) return;
@@ -160,10 +162,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
 int topic_hz(const std::string& name, double duration_s, int window, int domain) {
   install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_hz";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(participant_config("hyfcq_cli_hz", domain));
   std::mutex mutex;
   std::vector<int64_t> arrivals;
   uint64_t bytes = 0;
@@ -202,10 +201,7 @@ int topic_hz(const std::string& name, double duration_s, int window, int domain)
 int topic_echo(const std::string& name, int count, double timeout_s, bool raw, int domain) {
   install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_echo";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(participant_config("hyfcq_cli_echo", domain));
   std::mutex mutex;
   std::condition_variable cv;
   int printed = 0;
@@ -273,10 +269,7 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
   }
   rt::RawSample sample;
   sample.bytes = introspection::encode(record::embedded_registry(), ep.type_name, fields);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_pub";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(participant_config("hyfcq_cli_pub", domain));
   dds::TypeSupport type(new rt::RawPubSubType(ep.type_name));
   dds::Topic* topic = participant.topic(ep.dds_name, type);
   dds::DataWriter* writer = participant.publisher()->create_datawriter(topic, rt::make_writer_qos(ep.qos));
