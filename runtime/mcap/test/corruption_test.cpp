@@ -11,12 +11,7 @@ namespace {
 
 using test::TempDir;
 
-McapWriterOptions options(Compression c) {
-  McapWriterOptions o;
-  o.compression = c;
-  o.chunk_size_bytes = 6 * 1024;
-  return o;
-}
+McapWriterOptions options(Compression c) { return test::chunked(c, 6 * 1024); }
 
 /// Expects `fn` to throw an McapError whose message contains `needle`.
 template <typename Fn>

@@ -13,12 +13,7 @@ namespace {
 using test::Sample;
 using test::TempDir;
 
-McapWriterOptions small_chunks(Compression c) {
-  McapWriterOptions o;
-  o.compression = c;
-  o.chunk_size_bytes = 8 * 1024;
-  return o;
-}
+McapWriterOptions small_chunks(Compression c) { return test::chunked(c, 8 * 1024); }
 
 class RoundTrip : public ::testing::TestWithParam<Compression> {};
 

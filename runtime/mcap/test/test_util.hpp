@@ -17,6 +17,14 @@
 
 namespace hyfcq::mcap::test {
 
+/// Writer options with small chunks (many chunks from a short sample).
+inline McapWriterOptions chunked(Compression c, uint64_t chunk_size_bytes) {
+  McapWriterOptions o;
+  o.compression = c;
+  o.chunk_size_bytes = chunk_size_bytes;
+  return o;
+}
+
 /// Test name suffix of a suite run for both compressions ("none", "zstd").
 inline std::string compression_name(const ::testing::TestParamInfo<Compression>& info) {
   return info.param == Compression::kZstd ? "zstd" : "none";
