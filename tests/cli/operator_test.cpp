@@ -179,7 +179,7 @@ TEST(SafeBehaviour, PubAtLowRateEndsPromptlyOnSigterm) {
 TEST(SafeBehaviour, CampaignStopsItsDeploymentOnSigterm) {
   ASSERT_TRUE(hyfcq::testing::enter_source_dir());  // the deployment's paths are repository-relative
   const fs::path out = work_dir() / "interrupted_campaign";
-  const std::string file = write_file_in(work_dir(), 
+  const std::string file = write_file_in(work_dir(),
       "interrupt.yaml", "name: interrupt\nscenarios:\n  - name: s\n    deployment: " +
                             source_path("deploy/faults/ground.yaml") +
                             "\n    timeout_s: 60\n    record: false\n"
