@@ -55,21 +55,12 @@ namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 namespace px4m = px4_msgs::msg;
 
-/// ActiveTracker.tracker / ActuatorCommand.source values.
-constexpr uint8_t kTrackerNone = 0;
-constexpr uint8_t kTrackerGround = 1;
-constexpr uint8_t kTrackerAerial = 2;
-/// MorphState.state values.
-constexpr uint8_t kMorphCrawl = 0;
-constexpr uint8_t kMorphMorphing = 1;
-constexpr uint8_t kMorphFly = 2;
-
 
 const char* tracker_name(uint8_t tracker) {
   switch (tracker) {
-    case kTrackerNone: return "none";
-    case kTrackerGround: return "ground";
-    case kTrackerAerial: return "aerial";
+    case m::TRACKER_NONE: return "none";
+    case m::TRACKER_GROUND: return "ground";
+    case m::TRACKER_AERIAL: return "aerial";
   }
   return "invalid";
 }
@@ -227,10 +218,10 @@ class ActuatorBridge final : public rt::Component {
         [this](const px4m::SensorCombined& m) { on_sensor_combined(m); });
     ground_sub_ = node.create_subscription(
         rt::topics::kGroundCommand,
-        [this](const m::ActuatorCommand& m) { on_command(kTrackerGround, m); });
+        [this](const m::ActuatorCommand& c) { on_command(m::TRACKER_GROUND, c); });
     aerial_sub_ = node.create_subscription(
         rt::topics::kAerialCommand,
-        [this](const m::ActuatorCommand& m) { on_command(kTrackerAerial, m); });
+        [this](const m::ActuatorCommand& c) { on_command(m::TRACKER_AERIAL, c); });
     active_sub_ = node.create_subscription(
         rt::topics::kActiveTracker, [this](const m::ActiveTracker& m) { on_active_tracker(m); });
     morph_sub_ = node.create_subscription(
@@ -554,18 +545,19 @@ class ActuatorBridge final : public rt::Component {
 
   // ------------------------------------------------------------------------- hyfcq -> PX4
 
-  /// Current morph configuration as MorphState.state (0 crawl, 1 morphing, 2 fly).
+  /// Current morph configuration as MorphState.state (m::MORPH_STATE_*).
   uint8_t morph_state() const { return current_morph().state(); }
 
   bool in_air() const {
     return px4_status_ && px4_status_->arming_state() == px4::kArmingStateArmed &&
-           airborne_.airborne() && morph_state() == kMorphFly;
+           airborne_.airborne() && morph_state() == m::MORPH_STATE_FLY;
   }
 
   VehicleCondition vehicle_condition() const {
     VehicleCondition v;
     v.in_air = in_air();
-    const bool fly = v.in_air || (morph_state() == kMorphFly && active_tracker_ == kTrackerAerial);
+    const bool fly = v.in_air || (morph_state() == m::MORPH_STATE_FLY &&
+                                  active_tracker_ == m::TRACKER_AERIAL);
     v.mode = fly ? LocomotionMode::kFly : LocomotionMode::kCrawl;
     const bool known = px4_connected(node_.now_ns()) && px4_status_;
     v.px4_offboard = !known || px4_status_->nav_state() == px4::kNavStateOffboard;
@@ -574,10 +566,10 @@ class ActuatorBridge final : public rt::Component {
   }
 
   void on_active_tracker(const m::ActiveTracker& msg) {
-    if (msg.tracker() > kTrackerAerial) {
+    if (msg.tracker() > m::TRACKER_AERIAL) {
       set_fault("active_tracker " + std::to_string(msg.tracker()) + " invalid: using none");
       node_.logger().error("active_tracker {} is not 0/1/2: no tracker forwarded", msg.tracker());
-      active_tracker_ = kTrackerNone;
+      active_tracker_ = m::TRACKER_NONE;
       return;
     }
     if (msg.tracker() != active_tracker_) {
@@ -713,7 +705,7 @@ class ActuatorBridge final : public rt::Component {
 
   void on_morph_command(const m::MorphCommand& msg) {
     const int64_t now = node_.now_ns();
-    if (msg.target() > 1) {
+    if (msg.target() > m::MORPH_TARGET_FLY) {
       ++rejected_morph_;
       set_fault("morph_command target " + std::to_string(msg.target()) + " invalid");
       node_.logger().error("morph_command target {} is not 0 (crawl) / 1 (fly): ignored",
@@ -726,7 +718,8 @@ class ActuatorBridge final : public rt::Component {
       node_.logger().error("morph_command refused: airborne");
       return;
     }
-    const MorphTarget target = msg.target() == 1 ? MorphTarget::kFly : MorphTarget::kCrawl;
+    const MorphTarget target =
+        msg.target() == m::MORPH_TARGET_FLY ? MorphTarget::kFly : MorphTarget::kCrawl;
     try {
       servo_->command(target, now);
     } catch (const std::exception& e) {
@@ -736,8 +729,8 @@ class ActuatorBridge final : public rt::Component {
     }
     commanded_target_ = msg.target();
     publish_servo_command(now);
-    node_.logger().info("morph -> {} (servo {} backend)", msg.target() == 1 ? "fly" : "crawl",
-                        servo_backend_);
+    node_.logger().info("morph -> {} (servo {} backend)",
+                        msg.target() == m::MORPH_TARGET_FLY ? "fly" : "crawl", servo_backend_);
     publish_morph_state(/*force=*/true);
   }
 
@@ -747,8 +740,8 @@ class ActuatorBridge final : public rt::Component {
     m::ServoCommand sc;
     sc.header().stamp_ns(now);
     sc.header().seq(servo_seq_++);
-    sc.angle_rad(*commanded_target_ == 1 ? servo_->config().fly_angle_rad
-                                         : servo_->config().crawl_angle_rad);
+    sc.angle_rad(*commanded_target_ == m::MORPH_TARGET_FLY ? servo_->config().fly_angle_rad
+                                                           : servo_->config().crawl_angle_rad);
     sc.travel_time_s(servo_travel_time_s_);
     servo_pub_.publish(std::move(sc));
     last_servo_publish_ns_ = now;
@@ -758,11 +751,13 @@ class ActuatorBridge final : public rt::Component {
   /// should_repeat_sim_servo_command).
   void resend_servo_if_not_followed(int64_t now) {
     if (!servo_pub_ || !commanded_target_ || !sim_morph_state_) return;
-    const MorphTarget commanded = *commanded_target_ == 1 ? MorphTarget::kFly : MorphTarget::kCrawl;
-    const MorphState simulated = *sim_morph_state_ == kMorphCrawl      ? MorphState::kCrawl
-                                 : *sim_morph_state_ == kMorphMorphing ? MorphState::kMorphing
-                                 : *sim_morph_state_ == kMorphFly      ? MorphState::kFly
-                                                                       : MorphState::kUnknown;
+    const MorphTarget commanded =
+        *commanded_target_ == m::MORPH_TARGET_FLY ? MorphTarget::kFly : MorphTarget::kCrawl;
+    const uint8_t sim = *sim_morph_state_;
+    const MorphState simulated = sim == m::MORPH_STATE_CRAWL      ? MorphState::kCrawl
+                                 : sim == m::MORPH_STATE_MORPHING ? MorphState::kMorphing
+                                 : sim == m::MORPH_STATE_FLY      ? MorphState::kFly
+                                                                  : MorphState::kUnknown;
     if (!should_repeat_sim_servo_command(commanded, simulated, in_air(), now - last_servo_publish_ns_))
       return;
     node_.logger().info("servo command repeated: vehicle_sim has not followed it");
@@ -782,29 +777,33 @@ class ActuatorBridge final : public rt::Component {
     out.header().stamp_ns(now);
     const bool sim_fresh = sim_morph_state_ && last_sim_status_ns_ &&
                            now - *last_sim_status_ns_ <= sim_status_timeout_ns_ &&
-                           *sim_morph_state_ <= kMorphFly;
+                           *sim_morph_state_ <= m::MORPH_STATE_FLY;
     if (sim_fresh) {
       out.state(*sim_morph_state_);
       out.target(commanded_target_ ? *commanded_target_
-                                   : static_cast<uint8_t>(*sim_morph_state_ == kMorphFly));
-      out.progress(*sim_morph_state_ == kMorphMorphing ? std::min(est.progress, 0.99) : 1.0);
+                     : *sim_morph_state_ == m::MORPH_STATE_FLY ? m::MORPH_TARGET_FLY
+                                                               : m::MORPH_TARGET_CRAWL);
+      out.progress(*sim_morph_state_ == m::MORPH_STATE_MORPHING ? std::min(est.progress, 0.99)
+                                                                : 1.0);
       return out;
     }
     switch (est.state) {
       case MorphState::kUnknown:
-        out.state(assumed_fly_ ? kMorphFly : kMorphCrawl);
-        out.target(assumed_fly_ ? 1 : 0);
+        out.state(assumed_fly_ ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL);
+        out.target(assumed_fly_ ? m::MORPH_TARGET_FLY : m::MORPH_TARGET_CRAWL);
         out.progress(1.0);
         break;
       case MorphState::kCrawl:
       case MorphState::kFly:
-        out.state(est.state == MorphState::kFly ? kMorphFly : kMorphCrawl);
-        out.target(est.target == MorphTarget::kFly ? 1 : 0);
+        out.state(est.state == MorphState::kFly ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL);
+        out.target(est.target == MorphTarget::kFly ? m::MORPH_TARGET_FLY
+                                                   : m::MORPH_TARGET_CRAWL);
         out.progress(1.0);
         break;
       case MorphState::kMorphing:
-        out.state(kMorphMorphing);
-        out.target(est.target == MorphTarget::kFly ? 1 : 0);
+        out.state(m::MORPH_STATE_MORPHING);
+        out.target(est.target == MorphTarget::kFly ? m::MORPH_TARGET_FLY
+                                                   : m::MORPH_TARGET_CRAWL);
         out.progress(est.progress);
         break;
     }
@@ -816,7 +815,7 @@ class ActuatorBridge final : public rt::Component {
     m::MorphState s = current_morph();
     const bool changed = !last_morph_ || last_morph_->state() != s.state() ||
                          last_morph_->target() != s.target() ||
-                         s.state() == kMorphMorphing;
+                         s.state() == m::MORPH_STATE_MORPHING;
     if (!force && !changed) return;
     s.header().seq(morph_seq_++);
     last_morph_ = s;
@@ -893,7 +892,7 @@ class ActuatorBridge final : public rt::Component {
   rt::TimerHandle control_timer_;
   rt::TimerHandle status_timer_;
 
-  uint8_t active_tracker_{kTrackerNone};
+  uint8_t active_tracker_{m::TRACKER_NONE};
   std::optional<px4m::VehicleStatus> px4_status_;
   std::optional<int64_t> last_px4_status_ns_;
   bool published_connected_{false};
