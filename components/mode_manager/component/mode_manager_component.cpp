@@ -69,15 +69,16 @@ namespace ms = hyfcq::mission;
 
 namespace {
 
-/// PlannerStatus.status of a solved request.
-constexpr uint8_t kPlannerSolved = 0;
-/// MorphState.state values.
-constexpr uint8_t kMorphStateCrawl = 0;
-constexpr uint8_t kMorphStateMorphing = 1;
-constexpr uint8_t kMorphStateFly = 2;
-/// MorphCommand.target values.
-constexpr uint8_t kMorphTargetCrawl = 0;
-constexpr uint8_t kMorphTargetFly = 1;
+/// ActiveTracker.tracker / MissionStatus.active_tracker code of the FSM's tracker.
+uint8_t tracker_code(ms::ActiveTracker tracker) {
+  switch (tracker) {
+    case ms::ActiveTracker::kGround: return msg::TRACKER_GROUND;
+    case ms::ActiveTracker::kAerial: return msg::TRACKER_AERIAL;
+    case ms::ActiveTracker::kNone: break;
+  }
+  return msg::TRACKER_NONE;
+}
+
 /// Minimum time between two warnings about the same kind of refused input [s].
 constexpr double kRefusalLogPeriodS = 1.0;
 
@@ -420,13 +421,13 @@ class ModeManager final : public rt::Component {
   void on_morph_state(const msg::MorphState& m) {
     ms::MorphState s;
     switch (m.state()) {
-      case kMorphStateCrawl:
+      case msg::MORPH_STATE_CRAWL:
         s.configuration = ms::MorphConfiguration::kCrawl;
         break;
-      case kMorphStateMorphing:
+      case msg::MORPH_STATE_MORPHING:
         s.configuration = ms::MorphConfiguration::kMorphing;
         break;
-      case kMorphStateFly:
+      case msg::MORPH_STATE_FLY:
         s.configuration = ms::MorphConfiguration::kFly;
         break;
       default:
@@ -450,7 +451,7 @@ class ModeManager final : public rt::Component {
     if (m.request_id() == 0) return;  // heartbeat / not an answer
     ms::PlannerReply r;
     r.request_id = m.request_id();
-    r.success = m.status() == kPlannerSolved;
+    r.success = m.status() == msg::PLANNER_STATUS_SOLVED;
     r.reason = m.reason().empty() && !r.success ? fmt::format("status {}", m.status()) : m.reason();
     // A refusal of this request's trajectory (injected below) takes precedence.
     if (!pending_reply_ || pending_reply_->success) pending_reply_ = r;
@@ -731,7 +732,7 @@ class ModeManager final : public rt::Component {
     msg::ActiveTracker m;
     m.header().stamp_ns(node_.now_ns());
     m.header().seq(active_seq_++);
-    m.tracker(static_cast<uint8_t>(active_tracker_));  // 0 none, 1 ground, 2 aerial
+    m.tracker(tracker_code(active_tracker_));
     active_pub_.publish(std::move(m));
   }
 
@@ -749,7 +750,7 @@ class ModeManager final : public rt::Component {
     msg::MorphCommand m;
     m.header().stamp_ns(now);
     m.header().seq(morph_seq_++);
-    m.target(command == ms::MorphCommand::kFly ? kMorphTargetFly : kMorphTargetCrawl);
+    m.target(command == ms::MorphCommand::kFly ? msg::MORPH_TARGET_FLY : msg::MORPH_TARGET_CRAWL);
     morph_pub_.publish(std::move(m));
     node_.logger().info("morph command: {}{}", ms::to_string(command),
                         repeated ? " (repeated: not followed yet)" : "");
@@ -802,7 +803,7 @@ class ModeManager final : public rt::Component {
     } else {
       m.reason(refusal_reason_ + "; " + s.reason);
     }
-    m.active_tracker(static_cast<uint8_t>(active_tracker_));
+    m.active_tracker(tracker_code(active_tracker_));
     m.transitions(transitions_);
     m.rejected_inputs(s.rejected_inputs + boundary_rejected_ + goals_refused_);
     status_pub_.publish(std::move(m));

@@ -55,7 +55,7 @@ enum class PlannerMode {
   kSilent,
   kTwoControlPoints,
   kStartInThePast,
-  kFail,         ///< answers every request with a failure (status 3, goal invalid)
+  kFail,         ///< answers every request with a failure (PLANNER_STATUS_GOAL_INVALID)
   kForwardOnly,  ///< fails for a goal behind the start heading within 1 m (like the real one)
 };
 
@@ -68,8 +68,8 @@ struct PlannerScript {
 PlannerScript g_planner;
 
 struct MorphScript {
-  uint8_t state{0};   // 0 crawl, 1 morphing, 2 fly
-  uint8_t target{0};  // 0 crawl, 1 fly
+  uint8_t state{m::MORPH_STATE_CRAWL};
+  uint8_t target{m::MORPH_TARGET_CRAWL};
   int64_t morph_started_ns{-1};
   double morph_duration_s{0.4};
   int refuse_commands{0};  ///< the first this many commands are refused (bridge: "airborne")
@@ -122,11 +122,11 @@ class FakeVehicle final : public rt::Component {
  private:
   void tick() {
     VehicleScript& v = g_vehicle;
-    if (v.tracker == 1 && v.ground) {
+    if (v.tracker == m::TRACKER_GROUND && v.ground) {
       v.position_m = to_eigen(v.ground->position_m());
       v.velocity_mps = v.ground->hold() ? Eigen::Vector3d::Zero() : to_eigen(v.ground->velocity_mps());
       v.yaw_rad = v.ground->yaw_rad();
-    } else if (v.tracker == 2 && v.aerial) {
+    } else if (v.tracker == m::TRACKER_AERIAL && v.aerial) {
       v.position_m = to_eigen(v.aerial->position_m());
       v.velocity_mps = v.aerial->hold() ? Eigen::Vector3d::Zero() : to_eigen(v.aerial->velocity_mps());
       v.yaw_rad = v.aerial->yaw_rad();
@@ -178,7 +178,7 @@ class FakeMorph final : public rt::Component {
                                                   return;
                                                 }
                                                 g_morph.target = c.target();
-                                                g_morph.state = 1;
+                                                g_morph.state = m::MORPH_STATE_MORPHING;
                                                 g_morph.morph_started_ns = node_.now_ns();
                                               })) {
     timer_ = node.create_timer(20 * kMs, [this] { tick(); });
@@ -188,12 +188,14 @@ class FakeMorph final : public rt::Component {
   void tick() {
     MorphScript& s = g_morph;
     const double elapsed_s = static_cast<double>(node_.now_ns() - s.morph_started_ns) / 1e9;
-    if (s.state == 1 && elapsed_s >= s.morph_duration_s) s.state = s.target == 1 ? 2 : 0;
+    if (s.state == m::MORPH_STATE_MORPHING && elapsed_s >= s.morph_duration_s) {
+      s.state = s.target == m::MORPH_TARGET_FLY ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL;
+    }
     m::MorphState msg;
     msg.header().stamp_ns(node_.now_ns());
     msg.state(s.state);
     msg.target(s.target);
-    msg.progress(s.state == 1 ? std::min(1.0, elapsed_s / s.morph_duration_s) : 0.0);
+    msg.progress(s.state == m::MORPH_STATE_MORPHING ? std::min(1.0, elapsed_s / s.morph_duration_s) : 0.0);
     state_pub_.publish(msg);
   }
 
@@ -256,7 +258,8 @@ class FakePlanner final : public rt::Component {
     if (g_planner.mode == PlannerMode::kSilent) return;
     if (g_planner.mode == PlannerMode::kFail || (g_planner.mode == PlannerMode::kForwardOnly &&
                                                   goal_behind(r))) {
-      publish_status(r.request_id(), 3, "goal_invalid: goal within the robot radius of an obstacle");
+      publish_status(r.request_id(), m::PLANNER_STATUS_GOAL_INVALID,
+                     "goal_invalid: goal within the robot radius of an obstacle");
       return;
     }
     m::Trajectory msg;
@@ -278,7 +281,7 @@ class FakePlanner final : public rt::Component {
     msg.request_id(r.request_id());
     msg.trajectory_id(++g_planner.trajectories_sent);
     msg.goal_position_m(r.goal_position_m());
-    publish_status(r.request_id(), 0, "solved");
+    publish_status(r.request_id(), m::PLANNER_STATUS_SOLVED, "solved");
     trajectory_pub_.publish(msg);
   }
 
@@ -482,7 +485,7 @@ TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
   EXPECT_EQ(s.reason(), "goal within tolerance");
   EXPECT_EQ(s.transitions(), 3u);  // IDLE->PLANNING->CRAWL_TRACKING->GOAL_REACHED
   EXPECT_EQ(s.rejected_inputs(), 0u);
-  EXPECT_EQ(s.active_tracker(), 1);
+  EXPECT_EQ(s.active_tracker(), m::TRACKER_GROUND);
 
   // Ground setpoints only: moving ones while tracking, hold ones at the goal.
   EXPECT_TRUE(g_recorded.aerial.empty());
@@ -498,7 +501,7 @@ TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
   for (const auto& st : g_recorded.statuses) EXPECT_LT(st.tracking_error_m(), 0.1);
   // Active tracker: on change (ground) and periodically.
   ASSERT_FALSE(g_recorded.trackers.empty());
-  EXPECT_EQ(g_recorded.trackers.back(), 1);
+  EXPECT_EQ(g_recorded.trackers.back(), m::TRACKER_GROUND);
   EXPECT_GT(g_recorded.trackers.size(), 20u);  // 2 Hz for 15 s
   EXPECT_TRUE(g_morph.commands.empty());
 }
@@ -678,7 +681,7 @@ TEST(ModeManagerBus, AirSegmentMorphsTakesOffAndFliesToTheGoal) {
   EXPECT_GT(g_planner.requests[1].start_position_m().z(), 0.8);
   EXPECT_FALSE(g_recorded.aerial.empty());
   EXPECT_EQ(last_status().state(), "GOAL_REACHED");
-  EXPECT_EQ(last_status().active_tracker(), 2);
+  EXPECT_EQ(last_status().active_tracker(), m::TRACKER_AERIAL);
   EXPECT_TRUE(g_recorded.aerial.back().hold());
   // Trackers: ground, none while morphing, then aerial.
   std::vector<std::string> trackers;
@@ -686,7 +689,10 @@ TEST(ModeManagerBus, AirSegmentMorphsTakesOffAndFliesToTheGoal) {
     const std::string name = std::to_string(t);
     if (trackers.empty() || trackers.back() != name) trackers.push_back(name);
   }
-  EXPECT_TRUE(contains_in_order(trackers, {"1", "0", "2"})) << join(trackers);
+  EXPECT_TRUE(contains_in_order(trackers, {std::to_string(m::TRACKER_GROUND),
+                                           std::to_string(m::TRACKER_NONE),
+                                           std::to_string(m::TRACKER_AERIAL)}))
+      << join(trackers);
 }
 
 TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
@@ -787,7 +793,7 @@ TEST(ModeManagerBus, PlannerFailureInFlightLandsAndEndsInGoalFailed) {
   EXPECT_NEAR(g_vehicle.position_m.z(), 0.0, 1e-9);
   ASSERT_EQ(g_morph.commands.size(), 2u);  // FLY, then CRAWL after the touchdown
   EXPECT_EQ(g_morph.commands.back().target(), 0);
-  EXPECT_EQ(s.active_tracker(), 1);
+  EXPECT_EQ(s.active_tracker(), m::TRACKER_GROUND);
   ASSERT_FALSE(g_recorded.ground.empty());
   EXPECT_TRUE(g_recorded.ground.back().hold());
 }
