@@ -20,9 +20,6 @@ namespace hyfcq::planner_component {
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 
-/// PlannerStatus.status codes (planning.idl).
-enum class StatusCode : uint8_t { kSolved = 0, kNoPath, kStartInvalid, kGoalInvalid, kTimeout, kNoMap, kRejected };
-
 /// The mapper's ESDF seen through the planner's environment interface.
 class EsdfEnvironment final : public planning::EnvironmentQuery {
  public:
@@ -101,18 +98,18 @@ class HybridPlannerComponent final : public rt::Component {
     return c;
   }
 
-  void publish_status(uint32_t request_id, StatusCode code, const std::string& reason, double search_ms = 0,
+  void publish_status(uint32_t request_id, uint8_t code, const std::string& reason, double search_ms = 0,
                       double opt_ms = 0) {
     m::PlannerStatus s;
     s.header().stamp_ns(node_.now_ns());
     s.request_id(request_id);
-    s.status(static_cast<uint8_t>(code));
+    s.status(code);
     s.reason(reason);
     s.search_time_ms(search_ms);
     s.optimization_time_ms(opt_ms);
     s.map_version(map_version_);
     status_pub_.publish(s);
-    if (code != StatusCode::kSolved) node_.logger().warn("request {}: {}", request_id, reason);
+    if (code != m::PLANNER_STATUS_SOLVED) node_.logger().warn("request {}: {}", request_id, reason);
   }
 
   void on_map(const m::OccupancyMap& msg) {
@@ -154,11 +151,11 @@ class HybridPlannerComponent final : public rt::Component {
 
   void on_request(const m::PlanRequest& r) {
     if (!finite(r)) {
-      publish_status(r.request_id(), StatusCode::kRejected, "plan request with NaN/inf values");
+      publish_status(r.request_id(), m::PLANNER_STATUS_REJECTED, "plan request with NaN/inf values");
       return;
     }
     if (!esdf_) {
-      publish_status(r.request_id(), StatusCode::kNoMap, "no map received yet");
+      publish_status(r.request_id(), m::PLANNER_STATUS_NO_MAP, "no map received yet");
       return;
     }
     last_request_ = r;
@@ -175,12 +172,12 @@ class HybridPlannerComponent final : public rt::Component {
     const EsdfEnvironment env(esdf_);
     const planning::PlanResult result = planner_.plan(start, goal, env, start_time_ns);
     if (!result.ok()) {
-      StatusCode code = StatusCode::kNoPath;
+      uint8_t code = m::PLANNER_STATUS_NO_PATH;
       switch (result.status) {
-        case planning::PlanStatus::kStartInvalid: code = StatusCode::kStartInvalid; break;
-        case planning::PlanStatus::kGoalInvalid: code = StatusCode::kGoalInvalid; break;
-        case planning::PlanStatus::kTimeout: code = StatusCode::kTimeout; break;
-        default: code = StatusCode::kNoPath; break;
+        case planning::PlanStatus::kStartInvalid: code = m::PLANNER_STATUS_START_INVALID; break;
+        case planning::PlanStatus::kGoalInvalid: code = m::PLANNER_STATUS_GOAL_INVALID; break;
+        case planning::PlanStatus::kTimeout: code = m::PLANNER_STATUS_TIMEOUT; break;
+        default: code = m::PLANNER_STATUS_NO_PATH; break;
       }
       publish_status(r.request_id(), code, std::string(planning::to_string(result.status)) + ": " + result.reason,
                      result.search_time_ms, result.optimize_time_ms);
@@ -196,7 +193,7 @@ class HybridPlannerComponent final : public rt::Component {
     msg.optimization_time_ms(result.optimize_time_ms);
     current_ = result.trajectory;
     traj_pub_.publish(msg);
-    publish_status(r.request_id(), StatusCode::kSolved, "solved", result.search_time_ms, result.optimize_time_ms);
+    publish_status(r.request_id(), m::PLANNER_STATUS_SOLVED, "solved", result.search_time_ms, result.optimize_time_ms);
     node_.logger().info("request {}: trajectory {} ({:.1f} s, {} segments), search {:.1f} ms, optimization {:.1f} ms",
                         r.request_id(), trajectory_id_, result.trajectory.spline.duration_s(),
                         result.trajectory.spline.segment_count(), result.search_time_ms, result.optimize_time_ms);

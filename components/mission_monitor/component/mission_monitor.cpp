@@ -99,7 +99,7 @@ class MissionMonitor final : public rt::Component {
   void on_planner(const m::PlannerStatus& s) {
     if (s.reason() == "heartbeat") return;
     planning_ms_.push_back(s.search_time_ms() + s.optimization_time_ms());
-    if (s.status() != 0) ++planner_failures_;
+    if (s.status() != m::PLANNER_STATUS_SOLVED) ++planner_failures_;
   }
 
   void on_sim(const m::SimStatus& s) {

@@ -81,12 +81,12 @@ components:
     c.run();
   }
   ASSERT_EQ(g_seen.status.size(), 5u);
-  EXPECT_EQ(g_seen.status[1].status(), 0) << g_seen.status[1].reason();
-  EXPECT_EQ(g_seen.status[2].status(), 6);  // rejected input
+  EXPECT_EQ(g_seen.status[1].status(), m::PLANNER_STATUS_SOLVED) << g_seen.status[1].reason();
+  EXPECT_EQ(g_seen.status[2].status(), m::PLANNER_STATUS_REJECTED);
   EXPECT_NE(g_seen.status[2].reason().find("NaN"), std::string::npos) << g_seen.status[2].reason();
-  EXPECT_EQ(g_seen.status[3].status(), 3) << g_seen.status[3].reason();  // goal invalid
-  EXPECT_EQ(g_seen.status[4].status(), 3) << g_seen.status[4].reason();  // goal invalid
-  EXPECT_EQ(g_seen.status[5].status(), 0) << g_seen.status[5].reason();
+  EXPECT_EQ(g_seen.status[3].status(), m::PLANNER_STATUS_GOAL_INVALID) << g_seen.status[3].reason();
+  EXPECT_EQ(g_seen.status[4].status(), m::PLANNER_STATUS_GOAL_INVALID) << g_seen.status[4].reason();
+  EXPECT_EQ(g_seen.status[5].status(), m::PLANNER_STATUS_SOLVED) << g_seen.status[5].reason();
   EXPECT_GE(g_seen.status[1].map_version(), 1u);
   ASSERT_EQ(g_seen.trajectories.count(1), 1u);
   ASSERT_EQ(g_seen.trajectories.count(5), 1u);
