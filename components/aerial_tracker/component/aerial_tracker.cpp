@@ -52,9 +52,6 @@ namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
 namespace ac = hyfcq::aerial_control;
 
-/// Tracker id of the aerial tracker in ActiveTracker / ActuatorCommand.source.
-constexpr uint8_t kAerialTrackerId = 2;
-
 /// Declares a 3-vector parameter (per-axis gain) and checks its length.
 Eigen::Vector3d declare_vector3(rt::Parameters& p, const std::string& name,
                                 const Eigen::Vector3d& default_value, rt::Range range,
@@ -232,7 +229,7 @@ class AerialTracker final : public rt::Component {
   }
 
   void on_active(const msg::ActiveTracker& m) {
-    const bool active = m.tracker() == kAerialTrackerId;
+    const bool active = m.tracker() == msg::TRACKER_AERIAL;
     if (active && !active_) {
       controller_.reset_thrust_estimate();
       predictor_.clear();
@@ -328,7 +325,7 @@ class AerialTracker final : public rt::Component {
     command.header().stamp_ns(now_ns);
     command.header().seq(static_cast<uint32_t>(command_pub_.published()));
     command.header().frame_id("body");
-    command.source(kAerialTrackerId);
+    command.source(msg::TRACKER_AERIAL);
     command.throttle(law.throttle);
     command.body_rates_radps(to_msg(law.body_rates_radps));
     command_pub_.publish(std::move(command));
@@ -368,23 +365,23 @@ class AerialTracker final : public rt::Component {
         " (hover throttle " + std::to_string(controller_.thrust_estimator().hover_throttle()) + ")";
     switch (output_) {
       case Output::kNone:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message("inactive");
         break;
       case Output::kTracking:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message("tracking" + hover);
         break;
       case Output::kHold:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message("hold: hovering at setpoint" + hover);
         break;
       case Output::kStaleSetpoint:
-        status.level(1);
+        status.level(msg::COMPONENT_LEVEL_WARN);
         status.message("stale or no setpoint: holding position" + hover);
         break;
       case Output::kStaleOdometry:
-        status.level(2);
+        status.level(msg::COMPONENT_LEVEL_ERROR);
         status.message("stale or no odometry: zero rates, hover throttle" + hover);
         break;
     }

@@ -28,7 +28,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // ---- scripted inputs (the lockstep executor runs on the test thread: no locks needed)
 
 struct Script {
-  uint8_t tracker{2};
+  uint8_t tracker{m::TRACKER_AERIAL};
   bool publish_setpoint{true};
   bool publish_odometry{true};
   bool publish_imu{true};
@@ -200,7 +200,7 @@ TEST(AerialTrackerBus, HoverGivesTheHoverThrottleAndZeroRates) {
   run_until_s(*c, 2.0);
   ASSERT_EQ(g_recorded.commands.size(), 200u);  // 100 Hz
   for (const auto& [t, cmd] : g_recorded.commands) {
-    EXPECT_EQ(cmd.source(), 2);
+    EXPECT_EQ(cmd.source(), m::TRACKER_AERIAL);
     EXPECT_NEAR(cmd.throttle(), 0.35, 1e-3);
     EXPECT_LT(max_abs_rate(cmd), 1e-6);
   }
@@ -210,7 +210,7 @@ TEST(AerialTrackerBus, HoverGivesTheHoverThrottleAndZeroRates) {
   EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
   EXPECT_EQ(counters.at("stale_setpoint"), 0u);
   EXPECT_EQ(counters.at("stale_odometry"), 0u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 0);
+  EXPECT_EQ(g_recorded.statuses.back().level(), m::COMPONENT_LEVEL_OK);
 }
 
 TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
@@ -221,11 +221,11 @@ TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
   run_until_s(*c, 5.0);
   EXPECT_NEAR(g_recorded.commands.back().second.throttle(), 0.40, 0.01);
 
-  g_script.tracker = 1;  // landed, crawling
+  g_script.tracker = m::TRACKER_GROUND;  // landed, crawling
   run_until_s(*c, 5.5);
   const size_t before = g_recorded.commands.size();
   EXPECT_TRUE(commands_between(5.02, 5.5).empty());
-  g_script.tracker = 2;  // take off again: estimate back to the guess
+  g_script.tracker = m::TRACKER_AERIAL;  // take off again: estimate back to the guess
   run_until_s(*c, 5.6);
   ASSERT_GT(g_recorded.commands.size(), before);
   EXPECT_NEAR(g_recorded.commands[before].second.throttle(), 0.30, 1e-9);
@@ -233,7 +233,7 @@ TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
 
 TEST(AerialTrackerBus, InactiveTrackerPublishesNoCommandsAndDoesNotEstimate) {
   script_hover({0.0, 0.0, 0.0}, 0.5);
-  g_script.tracker = 1;  // ground
+  g_script.tracker = m::TRACKER_GROUND;
   auto c = make_container();
   run_until_s(*c, 1.0);
   EXPECT_TRUE(g_recorded.commands.empty());
@@ -262,14 +262,14 @@ TEST(AerialTrackerBus, NonFiniteOdometryIsRejectedAndGivesTheSafeCommand) {
   const auto blind = commands_between(0.61, 1.0);  // last good odometry at 0.5 s, limit 0.1 s
   ASSERT_GE(blind.size(), 35u);
   for (const auto& cmd : blind) {
-    EXPECT_EQ(cmd.source(), 2);
+    EXPECT_EQ(cmd.source(), m::TRACKER_AERIAL);
     EXPECT_DOUBLE_EQ(cmd.throttle(), 0.3);  // hover estimate (estimation off: the guess)
     EXPECT_EQ(max_abs_rate(cmd), 0.0);
   }
   const auto counters = latest_counters();  // status at 1.0 s
   EXPECT_EQ(counters.at("rejected_non_finite"), nan_odometries);
   EXPECT_GE(counters.at("stale_odometry"), 35u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 2);
+  EXPECT_EQ(g_recorded.statuses.back().level(), m::COMPONENT_LEVEL_ERROR);
 }
 
 TEST(AerialTrackerBus, StaleSetpointHoldsThePosition) {
@@ -288,7 +288,7 @@ TEST(AerialTrackerBus, StaleSetpointHoldsThePosition) {
     EXPECT_LT(max_abs_rate(cmd), 1e-9);
   }
   EXPECT_GE(latest_counters().at("stale_setpoint"), 25u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 1);
+  EXPECT_EQ(g_recorded.statuses.back().level(), m::COMPONENT_LEVEL_WARN);
 
   // NaN setpoints are rejected (counted) and do not end the hold.
   g_script.publish_setpoint = true;

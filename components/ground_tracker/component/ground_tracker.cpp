@@ -46,9 +46,6 @@ namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
 namespace gc = hyfcq::ground_control;
 
-/// Tracker id of the ground tracker in ActiveTracker / ActuatorCommand.source.
-constexpr uint8_t kGroundTrackerId = 1;
-
 /// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
 inline double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
@@ -410,7 +407,7 @@ class GroundTracker final : public rt::Component {
   }
 
   void on_active(const msg::ActiveTracker& m) {
-    const bool active = m.tracker() == kGroundTrackerId;
+    const bool active = m.tracker() == msg::TRACKER_GROUND;
     if (active != active_) {
       node_.logger().info("ground tracker {}", active ? "active" : "inactive");
     }
@@ -437,7 +434,7 @@ class GroundTracker final : public rt::Component {
       return;
     }
     msg::ActuatorCommand command;
-    command.source(kGroundTrackerId);
+    command.source(msg::TRACKER_GROUND);
     command.throttle(0.0);
     command.body_rates_radps(to_msg(Eigen::Vector3d::Zero()));
 
@@ -512,23 +509,23 @@ class GroundTracker final : public rt::Component {
     status.component_name(node_.name());
     switch (output_) {
       case Output::kNone:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message("inactive");
         break;
       case Output::kTracking:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message(tracking_message());
         break;
       case Output::kHold:
-        status.level(0);
+        status.level(msg::COMPONENT_LEVEL_OK);
         status.message("hold: zero command");
         break;
       case Output::kStaleSetpoint:
-        status.level(1);
+        status.level(msg::COMPONENT_LEVEL_WARN);
         status.message(setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command");
         break;
       case Output::kStaleOdometry:
-        status.level(1);
+        status.level(msg::COMPONENT_LEVEL_WARN);
         status.message(odometry_ ? "stale odometry: zero command" : "no odometry: zero command");
         break;
     }

@@ -30,7 +30,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // ---- scripted inputs (the lockstep executor runs on the test thread: no locks needed)
 
 struct Script {
-  uint8_t tracker{1};
+  uint8_t tracker{m::TRACKER_GROUND};
   bool publish_setpoint{true};
   bool publish_odometry{true};
   m::GroundSetpoint setpoint;
@@ -216,7 +216,7 @@ TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
   const auto tracking = commands_between(0.0, 1.0);
   ASSERT_FALSE(tracking.empty());
   for (const auto& cmd : tracking) {
-    EXPECT_EQ(cmd.source(), 1);
+    EXPECT_EQ(cmd.source(), m::TRACKER_GROUND);
     EXPECT_NEAR(cmd.throttle(), expected.throttle, 1e-12);
     EXPECT_LE(cmd.throttle(), 0.2);
     EXPECT_EQ(cmd.body_rates_radps().x(), 0.0);
@@ -229,7 +229,7 @@ TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
   EXPECT_EQ(counters.at("stale_setpoint"), 0u);
   EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
   EXPECT_EQ(counters.at("stale_odometry"), 0u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 0);
+  EXPECT_EQ(g_recorded.statuses.back().level(), m::COMPONENT_LEVEL_OK);
 }
 
 TEST(GroundTrackerBus, ThrottleNeverExceedsTheCap) {
@@ -246,10 +246,10 @@ TEST(GroundTrackerBus, ThrottleNeverExceedsTheCap) {
 
 TEST(GroundTrackerBus, InactiveTrackerPublishesNoCommands) {
   script_known_error();
-  g_script.tracker = 0;  // none
+  g_script.tracker = m::TRACKER_NONE;
   auto c = make_container();
   run_until_s(*c, 0.5);
-  g_script.tracker = 2;  // aerial
+  g_script.tracker = m::TRACKER_AERIAL;
   run_until_s(*c, 1.0);
   EXPECT_TRUE(g_recorded.commands.empty());
   auto counters = latest_counters();
@@ -257,7 +257,7 @@ TEST(GroundTrackerBus, InactiveTrackerPublishesNoCommands) {
   EXPECT_GE(counters.at("inactive_ticks"), 90u);  // 100 Hz for ~1 s
   EXPECT_EQ(g_recorded.statuses.back().message(), "inactive");
 
-  g_script.tracker = 1;  // ground: commands start
+  g_script.tracker = m::TRACKER_GROUND;  // commands start
   run_until_s(*c, 1.5);
   EXPECT_GE(g_recorded.commands.size(), 45u);
   for (const auto& [t, cmd] : g_recorded.commands) EXPECT_GT(t, 1'000 * kMs);
@@ -278,10 +278,10 @@ TEST(GroundTrackerBus, StaleSetpointGivesZeroCommand) {
   ASSERT_GE(stale.size(), 25u);
   for (const auto& cmd : stale) {
     EXPECT_TRUE(is_zero(cmd)) << cmd.throttle() << " " << cmd.body_rates_radps().z();
-    EXPECT_EQ(cmd.source(), 1);
+    EXPECT_EQ(cmd.source(), m::TRACKER_GROUND);
   }
   EXPECT_GE(latest_counters().at("stale_setpoint"), 25u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 1);
+  EXPECT_EQ(g_recorded.statuses.back().level(), m::COMPONENT_LEVEL_WARN);
 
   g_script.publish_setpoint = true;  // recovers
   run_until_s(*c, 1.2);
