@@ -420,7 +420,10 @@ class FaultObserver final : public rt::Component {
         component_(node.create_subscription(
             rt::topics::kComponentStatus,
             [](const m::ComponentStatus& c) {
-              if (c.level() == 0 || c.message().find("stale") == std::string::npos) return;
+              if (c.level() == m::COMPONENT_LEVEL_OK ||
+                  c.message().find("stale") == std::string::npos) {
+                return;
+              }
               std::lock_guard<std::mutex> l(g_observed->mutex);
               g_observed->stale_reports.emplace_back(steady_s() - g_observed->t0,
                                                      c.component_name() + ": " + c.message());

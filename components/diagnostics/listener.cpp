@@ -36,7 +36,7 @@ class Listener final : public rt::Component {
     hyfcq_msgs::msg::ComponentStatus status;
     status.header().stamp_ns(node_.now_ns());
     status.component_name(node_.name());
-    status.level(0);
+    status.level(hyfcq_msgs::msg::COMPONENT_LEVEL_OK);
     status.message("listening");
     status.counter_names({"received", "last_seq"});
     status.counter_values({received_, last_seq_});

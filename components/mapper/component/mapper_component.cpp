@@ -265,7 +265,7 @@ void Mapper::publish_status() {
   status.header().stamp_ns(node_.now_ns());
   status.header().seq(status_seq_++);
   status.component_name(node_.name());
-  status.level(new_rejections ? 1 : 0);
+  status.level(new_rejections ? m::COMPONENT_LEVEL_WARN : m::COMPONENT_LEVEL_OK);
   status.message("map v" + std::to_string(c.map_version) + ", " + std::to_string(c.map_bytes) +
                  " B; " + std::to_string(c.clouds_inserted) + " clouds inserted, " +
                  std::to_string(rejected) + " rejected" +

@@ -403,9 +403,9 @@ components:
   EXPECT_EQ(counter(last, "map_version"), 1u) << "only the good cloud changed the map";
   EXPECT_GT(counter(last, "map_bytes").value_or(0), 0u);
   // The status of the period with the rejections warns; the next one is back to ok.
-  EXPECT_EQ(statuses[0].level(), 0);
-  EXPECT_EQ(statuses[2].level(), 1) << statuses[2].message();
-  EXPECT_EQ(last.level(), 0);
+  EXPECT_EQ(statuses[0].level(), m::COMPONENT_LEVEL_OK);
+  EXPECT_EQ(statuses[2].level(), m::COMPONENT_LEVEL_WARN) << statuses[2].message();
+  EXPECT_EQ(last.level(), m::COMPONENT_LEVEL_OK);
 
   const std::vector<MapReceipt> maps = maps_of("rx");
   ASSERT_EQ(maps.size(), 2u);  // empty start-up map, then the good cloud
