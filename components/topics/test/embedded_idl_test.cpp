@@ -1,10 +1,16 @@
 // The IDL subset parser on hyfcq's own IDL (the text embedded in hyfcq_msgs).
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "embedded_idl.hpp"
 #include "hyfcq/introspection/introspection.hpp"
+#include "hyfcq_msgs/control.h"
+#include "hyfcq_msgs/hardware.h"
+#include "hyfcq_msgs/mission.h"
+#include "hyfcq_msgs/planning.h"
 
 namespace hyfcq::introspection {
 namespace {
@@ -48,6 +54,36 @@ TEST(IdlParser, OdometryLayout) {
             "sequence<hyfcq_msgs::msg::Vector3>");
   EXPECT_EQ(r.at("hyfcq_msgs::msg::ComponentStatus").find_field("counter_names")->type.to_string(),
             "sequence<string>");
+}
+
+TEST(IdlParser, MessageCodesAreTheGeneratedConstants) {
+  namespace hm = hyfcq_msgs::msg;
+  TypeRegistry r;
+  r.add_idl_bundle(hyfcq::idl::embedded_idl());
+  const std::pair<const char*, std::uint8_t> codes[] = {
+      {"TRACKER_NONE", hm::TRACKER_NONE},
+      {"TRACKER_GROUND", hm::TRACKER_GROUND},
+      {"TRACKER_AERIAL", hm::TRACKER_AERIAL},
+      {"MORPH_TARGET_CRAWL", hm::MORPH_TARGET_CRAWL},
+      {"MORPH_TARGET_FLY", hm::MORPH_TARGET_FLY},
+      {"MORPH_STATE_CRAWL", hm::MORPH_STATE_CRAWL},
+      {"MORPH_STATE_MORPHING", hm::MORPH_STATE_MORPHING},
+      {"MORPH_STATE_FLY", hm::MORPH_STATE_FLY},
+      {"SEGMENT_MODE_GROUND", hm::SEGMENT_MODE_GROUND},
+      {"SEGMENT_MODE_AIR", hm::SEGMENT_MODE_AIR},
+      {"PLANNER_STATUS_SOLVED", hm::PLANNER_STATUS_SOLVED},
+      {"PLANNER_STATUS_REJECTED", hm::PLANNER_STATUS_REJECTED},
+      {"COMPONENT_LEVEL_OK", hm::COMPONENT_LEVEL_OK},
+      {"COMPONENT_LEVEL_ERROR", hm::COMPONENT_LEVEL_ERROR},
+  };
+  for (const auto& [name, value] : codes) {
+    const std::string scoped = std::string("hyfcq_msgs::msg::") + name;
+    EXPECT_EQ(r.find_constant(scoped).value_or(-1), value) << name;
+  }
+  // Constants are no part of a layout: the coded fields keep their type.
+  EXPECT_EQ(r.at("hyfcq_msgs::msg::ActiveTracker").find_field("tracker")->type.to_string(),
+            "uint8");
+  EXPECT_EQ(r.at("hyfcq_msgs::msg::MorphState").fields.size(), 4u);
 }
 
 TEST(IdlParser, LookupByDdsTypeName) {
