@@ -35,8 +35,11 @@ HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg) {
                                 " segment modes for " + std::to_string(segments) + " segments");
   } else {
     for (uint8_t m : msg.segment_modes()) {
-      if (m > 1) throw std::invalid_argument("trajectory segment mode " + std::to_string(m) + " is not 0/1");
-      t.segment_modes.push_back(m == 1 ? SegmentMode::kAir : SegmentMode::kGround);
+      if (m != hyfcq_msgs::msg::SEGMENT_MODE_GROUND && m != hyfcq_msgs::msg::SEGMENT_MODE_AIR) {
+        throw std::invalid_argument("trajectory segment mode " + std::to_string(m) + " is not 0/1");
+      }
+      t.segment_modes.push_back(m == hyfcq_msgs::msg::SEGMENT_MODE_AIR ? SegmentMode::kAir
+                                                                       : SegmentMode::kGround);
     }
   }
   return t;
@@ -48,7 +51,10 @@ hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& t) {
   msg.knot_span_s(t.spline.knot_span_s());
   msg.degree(UniformBspline::kDegree);
   for (const auto& p : t.spline.control_points()) msg.control_points_m().push_back(to_msg(p));
-  for (SegmentMode m : t.segment_modes) msg.segment_modes().push_back(m == SegmentMode::kAir ? 1 : 0);
+  for (SegmentMode m : t.segment_modes) {
+    msg.segment_modes().push_back(m == SegmentMode::kAir ? hyfcq_msgs::msg::SEGMENT_MODE_AIR
+                                                         : hyfcq_msgs::msg::SEGMENT_MODE_GROUND);
+  }
   msg.z_threshold_m(t.z_threshold_m);
   return msg;
 }
