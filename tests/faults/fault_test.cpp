@@ -207,7 +207,7 @@ class Saboteur final : public rt::Component {
     c.body_rates_radps().x(rate);
     c.body_rates_radps().y(rate);
     c.body_rates_radps().z(rate);
-    (source == 2 ? aerial_cmd_pub_ : ground_cmd_pub_).publish(c);
+    (source == m::TRACKER_AERIAL ? aerial_cmd_pub_ : ground_cmd_pub_).publish(c);
   }
   /// Publishes a copy of the latest real odometry, stamped 1 ms after it (so it is not a
   /// duplicate), changed by `edit`: finite garbage such as a position jump.
@@ -689,7 +689,7 @@ m::Trajectory straight_trajectory(int64_t start_ns, int points) {
     cps.push_back(p);
   }
   t.control_points_m(cps);
-  t.segment_modes(std::vector<uint8_t>(points > 3 ? points - 3 : 0, 0));
+  t.segment_modes(std::vector<uint8_t>(points > 3 ? points - 3 : 0, m::SEGMENT_MODE_GROUND));
   t.z_threshold_m(0.2);
   return t;
 }
@@ -738,11 +738,11 @@ TEST(Faults, BadInputsAreRefusedWithAReasonAndNothingUnsafeReachesTheVehicle) {
   for (int i = 0; i < 5; ++i) {
     const double t = 8.0 + 0.02 * i;
     g_actions.push_back({t, "ground command with NaN throttle",
-                         [](Saboteur& s) { s.command(1, kNaN, 0.0); }});
+                         [](Saboteur& s) { s.command(m::TRACKER_GROUND, kNaN, 0.0); }});
     g_actions.push_back({t + 0.005, "ground command with throttle 5 and 50 rad/s",
-                         [](Saboteur& s) { s.command(1, 5.0, 50.0); }});
+                         [](Saboteur& s) { s.command(m::TRACKER_GROUND, 5.0, 50.0); }});
     g_actions.push_back({t + 0.01, "aerial command with NaN rates (inactive source)",
-                         [](Saboteur& s) { s.command(2, 0.5, kNaN); }});
+                         [](Saboteur& s) { s.command(m::TRACKER_AERIAL, 0.5, kNaN); }});
   }
 
   RunOptions o = named("bad_inputs");

@@ -205,7 +205,7 @@ void expect_bad_goal_in_flight_lands_safely(double goal_clearance_m, const std::
   // Landed (ground truth), folded to CRAWL, on the near side of the wall (x < 6.0 m).
   EXPECT_TRUE(log.final_on_ground);
   EXPECT_LT(log.final_position_m.z(), 0.1);
-  EXPECT_EQ(log.final_morph_state, 0);
+  EXPECT_EQ(log.final_morph_state, hyfcq_msgs::msg::MORPH_STATE_CRAWL);
   EXPECT_LT(log.final_position_m.x(), 6.0);
   ASSERT_TRUE(r.metrics);
   EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
