@@ -38,7 +38,7 @@ class ReferencePlayer final : public rt::Component {
     const ReferenceSample r = curve_.sample(t_s);
     m::ActiveTracker active;
     active.header().stamp_ns(now);
-    active.tracker(1);  // ground
+    active.tracker(m::TRACKER_GROUND);
     active_pub_.publish(active);
     m::GroundSetpoint sp;
     sp.header().stamp_ns(now);

@@ -48,6 +48,16 @@ std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
+/// SimStatus.morph_state code of the mechanism's phase.
+uint8_t morph_state_code(MorphStatus::Phase phase) {
+  switch (phase) {
+    case MorphStatus::Phase::kMorphing: return m::MORPH_STATE_MORPHING;
+    case MorphStatus::Phase::kFly: return m::MORPH_STATE_FLY;
+    case MorphStatus::Phase::kCrawl: break;
+  }
+  return m::MORPH_STATE_CRAWL;
+}
+
 
 template <class Params>
 void declare_effects(Params& p, VehicleSimConfig& c);
@@ -623,7 +633,7 @@ class VehicleSimComponent final : public rt::Component {
     msg.true_position_m(to_msg(truth.position_m));
     msg.true_orientation(to_msg(truth.attitude));
     msg.true_velocity_mps(to_msg(truth.velocity_mps));
-    msg.morph_state(static_cast<uint8_t>(status.morph.phase));  // 0 crawl, 1 morphing, 2 fly
+    msg.morph_state(morph_state_code(status.morph.phase));
     msg.on_ground(truth.landed);
     msg.armed(status.px4.arming_state == ArmingState::kArmed);
     msg.offboard(status.px4.nav_state == NavState::kOffboard);

@@ -30,7 +30,7 @@ namespace m = hyfcq_msgs::msg;
 // ---- the scripted tracker: what to send, and what was seen
 
 struct Script {
-  uint8_t active_tracker{1};        ///< published on active_tracker every tick
+  uint8_t active_tracker{m::TRACKER_GROUND};  ///< published on active_tracker every tick
   bool send{false};                 ///< publish a command every tick (50 Hz)
   bool aerial{false};               ///< on aerial_command instead of ground_command
   double throttle{0.0};
@@ -108,7 +108,7 @@ class ScriptedTracker final : public rt::Component {
     }
     m::ActuatorCommand c;
     c.header().stamp_ns(node_.now_ns());
-    c.source(g.aerial ? 2 : 1);
+    c.source(g.aerial ? m::TRACKER_AERIAL : m::TRACKER_GROUND);
     c.throttle(throttle);
     c.body_rates_radps(to_msg(g.rates_flu_radps));
     (g.aerial ? aerial_pub_ : ground_pub_).publish(c);
@@ -264,7 +264,7 @@ TEST(BridgeSim, ArmsAndEntersOffboardWithinThreeSeconds) {
   EXPECT_NEAR(g.imu->linear_acceleration_mps2().z(), 9.81, 0.3);
   // No morph command yet: the sim reports CRAWL and the bridge follows it.
   ASSERT_TRUE(g.morph);
-  EXPECT_EQ(g.morph->state(), 0);
+  EXPECT_EQ(g.morph->state(), m::MORPH_STATE_CRAWL);
 }
 
 TEST(BridgeSim, WatchdogZeroesThrottleWhenCommandsStop) {
@@ -396,17 +396,17 @@ TEST(BridgeSim, OdometryInEnuMatchesGroundTruth) {
 TEST(BridgeSim, MorphCommandGoesThroughTheSimServo) {
   Rig rig;
   rig.run_for(0.5);
-  g.morph_target = 1;
+  g.morph_target = m::MORPH_TARGET_FLY;
   rig.run_for(0.5);
   ASSERT_TRUE(g.morph);
-  EXPECT_EQ(g.morph->state(), 1);  // morphing (1.5 s travel)
-  EXPECT_EQ(g.morph->target(), 1);
+  EXPECT_EQ(g.morph->state(), m::MORPH_STATE_MORPHING);  // 1.5 s travel
+  EXPECT_EQ(g.morph->target(), m::MORPH_TARGET_FLY);
   EXPECT_GT(g.morph->progress(), 0.0);
   EXPECT_LT(g.morph->progress(), 1.0);
-  EXPECT_EQ(last_sim().morph_state(), 1);
+  EXPECT_EQ(last_sim().morph_state(), m::MORPH_STATE_MORPHING);
   rig.run_for(1.5);
-  EXPECT_EQ(last_sim().morph_state(), 2);
-  EXPECT_EQ(g.morph->state(), 2);
+  EXPECT_EQ(last_sim().morph_state(), m::MORPH_STATE_FLY);
+  EXPECT_EQ(g.morph->state(), m::MORPH_STATE_FLY);
 }
 
 
@@ -437,10 +437,10 @@ int offboard_requests_since(double from_s) {
 /// Morphs to FLY and climbs to `z_m` with the aerial command (a PD on the true height).
 void take_off(Rig& rig, double z_m) {
   ASSERT_TRUE(rig.wait_for_offboard());
-  g.morph_target = 1;
+  g.morph_target = m::MORPH_TARGET_FLY;
   rig.run_for(2.0);
-  ASSERT_EQ(last_sim().morph_state(), 2);
-  g.active_tracker = 2;
+  ASSERT_EQ(last_sim().morph_state(), m::MORPH_STATE_FLY);
+  g.active_tracker = m::TRACKER_AERIAL;
   g.aerial = true;
   g.send = true;
   g.z_target_m = z_m;
@@ -495,12 +495,12 @@ TEST(BridgeSimPx4, RefusedHoldFallsBackToLandThenLandedArmedMorphsAndCrawls) {
   EXPECT_TRUE(g.autopilot->landed()) << "landed although PX4 keeps takeoff_time until disarm";
 
   // Landed but armed: the arms fold (the bridge does not think it is airborne) and it crawls.
-  g.morph_target = 0;
+  g.morph_target = m::MORPH_TARGET_CRAWL;
   rig.run_for(2.0);
-  EXPECT_EQ(last_sim().morph_state(), 0);
+  EXPECT_EQ(last_sim().morph_state(), m::MORPH_STATE_CRAWL);
   ASSERT_TRUE(g.morph);
-  EXPECT_EQ(g.morph->state(), 0);
-  g.active_tracker = 1;
+  EXPECT_EQ(g.morph->state(), m::MORPH_STATE_CRAWL);
+  g.active_tracker = m::TRACKER_GROUND;
   g.aerial = false;
   g.z_target_m.reset();
   g.throttle = 0.15;
