@@ -74,9 +74,6 @@ std::array<double, 3> to_d3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.
 std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
-/// VehicleOdometry POSE_FRAME_NED / VELOCITY_FRAME_NED (px4_msgs v1.14).
-constexpr uint8_t kPx4PoseFrameNed = 1;
-constexpr uint8_t kPx4VelocityFrameNed = 1;
 
 px4m::VehicleCommand to_dds(const px4::VehicleCommand& c) {
   px4m::VehicleCommand msg;
@@ -452,10 +449,10 @@ class ActuatorBridge final : public rt::Component {
     px4m::VehicleOdometry out;
     out.timestamp(px4::ns_to_us(node_.now_ns()));
     out.timestamp_sample(px4::ns_to_us(msg.header().stamp_ns()));
-    out.pose_frame(kPx4PoseFrameNed);
+    out.pose_frame(px4::kPoseFrameNed);
     out.position(to_f3(px4::enu_to_ned(p)));
     out.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(q.normalized())));
-    out.velocity_frame(kPx4VelocityFrameNed);
+    out.velocity_frame(px4::kVelocityFrameNed);
     out.velocity(to_f3(px4::enu_to_ned(v)));
     out.angular_velocity(to_f3(px4::flu_to_frd(to_eigen(msg.angular_velocity_radps()))));
     const auto& pv = msg.position_variance_m2();

@@ -5,13 +5,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hyfcq/px4/px4_types.hpp"
+
 namespace hyfcq::bridge {
 namespace {
 
 constexpr double kGravityMps2 = 9.80665;
-constexpr uint8_t kPoseFrameNed = 1;      // VehicleOdometry POSE_FRAME_NED (px4_msgs v1.14)
-constexpr uint8_t kVelocityFrameNed = 1;  // VELOCITY_FRAME_NED
-constexpr uint8_t kVelocityFrameBodyFrd = 3;
 
 std::string fixed(double v, int digits) {
   std::ostringstream o;
@@ -51,8 +50,8 @@ void Px4LinkCheck::on_odometry(uint64_t stamp_us, int64_t now_ns, uint8_t pose_f
   offsets_s_.push_back(static_cast<double>(now_ns) * 1e-9 - static_cast<double>(stamp_us) * 1e-6);
   last_pose_frame_ = pose_frame;
   last_velocity_frame_ = velocity_frame;
-  if (pose_frame != kPoseFrameNed ||
-      (velocity_frame != kVelocityFrameNed && velocity_frame != kVelocityFrameBodyFrd)) {
+  if (pose_frame != px4::kPoseFrameNed || (velocity_frame != px4::kVelocityFrameNed &&
+                                           velocity_frame != px4::kVelocityFrameBodyFrd)) {
     ++bad_frames_;
   }
   const double qn = std::sqrt(static_cast<double>(q[0]) * q[0] + static_cast<double>(q[1]) * q[1] +

@@ -40,8 +40,6 @@ namespace px4m = px4_msgs::msg;
 /// PX4 VehicleStatus constants (v1.14 vehicle_status.msg / MAVLink).
 constexpr uint8_t kVehicleTypeRotaryWing = 1;
 constexpr uint8_t kMavTypeQuadrotor = 2;
-constexpr uint8_t kPoseFrameNed = 1;
-constexpr uint8_t kVelocityFrameNed = 1;
 
 
 std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
@@ -573,10 +571,10 @@ class VehicleSimComponent final : public rt::Component {
     px4m::VehicleOdometry msg;
     msg.timestamp(px4::ns_to_us(s.timestamp_ns));
     msg.timestamp_sample(px4::ns_to_us(s.timestamp_sample_ns));
-    msg.pose_frame(kPoseFrameNed);
+    msg.pose_frame(px4::kPoseFrameNed);
     msg.position(to_f3(px4::enu_to_ned(s.position_m)));
     msg.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(s.attitude)));
-    msg.velocity_frame(kVelocityFrameNed);
+    msg.velocity_frame(px4::kVelocityFrameNed);
     msg.velocity(to_f3(px4::enu_to_ned(s.velocity_mps)));
     msg.angular_velocity(to_f3(px4::flu_to_frd(s.body_rates_radps)));
     msg.position_variance(to_f3(px4::enu_variance_to_ned(s.position_variance_m2)));

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -248,8 +249,8 @@ TEST(BridgeSim, ArmsAndEntersOffboardWithinThreeSeconds) {
   Rig rig;
   ASSERT_TRUE(rig.wait_for_offboard()) << "after " << rig.now_s() << " s sim time";
   EXPECT_FALSE(g.autopilot->failsafe());
-  EXPECT_EQ(g.autopilot->px4_nav_state(), 14);
-  EXPECT_EQ(g.autopilot->px4_arming_state(), 2);
+  EXPECT_EQ(g.autopilot->px4_nav_state(), px4::kNavStateOffboard);
+  EXPECT_EQ(g.autopilot->px4_arming_state(), px4::kArmingStateArmed);
   EXPECT_TRUE(g.autopilot->landed());
   rig.run_for(0.1);
   EXPECT_TRUE(last_sim().armed());
@@ -429,7 +430,10 @@ int offboard_requests_since(double from_s) {
   int n = 0;
   for (size_t i = 0; i < g.vehicle_commands.size(); ++i) {
     const auto& c = g.vehicle_commands[i];
-    if (g.vehicle_commands_s[i] >= from_s && c.command() == 176 && c.param2() == 6.0f) ++n;
+    if (g.vehicle_commands_s[i] >= from_s && c.command() == px4::kCmdDoSetMode &&
+        c.param2() == px4::kCustomMainModeOffboard) {
+      ++n;
+    }
   }
   return n;
 }
@@ -478,8 +482,8 @@ TEST(BridgeSimPx4, RefusedHoldFallsBackToLandThenLandedArmedMorphsAndCrawls) {
   bool hold_sent = false;
   for (size_t i = 0; i < g.vehicle_commands.size(); ++i) {
     const auto& c = g.vehicle_commands[i];
-    if (g.vehicle_commands_s[i] >= dead_s && c.command() == 176 && c.param2() == 4.0f &&
-        c.param3() == 3.0f) {
+    if (g.vehicle_commands_s[i] >= dead_s && c.command() == px4::kCmdDoSetMode &&
+        c.param2() == px4::kCustomMainModeAuto && c.param3() == px4::kCustomSubModeAutoLoiter) {
       hold_sent = true;
     }
   }
