@@ -7,22 +7,6 @@
 # hyfcq_add_benchmark(NAME name SOURCES ... [LIBS ...])
 #   Builds a Google Benchmark executable into bin/ (not a test).
 
-option(HYFCQ_DEV_SKIP_MISSING "Developer option: skip tests whose sources do not exist yet" OFF)
-
-# True if every source exists (relative to the current source dir); warns in dev mode.
-function(hyfcq_sources_exist out_var)
-  set(ok TRUE)
-  foreach(src ${ARGN})
-    if(NOT IS_ABSOLUTE ${src})
-      set(src ${CMAKE_CURRENT_SOURCE_DIR}/${src})
-    endif()
-    if(NOT EXISTS ${src})
-      set(ok FALSE)
-    endif()
-  endforeach()
-  set(${out_var} ${ok} PARENT_SCOPE)
-endfunction()
-
 set(HYFCQ_NETNS_RUN ${CMAKE_CURRENT_LIST_DIR}/../netns-run CACHE INTERNAL "")
 set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID 10)
 
@@ -41,13 +25,6 @@ function(hyfcq_add_gtest)
     return()
   endif()
   cmake_parse_arguments(T "NETNS" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
-  if(HYFCQ_DEV_SKIP_MISSING)
-    hyfcq_sources_exist(all_there ${T_SOURCES})
-    if(NOT all_there)
-      message(WARNING "skipping test ${T_NAME}: a source does not exist yet")
-      return()
-    endif()
-  endif()
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
