@@ -14,6 +14,6 @@ hyfcq_add_gtest(NAME aerial_latency_compensation_test SOURCES test/latency_compe
   LIBS hyfcq_aerial_control)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

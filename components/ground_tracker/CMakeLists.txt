@@ -16,6 +16,6 @@ hyfcq_add_gtest(NAME ground_control_turn_governor_test SOURCES test/turn_governo
   LIBS hyfcq_ground_control)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

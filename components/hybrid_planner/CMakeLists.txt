@@ -1,6 +1,6 @@
 # hyfcq_planning: terrestrial-aerial kinodynamic search (Alg. 1 of the HyFCQ paper), the TAN
-# ("tabv") baseline and the B-spline back end. Pure library: no DDS headers. The DDS glue will
-# live in component/ and is added only when HYFCQ_WITH_DDS is on.
+# ("tabv") baseline and the B-spline back end. Pure library: no DDS headers. The DDS glue
+# lives in component/ and is added only when HYFCQ_WITH_DDS is on.
 find_package(NLopt REQUIRED)
 
 add_library(hyfcq_planning
@@ -25,17 +25,11 @@ if(HYFCQ_BUILD_BENCHMARKS)
   add_executable(planner_bench bench/planner_bench.cpp)
   target_link_libraries(planner_bench PRIVATE hyfcq_planning)
   target_compile_definitions(planner_bench PRIVATE HYFCQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  if(EXISTS ${CMAKE_SOURCE_DIR}/components/common/src/scenario.cpp)
-    target_compile_definitions(planner_bench PRIVATE HYFCQ_HAVE_SCENARIO_LOADER)
-  endif()
 endif()
 
-# The paper scenes from config/scenarios (needs the scenario loader in hyfcq_common).
-if(EXISTS ${CMAKE_SOURCE_DIR}/components/common/src/scenario.cpp)
-  hyfcq_add_gtest(NAME planning_scenarios_test SOURCES test/scenarios_test.cpp
-                  LIBS hyfcq_planning)
-endif()
+# The paper scenes from config/scenarios (the scenario loader of hyfcq_common).
+hyfcq_add_gtest(NAME planning_scenarios_test SOURCES test/scenarios_test.cpp LIBS hyfcq_planning)
 
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

@@ -12,6 +12,6 @@ hyfcq_add_gtest(NAME mission_manoeuvres_test SOURCES test/manoeuvres_test.cpp
   LIBS hyfcq_mission)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
-if(HYFCQ_WITH_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+if(HYFCQ_WITH_DDS)
   add_subdirectory(component)
 endif()

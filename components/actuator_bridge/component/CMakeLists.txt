@@ -7,15 +7,11 @@ hyfcq_add_component(NAME px4_check SOURCES px4_check_component.cpp LIBS hyfcq_br
 
 # Bus test: vehicle_sim + actuator_bridge composed in a lockstep container (plugins loaded
 # from lib/), with a scripted tracker. Runs in a private network namespace.
-if(TARGET hyfcq_component_vehicle_sim)
+if(HYFCQ_BUILD_TESTS)
   hyfcq_add_gtest(NAME bridge_sim_bus_test NETNS SOURCES test/bridge_sim_bus_test.cpp
     LIBS hyfcq_topics hyfcq_msg_conversions hyfcq_px4 TIMEOUT 300)
-  if(TARGET bridge_sim_bus_test)
-    add_dependencies(bridge_sim_bus_test hyfcq_component_actuator_bridge
-      hyfcq_component_vehicle_sim hyfcq_component_px4_check)
-  endif()
-endif()
-if(TARGET bridge_sim_bus_test)
+  add_dependencies(bridge_sim_bus_test hyfcq_component_actuator_bridge
+    hyfcq_component_vehicle_sim hyfcq_component_px4_check)
   target_compile_definitions(bridge_sim_bus_test PRIVATE
     HYFCQ_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

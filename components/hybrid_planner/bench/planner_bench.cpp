@@ -187,7 +187,6 @@ int main(int argc, char** argv) {
   std::vector<hyfcq::Scenario> scenes{hp::scenes::block_and_wall(), hp::scenes::two_channels(),
                                       hp::scenes::random_field(7)};
   const char* source = "built in code (test/planning_scenes.hpp)";
-#ifdef HYFCQ_HAVE_SCENARIO_LOADER
   try {
     const std::string dir = std::string(HYFCQ_SOURCE_DIR) + "/config/scenarios/";
     scenes = {hyfcq::load_scenario(dir + "scene1_block_wall.yaml"),
@@ -197,7 +196,6 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "scenario files not loaded (%s); using the built-in scenes\n", e.what());
   }
-#endif
   std::printf("scenes: %s\n", source);
   for (size_t k = 0; k < scenes.size(); ++k) {
     const hp::ScenarioEnvironment env(scenes[k], kInflationM);
