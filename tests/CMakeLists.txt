@@ -26,42 +26,29 @@ set_tests_properties(runtime_loopback_only_test PROPERTIES LABELS netns TIMEOUT 
 add_subdirectory(record)
 
 # Composed lockstep missions of the full stack.
-if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-  hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp
-    LIBS hyfcq_topics hyfcq_msg_conversions)
-  add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-    hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-    hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
-    hyfcq_component_mission_monitor)
-endif()
-if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
-  hyfcq_add_gtest(NAME launch_mission_test NETNS TIMEOUT 300 SOURCES mission/launch_mission_test.cpp)
-  target_include_directories(launch_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  # Nine real-time processes: do not share the two cores with other tests.
-  set_tests_properties(launch_mission_test PROPERTIES RUN_SERIAL TRUE)
-  add_dependencies(launch_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge hyfcq-mapper
-    hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
-    hyfcq-goal_sequencer hyfcq-mission_monitor)
-endif()
-if(TARGET hyfcq_component_reference_player)
-  add_subdirectory(experiments)
-endif()
+hyfcq_add_gtest(NAME mission_test NETNS TIMEOUT 600 SOURCES mission/mission_test.cpp
+  LIBS hyfcq_topics hyfcq_msg_conversions)
+add_dependencies(mission_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
+  hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
+  hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
+  hyfcq_component_mission_monitor)
+hyfcq_add_gtest(NAME launch_mission_test NETNS TIMEOUT 300 SOURCES mission/launch_mission_test.cpp)
+target_include_directories(launch_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Nine real-time processes: do not share the two cores with other tests.
+set_tests_properties(launch_mission_test PROPERTIES RUN_SERIAL TRUE)
+add_dependencies(launch_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge hyfcq-mapper
+  hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker hyfcq-aerial_tracker
+  hyfcq-goal_sequencer hyfcq-mission_monitor)
+add_subdirectory(experiments)
 add_subdirectory(faults)
 add_subdirectory(security)
-if(TARGET hyfcq_component_vehicle_sim)
-  add_subdirectory(sim)
-endif()
+add_subdirectory(sim)
 # Operator mistakes and bad input (issue 20): table-driven CLI cases and safe defaults.
 hyfcq_add_gtest(NAME cli_operator_test NETNS TIMEOUT 400 SOURCES cli/operator_test.cpp
                 LIBS hyfcq_runtime hyfcq_mcap)
-if(TARGET cli_operator_test)
-  target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  add_dependencies(cli_operator_test hyfcq hyfcq-talker)
-  # config/systems/sim.yaml, built from another working directory.
-  if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-    add_dependencies(cli_operator_test hyfcq_component_vehicle_sim hyfcq_component_actuator_bridge
-      hyfcq_component_mapper hyfcq_component_hybrid_planner hyfcq_component_mode_manager
-      hyfcq_component_ground_tracker hyfcq_component_aerial_tracker hyfcq_component_goal_sequencer
-      hyfcq_component_mission_monitor)
-  endif()
-endif()
+target_include_directories(cli_operator_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# hyfcq-talker, and config/systems/sim.yaml (built from another working directory).
+add_dependencies(cli_operator_test hyfcq hyfcq-talker hyfcq_component_vehicle_sim
+  hyfcq_component_actuator_bridge hyfcq_component_mapper hyfcq_component_hybrid_planner
+  hyfcq_component_mode_manager hyfcq_component_ground_tracker hyfcq_component_aerial_tracker
+  hyfcq_component_goal_sequencer hyfcq_component_mission_monitor)

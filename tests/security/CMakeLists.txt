@@ -2,21 +2,15 @@
 # Every test makes a fresh keystore in a temporary directory.
 hyfcq_add_gtest(NAME security_keystore_test TIMEOUT 120 SOURCES keystore_test.cpp LIBS hyfcq_runtime)
 hyfcq_add_gtest(NAME security_dds_test NETNS TIMEOUT 300 SOURCES secure_dds_test.cpp LIBS hyfcq_runtime)
-if(TARGET security_dds_test)
-  target_include_directories(security_dds_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  add_dependencies(security_dds_test hyfcq hyfcq-talker hyfcq-listener hyfcq-mode_manager
-                   hyfcq-actuator_bridge)
-  # Several secure processes with handshakes and waits in real time: run alone.
-  set_tests_properties(security_dds_test PROPERTIES RUN_SERIAL TRUE)
-endif()
-if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
-  hyfcq_add_gtest(NAME security_mission_test NETNS TIMEOUT 300 SOURCES secure_mission_test.cpp)
-  if(TARGET security_mission_test)
-    target_include_directories(security_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-    # Nine real-time processes with encryption: do not share the two cores with other tests.
-    set_tests_properties(security_mission_test PROPERTIES RUN_SERIAL TRUE)
-    add_dependencies(security_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge
-      hyfcq-mapper hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker
-      hyfcq-aerial_tracker hyfcq-goal_sequencer hyfcq-mission_monitor)
-  endif()
-endif()
+target_include_directories(security_dds_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+add_dependencies(security_dds_test hyfcq hyfcq-talker hyfcq-listener hyfcq-mode_manager
+                 hyfcq-actuator_bridge)
+# Several secure processes with handshakes and waits in real time: run alone.
+set_tests_properties(security_dds_test PROPERTIES RUN_SERIAL TRUE)
+hyfcq_add_gtest(NAME security_mission_test NETNS TIMEOUT 300 SOURCES secure_mission_test.cpp)
+target_include_directories(security_mission_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# Nine real-time processes with encryption: do not share the two cores with other tests.
+set_tests_properties(security_mission_test PROPERTIES RUN_SERIAL TRUE)
+add_dependencies(security_mission_test hyfcq hyfcq-vehicle_sim hyfcq-actuator_bridge
+  hyfcq-mapper hyfcq-hybrid_planner hyfcq-mode_manager hyfcq-ground_tracker
+  hyfcq-aerial_tracker hyfcq-goal_sequencer hyfcq-mission_monitor)
