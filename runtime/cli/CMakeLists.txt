@@ -4,4 +4,3 @@
 add_library(hyfcq_cli STATIC cli_app.cpp cli_util.cpp topic.cpp security.cpp record.cpp record_util.cpp)
 target_include_directories(hyfcq_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hyfcq_cli PUBLIC hyfcq_runtime CLI11::CLI11 PRIVATE hyfcq_introspection hyfcq_mcap)
-target_compile_definitions(hyfcq_cli PRIVATE HYFCQ_HAVE_INTROSPECTION=1 HYFCQ_HAVE_RECORD=1)

@@ -23,10 +23,8 @@
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
 #include "hyfcq/runtime/topic_registry.hpp"
-#if HYFCQ_HAVE_INTROSPECTION
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
-#endif
 
 namespace hyfcq::cli {
 
@@ -114,7 +112,6 @@ class RawReader : public dds::DataReaderListener {
   dds::DataReader* reader_{nullptr};
 };
 
-#if HYFCQ_HAVE_INTROSPECTION
 const introspection::TypeRegistry& registry() {
   static const introspection::TypeRegistry r = [] {
     introspection::TypeRegistry reg;
@@ -123,7 +120,6 @@ const introspection::TypeRegistry& registry() {
   }();
   return r;
 }
-#endif
 
 // ---------------------------------------------------------------- list
 
@@ -224,7 +220,6 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
     std::lock_guard<std::mutex> lock(mutex);
     if (count > 0 && printed >= count) return;
     std::ostringstream out;
-#if HYFCQ_HAVE_INTROSPECTION
     if (!raw) {
       try {
         const auto value = introspection::decode(registry(), ep.type_name, s.bytes.data(), s.bytes.size());
@@ -233,7 +228,6 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
         out << "# cannot decode " << s.bytes.size() << " bytes as " << ep.type_name << ": " << e.what() << "\n---\n";
       }
     }
-#endif
     if (raw || out.str().empty()) {
       out << "# " << s.bytes.size() << " bytes\n";
       for (size_t i = 0; i < s.bytes.size(); ++i) {
@@ -266,7 +260,6 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
 
 int topic_pub(const std::string& name, const std::string& yaml_text, double rate_hz, int count,
               double linger_s, int domain) {
-#if HYFCQ_HAVE_INTROSPECTION
   install_stop_signals();
   // No default message: an empty one would be a real command (a goal at the origin, zero
   // thrust); `'{}'` says "all fields zero" on purpose.
@@ -313,10 +306,6 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
   sleep_unless_stopped(std::chrono::duration<double>(linger_s));
   participant.publisher()->delete_datawriter(writer);
   return 0;
-#else
-  (void)name, (void)yaml_text, (void)rate_hz, (void)count, (void)linger_s, (void)domain;
-  throw std::runtime_error("topic pub needs the introspection library");
-#endif
 }
 
 }  // namespace
