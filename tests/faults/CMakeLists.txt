@@ -1,23 +1,15 @@
 # Fault tests of the whole stack (issue 8): composed lockstep missions of config/systems/sim.yaml
 # under seeded fault hooks, component freezes and bad inputs. Campaign as data:
 # config/faults/ci.yaml.
-if(TARGET hyfcq_component_mode_manager AND TARGET hyfcq_component_hybrid_planner)
-  hyfcq_add_gtest(NAME fault_test NETNS TIMEOUT 600 SOURCES fault_test.cpp LIBS hyfcq_topics
-                  hyfcq_common)
-  if(TARGET fault_test)
-    add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
-  endif()
-endif()
+hyfcq_add_gtest(NAME fault_test NETNS TIMEOUT 600 SOURCES fault_test.cpp LIBS hyfcq_topics
+                hyfcq_common)
+add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
 
 # Process faults through the launcher (issue 8, behaviours 1-5 and 9): `hyfcq faults run` on
 # config/faults/process_ci.yaml, one real-time multi-process deployment per test (~3-4 min in
 # all). Nine processes each: do not share the two cores with other tests.
-if(TARGET hyfcq-mode_manager AND TARGET hyfcq-hybrid_planner)
-  hyfcq_add_gtest(NAME process_fault_test NETNS TIMEOUT 900 SOURCES process_fault_test.cpp
-    LIBS yaml-cpp)
-  if(TARGET process_fault_test)
-    target_include_directories(process_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
-    set_tests_properties(process_fault_test PROPERTIES RUN_SERIAL TRUE)
-    add_dependencies(process_fault_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})
-  endif()
-endif()
+hyfcq_add_gtest(NAME process_fault_test NETNS TIMEOUT 900 SOURCES process_fault_test.cpp
+  LIBS yaml-cpp)
+target_include_directories(process_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+set_tests_properties(process_fault_test PROPERTIES RUN_SERIAL TRUE)
+add_dependencies(process_fault_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})

@@ -56,9 +56,6 @@ namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
 namespace ac = hyfcq::aerial_control;
 
-/// Tracker id of the aerial tracker in ActiveTracker / ActuatorCommand.source.
-constexpr uint8_t kAerialTrackerId = 2;
-
 /// Reads the law's Config (including the RLS thrust estimator's) from the parameters.
 ac::Config declare_config(rt::Parameters& p) {
   ac::Config c;
@@ -120,7 +117,7 @@ class AerialTracker final : public rt::Component {
  public:
   explicit AerialTracker(rt::Node& node)
       : node_(node),
-        shell_(node, {kAerialTrackerId, &rt::topics::kAerialCommand, "hold position",
+        shell_(node, {msg::TRACKER_AERIAL, &rt::topics::kAerialCommand, "hold position",
                       "zero rates, hover throttle"}),
         thrust_estimation_(node.params().declare_bool(
             "thrust_estimation", true,
@@ -297,17 +294,17 @@ class AerialTracker final : public rt::Component {
         " (hover throttle " + std::to_string(controller_.thrust_estimator().hover_throttle()) + ")";
     switch (shell_.output()) {
       case TrackerOutput::kTracking:
-        return {0, "tracking" + hover};
+        return {msg::COMPONENT_LEVEL_OK, "tracking" + hover};
       case TrackerOutput::kHold:
-        return {0, "hold: hovering at setpoint" + hover};
+        return {msg::COMPONENT_LEVEL_OK, "hold: hovering at setpoint" + hover};
       case TrackerOutput::kStaleSetpoint:
-        return {1, "stale or no setpoint: holding position" + hover};
+        return {msg::COMPONENT_LEVEL_WARN, "stale or no setpoint: holding position" + hover};
       case TrackerOutput::kStaleOdometry:
-        return {2, "stale or no odometry: zero rates, hover throttle" + hover};
+        return {msg::COMPONENT_LEVEL_ERROR, "stale or no odometry: zero rates, hover throttle" + hover};
       case TrackerOutput::kNone:
         break;
     }
-    return {0, "inactive"};
+    return {msg::COMPONENT_LEVEL_OK, "inactive"};
   }
 
   /// The thrust estimator's counter (after the shell's).

@@ -28,7 +28,7 @@ constexpr double kG = 9.81;
 // ---- scripted inputs
 
 struct Script : TrackerScript<m::AerialSetpoint> {
-  Script() { tracker = 2; }
+  Script() { tracker = hyfcq_msgs::msg::TRACKER_AERIAL; }
   bool publish_imu{true};
   double true_hover_throttle{0.3};  ///< IMU a_z = g / true_hover_throttle * last throttle
 };
@@ -97,7 +97,7 @@ TEST(AerialTrackerBus, HoverGivesTheHoverThrottleAndZeroRates) {
   run_until_s(*c, 2.0);
   ASSERT_EQ(g_recorded.commands.size(), 200u);  // 100 Hz
   for (const auto& [t, cmd] : g_recorded.commands) {
-    EXPECT_EQ(cmd.source(), 2);
+    EXPECT_EQ(cmd.source(), hyfcq_msgs::msg::TRACKER_AERIAL);
     EXPECT_NEAR(cmd.throttle(), 0.35, 1e-3);
     EXPECT_LT(max_abs_rate(cmd), 1e-6);
   }
@@ -107,7 +107,7 @@ TEST(AerialTrackerBus, HoverGivesTheHoverThrottleAndZeroRates) {
   EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
   EXPECT_EQ(counters.at("stale_setpoint"), 0u);
   EXPECT_EQ(counters.at("stale_odometry"), 0u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 0);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_OK);
 }
 
 TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
@@ -159,14 +159,14 @@ TEST(AerialTrackerBus, NonFiniteOdometryIsRejectedAndGivesTheSafeCommand) {
   const auto blind = commands_between(0.61, 1.0);  // last good odometry at 0.5 s, limit 0.1 s
   ASSERT_GE(blind.size(), 35u);
   for (const auto& cmd : blind) {
-    EXPECT_EQ(cmd.source(), 2);
+    EXPECT_EQ(cmd.source(), hyfcq_msgs::msg::TRACKER_AERIAL);
     EXPECT_DOUBLE_EQ(cmd.throttle(), 0.3);  // hover estimate (estimation off: the guess)
     EXPECT_EQ(max_abs_rate(cmd), 0.0);
   }
   const auto counters = latest_counters();  // status at 1.0 s
   EXPECT_EQ(counters.at("rejected_non_finite"), nan_odometries);
   EXPECT_GE(counters.at("stale_odometry"), 35u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 2);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_ERROR);
 }
 
 TEST(AerialTrackerBus, StaleSetpointHoldsThePosition) {
@@ -185,7 +185,7 @@ TEST(AerialTrackerBus, StaleSetpointHoldsThePosition) {
     EXPECT_LT(max_abs_rate(cmd), 1e-9);
   }
   EXPECT_GE(latest_counters().at("stale_setpoint"), 25u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 1);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_WARN);
 
   // NaN setpoints are rejected (counted) and do not end the hold.
   g_script.publish_setpoint = true;

@@ -51,9 +51,6 @@ namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
 namespace gc = hyfcq::ground_control;
 
-/// Tracker id of the ground tracker in ActiveTracker / ActuatorCommand.source.
-constexpr uint8_t kGroundTrackerId = 1;
-
 /// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
 inline double yaw_of(const Eigen::Quaterniond& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
@@ -313,7 +310,7 @@ class GroundTracker final : public rt::Component {
  public:
   explicit GroundTracker(rt::Node& node)
       : node_(node),
-        shell_(node, {kGroundTrackerId, &rt::topics::kGroundCommand, "zero command", "zero command"}),
+        shell_(node, {msg::TRACKER_GROUND, &rt::topics::kGroundCommand, "zero command", "zero command"}),
         mode_(declare_mode(node.params())),
         controller_(make_controller(node.params())),
         improved_(make_improved(node.params(), controller_.config())) {
@@ -449,17 +446,17 @@ class GroundTracker final : public rt::Component {
   TrackerShell::Status status() const {
     switch (shell_.output()) {
       case TrackerOutput::kTracking:
-        return {0, tracking_message()};
+        return {msg::COMPONENT_LEVEL_OK, tracking_message()};
       case TrackerOutput::kHold:
-        return {0, "hold: zero command"};
+        return {msg::COMPONENT_LEVEL_OK, "hold: zero command"};
       case TrackerOutput::kStaleSetpoint:
-        return {1, setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command"};
+        return {msg::COMPONENT_LEVEL_WARN, setpoint_ ? "stale setpoint: zero command" : "no setpoint: zero command"};
       case TrackerOutput::kStaleOdometry:
-        return {1, shell_.odometry() ? "stale odometry: zero command" : "no odometry: zero command"};
+        return {msg::COMPONENT_LEVEL_WARN, shell_.odometry() ? "stale odometry: zero command" : "no odometry: zero command"};
       case TrackerOutput::kNone:
         break;
     }
-    return {0, "inactive"};
+    return {msg::COMPONENT_LEVEL_OK, "inactive"};
   }
 
   /// The improved law's counters (after the shell's).

@@ -29,7 +29,7 @@ using namespace hyfcq::tracker_bus;
 // ---- scripted inputs
 
 struct Script : TrackerScript<m::GroundSetpoint> {
-  Script() { tracker = 1; }
+  Script() { tracker = hyfcq_msgs::msg::TRACKER_GROUND; }
   double setpoint_yaw_rate_radps{0.0};  ///< the published yaw advances at this rate
 };
 Script g_script;
@@ -112,7 +112,7 @@ TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
   const auto tracking = commands_between(0.0, 1.0);
   ASSERT_FALSE(tracking.empty());
   for (const auto& cmd : tracking) {
-    EXPECT_EQ(cmd.source(), 1);
+    EXPECT_EQ(cmd.source(), hyfcq_msgs::msg::TRACKER_GROUND);
     EXPECT_NEAR(cmd.throttle(), expected.throttle, 1e-12);
     EXPECT_LE(cmd.throttle(), 0.2);
     EXPECT_EQ(cmd.body_rates_radps().x(), 0.0);
@@ -125,7 +125,7 @@ TEST(GroundTrackerBus, KnownErrorGivesThePureLawCommand) {
   EXPECT_EQ(counters.at("stale_setpoint"), 0u);
   EXPECT_EQ(counters.at("rejected_non_finite"), 0u);
   EXPECT_EQ(counters.at("stale_odometry"), 0u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 0);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_OK);
 }
 
 TEST(GroundTrackerBus, ThrottleNeverExceedsTheCap) {
@@ -174,10 +174,10 @@ TEST(GroundTrackerBus, StaleSetpointGivesZeroCommand) {
   ASSERT_GE(stale.size(), 25u);
   for (const auto& cmd : stale) {
     EXPECT_TRUE(is_zero(cmd)) << cmd.throttle() << " " << cmd.body_rates_radps().z();
-    EXPECT_EQ(cmd.source(), 1);
+    EXPECT_EQ(cmd.source(), hyfcq_msgs::msg::TRACKER_GROUND);
   }
   EXPECT_GE(latest_counters().at("stale_setpoint"), 25u);
-  EXPECT_EQ(g_recorded.statuses.back().level(), 1);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_WARN);
 
   g_script.publish_setpoint = true;  // recovers
   run_until_s(*c, 1.2);

@@ -52,7 +52,7 @@ class TrackerShell {
  public:
   /// A component_status line.
   struct Status {
-    uint8_t level{0};  ///< 0 ok, 1 warn, 2 error
+    uint8_t level{hyfcq_msgs::msg::COMPONENT_LEVEL_OK};  ///< COMPONENT_LEVEL_OK, _WARN or _ERROR
     std::string message;
   };
   /// Counters in component_status order.

@@ -67,7 +67,7 @@ class CommandRecorder : public runtime::Component {
 /// What the script publishes; a test derives its Script from it.
 template <typename Setpoint>
 struct TrackerScript {
-  uint8_t tracker{0};  ///< ActiveTracker.tracker, published when it changes
+  uint8_t tracker{hyfcq_msgs::msg::TRACKER_NONE};  ///< ActiveTracker.tracker, published when it changes
   bool publish_setpoint{true};
   bool publish_odometry{true};
   Setpoint setpoint;
