@@ -24,6 +24,9 @@ add_test(NAME runtime_knows_no_topic
 # Layering (README "Architecture"): no component includes another component's header.
 add_test(NAME layers_check COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.cmake)
+# Names (README "Architecture"): folder = include path = namespace = library target.
+add_test(NAME names_check COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_names.cmake)
 
 # Packet capture: the default transport sends nothing off loopback (with a positive control).
 add_test(NAME runtime_loopback_only_test

@@ -1,8 +1,8 @@
 # actuator_bridge: the only component that talks to PX4 (offboard rules, commands, status; the
 # message types and frames are the shared hyfcq_px4), plus the morph servo on a PCA9685.
-# hyfcq_bridge_logic is pure (no DDS headers);
+# hyfcq_actuator_bridge is pure (no DDS headers);
 # the DDS glue lives in component/ and is built only with HYFCQ_WITH_DDS.
-add_library(hyfcq_bridge_logic
+add_library(hyfcq_actuator_bridge
   src/command_gate.cpp
   src/offboard_sequencer.cpp
   src/linux_i2c_bus.cpp
@@ -12,15 +12,15 @@ add_library(hyfcq_bridge_logic
   src/airborne_detector.cpp
   src/px4_link_check.cpp
 )
-target_include_directories(hyfcq_bridge_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_bridge_logic PUBLIC hyfcq_px4 Eigen3::Eigen)
+target_include_directories(hyfcq_actuator_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_actuator_bridge PUBLIC hyfcq_px4 Eigen3::Eigen)
 
 hyfcq_add_gtest(NAME bridge_command_gate_test SOURCES test/command_gate_test.cpp
-  LIBS hyfcq_bridge_logic)
+  LIBS hyfcq_actuator_bridge)
 hyfcq_add_gtest(NAME bridge_offboard_sequencer_test SOURCES test/offboard_sequencer_test.cpp
-  LIBS hyfcq_bridge_logic)
-hyfcq_add_gtest(NAME bridge_servo_test SOURCES test/servo_test.cpp LIBS hyfcq_bridge_logic)
-hyfcq_add_gtest(NAME bridge_safety_test SOURCES test/safety_test.cpp LIBS hyfcq_bridge_logic)
+  LIBS hyfcq_actuator_bridge)
+hyfcq_add_gtest(NAME bridge_servo_test SOURCES test/servo_test.cpp LIBS hyfcq_actuator_bridge)
+hyfcq_add_gtest(NAME bridge_safety_test SOURCES test/safety_test.cpp LIBS hyfcq_actuator_bridge)
 
 if(HYFCQ_WITH_DDS)
   add_subdirectory(component)

@@ -1,17 +1,17 @@
-# hyfcq_aerial_control: px4ctrl-style aerial tracking law with an online thrust map
+# hyfcq_aerial_tracker: px4ctrl-style aerial tracking law with an online thrust map
 # (Sect. V-B). Pure, no DDS headers.
-add_library(hyfcq_aerial_control
+add_library(hyfcq_aerial_tracker
   src/aerial_controller.cpp
   src/thrust_estimator.cpp
   src/latency_compensation.cpp
 )
-target_include_directories(hyfcq_aerial_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_aerial_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+target_include_directories(hyfcq_aerial_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_aerial_tracker PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME aerial_control_test SOURCES test/aerial_control_test.cpp
-  LIBS hyfcq_aerial_control)
+  LIBS hyfcq_aerial_tracker)
 hyfcq_add_gtest(NAME aerial_latency_compensation_test SOURCES test/latency_compensation_test.cpp
-  LIBS hyfcq_aerial_control)
+  LIBS hyfcq_aerial_tracker)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS)

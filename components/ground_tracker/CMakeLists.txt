@@ -1,19 +1,19 @@
-# hyfcq_ground_control: the paper's terrestrial tracking law (Sect. V-A). Pure, no DDS headers.
-add_library(hyfcq_ground_control
+# hyfcq_ground_tracker: the paper's terrestrial tracking law (Sect. V-A). Pure, no DDS headers.
+add_library(hyfcq_ground_tracker
   src/ground_controller.cpp
   src/speed_map_estimator.cpp
   src/adaptive_ground_controller.cpp
   src/turn_governor.cpp
 )
-target_include_directories(hyfcq_ground_control PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_ground_control PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+target_include_directories(hyfcq_ground_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_ground_tracker PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME ground_control_test SOURCES test/ground_control_test.cpp
-  LIBS hyfcq_ground_control)
+  LIBS hyfcq_ground_tracker)
 hyfcq_add_gtest(NAME ground_control_improved_test SOURCES test/improved_control_test.cpp
-  LIBS hyfcq_ground_control)
+  LIBS hyfcq_ground_tracker)
 hyfcq_add_gtest(NAME ground_control_turn_governor_test SOURCES test/turn_governor_test.cpp
-  LIBS hyfcq_ground_control)
+  LIBS hyfcq_ground_tracker)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS)

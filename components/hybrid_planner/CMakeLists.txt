@@ -1,9 +1,9 @@
-# hyfcq_planning: terrestrial-aerial kinodynamic search (Alg. 1 of the HyFCQ paper), the TAN
+# hyfcq_hybrid_planner: terrestrial-aerial kinodynamic search (Alg. 1 of the HyFCQ paper), the TAN
 # ("tabv") baseline and the B-spline back end. Pure library: no DDS headers. The DDS glue
 # lives in component/ and is added only when HYFCQ_WITH_DDS is on.
 find_package(NLopt REQUIRED)
 
-add_library(hyfcq_planning
+add_library(hyfcq_hybrid_planner
   src/environment.cpp
   src/obvp.cpp
   src/kinodynamic_search.cpp
@@ -11,24 +11,24 @@ add_library(hyfcq_planning
   src/trajectory_checks.cpp
   src/hybrid_planner.cpp
 )
-target_include_directories(hyfcq_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_planning PUBLIC hyfcq_common Eigen3::Eigen PRIVATE NLopt::nlopt)
+target_include_directories(hyfcq_hybrid_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_hybrid_planner PUBLIC hyfcq_common Eigen3::Eigen PRIVATE NLopt::nlopt)
 
 hyfcq_add_gtest(NAME planning_environment_test SOURCES test/environment_test.cpp
-                LIBS hyfcq_planning)
-hyfcq_add_gtest(NAME planning_obvp_test SOURCES test/obvp_test.cpp LIBS hyfcq_planning)
-hyfcq_add_gtest(NAME planning_search_test SOURCES test/search_test.cpp LIBS hyfcq_planning)
-hyfcq_add_gtest(NAME planning_planner_test SOURCES test/planner_test.cpp LIBS hyfcq_planning)
+                LIBS hyfcq_hybrid_planner)
+hyfcq_add_gtest(NAME planning_obvp_test SOURCES test/obvp_test.cpp LIBS hyfcq_hybrid_planner)
+hyfcq_add_gtest(NAME planning_search_test SOURCES test/search_test.cpp LIBS hyfcq_hybrid_planner)
+hyfcq_add_gtest(NAME planning_planner_test SOURCES test/planner_test.cpp LIBS hyfcq_hybrid_planner)
 
 # Benchmark: a small CLI (no Google Benchmark fixtures needed) printing median/p95 tables.
 if(HYFCQ_BUILD_BENCHMARKS)
   add_executable(planner_bench bench/planner_bench.cpp)
-  target_link_libraries(planner_bench PRIVATE hyfcq_planning)
+  target_link_libraries(planner_bench PRIVATE hyfcq_hybrid_planner)
   target_compile_definitions(planner_bench PRIVATE HYFCQ_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
 # The paper scenes from config/scenarios (the scenario loader of hyfcq_common).
-hyfcq_add_gtest(NAME planning_scenarios_test SOURCES test/scenarios_test.cpp LIBS hyfcq_planning)
+hyfcq_add_gtest(NAME planning_scenarios_test SOURCES test/scenarios_test.cpp LIBS hyfcq_hybrid_planner)
 
 if(HYFCQ_WITH_DDS)
   add_subdirectory(component)

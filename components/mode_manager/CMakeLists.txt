@@ -1,15 +1,15 @@
-# hyfcq_mission: the mode-manager state machine of Alg. 2 (Sect. V-C). Pure, no DDS headers.
-add_library(hyfcq_mission
+# hyfcq_mode_manager: the mode-manager state machine of Alg. 2 (Sect. V-C). Pure, no DDS headers.
+add_library(hyfcq_mode_manager
   src/mission_fsm.cpp
   src/manoeuvres.cpp
 )
-target_include_directories(hyfcq_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_mission PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+target_include_directories(hyfcq_mode_manager PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_mode_manager PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME mission_fsm_test SOURCES test/mission_fsm_test.cpp
-  LIBS hyfcq_mission)
+  LIBS hyfcq_mode_manager)
 hyfcq_add_gtest(NAME mission_manoeuvres_test SOURCES test/manoeuvres_test.cpp
-  LIBS hyfcq_mission)
+  LIBS hyfcq_mode_manager)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS)

@@ -1,11 +1,11 @@
-# hyfcq_viz_geometry: occupied voxels -> few display boxes. Pure, no DDS headers.
-add_library(hyfcq_viz_geometry
+# hyfcq_viz: occupied voxels -> few display boxes. Pure, no DDS headers.
+add_library(hyfcq_viz
   src/voxel_boxes.cpp
 )
-target_include_directories(hyfcq_viz_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_viz_geometry PUBLIC Eigen3::Eigen)  # never DDS
+target_include_directories(hyfcq_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(hyfcq_viz PUBLIC Eigen3::Eigen)  # never DDS
 
-hyfcq_add_gtest(NAME viz_geometry_test SOURCES test/voxel_boxes_test.cpp LIBS hyfcq_viz_geometry)
+hyfcq_add_gtest(NAME viz_geometry_test SOURCES test/voxel_boxes_test.cpp LIBS hyfcq_viz)
 
 # viz: publishes Foxglove's own schemas (foxglove::SceneUpdate, PointCloud, PoseInFrame,
 # FrameTransform) from the trajectory, odometry (or sim ground truth) and the map, so a

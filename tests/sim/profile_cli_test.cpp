@@ -7,10 +7,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "hyfcq/sim/vehicle_profile.hpp"
+#include "hyfcq/vehicle_sim/vehicle_profile.hpp"
 #include "support/child_process.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 namespace fs = std::filesystem;
@@ -121,4 +121,4 @@ TEST_F(ProfileCli, IdealProfileDrawsTodaysValues) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,9 +1,9 @@
-# actuator_bridge component: DDS glue around hyfcq_bridge_logic (PX4 uXRCE-DDS topics, morph
+# actuator_bridge component: DDS glue around hyfcq_actuator_bridge (PX4 uXRCE-DDS topics, morph
 # servo backends `sim` and `pca9685`).
 hyfcq_add_component(NAME actuator_bridge SOURCES actuator_bridge_component.cpp
-  LIBS hyfcq_bridge_logic hyfcq_msg_conversions)
+  LIBS hyfcq_actuator_bridge hyfcq_msg_conversions)
 # px4_check: bring-up check of the live PX4 link (hyfcq-px4_check).
-hyfcq_add_component(NAME px4_check SOURCES px4_check_component.cpp LIBS hyfcq_bridge_logic)
+hyfcq_add_component(NAME px4_check SOURCES px4_check_component.cpp LIBS hyfcq_actuator_bridge)
 
 # Bus test: vehicle_sim + actuator_bridge composed in a lockstep container (plugins loaded
 # from lib/), with a scripted tracker. Runs in a private network namespace.

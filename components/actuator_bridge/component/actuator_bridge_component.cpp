@@ -1,7 +1,7 @@
 // actuator_bridge: the only component that knows PX4 (NED/FRD frames, px4_msgs fields, offboard
 // rules) and the morph servo.
 //
-// DDS glue around hyfcq_bridge_logic:
+// DDS glue around hyfcq_actuator_bridge:
 //  - PX4 -> hyfcq: fmu/out/vehicle_odometry -> odometry (ENU/FLU; invalid/NaN samples rejected
 //    and counted), fmu/out/vehicle_status -> autopilot_state, fmu/out/sensor_combined -> imu;
 //  - hyfcq -> PX4: only the active tracker's command (active_tracker) passes the CommandGate
@@ -33,23 +33,23 @@
 #include <string>
 
 
-#include "hyfcq/bridge/airborne_detector.hpp"
-#include "hyfcq/bridge/command_gate.hpp"
-#include "hyfcq/bridge/command_limiter.hpp"
+#include "hyfcq/actuator_bridge/airborne_detector.hpp"
+#include "hyfcq/actuator_bridge/command_gate.hpp"
+#include "hyfcq/actuator_bridge/command_limiter.hpp"
 #include "hyfcq/px4/frames.hpp"
 #include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/bridge/i2c_bus.hpp"
-#include "hyfcq/bridge/morph_servo.hpp"
-#include "hyfcq/bridge/offboard_sequencer.hpp"
-#include "hyfcq/bridge/pca9685.hpp"
+#include "hyfcq/actuator_bridge/i2c_bus.hpp"
+#include "hyfcq/actuator_bridge/morph_servo.hpp"
+#include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
+#include "hyfcq/actuator_bridge/pca9685.hpp"
 #include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 namespace rt = hyfcq::runtime;
@@ -924,6 +924,6 @@ class ActuatorBridge final : public rt::Component {
   uint32_t status_seq_{0};
 };
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::bridge::ActuatorBridge, "actuator_bridge")
+HYFCQ_REGISTER_COMPONENT(hyfcq::actuator_bridge::ActuatorBridge, "actuator_bridge")

@@ -1,18 +1,18 @@
 // px4_check: the bring-up check of the live PX4 link (`hyfcq-px4_check`, see the README's
 // "Bring-up on the real robot"). Listens to PX4's uXRCE-DDS topics for `check_duration_s`,
 // then prints one PASS/FAIL line per item (topics and rates, time sync, frames, status; see
-// hyfcq/bridge/px4_link_check.hpp), writes them to `report_file` if set, and exits with 0 when
+// hyfcq/actuator_bridge/px4_link_check.hpp), writes them to `report_file` if set, and exits with 0 when
 // everything passed, 1 otherwise. It sends nothing to PX4.
 #include <fstream>
 #include <iostream>
 #include <string>
 
-#include "hyfcq/bridge/px4_link_check.hpp"
+#include "hyfcq/actuator_bridge/px4_link_check.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 namespace rt = hyfcq::runtime;
@@ -92,6 +92,6 @@ class Px4Check final : public rt::Component {
   rt::SubscriptionPtr<px4m::SensorCombined> imu_sub_;
 };
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::bridge::Px4Check, "px4_check")
+HYFCQ_REGISTER_COMPONENT(hyfcq::actuator_bridge::Px4Check, "px4_check")

@@ -1,10 +1,10 @@
-#include "hyfcq/bridge/airborne_detector.hpp"
+#include "hyfcq/actuator_bridge/airborne_detector.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 
 AirborneDetector::AirborneDetector(AirborneDetectorConfig config) : config_(config) {
   if (!(config_.takeoff_height_m > config_.landed_height_m) || config_.landed_height_m <= 0.0 ||
@@ -62,4 +62,4 @@ void AirborneDetector::on_odometry(double z_m, double vz_mps, double throttle, i
   }
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

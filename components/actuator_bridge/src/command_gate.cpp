@@ -1,4 +1,4 @@
-#include "hyfcq/bridge/command_gate.hpp"
+#include "hyfcq/actuator_bridge/command_gate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "hyfcq/px4/frames.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 uint64_t to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 1000) : 0; }
@@ -194,4 +194,4 @@ GateOutput CommandGate::step(const VehicleCondition& vehicle, int64_t now_ns) {
   return out;
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -1,8 +1,8 @@
-#include "hyfcq/bridge/command_limiter.hpp"
+#include "hyfcq/actuator_bridge/command_limiter.hpp"
 
 #include <stdexcept>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 
 CommandLimiter::CommandLimiter(CommandLimiterConfig config) : config_(config) {
   if (config_.max_commands < 1 || config_.window_ns <= 0) {
@@ -29,4 +29,4 @@ bool CommandLimiter::try_send(int64_t now_ns) {
   return true;
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -7,9 +7,9 @@
 #include <cstdio>
 #include <system_error>
 
-#include "hyfcq/bridge/i2c_bus.hpp"
+#include "hyfcq/actuator_bridge/i2c_bus.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 std::string hex_address(uint8_t address) {
@@ -63,4 +63,4 @@ void LinuxI2cBus::write_registers(uint8_t address, uint8_t first_register,
   }
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -1,10 +1,10 @@
-#include "hyfcq/bridge/morph_servo.hpp"
+#include "hyfcq/actuator_bridge/morph_servo.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr double kArrivalSlack = 1e-9;
@@ -83,4 +83,4 @@ bool should_repeat_sim_servo_command(MorphTarget commanded, std::optional<MorphS
   return since_last_publish_ns >= repeat_period_ns;
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

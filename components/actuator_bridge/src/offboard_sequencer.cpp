@@ -1,8 +1,8 @@
-#include "hyfcq/bridge/offboard_sequencer.hpp"
+#include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
 
 #include <stdexcept>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 
 const char* to_string(OffboardState state) {
   switch (state) {
@@ -154,4 +154,4 @@ OffboardStep OffboardSequencer::step(int64_t now_ns, bool offboard_wanted, bool 
   return out;
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -1,4 +1,4 @@
-#include "hyfcq/bridge/pca9685.hpp"
+#include "hyfcq/actuator_bridge/pca9685.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include <string>
 #include <thread>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr int64_t kRestartDelayUs = 500;
@@ -91,4 +91,4 @@ double ServoCalibration::pulse_us_to_angle(double pulse_us) const {
   return min_angle_rad + s * (max_angle_rad - min_angle_rad);
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

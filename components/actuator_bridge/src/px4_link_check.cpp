@@ -1,4 +1,4 @@
-#include "hyfcq/bridge/px4_link_check.hpp"
+#include "hyfcq/actuator_bridge/px4_link_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "hyfcq/px4/px4_types.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr double kGravityMps2 = 9.80665;
@@ -141,4 +141,4 @@ std::string Px4LinkCheck::format(const std::vector<Px4CheckItem>& items) {
   return o.str();
 }
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

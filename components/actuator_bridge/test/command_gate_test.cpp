@@ -1,10 +1,10 @@
-#include "hyfcq/bridge/command_gate.hpp"
+#include "hyfcq/actuator_bridge/command_gate.hpp"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
@@ -208,4 +208,4 @@ TEST(CommandGate, RejectsInvalidConfig) {
 }
 
 }  // namespace
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -1,8 +1,8 @@
-#include "hyfcq/bridge/offboard_sequencer.hpp"
+#include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
 
 #include <gtest/gtest.h>
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
@@ -182,4 +182,4 @@ TEST(OffboardSequencer, SuspendsWhenNotWantedAndResumes) {
 }
 
 }  // namespace
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

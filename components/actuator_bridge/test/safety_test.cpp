@@ -5,13 +5,13 @@
 
 #include <cmath>
 
-#include "hyfcq/bridge/airborne_detector.hpp"
-#include "hyfcq/bridge/command_gate.hpp"
-#include "hyfcq/bridge/command_limiter.hpp"
-#include "hyfcq/bridge/offboard_sequencer.hpp"
-#include "hyfcq/bridge/px4_link_check.hpp"
+#include "hyfcq/actuator_bridge/airborne_detector.hpp"
+#include "hyfcq/actuator_bridge/command_gate.hpp"
+#include "hyfcq/actuator_bridge/command_limiter.hpp"
+#include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
+#include "hyfcq/actuator_bridge/px4_link_check.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
@@ -279,4 +279,4 @@ TEST(Px4LinkCheck, GoodLinkPassesAndEachFaultIsNamed) {
 }
 
 }  // namespace
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -2,11 +2,11 @@
 
 #include <cmath>
 
-#include "hyfcq/bridge/i2c_bus.hpp"
-#include "hyfcq/bridge/morph_servo.hpp"
-#include "hyfcq/bridge/pca9685.hpp"
+#include "hyfcq/actuator_bridge/i2c_bus.hpp"
+#include "hyfcq/actuator_bridge/morph_servo.hpp"
+#include "hyfcq/actuator_bridge/pca9685.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -200,4 +200,4 @@ TEST(SimServoRepeat, RepeatsOnlyWhileOnTheGroundTheArmsAreNotFollowing) {
 }
 
 }  // namespace
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge

@@ -1,4 +1,4 @@
-#include "hyfcq/aerial_control/aerial_controller.hpp"
+#include "hyfcq/aerial_tracker/aerial_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::aerial_control {
+namespace hyfcq::aerial_tracker {
 namespace {
 
 constexpr double kMaxTiltAllowedRad = 1.4;  ///< keeps z_B away from the horizon (~80°)
@@ -80,7 +80,7 @@ AerialController::AerialController(const Config& config)
     : config_(config),
       estimator_((config.validate().empty() ? config.thrust : ThrustEstimatorConfig{})) {
   const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("aerial_control::Config: " + problem);
+  if (!problem.empty()) throw std::invalid_argument("aerial_tracker::Config: " + problem);
 }
 
 void AerialController::reset_thrust_estimate() {
@@ -214,4 +214,4 @@ bool AerialController::add_imu_sample(const Eigen::Vector3d& specific_force_body
   return false;
 }
 
-}  // namespace hyfcq::aerial_control
+}  // namespace hyfcq::aerial_tracker

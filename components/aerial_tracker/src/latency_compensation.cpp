@@ -1,4 +1,4 @@
-#include "hyfcq/aerial_control/latency_compensation.hpp"
+#include "hyfcq/aerial_tracker/latency_compensation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::aerial_control {
+namespace hyfcq::aerial_tracker {
 
 namespace {
 
@@ -92,4 +92,4 @@ Setpoint extrapolate_setpoint(const Setpoint& sp, int64_t stamp_ns, int64_t now_
   return out;
 }
 
-}  // namespace hyfcq::aerial_control
+}  // namespace hyfcq::aerial_tracker

@@ -1,10 +1,10 @@
-#include "hyfcq/aerial_control/thrust_estimator.hpp"
+#include "hyfcq/aerial_tracker/thrust_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::aerial_control {
+namespace hyfcq::aerial_tracker {
 
 std::string ThrustEstimatorConfig::validate() const {
   if (!(std::isfinite(gravity_mps2) && gravity_mps2 > 0.0)) return "gravity_mps2 must be > 0";
@@ -60,4 +60,4 @@ bool ThrustEstimator::update(double u, double a_z) {
   return true;
 }
 
-}  // namespace hyfcq::aerial_control
+}  // namespace hyfcq::aerial_tracker

@@ -8,10 +8,10 @@
 #include <random>
 #include <stdexcept>
 
-#include "hyfcq/aerial_control/aerial_controller.hpp"
+#include "hyfcq/aerial_tracker/aerial_controller.hpp"
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::aerial_control {
+namespace hyfcq::aerial_tracker {
 namespace {
 
 constexpr double kG = 9.81;
@@ -356,4 +356,4 @@ TEST(AerialControllerClosedLoop, RecoversFromStepToHover) {
 }
 
 }  // namespace
-}  // namespace hyfcq::aerial_control
+}  // namespace hyfcq::aerial_tracker

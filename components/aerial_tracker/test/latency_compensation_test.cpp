@@ -1,10 +1,10 @@
-#include "hyfcq/aerial_control/latency_compensation.hpp"
+#include "hyfcq/aerial_tracker/latency_compensation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace hyfcq::aerial_control {
+namespace hyfcq::aerial_tracker {
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
@@ -98,4 +98,4 @@ TEST(ExtrapolateSetpoint, FollowsTheReferenceDerivatives) {
 }
 
 }  // namespace
-}  // namespace hyfcq::aerial_control
+}  // namespace hyfcq::aerial_tracker

@@ -1,4 +1,4 @@
-hyfcq_add_component(NAME reference_player SOURCES reference_player.cpp
+hyfcq_add_component(NAME reference_player SOURCES reference_player_component.cpp
   LIBS hyfcq_experiments hyfcq_common hyfcq_msg_conversions)
-hyfcq_add_component(NAME tracking_recorder SOURCES tracking_recorder.cpp
+hyfcq_add_component(NAME tracking_recorder SOURCES tracking_recorder_component.cpp
   LIBS hyfcq_experiments hyfcq_metrics hyfcq_common hyfcq_msg_conversions)

@@ -1,4 +1,4 @@
-#include "hyfcq/ground_control/adaptive_ground_controller.hpp"
+#include "hyfcq/ground_tracker/adaptive_ground_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 
@@ -236,4 +236,4 @@ Command AdaptiveGroundController::compute(int64_t now_ns, const Setpoint& setpoi
   return cmd;
 }
 
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

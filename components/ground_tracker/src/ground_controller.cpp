@@ -1,4 +1,4 @@
-#include "hyfcq/ground_control/ground_controller.hpp"
+#include "hyfcq/ground_tracker/ground_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
@@ -66,7 +66,7 @@ const char* to_string(Status status) {
 
 GroundController::GroundController(const Config& config) : config_(config) {
   const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("ground_control::Config: " + problem);
+  if (!problem.empty()) throw std::invalid_argument("ground_tracker::Config: " + problem);
 }
 
 double GroundController::lambda_p(double position_error_m) const {
@@ -183,4 +183,4 @@ Command GroundController::compute(const Setpoint& setpoint, const State& state,
   return cmd;
 }
 
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

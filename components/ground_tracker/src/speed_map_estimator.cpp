@@ -1,4 +1,4 @@
-#include "hyfcq/ground_control/speed_map_estimator.hpp"
+#include "hyfcq/ground_tracker/speed_map_estimator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 
@@ -181,4 +181,4 @@ SpeedMapEstimatorConfig yaw_gain_estimator_config(const YawGainEstimatorConfig& 
   return m;
 }
 
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

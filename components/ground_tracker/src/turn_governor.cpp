@@ -1,4 +1,4 @@
-#include "hyfcq/ground_control/turn_governor.hpp"
+#include "hyfcq/ground_tracker/turn_governor.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 constexpr double kNsPerS = 1e9;
@@ -337,4 +337,4 @@ double ReferenceRetimer::lag_s() const {
   return history_.empty() ? 0.0 : (static_cast<double>(history_.back().stamp_ns) - tau_ns_) / kNsPerS;
 }
 
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

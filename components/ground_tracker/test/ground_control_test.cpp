@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/ground_control/ground_controller.hpp"
+#include "hyfcq/ground_tracker/ground_controller.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 constexpr double kTol = 1e-9;
@@ -348,9 +348,9 @@ TEST(GroundControllerClosedLoop, GoalBehindIsReachedAfterTurningAround) {
 }
 
 }  // namespace
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 // A moving setpoint beside-and-behind (|ψ_p^e| = 2 rad < 3π/4) keeps the paper's bearing
@@ -412,4 +412,4 @@ TEST(GroundController, TunedDefaultsAreValidAndSmooth) {
 }
 
 }  // namespace
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

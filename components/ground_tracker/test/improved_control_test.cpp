@@ -14,11 +14,11 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/ground_control/adaptive_ground_controller.hpp"
-#include "hyfcq/ground_control/ground_controller.hpp"
-#include "hyfcq/ground_control/speed_map_estimator.hpp"
+#include "hyfcq/ground_tracker/adaptive_ground_controller.hpp"
+#include "hyfcq/ground_tracker/ground_controller.hpp"
+#include "hyfcq/ground_tracker/speed_map_estimator.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -609,4 +609,4 @@ TEST(PaperLaw, ImprovedWithEveryAdditionOffIsThePaperLaw) {
 }
 
 }  // namespace
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

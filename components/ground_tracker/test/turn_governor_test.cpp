@@ -9,10 +9,10 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/ground_control/ground_controller.hpp"
-#include "hyfcq/ground_control/turn_governor.hpp"
+#include "hyfcq/ground_tracker/ground_controller.hpp"
+#include "hyfcq/ground_tracker/turn_governor.hpp"
 
-namespace hyfcq::ground_control {
+namespace hyfcq::ground_tracker {
 namespace {
 
 constexpr int64_t kTickNs = 10'000'000;  // 100 Hz
@@ -203,4 +203,4 @@ TEST(SpeedLimit, CapsTheSpeedTargetAndIsRefusedWhenNaNOrNegative) {
 }
 
 }  // namespace
-}  // namespace hyfcq::ground_control
+}  // namespace hyfcq::ground_tracker

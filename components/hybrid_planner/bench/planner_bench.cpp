@@ -12,9 +12,9 @@
 
 #include "../test/planning_scenes.hpp"
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 
-namespace hp = hyfcq::planning;
+namespace hp = hyfcq::hybrid_planner;
 
 namespace {
 

@@ -1,7 +1,7 @@
 // hybrid_planner: plans on PlanRequests from the latest map (Alg. 1 + B-spline optimization in
-// hyfcq_planning) and publishes the trajectory or a failure status with the reason. Re-plans
+// hyfcq_hybrid_planner) and publishes the trajectory or a failure status with the reason. Re-plans
 // when a new map makes the current trajectory collide. Thin glue: the ESDF comes from
-// hyfcq_map, the algorithm from hyfcq_planning.
+// hyfcq_map, the algorithm from hyfcq_hybrid_planner.
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -10,18 +10,18 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/map/esdf_map.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
-#include "hyfcq/planning/environment.hpp"
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/environment.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
 
-namespace hyfcq::planner_component {
+namespace hyfcq::hybrid_planner {
 
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 
 /// The mapper's ESDF seen through the planner's environment interface.
-class EsdfEnvironment final : public planning::EnvironmentQuery {
+class EsdfEnvironment final : public hybrid_planner::EnvironmentQuery {
  public:
   explicit EsdfEnvironment(std::shared_ptr<const map::EsdfMap> esdf) : esdf_(std::move(esdf)) {}
   double distance_m(const Eigen::Vector3d& p) const override { return esdf_->distance(p); }
@@ -63,10 +63,10 @@ class HybridPlannerComponent final : public rt::Component {
   }
 
  private:
-  static planning::PlannerConfig make_config(rt::Node& node, const std::string& variant) {
+  static hybrid_planner::PlannerConfig make_config(rt::Node& node, const std::string& variant) {
     auto& p = node.params();
-    planning::PlannerConfig c;
-    c.search.variant = variant == "tabv" ? planning::PlannerVariant::kTabv : planning::PlannerVariant::kHyfcq;
+    hybrid_planner::PlannerConfig c;
+    c.search.variant = variant == "tabv" ? hybrid_planner::PlannerVariant::kTabv : hybrid_planner::PlannerVariant::kHyfcq;
     c.search.max_velocity_mps = p.declare_double("max_velocity_mps", c.search.max_velocity_mps, {0.1, 5.0}, "m/s", "v_max");
     c.search.max_acceleration_mps2 =
         p.declare_double("max_acceleration_mps2", c.search.max_acceleration_mps2, {0.1, 5.0}, "m/s^2", "a_max = u_max");
@@ -163,23 +163,23 @@ class HybridPlannerComponent final : public rt::Component {
   }
 
   void plan(const m::PlanRequest& r, int64_t start_time_ns) {
-    planning::StartState start;
+    hybrid_planner::StartState start;
     start.position_m = to_eigen(r.start_position_m());
     start.velocity_mps = to_eigen(r.start_velocity_mps());
     start.acceleration_mps2 = to_eigen(r.start_acceleration_mps2());
     start.yaw_rad = r.start_yaw_rad();
     const Eigen::Vector3d goal = to_eigen(r.goal_position_m());
     const EsdfEnvironment env(esdf_);
-    const planning::PlanResult result = planner_.plan(start, goal, env, start_time_ns);
+    const hybrid_planner::PlanResult result = planner_.plan(start, goal, env, start_time_ns);
     if (!result.ok()) {
       uint8_t code = m::PLANNER_STATUS_NO_PATH;
       switch (result.status) {
-        case planning::PlanStatus::kStartInvalid: code = m::PLANNER_STATUS_START_INVALID; break;
-        case planning::PlanStatus::kGoalInvalid: code = m::PLANNER_STATUS_GOAL_INVALID; break;
-        case planning::PlanStatus::kTimeout: code = m::PLANNER_STATUS_TIMEOUT; break;
+        case hybrid_planner::PlanStatus::kStartInvalid: code = m::PLANNER_STATUS_START_INVALID; break;
+        case hybrid_planner::PlanStatus::kGoalInvalid: code = m::PLANNER_STATUS_GOAL_INVALID; break;
+        case hybrid_planner::PlanStatus::kTimeout: code = m::PLANNER_STATUS_TIMEOUT; break;
         default: code = m::PLANNER_STATUS_NO_PATH; break;
       }
-      publish_status(r.request_id(), code, std::string(planning::to_string(result.status)) + ": " + result.reason,
+      publish_status(r.request_id(), code, std::string(hybrid_planner::to_string(result.status)) + ": " + result.reason,
                      result.search_time_ms, result.optimize_time_ms);
       return;
     }
@@ -228,7 +228,7 @@ class HybridPlannerComponent final : public rt::Component {
 
   rt::Node& node_;
   std::string variant_;
-  planning::HybridPlanner planner_;
+  hybrid_planner::HybridPlanner planner_;
   double robot_radius_m_;
   double esdf_max_distance_m_;
   double replan_check_period_s_;
@@ -245,6 +245,6 @@ class HybridPlannerComponent final : public rt::Component {
   rt::TimerHandle check_timer_;
 };
 
-}  // namespace hyfcq::planner_component
+}  // namespace hyfcq::hybrid_planner
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::planner_component::HybridPlannerComponent, "hybrid_planner")
+HYFCQ_REGISTER_COMPONENT(hyfcq::hybrid_planner::HybridPlannerComponent, "hybrid_planner")

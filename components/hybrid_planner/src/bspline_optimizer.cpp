@@ -1,4 +1,4 @@
-#include "hyfcq/planning/bspline_optimizer.hpp"
+#include "hyfcq/hybrid_planner/bspline_optimizer.hpp"
 
 #include <nlopt.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 constexpr int kFixedControlPoints = 3;  ///< start (and end) control points fixed by the state
@@ -319,4 +319,4 @@ OptimizerResult BsplineOptimizer::optimize(const OptimizationProblem& problem,
   return result;
 }
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

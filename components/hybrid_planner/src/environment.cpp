@@ -1,11 +1,11 @@
-#include "hyfcq/planning/environment.hpp"
+#include "hyfcq/hybrid_planner/environment.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 constexpr double kBoundsEpsilonM = 1e-9;
@@ -193,4 +193,4 @@ ScenarioEnvironment::ScenarioEnvironment(const Scenario& scenario, double inflat
     : AnalyticBoxEnvironment(scenario.boxes, config_from_scenario(scenario, inflation_m, resolution_m),
                              scenario.cylinders) {}
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,11 +1,11 @@
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 constexpr double kGroundHeightM = 0.0;
@@ -175,4 +175,4 @@ PlanResult HybridPlanner::plan(const StartState& raw_start, const Eigen::Vector3
   return result;
 }
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,4 +1,4 @@
-#include "hyfcq/planning/kinodynamic_search.hpp"
+#include "hyfcq/hybrid_planner/kinodynamic_search.hpp"
 
 #include <algorithm>
 #include <array>
@@ -11,7 +11,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 constexpr double kMinChordM = 0.02;          ///< crawl check: chords shorter than this merge
@@ -722,4 +722,4 @@ SearchResult KinodynamicHybridSearch::Run::retrieve_path() {
   return result_;
 }
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,4 +1,4 @@
-#include "hyfcq/planning/obvp.hpp"
+#include "hyfcq/hybrid_planner/obvp.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 constexpr double kTinyDurationS = 1e-3;
 constexpr double kZeroCoefficient = 1e-12;
@@ -116,4 +116,4 @@ CubicShot make_cubic_shot(const Eigen::Vector3d& p0, const Eigen::Vector3d& v0,
   return shot;
 }
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,10 +1,10 @@
-#include "hyfcq/planning/trajectory_checks.hpp"
+#include "hyfcq/hybrid_planner/trajectory_checks.hpp"
 
 #include <algorithm>
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 constexpr double kMinSpeedBoundMps = 0.05;
@@ -91,4 +91,4 @@ TrajectoryMetrics evaluate_trajectory(const HybridTrajectory& traj, const Enviro
   return m;
 }
 
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

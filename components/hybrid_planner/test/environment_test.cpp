@@ -1,11 +1,11 @@
-#include "hyfcq/planning/environment.hpp"
+#include "hyfcq/hybrid_planner/environment.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 BoxObstacle unit_box() {
@@ -112,4 +112,4 @@ TEST(AnalyticBoxEnvironment, RejectsInvalidConfiguration) {
 }
 
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,11 +1,11 @@
-#include "hyfcq/planning/obvp.hpp"
+#include "hyfcq/hybrid_planner/obvp.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 TEST(Obvp, CubicAndQuarticRootsSatisfyTheirPolynomials) {
@@ -58,4 +58,4 @@ TEST(Obvp, ShotMeetsBoundaryConditionsAndCostMatchesIntegral) {
 }
 
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,4 +1,4 @@
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include "planning_checks.hpp"
 #include "planning_scenes.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 using testing::expect_valid;
@@ -249,9 +249,9 @@ TEST(BsplineOptimizer, AnalyticGradientMatchesFiniteDifferences) {
 }
 
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 TEST(ProjectGroundStart, DropsLateralBackwardAndVerticalVelocityOnTheGround) {
   SearchConfig config;
@@ -271,4 +271,4 @@ TEST(ProjectGroundStart, DropsLateralBackwardAndVerticalVelocityOnTheGround) {
   EXPECT_EQ(project_ground_start(s, config, 0.0).velocity_mps, s.velocity_mps);
 }
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

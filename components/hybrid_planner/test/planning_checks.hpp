@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 
-namespace hyfcq::planning::testing {
+namespace hyfcq::hybrid_planner::testing {
 
 constexpr double kInflationM = 0.2;
 constexpr double kLimitTolerance = 0.05;      ///< 5 % on v_max / a_max
@@ -50,4 +50,4 @@ inline std::vector<SegmentMode> mode_runs(const HybridTrajectory& traj) {
   return runs;
 }
 
-}  // namespace hyfcq::planning::testing
+}  // namespace hyfcq::hybrid_planner::testing

@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/scenario.hpp"
 
-namespace hyfcq::planning::scenes {
+namespace hyfcq::hybrid_planner::scenes {
 
 inline BoxObstacle box(double x0, double y0, double z0, double x1, double y1, double z1) {
   BoxObstacle b;
@@ -73,4 +73,4 @@ inline Scenario random_field(uint64_t seed, int low_count = 25, int tall_count =
   return s;
 }
 
-}  // namespace hyfcq::planning::scenes
+}  // namespace hyfcq::hybrid_planner::scenes

@@ -6,10 +6,10 @@
 #include <string>
 
 #include "hyfcq/common/scenario.hpp"
-#include "hyfcq/planning/hybrid_planner.hpp"
+#include "hyfcq/hybrid_planner/hybrid_planner.hpp"
 #include "planning_checks.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 using testing::expect_valid;
@@ -56,4 +56,4 @@ TEST(PlanningScenarios, Scene2Channels) {
 }
 
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

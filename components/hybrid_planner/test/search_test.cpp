@@ -1,4 +1,4 @@
-#include "hyfcq/planning/kinodynamic_search.hpp"
+#include "hyfcq/hybrid_planner/kinodynamic_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include "hyfcq/common/angles.hpp"
 #include "planning_scenes.hpp"
 
-namespace hyfcq::planning {
+namespace hyfcq::hybrid_planner {
 namespace {
 
 AnalyticEnvironmentConfig open_field() {
@@ -168,4 +168,4 @@ TEST(KinodynamicHybridSearch, PathIsDynamicallyConsistentAndEndsAtTheGoal) {
 }
 
 }  // namespace
-}  // namespace hyfcq::planning
+}  // namespace hyfcq::hybrid_planner

@@ -1,3 +1,3 @@
-hyfcq_add_component(NAME mission_monitor SOURCES mission_monitor.cpp
+hyfcq_add_component(NAME mission_monitor SOURCES mission_monitor_component.cpp
   LIBS hyfcq_metrics hyfcq_msg_conversions)
-hyfcq_add_component(NAME goal_sequencer SOURCES goal_sequencer.cpp LIBS hyfcq_msg_conversions)
+hyfcq_add_component(NAME goal_sequencer SOURCES goal_sequencer_component.cpp LIBS hyfcq_msg_conversions)

@@ -1,4 +1,4 @@
-// mode_manager: DDS glue around hyfcq::mission::MissionFsm (paper Alg. 2, Sect. V-C).
+// mode_manager: DDS glue around hyfcq::mode_manager::MissionFsm (paper Alg. 2, Sect. V-C).
 //
 // Inputs:  goal (Goal), trajectory (Trajectory), planner_status (PlannerStatus, liveliness),
 //          odometry (Odometry), morph_state (MorphState), map (OccupancyMap)
@@ -58,7 +58,7 @@
 #include "hyfcq/common/odometry_gate_msg.hpp"
 #include "hyfcq/common/units.hpp"
 #include "hyfcq/map/occupancy_map.hpp"
-#include "hyfcq/mission/mission_fsm.hpp"
+#include "hyfcq/mode_manager/mission_fsm.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
 
@@ -66,7 +66,7 @@ namespace hyfcq::mode_manager {
 
 namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
-namespace ms = hyfcq::mission;
+namespace ms = hyfcq::mode_manager;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "hyfcq/mission/manoeuvres.hpp"
+#include "hyfcq/mode_manager/manoeuvres.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::mission {
+namespace hyfcq::mode_manager {
 namespace {
 
 double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -213,4 +213,4 @@ Eigen::Vector3d Polyline::direction_at(double s_m) const {
   return d.norm() > 0.0 ? Eigen::Vector3d(d.normalized()) : Eigen::Vector3d::Zero();
 }
 
-}  // namespace hyfcq::mission
+}  // namespace hyfcq::mode_manager

@@ -1,4 +1,4 @@
-#include "hyfcq/mission/mission_fsm.hpp"
+#include "hyfcq/mode_manager/mission_fsm.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::mission {
+namespace hyfcq::mode_manager {
 namespace {
 
 constexpr double kMinQuaternionNorm = 0.5;
@@ -251,7 +251,7 @@ TrajectorySample sample(const HybridTrajectory& trajectory, double t_s) {
 MissionFsm::MissionFsm(const Config& config, OccupancyCheck occupied)
     : config_(config), occupied_(std::move(occupied)) {
   const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("mission::Config: " + problem);
+  if (!problem.empty()) throw std::invalid_argument("mode_manager::Config: " + problem);
   log_.reserve(std::min<size_t>(config_.max_transition_log, 64));
 }
 
@@ -1144,4 +1144,4 @@ void MissionFsm::set_reason(std::string reason) {
   ++reason_seq_;
 }
 
-}  // namespace hyfcq::mission
+}  // namespace hyfcq::mode_manager

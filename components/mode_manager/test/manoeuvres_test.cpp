@@ -1,4 +1,4 @@
-#include "hyfcq/mission/manoeuvres.hpp"
+#include "hyfcq/mode_manager/manoeuvres.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::mission {
+namespace hyfcq::mode_manager {
 namespace {
 
 constexpr double kEps = 1e-6;
@@ -192,4 +192,4 @@ TEST(Polyline, SamplesByArcLength) {
 }
 
 }  // namespace
-}  // namespace hyfcq::mission
+}  // namespace hyfcq::mode_manager

@@ -1,4 +1,4 @@
-#include "hyfcq/mission/mission_fsm.hpp"
+#include "hyfcq/mode_manager/mission_fsm.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::mission {
+namespace hyfcq::mode_manager {
 namespace {
 
 constexpr double kZThreshold = 0.2;
@@ -1150,4 +1150,4 @@ TEST(TrajectorySampling, MatchesSpline) {
 }
 
 }  // namespace
-}  // namespace hyfcq::mission
+}  // namespace hyfcq::mode_manager

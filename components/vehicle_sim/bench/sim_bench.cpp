@@ -3,12 +3,12 @@
 /// counter. The camera runs in scene 2 (13 obstacles), looking at the dividing wall.
 #include <benchmark/benchmark.h>
 
-#include "hyfcq/sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
 
 namespace {
 
-using hyfcq::sim::VehicleSim;
-using hyfcq::sim::VehicleSimConfig;
+using hyfcq::vehicle_sim::VehicleSim;
+using hyfcq::vehicle_sim::VehicleSimConfig;
 
 constexpr int64_t kMs = 1000000;
 constexpr double kSimSecondsPerIteration = 1.0;
@@ -41,7 +41,7 @@ void run_bench(benchmark::State& state, bool camera, int width, int height) {
   config.camera.width_px = width;
   config.camera.height_px = height;
   VehicleSim sim(config, bench_scene());
-  hyfcq::sim::RatesSetpointIn sp;
+  hyfcq::vehicle_sim::RatesSetpointIn sp;
   sp.thrust_body[2] = -0.05f;  // crawl slowly with a gentle turn
   sp.yaw_radps = 0.1f;
   size_t points = 0;

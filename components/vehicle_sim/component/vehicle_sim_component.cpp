@@ -1,6 +1,6 @@
 // vehicle_sim: stands in for PX4 + the HyFCQ + its depth camera on the bus.
 //
-// DDS glue only: the physics, the PX4 emulation and the sensors live in hyfcq_vehicle_model
+// DDS glue only: the physics, the PX4 emulation and the sensors live in hyfcq_vehicle_sim
 // (VehicleSim facade). This component
 //  - steps the simulator from a timer at the dynamics rate (simulated time in lockstep);
 //  - speaks PX4 v1.14's uXRCE-DDS interface, as PX4 would: it publishes fmu/out/vehicle_odometry
@@ -27,10 +27,10 @@
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
-#include "hyfcq/sim/vehicle_profile.hpp"
-#include "hyfcq/sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/vehicle_profile.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 namespace rt = hyfcq::runtime;
@@ -694,6 +694,6 @@ class VehicleSimComponent final : public rt::Component {
   std::optional<CollisionEvent> last_collision_;
 };
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::sim::VehicleSimComponent, "vehicle_sim")
+HYFCQ_REGISTER_COMPONENT(hyfcq::vehicle_sim::VehicleSimComponent, "vehicle_sim")

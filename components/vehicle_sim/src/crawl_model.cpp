@@ -1,4 +1,4 @@
-#include "hyfcq/sim/crawl_model.hpp"
+#include "hyfcq/vehicle_sim/crawl_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/angles.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 /// Below this |forward speed| the robot counts as at rest for stiction [m/s] (est.).
 constexpr double kRestSpeed_mps = 0.01;
@@ -138,4 +138,4 @@ Eigen::Vector2d CrawlModel::world_velocity_mps(const CrawlState& s) {
           s.forward_speed_mps * sn + s.lateral_speed_mps * c};
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

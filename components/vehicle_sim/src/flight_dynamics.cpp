@@ -1,10 +1,10 @@
-#include "hyfcq/sim/flight_dynamics.hpp"
+#include "hyfcq/vehicle_sim/flight_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kMinK3 = 1e-9;  ///< below this the thrust curve is treated as linear
@@ -196,4 +196,4 @@ FlightStepResult FlightDynamics::step(FlightState& state, const FlightCommand& c
   return result;
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

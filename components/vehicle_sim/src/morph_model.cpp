@@ -1,9 +1,9 @@
-#include "hyfcq/sim/morph_model.hpp"
+#include "hyfcq/vehicle_sim/morph_model.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 MorphStatus::Phase settled_phase(MorphConfiguration c) {
@@ -40,4 +40,4 @@ void MorphModel::step(double dt_s) {
   }
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

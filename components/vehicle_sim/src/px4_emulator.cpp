@@ -1,4 +1,4 @@
-#include "hyfcq/sim/px4_emulator.hpp"
+#include "hyfcq/vehicle_sim/px4_emulator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "hyfcq/common/units.hpp"
 #include "px4_frames.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 
@@ -356,4 +356,4 @@ Px4Status Px4Emulator::status(int64_t now_ns) const {
   return s;
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,4 +1,4 @@
-#include "hyfcq/sim/sensors.hpp"
+#include "hyfcq/vehicle_sim/sensors.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include "hyfcq/common/splitmix64.hpp"
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr uint64_t kTwoTo53 = uint64_t{1} << 53;
@@ -320,4 +320,4 @@ DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& trut
   return frame;
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

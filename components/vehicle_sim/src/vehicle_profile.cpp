@@ -1,4 +1,4 @@
-#include "hyfcq/sim/vehicle_profile.hpp"
+#include "hyfcq/vehicle_sim/vehicle_profile.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,9 +10,9 @@
 #include <limits>
 #include <sstream>
 
-#include "hyfcq/sim/sensors.hpp"
+#include "hyfcq/vehicle_sim/sensors.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr const char* kNamedProfiles[] = {"ideal", "nominal", "harsh"};
@@ -216,4 +216,4 @@ std::string profile_report_json(const std::string& name, const DrawnProfile& dra
   return out + "}}\n";
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,4 +1,4 @@
-#include "hyfcq/sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "hyfcq/common/units.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kMinDynamicsRate_hz = 500.0;
@@ -307,4 +307,4 @@ std::vector<CollisionEvent> VehicleSim::take_collisions() { return take(collisio
 std::vector<TouchdownEvent> VehicleSim::take_touchdowns() { return take(touchdowns_out_); }
 std::vector<VehicleCommandAck> VehicleSim::take_command_acks() { return take(acks_out_); }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,9 +1,9 @@
-#include "hyfcq/sim/wind_model.hpp"
+#include "hyfcq/vehicle_sim/wind_model.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kFtPerM = 1.0 / 0.3048;
@@ -94,4 +94,4 @@ Eigen::Vector3d WindModel::step(double dt_s) {
   return mean_world_mps_ + Eigen::Vector3d(horizontal.x(), horizontal.y(), gust.z());
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

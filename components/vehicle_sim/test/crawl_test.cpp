@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "hyfcq/sim/crawl_model.hpp"
-#include "hyfcq/sim/morph_model.hpp"
+#include "hyfcq/vehicle_sim/crawl_model.hpp"
+#include "hyfcq/vehicle_sim/morph_model.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kDt_s = 0.001;
@@ -157,4 +157,4 @@ TEST(MorphModel, TravelTimeProgressAndReversal) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -5,13 +5,13 @@
 #include <cmath>
 #include <vector>
 
-#include "hyfcq/sim/crawl_model.hpp"
-#include "hyfcq/sim/flight_dynamics.hpp"
-#include "hyfcq/sim/sensors.hpp"
-#include "hyfcq/sim/vehicle_sim.hpp"
-#include "hyfcq/sim/wind_model.hpp"
+#include "hyfcq/vehicle_sim/crawl_model.hpp"
+#include "hyfcq/vehicle_sim/flight_dynamics.hpp"
+#include "hyfcq/vehicle_sim/sensors.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/wind_model.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kDt_s = 0.001;
@@ -440,4 +440,4 @@ TEST(ImuEffects, ConstantBiasInRangeAndRandomWalk) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

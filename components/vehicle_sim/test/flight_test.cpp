@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "hyfcq/sim/flight_dynamics.hpp"
+#include "hyfcq/vehicle_sim/flight_dynamics.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kDt_s = 0.001;
@@ -158,4 +158,4 @@ TEST(FlightDynamics, RejectsBadConfigAndSanitizesCommands) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,5 +1,5 @@
 // Vehicle model profiles: parsing, checks, seeded draws, path resolution and the report.
-#include "hyfcq/sim/vehicle_profile.hpp"
+#include "hyfcq/vehicle_sim/vehicle_profile.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 const char* const kProfile = R"yaml(
@@ -186,4 +186,4 @@ TEST(VehicleProfile, TheRepositoryProfilesLoad) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

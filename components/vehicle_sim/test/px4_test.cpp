@@ -3,9 +3,9 @@
 #include <cmath>
 #include <memory>
 
-#include "hyfcq/sim/px4_emulator.hpp"
+#include "hyfcq/vehicle_sim/px4_emulator.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr int64_t kMs = 1000000;
@@ -404,4 +404,4 @@ TEST_F(Px4FlyingTest, FailsafeLandBrakesTowardsTheEntryPoint) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

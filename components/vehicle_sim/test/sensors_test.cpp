@@ -1,4 +1,4 @@
-#include "hyfcq/sim/sensors.hpp"
+#include "hyfcq/vehicle_sim/sensors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <numeric>
 
-#include "hyfcq/sim/flight_dynamics.hpp"
+#include "hyfcq/vehicle_sim/flight_dynamics.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr int64_t kMs = 1000000;
@@ -187,4 +187,4 @@ TEST(ImuSensor, RestReadsGravityAndFreeFallReadsZero) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -1,4 +1,4 @@
-#include "hyfcq/sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <functional>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr int64_t kMs = 1000000;
@@ -309,4 +309,4 @@ TEST(VehicleSim, SensorRatesAndLatency) {
 }
 
 }  // namespace
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -10,7 +10,7 @@
 // time under lockstep). The scene is incremental: the robot at scene_rate_hz; the trajectory
 // and the obstacles only when they change, plus a full resend every scene_refresh_s (Foxglove
 // keeps entities until replaced, so a viewer that joins or seeks late still gets them soon).
-// Obstacles are the map's occupied voxels merged into a few boxes (hyfcq_viz_geometry): one
+// Obstacles are the map's occupied voxels merged into a few boxes (hyfcq_viz): one
 // generated CubePrimitive costs tens of microseconds to construct (fastddsgen's type-object
 // registration runs in every constructor), so a cube per voxel made lockstep runs crawl.
 // The map cloud is sent once per map version, at most at cloud_rate_hz.

@@ -1,7 +1,7 @@
 # Parameters of vehicle_sim (simulation defaults; `hyfcq component describe vehicle_sim` lists
 # every key with its range and unit). Unknown keys are an error. Paths are relative to the
 # working directory (the repository root). Defaults and their sources: components/vehicle_sim/
-# include/hyfcq/sim/vehicle_config.hpp ("est." = estimate for the paper's 1.6 kg / 5" / 4S robot).
+# include/hyfcq/vehicle_sim/vehicle_config.hpp ("est." = estimate for the paper's 1.6 kg / 5" / 4S robot).
 
 # World and reproducibility
 scenario_file: config/scenarios/open_floor.yaml  # obstacles, bounds, start pose

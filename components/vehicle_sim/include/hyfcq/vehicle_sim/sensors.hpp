@@ -1,0 +1,126 @@
+#pragma once
+/// @file Simulated sensors: odometry (noise + latency), IMU (specific force + gyro with noise)
+/// and a D435i-like depth camera ray-cast against the Scenario. Every noise source owns a
+/// std::mt19937_64 seeded from the simulator seed: same seed => same samples.
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <random>
+#include <vector>
+
+#include "hyfcq/common/scenario.hpp"
+#include "hyfcq/vehicle_sim/sim_types.hpp"
+#include "hyfcq/vehicle_sim/vehicle_config.hpp"
+
+namespace hyfcq::vehicle_sim {
+
+/// Derives independent stream seeds from one master seed (splitmix64 finalizer).
+uint64_t derive_seed(uint64_t master_seed, uint64_t stream_id);
+
+/// Seeded Gaussian / uniform noise, portable across standard libraries (own Box-Muller).
+class NoiseSource {
+ public:
+  explicit NoiseSource(uint64_t seed) : engine_(seed) {}
+  /// Uniform in [0, 1).
+  double uniform01();
+  /// Zero-mean normal with standard deviation sigma (0 => exactly 0, no draw).
+  double gaussian(double sigma);
+  Eigen::Vector3d gaussian3(double sigma) {
+    return {gaussian(sigma), gaussian(sigma), gaussian(sigma)};
+  }
+
+ private:
+  std::mt19937_64 engine_;
+  bool has_spare_{false};
+  double spare_{0.0};
+};
+
+/// Odometry with white noise and a fixed latency; optionally VIO-like: latency jitter (order
+/// kept), random-walk drift of position and yaw, a scale error, dropout bursts and outliers.
+class OdometrySensor {
+ public:
+  /// @throws std::invalid_argument on a non-positive rate or negative latency / sigma.
+  OdometrySensor(const OdometryConfig& config, uint64_t seed);
+  int64_t period_ns() const { return period_ns_; }
+  /// Measures the truth now (t_ns = truth time); the sample is released at t_ns + latency.
+  void sample(const TruthState& truth, int64_t t_ns);
+  /// Moves the samples released by now_ns into `out` (oldest first).
+  void collect(int64_t now_ns, std::vector<OdometrySample>& out);
+
+  /// Samples dropped by dropout bursts / corrupted by outliers, dropout bursts started.
+  uint64_t dropped_samples() const { return dropped_; }
+  uint64_t outlier_samples() const { return outliers_; }
+  uint64_t dropout_bursts() const { return bursts_; }
+  /// Current drift of the estimate (position offset [m], yaw offset [rad]).
+  const Eigen::Vector3d& drift_position_m() const { return drift_position_m_; }
+  double drift_yaw_rad() const { return drift_yaw_rad_; }
+
+ private:
+  /// Applies the VIO effects to a noisy sample; false = the sample is dropped.
+  bool apply_vio_effects(OdometrySample& s, const TruthState& truth, int64_t t_ns);
+
+  OdometryConfig config_;
+  int64_t period_ns_;
+  int64_t latency_ns_;
+  NoiseSource noise_;
+  std::deque<OdometrySample> in_flight_;
+  // VIO effects (own noise stream so the white noise stays the same with them on or off).
+  bool vio_active_{false};
+  NoiseSource vio_noise_;
+  bool has_origin_{false};
+  Eigen::Vector3d origin_m_{Eigen::Vector3d::Zero()};
+  int64_t last_sample_ns_{0};
+  int64_t last_release_ns_{0};
+  int64_t dropout_until_ns_{0};
+  Eigen::Vector3d drift_position_m_{Eigen::Vector3d::Zero()};
+  double drift_yaw_rad_{0.0};
+  uint64_t dropped_{0};
+  uint64_t outliers_{0};
+  uint64_t bursts_{0};
+};
+
+/// IMU: accelerometer specific force and gyro in body FLU, white noise, no latency.
+class ImuSensor {
+ public:
+  ImuSensor(const ImuConfig& config, uint64_t seed);
+  int64_t period_ns() const { return period_ns_; }
+  ImuSample sample(const TruthState& truth, int64_t t_ns, double gravity_mps2);
+  /// Current biases (body FLU).
+  const Eigen::Vector3d& accel_bias_mps2() const { return accel_bias_mps2_; }
+  const Eigen::Vector3d& gyro_bias_radps() const { return gyro_bias_radps_; }
+
+ private:
+  ImuConfig config_;
+  int64_t period_ns_;
+  NoiseSource noise_;
+  bool bias_active_{false};
+  NoiseSource bias_noise_;  ///< own stream: the white noise is the same with biases on or off
+  Eigen::Vector3d accel_bias_mps2_{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d gyro_bias_radps_{Eigen::Vector3d::Zero()};
+};
+
+/// Pinhole depth camera: one ray per pixel against the scenario (boxes, cylinders and the
+/// ground plane), so occlusion is exact. Depth = distance along the optical axis, clipped to
+/// [min, max], noise sigma = coeff * depth^2. Points are returned in the world frame.
+class DepthCamera {
+ public:
+  /// @throws std::invalid_argument on a bad resolution, FOV, range or rate.
+  DepthCamera(const DepthCameraConfig& config, uint64_t seed);
+  int64_t period_ns() const { return period_ns_; }
+  /// Renders one frame from the vehicle pose in `truth`.
+  DepthFrame capture(const Scenario& scenario, const TruthState& truth, int64_t t_ns);
+  /// Pose of the camera (sensor frame x = optical axis) for a vehicle pose.
+  void sensor_pose(const TruthState& truth, Eigen::Vector3d& position_m,
+                   Eigen::Quaterniond& attitude) const;
+
+ private:
+  DepthCameraConfig config_;
+  int64_t period_ns_;
+  NoiseSource noise_;
+  std::vector<Eigen::Vector3d> rays_sensor_;  ///< unit directions, sensor frame, row-major
+  double max_ray_length_m_{0.0};
+  std::array<Eigen::Vector3d, 5> frustum_normals_sensor_;  ///< inward, for obstacle culling
+  Eigen::Quaterniond mount_attitude_;
+};
+
+}  // namespace hyfcq::vehicle_sim
