@@ -2,18 +2,11 @@
 # message types and frames are the shared hyfcq_px4), plus the morph servo on a PCA9685.
 # hyfcq_actuator_bridge is pure (no DDS headers);
 # the DDS glue lives in component/ and is built only with HYFCQ_WITH_DDS.
-add_library(hyfcq_actuator_bridge
-  src/command_gate.cpp
-  src/offboard_sequencer.cpp
-  src/linux_i2c_bus.cpp
-  src/pca9685.cpp
-  src/morph_servo.cpp
-  src/command_limiter.cpp
-  src/airborne_detector.cpp
-  src/px4_link_check.cpp
-)
-target_include_directories(hyfcq_actuator_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_actuator_bridge PUBLIC hyfcq_px4 Eigen3::Eigen)
+hyfcq_add_library(NAME hyfcq_actuator_bridge
+  SOURCES src/command_gate.cpp src/offboard_sequencer.cpp src/linux_i2c_bus.cpp src/pca9685.cpp
+           src/morph_servo.cpp src/command_limiter.cpp src/airborne_detector.cpp
+           src/px4_link_check.cpp
+  LIBS hyfcq_px4 Eigen3::Eigen)
 
 hyfcq_add_gtest(NAME bridge_command_gate_test SOURCES test/command_gate_test.cpp
   LIBS hyfcq_actuator_bridge)

@@ -1,12 +1,8 @@
 # hyfcq_aerial_tracker: px4ctrl-style aerial tracking law with an online thrust map
 # (Sect. V-B). Pure, no DDS headers.
-add_library(hyfcq_aerial_tracker
-  src/aerial_controller.cpp
-  src/thrust_estimator.cpp
-  src/latency_compensation.cpp
-)
-target_include_directories(hyfcq_aerial_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_aerial_tracker PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+hyfcq_add_library(NAME hyfcq_aerial_tracker
+  SOURCES src/aerial_controller.cpp src/thrust_estimator.cpp src/latency_compensation.cpp
+  LIBS hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME aerial_control_test SOURCES test/aerial_control_test.cpp
   LIBS hyfcq_aerial_tracker)

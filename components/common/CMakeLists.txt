@@ -1,11 +1,7 @@
 # hyfcq_common: geometry, trajectory and scenario types shared by the pure libraries.
-add_library(hyfcq_common
-  src/bspline.cpp
-  src/odometry_gate.cpp
-  src/scenario.cpp
-)
-target_include_directories(hyfcq_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_common PUBLIC Eigen3::Eigen yaml-cpp)
+hyfcq_add_library(NAME hyfcq_common
+  SOURCES src/bspline.cpp src/odometry_gate.cpp src/scenario.cpp
+  LIBS Eigen3::Eigen yaml-cpp)
 
 hyfcq_add_gtest(NAME common_bspline_test SOURCES test/bspline_test.cpp LIBS hyfcq_common)
 hyfcq_add_gtest(NAME common_odometry_gate_test SOURCES test/odometry_gate_test.cpp LIBS hyfcq_common)

@@ -1,12 +1,8 @@
 # hyfcq_ground_tracker: the paper's terrestrial tracking law (Sect. V-A). Pure, no DDS headers.
-add_library(hyfcq_ground_tracker
-  src/ground_controller.cpp
-  src/speed_map_estimator.cpp
-  src/adaptive_ground_controller.cpp
-  src/turn_governor.cpp
-)
-target_include_directories(hyfcq_ground_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_ground_tracker PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+hyfcq_add_library(NAME hyfcq_ground_tracker
+  SOURCES src/ground_controller.cpp src/speed_map_estimator.cpp src/adaptive_ground_controller.cpp
+           src/turn_governor.cpp
+  LIBS hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME ground_control_test SOURCES test/ground_control_test.cpp
   LIBS hyfcq_ground_tracker)

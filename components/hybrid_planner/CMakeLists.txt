@@ -3,16 +3,10 @@
 # lives in component/ and is added only when HYFCQ_WITH_DDS is on.
 find_package(NLopt REQUIRED)
 
-add_library(hyfcq_hybrid_planner
-  src/environment.cpp
-  src/obvp.cpp
-  src/kinodynamic_search.cpp
-  src/bspline_optimizer.cpp
-  src/trajectory_checks.cpp
-  src/hybrid_planner.cpp
-)
-target_include_directories(hyfcq_hybrid_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_hybrid_planner PUBLIC hyfcq_common Eigen3::Eigen PRIVATE NLopt::nlopt)
+hyfcq_add_library(NAME hyfcq_hybrid_planner
+  SOURCES src/environment.cpp src/obvp.cpp src/kinodynamic_search.cpp src/bspline_optimizer.cpp
+           src/trajectory_checks.cpp src/hybrid_planner.cpp
+  LIBS hyfcq_common Eigen3::Eigen PRIVATE_LIBS NLopt::nlopt)
 
 hyfcq_add_gtest(NAME planning_environment_test SOURCES test/environment_test.cpp
                 LIBS hyfcq_hybrid_planner)

@@ -1,10 +1,7 @@
 # hyfcq_mode_manager: the mode-manager state machine of Alg. 2 (Sect. V-C). Pure, no DDS headers.
-add_library(hyfcq_mode_manager
-  src/mission_fsm.cpp
-  src/manoeuvres.cpp
-)
-target_include_directories(hyfcq_mode_manager PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_mode_manager PUBLIC hyfcq_common Eigen3::Eigen)  # never DDS
+hyfcq_add_library(NAME hyfcq_mode_manager
+  SOURCES src/mission_fsm.cpp src/manoeuvres.cpp
+  LIBS hyfcq_common Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME mission_fsm_test SOURCES test/mission_fsm_test.cpp
   LIBS hyfcq_mode_manager)

@@ -1,17 +1,9 @@
 # vehicle_sim: stands in for PX4 + the HyFCQ + its depth camera.
 # hyfcq_vehicle_sim is pure (no DDS headers, ever); the DDS glue goes to component/.
-add_library(hyfcq_vehicle_sim
-  src/flight_dynamics.cpp
-  src/crawl_model.cpp
-  src/morph_model.cpp
-  src/px4_emulator.cpp
-  src/sensors.cpp
-  src/vehicle_sim.cpp
-  src/vehicle_profile.cpp
-  src/wind_model.cpp
-)
-target_include_directories(hyfcq_vehicle_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_vehicle_sim PUBLIC hyfcq_common Eigen3::Eigen)
+hyfcq_add_library(NAME hyfcq_vehicle_sim
+  SOURCES src/flight_dynamics.cpp src/crawl_model.cpp src/morph_model.cpp src/px4_emulator.cpp
+           src/sensors.cpp src/vehicle_sim.cpp src/vehicle_profile.cpp src/wind_model.cpp
+  LIBS hyfcq_common Eigen3::Eigen)
 
 hyfcq_add_gtest(NAME sim_flight_test SOURCES test/flight_test.cpp LIBS hyfcq_vehicle_sim)
 hyfcq_add_gtest(NAME sim_crawl_test SOURCES test/crawl_test.cpp LIBS hyfcq_vehicle_sim)

@@ -1,9 +1,5 @@
 # hyfcq_viz: occupied voxels -> few display boxes. Pure, no DDS headers.
-add_library(hyfcq_viz
-  src/voxel_boxes.cpp
-)
-target_include_directories(hyfcq_viz PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(hyfcq_viz PUBLIC Eigen3::Eigen)  # never DDS
+hyfcq_add_library(NAME hyfcq_viz SOURCES src/voxel_boxes.cpp LIBS Eigen3::Eigen)  # never DDS
 
 hyfcq_add_gtest(NAME viz_geometry_test SOURCES test/voxel_boxes_test.cpp LIBS hyfcq_viz)
 

@@ -70,9 +70,10 @@ function(check_library dir x)
     endforeach()
   endif()
   if(EXISTS "${dir}/CMakeLists.txt")
-    file(STRINGS "${dir}/CMakeLists.txt" libs REGEX "^[ \t]*add_library\\(")
+    file(STRINGS "${dir}/CMakeLists.txt" libs REGEX "^[ \t]*(hyfcq_)?add_library\\(")
     foreach(line ${libs})
-      string(REGEX REPLACE "^[ \t]*add_library\\([ \t]*([A-Za-z0-9_-]+).*" "\\1" target "${line}")
+      string(REGEX REPLACE "^[ \t]*(hyfcq_)?add_library\\([ \t]*(NAME[ \t]+)?([A-Za-z0-9_-]+).*"
+             "\\3" target "${line}")
       math(EXPR n "${n} + 1")
       # Test-only helper libraries (not hyfcq_*, e.g. generated test types) are not the library.
       if(target MATCHES "^hyfcq_" AND NOT target STREQUAL "hyfcq_${x}")

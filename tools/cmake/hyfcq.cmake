@@ -6,6 +6,9 @@
 #   tests also get a unique DDS domain id through HYFCQ_DOMAIN_ID.
 # hyfcq_add_benchmark(NAME name SOURCES ... [LIBS ...])
 #   Builds a Google Benchmark executable into bin/ (not a test).
+# hyfcq_add_library(NAME hyfcq_x SOURCES ... [LIBS ...] [PRIVATE_LIBS ...])
+#   Builds a component's (or the shared layer's) library: its public headers are the folder's
+#   include/ (include/hyfcq/x/*.hpp), LIBS are linked publicly, PRIVATE_LIBS privately.
 
 set(HYFCQ_NETNS_RUN ${CMAKE_CURRENT_LIST_DIR}/../netns-run CACHE INTERNAL "")
 set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID 10)
@@ -55,4 +58,14 @@ function(hyfcq_add_benchmark)
   cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
   add_executable(${B_NAME} ${B_SOURCES})
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
+endfunction()
+
+function(hyfcq_add_library)
+  cmake_parse_arguments(L "" "NAME" "SOURCES;LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(${L_NAME} ${L_SOURCES})
+  target_include_directories(${L_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(${L_NAME} PUBLIC ${L_LIBS})
+  if(L_PRIVATE_LIBS)
+    target_link_libraries(${L_NAME} PRIVATE ${L_PRIVATE_LIBS})
+  endif()
 endfunction()

@@ -5,17 +5,11 @@
 find_package(octomap REQUIRED)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters)
 
-add_library(hyfcq_map
-  src/occupancy_map.cpp
-  src/octomap_binary.cpp
-  src/esdf_map.cpp
-  src/map_file.cpp
-  src/preprocess.cpp
-  src/pcd_io.cpp
-)
-target_include_directories(hyfcq_map PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+hyfcq_add_library(NAME hyfcq_map
+  SOURCES src/occupancy_map.cpp src/octomap_binary.cpp src/esdf_map.cpp src/map_file.cpp
+           src/preprocess.cpp src/pcd_io.cpp
+  LIBS Eigen3::Eigen ${OCTOMAP_LIBRARIES})
 target_include_directories(hyfcq_map SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(hyfcq_map PUBLIC Eigen3::Eigen ${OCTOMAP_LIBRARIES})
 
 # PCL is a private dependency; only src/preprocess.cpp and src/pcd_io.cpp include its headers.
 target_link_libraries(hyfcq_map PRIVATE ${PCL_LIBRARIES})
