@@ -40,6 +40,11 @@ struct Harness {
       for (const auto& c : s.commands) commands.push_back({now_ns, c});
     }
   }
+  /// The handshake with a cooperative PX4 (POSCTL disarmed, then OFFBOARD armed), 2 s.
+  void run_handshake() {
+    run(1000 * kMs, &kPosctlDisarmed);
+    run(2000 * kMs, &kOffboardArmed);
+  }
   int count(uint32_t command) const {
     int n = 0;
     for (const auto& c : commands) n += c.second.command == command ? 1 : 0;
@@ -132,8 +137,7 @@ TEST(OffboardSequencer, NoAutoArmOnlyStreamsAndWaitsForPilot) {
 
 TEST(OffboardSequencer, PilotTakeoverIsNotFought) {
   Harness h;
-  h.run(1000 * kMs, &kPosctlDisarmed);
-  h.run(2000 * kMs, &kOffboardArmed);
+  h.run_handshake();
   ASSERT_EQ(h.seq.state(), OffboardState::kActive);
   const size_t n = h.commands.size();
   const px4::VehicleStatus posctl_armed = status(px4::kNavStatePosctl, px4::kArmingStateArmed);
@@ -148,8 +152,7 @@ TEST(OffboardSequencer, PilotTakeoverIsNotFought) {
 
 TEST(OffboardSequencer, RehandshakesAfterStatusLossAndReturn) {
   Harness h;
-  h.run(1000 * kMs, &kPosctlDisarmed);
-  h.run(2000 * kMs, &kOffboardArmed);
+  h.run_handshake();
   ASSERT_EQ(h.seq.state(), OffboardState::kActive);
   // PX4 (or the agent) goes away: keep streaming, no commands.
   const size_t n = h.commands.size();
@@ -169,8 +172,7 @@ TEST(OffboardSequencer, RehandshakesAfterStatusLossAndReturn) {
 
 TEST(OffboardSequencer, SuspendsWhenNotWantedAndResumes) {
   Harness h;
-  h.run(1000 * kMs, &kPosctlDisarmed);
-  h.run(2000 * kMs, &kOffboardArmed);
+  h.run_handshake();
   const size_t n = h.commands.size();
   const px4::VehicleStatus loiter = status(px4::kNavStateAutoLoiter, px4::kArmingStateArmed);
   h.run(5000 * kMs, &loiter, /*wanted=*/false);
