@@ -133,22 +133,20 @@ std::string source_dir() {
 std::unique_ptr<rt::Container> make_rig() {
   g = Seen{};
   const std::string src = source_dir();
+  const auto component = [](const std::string& name, const std::string& plugin) {
+    YAML::Node c;
+    c["name"] = name;
+    c["plugin"] = plugin;
+    return c;
+  };
   YAML::Node root;
   root["executor"] = "lockstep";
   root["name"] = "viz_bus_test";
-  YAML::Node viz;
-  viz["name"] = "viz";
-  viz["plugin"] = "viz";
+  YAML::Node viz = component("viz", "viz");
   viz["params"] = src + "/config/viz.yaml";
-  YAML::Node feeder;
-  feeder["name"] = "feeder";
-  feeder["plugin"] = "test_viz_feeder";
-  YAML::Node collector;
-  collector["name"] = "collector";
-  collector["plugin"] = "test_viz_collector";
-  root["components"].push_back(feeder);
+  root["components"].push_back(component("feeder", "test_viz_feeder"));
   root["components"].push_back(viz);
-  root["components"].push_back(collector);
+  root["components"].push_back(component("collector", "test_viz_collector"));
   return std::make_unique<rt::Container>(rt::parse_system(root, "viz_bus_test", src));
 }
 
