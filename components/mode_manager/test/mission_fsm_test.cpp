@@ -167,6 +167,12 @@ struct World {
     }
   }
 
+  /// One step without a goal (the FSM sees the robot first), then one with `goal`.
+  void send_goal(const Eigen::Vector3d& goal) {
+    step();
+    step(goal);
+  }
+
   /// Steps until the predicate holds or max_s elapses; returns whether it held.
   bool run_until(const std::function<bool()>& done, double max_s) {
     const int64_t end = now_ns + static_cast<int64_t>(max_s * kNsPerS);
@@ -223,8 +229,7 @@ TEST(MissionFsm, StartsIdleWithNoTracker) {
 
 TEST(MissionFsm, NanGoalIsRefused) {
   World w;
-  w.step();
-  w.step(Eigen::Vector3d(1.0, std::numeric_limits<double>::quiet_NaN(), 0.0));
+  w.send_goal(Eigen::Vector3d(1.0, std::numeric_limits<double>::quiet_NaN(), 0.0));
   EXPECT_EQ(w.out.status.state, MissionState::kIdle);
   EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedNonFinite);
   EXPECT_TRUE(contains(w.out.status.reason, "goal refused"));
@@ -238,8 +243,7 @@ TEST(MissionFsm, GoalOutsideBoundsOrInObstacleIsRefused) {
   w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {
     return (p - Eigen::Vector3d(5.0, 5.0, 0.0)).cwiseAbs().maxCoeff() < 0.5;  // a 1 m box
   });
-  w.step();
-  w.step(Eigen::Vector3d(100.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(100.0, 0.0, 0.0));
   EXPECT_EQ(w.out.status.last_goal_result, GoalResult::kRefusedOutOfBounds);
   EXPECT_TRUE(contains(w.out.status.reason, "outside the mission bounds"));
   w.step(Eigen::Vector3d(5.2, 4.9, 0.0));
@@ -266,8 +270,7 @@ TEST(MissionFsm, GoalWithoutOdometryIsRefused) {
 TEST(MissionFsm, GroundOnlyRunReachesGoal) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_EQ(w.out.status.state, MissionState::kPlanning);
   ASSERT_TRUE(w.out.plan_request.has_value());
   const PlanRequest req = *w.out.plan_request;
@@ -315,8 +318,7 @@ std::optional<TrajectoryUpdate> hybrid_planner(const PlanRequest& r, int index) 
 TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
   World w;
   w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   std::vector<MissionState> states_with_aerial;
   bool saw_fly_command = false, saw_crawl_command = false, saw_takeoff_climb = false;
   double max_z = 0.0;
@@ -381,8 +383,7 @@ TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
 TEST(MissionFsm, TrackerFollowsSetpointHeightDuringFlight) {
   World w;
   w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
   w.run_for(0.5);
   ASSERT_EQ(w.fsm.state(), MissionState::kFlyTracking);
@@ -396,8 +397,7 @@ TEST(MissionFsm, TrackerFollowsSetpointHeightDuringFlight) {
 TEST(MissionFsm, StaleOdometryHoldsThenRecovers) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.run_for(1.0);
   w.publish_odometry = false;
@@ -421,8 +421,7 @@ TEST(MissionFsm, StaleOdometryHoldsThenRecovers) {
 TEST(MissionFsm, StaleOdometryInAirHovers) {
   World w;
   w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
   w.run_for(0.3);
   w.publish_odometry = false;
@@ -435,8 +434,7 @@ TEST(MissionFsm, StaleOdometryInAirHovers) {
 TEST(MissionFsm, PlannerLostWhileCrawlingStopsThenReplansWhenAlive) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.run_for(1.0);
   const double x_lost = w.robot.position_m.x();
@@ -465,8 +463,7 @@ TEST(MissionFsm, PlannerLostWhileCrawlingStopsThenReplansWhenAlive) {
 TEST(MissionFsm, PlannerLostInFlightHovers) {
   World w;
   w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
   w.run_for(0.3);
   w.planner_alive = false;
@@ -485,8 +482,7 @@ TEST(MissionFsm, PlannerLostInFlightHovers) {
 TEST(MissionFsm, PlannerLostHoldProbesAndWaitsForTheRestartedPlanner) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.planner_alive = false;
   w.step();
@@ -509,8 +505,7 @@ TEST(MissionFsm, PlannerLostIsIgnoredWhenConfiguredSo) {
   c.hold_on_planner_lost = false;
   World w(c);
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.planner_alive = false;
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0));
@@ -523,8 +518,7 @@ TEST(MissionFsm, RestartedInTheAirRebuildsFromMorphStateAndHeight) {
   w.robot.position_m = {3.0, 0.0, 1.0};
   w.morph = {MorphConfiguration::kFly, 1.0};
   w.fsm.set_first_request_id(5000);
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_EQ(w.out.status.state, MissionState::kPlanning);
   ASSERT_TRUE(w.out.plan_request.has_value());
   EXPECT_EQ(w.out.plan_request->request_id, 5000u);
@@ -550,8 +544,7 @@ TEST(MissionFsm, AGroundGoalIsReachedOnTheGroundNotInFlight) {
   };
   w.robot.position_m = {6.05, 0.0, 0.6};
   w.morph = {MorphConfiguration::kFly, 1.0};
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0));
   const std::vector<MissionState> v = w.visited();
   EXPECT_NE(std::find(v.begin(), v.end(), MissionState::kLand), v.end());
@@ -565,8 +558,7 @@ TEST(MissionFsm, PlannerFailureAnswersAreRetriedAfterTheRetryDelay) {
   World w;
   w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>(); };
   w.planner_delay_s = 0.01;
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0)) << w.out.status.reason;
   const Config& c = w.fsm.config();
   ASSERT_GT(c.plan_retry_delay_s, 0.0);
@@ -582,8 +574,7 @@ TEST(MissionFsm, PlannerFailureAnswersAreRetriedAfterTheRetryDelay) {
 
 TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {
   World w;  // no planner: requests are never answered
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0));
   const Config& c = w.fsm.config();
   ASSERT_EQ(w.requests.size(), static_cast<size_t>(1 + c.max_plan_retries));
@@ -610,8 +601,7 @@ TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {
 TEST(MissionFsm, PlannerFailureRetriesThenHoldsWithReason) {
   World w;
   w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
   EXPECT_EQ(w.requests.size(), 3u);
   EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
@@ -623,16 +613,14 @@ TEST(MissionFsm, PlannerFailureThenSuccessTracks) {
   w.planner = [](const PlanRequest& r, int index) {
     return index == 0 ? std::optional<TrajectoryUpdate>{} : straight_planner(r, index);
   };
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 2.0));
   EXPECT_EQ(w.requests.size(), 2u);
 }
 
 TEST(MissionFsm, ForeignTrajectoryIsIgnored) {
   World w;
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   w.pending_trajectories.push_back(
       {w.now_ns, {999, make_trajectory({{0, 0, 0}, {3, 0, 0}}, w.now_ns)}});
   w.step();
@@ -649,8 +637,7 @@ TEST(MissionFsm, TrajectoryFarFromRobotIsRejectedAndRetried) {
     }
     return straight_planner(r, index);
   };
-  w.step();
-  w.step(Eigen::Vector3d(3.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 2.0));
   EXPECT_EQ(w.requests.size(), 2u);
   EXPECT_EQ(w.out.status.rejected_inputs, 1u);
@@ -660,8 +647,7 @@ TEST(MissionFsm, MorphThatNeverFinishesHoldsWithReason) {
   World w;
   w.planner = hybrid_planner;
   w.morph_stuck_at = 0.4;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlToFly, 20.0));
   const int64_t morph_start = w.now_ns;
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0));
@@ -684,8 +670,7 @@ TEST(MissionFsm, RefusedMorphCommandsAreRepeatedUntilTheMechanismFollows) {
   World w;
   w.planner = hybrid_planner;
   w.refuse_morph_commands = 2;  // the FLY and the CRAWL command are each refused twice
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlToFly, 20.0));
   const int64_t fly_start = w.now_ns;
   ASSERT_TRUE(w.run_until_state(MissionState::kTakeoff, w.fsm.config().morph_timeout_s));
@@ -704,8 +689,7 @@ TEST(MissionFsm, MorphUnderWayIsNotCommandedAgain) {
   World w;
   w.planner = hybrid_planner;
   w.morph_stuck_at = 0.4;  // started, never finishes: MORPHING until the timeout
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 30.0));
   EXPECT_EQ(w.out.status.hold_cause, HoldCause::kMorphTimeout);
   EXPECT_EQ(w.morph_commands_sent, 1);
@@ -714,8 +698,7 @@ TEST(MissionFsm, MorphUnderWayIsNotCommandedAgain) {
 TEST(MissionFsm, LargeTrackingErrorHoldsThenReplans) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.run_for(1.0);
   w.robot.position_m.y() += 0.8;  // pushed sideways
@@ -734,8 +717,7 @@ TEST(MissionFsm, RecoveriesAreBounded) {
   c.max_hold_recoveries = 1;
   World w(c);
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   for (int round = 0; round < 2; ++round) {
     ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 3.0));
     w.run_for(0.5);
@@ -752,8 +734,7 @@ TEST(MissionFsm, RecoveriesAreBounded) {
 TEST(MissionFsm, NewGoalDuringTrackingReplans) {
   World w;
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.run_for(1.0);
   w.step(Eigen::Vector3d(1.0, 2.0, 0.0));
@@ -769,8 +750,7 @@ TEST(MissionFsm, TransitionLogIsBounded) {
   c.max_transition_log = 2;
   World w(c);
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(1.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 10.0));
   ASSERT_EQ(w.fsm.transitions().size(), 2u);
   EXPECT_EQ(w.fsm.transitions().back().to, MissionState::kGoalReached);
@@ -782,8 +762,7 @@ TEST(MissionFsm, TransitionLogIsBounded) {
 /// Starts the route over the wall (hybrid_planner) to (6, 0, 0).
 void start_route(World& w) {
   w.planner = hybrid_planner;
-  w.step();
-  w.step(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
 }
 
 TEST(MissionFsm, BrakesToAHoverAtTheJunctionBeforeDescending) {
@@ -873,8 +852,7 @@ TEST(MissionFsm, GoalJustBehindIsReachedWithATurnAround) {
   World w;
   w.planner = forward_only_planner;
   w.robot.position_m = {9.27, 0.0, 0.0};  // issue 13: touched down 0.27 m past the goal
-  w.step();
-  w.step(Eigen::Vector3d(9.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(9.0, 0.0, 0.0));
   ASSERT_EQ(w.fsm.state(), MissionState::kTurnAround) << w.out.status.reason;
   EXPECT_TRUE(w.requests.empty());  // no hopeless plan first
   EXPECT_TRUE(contains(w.out.status.reason, "turn-around 1 of 2")) << w.out.status.reason;
@@ -910,8 +888,7 @@ TEST(MissionFsm, GoalJustBehindIsReachedWithATurnAround) {
 TEST(MissionFsm, PlannerFailureForAGoalBehindTurnsAround) {
   World w;
   w.planner = forward_only_planner;
-  w.step();
-  w.step(Eigen::Vector3d(-1.6, 0.3, 0.0));  // behind, beyond turn_around_trigger_m
+  w.send_goal(Eigen::Vector3d(-1.6, 0.3, 0.0));  // behind, beyond turn_around_trigger_m
   ASSERT_EQ(w.fsm.state(), MissionState::kPlanning);
   ASSERT_TRUE(w.run_until_state(MissionState::kTurnAround, 2.0));
   EXPECT_TRUE(contains(w.out.status.reason, "planner failed")) << w.out.status.reason;
@@ -932,8 +909,7 @@ World landed_short_of_the_goal(const Config& cfg) {
   w.planner = no_short_plan_planner;
   w.robot.position_m = {8.85, 0.04, 0.0};
   w.robot.orientation = Eigen::AngleAxisd(-20.0 * kPi / 180.0, Eigen::Vector3d::UnitZ());
-  w.step();
-  w.step(Eigen::Vector3d(9.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(9.0, 0.0, 0.0));
   return w;
 }
 
@@ -969,8 +945,7 @@ TEST(MissionFsm, TurnAroundsAreBoundedThenTheGoalFails) {
   World w(cfg);
   w.planner = forward_only_planner;
   w.ignore_ground_setpoints = true;  // the robot does not move: the goal stays behind
-  w.step();
-  w.step(Eigen::Vector3d(-0.3, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(-0.3, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalFailed, 60.0)) << w.out.status.reason;
   EXPECT_EQ(w.out.status.turn_arounds, cfg.max_turn_arounds);
   EXPECT_TRUE(contains(w.out.status.reason, "unreachable on the ground")) << w.out.status.reason;
@@ -990,8 +965,7 @@ TEST(MissionFsm, TurnAroundBlockedByTheMapIsNotDriven) {
   w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {
     return p.x() > 0.3 || std::abs(p.y()) > 0.4;
   });
-  w.step();
-  w.step(Eigen::Vector3d(-0.3, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(-0.3, 0.0, 0.0));
   EXPECT_NE(w.fsm.state(), MissionState::kTurnAround);
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
   EXPECT_TRUE(contains(w.out.status.reason, "turn-around blocked")) << w.out.status.reason;
@@ -1093,8 +1067,7 @@ TEST(MissionFsm, NotFreeBelowFliesBackAlongTheFlownPathToLand) {
 TEST(MissionFsm, ReasonAlwaysNamesTheLatestRefusedGoal) {
   World w;
   w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) { return p.x() > 4.0 && p.x() < 5.0; });
-  w.step();
-  w.step(Eigen::Vector3d(100.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(100.0, 0.0, 0.0));
   EXPECT_TRUE(contains(w.out.status.reason, "(100.00, 0.00, 0.00)")) << w.out.status.reason;
   const uint64_t seq = w.out.status.reason_seq;
   w.step(Eigen::Vector3d(4.5, 1.0, 0.0));
@@ -1125,8 +1098,7 @@ TEST(MissionFsm, RefusalInAnExhaustedHoldIsNotRewrittenByTheHold) {
   c.max_hold_recoveries = 0;
   World w(c);
   w.planner = straight_planner;
-  w.step();
-  w.step(Eigen::Vector3d(4.0, 0.0, 0.0));
+  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.robot.position_m.y() += 0.8;
   w.step();
