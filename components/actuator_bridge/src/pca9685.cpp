@@ -12,6 +12,13 @@ namespace {
 
 constexpr int64_t kRestartDelayUs = 500;
 
+/// x clamped to the range between x0 and x1 (either order), mapped linearly so x0 -> y0, x1 -> y1.
+double map_clamped(double x, double x0, double x1, double y0, double y1) {
+  const double c = std::clamp(x, std::min(x0, x1), std::max(x0, x1));
+  const double s = (c - x0) / (x1 - x0);
+  return y0 + s * (y1 - y0);
+}
+
 }  // namespace
 
 uint8_t pca9685_prescale(double oscillator_hz, double pwm_hz) {
@@ -76,19 +83,11 @@ void Pca9685::set_off(int channel) {
 }
 
 double ServoCalibration::angle_to_pulse_us(double angle_rad) const {
-  const double lo = std::min(min_angle_rad, max_angle_rad);
-  const double hi = std::max(min_angle_rad, max_angle_rad);
-  const double a = std::clamp(angle_rad, lo, hi);
-  const double s = (a - min_angle_rad) / (max_angle_rad - min_angle_rad);
-  return min_pulse_us + s * (max_pulse_us - min_pulse_us);
+  return map_clamped(angle_rad, min_angle_rad, max_angle_rad, min_pulse_us, max_pulse_us);
 }
 
 double ServoCalibration::pulse_us_to_angle(double pulse_us) const {
-  const double lo = std::min(min_pulse_us, max_pulse_us);
-  const double hi = std::max(min_pulse_us, max_pulse_us);
-  const double p = std::clamp(pulse_us, lo, hi);
-  const double s = (p - min_pulse_us) / (max_pulse_us - min_pulse_us);
-  return min_angle_rad + s * (max_angle_rad - min_angle_rad);
+  return map_clamped(pulse_us, min_pulse_us, max_pulse_us, min_angle_rad, max_angle_rad);
 }
 
 }  // namespace hyfcq::actuator_bridge
