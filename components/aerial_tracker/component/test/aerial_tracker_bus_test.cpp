@@ -215,19 +215,11 @@ TEST(AerialTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
 }
 
 TEST(AerialTrackerBus, BadParametersFailStartWithTheKeyNamed) {
-  try {
-    make_container("{position_gain_kp: [1.0, 2.0]}");
-    FAIL() << "a 2-element gain vector was accepted";
-  } catch (const rt::ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("position_gain_kp"), std::string::npos) << e.what();
-  }
-  try {
-    make_container("{hover_throttle_initial: 0.9}");  // above hover_throttle_max 0.8
-    FAIL() << "inconsistent hover throttle bounds were accepted";
-  } catch (const rt::ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("hover_throttle_initial"), std::string::npos)
-        << e.what();
-  }
+  expect_start_fails_naming(kBus, "{position_gain_kp: [1.0, 2.0]}", "position_gain_kp",
+                            "a 2-element gain vector was accepted");
+  // hover_throttle_initial above hover_throttle_max 0.8:
+  expect_start_fails_naming(kBus, "{hover_throttle_initial: 0.9}", "hover_throttle_initial",
+                            "inconsistent hover throttle bounds were accepted");
 }
 
 }  // namespace

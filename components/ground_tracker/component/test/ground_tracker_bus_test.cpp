@@ -248,19 +248,12 @@ TEST(GroundTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
 }
 
 TEST(GroundTrackerBus, BadParametersFailStartWithTheKeyNamed) {
-  try {
-    make_container("{throttle_max: 0.5}");
-    FAIL() << "throttle_max above the crawl cap was accepted";
-  } catch (const rt::ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("throttle_max"), std::string::npos) << e.what();
-  }
-  try {
-    make_container("{position_error_threshold_m: 0.01}");  // below the 0.02 m deadband
-    FAIL() << "inconsistent weight schedule was accepted";
-  } catch (const rt::ParameterError& e) {
-    EXPECT_NE(std::string(e.what()).find("position_error_threshold_m"), std::string::npos)
-        << e.what();
-  }
+  expect_start_fails_naming(kBus, "{throttle_max: 0.5}", "throttle_max",
+                            "throttle_max above the crawl cap was accepted");
+  // position_error_threshold_m below the 0.02 m deadband:
+  expect_start_fails_naming(kBus, "{position_error_threshold_m: 0.01}",
+                            "position_error_threshold_m",
+                            "inconsistent weight schedule was accepted");
   EXPECT_THROW(make_container("{k_yy: 1.0}"), rt::ParameterError);  // unknown key
 }
 

@@ -19,6 +19,7 @@
 
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "hyfcq/runtime/params.hpp"
 #include "hyfcq/topics/topics.hpp"
 
 namespace hyfcq::tracker_bus {
@@ -167,6 +168,18 @@ inline std::unique_ptr<runtime::Container> make_container(const Bus& bus,
                                        ", params: " + tracker_params + "}\n"
                                        "  - {name: recorder, plugin: " + recorder + "}\n"),
                             bus.tracker + "_bus_test", "."));
+}
+
+/// Starting the tracker with `tracker_params` fails with a ParameterError that names `key`
+/// (`accepted` is the failure message should it start).
+inline void expect_start_fails_naming(const Bus& bus, const std::string& tracker_params,
+                                      const std::string& key, const std::string& accepted) {
+  try {
+    make_container(bus, tracker_params);
+    FAIL() << accepted;
+  } catch (const runtime::ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
 }
 
 inline void run_until_s(runtime::Container& c, double t_s) {
