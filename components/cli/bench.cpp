@@ -228,16 +228,21 @@ void raw_endpoints(rt::Participant& p, const rt::TopicInfo& out, const rt::Topic
                                                    dds::StatusMask::data_available());
 }
 
+/// Measures the round trips of pings written by the raw ping side's writer.
+Result measure_raw(const std::string& mode, const RawSide& ping_side, size_t bytes, int samples) {
+  auto ping = make_ping(bytes);
+  return measure(mode, bytes, samples, [&](uint64_t seq) {
+    ping->seq(seq);
+    ping_side.writer->write(ping.get());
+  });
+}
+
 Result bench_raw_inprocess(size_t bytes, int samples) {
   auto p = raw_participant("bench_raw");
   RawSide ping_side, pong_side;
   raw_endpoints(*p, rt::topics::kPong_info, rt::topics::kPing_info, pong_side, true);
   raw_endpoints(*p, rt::topics::kPing_info, rt::topics::kPong_info, ping_side, false);
-  auto ping = make_ping(bytes);
-  Result r = measure("raw Fast DDS, same process", bytes, samples, [&](uint64_t seq) {
-    ping->seq(seq);
-    ping_side.writer->write(ping.get());
-  });
+  Result r = measure_raw("raw Fast DDS, same process", ping_side, bytes, samples);
   p->subscriber()->delete_datareader(ping_side.reader);
   p->subscriber()->delete_datareader(pong_side.reader);
   return r;
@@ -247,11 +252,7 @@ Result bench_raw_remote(size_t bytes, int samples) {
   auto p = raw_participant("bench_raw_ping");
   RawSide ping_side;
   raw_endpoints(*p, rt::topics::kPing_info, rt::topics::kPong_info, ping_side, false);
-  auto ping = make_ping(bytes);
-  Result r = measure("raw Fast DDS, two processes", bytes, samples, [&](uint64_t seq) {
-    ping->seq(seq);
-    ping_side.writer->write(ping.get());
-  });
+  Result r = measure_raw("raw Fast DDS, two processes", ping_side, bytes, samples);
   p->subscriber()->delete_datareader(ping_side.reader);
   return r;
 }
