@@ -23,10 +23,9 @@
 #include "hyfcq/runtime/participant.hpp"
 #include "hyfcq/runtime/raw_type.hpp"
 #include "hyfcq/runtime/topic_registry.hpp"
-#if HYFCQ_HAVE_INTROSPECTION
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/introspection/type_registry.hpp"
-#endif
+#include "record_util.hpp"
 
 namespace hyfcq::cli {
 
@@ -36,6 +35,14 @@ namespace dds = eprosima::fastdds::dds;
 namespace {
 
 namespace v = hyfcq::runtime::validate;
+
+/// The configuration of a verb's participant: its name, on `domain`.
+rt::ParticipantConfig participant_config(const char* name, int domain) {
+  rt::ParticipantConfig pc;
+  pc.name = name;
+  pc.domain_id = domain;
+  return pc;
+}
 
 /// `topic pub --rate` [Hz]: one message per 100 s up to 1 kHz (the CLI writes from one thread).
 const v::Bounds kPubRateHz{0.01, 1000.0};
@@ -60,10 +67,7 @@ Endpoint resolve_endpoint(const std::string& name, double wait_s, int domain) {
   std::condition_variable cv;
   Endpoint found;
   const std::string wanted = name.rfind("rt/", 0) == 0 ? name : "rt/" + name;
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_discovery";
-  pc.domain_id = domain;
-  rt::Participant participant(pc, [&](const rt::DiscoveryEvent& e) {
+  rt::Participant participant(participant_config("hyfcq_cli_discovery", domain), [&](const rt::DiscoveryEvent& e) {
     if (e.kind != rt::DiscoveryEvent::Kind::kWriterDiscovered) return;
     if (e.topic_name != wanted && e.topic_name != name) return;
     std::lock_guard<std::mutex> lock(mutex);
@@ -114,17 +118,6 @@ class RawReader : public dds::DataReaderListener {
   dds::DataReader* reader_{nullptr};
 };
 
-#if HYFCQ_HAVE_INTROSPECTION
-const introspection::TypeRegistry& registry() {
-  static const introspection::TypeRegistry r = [] {
-    introspection::TypeRegistry reg;
-    reg.add_idl_bundle(rt::registered_idl());
-    return reg;
-  }();
-  return r;
-}
-#endif
-
 // ---------------------------------------------------------------- list
 
 int topic_list(double wait_s, int domain, bool show_types) {
@@ -134,10 +127,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
   };
   std::mutex mutex;
   std::map<std::string, Counts> topics;
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_list";
-  pc.domain_id = domain;
-  rt::Participant participant(pc, [&](const rt::DiscoveryEvent& e) {
+  rt::Participant participant(participant_config("hyfcq_cli_list", domain), [&](const rt::DiscoveryEvent& e) {
     std::lock_guard<std::mutex> lock(mutex);
     using K = rt::DiscoveryEvent::Kind;
     if (e.topic_name.empty()) return;
@@ -170,10 +160,7 @@ int topic_list(double wait_s, int domain, bool show_types) {
 int topic_hz(const std::string& name, double duration_s, int window, int domain) {
   install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_hz";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(participant_config("hyfcq_cli_hz", domain));
   std::mutex mutex;
   std::vector<int64_t> arrivals;
   uint64_t bytes = 0;
@@ -212,10 +199,7 @@ int topic_hz(const std::string& name, double duration_s, int window, int domain)
 int topic_echo(const std::string& name, int count, double timeout_s, bool raw, int domain) {
   install_stop_signals();
   const Endpoint ep = resolve_endpoint(name, 3.0, domain);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_echo";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  rt::Participant participant(participant_config("hyfcq_cli_echo", domain));
   std::mutex mutex;
   std::condition_variable cv;
   int printed = 0;
@@ -224,16 +208,14 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
     std::lock_guard<std::mutex> lock(mutex);
     if (count > 0 && printed >= count) return;
     std::ostringstream out;
-#if HYFCQ_HAVE_INTROSPECTION
     if (!raw) {
       try {
-        const auto value = introspection::decode(registry(), ep.type_name, s.bytes.data(), s.bytes.size());
+        const auto value = introspection::decode(record::embedded_registry(), ep.type_name, s.bytes.data(), s.bytes.size());
         out << introspection::to_yaml(value) << "---\n";
       } catch (const std::exception& e) {
         out << "# cannot decode " << s.bytes.size() << " bytes as " << ep.type_name << ": " << e.what() << "\n---\n";
       }
     }
-#endif
     if (raw || out.str().empty()) {
       out << "# " << s.bytes.size() << " bytes\n";
       for (size_t i = 0; i < s.bytes.size(); ++i) {
@@ -266,7 +248,6 @@ int topic_echo(const std::string& name, int count, double timeout_s, bool raw, i
 
 int topic_pub(const std::string& name, const std::string& yaml_text, double rate_hz, int count,
               double linger_s, int domain) {
-#if HYFCQ_HAVE_INTROSPECTION
   install_stop_signals();
   // No default message: an empty one would be a real command (a goal at the origin, zero
   // thrust); `'{}'` says "all fields zero" on purpose.
@@ -282,11 +263,8 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
     throw std::runtime_error(std::string("message is not valid YAML: ") + e.what());
   }
   rt::RawSample sample;
-  sample.bytes = introspection::encode(registry(), ep.type_name, fields);
-  rt::ParticipantConfig pc;
-  pc.name = "hyfcq_cli_pub";
-  pc.domain_id = domain;
-  rt::Participant participant(pc);
+  sample.bytes = introspection::encode(record::embedded_registry(), ep.type_name, fields);
+  rt::Participant participant(participant_config("hyfcq_cli_pub", domain));
   dds::TypeSupport type(new rt::RawPubSubType(ep.type_name));
   dds::Topic* topic = participant.topic(ep.dds_name, type);
   dds::DataWriter* writer = participant.publisher()->create_datawriter(topic, rt::make_writer_qos(ep.qos));
@@ -313,10 +291,6 @@ int topic_pub(const std::string& name, const std::string& yaml_text, double rate
   sleep_unless_stopped(std::chrono::duration<double>(linger_s));
   participant.publisher()->delete_datawriter(writer);
   return 0;
-#else
-  (void)name, (void)yaml_text, (void)rate_hz, (void)count, (void)linger_s, (void)domain;
-  throw std::runtime_error("topic pub needs the introspection library");
-#endif
 }
 
 }  // namespace

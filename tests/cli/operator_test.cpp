@@ -26,18 +26,13 @@ namespace {
 namespace fs = std::filesystem;
 namespace mc = hyfcq::mcap;
 using hyfcq::testing::bin;
+using hyfcq::testing::write_file_in;
 using hyfcq::testing::Child;
 
 /// A fresh directory for this test process.
 const fs::path& work_dir() {
   static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_operator_test");
   return dir;
-}
-
-std::string write_file(const std::string& name, const std::string& text) {
-  const fs::path p = work_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
 }
 
 std::string source_path(const std::string& relative) {
@@ -147,7 +142,7 @@ TEST_P(BadInputTest, IsAClearError) {
   const BadInput& row = GetParam();
   std::vector<std::string> argv = row.argv;
   if (!row.file_text.empty()) {
-    const std::string file = write_file(row.name + ".yaml", row.file_text);
+    const std::string file = write_file_in(work_dir(), row.name + ".yaml", row.file_text);
     for (auto& a : argv) {
       if (a == "@FILE") a = file;
     }
@@ -184,7 +179,7 @@ TEST(SafeBehaviour, PubAtLowRateEndsPromptlyOnSigterm) {
 TEST(SafeBehaviour, CampaignStopsItsDeploymentOnSigterm) {
   ASSERT_TRUE(hyfcq::testing::enter_source_dir());  // the deployment's paths are repository-relative
   const fs::path out = work_dir() / "interrupted_campaign";
-  const std::string file = write_file(
+  const std::string file = write_file_in(work_dir(),
       "interrupt.yaml", "name: interrupt\nscenarios:\n  - name: s\n    deployment: " +
                             source_path("deploy/faults/ground.yaml") +
                             "\n    timeout_s: 60\n    record: false\n"

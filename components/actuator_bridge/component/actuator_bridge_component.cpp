@@ -1,7 +1,7 @@
 // actuator_bridge: the only component that knows PX4 (NED/FRD frames, px4_msgs fields, offboard
 // rules) and the morph servo.
 //
-// DDS glue around hyfcq_bridge_logic:
+// DDS glue around hyfcq_actuator_bridge:
 //  - PX4 -> hyfcq: fmu/out/vehicle_odometry -> odometry (ENU/FLU; invalid/NaN samples rejected
 //    and counted), fmu/out/vehicle_status -> autopilot_state, fmu/out/sensor_combined -> imu;
 //  - hyfcq -> PX4: only the active tracker's command (active_tracker) passes the CommandGate
@@ -33,43 +33,35 @@
 #include <string>
 
 
-#include "hyfcq/bridge/airborne_detector.hpp"
-#include "hyfcq/bridge/command_gate.hpp"
-#include "hyfcq/bridge/command_limiter.hpp"
+#include "hyfcq/actuator_bridge/airborne_detector.hpp"
+#include "hyfcq/actuator_bridge/command_gate.hpp"
+#include "hyfcq/actuator_bridge/command_limiter.hpp"
 #include "hyfcq/px4/frames.hpp"
 #include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/common/angles.hpp"
-#include "hyfcq/bridge/i2c_bus.hpp"
-#include "hyfcq/bridge/morph_servo.hpp"
-#include "hyfcq/bridge/offboard_sequencer.hpp"
-#include "hyfcq/bridge/pca9685.hpp"
+#include "hyfcq/actuator_bridge/i2c_bus.hpp"
+#include "hyfcq/actuator_bridge/morph_servo.hpp"
+#include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
+#include "hyfcq/actuator_bridge/pca9685.hpp"
+#include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
 
-namespace hyfcq::bridge {
+namespace hyfcq::actuator_bridge {
 namespace {
 
 namespace rt = hyfcq::runtime;
 namespace m = hyfcq_msgs::msg;
 namespace px4m = px4_msgs::msg;
 
-/// ActiveTracker.tracker / ActuatorCommand.source values.
-constexpr uint8_t kTrackerNone = 0;
-constexpr uint8_t kTrackerGround = 1;
-constexpr uint8_t kTrackerAerial = 2;
-/// MorphState.state values.
-constexpr uint8_t kMorphCrawl = 0;
-constexpr uint8_t kMorphMorphing = 1;
-constexpr uint8_t kMorphFly = 2;
-
 
 const char* tracker_name(uint8_t tracker) {
   switch (tracker) {
-    case kTrackerNone: return "none";
-    case kTrackerGround: return "ground";
-    case kTrackerAerial: return "aerial";
+    case m::TRACKER_NONE: return "none";
+    case m::TRACKER_GROUND: return "ground";
+    case m::TRACKER_AERIAL: return "aerial";
   }
   return "invalid";
 }
@@ -83,9 +75,6 @@ std::array<double, 3> to_d3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.
 std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
-/// VehicleOdometry POSE_FRAME_NED / VELOCITY_FRAME_NED (px4_msgs v1.14).
-constexpr uint8_t kPx4PoseFrameNed = 1;
-constexpr uint8_t kPx4VelocityFrameNed = 1;
 
 px4m::VehicleCommand to_dds(const px4::VehicleCommand& c) {
   px4m::VehicleCommand msg;
@@ -178,10 +167,10 @@ class ActuatorBridge final : public rt::Component {
         px4_topic_(declare_namespace(node)),
         gate_(declare_gate_config(node.params())),
         sequencer_(declare_sequencer_config(node.params())),
-        px4_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "px4_status_timeout_s", 2.0, {0.1, 30}, "s",
+        px4_status_timeout_ns_(declare_duration_ns(
+            node.params(), "px4_status_timeout_s", 2.0, {0.1, 30},
             "PX4 vehicle_status older than this = autopilot disconnected (PX4 v1.14 sends "
-            "2 Hz + on change: 2 s = three lost samples)"))),
+            "2 Hz + on change: 2 s = three lost samples)")),
         limiter_(declare_limiter_config(node.params())),
         airborne_(declare_airborne_config(node.params())),
         forward_vio_(node.params().declare_bool(
@@ -193,9 +182,9 @@ class ActuatorBridge final : public rt::Component {
             "gate/watchdog step and rates-setpoint rate (also sent on every command)"))),
         status_period_ns_(rt::rate_to_period_ns(node.params().declare_double(
             "status_rate_hz", 10.0, {0.1, 100}, "Hz", "bridge_status rate"))),
-        sim_status_timeout_ns_(rt::seconds_to_ns(node.params().declare_double(
-            "sim_status_timeout_s", 0.5, {0.05, 10}, "s",
-            "sim backend: sim_status older than this falls back to the travel-time estimate"))),
+        sim_status_timeout_ns_(declare_duration_ns(
+            node.params(), "sim_status_timeout_s", 0.5, {0.05, 10},
+            "sim backend: sim_status older than this falls back to the travel-time estimate")),
         servo_backend_(node.params().declare_string("servo_backend", "sim",
                                                     "morph servo backend", {"sim", "pca9685"})),
         assumed_fly_(node.params().declare_string(
@@ -227,10 +216,10 @@ class ActuatorBridge final : public rt::Component {
         [this](const px4m::SensorCombined& m) { on_sensor_combined(m); });
     ground_sub_ = node.create_subscription(
         rt::topics::kGroundCommand,
-        [this](const m::ActuatorCommand& m) { on_command(kTrackerGround, m); });
+        [this](const m::ActuatorCommand& c) { on_command(m::TRACKER_GROUND, c); });
     aerial_sub_ = node.create_subscription(
         rt::topics::kAerialCommand,
-        [this](const m::ActuatorCommand& m) { on_command(kTrackerAerial, m); });
+        [this](const m::ActuatorCommand& c) { on_command(m::TRACKER_AERIAL, c); });
     active_sub_ = node.create_subscription(
         rt::topics::kActiveTracker, [this](const m::ActiveTracker& m) { on_active_tracker(m); });
     morph_sub_ = node.create_subscription(
@@ -289,38 +278,38 @@ class ActuatorBridge final : public rt::Component {
                                           {0.01, 2}, "m/s", "|vz| below this = still");
     c.landed_throttle = p.declare_double("airborne_landed_throttle", c.landed_throttle, {0, 1},
                                          "", "forwarded throttle below this = low thrust");
-    c.landed_time_ns = rt::seconds_to_ns(p.declare_double(
-        "airborne_landed_time_s", 0.5, {0, 10}, "s", "down and still this long = landed"));
+    c.landed_time_ns = declare_duration_ns(p, "airborne_landed_time_s", 0.5, {0, 10},
+                                           "down and still this long = landed");
     return c;
   }
 
   static CommandGateConfig declare_gate_config(rt::Parameters& p) {
     CommandGateConfig c;
-    c.stale_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "command_timeout_s", 0.1, {0.005, 5}, "s",
-        "watchdog: active command older than this -> ground zero / air hold"));
+    c.stale_timeout_ns =
+        declare_duration_ns(p, "command_timeout_s", 0.1, {0.005, 5},
+                            "watchdog: active command older than this -> ground zero / air hold");
     c.crawl_throttle_max = p.declare_double("crawl_throttle_max", 0.2, {0, 1}, "",
                                             "throttle clamp in crawl mode (paper: 0.2)");
     c.flight_throttle_max = p.declare_double("flight_throttle_max", 1.0, {0, 1}, "",
                                              "throttle clamp in flight");
     c.max_body_rate_radps = p.declare_double("max_body_rate_radps", 12.0, {0.1, 50}, "rad/s",
                                              "commands with a larger |rate| are rejected");
-    c.max_future_ns = rt::seconds_to_ns(p.declare_double(
-        "max_command_lead_s", 0.05, {0, 10}, "s", "tolerated command stamp lead over now"));
-    c.hold_retry_interval_ns = rt::seconds_to_ns(
-        p.declare_double("hold_retry_interval_s", 0.3, {0.01, 10}, "s",
-                         "hold request repetition while PX4 stays in OFFBOARD"));
-    c.hold_fallback_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "hold_fallback_timeout_s", 0.6, {0.05, 10}, "s",
-        "PX4 still in OFFBOARD this long after the hold request -> AUTO_LAND (NAV_LAND)"));
-    c.land_retry_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "land_retry_interval_s", 0.5, {0.05, 10}, "s",
-        "AUTO_LAND request repetition while PX4 stays in OFFBOARD"));
-    c.reengage_settle_ns = rt::seconds_to_ns(p.declare_double(
-        "reengage_settle_s", 1.0, {0, 30}, "s",
-        "after an in-air hold: command stream fresh this long before re-engaging offboard"));
-    c.reengage_min_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "reengage_min_interval_s", 5.0, {0, 300}, "s", "at most one in-air re-engage per this"));
+    c.max_future_ns = declare_duration_ns(p, "max_command_lead_s", 0.05, {0, 10},
+                                          "tolerated command stamp lead over now");
+    c.hold_retry_interval_ns =
+        declare_duration_ns(p, "hold_retry_interval_s", 0.3, {0.01, 10},
+                            "hold request repetition while PX4 stays in OFFBOARD");
+    c.hold_fallback_timeout_ns = declare_duration_ns(
+        p, "hold_fallback_timeout_s", 0.6, {0.05, 10},
+        "PX4 still in OFFBOARD this long after the hold request -> AUTO_LAND (NAV_LAND)");
+    c.land_retry_interval_ns =
+        declare_duration_ns(p, "land_retry_interval_s", 0.5, {0.05, 10},
+                            "AUTO_LAND request repetition while PX4 stays in OFFBOARD");
+    c.reengage_settle_ns = declare_duration_ns(
+        p, "reengage_settle_s", 1.0, {0, 30},
+        "after an in-air hold: command stream fresh this long before re-engaging offboard");
+    c.reengage_min_interval_ns = declare_duration_ns(p, "reengage_min_interval_s", 5.0, {0, 300},
+                                                     "at most one in-air re-engage per this");
     return c;
   }
 
@@ -336,13 +325,13 @@ class ActuatorBridge final : public rt::Component {
     c.setpoints_before_request = static_cast<int>(
         p.declare_int("offboard_setpoints_before_request", 12, {1, 1000}, "",
                       "stream length before the mode/arm request (PX4 wants ~1 s)"));
-    c.retry_interval_ns = rt::seconds_to_ns(p.declare_double(
-        "offboard_retry_interval_s", 1.0, {0.1, 30}, "s", "re-send unconfirmed mode/arm"));
+    c.retry_interval_ns = declare_duration_ns(p, "offboard_retry_interval_s", 1.0, {0.1, 30},
+                                              "re-send unconfirmed mode/arm");
     c.max_attempts = static_cast<int>(p.declare_int("offboard_max_attempts", 5, {0, 1000}, "",
                                                     "request rounds before giving up; 0 = no limit"));
-    c.status_timeout_ns = rt::seconds_to_ns(p.declare_double(
-        "sequencer_status_timeout_s", 2.0, {0.1, 30}, "s",
-        "handshake restarts after PX4 status was lost this long"));
+    c.status_timeout_ns =
+        declare_duration_ns(p, "sequencer_status_timeout_s", 2.0, {0.1, 30},
+                            "handshake restarts after PX4 status was lost this long");
     c.target_system = static_cast<uint8_t>(
         p.declare_int("px4_target_system", 1, {0, 255}, "", "MAV_SYS_ID of PX4"));
     c.target_component = static_cast<uint8_t>(
@@ -461,10 +450,10 @@ class ActuatorBridge final : public rt::Component {
     px4m::VehicleOdometry out;
     out.timestamp(px4::ns_to_us(node_.now_ns()));
     out.timestamp_sample(px4::ns_to_us(msg.header().stamp_ns()));
-    out.pose_frame(kPx4PoseFrameNed);
+    out.pose_frame(px4::kPoseFrameNed);
     out.position(to_f3(px4::enu_to_ned(p)));
     out.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(q.normalized())));
-    out.velocity_frame(kPx4VelocityFrameNed);
+    out.velocity_frame(px4::kVelocityFrameNed);
     out.velocity(to_f3(px4::enu_to_ned(v)));
     out.angular_velocity(to_f3(px4::flu_to_frd(to_eigen(msg.angular_velocity_radps()))));
     const auto& pv = msg.position_variance_m2();
@@ -554,18 +543,19 @@ class ActuatorBridge final : public rt::Component {
 
   // ------------------------------------------------------------------------- hyfcq -> PX4
 
-  /// Current morph configuration as MorphState.state (0 crawl, 1 morphing, 2 fly).
+  /// Current morph configuration as MorphState.state (m::MORPH_STATE_*).
   uint8_t morph_state() const { return current_morph().state(); }
 
   bool in_air() const {
     return px4_status_ && px4_status_->arming_state() == px4::kArmingStateArmed &&
-           airborne_.airborne() && morph_state() == kMorphFly;
+           airborne_.airborne() && morph_state() == m::MORPH_STATE_FLY;
   }
 
   VehicleCondition vehicle_condition() const {
     VehicleCondition v;
     v.in_air = in_air();
-    const bool fly = v.in_air || (morph_state() == kMorphFly && active_tracker_ == kTrackerAerial);
+    const bool fly = v.in_air || (morph_state() == m::MORPH_STATE_FLY &&
+                                  active_tracker_ == m::TRACKER_AERIAL);
     v.mode = fly ? LocomotionMode::kFly : LocomotionMode::kCrawl;
     const bool known = px4_connected(node_.now_ns()) && px4_status_;
     v.px4_offboard = !known || px4_status_->nav_state() == px4::kNavStateOffboard;
@@ -574,10 +564,10 @@ class ActuatorBridge final : public rt::Component {
   }
 
   void on_active_tracker(const m::ActiveTracker& msg) {
-    if (msg.tracker() > kTrackerAerial) {
+    if (msg.tracker() > m::TRACKER_AERIAL) {
       set_fault("active_tracker " + std::to_string(msg.tracker()) + " invalid: using none");
       node_.logger().error("active_tracker {} is not 0/1/2: no tracker forwarded", msg.tracker());
-      active_tracker_ = kTrackerNone;
+      active_tracker_ = m::TRACKER_NONE;
       return;
     }
     if (msg.tracker() != active_tracker_) {
@@ -713,7 +703,7 @@ class ActuatorBridge final : public rt::Component {
 
   void on_morph_command(const m::MorphCommand& msg) {
     const int64_t now = node_.now_ns();
-    if (msg.target() > 1) {
+    if (msg.target() > m::MORPH_TARGET_FLY) {
       ++rejected_morph_;
       set_fault("morph_command target " + std::to_string(msg.target()) + " invalid");
       node_.logger().error("morph_command target {} is not 0 (crawl) / 1 (fly): ignored",
@@ -726,7 +716,8 @@ class ActuatorBridge final : public rt::Component {
       node_.logger().error("morph_command refused: airborne");
       return;
     }
-    const MorphTarget target = msg.target() == 1 ? MorphTarget::kFly : MorphTarget::kCrawl;
+    const MorphTarget target =
+        msg.target() == m::MORPH_TARGET_FLY ? MorphTarget::kFly : MorphTarget::kCrawl;
     try {
       servo_->command(target, now);
     } catch (const std::exception& e) {
@@ -736,8 +727,8 @@ class ActuatorBridge final : public rt::Component {
     }
     commanded_target_ = msg.target();
     publish_servo_command(now);
-    node_.logger().info("morph -> {} (servo {} backend)", msg.target() == 1 ? "fly" : "crawl",
-                        servo_backend_);
+    node_.logger().info("morph -> {} (servo {} backend)",
+                        msg.target() == m::MORPH_TARGET_FLY ? "fly" : "crawl", servo_backend_);
     publish_morph_state(/*force=*/true);
   }
 
@@ -747,8 +738,8 @@ class ActuatorBridge final : public rt::Component {
     m::ServoCommand sc;
     sc.header().stamp_ns(now);
     sc.header().seq(servo_seq_++);
-    sc.angle_rad(*commanded_target_ == 1 ? servo_->config().fly_angle_rad
-                                         : servo_->config().crawl_angle_rad);
+    sc.angle_rad(*commanded_target_ == m::MORPH_TARGET_FLY ? servo_->config().fly_angle_rad
+                                                           : servo_->config().crawl_angle_rad);
     sc.travel_time_s(servo_travel_time_s_);
     servo_pub_.publish(std::move(sc));
     last_servo_publish_ns_ = now;
@@ -758,11 +749,13 @@ class ActuatorBridge final : public rt::Component {
   /// should_repeat_sim_servo_command).
   void resend_servo_if_not_followed(int64_t now) {
     if (!servo_pub_ || !commanded_target_ || !sim_morph_state_) return;
-    const MorphTarget commanded = *commanded_target_ == 1 ? MorphTarget::kFly : MorphTarget::kCrawl;
-    const MorphState simulated = *sim_morph_state_ == kMorphCrawl      ? MorphState::kCrawl
-                                 : *sim_morph_state_ == kMorphMorphing ? MorphState::kMorphing
-                                 : *sim_morph_state_ == kMorphFly      ? MorphState::kFly
-                                                                       : MorphState::kUnknown;
+    const MorphTarget commanded =
+        *commanded_target_ == m::MORPH_TARGET_FLY ? MorphTarget::kFly : MorphTarget::kCrawl;
+    const uint8_t sim = *sim_morph_state_;
+    const MorphState simulated = sim == m::MORPH_STATE_CRAWL      ? MorphState::kCrawl
+                                 : sim == m::MORPH_STATE_MORPHING ? MorphState::kMorphing
+                                 : sim == m::MORPH_STATE_FLY      ? MorphState::kFly
+                                                                  : MorphState::kUnknown;
     if (!should_repeat_sim_servo_command(commanded, simulated, in_air(), now - last_servo_publish_ns_))
       return;
     node_.logger().info("servo command repeated: vehicle_sim has not followed it");
@@ -782,29 +775,33 @@ class ActuatorBridge final : public rt::Component {
     out.header().stamp_ns(now);
     const bool sim_fresh = sim_morph_state_ && last_sim_status_ns_ &&
                            now - *last_sim_status_ns_ <= sim_status_timeout_ns_ &&
-                           *sim_morph_state_ <= kMorphFly;
+                           *sim_morph_state_ <= m::MORPH_STATE_FLY;
     if (sim_fresh) {
       out.state(*sim_morph_state_);
       out.target(commanded_target_ ? *commanded_target_
-                                   : static_cast<uint8_t>(*sim_morph_state_ == kMorphFly));
-      out.progress(*sim_morph_state_ == kMorphMorphing ? std::min(est.progress, 0.99) : 1.0);
+                     : *sim_morph_state_ == m::MORPH_STATE_FLY ? m::MORPH_TARGET_FLY
+                                                               : m::MORPH_TARGET_CRAWL);
+      out.progress(*sim_morph_state_ == m::MORPH_STATE_MORPHING ? std::min(est.progress, 0.99)
+                                                                : 1.0);
       return out;
     }
     switch (est.state) {
       case MorphState::kUnknown:
-        out.state(assumed_fly_ ? kMorphFly : kMorphCrawl);
-        out.target(assumed_fly_ ? 1 : 0);
+        out.state(assumed_fly_ ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL);
+        out.target(assumed_fly_ ? m::MORPH_TARGET_FLY : m::MORPH_TARGET_CRAWL);
         out.progress(1.0);
         break;
       case MorphState::kCrawl:
       case MorphState::kFly:
-        out.state(est.state == MorphState::kFly ? kMorphFly : kMorphCrawl);
-        out.target(est.target == MorphTarget::kFly ? 1 : 0);
+        out.state(est.state == MorphState::kFly ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL);
+        out.target(est.target == MorphTarget::kFly ? m::MORPH_TARGET_FLY
+                                                   : m::MORPH_TARGET_CRAWL);
         out.progress(1.0);
         break;
       case MorphState::kMorphing:
-        out.state(kMorphMorphing);
-        out.target(est.target == MorphTarget::kFly ? 1 : 0);
+        out.state(m::MORPH_STATE_MORPHING);
+        out.target(est.target == MorphTarget::kFly ? m::MORPH_TARGET_FLY
+                                                   : m::MORPH_TARGET_CRAWL);
         out.progress(est.progress);
         break;
     }
@@ -816,7 +813,7 @@ class ActuatorBridge final : public rt::Component {
     m::MorphState s = current_morph();
     const bool changed = !last_morph_ || last_morph_->state() != s.state() ||
                          last_morph_->target() != s.target() ||
-                         s.state() == kMorphMorphing;
+                         s.state() == m::MORPH_STATE_MORPHING;
     if (!force && !changed) return;
     s.header().seq(morph_seq_++);
     last_morph_ = s;
@@ -893,7 +890,7 @@ class ActuatorBridge final : public rt::Component {
   rt::TimerHandle control_timer_;
   rt::TimerHandle status_timer_;
 
-  uint8_t active_tracker_{kTrackerNone};
+  uint8_t active_tracker_{m::TRACKER_NONE};
   std::optional<px4m::VehicleStatus> px4_status_;
   std::optional<int64_t> last_px4_status_ns_;
   bool published_connected_{false};
@@ -927,6 +924,6 @@ class ActuatorBridge final : public rt::Component {
   uint32_t status_seq_{0};
 };
 
-}  // namespace hyfcq::bridge
+}  // namespace hyfcq::actuator_bridge
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::bridge::ActuatorBridge, "actuator_bridge")
+HYFCQ_REGISTER_COMPONENT(hyfcq::actuator_bridge::ActuatorBridge, "actuator_bridge")

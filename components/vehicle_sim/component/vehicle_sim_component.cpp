@@ -1,6 +1,6 @@
 // vehicle_sim: stands in for PX4 + the HyFCQ + its depth camera on the bus.
 //
-// DDS glue only: the physics, the PX4 emulation and the sensors live in hyfcq_vehicle_model
+// DDS glue only: the physics, the PX4 emulation and the sensors live in hyfcq_vehicle_sim
 // (VehicleSim facade). This component
 //  - steps the simulator from a timer at the dynamics rate (simulated time in lockstep);
 //  - speaks PX4 v1.14's uXRCE-DDS interface, as PX4 would: it publishes fmu/out/vehicle_odometry
@@ -27,10 +27,10 @@
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
-#include "hyfcq/sim/vehicle_profile.hpp"
-#include "hyfcq/sim/vehicle_sim.hpp"
+#include "hyfcq/vehicle_sim/vehicle_profile.hpp"
+#include "hyfcq/vehicle_sim/vehicle_sim.hpp"
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 namespace rt = hyfcq::runtime;
@@ -40,12 +40,20 @@ namespace px4m = px4_msgs::msg;
 /// PX4 VehicleStatus constants (v1.14 vehicle_status.msg / MAVLink).
 constexpr uint8_t kVehicleTypeRotaryWing = 1;
 constexpr uint8_t kMavTypeQuadrotor = 2;
-constexpr uint8_t kPoseFrameNed = 1;
-constexpr uint8_t kVelocityFrameNed = 1;
 
 
 std::array<float, 3> to_f3(const Eigen::Vector3d& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
+}
+
+/// SimStatus.morph_state code of the mechanism's phase.
+uint8_t morph_state_code(MorphStatus::Phase phase) {
+  switch (phase) {
+    case MorphStatus::Phase::kMorphing: return m::MORPH_STATE_MORPHING;
+    case MorphStatus::Phase::kFly: return m::MORPH_STATE_FLY;
+    case MorphStatus::Phase::kCrawl: break;
+  }
+  return m::MORPH_STATE_CRAWL;
 }
 
 
@@ -563,10 +571,10 @@ class VehicleSimComponent final : public rt::Component {
     px4m::VehicleOdometry msg;
     msg.timestamp(px4::ns_to_us(s.timestamp_ns));
     msg.timestamp_sample(px4::ns_to_us(s.timestamp_sample_ns));
-    msg.pose_frame(kPoseFrameNed);
+    msg.pose_frame(px4::kPoseFrameNed);
     msg.position(to_f3(px4::enu_to_ned(s.position_m)));
     msg.q(px4::quaternion_to_px4(px4::enu_flu_to_ned_frd(s.attitude)));
-    msg.velocity_frame(kVelocityFrameNed);
+    msg.velocity_frame(px4::kVelocityFrameNed);
     msg.velocity(to_f3(px4::enu_to_ned(s.velocity_mps)));
     msg.angular_velocity(to_f3(px4::flu_to_frd(s.body_rates_radps)));
     msg.position_variance(to_f3(px4::enu_variance_to_ned(s.position_variance_m2)));
@@ -623,7 +631,7 @@ class VehicleSimComponent final : public rt::Component {
     msg.true_position_m(to_msg(truth.position_m));
     msg.true_orientation(to_msg(truth.attitude));
     msg.true_velocity_mps(to_msg(truth.velocity_mps));
-    msg.morph_state(static_cast<uint8_t>(status.morph.phase));  // 0 crawl, 1 morphing, 2 fly
+    msg.morph_state(morph_state_code(status.morph.phase));
     msg.on_ground(truth.landed);
     msg.armed(status.px4.arming_state == ArmingState::kArmed);
     msg.offboard(status.px4.nav_state == NavState::kOffboard);
@@ -686,6 +694,6 @@ class VehicleSimComponent final : public rt::Component {
   std::optional<CollisionEvent> last_collision_;
 };
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim
 
-HYFCQ_REGISTER_COMPONENT(hyfcq::sim::VehicleSimComponent, "vehicle_sim")
+HYFCQ_REGISTER_COMPONENT(hyfcq::vehicle_sim::VehicleSimComponent, "vehicle_sim")

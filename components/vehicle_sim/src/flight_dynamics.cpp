@@ -1,10 +1,10 @@
-#include "hyfcq/sim/flight_dynamics.hpp"
+#include "hyfcq/vehicle_sim/flight_dynamics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace hyfcq::sim {
+namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr double kMinK3 = 1e-9;  ///< below this the thrust curve is treated as linear
@@ -14,11 +14,6 @@ constexpr double kGroundEffectMinHeightPerRadius = 0.5;
 double clamp01(double u) { return std::clamp(u, 0.0, 1.0); }
 
 }  // namespace
-
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
 
 Eigen::Quaterniond level_attitude(double yaw_rad) {
   return Eigen::Quaterniond(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
@@ -201,4 +196,4 @@ FlightStepResult FlightDynamics::step(FlightState& state, const FlightCommand& c
   return result;
 }
 
-}  // namespace hyfcq::sim
+}  // namespace hyfcq::vehicle_sim

@@ -11,12 +11,7 @@ namespace {
 
 using test::TempDir;
 
-McapWriterOptions options(Compression c) {
-  McapWriterOptions o;
-  o.compression = c;
-  o.chunk_size_bytes = 6 * 1024;
-  return o;
-}
+McapWriterOptions options(Compression c) { return test::chunked(c, 6 * 1024); }
 
 /// Expects `fn` to throw an McapError whose message contains `needle`.
 template <typename Fn>
@@ -120,9 +115,7 @@ TEST_P(Truncation, RecoverOfCompleteFileKeepsEverything) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, Truncation,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 class FlippedByte : public ::testing::TestWithParam<Compression> {};
 
@@ -163,9 +156,7 @@ TEST_P(FlippedByte, InChunkOfTruncatedFileIsStillAnError) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, FlippedByte,
                          ::testing::Values(Compression::kNone, Compression::kZstd),
-                         [](const auto& info) {
-                           return info.param == Compression::kZstd ? "zstd" : "none";
-                         });
+                         test::compression_name);
 
 TEST(Corruption, FlippedByteInSummaryIsSummaryCrcError) {
   TempDir dir;

@@ -1,5 +1,6 @@
 #pragma once
 /// @file Helpers for the MCAP tests: temp files and a reproducible sample recording.
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -15,6 +16,19 @@
 #include "hyfcq/mcap/writer.hpp"
 
 namespace hyfcq::mcap::test {
+
+/// Writer options with small chunks (many chunks from a short sample).
+inline McapWriterOptions chunked(Compression c, uint64_t chunk_size_bytes) {
+  McapWriterOptions o;
+  o.compression = c;
+  o.chunk_size_bytes = chunk_size_bytes;
+  return o;
+}
+
+/// Test name suffix of a suite run for both compressions ("none", "zstd").
+inline std::string compression_name(const ::testing::TestParamInfo<Compression>& info) {
+  return info.param == Compression::kZstd ? "zstd" : "none";
+}
 
 /// A fresh private directory under $TMPDIR (or /tmp), removed by the destructor.
 class TempDir {
