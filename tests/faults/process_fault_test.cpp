@@ -2,7 +2,7 @@
 // one scenario of config/faults/process_ci.yaml with `hyfcq faults run` — a real multi-process
 // deployment (deploy/faults/*.yaml) in real time, recorded, with a SIGKILL or SIGSTOP/SIGCONT
 // sent to a named process when the mission reaches a state — and checks the verdict the tool
-// derived from vehicle_sim's ground truth and the status topics (see runtime/cli/faults.cpp):
+// derived from vehicle_sim's ground truth and the status topics (see components/cli/faults.cpp):
 // detection time, safe state until the fault cleared, completion after the restart.
 #include <gtest/gtest.h>
 #include <unistd.h>
