@@ -101,7 +101,8 @@ void TrackerShell::report() {
   status.header().stamp_ns(node_.now_ns());
   status.header().seq(static_cast<uint32_t>(status_pub_.published()));
   status.component_name(node_.name());
-  const Status line = output_ == TrackerOutput::kNone ? Status{msg::COMPONENT_LEVEL_OK, "inactive"} : callbacks_.status();
+  const Status line = output_ == TrackerOutput::kNone ? Status{msg::COMPONENT_LEVEL_OK, "inactive"}
+                                                      : callbacks_.status();
   status.level(line.level);
   status.message(line.message);
   std::vector<std::string> names{"commands_published", "rejected_non_finite", "stale_setpoint",
