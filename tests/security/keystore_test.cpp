@@ -124,7 +124,9 @@ TEST_F(Keystore, ValidEnclavePassesTheCheck) {
   bool has_crypto = false;
   for (const auto& [k, v] : props) {
     if (k == "dds.sec.crypto.plugin") has_crypto = v == "builtin.AES-GCM-GMAC";
-    if (v.rfind("file://", 0) == 0) EXPECT_TRUE(fs::exists(v.substr(7))) << v;
+    if (v.rfind("file://", 0) == 0) {
+      EXPECT_TRUE(fs::exists(v.substr(7))) << v;
+    }
   }
   EXPECT_TRUE(has_crypto);
   const std::vector<std::string> names = sec::list_enclaves(ks_);
