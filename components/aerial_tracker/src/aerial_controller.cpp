@@ -27,11 +27,6 @@ bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 }  // namespace
 
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
 std::string Config::validate() const {
   if (!positive_finite(gravity_mps2)) return "gravity_mps2 must be > 0";
   if (!(position_gain_kp.allFinite() && (position_gain_kp.array() >= 0.0).all())) {

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/tracker_shell.hpp"
@@ -50,12 +51,6 @@ namespace hyfcq::ground_tracker {
 namespace rt = hyfcq::runtime;
 namespace msg = hyfcq_msgs::msg;
 namespace gc = hyfcq::ground_tracker;
-
-/// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
-inline double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
 
 /// Reads the law's Config from the component's parameters (the paper's names in the docs).
 gc::Config declare_config(rt::Parameters& p) {

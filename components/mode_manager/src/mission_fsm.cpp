@@ -7,17 +7,13 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::mode_manager {
 namespace {
 
 constexpr double kMinQuaternionNorm = 0.5;
-
-double yaw_of(const Eigen::Quaterniond& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
 
 
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {

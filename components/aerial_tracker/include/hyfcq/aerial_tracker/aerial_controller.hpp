@@ -25,6 +25,7 @@
 #include <string>
 
 #include "hyfcq/aerial_tracker/thrust_estimator.hpp"
+#include "hyfcq/common/attitude.hpp"
 
 namespace hyfcq::aerial_tracker {
 
@@ -128,7 +129,7 @@ class AerialController {
   std::deque<ThrottleRecord> throttle_history_;
 };
 
-/// Yaw [rad] of a body → world quaternion (Z-Y-X convention).
-double yaw_of(const Eigen::Quaterniond& q);
+/// Yaw [rad] of a body → world quaternion (Z-Y-X convention): the shared one.
+using ::hyfcq::yaw_of;
 
 }  // namespace hyfcq::aerial_tracker
