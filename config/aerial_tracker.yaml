@@ -38,6 +38,20 @@ rls_forgetting_factor: 0.998 # [-] rho^2 (px4ctrl rho2), [0.5, 1]
 rls_initial_covariance: 1000000.0  # [-] P at (re)start, [1e-6, 1e9]
 rls_max_covariance: 1000000.0      # [-] cap on P, [1e-6, 1e9]
 rls_min_throttle_for_update: 0.05  # [-] throttles below carry no information, [0, 1]
+# --- lift-off spool (aerial_tracker/liftoff_spool.hpp): a take-off from the ground raises the
+# throttle until the vehicle climbs and measures the hover throttle there, so the take-off does
+# not depend on hover_throttle_initial (on the ground the IMU reads +g, the RLS learns nothing).
+# All values are estimates: 0.1/s keeps the overshoot above hover small (the lift-off is seen
+# ~0.2 s after thrust = weight); the detection thresholds are ~6 sigma of vehicle_sim's
+# odometry noise after the filter.
+liftoff_spool: true                # on a take-off from the ground (setpoint.liftoff_spool)
+spool_start_fraction: 0.7          # [-] the spool starts at this fraction of the guess, [0.05, 1]
+spool_rate_per_s: 0.1              # [1/s] throttle rise, [0.01, 2]
+spool_max_throttle: 0.8            # [-] no lift-off by this: spool fails, zero throttle, [0.05, 1]
+spool_detect_speed_mps: 0.05       # [m/s] lift-off when the filtered vertical speed reaches this
+spool_detect_samples: 2            # [-] ... on this many odometry samples in a row
+spool_speed_filter_tau_s: 0.03     # [s] vertical-speed filter time constant
+spool_latency_s: 0.04              # [s] odometry latency + filter lag taken off the lift-off throttle
 # Odometry plausibility gate (components/common odometry_gate.hpp; issue 8)
 odometry_gate_max_speed_mps: 10.0        # [m/s] speed bound; also bounds position steps, [0.1, 100]
 odometry_gate_jump_margin_m: 0.3         # [m] step allowed beyond max speed x dt, [0, 100]

@@ -60,6 +60,9 @@ takeoff_height_m: 1.0              # [m] climb above the morph point
 takeoff_speed_mps: 0.3             # [m/s] climb rate (px4ctrl's takeoff_land_speed)
 takeoff_tolerance_m: 0.1           # [m] take-off reached when z >= target - this
 takeoff_timeout_s: 15.0            # [s]
+takeoff_liftoff_height_m: 0.05     # [m] until z rose this far: the aerial tracker spools up to
+                                   #     lift-off and the climb reference waits (est.)
+takeoff_ref_lead_m: 0.1            # [m] the climb reference leads z by at most this (est.)
 hover_duration_s: 1.0              # [s] HOVER before REPLAN
 land_speed_mps: 0.3                # [m/s] descent rate
 land_ref_undershoot_m: 0.3         # [m] the descent reference stops this far below z

@@ -29,6 +29,15 @@
 //    hold: hover (level, current yaw) at the position where the setpoint went stale, counted
 //    per tick (stale_setpoint);
 //  - setpoint.hold → hover at setpoint.position_m with setpoint.yaw_rad (no feed-forward);
+//  - setpoint.liftoff_spool (the mode manager: on the ground at the start of a take-off) →
+//    the lift-off spool (aerial_tracker/liftoff_spool.hpp, parameter liftoff_spool, default
+//    on): level attitude, throttle rising at spool_rate_per_s from spool_start_fraction of the
+//    hover guess until the (unpredicted) odometry climbs; the thrust map then restarts from the
+//    throttle measured at lift-off and the law takes over. The flag dropping (the mode manager
+//    saw the climb) ends a spool the same way. No lift-off by spool_max_throttle → zero
+//    throttle (idle on the ground), counted (liftoff_spool_failures) and an ERROR status. A
+//    setpoint going stale mid-spool ends the spool without a lift-off (stale-setpoint hold);
+//    a spool never starts again before the flag has dropped, so it cannot restart in the air;
 //  - otherwise the law's command for the full setpoint.
 // Stamps from the future by more than the limit are treated as stale too (inconsistent clocks).
 // The shell (loop and timeout parameters, odometry gate, counted rejections, freshness, the
@@ -44,6 +53,7 @@
 
 #include "hyfcq/aerial_tracker/aerial_controller.hpp"
 #include "hyfcq/aerial_tracker/latency_compensation.hpp"
+#include "hyfcq/aerial_tracker/liftoff_spool.hpp"
 #include "hyfcq/common/component_params.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/common/tracker_shell.hpp"
@@ -112,6 +122,31 @@ ac::Config declare_config(rt::Parameters& p) {
   return c;
 }
 
+/// Reads the lift-off spool's config from the parameters.
+ac::LiftoffSpoolConfig declare_spool_config(rt::Parameters& p, double gravity_mps2) {
+  ac::LiftoffSpoolConfig c;
+  c.gravity_mps2 = gravity_mps2;
+  c.start_fraction = p.declare_double("spool_start_fraction", c.start_fraction, {0.05, 1.0}, "-",
+                                      "the lift-off spool starts at this fraction of the guess");
+  c.rate_per_s = p.declare_double("spool_rate_per_s", c.rate_per_s, {0.01, 2.0}, "1/s",
+                                  "throttle rise of the lift-off spool");
+  c.max_throttle = p.declare_double("spool_max_throttle", c.max_throttle, {0.05, 1.0}, "-",
+                                    "no lift-off by this throttle: the spool fails (zero throttle)");
+  c.detect_speed_mps = p.declare_double("spool_detect_speed_mps", c.detect_speed_mps,
+                                        {0.005, 1.0}, "m/s",
+                                        "lift-off when the filtered vertical speed reaches this");
+  c.detect_samples = static_cast<int>(
+      p.declare_int("spool_detect_samples", c.detect_samples, {1, 100}, "-",
+                    "... on this many odometry samples in a row"));
+  c.speed_filter_tau_s = p.declare_double("spool_speed_filter_tau_s", c.speed_filter_tau_s,
+                                          {0.0, 1.0}, "s", "vertical-speed filter time constant");
+  c.latency_s = p.declare_double("spool_latency_s", c.latency_s, {0.0, 1.0}, "s",
+                                 "odometry latency + filter lag taken off the lift-off throttle");
+  const std::string problem = c.validate();
+  if (!problem.empty()) throw parameter_error(p, "inconsistent lift-off spool parameters: " + problem);
+  return c;
+}
+
 /// The aerial tracker component (see the file comment).
 class AerialTracker final : public rt::Component {
  public:
@@ -127,7 +162,12 @@ class AerialTracker final : public rt::Component {
             "latency_compensation", true,
             "predict the odometry from its stamp to now (commanded rates and thrust) and sample "
             "the setpoint at now")),
-        predictor_(make_predictor(controller_.config())) {
+        predictor_(make_predictor(controller_.config())),
+        liftoff_spool_enabled_(node.params().declare_bool(
+            "liftoff_spool", true,
+            "on a take-off from the ground (setpoint.liftoff_spool) raise the throttle until "
+            "lift-off and measure the hover throttle there")),
+        spool_(declare_spool_config(node.params(), controller_.config().gravity_mps2)) {
     shell_.declare_odometry_gate();
     setpoint_sub_ = node.create_subscription(
         rt::topics::kAerialSetpoint, [this](const msg::AerialSetpoint& m) { on_setpoint(m); });
@@ -185,6 +225,7 @@ class AerialTracker final : public rt::Component {
         controller_.reset_thrust_estimate();
         predictor_.clear();
         stale_hold_.reset();
+        spool_.reset();
         node_.logger().info("aerial tracker active; thrust estimate reset to hover throttle {}",
                             controller_.thrust_estimator().hover_throttle());
         break;
@@ -195,7 +236,70 @@ class AerialTracker final : public rt::Component {
       case TrackerShell::Activation::kUnchanged:
         break;
     }
-    controller_.set_thrust_estimation_enabled(shell_.active() && thrust_estimation_);
+    update_thrust_estimation();
+  }
+
+  /// The RLS runs while active, never during a spool (on the ground the IMU reads +g whatever
+  /// the throttle).
+  void update_thrust_estimation() {
+    controller_.set_thrust_estimation_enabled(shell_.active() && thrust_estimation_ &&
+                                              spool_.phase() != ac::SpoolPhase::kSpooling);
+  }
+
+  /// Follows the mode manager's liftoff_spool flag (see the file comment). Returns true while
+  /// the spool owns the throttle (spooling or failed).
+  bool update_spool(const msg::Odometry& odometry, int64_t now_ns) {
+    const bool fresh = shell_.setpoint_fresh(setpoint_);
+    const bool requested = liftoff_spool_enabled_ && fresh && setpoint_->liftoff_spool();
+    switch (spool_.phase()) {
+      case ac::SpoolPhase::kIdle:
+        if (requested) {
+          spool_.start(controller_.config().thrust.hover_throttle_initial, now_ns);
+          ++spools_;
+          node_.logger().info("lift-off spool from throttle {:.3f} at {:.3f}/s (z {:.2f} m)",
+                              spool_.throttle(), spool_.config().rate_per_s,
+                              odometry.position_m().z());
+        }
+        break;
+      case ac::SpoolPhase::kSpooling:
+        if (!fresh) {
+          spool_.reset();
+          node_.logger().warn("setpoint stale during the lift-off spool: spool ended");
+        } else if (!requested) {
+          spool_.declare_lifted();
+          lifted_off("the mode manager saw the climb");
+        } else {
+          // One step per odometry sample (the filter counts samples, not ticks).
+          if (odometry.header().stamp_ns() != spool_odometry_stamp_ns_) {
+            spool_odometry_stamp_ns_ = odometry.header().stamp_ns();
+            spool_.step(odometry.velocity_mps().z(), now_ns);
+          }
+          if (spool_.phase() == ac::SpoolPhase::kLifted) lifted_off("the odometry climbs");
+          if (spool_.phase() == ac::SpoolPhase::kFailed) {
+            ++spool_failures_;
+            node_.logger().error(
+                "no lift-off by throttle {:.2f}: zero throttle (stuck, tethered or overweight?)",
+                spool_.config().max_throttle);
+          }
+        }
+        break;
+      case ac::SpoolPhase::kLifted:
+      case ac::SpoolPhase::kFailed:
+        if (fresh && !setpoint_->liftoff_spool()) spool_.reset();  // ready for the next take-off
+        break;
+    }
+    update_thrust_estimation();
+    return spool_.phase() == ac::SpoolPhase::kSpooling ||
+           spool_.phase() == ac::SpoolPhase::kFailed;
+  }
+
+  void lifted_off(const char* how) {
+    controller_.reset_thrust_estimate(spool_.measured_hover_throttle());
+    predictor_.clear();
+    node_.logger().info(
+        "lift-off ({}) at throttle {:.3f}: hover throttle measured {:.3f} (guess {:.3f})", how,
+        spool_.liftoff_throttle(), controller_.thrust_estimator().hover_throttle(),
+        controller_.config().thrust.hover_throttle_initial);
   }
 
   /// The library's safe output without a usable state: zero rates, hover throttle estimate.
@@ -219,6 +323,20 @@ class AerialTracker final : public rt::Component {
     if (!shell_.odometry_fresh()) {
       set_output(TrackerOutput::kStaleOdometry);
       law = safe_command();
+    } else if (update_spool(*odometry, now_ns)) {
+      // Level at the current position, the spool's throttle (zero once failed).
+      set_output(TrackerOutput::kTracking);
+      ac::State state;
+      state.position_m = to_eigen(odometry->position_m());
+      state.velocity_mps = to_eigen(odometry->velocity_mps());
+      state.orientation = to_eigen(odometry->orientation()).normalized();
+      ac::Setpoint level;
+      level.position_m = state.position_m;
+      level.yaw_rad = setpoint_->yaw_rad();
+      law = controller_.compute(level, state, now_ns);
+      if (law.status != ac::Status::kOk) law = safe_command();
+      law.throttle = spool_.phase() == ac::SpoolPhase::kFailed ? 0.0 : spool_.throttle();
+      if (spool_.phase() == ac::SpoolPhase::kFailed) law.body_rates_radps.setZero();
     } else {
       ac::State state;
       state.position_m = to_eigen(odometry->position_m());
@@ -292,6 +410,14 @@ class AerialTracker final : public rt::Component {
   TrackerShell::Status status() const {
     const std::string hover =
         " (hover throttle " + std::to_string(controller_.thrust_estimator().hover_throttle()) + ")";
+    if (spool_.phase() == ac::SpoolPhase::kFailed) {
+      return {msg::COMPONENT_LEVEL_ERROR,
+              "lift-off spool failed: no lift-off by throttle " +
+                  std::to_string(spool_.config().max_throttle) + ", zero throttle"};
+    }
+    if (spool_.phase() == ac::SpoolPhase::kSpooling) {
+      return {msg::COMPONENT_LEVEL_OK, "lift-off spool: throttle " + std::to_string(spool_.throttle())};
+    }
     switch (shell_.output()) {
       case TrackerOutput::kTracking:
         return {msg::COMPONENT_LEVEL_OK, "tracking" + hover};
@@ -309,7 +435,9 @@ class AerialTracker final : public rt::Component {
 
   /// The thrust estimator's counter (after the shell's).
   TrackerShell::Counters counters() const {
-    return {{"rls_updates", static_cast<uint64_t>(controller_.thrust_estimator().update_count())}};
+    return {{"rls_updates", static_cast<uint64_t>(controller_.thrust_estimator().update_count())},
+            {"liftoff_spools", spools_},
+            {"liftoff_spool_failures", spool_failures_}};
   }
 
   rt::Node& node_;
@@ -318,6 +446,11 @@ class AerialTracker final : public rt::Component {
   ac::AerialController controller_;
   bool latency_compensation_;
   ac::StatePredictor predictor_;
+  bool liftoff_spool_enabled_;
+  ac::LiftoffSpool spool_;
+  uint64_t spools_{0};
+  uint64_t spool_failures_{0};
+  int64_t spool_odometry_stamp_ns_{-1};  ///< stamp of the last odometry sample the spool saw
 
   std::optional<msg::AerialSetpoint> setpoint_;  ///< last finite setpoint
   std::optional<ac::Setpoint> stale_hold_;       ///< position hold latched when the setpoint aged out

@@ -83,6 +83,11 @@ void AerialController::reset_thrust_estimate() {
   throttle_history_.clear();
 }
 
+void AerialController::reset_thrust_estimate(double hover_throttle) {
+  estimator_.reset(hover_throttle);
+  throttle_history_.clear();
+}
+
 Command AerialController::compute(const Setpoint& setpoint, const State& state, int64_t now_ns) {
   const bool state_ok = state.position_m.allFinite() && state.velocity_mps.allFinite() &&
                         state.orientation.coeffs().allFinite() &&

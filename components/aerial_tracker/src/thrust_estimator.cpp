@@ -37,8 +37,14 @@ ThrustEstimator::ThrustEstimator(const ThrustEstimatorConfig& config) : config_(
   reset();
 }
 
-void ThrustEstimator::reset() {
-  thrust_to_acc_mps2_ = config_.gravity_mps2 / config_.hover_throttle_initial;
+void ThrustEstimator::reset() { reset(config_.hover_throttle_initial); }
+
+void ThrustEstimator::reset(double hover_throttle) {
+  const double hover = std::isfinite(hover_throttle)
+                           ? std::clamp(hover_throttle, config_.hover_throttle_min,
+                                        config_.hover_throttle_max)
+                           : config_.hover_throttle_initial;
+  thrust_to_acc_mps2_ = config_.gravity_mps2 / hover;
   covariance_ = config_.initial_covariance;
   update_count_ = 0;
 }

@@ -162,6 +162,11 @@ ms::Config declare_config(rt::Parameters& p) {
                                            "m", "take-off reached when z >= target - this");
   c.takeoff_timeout_s = p.declare_double("takeoff_timeout_s", c.takeoff_timeout_s, positive, "s",
                                          "TAKEOFF deadline");
+  c.takeoff_liftoff_height_m = p.declare_double(
+      "takeoff_liftoff_height_m", c.takeoff_liftoff_height_m, positive, "m",
+      "until z rose this far the aerial tracker spools up and the climb waits");
+  c.takeoff_ref_lead_m = p.declare_double("takeoff_ref_lead_m", c.takeoff_ref_lead_m, positive,
+                                          "m", "the climb reference leads z by at most this");
   c.hover_duration_s = p.declare_double("hover_duration_s", c.hover_duration_s, non_negative, "s",
                                         "HOVER before REPLAN");
   c.land_speed_mps = p.declare_double("land_speed_mps", c.land_speed_mps, positive, "m/s",
@@ -714,6 +719,7 @@ class ModeManager final : public rt::Component {
       sp.yaw_rad(out.aerial.yaw_rad);
       sp.yaw_rate_radps(out.aerial.yaw_rate_radps);
       sp.hold(hold);
+      sp.liftoff_spool(out.aerial.liftoff_spool);
       aerial_pub_.publish(std::move(sp));
     }
   }

@@ -207,7 +207,8 @@ std::string Config::validate() const {
   for (double v : {goal_tolerance_m, goal_height_tolerance_m, odom_timeout_s, plan_timeout_s,
                    max_tracking_error_ground_m, max_tracking_error_air_m, stop_speed_mps,
                    stop_timeout_s, morph_timeout_s, morph_command_repeat_s, takeoff_height_m, takeoff_speed_mps,
-                   takeoff_tolerance_m, takeoff_timeout_s, land_speed_mps, land_ref_undershoot_m,
+                   takeoff_tolerance_m, takeoff_timeout_s, takeoff_liftoff_height_m,
+                   takeoff_ref_lead_m, land_speed_mps, land_ref_undershoot_m,
                    touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s, land_brake_speed_mps,
                    land_brake_tolerance_m, land_brake_timeout_s, turn_around_radius_m,
                    turn_around_goal_distance_m, turn_around_trigger_m, turn_around_speed_mps,
@@ -484,6 +485,7 @@ void MissionFsm::step(int64_t now_ns) {
       }
       break;
     case MissionState::kTakeoff:
+      step_takeoff_ramp(now_ns);
       if (odom_->position_m.z() >= takeoff_target_z_m_ - config_.takeoff_tolerance_m) {
         enter(MissionState::kHover, now_ns,
               fmt("reached take-off height %.2f m", takeoff_target_z_m_));
@@ -606,6 +608,20 @@ void MissionFsm::step_return(int64_t now_ns) {
     hold(HoldCause::kReturnTimeout, now_ns,
          "did not reach the landing spot " + point(spot) + " (" + num(dist) + " m away)");
   }
+}
+
+void MissionFsm::step_takeoff_ramp(int64_t now_ns) {
+  const double z = odom_->position_m.z();
+  if (!takeoff_lifted_) {
+    // On the ground: the tracker spools up; the reference waits just above the start.
+    if (z < takeoff_start_z_m_ + config_.takeoff_liftoff_height_m) return;
+    takeoff_lifted_ = true;
+    takeoff_ramp_ns_ = now_ns;
+  }
+  const double dt_s = ns_to_seconds(std::max<int64_t>(now_ns - takeoff_ramp_ns_, 0));
+  takeoff_ramp_ns_ = now_ns;
+  takeoff_ref_z_m_ = std::min({takeoff_ref_z_m_ + config_.takeoff_speed_mps * dt_s,
+                               z + config_.takeoff_ref_lead_m, takeoff_target_z_m_});
 }
 
 void MissionFsm::repeat_morph_command_if_not_followed(MorphConfiguration target, int64_t now_ns) {
@@ -877,6 +893,10 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
       breadcrumbs_.clear();  // the flown path starts with the climb above this point
       capture_hold_pose();
       takeoff_target_z_m_ = hold_position_m_.z() + config_.takeoff_height_m;
+      takeoff_start_z_m_ = hold_position_m_.z();
+      takeoff_ref_z_m_ = takeoff_start_z_m_ + config_.takeoff_ref_lead_m;
+      takeoff_lifted_ = false;
+      takeoff_ramp_ns_ = now_ns;
       break;
     case MissionState::kHover:
       hold_position_m_.z() = takeoff_target_z_m_;  // xy and yaw from the take-off point
@@ -1081,13 +1101,13 @@ Outputs MissionFsm::make_outputs(int64_t now_ns) {
       out.morph_command = MorphCommand::kCrawl;
       break;
     case MissionState::kTakeoff: {
-      const double z_ramp = hold_position_m_.z() + config_.takeoff_speed_mps * in_state_s;
-      const bool climbing = z_ramp < takeoff_target_z_m_;
+      const bool climbing = takeoff_lifted_ && takeoff_ref_z_m_ < takeoff_target_z_m_;
       out.active_tracker = ActiveTracker::kAerial;
       out.aerial.position_m = hold_position_m_;
-      out.aerial.position_m.z() = std::min(z_ramp, takeoff_target_z_m_);
+      out.aerial.position_m.z() = takeoff_ref_z_m_;
       out.aerial.velocity_mps.z() = climbing ? config_.takeoff_speed_mps : 0.0;
       out.aerial.yaw_rad = hold_yaw_rad_;
+      out.aerial.liftoff_spool = !takeoff_lifted_;
       break;
     }
     case MissionState::kLand: {

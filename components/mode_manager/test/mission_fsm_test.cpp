@@ -73,6 +73,8 @@ struct World {
   Outputs out;
   std::vector<ActiveTracker> trackers_seen;
   bool ignore_ground_setpoints{false};  ///< a robot that does not move on the ground
+  int64_t aerial_on_ground_until_ns{-1};  ///< the aerial robot stays at z = 0 until then
+  double aerial_max_climb_mps{std::numeric_limits<double>::infinity()};  ///< climb-rate limit
 
   Outputs step(std::optional<Eigen::Vector3d> goal = std::nullopt) {
     now_ns += static_cast<int64_t>(dt_s * kNsPerS);
@@ -110,8 +112,15 @@ struct World {
       robot.velocity_mps = {o.ground.velocity_mps.x(), o.ground.velocity_mps.y(), 0.0};
       robot.orientation = Eigen::AngleAxisd(o.ground.yaw_rad, Eigen::Vector3d::UnitZ());
     } else if (o.active_tracker == ActiveTracker::kAerial) {
+      const double z_before = robot.position_m.z();
       robot.position_m = o.aerial.position_m;
       robot.velocity_mps = o.aerial.velocity_mps;
+      if (now_ns < aerial_on_ground_until_ns) {
+        robot.position_m.z() = 0.0;
+      } else if (robot.position_m.z() > z_before + aerial_max_climb_mps * dt_s) {
+        robot.position_m.z() = z_before + aerial_max_climb_mps * dt_s;
+        robot.velocity_mps.z() = aerial_max_climb_mps;
+      }
       if (robot.position_m.z() <= 0.0) {
         robot.position_m.z() = 0.0;
         robot.velocity_mps.z() = 0.0;
@@ -661,6 +670,51 @@ TEST(MissionFsm, MorphThatNeverFinishesHoldsWithReason) {
   EXPECT_FALSE(w.out.status.in_air);
   w.run_for(3.0);
   EXPECT_EQ(w.fsm.state(), MissionState::kHold);  // not recovered automatically
+}
+
+// Issue 14 (seed 7 r037): the take-off ramp ran on while the vehicle was still on the ground
+// (a hover throttle above the tracker's guess), and the vehicle climbed at 0.55 m/s to catch
+// up. Now the tracker spools up while the setpoint says liftoff_spool, the ramp waits for the
+// lift-off, and the reference never leads the vehicle by more than takeoff_ref_lead_m.
+TEST(MissionFsm, TakeoffWaitsForLiftOffAndTheReferenceNeverRunsAway) {
+  World w;
+  w.planner = hybrid_planner;
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.aerial_on_ground_until_ns = std::numeric_limits<int64_t>::max();
+  ASSERT_TRUE(w.run_until_state(MissionState::kTakeoff, 30.0));
+  const Config& c = w.fsm.config();
+  const int64_t takeoff_ns = w.now_ns;
+  w.aerial_on_ground_until_ns = takeoff_ns + 2 * kNsPerS;  // 2 s of spool on the ground
+  w.aerial_max_climb_mps = 0.2;                            // then a climb slower than the ramp
+  double max_lead_m = 0.0, max_ref_speed_mps = 0.0, prev_ref_z = -1.0;
+  bool spool_seen = false, spool_after_liftoff = false;
+  const bool hovering = w.run_until(
+      [&] {
+        if (w.fsm.state() != MissionState::kTakeoff) return w.fsm.state() == MissionState::kHover;
+        const double ref_z = w.out.aerial.position_m.z();
+        const double z = w.last_published.position_m.z();
+        if (w.now_ns < w.aerial_on_ground_until_ns) {
+          EXPECT_TRUE(w.out.aerial.liftoff_spool) << "on the ground: spool";
+          EXPECT_DOUBLE_EQ(w.out.aerial.velocity_mps.z(), 0.0);
+          EXPECT_NEAR(ref_z, c.takeoff_ref_lead_m, 1e-9) << "the ramp waits";
+          spool_seen = true;
+        } else if (z >= c.takeoff_liftoff_height_m + 1e-9 && w.out.aerial.liftoff_spool) {
+          spool_after_liftoff = true;
+        }
+        max_lead_m = std::max(max_lead_m, ref_z - z);
+        if (prev_ref_z >= 0.0) max_ref_speed_mps = std::max(max_ref_speed_mps, (ref_z - prev_ref_z) / w.dt_s);
+        prev_ref_z = ref_z;
+        return false;
+      },
+      20.0);
+  ASSERT_TRUE(hovering) << to_string(w.fsm.state()) << ": " << w.out.status.reason;
+  EXPECT_TRUE(spool_seen);
+  EXPECT_FALSE(spool_after_liftoff);
+  EXPECT_LE(max_lead_m, c.takeoff_ref_lead_m + 0.2 * w.dt_s + 1e-9);
+  EXPECT_LE(max_ref_speed_mps, c.takeoff_speed_mps + 1e-9);
+  // 2 s on the ground, then 1 m at 0.2 m/s (the tolerance ends it 0.1 m early).
+  const double takeoff_s = static_cast<double>(w.now_ns - takeoff_ns) / kNsPerS;
+  EXPECT_NEAR(takeoff_s, 2.0 + (c.takeoff_height_m - c.takeoff_tolerance_m) / 0.2, 0.15);
 }
 
 // Issue 13 (wall seed 13 on `nominal`): the bridge refused the CRAWL command sent at the

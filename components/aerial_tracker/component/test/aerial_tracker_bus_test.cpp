@@ -31,6 +31,13 @@ struct Script : TrackerScript<m::AerialSetpoint> {
   Script() { tracker = hyfcq_msgs::msg::TRACKER_AERIAL; }
   bool publish_imu{true};
   double true_hover_throttle{0.3};  ///< IMU a_z = g / true_hover_throttle * last throttle
+  /// A vertical plant on the ground at z = 0 (odometry z, v_z follow the last throttle; the
+  /// IMU reads +g while the ground carries the vehicle), and a setpoint that says
+  /// liftoff_spool until z ≥ 0.05 m (as the mode manager does).
+  bool vertical_plant{false};
+  bool tethered{false};  ///< the ground never lets go
+  double plant_z_m{0.0};
+  double plant_vz_mps{0.0};
 };
 Script g_script;
 
@@ -41,18 +48,42 @@ class ScriptPublisher final : public ScriptPublisherBase<m::AerialSetpoint> {
       : ScriptPublisherBase(node, rt::topics::kAerialSetpoint, g_script),
         imu_pub_(node.create_publisher(rt::topics::kImu)) {}
 
+  /// One 10 ms step of the vertical plant (explicit Euler in 1 ms steps).
+  static void step_plant() {
+    const double u = std::max(g_recorded.last_throttle, 0.0);
+    const double acc = kG / g_script.true_hover_throttle * u - kG;
+    for (int i = 0; i < 10; ++i) {
+      if (g_script.plant_z_m <= 0.0 && (g_script.tethered || acc <= 0.0)) {
+        g_script.plant_z_m = 0.0;
+        g_script.plant_vz_mps = 0.0;
+        continue;
+      }
+      g_script.plant_vz_mps += acc * 1e-3;
+      g_script.plant_z_m += g_script.plant_vz_mps * 1e-3;
+    }
+  }
+
  private:
+  void shape(m::AerialSetpoint& setpoint, int64_t /*now_ns*/) override {
+    if (!g_script.vertical_plant) return;
+    step_plant();
+    g_script.odometry.position_m(to_msg(Eigen::Vector3d(0.0, 0.0, g_script.plant_z_m)));
+    g_script.odometry.velocity_mps(to_msg(Eigen::Vector3d(0.0, 0.0, g_script.plant_vz_mps)));
+    setpoint.liftoff_spool(g_script.plant_z_m < 0.05);
+  }
+
   void publish_more(int64_t now_ns) override {
     if (!g_script.publish_imu) return;
     // A vehicle whose thrust map is g / true_hover_throttle per unit throttle.
     const double u = g_recorded.last_throttle >= 0.0 ? g_recorded.last_throttle
                                                      : g_script.true_hover_throttle;
+    const bool carried = g_script.vertical_plant && g_script.plant_z_m <= 0.0;
     m::Imu imu;
     imu.header().stamp_ns(now_ns);
     imu.header().frame_id("body");
     imu.angular_velocity_radps(to_msg(Eigen::Vector3d::Zero()));
     imu.linear_acceleration_mps2(
-        to_msg(Eigen::Vector3d(0.0, 0.0, kG / g_script.true_hover_throttle * u)));
+        to_msg(Eigen::Vector3d(0.0, 0.0, carried ? kG : kG / g_script.true_hover_throttle * u)));
     imu_pub_.publish(imu);
   }
 
@@ -210,8 +241,67 @@ TEST(AerialTrackerBus, HoldFlagHoversAtTheSetpointPosition) {
   EXPECT_GE(latest_counters().at("hold_ticks"), 45u);
 }
 
+/// The hover throttle in the tracker's status text ("... (hover throttle 0.451234)").
+double status_hover_throttle() {
+  const std::string& text = g_recorded.statuses.back().message();
+  const size_t at = text.find("hover throttle ");
+  if (at == std::string::npos) return kNaN;
+  return std::strtod(text.c_str() + at + 15, nullptr);
+}
+
+// Issue 14 (seed 7 r037): a take-off from the ground with a hover throttle (0.45) far above
+// the guess (0.30). The spool raises the throttle at 0.1/s from 0.7 x 0.30, the vehicle lifts
+// near 0.45, and the thrust map restarts from the measured value.
+TEST(AerialTrackerBus, LiftoffSpoolMeasuresTheHoverThrottleOnTheWayUp) {
+  script_hover({0.0, 0.0, 0.0}, 0.45);
+  g_script.vertical_plant = true;
+  g_script.setpoint.position_m(to_msg(Eigen::Vector3d(0.0, 0.0, 0.1)));
+  auto c = make_container();
+  run_until_s(*c, 1.0);
+  ASSERT_FALSE(g_recorded.commands.empty());
+  EXPECT_NEAR(g_recorded.commands.front().second.throttle(), 0.21, 0.002);
+  EXPECT_NEAR(g_recorded.commands.back().second.throttle(), 0.21 + 0.1 * 1.0, 0.01);
+  EXPECT_NE(g_recorded.statuses.back().message().find("lift-off spool"), std::string::npos)
+      << g_recorded.statuses.back().message();
+  EXPECT_DOUBLE_EQ(g_script.plant_z_m, 0.0) << "still on the ground at 0.31";
+  double previous = 0.0;
+  for (const auto& [t, cmd] : g_recorded.commands) {
+    EXPECT_GE(cmd.throttle(), previous - 1e-12) << "the spool only rises";
+    previous = cmd.throttle();
+  }
+  run_until_s(*c, 6.0);
+  EXPECT_GT(g_script.plant_z_m, 0.05) << "lifted";
+  EXPECT_LT(std::abs(g_script.plant_vz_mps), 0.3) << "no overspeed";
+  EXPECT_NEAR(status_hover_throttle(), 0.45, 0.02) << g_recorded.statuses.back().message();
+  EXPECT_EQ(latest_counters().at("liftoff_spools"), 1u);
+  EXPECT_EQ(latest_counters().at("liftoff_spool_failures"), 0u);
+}
+
+TEST(AerialTrackerBus, LiftoffSpoolWithoutLiftOffEndsAtZeroThrottle) {
+  script_hover({0.0, 0.0, 0.0}, 0.45);
+  g_script.vertical_plant = true;
+  g_script.tethered = true;
+  auto c = make_container();
+  run_until_s(*c, 7.0);  // (0.8 - 0.21) / 0.1 = 5.9 s of ramp
+  ASSERT_FALSE(g_recorded.commands.empty());
+  for (const auto& cmd : commands_between(6.0, 7.0)) EXPECT_EQ(cmd.throttle(), 0.0);
+  EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_ERROR);
+  EXPECT_EQ(latest_counters().at("liftoff_spool_failures"), 1u);
+}
+
+TEST(AerialTrackerBus, LiftoffSpoolOffUsesTheGuess) {
+  script_hover({0.0, 0.0, 0.0}, 0.45);
+  g_script.vertical_plant = true;
+  auto c = make_container("{liftoff_spool: false}");
+  run_until_s(*c, 1.5);
+  ASSERT_FALSE(g_recorded.commands.empty());
+  EXPECT_NEAR(g_recorded.commands.front().second.throttle(), 0.30, 1e-3);
+  ASSERT_FALSE(g_recorded.statuses.empty());
+  EXPECT_EQ(latest_counters().at("liftoff_spools"), 0u);
+}
+
 TEST(AerialTrackerBus, ConfigFileHoldsEveryParameterWithItsDefault) {
-  expect_config_file_holds_every_default(kBus, 26);
+  expect_config_file_holds_every_default(kBus, 34);
 }
 
 TEST(AerialTrackerBus, BadParametersFailStartWithTheKeyNamed) {

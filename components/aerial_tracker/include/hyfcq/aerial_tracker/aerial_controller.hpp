@@ -111,6 +111,8 @@ class AerialController {
   bool thrust_estimation_enabled() const { return estimation_enabled_; }
   /// Resets the thrust map to the hover-throttle guess and clears the throttle history.
   void reset_thrust_estimate();
+  /// Same, from a measured hover throttle (see ThrustEstimator::reset(double)).
+  void reset_thrust_estimate(double hover_throttle);
 
   const ThrustEstimator& thrust_estimator() const { return estimator_; }
   const Config& config() const { return config_; }

@@ -37,6 +37,9 @@ class ThrustEstimator {
 
   /// Back to the initial guess (px4ctrl resets on entering hover or takeoff).
   void reset();
+  /// Restarts from a measured hover throttle (e.g. the lift-off spool's), clamped to
+  /// [hover_throttle_min, hover_throttle_max]; a non-finite value means the initial guess.
+  void reset(double hover_throttle);
 
   /// One RLS step with a throttle u [0..1] and the body-z specific force a_z [m/s²] it caused.
   /// Returns false (and changes nothing) for non-finite input or u < min_throttle_for_update.

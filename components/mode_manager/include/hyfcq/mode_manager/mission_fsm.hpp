@@ -165,6 +165,12 @@ struct Config {
   double takeoff_speed_mps{0.3};    ///< px4ctrl's takeoff_land_speed [m/s]
   double takeoff_tolerance_m{0.1};  ///< reached when z ≥ target - this [m]
   double takeoff_timeout_s{15.0};
+  /// Lift-off: until z has risen this far above the morph point the aerial setpoint asks the
+  /// tracker to spool up (AerialSetpoint::liftoff_spool) and the climb ramp waits [m] (est.).
+  double takeoff_liftoff_height_m{0.05};
+  /// The climb reference never leads the vehicle by more than this, so a slow lift-off or a
+  /// slow climb cannot wind the reference up and end in an overspeed [m] (est.).
+  double takeoff_ref_lead_m{0.1};
   double hover_duration_s{1.0};       ///< HOVER before REPLAN [s]
   double land_speed_mps{0.3};         ///< descent rate [m/s]
   double land_ref_undershoot_m{0.3};  ///< the descent reference stops this far below z [m]
@@ -270,6 +276,8 @@ struct AerialSetpoint {
   Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};
   double yaw_rad{0.0};
   double yaw_rate_radps{0.0};
+  /// On the ground at the start of a take-off: the tracker spools up to lift-off.
+  bool liftoff_spool{false};
 };
 
 /// Request to the hybrid planner: plan from the start state to the goal.
@@ -387,6 +395,8 @@ class MissionFsm {
   std::string morph_timeout_reason(const char* target) const;
   /// In CRAWL_TO_FLY / FLY_TO_CRAWL: issues the command again if it was not followed.
   void repeat_morph_command_if_not_followed(MorphConfiguration target, int64_t now_ns);
+  /// TAKEOFF: lift-off detection and the lead-limited climb reference.
+  void step_takeoff_ramp(int64_t now_ns);
 
   void enter(MissionState to, int64_t now_ns, std::string reason);
   void hold(HoldCause cause, int64_t now_ns, std::string reason);
@@ -458,6 +468,10 @@ class MissionFsm {
   double hold_yaw_rad_{0.0};
   ActiveTracker hold_tracker_{ActiveTracker::kNone};
   double takeoff_target_z_m_{0.0};
+  double takeoff_start_z_m_{0.0};   ///< z at the start of TAKEOFF
+  double takeoff_ref_z_m_{0.0};     ///< the climb reference (lead-limited ramp)
+  bool takeoff_lifted_{false};      ///< z rose takeoff_liftoff_height_m above the start
+  int64_t takeoff_ramp_ns_{0};      ///< time of the last ramp step
   int64_t touchdown_since_ns_{-1};
   std::optional<bool> autopilot_landed_;  ///< last autopilot_state "landed"
   int64_t autopilot_landed_ns_{0};        ///< when it arrived

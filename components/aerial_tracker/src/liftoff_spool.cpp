@@ -1,0 +1,104 @@
+#include "hyfcq/aerial_tracker/liftoff_spool.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace hyfcq::aerial_tracker {
+
+namespace {
+constexpr double kNsPerS = 1e9;
+
+bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+}  // namespace
+
+std::string LiftoffSpoolConfig::validate() const {
+  if (!positive(gravity_mps2)) return "gravity_mps2 must be > 0";
+  if (!(positive(start_fraction) && start_fraction <= 1.0)) {
+    return "start_fraction must be in (0, 1]";
+  }
+  if (!positive(rate_per_s)) return "rate_per_s must be > 0";
+  if (!(positive(max_throttle) && max_throttle <= 1.0)) return "max_throttle must be in (0, 1]";
+  if (!positive(detect_speed_mps)) return "detect_speed_mps must be > 0";
+  if (detect_samples < 1) return "detect_samples must be >= 1";
+  if (!(std::isfinite(speed_filter_tau_s) && speed_filter_tau_s >= 0.0)) {
+    return "speed_filter_tau_s must be >= 0";
+  }
+  if (!(std::isfinite(latency_s) && latency_s >= 0.0)) return "latency_s must be >= 0";
+  return {};
+}
+
+const char* to_string(SpoolPhase phase) {
+  switch (phase) {
+    case SpoolPhase::kIdle:
+      return "idle";
+    case SpoolPhase::kSpooling:
+      return "spooling";
+    case SpoolPhase::kLifted:
+      return "lifted";
+    case SpoolPhase::kFailed:
+      return "failed";
+  }
+  return "?";
+}
+
+LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config) : config_(config) {
+  const std::string problem = config_.validate();
+  if (!problem.empty()) throw std::invalid_argument("LiftoffSpoolConfig: " + problem);
+}
+
+void LiftoffSpool::start(double hover_guess, int64_t now_ns) {
+  const double guess = std::isfinite(hover_guess) ? std::clamp(hover_guess, 0.0, 1.0) : 0.0;
+  start_throttle_ = std::min(config_.start_fraction * guess, config_.max_throttle);
+  samples_above_ = 0;
+  start_ns_ = now_ns;
+  last_step_ns_ = now_ns;
+  filtered_vz_mps_ = 0.0;
+  throttle_ = start_throttle_;
+  liftoff_throttle_ = 0.0;
+  measured_hover_throttle_ = 0.0;
+  phase_ = SpoolPhase::kSpooling;
+}
+
+double LiftoffSpool::step(double vz_mps, int64_t now_ns) {
+  if (phase_ == SpoolPhase::kFailed) return 0.0;
+  if (phase_ != SpoolPhase::kSpooling) return throttle_;
+  const double elapsed_s = static_cast<double>(std::max<int64_t>(now_ns - start_ns_, 0)) / kNsPerS;
+  const double dt_s = static_cast<double>(std::max<int64_t>(now_ns - last_step_ns_, 0)) / kNsPerS;
+  last_step_ns_ = now_ns;
+  if (std::isfinite(vz_mps)) {
+    const double alpha = config_.speed_filter_tau_s > 0.0
+                             ? 1.0 - std::exp(-dt_s / config_.speed_filter_tau_s)
+                             : 1.0;
+    filtered_vz_mps_ += alpha * (vz_mps - filtered_vz_mps_);
+    samples_above_ = filtered_vz_mps_ >= config_.detect_speed_mps ? samples_above_ + 1 : 0;
+  }
+  throttle_ = start_throttle_ + config_.rate_per_s * elapsed_s;
+  if (samples_above_ >= config_.detect_samples) {
+    throttle_ = std::min(throttle_, config_.max_throttle);
+    lift_off();
+    return throttle_;
+  }
+  if (throttle_ >= config_.max_throttle) {
+    throttle_ = 0.0;
+    phase_ = SpoolPhase::kFailed;
+    return 0.0;
+  }
+  return throttle_;
+}
+
+void LiftoffSpool::declare_lifted() {
+  if (phase_ == SpoolPhase::kSpooling) lift_off();
+}
+
+void LiftoffSpool::lift_off() {
+  liftoff_throttle_ = throttle_;
+  const double rise_s = std::sqrt(2.0 * config_.detect_speed_mps * std::max(throttle_, 1e-3) /
+                                  (config_.gravity_mps2 * config_.rate_per_s));
+  const double back = config_.rate_per_s * (rise_s + config_.latency_s);
+  // Never below the start of the ramp: a lift-off right at the start says only "hover ≤ u_0".
+  measured_hover_throttle_ = std::max(throttle_ - back, start_throttle_);
+  phase_ = SpoolPhase::kLifted;
+}
+
+}  // namespace hyfcq::aerial_tracker
