@@ -33,8 +33,9 @@
 //    the lift-off spool (aerial_tracker/liftoff_spool.hpp, parameter liftoff_spool, default
 //    on): level attitude, throttle rising at spool_rate_per_s from spool_start_fraction of the
 //    hover guess until the (unpredicted) odometry climbs; the thrust map then restarts from the
-//    throttle measured at lift-off and the law takes over. The flag dropping (the mode manager
-//    saw the climb) ends a spool the same way. No lift-off by spool_max_throttle → zero
+//    throttle measured at lift-off and the law takes over. The flag only starts a spool: the
+//    tracker's own detection ends it (a rising throttle in the air climbs and is detected, so
+//    this is safe even if the flag was wrong). No lift-off by spool_max_throttle → zero
 //    throttle (idle on the ground), counted (liftoff_spool_failures) and an ERROR status. A
 //    setpoint going stale mid-spool ends the spool without a lift-off (stale-setpoint hold);
 //    a spool never starts again before the flag has dropped, so it cannot restart in the air;
@@ -132,13 +133,13 @@ ac::LiftoffSpoolConfig declare_spool_config(rt::Parameters& p, double gravity_mp
                                   "throttle rise of the lift-off spool");
   c.max_throttle = p.declare_double("spool_max_throttle", c.max_throttle, {0.05, 1.0}, "-",
                                     "no lift-off by this throttle: the spool fails (zero throttle)");
-  c.detect_speed_mps = p.declare_double("spool_detect_speed_mps", c.detect_speed_mps,
-                                        {0.005, 1.0}, "m/s",
-                                        "lift-off when the filtered vertical speed reaches this");
-  c.detect_samples = static_cast<int>(
-      p.declare_int("spool_detect_samples", c.detect_samples, {1, 100}, "-",
+  c.climb.speed_threshold_mps =
+      p.declare_double("spool_detect_speed_mps", c.climb.speed_threshold_mps, {0.005, 1.0}, "m/s",
+                       "lift-off when the filtered vertical speed reaches this");
+  c.climb.samples = static_cast<int>(
+      p.declare_int("spool_detect_samples", c.climb.samples, {1, 100}, "-",
                     "... on this many odometry samples in a row"));
-  c.speed_filter_tau_s = p.declare_double("spool_speed_filter_tau_s", c.speed_filter_tau_s,
+  c.climb.filter_tau_s = p.declare_double("spool_speed_filter_tau_s", c.climb.filter_tau_s,
                                           {0.0, 1.0}, "s", "vertical-speed filter time constant");
   c.latency_s = p.declare_double("spool_latency_s", c.latency_s, {0.0, 1.0}, "s",
                                  "odometry latency + filter lag taken off the lift-off throttle");
@@ -265,16 +266,13 @@ class AerialTracker final : public rt::Component {
         if (!fresh) {
           spool_.reset();
           node_.logger().warn("setpoint stale during the lift-off spool: spool ended");
-        } else if (!requested) {
-          spool_.declare_lifted();
-          lifted_off("the mode manager saw the climb");
         } else {
           // One step per odometry sample (the filter counts samples, not ticks).
           if (odometry.header().stamp_ns() != spool_odometry_stamp_ns_) {
             spool_odometry_stamp_ns_ = odometry.header().stamp_ns();
             spool_.step(odometry.velocity_mps().z(), now_ns);
           }
-          if (spool_.phase() == ac::SpoolPhase::kLifted) lifted_off("the odometry climbs");
+          if (spool_.phase() == ac::SpoolPhase::kLifted) lifted_off();
           if (spool_.phase() == ac::SpoolPhase::kFailed) {
             ++spool_failures_;
             node_.logger().error(
@@ -293,13 +291,12 @@ class AerialTracker final : public rt::Component {
            spool_.phase() == ac::SpoolPhase::kFailed;
   }
 
-  void lifted_off(const char* how) {
+  void lifted_off() {
     controller_.reset_thrust_estimate(spool_.measured_hover_throttle());
     predictor_.clear();
-    node_.logger().info(
-        "lift-off ({}) at throttle {:.3f}: hover throttle measured {:.3f} (guess {:.3f})", how,
-        spool_.liftoff_throttle(), controller_.thrust_estimator().hover_throttle(),
-        controller_.config().thrust.hover_throttle_initial);
+    node_.logger().info("lift-off at throttle {:.3f}: hover throttle measured {:.3f} (guess {:.3f})",
+                        spool_.liftoff_throttle(), controller_.thrust_estimator().hover_throttle(),
+                        controller_.config().thrust.hover_throttle_initial);
   }
 
   /// The library's safe output without a usable state: zero rates, hover throttle estimate.

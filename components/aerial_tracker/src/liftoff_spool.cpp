@@ -19,11 +19,7 @@ std::string LiftoffSpoolConfig::validate() const {
   }
   if (!positive(rate_per_s)) return "rate_per_s must be > 0";
   if (!(positive(max_throttle) && max_throttle <= 1.0)) return "max_throttle must be in (0, 1]";
-  if (!positive(detect_speed_mps)) return "detect_speed_mps must be > 0";
-  if (detect_samples < 1) return "detect_samples must be >= 1";
-  if (!(std::isfinite(speed_filter_tau_s) && speed_filter_tau_s >= 0.0)) {
-    return "speed_filter_tau_s must be >= 0";
-  }
+  if (!climb.valid()) return "climb detection needs a threshold > 0, tau >= 0, samples >= 1";
   if (!(std::isfinite(latency_s) && latency_s >= 0.0)) return "latency_s must be >= 0";
   return {};
 }
@@ -42,7 +38,8 @@ const char* to_string(SpoolPhase phase) {
   return "?";
 }
 
-LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config) : config_(config) {
+LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config)
+    : config_(config), climb_(config.climb) {
   const std::string problem = config_.validate();
   if (!problem.empty()) throw std::invalid_argument("LiftoffSpoolConfig: " + problem);
 }
@@ -50,10 +47,9 @@ LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config) : config_(config) {
 void LiftoffSpool::start(double hover_guess, int64_t now_ns) {
   const double guess = std::isfinite(hover_guess) ? std::clamp(hover_guess, 0.0, 1.0) : 0.0;
   start_throttle_ = std::min(config_.start_fraction * guess, config_.max_throttle);
-  samples_above_ = 0;
+  climb_.reset();
   start_ns_ = now_ns;
   last_step_ns_ = now_ns;
-  filtered_vz_mps_ = 0.0;
   throttle_ = start_throttle_;
   liftoff_throttle_ = 0.0;
   measured_hover_throttle_ = 0.0;
@@ -66,15 +62,8 @@ double LiftoffSpool::step(double vz_mps, int64_t now_ns) {
   const double elapsed_s = static_cast<double>(std::max<int64_t>(now_ns - start_ns_, 0)) / kNsPerS;
   const double dt_s = static_cast<double>(std::max<int64_t>(now_ns - last_step_ns_, 0)) / kNsPerS;
   last_step_ns_ = now_ns;
-  if (std::isfinite(vz_mps)) {
-    const double alpha = config_.speed_filter_tau_s > 0.0
-                             ? 1.0 - std::exp(-dt_s / config_.speed_filter_tau_s)
-                             : 1.0;
-    filtered_vz_mps_ += alpha * (vz_mps - filtered_vz_mps_);
-    samples_above_ = filtered_vz_mps_ >= config_.detect_speed_mps ? samples_above_ + 1 : 0;
-  }
   throttle_ = start_throttle_ + config_.rate_per_s * elapsed_s;
-  if (samples_above_ >= config_.detect_samples) {
+  if (climb_.update(vz_mps, dt_s)) {
     throttle_ = std::min(throttle_, config_.max_throttle);
     lift_off();
     return throttle_;
@@ -87,13 +76,9 @@ double LiftoffSpool::step(double vz_mps, int64_t now_ns) {
   return throttle_;
 }
 
-void LiftoffSpool::declare_lifted() {
-  if (phase_ == SpoolPhase::kSpooling) lift_off();
-}
-
 void LiftoffSpool::lift_off() {
   liftoff_throttle_ = throttle_;
-  const double rise_s = std::sqrt(2.0 * config_.detect_speed_mps * std::max(throttle_, 1e-3) /
+  const double rise_s = std::sqrt(2.0 * config_.climb.speed_threshold_mps * std::max(throttle_, 1e-3) /
                                   (config_.gravity_mps2 * config_.rate_per_s));
   const double back = config_.rate_per_s * (rise_s + config_.latency_s);
   // Never below the start of the ramp: a lift-off right at the start says only "hover ≤ u_0".

@@ -146,21 +146,23 @@ TEST(LiftoffSpool, NoLiftOffFromNoiseAndZeroThrottleWhenStuck) {
   EXPECT_DOUBLE_EQ(spool.step(0.0, (ms + 10) * kMs), 0.0) << "stays failed";
 }
 
-TEST(LiftoffSpool, RampAndDeclaredLiftOff) {
-  LiftoffSpool spool;
+TEST(LiftoffSpool, RampAndTheHoverThrottleBehindTheLiftOff) {
+  LiftoffSpoolConfig config;
+  config.climb.filter_tau_s = 0.0;  // no filter: the sample is the speed
+  config.climb.samples = 1;
+  LiftoffSpool spool(config);
   EXPECT_EQ(spool.phase(), SpoolPhase::kIdle);
-  spool.declare_lifted();
-  EXPECT_EQ(spool.phase(), SpoolPhase::kIdle) << "no effect unless spooling";
   spool.start(0.4, 100 * kMs);
   EXPECT_DOUBLE_EQ(spool.throttle(), 0.28);
-  EXPECT_NEAR(spool.step(0.0, 1100 * kMs), 0.38, 1e-12);
-  spool.declare_lifted();
+  EXPECT_NEAR(spool.step(0.0, 600 * kMs), 0.33, 1e-12);
+  EXPECT_EQ(spool.phase(), SpoolPhase::kSpooling);
+  EXPECT_NEAR(spool.step(0.06, 1100 * kMs), 0.38, 1e-12);
   EXPECT_EQ(spool.phase(), SpoolPhase::kLifted);
-  EXPECT_DOUBLE_EQ(spool.liftoff_throttle(), 0.38);
+  EXPECT_NEAR(spool.liftoff_throttle(), 0.38, 1e-12);
   // 0.38 - 0.1 (sqrt(2 0.05 0.38 / (9.81 0.1)) + 0.04) = 0.38 - 0.1 (0.1968 + 0.04)
   EXPECT_NEAR(spool.measured_hover_throttle(), 0.38 - 0.1 * (std::sqrt(0.0380 / 0.981) + 0.04),
               1e-9);
-  EXPECT_DOUBLE_EQ(spool.step(1.0, 1200 * kMs), 0.38) << "after lift-off: the lift throttle";
+  EXPECT_NEAR(spool.step(1.0, 1200 * kMs), 0.38, 1e-12) << "after lift-off: the lift throttle";
   spool.reset();
   EXPECT_EQ(spool.phase(), SpoolPhase::kIdle);
 }

@@ -475,6 +475,9 @@ void MissionFsm::step(int64_t now_ns) {
       }
       break;
     case MissionState::kCrawlToFly:
+      // At rest on the ground: the mean height is the take-off's reference for "lifted".
+      ground_z_sum_m_ += odom_->position_m.z();
+      ++ground_z_samples_;
       if (morph_.configuration == MorphConfiguration::kFly) {
         enter(MissionState::kTakeoff, now_ns, "morphed to FLY");
         break;
@@ -612,14 +615,28 @@ void MissionFsm::step_return(int64_t now_ns) {
 
 void MissionFsm::step_takeoff_ramp(int64_t now_ns) {
   const double z = odom_->position_m.z();
-  if (!takeoff_lifted_) {
-    // On the ground: the tracker spools up; the reference waits just above the start.
-    if (z < takeoff_start_z_m_ + config_.takeoff_liftoff_height_m) return;
-    takeoff_lifted_ = true;
-    takeoff_ramp_ns_ = now_ns;
-  }
   const double dt_s = ns_to_seconds(std::max<int64_t>(now_ns - takeoff_ramp_ns_, 0));
   takeoff_ramp_ns_ = now_ns;
+  if (!takeoff_lifted_) {
+    // On the ground: the tracker spools up; the reference waits just above the start. Lifted
+    // once the vehicle climbs (the aerial tracker's climb detector, on each new odometry
+    // sample) or the low-passed height is takeoff_liftoff_height_m above the mean ground
+    // height. Waiting for the height alone can take seconds: a vehicle that lifts off in
+    // ground effect hovers a few cm up (wall seed 12 on `nominal`).
+    takeoff_z_filtered_m_ += (1.0 - std::exp(-dt_s / kLiftoffHeightFilterS)) *
+                             (z - takeoff_z_filtered_m_);
+    if (odom_->stamp_ns != takeoff_climb_stamp_ns_) {
+      takeoff_climb_.update(odom_->velocity_mps.z(),
+                            ns_to_seconds(odom_->stamp_ns - takeoff_climb_stamp_ns_));
+      takeoff_climb_stamp_ns_ = odom_->stamp_ns;
+    }
+    if (!takeoff_climb_.climbing() &&
+        takeoff_z_filtered_m_ < takeoff_start_z_m_ + config_.takeoff_liftoff_height_m) {
+      return;
+    }
+    takeoff_lifted_ = true;
+    return;  // the ramp starts at the next step
+  }
   takeoff_ref_z_m_ = std::min({takeoff_ref_z_m_ + config_.takeoff_speed_mps * dt_s,
                                z + config_.takeoff_ref_lead_m, takeoff_target_z_m_});
 }
@@ -892,8 +909,15 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
       in_air_ = true;
       breadcrumbs_.clear();  // the flown path starts with the climb above this point
       capture_hold_pose();
-      takeoff_target_z_m_ = hold_position_m_.z() + config_.takeoff_height_m;
-      takeoff_start_z_m_ = hold_position_m_.z();
+      // One odometry sample is too noisy a start (a 2 sigma sample looked like a lift-off):
+      // the mean over the morph, when there was one.
+      takeoff_start_z_m_ = ground_z_samples_ > 0 ? ground_z_sum_m_ / ground_z_samples_
+                                                 : hold_position_m_.z();
+      hold_position_m_.z() = takeoff_start_z_m_;
+      takeoff_target_z_m_ = takeoff_start_z_m_ + config_.takeoff_height_m;
+      takeoff_z_filtered_m_ = takeoff_start_z_m_;
+      takeoff_climb_.reset();
+      takeoff_climb_stamp_ns_ = odom_ ? odom_->stamp_ns : 0;
       takeoff_ref_z_m_ = takeoff_start_z_m_ + config_.takeoff_ref_lead_m;
       takeoff_lifted_ = false;
       takeoff_ramp_ns_ = now_ns;
@@ -914,6 +938,11 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
       hold_tracker_ = ActiveTracker::kAerial;  // position and yaw set by the caller
       break;
     case MissionState::kCrawlToFly:
+      ground_z_sum_m_ = 0.0;
+      ground_z_samples_ = 0;
+      ++morph_issue_;
+      morph_issued_ns_ = now_ns;
+      break;
     case MissionState::kFlyToCrawl:
       ++morph_issue_;
       morph_issued_ns_ = now_ns;

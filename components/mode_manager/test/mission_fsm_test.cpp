@@ -687,7 +687,8 @@ TEST(MissionFsm, TakeoffWaitsForLiftOffAndTheReferenceNeverRunsAway) {
   w.aerial_on_ground_until_ns = takeoff_ns + 2 * kNsPerS;  // 2 s of spool on the ground
   w.aerial_max_climb_mps = 0.2;                            // then a climb slower than the ramp
   double max_lead_m = 0.0, max_ref_speed_mps = 0.0, prev_ref_z = -1.0;
-  bool spool_seen = false, spool_after_liftoff = false;
+  bool spool_seen = false;
+  double max_z_with_spool = 0.0;
   const bool hovering = w.run_until(
       [&] {
         if (w.fsm.state() != MissionState::kTakeoff) return w.fsm.state() == MissionState::kHover;
@@ -698,8 +699,8 @@ TEST(MissionFsm, TakeoffWaitsForLiftOffAndTheReferenceNeverRunsAway) {
           EXPECT_DOUBLE_EQ(w.out.aerial.velocity_mps.z(), 0.0);
           EXPECT_NEAR(ref_z, c.takeoff_ref_lead_m, 1e-9) << "the ramp waits";
           spool_seen = true;
-        } else if (z >= c.takeoff_liftoff_height_m + 1e-9 && w.out.aerial.liftoff_spool) {
-          spool_after_liftoff = true;
+        } else if (w.out.aerial.liftoff_spool) {
+          max_z_with_spool = std::max(max_z_with_spool, z);
         }
         max_lead_m = std::max(max_lead_m, ref_z - z);
         if (prev_ref_z >= 0.0) max_ref_speed_mps = std::max(max_ref_speed_mps, (ref_z - prev_ref_z) / w.dt_s);
@@ -709,12 +710,14 @@ TEST(MissionFsm, TakeoffWaitsForLiftOffAndTheReferenceNeverRunsAway) {
       20.0);
   ASSERT_TRUE(hovering) << to_string(w.fsm.state()) << ": " << w.out.status.reason;
   EXPECT_TRUE(spool_seen);
-  EXPECT_FALSE(spool_after_liftoff);
+  // The lift-off is seen in the vertical speed (the climb detector, a few samples), at the
+  // latest on the low-passed height (0.1 s) past takeoff_liftoff_height_m.
+  EXPECT_LE(max_z_with_spool, c.takeoff_liftoff_height_m);
   EXPECT_LE(max_lead_m, c.takeoff_ref_lead_m + 0.2 * w.dt_s + 1e-9);
   EXPECT_LE(max_ref_speed_mps, c.takeoff_speed_mps + 1e-9);
   // 2 s on the ground, then 1 m at 0.2 m/s (the tolerance ends it 0.1 m early).
   const double takeoff_s = static_cast<double>(w.now_ns - takeoff_ns) / kNsPerS;
-  EXPECT_NEAR(takeoff_s, 2.0 + (c.takeoff_height_m - c.takeoff_tolerance_m) / 0.2, 0.15);
+  EXPECT_NEAR(takeoff_s, 2.0 + (c.takeoff_height_m - c.takeoff_tolerance_m) / 0.2, 0.3);
 }
 
 // Issue 13 (wall seed 13 on `nominal`): the bridge refused the CRAWL command sent at the

@@ -22,6 +22,8 @@
 #include <cstdint>
 #include <string>
 
+#include "hyfcq/common/climb_detector.hpp"
+
 namespace hyfcq::aerial_tracker {
 
 /// Spool parameters; the defaults are estimates (see config/aerial_tracker.yaml).
@@ -30,9 +32,7 @@ struct LiftoffSpoolConfig {
   double start_fraction{0.7};          ///< u_0 = this · hover-throttle guess, (0, 1]
   double rate_per_s{0.1};              ///< r: throttle rise [1/s]
   double max_throttle{0.8};            ///< no lift-off below this: the spool fails [0..1]
-  double detect_speed_mps{0.05};       ///< v_detect on the filtered vertical speed [m/s]
-  int detect_samples{2};               ///< ... on this many odometry samples in a row
-  double speed_filter_tau_s{0.03};     ///< time constant of the vertical-speed filter [s]
+  ClimbDetectorConfig climb{};         ///< lift-off: v_detect = climb.speed_threshold_mps
   double latency_s{0.04};              ///< t_latency: odometry latency + filter lag [s]
 
   /// Empty string if usable, else a description of the first problem.
@@ -62,10 +62,6 @@ class LiftoffSpool {
   /// lift-off the caller's law takes over (the return value is then the lift-off throttle).
   double step(double vz_mps, int64_t now_ns);
 
-  /// The caller knows the vehicle is airborne (e.g. the mode manager saw it climb): ends a
-  /// spool as a lift-off at the current throttle. No effect unless spooling.
-  void declare_lifted();
-
   /// Back to kIdle (a new take-off may start).
   void reset() { phase_ = SpoolPhase::kIdle; }
 
@@ -84,10 +80,9 @@ class LiftoffSpool {
   LiftoffSpoolConfig config_;
   SpoolPhase phase_{SpoolPhase::kIdle};
   double start_throttle_{0.0};
-  int samples_above_{0};
   int64_t start_ns_{0};
   int64_t last_step_ns_{0};
-  double filtered_vz_mps_{0.0};
+  ClimbDetector climb_;
   double throttle_{0.0};
   double liftoff_throttle_{0.0};
   double measured_hover_throttle_{0.0};

@@ -59,6 +59,7 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/bspline.hpp"
+#include "hyfcq/common/climb_detector.hpp"
 #include "hyfcq/mode_manager/manoeuvres.hpp"
 
 namespace hyfcq::mode_manager {
@@ -468,7 +469,15 @@ class MissionFsm {
   double hold_yaw_rad_{0.0};
   ActiveTracker hold_tracker_{ActiveTracker::kNone};
   double takeoff_target_z_m_{0.0};
-  double takeoff_start_z_m_{0.0};   ///< z at the start of TAKEOFF
+  double takeoff_start_z_m_{0.0};   ///< mean ground z over CRAWL_TO_FLY (else z at TAKEOFF)
+  double takeoff_z_filtered_m_{0.0};  ///< low-passed z while waiting for the lift-off
+  double ground_z_sum_m_{0.0};       ///< sum of the odometry z over CRAWL_TO_FLY
+  int ground_z_samples_{0};
+  /// Time constant of the height filter of the lift-off detection [s] (est.: odometry noise
+  /// 0.01-0.013 m becomes ~4 mm, a tenth of takeoff_liftoff_height_m).
+  static constexpr double kLiftoffHeightFilterS = 0.1;
+  ClimbDetector takeoff_climb_;          ///< lift-off seen in the vertical speed
+  int64_t takeoff_climb_stamp_ns_{0};    ///< stamp of the last odometry sample it saw
   double takeoff_ref_z_m_{0.0};     ///< the climb reference (lead-limited ramp)
   bool takeoff_lifted_{false};      ///< z rose takeoff_liftoff_height_m above the start
   int64_t takeoff_ramp_ns_{0};      ///< time of the last ramp step
