@@ -261,9 +261,12 @@ Outputs MissionFsm::update(const Inputs& inputs, int64_t now_ns) {
 
   const bool active = state_ != MissionState::kIdle && state_ != MissionState::kGoalReached &&
                       state_ != MissionState::kHold && state_ != MissionState::kGoalFailed;
-  const bool needs_planner = state_ == MissionState::kCrawlTracking ||
-                             state_ == MissionState::kFlyTracking ||
-                             state_ == MissionState::kPlanning || state_ == MissionState::kReplan;
+  // A take-off still on the ground needs the planner too: right after the hover it asks for
+  // a plan, so without a planner it stays on the ground (seed 7 r037 of issue 14).
+  const bool needs_planner =
+      state_ == MissionState::kCrawlTracking || state_ == MissionState::kFlyTracking ||
+      state_ == MissionState::kPlanning || state_ == MissionState::kReplan ||
+      (state_ == MissionState::kTakeoff && !takeoff_lifted_);
   if (active && !odometry_fresh(now_ns)) {
     hold(HoldCause::kOdometryStale, now_ns,
          odom_ ? fmt("odometry stale: %.2f s old (limit %.2f s)", ns_to_seconds(now_ns - odom_->stamp_ns),
@@ -635,6 +638,7 @@ void MissionFsm::step_takeoff_ramp(int64_t now_ns) {
       return;
     }
     takeoff_lifted_ = true;
+    in_air_ = true;
     return;  // the ramp starts at the next step
   }
   takeoff_ref_z_m_ = std::min({takeoff_ref_z_m_ + config_.takeoff_speed_mps * dt_s,
@@ -906,7 +910,8 @@ void MissionFsm::enter(MissionState to, int64_t now_ns, std::string reason) {
 
   switch (to) {
     case MissionState::kTakeoff:
-      in_air_ = true;
+      // in_air_ turns true at the lift-off (step_takeoff_ramp): a HOLD before it is a ground
+      // HOLD with the motors off, not a hover at ground level.
       breadcrumbs_.clear();  // the flown path starts with the climb above this point
       capture_hold_pose();
       // One odometry sample is too noisy a start (a 2 sigma sample looked like a lift-off):

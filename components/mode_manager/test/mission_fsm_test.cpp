@@ -720,6 +720,48 @@ TEST(MissionFsm, TakeoffWaitsForLiftOffAndTheReferenceNeverRunsAway) {
   EXPECT_NEAR(takeoff_s, 2.0 + (c.takeoff_height_m - c.takeoff_tolerance_m) / 0.2, 0.3);
 }
 
+// Issue 14 (seed 7 r037, second round): the planner killed during the lift-off spool. The
+// take-off asks for a plan right after the hover, so without a planner it does not leave the
+// ground: a ground HOLD with the motors off (arms in FLY), and the take-off again once the
+// planner is back. Once lifted, the climb goes on to the hover.
+TEST(MissionFsm, PlannerLostBeforeTheLiftOffStaysOnTheGround) {
+  World w;
+  w.planner = hybrid_planner;
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
+  w.aerial_on_ground_until_ns = std::numeric_limits<int64_t>::max();  // spooling
+  ASSERT_TRUE(w.run_until_state(MissionState::kTakeoff, 30.0));
+  w.run_for(0.5);
+  EXPECT_FALSE(w.out.status.in_air) << "not in the air before the lift-off";
+  w.planner_alive = false;
+  w.step();
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerLost);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kNone) << "arms in FLY on the ground: motors off";
+  EXPECT_FALSE(w.out.status.in_air);
+  w.run_for(20.0);
+  EXPECT_EQ(w.fsm.state(), MissionState::kHold) << "no air-HOLD timeout on the ground";
+  w.planner_alive = true;
+  w.aerial_on_ground_until_ns = -1;
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 60.0))
+      << to_string(w.fsm.state()) << ": " << w.out.status.reason;
+}
+
+TEST(MissionFsm, PlannerLostAfterTheLiftOffTheClimbGoesOnToTheHover) {
+  World w;
+  w.planner = hybrid_planner;
+  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kTakeoff, 30.0));
+  ASSERT_TRUE(w.run_until([&] { return w.out.status.in_air; }, 5.0)) << "lifted";
+  w.planner_alive = false;
+  w.step();
+  EXPECT_EQ(w.fsm.state(), MissionState::kTakeoff) << "after the lift-off the climb goes on";
+  ASSERT_TRUE(w.run_until_state(MissionState::kHover, 10.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerLost);
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial) << "hovering";
+  EXPECT_GE(w.out.aerial.position_m.z(), 0.9);
+}
+
 // Issue 13 (wall seed 13 on `nominal`): the bridge refused the CRAWL command sent at the
 // FSM's touchdown because its own airborne detector had not yet seen the landing; the command
 // was never sent again and the FSM held after the morph timeout.
