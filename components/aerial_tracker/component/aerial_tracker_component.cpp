@@ -7,9 +7,12 @@
 //
 // Behaviour at the boundary (every tick of the fixed-rate timer):
 //  - active tracker != 2 (aerial): nothing is published, thrust estimation is off, the tick is
-//    counted (inactive_ticks). On becoming active the thrust estimate is reset to
-//    hover_throttle_initial (px4ctrl resets on takeoff/hover) and, if thrust_estimation is on,
-//    the RLS runs on every IMU sample while active;
+//    counted (inactive_ticks). On becoming active the thrust estimate is kept from the last
+//    activation (hover_throttle_initial at process start; the lift-off spool restarts it from
+//    the throttle measured at each take-off). px4ctrl resets it on every take-off/hover; here
+//    a re-activation in the air (a restarted mode manager, issue 14 seed 4242 r038) used to
+//    drop a learned 0.45 back to the guess 0.30 and the vehicle sank 0.6 m into the wall. If
+//    thrust_estimation is on, the RLS runs on every IMU sample while active;
 //  - setpoint, odometry or IMU messages with a NaN/Inf field (odometry also: a non-unit
 //    quaternion) are rejected on arrival and counted (rejected_non_finite); the last good message
 //    is kept and ages out;
@@ -223,11 +226,10 @@ class AerialTracker final : public rt::Component {
   void on_active(const msg::ActiveTracker& m) {
     switch (shell_.on_active(m)) {
       case TrackerShell::Activation::kActivated:
-        controller_.reset_thrust_estimate();
         predictor_.clear();
         stale_hold_.reset();
         spool_.reset();
-        node_.logger().info("aerial tracker active; thrust estimate reset to hover throttle {}",
+        node_.logger().info("aerial tracker active; hover throttle estimate {} (kept)",
                             controller_.thrust_estimator().hover_throttle());
         break;
       case TrackerShell::Activation::kDeactivated:

@@ -141,7 +141,7 @@ TEST(AerialTrackerBus, HoverGivesTheHoverThrottleAndZeroRates) {
   EXPECT_EQ(g_recorded.statuses.back().level(), hyfcq_msgs::msg::COMPONENT_LEVEL_OK);
 }
 
-TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
+TEST(AerialTrackerBus, ThrustEstimateConvergesAndIsKeptOnReactivation) {
   script_hover({0.0, 0.0, 1.0}, 0.40);  // the guess 0.30 is wrong
   auto c = make_container();
   run_until_s(*c, 0.1);
@@ -149,14 +149,14 @@ TEST(AerialTrackerBus, ThrustEstimateConvergesAndResetsOnActivation) {
   run_until_s(*c, 5.0);
   EXPECT_NEAR(g_recorded.commands.back().second.throttle(), 0.40, 0.01);
 
-  g_script.tracker = 1;  // landed, crawling
-  run_until_s(*c, 5.5);
+  g_script.tracker = 0;  // a restarted mode manager: no tracker for a moment (issue 14,
+  run_until_s(*c, 5.5);  // seed 4242 r038: the reset to the guess sank the vehicle 0.6 m)
   const size_t before = g_recorded.commands.size();
   EXPECT_TRUE(commands_between(5.02, 5.5).empty());
-  g_script.tracker = 2;  // take off again: estimate back to the guess
+  g_script.tracker = 2;  // active again in the air: the learned estimate, not the guess
   run_until_s(*c, 5.6);
   ASSERT_GT(g_recorded.commands.size(), before);
-  EXPECT_NEAR(g_recorded.commands[before].second.throttle(), 0.30, 1e-9);
+  EXPECT_NEAR(g_recorded.commands[before].second.throttle(), 0.40, 0.01);
 }
 
 TEST(AerialTrackerBus, InactiveTrackerPublishesNoCommandsAndDoesNotEstimate) {
