@@ -107,7 +107,7 @@ ac::Config declare_config(rt::Parameters& p) {
                                           "s", "... and at most this old");
   c.thrust.hover_throttle_initial =
       p.declare_double("hover_throttle_initial", c.thrust.hover_throttle_initial, {0.0, 1.0}, "-",
-                       "initial guess of the hover throttle (RLS start, reset on activation)");
+                       "initial guess of the hover throttle (RLS start at process start)");
   c.thrust.hover_throttle_min = p.declare_double("hover_throttle_min", c.thrust.hover_throttle_min,
                                                  {0.0, 1.0}, "-", "lower bound of g / k");
   c.thrust.hover_throttle_max = p.declare_double("hover_throttle_max", c.thrust.hover_throttle_max,
