@@ -43,6 +43,8 @@ dds::DomainParticipantQos make_localhost_participant_qos(const std::string& name
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(transport.shm_segment_bytes);
   shm->maxInitialPeersRange = transport.max_initial_peers;
+  shm->healthy_check_timeout_ms(transport.shm_healthy_check_timeout_ms);
+  shm->port_queue_capacity(transport.shm_port_queue_capacity);
   // SHM carries at most one segment per message; keep fragments below it.
   shm->maxMessageSize = std::min<uint32_t>(transport.shm_segment_bytes / 2, 4u * 1024u * 1024u);
   qos.transport().user_transports.push_back(shm);

@@ -7,6 +7,7 @@
 #include "hyfcq/runtime/participant.hpp"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 namespace hyfcq::runtime {
@@ -93,9 +94,15 @@ TEST(ParticipantQos, LocalhostOnlyByDefault) {
   const auto qos = make_localhost_participant_qos("t", TransportConfig{});
   EXPECT_FALSE(qos.transport().use_builtin_transports);
   ASSERT_EQ(qos.transport().user_transports.size(), 2u);
-  bool saw_udp = false;
+  bool saw_udp = false, saw_shm = false;
   for (const auto& d : qos.transport().user_transports) {
     EXPECT_GE(d->maxInitialPeersRange, 16u);
+    if (auto shm = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(d)) {
+      saw_shm = true;
+      // A listener stopped for a few seconds must keep its port (no regeneration, no overflow).
+      EXPECT_GE(shm->healthy_check_timeout_ms(), 5000u);
+      EXPECT_GE(shm->port_queue_capacity(), 4096u);
+    }
     if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d)) {
       saw_udp = true;
       ASSERT_EQ(udp->interfaceWhiteList.size(), 1u);
@@ -103,6 +110,7 @@ TEST(ParticipantQos, LocalhostOnlyByDefault) {
     }
   }
   EXPECT_TRUE(saw_udp);
+  EXPECT_TRUE(saw_shm);
   const auto& builtin = qos.wire_protocol().builtin;
   EXPECT_TRUE(builtin.metatrafficMulticastLocatorList.empty());
   EXPECT_TRUE(qos.wire_protocol().default_multicast_locator_list.empty());
