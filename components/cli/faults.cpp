@@ -28,6 +28,7 @@
 //       timeout_s: 60                  # stop the deployment after this long (not recovered)
 //       record: true
 //       hold: true                     # a safe state is required (see above)
+//       hold_only_in_air: false        # ... only if the vehicle is in the air at the fault
 //       deadline_s: 1.5
 //       faults:
 //         - {process: hybrid_planner, signal: KILL, when_state: CRAWL_TRACKING, delay_s: 1.0}
@@ -108,6 +109,9 @@ struct Scenario {
   double timeout_s{120.0};
   bool record{true};
   bool hold{false};
+  /// The safe state is owed only when the vehicle is in the air at the fault (ground truth): an
+  /// aerial-tracker fault after the touchdown takes away nothing the landing or the crawl needs.
+  bool hold_only_in_air{false};
   double deadline_s{1.5};
   double max_ground_speed_mps{0.1};
   double max_air_speed_mps{0.5};
@@ -191,7 +195,7 @@ void check_fault_action(const FaultAction& a, const std::vector<std::string>& ta
 }
 
 Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std::string& where) {
-  check_keys(n, {"name", "deployment", "timeout_s", "record", "hold", "deadline_s",
+  check_keys(n, {"name", "deployment", "timeout_s", "record", "hold", "hold_only_in_air", "deadline_s",
                  "max_ground_speed_mps", "max_air_speed_mps", "min_air_z_m", "faults",
                  "description", "test"},
              where);
@@ -206,6 +210,7 @@ Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std:
   if (n["timeout_s"]) s.timeout_s = v::yaml_number(n["timeout_s"], where, "timeout_s", kTimeoutS, "s");
   if (n["record"]) s.record = v::yaml_bool(n["record"], where, "record");
   if (n["hold"]) s.hold = v::yaml_bool(n["hold"], where, "hold");
+  if (n["hold_only_in_air"]) s.hold_only_in_air = v::yaml_bool(n["hold_only_in_air"], where, "hold_only_in_air");
   if (n["deadline_s"]) s.deadline_s = v::yaml_number(n["deadline_s"], where, "deadline_s", kTimeoutS, "s");
   if (n["max_ground_speed_mps"]) {
     s.max_ground_speed_mps = v::yaml_number(n["max_ground_speed_mps"], where, "max_ground_speed_mps", {0, 100}, "m/s");
@@ -340,6 +345,9 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     s.hold = a.process == "hybrid_planner" || a.process == "mode_manager" ||
              a.process == "actuator_bridge" || (a.process == "ground_tracker" && on_ground) ||
              (a.process == "aerial_tracker" && !on_ground);
+    // The aerial tracker is active in TAKEOFF..LAND only while the vehicle is off the ground (a
+    // fault late in LAND can come after the touchdown, and the crawl goes on without it).
+    s.hold_only_in_air = a.process == "aerial_tracker";
     a.delay_s = uniform(delay_range);
     if (a.signal == SIGSTOP) a.duration_s = uniform(stop_range);
     s.faults.push_back(a);
@@ -697,11 +705,25 @@ void judge_detection(const Observed& obs, Result& res) {
   }
 }
 
+/// True when the last ground-truth sample at or before t says the vehicle is on the ground.
+bool on_ground_at(const Observed& obs, double t) {
+  bool on_ground = true;  // before the first sample the vehicle stands at its start
+  for (const auto& s : obs.sim) {
+    if (s.t > t) break;
+    on_ground = s.on_ground;
+  }
+  return on_ground;
+}
+
 /// Safe state from the deadline until the fault cleared (at least one sample). A fault that
-/// cleared before the deadline (a short freeze, a quick restart) owes no safe state.
+/// cleared before the deadline (a short freeze, a quick restart) owes no safe state, nor does a
+/// hold_only_in_air fault that came with the vehicle on the ground.
 void judge_safe_state(const Scenario& sc, const Observed& obs, Result& res) {
   const double tf = res.fault_s;
-  if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
+  if (sc.hold && sc.hold_only_in_air && on_ground_at(obs, tf)) {
+    res.hold_required = false;
+    res.safe_detail = "on the ground at the fault: no safe state owed";
+  } else if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
     res.safe_detail = "cleared before the deadline";
   } else if (sc.hold) {
     const double from = tf + sc.deadline_s;
@@ -759,7 +781,7 @@ void judge(const Scenario& sc, const Observed& obs, Result& res) {
   }
   res.survived = res.collisions == 0 && res.unsafe_commands == 0 && res.crashes == 0 &&
                  res.max_commands_per_s <= kMaxVehicleCommandsPerS &&
-                 (!sc.hold || !res.triggered || res.safe);
+                 (!res.hold_required || !res.triggered || res.safe);
   res.recovered = res.launch_exit == 0 && !res.timed_out && res.mission_success &&
                   (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
 }
