@@ -99,9 +99,11 @@ TEST(ParticipantQos, LocalhostOnlyByDefault) {
     EXPECT_GE(d->maxInitialPeersRange, 16u);
     if (auto shm = std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(d)) {
       saw_shm = true;
-      // A listener stopped for a few seconds must keep its port (no regeneration, no overflow).
-      EXPECT_GE(shm->healthy_check_timeout_ms(), 5000u);
-      EXPECT_GE(shm->port_queue_capacity(), 4096u);
+      // The port health check is what TransportConfig says, and no longer than the restart
+      // back-off of deploy/faults (2 s): a restarted process must hear the others at once.
+      EXPECT_EQ(shm->healthy_check_timeout_ms(), TransportConfig{}.shm_healthy_check_timeout_ms);
+      EXPECT_LE(shm->healthy_check_timeout_ms(), 2000u);
+      EXPECT_EQ(shm->port_queue_capacity(), TransportConfig{}.shm_port_queue_capacity);
     }
     if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(d)) {
       saw_udp = true;

@@ -52,18 +52,19 @@ struct TransportConfig {
   std::string xml_profile;   ///< participant profile name in that file
   uint32_t shm_segment_bytes{16u * 1024u * 1024u};  ///< SHM segment; large samples need > 512 KiB
   uint32_t max_initial_peers{32};  ///< participant ids probed on 127.0.0.1 (>= 16 processes)
-  /// SHM port health check [ms] (Fast DDS default 1000). A participant whose listener is silent
-  /// for longer (a process stopped by SIGSTOP, a debugger, a long page-in) has its port marked
-  /// broken by any other process, and the next sender regenerates it; with Fast DDS 2.9.1 that
-  /// regeneration can leave a sender writing into a removed segment, a one-way cut that never
-  /// heals (seen after a 1.84 s stop of the mode manager). 5 s outlasts every stall the stack's
-  /// watchdogs tolerate. The cost: a sender that first opens the port of a stopped process
-  /// waits up to this long once (an already open port never waits).
-  uint32_t shm_healthy_check_timeout_ms{5000};
-  /// Messages a participant's SHM port queues for a listener that is behind (Fast DDS default
-  /// 512). A full port drops the message. An entry is a small descriptor (the sample stays in
-  /// the sender's segment), so 8 times the default costs little.
-  uint32_t shm_port_queue_capacity{4096};
+  /// SHM port health check [ms] (Fast DDS's default). A listener silent for longer than this
+  /// (a process stopped by SIGSTOP or a debugger) has its port marked broken, and the next
+  /// sender re-creates the port: with Fast DDS 2.9.1 the stopped process then never hears that
+  /// sender again (a one-way cut: the mode manager, stopped 1.84 s, lost the planner for good;
+  /// the stack holds safely). A longer check was tried (5 s) and is worse: after a crash and a
+  /// restart, senders keep writing into the dead process's port until the check expires, so a
+  /// restarted planner or bridge is deaf for seconds (the planner missed its re-plan requests;
+  /// the restarted bridge, deaf to the aerial tracker, sent zero thrust). A restarted process is
+  /// deaf for about this long after the crash, less its restart back-off (2 s in deploy/faults).
+  uint32_t shm_healthy_check_timeout_ms{1000};
+  /// Messages a participant's SHM port queues for a listener that is behind (Fast DDS's
+  /// default); a full port drops the message (reliable samples are repaired).
+  uint32_t shm_port_queue_capacity{512};
   /// UDP receive socket buffer [bytes] (0 = the OS default, 208 KiB here; capped by
   /// net.core.rmem_max). Best-effort samples between processes arrive over UDP loopback, and a
   /// reader that falls behind for longer than this buffer lasts loses them (`hyfcq record`).
