@@ -15,6 +15,12 @@ AirborneDetector::AirborneDetector(AirborneDetectorConfig config) : config_(conf
 }
 
 void AirborneDetector::on_armed(bool armed) {
+  if (!armed_ && armed) {
+    // Joined an armed vehicle: where it is now need not be the ground.
+    airborne_ = true;
+    ground_z_m_ = config_.joined_ground_z_m;
+    still_since_ns_ = -1;
+  }
   armed_ = armed;
   if (!armed) {
     airborne_ = false;
@@ -27,8 +33,8 @@ void AirborneDetector::on_odometry(double z_m, double vz_mps, double throttle, i
   const double dt_s =
       last_ns_ >= 0 && now_ns > last_ns_ ? static_cast<double>(now_ns - last_ns_) * 1e-9 : 0.0;
   last_ns_ = now_ns;
-  if (!ground_z_m_ || !armed_) {
-    ground_z_m_ = z_m;  // disarmed: wherever it rests is the ground
+  if (!armed_.value_or(false) || (!ground_z_m_ && !airborne_)) {
+    ground_z_m_ = z_m;  // disarmed (or not yet known): wherever it rests is the ground
     return;
   }
   const bool still = std::abs(vz_mps) < config_.landed_speed_mps;

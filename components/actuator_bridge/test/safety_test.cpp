@@ -55,6 +55,7 @@ TEST(CommandLimiter, NeverMoreThanMaxInAnyWindow) {
 
 TEST(AirborneDetector, HeightAboveTheGroundNotTakeoffTime) {
   AirborneDetector d;
+  d.on_armed(false);                 // PX4's first status at boot: disarmed
   d.on_odometry(0.05, 0.0, 0.0, 0);  // disarmed, resting on a 5 cm step
   d.on_armed(true);
   for (int64_t t = 0; t < 2000 * kMs; t += 10 * kMs) d.on_odometry(0.05, 0.0, 0.15, t);
@@ -91,6 +92,7 @@ TEST(AirborneDetector, HeightAboveTheGroundNotTakeoffTime) {
 
 TEST(AirborneDetector, TouchdownOnAHigherSurfaceByLowThrust) {
   AirborneDetector d;
+  d.on_armed(false);
   d.on_odometry(0.0, 0.0, 0.0, 0);
   d.on_armed(true);
   int64_t t = 0;
@@ -109,6 +111,39 @@ TEST(AirborneDetector, TouchdownOnAHigherSurfaceByLowThrust) {
   ASSERT_TRUE(d.airborne());
   d.on_armed(false);
   EXPECT_FALSE(d.airborne());
+}
+
+TEST(AirborneDetector, ABridgeThatJoinsAnArmedVehicleStartsAirborne) {
+  // Restarted while hovering at 1.76 m: odometry may come before the first status.
+  AirborneDetector d;
+  int64_t t = 0;
+  d.on_odometry(1.76, 0.0, 0.0, t);
+  EXPECT_FALSE(d.airborne()) << "no status yet: nothing is known";
+  d.on_armed(true);  // the first status says armed: joined a running vehicle
+  EXPECT_TRUE(d.airborne());
+  ASSERT_TRUE(d.ground_z_m());
+  EXPECT_NEAR(*d.ground_z_m(), 0.0, 1e-9) << "the odometry origin, not the hover height";
+  // Still in the air with hover thrust (or no command yet forwarded at hover): stays airborne.
+  for (int i = 0; i < 200; ++i, t += 10 * kMs) d.on_odometry(1.76, 0.0, 0.45, t);
+  EXPECT_TRUE(d.airborne()) << "hovering still is not landed";
+  // Descends and lands on the floor with hover-like thrust (the tracker still pushes): still
+  // near the ground reference for 0.5 s is landed.
+  for (double z = 1.76; z > 0.02; z -= 0.005, t += 10 * kMs) d.on_odometry(z, -0.5, 0.4, t);
+  for (int i = 0; i < 40; ++i, t += 10 * kMs) d.on_odometry(0.02, 0.0, 0.4, t);
+  EXPECT_TRUE(d.airborne()) << "0.4 s still is not enough";
+  for (int i = 0; i < 20; ++i, t += 10 * kMs) d.on_odometry(0.02, 0.0, 0.4, t);
+  EXPECT_FALSE(d.airborne());
+  ASSERT_TRUE(d.ground_z_m());
+  EXPECT_NEAR(*d.ground_z_m(), 0.02, 1e-9);
+  // Armed on the ground when the bridge restarts (crawling): airborne until the thrust says
+  // otherwise; the bridge forwards no thrust while crawling, so that takes 0.5 s.
+  AirborneDetector g;
+  g.on_armed(true);
+  int64_t u = 0;
+  for (int i = 0; i < 40; ++i, u += 10 * kMs) g.on_odometry(0.02, 0.0, 0.0, u);
+  EXPECT_TRUE(g.airborne()) << "0.4 s: not yet";
+  for (int i = 0; i < 20; ++i, u += 10 * kMs) g.on_odometry(0.02, 0.0, 0.0, u);
+  EXPECT_FALSE(g.airborne());
 }
 
 // ---- in-air hold fallback

@@ -13,6 +13,11 @@
 ///   the commanded throttle is below `landed_throttle` (touchdown on a higher surface; the
 ///   land-detector idea of PX4's MulticopterLandDetector: low thrust + no vertical motion).
 /// Without fresh odometry the last decision is kept (conservative: airborne stays airborne).
+/// A bridge that starts while PX4 is already armed (restarted after a crash, perhaps in the air)
+/// has not seen the ground: the first arming state it hears is "armed", so it starts airborne,
+/// with `joined_ground_z_m` as the ground reference (the odometry origin is where the VIO
+/// started, on the floor); a touchdown elsewhere is found by the low-thrust test. (A restarted
+/// bridge that took the hovering height for the ground sent zero thrust in the air: issue 14.)
 #include <cstdint>
 #include <optional>
 
@@ -28,6 +33,7 @@ struct AirborneDetectorConfig {
   double landed_throttle{0.25};   ///< commanded throttle below this counts as low thrust
   int64_t landed_time_ns{500'000'000};  ///< conditions held this long = landed
   double ground_follow_time_s{2.0};  ///< on the ground, the reference follows z up this slowly
+  double joined_ground_z_m{0.0};  ///< ground reference when joining an armed vehicle [m]
 };
 
 /// The detector. Feed odometry (ENU, z up) and the arming state; query airborne().
@@ -35,7 +41,9 @@ class AirborneDetector {
  public:
   explicit AirborneDetector(AirborneDetectorConfig config = {});
 
-  /// PX4 arming state changed / confirmed.
+  /// PX4 arming state changed / confirmed (every status). Before the first call the arming
+  /// state is unknown; a first call with armed = true means the vehicle was armed before this
+  /// detector started: airborne, over the ground reference joined_ground_z_m.
   void on_armed(bool armed);
   /// An odometry sample: height z [m] (up) and vertical speed vz [m/s] (up) at now_ns, and
   /// the throttle the bridge currently forwards.
@@ -47,7 +55,7 @@ class AirborneDetector {
 
  private:
   AirborneDetectorConfig config_;
-  bool armed_{false};
+  std::optional<bool> armed_;  ///< nullopt: no PX4 status yet
   bool airborne_{false};
   std::optional<double> ground_z_m_;
   int64_t still_since_ns_{-1};
