@@ -252,45 +252,36 @@ class AerialTracker final : public rt::Component {
   /// Follows the mode manager's liftoff_spool flag (see the file comment). Returns true while
   /// the spool owns the throttle (spooling or failed).
   bool update_spool(const msg::Odometry& odometry, int64_t now_ns) {
-    const bool fresh = shell_.setpoint_fresh(setpoint_);
-    const bool requested = liftoff_spool_enabled_ && fresh && setpoint_->liftoff_spool();
-    switch (spool_.phase()) {
-      case ac::SpoolPhase::kIdle:
-        if (requested) {
-          spool_.start(controller_.config().thrust.hover_throttle_initial, now_ns);
-          ++spools_;
-          node_.logger().info("lift-off spool from throttle {:.3f} at {:.3f}/s (z {:.2f} m)",
-                              spool_.throttle(), spool_.config().rate_per_s,
-                              odometry.position_m().z());
-        }
+    ac::SpoolRequest request;
+    request.setpoint_fresh = shell_.setpoint_fresh(setpoint_);
+    request.requested = liftoff_spool_enabled_ && request.setpoint_fresh && setpoint_->liftoff_spool();
+    request.hover_guess = controller_.config().thrust.hover_throttle_initial;
+    request.vz_mps = odometry.velocity_mps().z();
+    request.odometry_stamp_ns = odometry.header().stamp_ns();
+    request.now_ns = now_ns;
+    switch (spool_.follow(request)) {
+      case ac::SpoolEvent::kStarted:
+        ++spools_;
+        node_.logger().info("lift-off spool from throttle {:.3f} at {:.3f}/s (z {:.2f} m)",
+                            spool_.throttle(), spool_.config().rate_per_s, odometry.position_m().z());
         break;
-      case ac::SpoolPhase::kSpooling:
-        if (!fresh) {
-          spool_.reset();
-          node_.logger().warn("setpoint stale during the lift-off spool: spool ended");
-        } else {
-          // One step per odometry sample (the filter counts samples, not ticks).
-          if (odometry.header().stamp_ns() != spool_odometry_stamp_ns_) {
-            spool_odometry_stamp_ns_ = odometry.header().stamp_ns();
-            spool_.step(odometry.velocity_mps().z(), now_ns);
-          }
-          if (spool_.phase() == ac::SpoolPhase::kLifted) lifted_off();
-          if (spool_.phase() == ac::SpoolPhase::kFailed) {
-            ++spool_failures_;
-            node_.logger().error(
-                "no lift-off by throttle {:.2f}: zero throttle (stuck, tethered or overweight?)",
-                spool_.config().max_throttle);
-          }
-        }
+      case ac::SpoolEvent::kEndedStale:
+        node_.logger().warn("setpoint stale during the lift-off spool: spool ended");
         break;
-      case ac::SpoolPhase::kLifted:
-      case ac::SpoolPhase::kFailed:
-        if (fresh && !setpoint_->liftoff_spool()) spool_.reset();  // ready for the next take-off
+      case ac::SpoolEvent::kLifted:
+        lifted_off();
+        break;
+      case ac::SpoolEvent::kFailed:
+        ++spool_failures_;
+        node_.logger().error(
+            "no lift-off by throttle {:.2f}: zero throttle (stuck, tethered or overweight?)",
+            spool_.config().max_throttle);
+        break;
+      case ac::SpoolEvent::kNone:
         break;
     }
     update_thrust_estimation();
-    return spool_.phase() == ac::SpoolPhase::kSpooling ||
-           spool_.phase() == ac::SpoolPhase::kFailed;
+    return spool_.owns_throttle();
   }
 
   void lifted_off() {
@@ -449,7 +440,6 @@ class AerialTracker final : public rt::Component {
   ac::LiftoffSpool spool_;
   uint64_t spools_{0};
   uint64_t spool_failures_{0};
-  int64_t spool_odometry_stamp_ns_{-1};  ///< stamp of the last odometry sample the spool saw
 
   std::optional<msg::AerialSetpoint> setpoint_;  ///< last finite setpoint
   std::optional<ac::Setpoint> stale_hold_;       ///< position hold latched when the setpoint aged out

@@ -76,6 +76,34 @@ double LiftoffSpool::step(double vz_mps, int64_t now_ns) {
   return throttle_;
 }
 
+SpoolEvent LiftoffSpool::follow(const SpoolRequest& r) {
+  switch (phase_) {
+    case SpoolPhase::kIdle:
+      if (r.setpoint_fresh && r.requested) {
+        start(r.hover_guess, r.now_ns);
+        return SpoolEvent::kStarted;
+      }
+      return SpoolEvent::kNone;
+    case SpoolPhase::kSpooling:
+      if (!r.setpoint_fresh) {
+        reset();
+        return SpoolEvent::kEndedStale;
+      }
+      if (r.odometry_stamp_ns != last_odometry_stamp_ns_) {
+        last_odometry_stamp_ns_ = r.odometry_stamp_ns;
+        step(r.vz_mps, r.now_ns);
+      }
+      if (phase_ == SpoolPhase::kLifted) return SpoolEvent::kLifted;
+      if (phase_ == SpoolPhase::kFailed) return SpoolEvent::kFailed;
+      return SpoolEvent::kNone;
+    case SpoolPhase::kLifted:
+    case SpoolPhase::kFailed:
+      if (r.setpoint_fresh && !r.requested) reset();  // ready for the next take-off
+      return SpoolEvent::kNone;
+  }
+  return SpoolEvent::kNone;
+}
+
 void LiftoffSpool::lift_off() {
   liftoff_throttle_ = throttle_;
   const double rise_s = std::sqrt(2.0 * config_.climb.speed_threshold_mps * std::max(throttle_, 1e-3) /

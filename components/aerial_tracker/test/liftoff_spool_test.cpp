@@ -178,6 +178,85 @@ TEST(LiftoffSpool, OneFastSampleIsNotALiftOffAndNonFiniteInputIsIgnored) {
   EXPECT_EQ(spool.phase(), SpoolPhase::kLifted);
 }
 
+TEST(LiftoffSpool, FollowsTheRequestStartsOnceAndNeverRestartsInTheAir) {
+  LiftoffSpoolConfig config;
+  config.climb.filter_tau_s = 0.0;
+  config.climb.samples = 1;
+  LiftoffSpool spool(config);
+  SpoolRequest r;
+  r.hover_guess = 0.4;
+  r.setpoint_fresh = true;
+  r.requested = false;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone) << "no request, no spool";
+  EXPECT_FALSE(spool.owns_throttle());
+  r.setpoint_fresh = false;
+  r.requested = true;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone) << "a stale request starts nothing";
+  r.setpoint_fresh = true;
+  r.odometry_stamp_ns = 1 * kMs;
+  r.now_ns = 100 * kMs;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kStarted);
+  EXPECT_TRUE(spool.owns_throttle());
+  EXPECT_DOUBLE_EQ(spool.throttle(), 0.28);
+  // A new odometry sample steps the ramp; the same sample again does not (samples, not ticks).
+  r.odometry_stamp_ns = 2 * kMs;
+  r.now_ns = 600 * kMs;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone);
+  EXPECT_NEAR(spool.throttle(), 0.33, 1e-12);
+  r.now_ns = 1100 * kMs;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone);
+  EXPECT_NEAR(spool.throttle(), 0.33, 1e-12) << "no new sample: no step";
+  r.odometry_stamp_ns = 3 * kMs;
+  r.vz_mps = 0.06;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kLifted);
+  EXPECT_FALSE(spool.owns_throttle()) << "the law takes over at the lift-off";
+  // The request is still up (the mode manager has not seen the lift-off yet): no second spool.
+  for (int i = 0; i < 5; ++i) {
+    r.odometry_stamp_ns += 10 * kMs;
+    r.now_ns += 10 * kMs;
+    EXPECT_EQ(spool.follow(r), SpoolEvent::kNone);
+    EXPECT_EQ(spool.phase(), SpoolPhase::kLifted);
+  }
+  // The request drops: ready for the next take-off, which starts a new spool.
+  r.requested = false;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone);
+  EXPECT_EQ(spool.phase(), SpoolPhase::kIdle);
+  r.requested = true;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kStarted);
+}
+
+TEST(LiftoffSpool, AStaleSetpointEndsTheSpoolAndAFailureHoldsUntilTheRequestDrops) {
+  LiftoffSpool spool;
+  SpoolRequest r;
+  r.hover_guess = 0.3;
+  r.setpoint_fresh = true;
+  r.requested = true;
+  ASSERT_EQ(spool.follow(r), SpoolEvent::kStarted);
+  r.setpoint_fresh = false;
+  r.now_ns = 10 * kMs;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kEndedStale);
+  EXPECT_EQ(spool.phase(), SpoolPhase::kIdle);
+  EXPECT_FALSE(spool.owns_throttle());
+  // Fresh again with the request: a new spool; on the ground for good, it fails.
+  r.setpoint_fresh = true;
+  ASSERT_EQ(spool.follow(r), SpoolEvent::kStarted);
+  SpoolEvent last = SpoolEvent::kNone;
+  for (int ms = 10; ms <= 8000 && last != SpoolEvent::kFailed; ms += 10) {
+    r.odometry_stamp_ns = ms * kMs;
+    r.now_ns = (10 + ms) * kMs;
+    last = spool.follow(r);
+  }
+  EXPECT_EQ(last, SpoolEvent::kFailed);
+  EXPECT_TRUE(spool.owns_throttle()) << "failed: the spool holds zero throttle";
+  EXPECT_DOUBLE_EQ(spool.throttle(), 0.0);
+  r.odometry_stamp_ns += 10 * kMs;
+  EXPECT_EQ(spool.follow(r), SpoolEvent::kNone) << "a failure is reported once";
+  EXPECT_EQ(spool.phase(), SpoolPhase::kFailed) << "and held while the request stays";
+  r.requested = false;
+  spool.follow(r);
+  EXPECT_EQ(spool.phase(), SpoolPhase::kIdle);
+}
+
 TEST(LiftoffSpool, ValidatesItsConfig) {
   EXPECT_TRUE(LiftoffSpoolConfig{}.validate().empty());
   LiftoffSpoolConfig c;

@@ -49,6 +49,25 @@ enum class SpoolPhase : uint8_t {
 
 const char* to_string(SpoolPhase phase);
 
+/// One tick of the mode manager's request, for LiftoffSpool::follow.
+struct SpoolRequest {
+  bool setpoint_fresh{false};     ///< the aerial setpoint is fresh
+  bool requested{false};          ///< it asks for a spool (its liftoff_spool flag, if enabled)
+  double hover_guess{0.0};        ///< hover-throttle guess the ramp starts from [0..1]
+  double vz_mps{0.0};             ///< vertical speed of the newest odometry [m/s]
+  int64_t odometry_stamp_ns{0};   ///< its stamp: one step per new sample
+  int64_t now_ns{0};
+};
+
+/// What a LiftoffSpool::follow call did.
+enum class SpoolEvent : uint8_t {
+  kNone = 0,
+  kStarted,      ///< a fresh request started a spool
+  kLifted,       ///< lift-off: measured_hover_throttle() is valid
+  kFailed,       ///< max_throttle reached on the ground: zero throttle
+  kEndedStale,   ///< the setpoint went stale while spooling: back to idle, no lift-off
+};
+
 /// One take-off spool. Not thread-safe.
 class LiftoffSpool {
  public:
@@ -61,6 +80,20 @@ class LiftoffSpool {
   /// One step with the vertical speed vz_mps [m/s] of the odometry at now_ns. Returns the throttle to command: the ramp while spooling, 0 once failed; after a
   /// lift-off the caller's law takes over (the return value is then the lift-off throttle).
   double step(double vz_mps, int64_t now_ns);
+
+  /// Follows the mode manager's request, one call per control tick:
+  /// - idle: a fresh request starts a spool from hover_guess;
+  /// - spooling: one step() per new odometry stamp (the climb filter counts samples, not
+  ///   ticks); a stale setpoint ends the spool without a lift-off;
+  /// - lifted or failed: a fresh setpoint without the request makes it idle again.
+  /// So the request only starts a spool (the climb detection ends it), and a spool never starts
+  /// again before the request has dropped: it cannot restart in the air.
+  SpoolEvent follow(const SpoolRequest& request);
+
+  /// True while the spool owns the throttle: spooling, or failed (zero throttle).
+  bool owns_throttle() const {
+    return phase_ == SpoolPhase::kSpooling || phase_ == SpoolPhase::kFailed;
+  }
 
   /// Back to kIdle (a new take-off may start).
   void reset() { phase_ = SpoolPhase::kIdle; }
@@ -82,6 +115,7 @@ class LiftoffSpool {
   double start_throttle_{0.0};
   int64_t start_ns_{0};
   int64_t last_step_ns_{0};
+  int64_t last_odometry_stamp_ns_{-1};  ///< stamp of the last sample follow() stepped on
   ClimbDetector climb_;
   double throttle_{0.0};
   double liftoff_throttle_{0.0};
