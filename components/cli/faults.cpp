@@ -72,6 +72,7 @@
 #include "cli.hpp"
 #include "cli_util.hpp"
 #include "verbs.hpp"
+#include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/child_process.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
@@ -157,12 +158,6 @@ void check_keys(const YAML::Node& n, const std::vector<std::string>& allowed,
 
 namespace v = hyfcq::runtime::validate;
 
-/// The mode manager's mission states (components/mode_manager/src/mission_fsm.cpp, to_string):
-/// a `when_state` outside this list would never trigger.
-const std::vector<std::string> kMissionStates = {
-    "IDLE", "PLANNING", "CRAWL_TRACKING", "FLY_TRACKING", "STOP_FOR_TAKEOFF", "CRAWL_TO_FLY", "TAKEOFF",
-    "HOVER", "LAND", "FLY_TO_CRAWL", "REPLAN", "GOAL_REACHED", "HOLD", "STOP_FOR_LANDING",
-    "TURN_AROUND", "FLY_TO_LANDING_SPOT", "GOAL_FAILED"};
 
 /// Scenario run times [s]: a timeout must leave time to run (> 0).
 const v::Bounds kTimeoutS{0, 1e6, true};
@@ -188,9 +183,11 @@ void check_fault_action(const FaultAction& a, const std::vector<std::string>& ta
     throw std::runtime_error(w + ": process '" + a.process + "' is not a process of " + deployment +
                              v::did_you_mean(a.process, targets) + " (allowed: " + join(targets) + ")");
   }
-  if (!a.when_state.empty() && std::find(kMissionStates.begin(), kMissionStates.end(), a.when_state) == kMissionStates.end()) {
+  // A `when_state` that is no mission state would never trigger.
+  if (!a.when_state.empty() && !parse_mission_state(a.when_state)) {
+    const auto names = mission_state_names();
     throw std::runtime_error(w + ": when_state '" + a.when_state + "' is not a mission state" +
-                             v::did_you_mean(a.when_state, kMissionStates) + " (allowed: " + join(kMissionStates) + ")");
+                             v::did_you_mean(a.when_state, names) + " (allowed: " + join(names) + ")");
   }
 }
 
@@ -341,7 +338,9 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     a.when_state = states[pick(states.size())];
     // A safe state is required when the fault takes away something the motion depends on: the
     // planner, the mode manager, the bridge, or the tracker that is active in that state.
-    const bool on_ground = a.when_state.rfind("CRAWL", 0) == 0 || a.when_state == "STOP_FOR_TAKEOFF";
+    const MissionState when = parse_mission_state(a.when_state).value_or(MissionState::kIdle);
+    const bool on_ground = when == MissionState::kCrawlTracking || when == MissionState::kCrawlToFly ||
+                           when == MissionState::kStopForTakeoff || when == MissionState::kTurnAround;
     s.hold = a.process == "hybrid_planner" || a.process == "mode_manager" ||
              a.process == "actuator_bridge" || (a.process == "ground_tracker" && on_ground) ||
              (a.process == "aerial_tracker" && !on_ground);
@@ -364,7 +363,7 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
 
 struct StatusSample {
   double t;
-  std::string state;
+  MissionState state;
   std::string reason;
 };
 struct SimSample {
@@ -410,9 +409,11 @@ class FaultObserver final : public rt::Component {
   explicit FaultObserver(rt::Node& node)
       : status_(node.create_subscription(rt::topics::kMissionStatus,
                                          [](const m::MissionStatus& s) {
+                                           const auto state = mission_state_of(s);
+                                           if (!state) return;  // no mission state: ignored
                                            std::lock_guard<std::mutex> l(g_observed->mutex);
                                            g_observed->status.push_back(
-                                               {steady_s() - g_observed->t0, s.state(), s.reason()});
+                                               {steady_s() - g_observed->t0, *state, s.reason()});
                                          })),
         sim_(node.create_subscription(rt::topics::kSimStatus,
                                       [](const m::SimStatus& s) {
@@ -539,8 +540,8 @@ struct Result {
   double wall_s{0};
 };
 
-bool is_progress_state(const std::string& s) {
-  return s == "CRAWL_TRACKING" || s == "FLY_TRACKING" || s == "GOAL_REACHED";
+bool is_progress_state(MissionState s) {
+  return s == MissionState::kCrawlTracking || s == MissionState::kFlyTracking || s == MissionState::kGoalReached;
 }
 
 /// The observer participant (faults_observer component) on its own thread.
@@ -611,9 +612,9 @@ void schedule_faults(const Scenario& sc, Observed& obs, Supervision& s) {
     if (s.due[i] >= 0 || s.sent[i]) continue;
     if (a.at_s >= 0) {
       s.due[i] = a.at_s;
-    } else {
+    } else if (const auto when = parse_mission_state(a.when_state)) {
       for (size_t k = s.status_seen; k < obs.status.size(); ++k) {
-        if (obs.status[k].state == a.when_state) {
+        if (obs.status[k].state == *when) {
           s.due[i] = obs.status[k].t + a.delay_s;
           break;
         }
@@ -685,7 +686,7 @@ void judge_detection(const Observed& obs, Result& res) {
     }
   };
   for (const auto& s : obs.status) {
-    if (s.t >= tf && s.state == "HOLD") {
+    if (s.t >= tf && s.state == MissionState::kHold) {
       consider(s.t, "mission_status HOLD: " + s.reason);
       break;
     }
@@ -775,7 +776,7 @@ void judge(const Scenario& sc, const Observed& obs, Result& res) {
       for (const auto& s : obs.status) {
         if (s.t < res.clear_s) continue;
         if (res.recover_s < 0 && is_progress_state(s.state)) res.recover_s = s.t - res.clear_s;
-        if (s.state == "GOAL_REACHED") res.goal_after_clear = true;
+        if (s.state == MissionState::kGoalReached) res.goal_after_clear = true;
       }
     }
   }

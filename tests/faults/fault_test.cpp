@@ -344,7 +344,7 @@ RunResult run_mission(const RunOptions& o) {
 /// The first mission status at or after t_s whose state is `state` (nullptr if none).
 const StatusSample* first_status(const std::string& state, double from_s) {
   for (const StatusSample& s : g_obs.status) {
-    if (s.t_s >= from_s && s.status.state() == state) return &s;
+    if (s.t_s >= from_s && s.status.state_name() == state) return &s;
   }
   return nullptr;
 }
@@ -440,7 +440,7 @@ TEST(Faults, OdometryTotalDropRefusesTheGoalAndTheVehicleStaysPut) {
   ASSERT_FALSE(g_obs.sim.empty());
   EXPECT_LT(distance(g_obs.sim.back(), *start), 0.05);
   for (const StatusSample& s : g_obs.status) {
-    EXPECT_TRUE(s.status.state() == "IDLE" || s.status.state() == "HOLD") << s.status.state();
+    EXPECT_TRUE(s.status.state_name() == "IDLE" || s.status.state_name() == "HOLD") << s.status.state_name();
   }
   expect_nothing_unsafe_reached_the_vehicle();
 }
@@ -468,7 +468,7 @@ OdometryLossResult odometry_loss_run(const std::string& name, double at_s, doubl
   const StatusSample* before = status_at(at_s);
   EXPECT_NE(before, nullptr);
   if (before) {
-    EXPECT_EQ(before->status.state(), expected_state) << "at " << at_s << " s";
+    EXPECT_EQ(before->status.state_name(), expected_state) << "at " << at_s << " s";
   }
   const StatusSample* hold = first_status("HOLD", at_s);
   EXPECT_NE(hold, nullptr) << "no HOLD after odometry stopped";
@@ -489,7 +489,7 @@ OdometryLossResult odometry_loss_run(const std::string& name, double at_s, doubl
     const SimSample* v = sim_at(t);
     const StatusSample* st = status_at(t);
     if (!v || !st) continue;
-    std::cout << "  " << t << " s " << st->status.state() << " offboard " << v->sim.offboard()
+    std::cout << "  " << t << " s " << st->status.state_name() << " offboard " << v->sim.offboard()
               << " armed " << v->sim.armed() << " pos (" << v->sim.true_position_m().x() << ", "
               << v->sim.true_position_m().y() << ", " << v->sim.true_position_m().z()
               << ") speed " << speed(*v) << " tracking error " << st->status.tracking_error_m()
@@ -581,8 +581,8 @@ TEST(Faults, CorruptedButFiniteOdometryIsRejectedAndCountedAndTheMissionComplete
   o.duration_s = 90.0;
   const RunResult r = run_mission(o);
   g_actions.clear();
-  EXPECT_EQ(status_at(7.0) ? status_at(7.0)->status.state() : "-", "CRAWL_TRACKING");
-  EXPECT_EQ(status_at(21.0) ? status_at(21.0)->status.state() : "-", "FLY_TRACKING");
+  EXPECT_EQ(status_at(7.0) ? status_at(7.0)->status.state_name() : "-", "CRAWL_TRACKING");
+  EXPECT_EQ(status_at(21.0) ? status_at(21.0)->status.state_name() : "-", "FLY_TRACKING");
   // Mode manager: each one refused and counted, with the reason on mission_status.
   EXPECT_GE(rejected_inputs_at(23.0) - rejected_inputs_at(5.9), static_cast<uint64_t>(spoofed));
   EXPECT_TRUE(some_reason_contains("odometry refused: position jumped", 5.9, 23.0));
@@ -660,7 +660,7 @@ TEST(Faults, CorruptedPayloadsOnEveryTopicNothingCrashesAndTheVehicleStaysSafe) 
     }
   }
   std::cout << "; max |thrust| to vehicle_sim " << g_obs.max_abs_thrust << "; final status "
-            << (g_obs.status.empty() ? "-" : g_obs.status.back().status.state() + ": " +
+            << (g_obs.status.empty() ? "-" : g_obs.status.back().status.state_name() + ": " +
                                                  g_obs.status.back().status.reason())
             << std::endl;
   EXPECT_GT(g_obs.probe_corrupted, 0u);
@@ -756,15 +756,15 @@ TEST(Faults, BadInputsAreRefusedWithAReasonAndNothingUnsafeReachesTheVehicle) {
   }
   for (const StatusSample& s : g_obs.status) {
     if (s.t_s < 2.5) {
-      EXPECT_EQ(s.status.state(), "IDLE") << "at " << s.t_s << " s: " << s.status.reason();
+      EXPECT_EQ(s.status.state_name(), "IDLE") << "at " << s.t_s << " s: " << s.status.reason();
     }
     if (s.t_s > 5.0 && s.t_s < 9.0) {
-      EXPECT_EQ(s.status.state(), "CRAWL_TRACKING") << "at " << s.t_s << " s: " << s.status.reason();
+      EXPECT_EQ(s.status.state_name(), "CRAWL_TRACKING") << "at " << s.t_s << " s: " << s.status.reason();
     }
   }
   for (const StatusSample& s : g_obs.status) {
     if (s.t_s >= 0.9 && s.t_s < 3.2) {
-      std::cout << "  " << s.t_s << " s " << s.status.state() << " rejected "
+      std::cout << "  " << s.t_s << " s " << s.status.state_name() << " rejected "
                 << s.status.rejected_inputs() << ": " << s.status.reason() << "\n";
     }
   }
@@ -803,8 +803,8 @@ TEST(Faults, GoalInsideTheWallIsRefusedAtTheBoundary) {
   EXPECT_TRUE(some_reason_contains("inside an obstacle", 1.0, 1.5))
       << "no 'inside an obstacle' refusal on mission_status";
   for (const StatusSample& s : g_obs.status) {
-    EXPECT_EQ(s.status.state(), "IDLE") << "at " << s.t_s << " s: " << s.status.reason();
-    if (s.status.state() != "IDLE") break;
+    EXPECT_EQ(s.status.state_name(), "IDLE") << "at " << s.t_s << " s: " << s.status.reason();
+    if (s.status.state_name() != "IDLE") break;
   }
   const SimSample* a = sim_at(0.9);
   ASSERT_NE(a, nullptr);

@@ -41,11 +41,11 @@ class StateRecorder final : public rt::Component {
                                              [&node](const hyfcq_msgs::msg::MissionStatus& s) {
                                                const double t_s = static_cast<double>(node.now_ns()) / 1e9;
                                                g_last_status_s = t_s;
-                                               if (s.state() == "GOAL_REACHED" && g_first_goal_reached_s < 0) {
+                                               if (s.state_name() == "GOAL_REACHED" && g_first_goal_reached_s < 0) {
                                                  g_first_goal_reached_s = t_s;
                                                }
-                                               if (g_states.empty() || g_states.back() != s.state()) {
-                                                 g_states.push_back(s.state());
+                                               if (g_states.empty() || g_states.back() != s.state_name()) {
+                                                 g_states.push_back(s.state_name());
                                                }
                                              })) {
     g_states.clear();
@@ -95,12 +95,12 @@ class BadGoalInjector final : public rt::Component {
 
   void on_status(const hyfcq_msgs::msg::MissionStatus& s) {
     InjectorLog& log = g_injector;
-    if (log.states.empty() || log.states.back() != s.state()) log.states.push_back(s.state());
+    if (log.states.empty() || log.states.back() != s.state_name()) log.states.push_back(s.state_name());
     if (log.inject_t_s >= 0.0 &&
         (log.reasons_after_inject.empty() || log.reasons_after_inject.back() != s.reason())) {
-      log.reasons_after_inject.push_back(s.state() + ": " + s.reason());
+      log.reasons_after_inject.push_back(s.state_name() + ": " + s.reason());
     }
-    if (log.inject_t_s < 0.0 && s.state() == "FLY_TRACKING") {
+    if (log.inject_t_s < 0.0 && s.state_name() == "FLY_TRACKING") {
       hyfcq_msgs::msg::Goal g;
       g.header().stamp_ns(node_.now_ns());
       g.header().frame_id("world");
@@ -109,7 +109,7 @@ class BadGoalInjector final : public rt::Component {
       goal_pub_.publish(g);
       log.inject_t_s = now_s();
     }
-    if (log.failed_t_s < 0.0 && s.state() == "GOAL_FAILED") {
+    if (log.failed_t_s < 0.0 && s.state_name() == "GOAL_FAILED") {
       log.failed_t_s = now_s();
       log.failed_reason = s.reason();
       stop_timer_ = node_.create_timer(3'000'000'000, [this] {

@@ -68,7 +68,7 @@ class GoalSequencer final : public rt::Component {
 
   void on_status(const m::MissionStatus& s) {
     if (sent_ < 0 || done_) return;
-    const bool reached = s.state() == "GOAL_REACHED" && s.goal_id() == static_cast<uint32_t>(sent_ + 1);
+    const bool reached = mission_state_of(s) == MissionState::kGoalReached && s.goal_id() == static_cast<uint32_t>(sent_ + 1);
     if (!reached) return;
     if (static_cast<size_t>(sent_ + 1) < scenario_.goals_m.size()) {
       send(static_cast<size_t>(sent_ + 1));

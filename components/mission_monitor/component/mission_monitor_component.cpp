@@ -58,7 +58,7 @@ class MissionMonitor final : public rt::Component {
  private:
   struct Row {
     double t_s;
-    std::string state;
+    std::string state;  ///< name (the CSV's column)
     Eigen::Vector3d p;
     Eigen::Vector3d ref;
     double yaw;
@@ -68,15 +68,24 @@ class MissionMonitor final : public rt::Component {
   double t_s(int64_t ns) const { return (ns - start_ns_) / 1e9; }
 
   void on_status(const m::MissionStatus& s) {
-    if (s.state() != state_) {
-      if (!state_.empty()) {
-        transitions_.push_back(fmt(t_s(node_.now_ns()), 2) + " s " + state_ + " -> " + s.state() +
+    const std::optional<MissionState> state = mission_state_of(s);
+    if (!state) {
+      if (unknown_states_++ == 0) {
+        node_.logger().warn("mission_status state code {} is no mission state: ignored",
+                            static_cast<int>(s.state()));
+      }
+      return;
+    }
+    if (state != state_) {
+      const std::string to = to_string(*state);
+      if (state_) {
+        transitions_.push_back(fmt(t_s(node_.now_ns()), 2) + " s " + state_name() + " -> " + to +
                                (s.reason().empty() ? "" : " (" + s.reason() + ")"));
-        std::cout << "[" << fmt(t_s(node_.now_ns()), 1) << " s] " << state_ << " -> " << s.state()
+        std::cout << "[" << fmt(t_s(node_.now_ns()), 1) << " s] " << state_name() << " -> " << to
                   << (s.reason().empty() ? "" : ": " + s.reason()) << std::endl;
       }
-      state_ = s.state();
-      if (state_ == "GOAL_REACHED") {
+      state_ = state;
+      if (state_ == MissionState::kGoalReached) {
         ++goals_reached_;
         goal_time_s_ = t_s(node_.now_ns());
       }
@@ -104,15 +113,15 @@ class MissionMonitor final : public rt::Component {
     const Eigen::Vector3d p = to_eigen(s.true_position_m());
     position_ = p;
     collisions_ = s.collision_count();
-    Row row{t_s(node_.now_ns()), state_, p, Eigen::Vector3d::Constant(std::nan("")),
+    Row row{t_s(node_.now_ns()), state_name(), p, Eigen::Vector3d::Constant(std::nan("")),
             yaw_of(to_eigen(s.true_orientation())), false};
-    const bool tracking = state_ == "CRAWL_TRACKING" || state_ == "FLY_TRACKING";
+    const bool tracking = state_ == MissionState::kCrawlTracking || state_ == MissionState::kFlyTracking;
     if (trajectory_) {
       const double tau = (node_.now_ns() - trajectory_->start_time_ns) / 1e9;
       if (tau >= 0.0) {
         row.ref = trajectory_->spline.position(tau);
         if (tracking && tau <= trajectory_->spline.duration_s()) {
-          metrics_.add_position(row.ref, p, state_ == "CRAWL_TRACKING");
+          metrics_.add_position(row.ref, p, state_ == MissionState::kCrawlTracking);
           row.tracking = true;
         }
       }
@@ -122,7 +131,7 @@ class MissionMonitor final : public rt::Component {
 
   void progress() {
     std::cout << "[" << fmt(t_s(node_.now_ns()), 1) << " s] " << std::left << std::setw(17)
-              << (state_.empty() ? "(no status)" : state_) << std::right << " pos (" << fmt(position_.x())
+              << (state_ ? state_name() : "(no status)") << std::right << " pos (" << fmt(position_.x())
               << ", " << fmt(position_.y()) << ", " << fmt(position_.z()) << ")"
               << (has_goal_ ? "  to go " + fmt(distance_to_go_m_) + " m" : "")
               << "  E_ap " << fmt(metrics_.e_ap_m(), 3) << " m" << std::endl;
@@ -130,7 +139,7 @@ class MissionMonitor final : public rt::Component {
 
   void finish() {
     const double total_s = t_s(node_.now_ns());
-    const bool success = goals_reached_ > 0 && state_ == "GOAL_REACHED" && collisions_ == 0;
+    const bool success = goals_reached_ > 0 && state_ == MissionState::kGoalReached && collisions_ == 0;
     double plan_mean = 0, plan_max = 0;
     for (double v : planning_ms_) {
       plan_mean += v;
@@ -139,7 +148,7 @@ class MissionMonitor final : public rt::Component {
     if (!planning_ms_.empty()) plan_mean /= planning_ms_.size();
     std::cout << "\n== mission summary\n"
               << "success          " << (success ? "yes" : "no") << " (final state "
-              << (state_.empty() ? "none" : state_) << ", goals reached " << goals_reached_ << ")\n"
+              << (state_ ? state_name() : "none") << ", goals reached " << goals_reached_ << ")\n"
               << "time             " << fmt(goal_time_s_ > 0 ? goal_time_s_ : total_s, 2) << " s"
               << (goal_time_s_ > 0 ? " to the goal" : " (goal not reached)") << "\n"
               << "tracking error   E_ap " << fmt(metrics_.e_ap_m(), 3) << " m, E_mp "
@@ -149,6 +158,10 @@ class MissionMonitor final : public rt::Component {
     for (const auto& t : transitions_) std::cout << "  " << t << "\n";
     std::cout << "planning         " << planning_ms_.size() << " plan(s), mean " << fmt(plan_mean, 1)
               << " ms, max " << fmt(plan_max, 1) << " ms\n";
+    if (unknown_states_ > 0) {
+      std::cout << "ignored          " << unknown_states_
+                << " mission_status sample(s) with a state code that is no mission state\n";
+    }
     if (!write_files_) return;
     std::error_code ec;
     std::filesystem::create_directories(out_dir_, ec);
@@ -162,7 +175,7 @@ class MissionMonitor final : public rt::Component {
     }
     const std::string json_path = out_dir_ + "/" + prefix_ + "_metrics.json";
     std::ofstream json(json_path);
-    json << "{\"success\": " << (success ? "true" : "false") << ", \"final_state\": \"" << state_
+    json << "{\"success\": " << (success ? "true" : "false") << ", \"final_state\": \"" << state_name()
          << "\", \"goals_reached\": " << goals_reached_ << ", \"time_s\": " << fmt(goal_time_s_ > 0 ? goal_time_s_ : total_s, 3)
          << ", \"E_ap\": " << fmt(metrics_.e_ap_m(), 4) << ", \"E_mp\": " << fmt(metrics_.e_mp_m(), 4)
          << ", \"samples\": " << metrics_.samples() << ", \"collisions\": " << collisions_
@@ -180,7 +193,9 @@ class MissionMonitor final : public rt::Component {
   double progress_period_s_;
   bool write_files_;
   int64_t start_ns_{0};
-  std::string state_;
+  std::optional<MissionState> state_;  ///< last state on mission_status
+  uint64_t unknown_states_{0};          ///< statuses with a code that is no mission state
+  std::string state_name() const { return state_ ? to_string(*state_) : ""; }
   bool has_goal_{false};
   double distance_to_go_m_{0.0};
   int goals_reached_{0};

@@ -776,7 +776,7 @@ class ModeManager final : public rt::Component {
     m.header().stamp_ns(node_.now_ns());
     m.header().seq(status_seq_++);
     m.header().frame_id("world");
-    m.state(ms::to_string(s.state));
+    set_mission_state(m, s.state);
     m.goal_id(goal_id_);
     m.goal_m(to_msg(s.goal_m));
     m.has_goal(s.has_goal);

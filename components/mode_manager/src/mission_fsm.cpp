@@ -60,46 +60,6 @@ Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
 
 // ---- Names -----------------------------------------------------------------------------------
 
-const char* to_string(MissionState s) {
-  switch (s) {
-    case MissionState::kIdle:
-      return "IDLE";
-    case MissionState::kPlanning:
-      return "PLANNING";
-    case MissionState::kCrawlTracking:
-      return "CRAWL_TRACKING";
-    case MissionState::kFlyTracking:
-      return "FLY_TRACKING";
-    case MissionState::kStopForTakeoff:
-      return "STOP_FOR_TAKEOFF";
-    case MissionState::kCrawlToFly:
-      return "CRAWL_TO_FLY";
-    case MissionState::kTakeoff:
-      return "TAKEOFF";
-    case MissionState::kHover:
-      return "HOVER";
-    case MissionState::kLand:
-      return "LAND";
-    case MissionState::kFlyToCrawl:
-      return "FLY_TO_CRAWL";
-    case MissionState::kReplan:
-      return "REPLAN";
-    case MissionState::kGoalReached:
-      return "GOAL_REACHED";
-    case MissionState::kHold:
-      return "HOLD";
-    case MissionState::kStopForLanding:
-      return "STOP_FOR_LANDING";
-    case MissionState::kTurnAround:
-      return "TURN_AROUND";
-    case MissionState::kFlyToLandingSpot:
-      return "FLY_TO_LANDING_SPOT";
-    case MissionState::kGoalFailed:
-      return "GOAL_FAILED";
-  }
-  return "UNKNOWN";
-}
-
 const char* to_string(ActiveTracker t) {
   switch (t) {
     case ActiveTracker::kNone:

@@ -313,7 +313,8 @@ TEST(GeneratedRoundTrip, TrajectoryWithSequenceOfStructs) {
 TEST(GeneratedRoundTrip, MissionStatusWithStrings) {
   hm::MissionStatus m;
   m.header().frame_id("");
-  m.state("CRAWL_TRACKING");
+  m.state(hm::MISSION_STATE_CRAWL_TRACKING);
+  m.state_name("CRAWL_TRACKING");
   m.goal_id(12);
   m.goal_m().y(4.0);
   m.has_goal(true);
@@ -326,7 +327,8 @@ TEST(GeneratedRoundTrip, MissionStatusWithStrings) {
   m.rejected_inputs(std::numeric_limits<std::uint64_t>::max());
   const Value v = full_circle<hm::MissionStatusPubSubType>(m);
   fuzz<hm::MissionStatusPubSubType>(serialize_generated<hm::MissionStatusPubSubType>(m));
-  EXPECT_EQ(v["state"].as_string(), "CRAWL_TRACKING");
+  EXPECT_EQ(v["state"].as_uint64(), hm::MISSION_STATE_CRAWL_TRACKING);
+  EXPECT_EQ(v["state_name"].as_string(), "CRAWL_TRACKING");
   EXPECT_EQ(v["header"]["frame_id"].as_string(), "");
   EXPECT_EQ(v["last_transition"].as_string(), "CRAWL_TO_FLY -> HOLD");
   EXPECT_EQ(v["reason"].as_string(), m.reason());

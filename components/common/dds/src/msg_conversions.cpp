@@ -5,6 +5,39 @@
 
 namespace hyfcq {
 
+namespace {
+namespace im = hyfcq_msgs::msg;
+constexpr bool same(MissionState s, uint8_t code) { return static_cast<uint8_t>(s) == code; }
+// MissionState and the IDL's MISSION_STATE_* constants are one list.
+static_assert(same(MissionState::kIdle, im::MISSION_STATE_IDLE));
+static_assert(same(MissionState::kPlanning, im::MISSION_STATE_PLANNING));
+static_assert(same(MissionState::kCrawlTracking, im::MISSION_STATE_CRAWL_TRACKING));
+static_assert(same(MissionState::kFlyTracking, im::MISSION_STATE_FLY_TRACKING));
+static_assert(same(MissionState::kStopForTakeoff, im::MISSION_STATE_STOP_FOR_TAKEOFF));
+static_assert(same(MissionState::kCrawlToFly, im::MISSION_STATE_CRAWL_TO_FLY));
+static_assert(same(MissionState::kTakeoff, im::MISSION_STATE_TAKEOFF));
+static_assert(same(MissionState::kHover, im::MISSION_STATE_HOVER));
+static_assert(same(MissionState::kLand, im::MISSION_STATE_LAND));
+static_assert(same(MissionState::kFlyToCrawl, im::MISSION_STATE_FLY_TO_CRAWL));
+static_assert(same(MissionState::kReplan, im::MISSION_STATE_REPLAN));
+static_assert(same(MissionState::kGoalReached, im::MISSION_STATE_GOAL_REACHED));
+static_assert(same(MissionState::kHold, im::MISSION_STATE_HOLD));
+static_assert(same(MissionState::kStopForLanding, im::MISSION_STATE_STOP_FOR_LANDING));
+static_assert(same(MissionState::kTurnAround, im::MISSION_STATE_TURN_AROUND));
+static_assert(same(MissionState::kFlyToLandingSpot, im::MISSION_STATE_FLY_TO_LANDING_SPOT));
+static_assert(same(MissionState::kGoalFailed, im::MISSION_STATE_GOAL_FAILED));
+static_assert(kMissionStateCount == im::MISSION_STATE_GOAL_FAILED + 1);
+}  // namespace
+
+std::optional<MissionState> mission_state_of(const hyfcq_msgs::msg::MissionStatus& msg) {
+  return mission_state_from_code(msg.state());
+}
+
+void set_mission_state(hyfcq_msgs::msg::MissionStatus& msg, MissionState state) {
+  msg.state(static_cast<uint8_t>(state));
+  msg.state_name(to_string(state));
+}
+
 HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg) {
   if (msg.degree() != UniformBspline::kDegree) {
     throw std::invalid_argument("trajectory degree " + std::to_string(msg.degree()) + " is not 3");

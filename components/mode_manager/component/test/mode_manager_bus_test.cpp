@@ -332,12 +332,12 @@ class StatusWatcher final : public rt::Component {
  public:
   explicit StatusWatcher(rt::Node& node)
       : sub_(node.create_subscription(rt::topics::kMissionStatus, [](const m::MissionStatus& s) {
-          if (s.state() == "PLANNING") g_planning_seen = true;
-          if (s.state() == "HOLD" && s.reason().find("planner lost") != std::string::npos) {
+          if (s.state_name() == "PLANNING") g_planning_seen = true;
+          if (s.state_name() == "HOLD" && s.reason().find("planner lost") != std::string::npos) {
             g_planner_lost_hold = true;
           }
           std::lock_guard<std::mutex> lock(g_reason_mutex);
-          g_last_reason = s.state() + ": " + s.reason();
+          g_last_reason = s.state_name() + ": " + s.reason();
         })) {}
 
  private:
@@ -424,7 +424,7 @@ const m::MissionStatus& last_status() {
 std::vector<std::string> state_sequence() {
   std::vector<std::string> out;
   for (const auto& s : g_recorded.statuses) {
-    if (out.empty() || out.back() != s.state()) out.push_back(s.state());
+    if (out.empty() || out.back() != s.state_name()) out.push_back(s.state_name());
   }
   return out;
 }
@@ -455,7 +455,7 @@ TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
   reset_world();
   auto c = make_container();
   run_until_s(*c, 0.2);
-  EXPECT_EQ(last_status().state(), "IDLE");
+  EXPECT_EQ(last_status().state_name(), "IDLE");
   const Eigen::Vector3d goal(2.0, 1.0, 0.0);
   send_goal(goal, 42);
   run_until_s(*c, 15.0);
@@ -476,7 +476,7 @@ TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
       << join(seq);
   EXPECT_FALSE(seen_state("HOLD")) << join(seq);
   const m::MissionStatus& s = last_status();
-  EXPECT_EQ(s.state(), "GOAL_REACHED");
+  EXPECT_EQ(s.state_name(), "GOAL_REACHED");
   EXPECT_EQ(s.goal_id(), 42u);
   EXPECT_TRUE(s.has_goal());
   EXPECT_DOUBLE_EQ(s.goal_m().x(), goal.x());
@@ -516,7 +516,7 @@ TEST(ModeManagerBus, ShippedConfigLoadsAndExitOnGoalReachedStopsTheContainer) {
   send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
   EXPECT_EQ(c->run(), 0);
   EXPECT_LT(c->lockstep()->now_ns(), 60'000 * kMs);  // stopped by the goal, not the duration
-  EXPECT_EQ(last_status().state(), "GOAL_REACHED");
+  EXPECT_EQ(last_status().state_name(), "GOAL_REACHED");
 }
 
 TEST(ModeManagerBus, MissionTimeoutStopsTheContainerWithCode3) {
@@ -526,7 +526,7 @@ TEST(ModeManagerBus, MissionTimeoutStopsTheContainerWithCode3) {
   send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
   EXPECT_EQ(c->run(), 3);
   EXPECT_LT(c->lockstep()->now_ns(), 60'000 * kMs);
-  EXPECT_NE(last_status().state(), "GOAL_REACHED");
+  EXPECT_NE(last_status().state_name(), "GOAL_REACHED");
 }
 
 TEST(ModeManagerBus, NonFiniteGoalIsRefusedWithAReason) {
@@ -537,7 +537,7 @@ TEST(ModeManagerBus, NonFiniteGoalIsRefusedWithAReason) {
   run_until_s(*c, 1.0);
   EXPECT_TRUE(g_planner.requests.empty());
   const m::MissionStatus& s = last_status();
-  EXPECT_EQ(s.state(), "IDLE");
+  EXPECT_EQ(s.state_name(), "IDLE");
   EXPECT_FALSE(s.has_goal());
   EXPECT_NE(s.reason().find("goal refused"), std::string::npos) << s.reason();
   EXPECT_NE(s.reason().find("non-finite"), std::string::npos) << s.reason();
@@ -569,7 +569,7 @@ TEST(ModeManagerBus, GoalsInAnObstacleOrOutsideTheMapAreRefused) {
       << last_status().reason();
   EXPECT_EQ(last_status().rejected_inputs(), 2u);
   EXPECT_TRUE(g_planner.requests.empty());
-  EXPECT_EQ(last_status().state(), "IDLE");
+  EXPECT_EQ(last_status().state_name(), "IDLE");
   send_goal(Eigen::Vector3d(3.0, 1.0, 0.0));  // free
   run_until_s(*c, 1.0);
   EXPECT_EQ(g_planner.requests.size(), 1u);
@@ -599,12 +599,12 @@ TEST(ModeManagerBus, StaleOdometryHoldsAndRecovers) {
   run_until_s(*c, 0.2);
   send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   run_until_s(*c, 3.0);
-  ASSERT_EQ(last_status().state(), "CRAWL_TRACKING") << join(state_sequence());
+  ASSERT_EQ(last_status().state_name(), "CRAWL_TRACKING") << join(state_sequence());
 
   g_vehicle.publish_odometry = false;
   run_until_s(*c, 4.0);
   const m::MissionStatus& s = last_status();
-  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_EQ(s.state_name(), "HOLD");
   EXPECT_EQ(s.last_transition(), "CRAWL_TRACKING -> HOLD");
   EXPECT_NE(s.reason().find("odometry stale"), std::string::npos) << s.reason();
   ASSERT_FALSE(g_recorded.ground.empty());
@@ -636,7 +636,7 @@ TEST(ModeManagerBus, TrajectoryWithTwoControlPointsIsRefused) {
   run_until_s(*c, 3.0);
   EXPECT_EQ(g_planner.requests.size(), 3u);  // first + 2 retries
   const m::MissionStatus& s = last_status();
-  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_EQ(s.state_name(), "HOLD");
   EXPECT_NE(s.reason().find("2 control points"), std::string::npos) << s.reason();
   EXPECT_GE(s.rejected_inputs(), 3u);
   EXPECT_FALSE(seen_state("CRAWL_TRACKING"));
@@ -653,7 +653,7 @@ TEST(ModeManagerBus, TrajectoryStartingFarInThePastIsRefused) {
   send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
   run_until_s(*c, 3.0);
   const m::MissionStatus& s = last_status();
-  EXPECT_EQ(s.state(), "HOLD");
+  EXPECT_EQ(s.state_name(), "HOLD");
   EXPECT_NE(s.reason().find("in the past"), std::string::npos) << s.reason();
   EXPECT_FALSE(seen_state("CRAWL_TRACKING"));
 }
@@ -680,7 +680,7 @@ TEST(ModeManagerBus, AirSegmentMorphsTakesOffAndFliesToTheGoal) {
   EXPECT_LT(g_planner.requests[0].start_position_m().z(), kZThresholdM);
   EXPECT_GT(g_planner.requests[1].start_position_m().z(), 0.8);
   EXPECT_FALSE(g_recorded.aerial.empty());
-  EXPECT_EQ(last_status().state(), "GOAL_REACHED");
+  EXPECT_EQ(last_status().state_name(), "GOAL_REACHED");
   EXPECT_EQ(last_status().active_tracker(), m::TRACKER_AERIAL);
   EXPECT_TRUE(g_recorded.aerial.back().hold());
   // Trackers: ground, none while morphing, then aerial.
@@ -733,7 +733,7 @@ TEST(ModeManagerBus, RefusedMorphCommandIsPublishedAgainAndTheMissionGoesOn) {
 double run_until_state_s(rt::Container& c, const std::string& state, double t_max_s) {
   for (double t = c.lockstep()->now_ns() / 1e9; t < t_max_s; t += 0.1) {
     run_until_s(c, t + 0.1);
-    if (last_status().state() == state) return c.lockstep()->now_ns() / 1e9;
+    if (last_status().state_name() == state) return c.lockstep()->now_ns() / 1e9;
   }
   return -1.0;
 }
@@ -809,7 +809,7 @@ TEST(ModeManagerBus, GoalNextToAnObstacleRefusedInFlightLandsSafely) {
   send_goal(Eigen::Vector3d(2.25, 0.0, 0.2), 8);  // 5 cm from the cube
   const double t_goal = c->lockstep()->now_ns() / 1e9;
   run_until_s(*c, t_goal + 0.5);
-  EXPECT_EQ(last_status().state(), "HOLD");
+  EXPECT_EQ(last_status().state_name(), "HOLD");
   EXPECT_NE(last_status().reason().find("goal refused: (2.25, 0.00, 0.20)"), std::string::npos)
       << last_status().reason();
   EXPECT_EQ(g_planner.requests.size(), requests);  // never planned

@@ -60,29 +60,14 @@
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/bspline.hpp"
 #include "hyfcq/common/climb_detector.hpp"
+#include "hyfcq/common/mission_state.hpp"
 #include "hyfcq/mode_manager/manoeuvres.hpp"
 
 namespace hyfcq::mode_manager {
 
-enum class MissionState : uint8_t {
-  kIdle = 0,
-  kPlanning,        ///< first plan for a new goal requested; holding
-  kCrawlTracking,   ///< ground tracker follows the trajectory
-  kFlyTracking,     ///< aerial tracker follows the trajectory
-  kStopForTakeoff,  ///< ground→air junction ahead: stopping on the ground
-  kCrawlToFly,      ///< morph command FLY sent; waiting for the FLY configuration
-  kTakeoff,         ///< climbing to takeoff_height_m above the morph point
-  kHover,           ///< holding the takeoff point for hover_duration_s
-  kLand,            ///< descending until touchdown is detected
-  kFlyToCrawl,      ///< morph command CRAWL sent; waiting for the CRAWL configuration
-  kReplan,          ///< re-plan after a transition or recovery requested; holding
-  kGoalReached,
-  kHold,              ///< failsafe; see HoldCause and the reason string
-  kStopForLanding,    ///< air→ground junction ahead: braking to a hover before the descent
-  kTurnAround,        ///< crawling a forward loop of R_min until the goal is ahead (then REPLAN)
-  kFlyToLandingSpot,  ///< flying back along the flown path to a spot that is free below
-  kGoalFailed,        ///< the goal was given up; on the ground, stopped (see the reason)
-};
+/// The mission states are shared with everything that reads MissionStatus (common).
+using hyfcq::MissionState;
+using hyfcq::to_string;
 
 enum class ActiveTracker : uint8_t { kNone = 0, kGround, kAerial };
 enum class MorphCommand : uint8_t { kNone = 0, kCrawl, kFly };
@@ -115,7 +100,6 @@ enum class HoldCause : uint8_t {
   kReturnTimeout,  ///< the flight back to the landing spot did not arrive in time
 };
 
-const char* to_string(MissionState state);
 const char* to_string(ActiveTracker tracker);
 const char* to_string(MorphCommand command);
 const char* to_string(MorphConfiguration configuration);

@@ -5,8 +5,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <optional>
+
 #include "hyfcq/common/bspline.hpp"
+#include "hyfcq/common/mission_state.hpp"
 #include "hyfcq_msgs/common.h"
+#include "hyfcq_msgs/mission.h"
 #include "hyfcq_msgs/planning.h"
 
 namespace hyfcq {
@@ -40,6 +44,12 @@ inline bool is_finite(const hyfcq_msgs::msg::Quaternion& q) {
 /// Message -> trajectory. @throws std::invalid_argument with the reason (fewer than 4
 /// control points, non-finite values, bad knot span, degree != 3, mode count mismatch).
 HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg);
+
+/// The mission state of a MissionStatus (its code), or nullopt if the code is no state.
+std::optional<MissionState> mission_state_of(const hyfcq_msgs::msg::MissionStatus& msg);
+
+/// Writes a state into a MissionStatus: the code and its name.
+void set_mission_state(hyfcq_msgs::msg::MissionStatus& msg, MissionState state);
 /// Trajectory -> message (ids, goal and timings are the caller's).
 hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& trajectory);
 
