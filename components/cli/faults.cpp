@@ -71,6 +71,7 @@
 
 #include "cli.hpp"
 #include "cli_util.hpp"
+#include "fault_judge.hpp"
 #include "verbs.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/child_process.hpp"
@@ -93,32 +94,6 @@ double steady_s() {
 }
 
 // ---- campaign ------------------------------------------------------------------------------
-
-/// One signal of a scenario.
-struct FaultAction {
-  std::string process;      ///< a process of the deployment, or "recorder"
-  int signal{SIGKILL};
-  double at_s{-1.0};        ///< seconds after the launch, or
-  std::string when_state;   ///< ... when mission_status first shows this state,
-  double delay_s{0.0};      ///< ... plus this
-  double duration_s{0.0};   ///< STOP: send CONT after this long
-};
-
-struct Scenario {
-  std::string name;
-  std::string deployment;  ///< absolute path
-  double timeout_s{120.0};
-  bool record{true};
-  bool hold{false};
-  /// The safe state is owed only when the vehicle is in the air at the fault (ground truth): an
-  /// aerial-tracker fault after the touchdown takes away nothing the landing or the crawl needs.
-  bool hold_only_in_air{false};
-  double deadline_s{1.5};
-  double max_ground_speed_mps{0.1};
-  double max_air_speed_mps{0.5};
-  double min_air_z_m{0.3};
-  std::vector<FaultAction> faults;
-};
 
 struct Campaign {
   std::string name{"campaign"};
@@ -361,47 +336,6 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
 
 // ---- the observer (own participant, isolated executor: callbacks on its thread) ------------
 
-struct StatusSample {
-  double t;
-  MissionState state;
-  std::string reason;
-};
-struct SimSample {
-  double t;
-  double x, y, z, speed;
-  bool on_ground, armed, offboard;
-  uint32_t collisions;
-};
-struct Observed {
-  std::mutex mutex;
-  double t0{0.0};
-  std::vector<StatusSample> status;
-  std::vector<SimSample> sim;
-  std::vector<std::pair<double, uint64_t>> watchdog_trips;  ///< (t, count)
-  std::vector<std::pair<double, std::string>> stale_reports;  ///< component "stale" statuses
-  uint64_t rates{0}, rates_unsafe{0};
-  std::vector<std::pair<double, uint64_t>> maps;  ///< (t, version) of every map received
-  std::vector<double> vehicle_commands;  ///< receive time of every fmu/in/vehicle_command
-};
-
-/// Maximum number of stamps in any window of `window_s` (stamps in any order).
-int max_in_window(std::vector<double> t, double window_s) {
-  std::sort(t.begin(), t.end());
-  int best = 0;
-  size_t first = 0;
-  for (size_t i = 0; i < t.size(); ++i) {
-    while (t[i] - t[first] >= window_s) ++first;
-    best = std::max(best, static_cast<int>(i - first + 1));
-  }
-  return best;
-}
-/// A run that sends more vehicle_commands than this in any 1 s does not survive (issue 14).
-constexpr int kMaxVehicleCommandsPerS = 5;
-/// The safe-state window is at least this long: a fault cleared just after the deadline (a
-/// restart 2.0 s after a kill, deadline 2.0 s) leaves a window shorter than sim_status's period
-/// (20 Hz), which then held no sample and was judged "no ground truth". Extending it can only
-/// add samples that must be safe, never drop one [s].
-constexpr double kMinSafeWindowS = 0.25;
 Observed* g_observed = nullptr;
 
 class FaultObserver final : public rt::Component {
@@ -507,42 +441,6 @@ int run_quiet(const std::vector<std::string>& args, std::string* output) {
 }
 
 // ---- one run -------------------------------------------------------------------------------
-
-struct Result {
-  std::string name;
-  bool triggered{false};
-  int faults_not_triggered{0};  ///< faults of the scenario never sent: the run fails
-  double fault_s{-1}, clear_s{-1};
-  int64_t fault_epoch_ns{0};  ///< wall clock of the fault (recordings are stamped on it)
-  std::string fault;
-  std::string detected_by;
-  double detect_s{-1}, recover_s{-1};
-  bool safe{true};
-  std::string safe_detail;
-  uint32_t collisions{0};
-  uint64_t rates{0}, unsafe_commands{0};
-  int vehicle_commands{0}, max_commands_per_s{0};  ///< to PX4; max in any 1 s window
-  int crashes{0};
-  std::string crash_detail;
-  int launch_exit{-1};
-  bool timed_out{false};
-  bool interrupted{false};  ///< SIGINT/SIGTERM to the campaign stopped this run
-  bool mission_success{false};
-  bool goal_after_clear{false};
-  bool survived{false}, recovered{false};
-  bool hold_required{false};
-  std::string recording;
-  bool recorder_killed{false};
-  std::string recovered_recording;
-  int bag_recover_exit{-1};
-  std::string bag_info;
-  int maps_before_fault{0}, maps_after_clear{0};
-  double wall_s{0};
-};
-
-bool is_progress_state(MissionState s) {
-  return s == MissionState::kCrawlTracking || s == MissionState::kFlyTracking || s == MissionState::kGoalReached;
-}
 
 /// The observer participant (faults_observer component) on its own thread.
 std::unique_ptr<rt::Container> make_observer(int domain) {
@@ -671,120 +569,6 @@ void send_due_faults(const Scenario& sc, double t, const ChildProcess& recorder,
       if (s.started_at.count(who) && s.started_at[who] > at) res.clear_s = s.started_at[who];
     }
   }
-}
-
-/// Detection: the first sign of a reaction within kDetectWindowS after the fault.
-void judge_detection(const Observed& obs, Result& res) {
-  const double tf = res.fault_s;
-  // Signs later than kDetectWindowS after the fault are something else (a landing's watchdog
-  // trip after a fault that needed no reaction).
-  constexpr double kDetectWindowS = 5.0;
-  auto consider = [&res, tf](double t, const std::string& by) {
-    if (t >= tf && t - tf <= kDetectWindowS && (res.detect_s < 0 || t - tf < res.detect_s)) {
-      res.detect_s = t - tf;
-      res.detected_by = by;
-    }
-  };
-  for (const auto& s : obs.status) {
-    if (s.t >= tf && s.state == MissionState::kHold) {
-      consider(s.t, "mission_status HOLD: " + s.reason);
-      break;
-    }
-  }
-  uint64_t trips_before = 0;
-  for (const auto& [t, n] : obs.watchdog_trips) {
-    if (t < tf) trips_before = n;
-    else if (n > trips_before) { consider(t, "bridge watchdog trip"); break; }
-  }
-  bool offboard_before = false;
-  for (const auto& s : obs.sim) {
-    if (s.t < tf) offboard_before = s.offboard;
-    else if (offboard_before && !s.offboard) { consider(s.t, "vehicle_sim left offboard (failsafe)"); break; }
-  }
-  for (const auto& [t, what] : obs.stale_reports) {
-    if (t >= tf) { consider(t, what); break; }
-  }
-}
-
-/// True when the last ground-truth sample at or before t says the vehicle is on the ground.
-bool on_ground_at(const Observed& obs, double t) {
-  bool on_ground = true;  // before the first sample the vehicle stands at its start
-  for (const auto& s : obs.sim) {
-    if (s.t > t) break;
-    on_ground = s.on_ground;
-  }
-  return on_ground;
-}
-
-/// Safe state from the deadline until the fault cleared (at least one sample). A fault that
-/// cleared before the deadline (a short freeze, a quick restart) owes no safe state, nor does a
-/// hold_only_in_air fault that came with the vehicle on the ground.
-void judge_safe_state(const Scenario& sc, const Observed& obs, Result& res) {
-  const double tf = res.fault_s;
-  if (sc.hold && sc.hold_only_in_air && on_ground_at(obs, tf)) {
-    res.hold_required = false;
-    res.safe_detail = "on the ground at the fault: no safe state owed";
-  } else if (sc.hold && res.clear_s >= 0 && res.clear_s < tf + sc.deadline_s) {
-    res.safe_detail = "cleared before the deadline";
-  } else if (sc.hold) {
-    const double from = tf + sc.deadline_s;
-    const double to = std::max(from + kMinSafeWindowS, res.clear_s);
-    int samples = 0;
-    for (const auto& s : obs.sim) {
-      if (s.t < from || s.t > to) continue;
-      ++samples;
-      // At rest is safe anywhere (e.g. a low hover at the start of a take-off); moving in the
-      // air must be a slow hover above min_air_z_m.
-      const bool ok = s.speed <= sc.max_ground_speed_mps ||
-                      (!s.on_ground && s.z >= sc.min_air_z_m && s.speed <= sc.max_air_speed_mps);
-      if (!ok && res.safe) {
-        res.safe = false;
-        std::ostringstream d;
-        d << std::fixed << std::setprecision(2) << "at " << s.t - tf << " s after the fault: "
-          << (s.on_ground ? "on the ground" : "in the air") << ", speed " << s.speed
-          << " m/s, z " << s.z << " m";
-        res.safe_detail = d.str();
-      }
-    }
-    if (samples == 0) {
-      res.safe = false;
-      res.safe_detail = "no ground truth between the deadline and the clearing";
-    } else if (res.safe) {
-      std::ostringstream d;
-      d << samples << " ground-truth samples safe from " << sc.deadline_s << " s after the fault";
-      res.safe_detail = d.str();
-    }
-  }
-}
-
-/// The verdict of one run from what the observer saw.
-void judge(const Scenario& sc, const Observed& obs, Result& res) {
-  const double tf = res.fault_s;
-  if (!obs.sim.empty()) res.collisions = obs.sim.back().collisions;
-  res.rates = obs.rates;
-  res.unsafe_commands = obs.rates_unsafe;
-  res.vehicle_commands = static_cast<int>(obs.vehicle_commands.size());
-  res.max_commands_per_s = max_in_window(obs.vehicle_commands, 1.0);
-  if (res.triggered) {
-    judge_detection(obs, res);
-    judge_safe_state(sc, obs, res);
-    for (const auto& [t, version] : obs.maps) {
-      if (t < tf) ++res.maps_before_fault;
-      if (res.clear_s >= 0 && t >= res.clear_s) ++res.maps_after_clear;
-    }
-    if (res.clear_s >= 0) {
-      for (const auto& s : obs.status) {
-        if (s.t < res.clear_s) continue;
-        if (res.recover_s < 0 && is_progress_state(s.state)) res.recover_s = s.t - res.clear_s;
-        if (s.state == MissionState::kGoalReached) res.goal_after_clear = true;
-      }
-    }
-  }
-  res.survived = res.collisions == 0 && res.unsafe_commands == 0 && res.crashes == 0 &&
-                 res.max_commands_per_s <= kMaxVehicleCommandsPerS &&
-                 (!res.hold_required || !res.triggered || res.safe);
-  res.recovered = res.launch_exit == 0 && !res.timed_out && res.mission_success &&
-                  (!res.triggered || res.clear_s < 0 || res.goal_after_clear);
 }
 
 Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
