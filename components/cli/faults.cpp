@@ -11,6 +11,8 @@
 //              (hold: true) the vehicle in a safe state from deadline_s after the fault until
 //              it cleared: at rest (speed <= max_ground_speed_mps), or in the
 //              air hovering (z >= min_air_z_m and speed <= max_air_speed_mps) (ground truth);
+//              with hold_only_in_air, only if the vehicle was in the air at the fault (the
+//              judge itself is fault_judge.cpp);
 //   recovered  the deployment ended by itself with status 0, the mission monitor reported
 //              success, and GOAL_REACHED was seen after the fault cleared;
 //   time to detect   first sign after the fault: HOLD on mission_status, a bridge watchdog trip,

@@ -2,8 +2,10 @@
 # real-time multi-process deployment (deploy/faults/*.yaml) with one SIGKILL or SIGSTOP/SIGCONT
 # of a random stack process, sent a random delay after the mission first reaches a random state.
 #   tools/netns-run build/bin/hyfcq faults run config/faults/random.yaml --runs 50 --seed 1
-# Judged like config/faults/process_ci.yaml (components/cli/faults.cpp); a safe state is required
-# when the planner, the mode manager, the bridge or the active tracker is hit.
+# Judged like config/faults/process_ci.yaml (components/cli/fault_judge.cpp); a safe state is
+# required when the planner, the mode manager, the bridge or the active tracker is hit (the
+# aerial tracker only if the vehicle is in the air at the fault: after a touchdown the crawl
+# goes on without it).
 name: random
 out_dir: ../../out/faults
 random:

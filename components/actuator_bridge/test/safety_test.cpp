@@ -135,8 +135,9 @@ TEST(AirborneDetector, ABridgeThatJoinsAnArmedVehicleStartsAirborne) {
   EXPECT_FALSE(d.airborne());
   ASSERT_TRUE(d.ground_z_m());
   EXPECT_NEAR(*d.ground_z_m(), 0.02, 1e-9);
-  // Armed on the ground when the bridge restarts (crawling): airborne until the thrust says
-  // otherwise; the bridge forwards no thrust while crawling, so that takes 0.5 s.
+  // Armed on the ground when the bridge restarts (crawling): airborne until the detector says
+  // otherwise, 0.5 s later (still, at the odometry origin, and the crawl throttle is clamped to
+  // 0.2, below landed_throttle).
   AirborneDetector g;
   g.on_armed(true);
   int64_t u = 0;

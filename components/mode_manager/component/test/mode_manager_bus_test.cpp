@@ -477,6 +477,7 @@ TEST(ModeManagerBus, GoalIsPlannedTrackedOnTheGroundAndReached) {
   EXPECT_FALSE(seen_state("HOLD")) << join(seq);
   const m::MissionStatus& s = last_status();
   EXPECT_EQ(s.state_name(), "GOAL_REACHED");
+  EXPECT_EQ(s.state(), m::MISSION_STATE_GOAL_REACHED) << "the code and the name agree";
   EXPECT_EQ(s.goal_id(), 42u);
   EXPECT_TRUE(s.has_goal());
   EXPECT_DOUBLE_EQ(s.goal_m().x(), goal.x());

@@ -45,12 +45,13 @@ inline bool is_finite(const hyfcq_msgs::msg::Quaternion& q) {
 /// control points, non-finite values, bad knot span, degree != 3, mode count mismatch).
 HybridTrajectory trajectory_from_msg(const hyfcq_msgs::msg::Trajectory& msg);
 
+/// Trajectory -> message (ids, goal and timings are the caller's).
+hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& trajectory);
+
 /// The mission state of a MissionStatus (its code), or nullopt if the code is no state.
 std::optional<MissionState> mission_state_of(const hyfcq_msgs::msg::MissionStatus& msg);
 
 /// Writes a state into a MissionStatus: the code and its name.
 void set_mission_state(hyfcq_msgs::msg::MissionStatus& msg, MissionState state);
-/// Trajectory -> message (ids, goal and timings are the caller's).
-hyfcq_msgs::msg::Trajectory trajectory_to_msg(const HybridTrajectory& trajectory);
 
 }  // namespace hyfcq
