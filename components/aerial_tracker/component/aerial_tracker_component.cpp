@@ -302,6 +302,15 @@ class AerialTracker final : public rt::Component {
     return cmd;
   }
 
+  /// The controller's state from an odometry sample (orientation normalised).
+  static ac::State state_of(const msg::Odometry& odometry) {
+    ac::State state;
+    state.position_m = to_eigen(odometry.position_m());
+    state.velocity_mps = to_eigen(odometry.velocity_mps());
+    state.orientation = to_eigen(odometry.orientation()).normalized();
+    return state;
+  }
+
   void tick() {
     if (!shell_.active()) {
       set_output(TrackerOutput::kNone);
@@ -316,10 +325,7 @@ class AerialTracker final : public rt::Component {
     } else if (update_spool(*odometry, now_ns)) {
       // Level at the current position, the spool's throttle (zero once failed).
       set_output(TrackerOutput::kTracking);
-      ac::State state;
-      state.position_m = to_eigen(odometry->position_m());
-      state.velocity_mps = to_eigen(odometry->velocity_mps());
-      state.orientation = to_eigen(odometry->orientation()).normalized();
+      const ac::State state = state_of(*odometry);
       ac::Setpoint level;
       level.position_m = state.position_m;
       level.yaw_rad = setpoint_->yaw_rad();
@@ -328,10 +334,7 @@ class AerialTracker final : public rt::Component {
       law.throttle = spool_.phase() == ac::SpoolPhase::kFailed ? 0.0 : spool_.throttle();
       if (spool_.phase() == ac::SpoolPhase::kFailed) law.body_rates_radps.setZero();
     } else {
-      ac::State state;
-      state.position_m = to_eigen(odometry->position_m());
-      state.velocity_mps = to_eigen(odometry->velocity_mps());
-      state.orientation = to_eigen(odometry->orientation()).normalized();
+      ac::State state = state_of(*odometry);
       if (latency_compensation_) {
         state = predictor_.predict(state, to_eigen(odometry->angular_velocity_radps()),
                                    odometry->header().stamp_ns(), now_ns);
