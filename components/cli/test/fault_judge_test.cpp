@@ -9,15 +9,9 @@ namespace {
 
 constexpr double kFaultS = 10.0;
 
+/// A ground-truth sample at (0, 0, z), armed and in offboard, no collision.
 SimSample sim(double t, bool on_ground, double speed_mps, double z_m) {
-  SimSample s{};
-  s.t = t;
-  s.z = z_m;
-  s.speed = speed_mps;
-  s.on_ground = on_ground;
-  s.armed = true;
-  s.offboard = true;
-  return s;
+  return SimSample{t, 0.0, 0.0, z_m, speed_mps, on_ground, /*armed=*/true, /*offboard=*/true, 0};
 }
 
 /// A run that ended well: the fault fired at kFaultS and cleared at clear_s, the deployment
