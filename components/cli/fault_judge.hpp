@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,7 +20,7 @@ struct FaultAction {
   std::string process;      ///< a process of the deployment, or "recorder"
   int signal{SIGKILL};
   double at_s{-1.0};        ///< seconds after the launch, or
-  std::string when_state;   ///< ... when mission_status first shows this state,
+  std::optional<MissionState> when_state;  ///< ... when mission_status first shows this state,
   double delay_s{0.0};      ///< ... plus this
   double duration_s{0.0};   ///< STOP: send CONT after this long
 };

@@ -153,19 +153,21 @@ std::vector<std::string> signal_targets(const std::string& deployment, bool reco
   return names;
 }
 
-/// A fault must be able to trigger: its process exists, its state is a mission state.
-void check_fault_action(const FaultAction& a, const std::vector<std::string>& targets, const std::string& deployment,
-                        const std::string& w) {
-  if (std::find(targets.begin(), targets.end(), a.process) == targets.end()) {
-    throw std::runtime_error(w + ": process '" + a.process + "' is not a process of " + deployment +
-                             v::did_you_mean(a.process, targets) + " (allowed: " + join(targets) + ")");
+/// A fault must be able to trigger: its process exists.
+void check_fault_process(const std::string& process, const std::vector<std::string>& targets,
+                         const std::string& deployment, const std::string& w) {
+  if (std::find(targets.begin(), targets.end(), process) == targets.end()) {
+    throw std::runtime_error(w + ": process '" + process + "' is not a process of " + deployment +
+                             v::did_you_mean(process, targets) + " (allowed: " + join(targets) + ")");
   }
-  // A `when_state` that is no mission state would never trigger.
-  if (!a.when_state.empty() && !parse_mission_state(a.when_state)) {
-    const auto names = mission_state_names();
-    throw std::runtime_error(w + ": when_state '" + a.when_state + "' is not a mission state" +
-                             v::did_you_mean(a.when_state, names) + " (allowed: " + join(names) + ")");
-  }
+}
+
+/// A `when_state` name as a mission state; any other name would never trigger.
+MissionState parse_when_state(const std::string& name, const std::string& w) {
+  if (const auto state = parse_mission_state(name)) return *state;
+  const auto names = mission_state_names();
+  throw std::runtime_error(w + ": when_state '" + name + "' is not a mission state" +
+                           v::did_you_mean(name, names) + " (allowed: " + join(names) + ")");
 }
 
 Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std::string& where) {
@@ -205,17 +207,17 @@ Scenario parse_scenario(const YAML::Node& n, const std::string& base, const std:
       a.process = v::yaml_string(f[i]["process"], w, "process");
       a.signal = parse_signal_name(w, v::yaml_string(f[i]["signal"], w, "signal"));
       if (f[i]["at_s"]) a.at_s = v::yaml_number(f[i]["at_s"], w, "at_s", v::limits::kDelayS, "s");
-      if (f[i]["when_state"]) a.when_state = v::yaml_string(f[i]["when_state"], w, "when_state");
+      if (f[i]["when_state"]) a.when_state = parse_when_state(v::yaml_string(f[i]["when_state"], w, "when_state"), w);
       if (f[i]["delay_s"]) a.delay_s = v::yaml_number(f[i]["delay_s"], w, "delay_s", v::limits::kDelayS, "s");
       if (f[i]["duration_s"]) a.duration_s = v::yaml_number(f[i]["duration_s"], w, "duration_s", v::limits::kDelayS, "s");
-      if ((a.at_s >= 0) == !a.when_state.empty()) {
+      if ((a.at_s >= 0) == a.when_state.has_value()) {
         throw std::runtime_error(w + ": give exactly one of at_s and when_state");
       }
       if (a.at_s >= s.timeout_s) {
         throw std::runtime_error(w + ": at_s = " + v::format_number(a.at_s) + " is not before the scenario's timeout_s = " +
                                  v::format_number(s.timeout_s) + " s (it would never trigger)");
       }
-      check_fault_action(a, targets, s.deployment, w);
+      check_fault_process(a.process, targets, s.deployment, w);
       s.faults.push_back(a);
     }
   }
@@ -282,6 +284,9 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
   if (!r["deployments"].IsSequence() || r["deployments"].size() == 0) {
     throw std::runtime_error(where + ": deployments must be a non-empty list of {file, states}");
   }
+  // Per deployment, as checked: its file and its states (the draws below pick from these).
+  std::vector<std::string> deployment_files;
+  std::vector<std::vector<MissionState>> deployment_states;
   for (size_t k = 0; k < r["deployments"].size(); ++k) {
     const YAML::Node d = r["deployments"][k];
     const std::string w = where + ".deployments[" + std::to_string(k) + "]";
@@ -289,23 +294,20 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     const std::string file = resolve(c.base, v::yaml_string(d["file"], w, "file"));
     if (!fs::exists(file)) throw std::runtime_error(w + ": deployment '" + file + "' not found");
     const auto targets = signal_targets(file, record);
-    const auto states = v::yaml_strings(d["states"], w, "states");
-    if (states.empty()) throw std::runtime_error(w + ": states must not be empty");
-    for (const auto& p : processes) {
-      for (const auto& st : states) {
-        FaultAction a;
-        a.process = p;
-        a.when_state = st;
-        check_fault_action(a, targets, file, w);
-      }
-    }
+    const auto names = v::yaml_strings(d["states"], w, "states");
+    if (names.empty()) throw std::runtime_error(w + ": states must not be empty");
+    for (const auto& p : processes) check_fault_process(p, targets, file, w);
+    std::vector<MissionState> states;
+    for (const auto& name : names) states.push_back(parse_when_state(name, w));
+    deployment_files.push_back(file);
+    deployment_states.push_back(std::move(states));
   }
   std::vector<Scenario> out;
   for (int i = 0; i < runs; ++i) {
-    const YAML::Node d = r["deployments"][pick(r["deployments"].size())];
-    const auto states = d["states"].as<std::vector<std::string>>();
+    const size_t k = pick(deployment_files.size());
+    const std::vector<MissionState>& states = deployment_states[k];
     Scenario s;
-    s.deployment = resolve(c.base, d["file"].as<std::string>());
+    s.deployment = deployment_files[k];
     s.timeout_s = timeout_s;
     s.deadline_s = deadline_s;
     s.record = record;
@@ -315,7 +317,7 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     a.when_state = states[pick(states.size())];
     // A safe state is required when the fault takes away something the motion depends on: the
     // planner, the mode manager, the bridge, or the tracker that is active in that state.
-    const MissionState when = parse_mission_state(a.when_state).value_or(MissionState::kIdle);
+    const MissionState when = *a.when_state;
     const bool on_ground = when == MissionState::kCrawlTracking || when == MissionState::kCrawlToFly ||
                            when == MissionState::kStopForTakeoff || when == MissionState::kTurnAround;
     s.hold = a.process == "hybrid_planner" || a.process == "mode_manager" ||
@@ -329,7 +331,7 @@ std::vector<Scenario> generate(const Campaign& c, int runs, uint64_t seed) {
     s.faults.push_back(a);
     std::ostringstream name;
     name << "r" << std::setw(3) << std::setfill('0') << i << "_" << a.process << "_"
-         << (a.signal == SIGSTOP ? "stop" : "kill") << "_" << a.when_state;
+         << (a.signal == SIGSTOP ? "stop" : "kill") << "_" << to_string(when);
     s.name = name.str();
     out.push_back(s);
   }
@@ -512,9 +514,9 @@ void schedule_faults(const Scenario& sc, Observed& obs, Supervision& s) {
     if (s.due[i] >= 0 || s.sent[i]) continue;
     if (a.at_s >= 0) {
       s.due[i] = a.at_s;
-    } else if (const auto when = parse_mission_state(a.when_state)) {
+    } else if (a.when_state) {
       for (size_t k = s.status_seen; k < obs.status.size(); ++k) {
-        if (obs.status[k].state == *when) {
+        if (obs.status[k].state == *a.when_state) {
           s.due[i] = obs.status[k].t + a.delay_s;
           break;
         }
@@ -576,7 +578,6 @@ void send_due_faults(const Scenario& sc, double t, const ChildProcess& recorder,
 Result run_scenario(const Scenario& sc, const fs::path& out_dir, int domain) {
   Result res;
   res.name = sc.name;
-  res.hold_required = sc.hold;
   fs::create_directories(out_dir);
   Observed obs;
   g_observed = &obs;
