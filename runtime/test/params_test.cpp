@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <string>
+
 namespace hyfcq::runtime {
 namespace {
 
@@ -27,6 +30,76 @@ TEST(Parameters, ValuesFromYamlOfEachType) {
   EXPECT_EQ(p.declare_string("mode", "a", "", {"a", "b"}), "b");
   EXPECT_EQ(p.declare_doubles("list", {}, {0, 5}, "m", ""), (std::vector<double>{1, 2, 3}));
   EXPECT_NO_THROW(p.check_unknown_keys());
+}
+
+/// A config struct as the components bind it: its initializers are the defaults.
+struct BoundConfig {
+  double gain_per_s{1.5};
+  uint8_t channel{3};
+  size_t samples{10};
+  bool enabled{true};
+  std::string mode{"a"};
+};
+
+TEST(Parameters, BindKeepsTheFieldAsDefaultWhenAbsent) {
+  Parameters p("comp", YAML::Node(), "defaults");
+  BoundConfig c;
+  p.bind("gain", c.gain_per_s, {0, 10}, "1/s", "a gain");
+  p.bind("channel", c.channel, {0, 15}, "", "a channel");
+  p.bind("samples", c.samples, {1, 100}, "", "a count");
+  p.bind("enabled", c.enabled, "a flag");
+  p.bind("mode", c.mode, "a mode", {"a", "b"});
+  EXPECT_DOUBLE_EQ(c.gain_per_s, 1.5);
+  EXPECT_EQ(c.channel, 3);
+  EXPECT_EQ(c.samples, 10u);
+  EXPECT_TRUE(c.enabled);
+  EXPECT_EQ(c.mode, "a");
+  ASSERT_EQ(p.declared().size(), 5u);
+  EXPECT_EQ(p.declared()[0].type, "double");
+  EXPECT_EQ(p.declared()[1].type, "int");
+  EXPECT_EQ(p.declared()[1].default_text, "3");
+  EXPECT_EQ(p.declared()[3].default_text, "true");
+}
+
+TEST(Parameters, BindWritesTheValueReadIntoTheField) {
+  Parameters p = from_yaml("gain: 2.5\nchannel: 7\nsamples: 42\nenabled: false\nmode: b\n");
+  BoundConfig c;
+  p.bind("gain", c.gain_per_s, {0, 10}, "1/s", "");
+  p.bind("channel", c.channel, {0, 15}, "", "");
+  p.bind("samples", c.samples, {1, 100}, "", "");
+  p.bind("enabled", c.enabled, "");
+  p.bind("mode", c.mode, "", {"a", "b"});
+  EXPECT_DOUBLE_EQ(c.gain_per_s, 2.5);
+  EXPECT_EQ(c.channel, 7);
+  EXPECT_EQ(c.samples, 42u);
+  EXPECT_FALSE(c.enabled);
+  EXPECT_EQ(c.mode, "b");
+  EXPECT_EQ(p.declared()[0].default_text, "1.5") << "the default is the field before the read";
+  EXPECT_EQ(p.declared()[0].value_text, "2.5");
+  EXPECT_NO_THROW(p.check_unknown_keys());
+}
+
+TEST(Parameters, BindRefusesAValueTheFieldCannotHold) {
+  // In range for the parameter, but not for the field: an error naming the key, not a wrap.
+  Parameters p = from_yaml("channel: 300\nsamples: -1\n");
+  BoundConfig c;
+  try {
+    p.bind("channel", c.channel, {0, 1000}, "", "");
+    FAIL() << "expected ParameterError";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("'channel'"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(c.channel, 3) << "the field keeps its value";
+  EXPECT_THROW(p.bind("samples", c.samples, {-10, 10}, "", ""), ParameterError);
+  EXPECT_EQ(c.samples, 10u);
+}
+
+TEST(Parameters, BindChecksRangeAndTypeLikeDeclare) {
+  Parameters p = from_yaml("gain: 12\nmode: c\n");
+  BoundConfig c;
+  EXPECT_THROW(p.bind("gain", c.gain_per_s, {0, 10}, "1/s", ""), ParameterError);
+  EXPECT_THROW(p.bind("mode", c.mode, "", {"a", "b"}), ParameterError);
+  EXPECT_DOUBLE_EQ(c.gain_per_s, 1.5);
 }
 
 TEST(Parameters, OutOfRangeNamesKeyFileAndRange) {

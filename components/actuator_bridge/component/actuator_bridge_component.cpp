@@ -268,16 +268,14 @@ class ActuatorBridge final : public rt::Component {
 
   static AirborneDetectorConfig declare_airborne_config(rt::Parameters& p) {
     AirborneDetectorConfig c;
-    c.takeoff_height_m = p.declare_double("airborne_takeoff_height_m", c.takeoff_height_m,
-                                          {0.02, 2}, "m",
-                                          "odometry height above the ground reference = airborne");
-    c.landed_height_m = p.declare_double("airborne_landed_height_m", c.landed_height_m,
-                                         {0.01, 1}, "m",
-                                         "within this of the ground reference = down");
-    c.landed_speed_mps = p.declare_double("airborne_landed_speed_mps", c.landed_speed_mps,
-                                          {0.01, 2}, "m/s", "|vz| below this = still");
-    c.landed_throttle = p.declare_double("airborne_landed_throttle", c.landed_throttle, {0, 1},
-                                         "", "forwarded throttle below this = low thrust");
+    p.bind("airborne_takeoff_height_m", c.takeoff_height_m, {0.02, 2}, "m",
+           "odometry height above the ground reference = airborne");
+    p.bind("airborne_landed_height_m", c.landed_height_m, {0.01, 1}, "m",
+           "within this of the ground reference = down");
+    p.bind("airborne_landed_speed_mps", c.landed_speed_mps, {0.01, 2}, "m/s",
+           "|vz| below this = still");
+    p.bind("airborne_landed_throttle", c.landed_throttle, {0, 1}, "",
+           "forwarded throttle below this = low thrust");
     c.landed_time_ns = declare_duration_ns(p, "airborne_landed_time_s", 0.5, {0, 10},
                                            "down and still this long = landed");
     return c;
@@ -411,9 +409,7 @@ class ActuatorBridge final : public rt::Component {
       return;
     }
     m::Odometry out;
-    out.header().stamp_ns(odom.stamp_ns);
-    out.header().seq(odometry_seq_++);
-    out.header().frame_id("world");
+    out.header(make_header(odom.stamp_ns, odometry_seq_++, "world"));
     out.position_m(to_msg(odom.position_m));
     out.orientation(to_msg(odom.q_enu_flu));
     out.velocity_mps(to_msg(odom.velocity_mps));
@@ -479,9 +475,7 @@ class ActuatorBridge final : public rt::Component {
       return;
     }
     m::Imu out;
-    out.header().stamp_ns(static_cast<int64_t>(msg.timestamp()) * 1000);
-    out.header().seq(imu_seq_++);
-    out.header().frame_id("body");
+    out.header(make_header(static_cast<int64_t>(msg.timestamp()) * 1000, imu_seq_++, "body"));
     out.angular_velocity_radps(to_msg(px4::frd_to_flu(gyro)));
     out.linear_acceleration_mps2(to_msg(px4::frd_to_flu(accel)));
     imu_pub_.publish(std::move(out));
@@ -524,8 +518,7 @@ class ActuatorBridge final : public rt::Component {
   void publish_autopilot_state() {
     const int64_t now = node_.now_ns();
     m::AutopilotState out;
-    out.header().stamp_ns(now);
-    out.header().seq(autopilot_seq_++);
+    out.header(make_header(now, autopilot_seq_++));
     const bool connected = px4_connected(now);
     out.connected(connected);
     if (px4_status_) {
@@ -736,8 +729,7 @@ class ActuatorBridge final : public rt::Component {
   void publish_servo_command(int64_t now) {
     if (!servo_pub_ || !commanded_target_) return;
     m::ServoCommand sc;
-    sc.header().stamp_ns(now);
-    sc.header().seq(servo_seq_++);
+    sc.header(make_header(now, servo_seq_++));
     sc.angle_rad(*commanded_target_ == m::MORPH_TARGET_FLY ? servo_->config().fly_angle_rad
                                                            : servo_->config().crawl_angle_rad);
     sc.travel_time_s(servo_travel_time_s_);
@@ -827,8 +819,7 @@ class ActuatorBridge final : public rt::Component {
   void publish_bridge_status() {
     const CommandGateStats& g = gate_.stats();
     m::BridgeStatus out;
-    out.header().stamp_ns(node_.now_ns());
-    out.header().seq(status_seq_++);
+    out.header(make_header(node_.now_ns(), status_seq_++));
     out.forwarded_commands(g.accepted);
     out.rejected_non_finite(g.rejected[static_cast<int>(RejectReason::kNonFinite)]);
     out.rejected_out_of_range(g.rejected_total() -

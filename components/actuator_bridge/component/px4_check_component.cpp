@@ -53,16 +53,13 @@ class Px4Check final : public rt::Component {
  private:
   Px4LinkCheck declare_config(rt::Parameters& p) {
     Px4LinkCheckConfig c;
-    c.window_s = p.declare_double("check_duration_s", c.window_s, {0.5, 600}, "s",
-                                  "how long to listen");
-    c.min_status_hz = p.declare_double("min_status_hz", c.min_status_hz, {0.1, 100}, "Hz",
-                                       "vehicle_status (PX4 v1.14: 2 Hz + on change)");
-    c.min_odometry_hz = p.declare_double("min_odometry_hz", c.min_odometry_hz, {1, 1000}, "Hz",
-                                         "vehicle_odometry");
-    c.min_imu_hz = p.declare_double("min_imu_hz", c.min_imu_hz, {1, 1000}, "Hz",
-                                    "sensor_combined");
-    c.max_clock_offset_s = p.declare_double("max_clock_offset_s", c.max_clock_offset_s,
-                                            {0.001, 10}, "s", "|local clock - PX4 stamp|");
+    p.bind("check_duration_s", c.window_s, {0.5, 600}, "s", "how long to listen");
+    p.bind("min_status_hz", c.min_status_hz, {0.1, 100}, "Hz",
+           "vehicle_status (PX4 v1.14: 2 Hz + on change)");
+    p.bind("min_odometry_hz", c.min_odometry_hz, {1, 1000}, "Hz", "vehicle_odometry");
+    p.bind("min_imu_hz", c.min_imu_hz, {1, 1000}, "Hz", "sensor_combined");
+    p.bind("max_clock_offset_s", c.max_clock_offset_s, {0.001, 10}, "s",
+           "|local clock - PX4 stamp|");
     duration_ns_ = rt::seconds_to_ns(c.window_s);
     return Px4LinkCheck(c);
   }

@@ -73,56 +73,44 @@ namespace ac = hyfcq::aerial_tracker;
 /// Reads the law's Config (including the RLS thrust estimator's) from the parameters.
 ac::Config declare_config(rt::Parameters& p) {
   ac::Config c;
-  c.gravity_mps2 = p.declare_double("gravity_mps2", c.gravity_mps2, {9.0, 10.0}, "m/s^2",
-                                    "gravitational acceleration g");
+  p.bind("gravity_mps2", c.gravity_mps2, {9.0, 10.0}, "m/s^2", "gravitational acceleration g");
   c.thrust.gravity_mps2 = c.gravity_mps2;
   c.position_gain_kp = declare_vector3(p, "position_gain_kp", c.position_gain_kp, {0.0, 50.0},
                                        "1/s", "K_p per world axis [x, y, z] (position -> velocity)");
   c.velocity_gain_kv = declare_vector3(p, "velocity_gain_kv", c.velocity_gain_kv, {0.0, 50.0},
                                        "1/s", "K_v per world axis [x, y, z] (velocity -> accel.)");
-  c.max_position_error_m = p.declare_double("max_position_error_m", c.max_position_error_m,
-                                            {1e-3, 100.0}, "m", "clamp on |e_p|");
-  c.max_velocity_error_mps = p.declare_double("max_velocity_error_mps", c.max_velocity_error_mps,
-                                              {1e-3, 100.0}, "m/s", "clamp on |e_v|");
-  c.max_tilt_rad = p.declare_double("max_tilt_rad", c.max_tilt_rad, {0.01, 1.4}, "rad",
-                                    "tilt limit of the desired thrust direction");
-  c.min_collective_acc_mps2 =
-      p.declare_double("min_collective_acc_mps2", c.min_collective_acc_mps2, {0.1, 30.0},
-                       "m/s^2", "lower bound of the desired vertical and collective acceleration");
-  c.attitude_gain_k_ang = p.declare_double("attitude_gain_k_ang", c.attitude_gain_k_ang,
-                                           {0.0, 100.0}, "1/s", "K_ang of the attitude P law");
-  c.max_feedback_rate_radps =
-      p.declare_double("max_feedback_rate_radps", c.max_feedback_rate_radps, {0.01, 20.0},
-                       "rad/s", "clamp on each axis of the attitude feedback rate");
-  c.max_body_rate_radps = p.declare_double("max_body_rate_radps", c.max_body_rate_radps,
-                                           {0.01, 20.0}, "rad/s",
-                                           "clamp on each axis of the output body rate");
-  c.throttle_min = p.declare_double("throttle_min", c.throttle_min, {0.0, 1.0}, "-",
-                                    "lower bound of the output throttle");
-  c.throttle_max = p.declare_double("throttle_max", c.throttle_max, {0.0, 1.0}, "-",
-                                    "upper bound of the output throttle");
-  c.thrust_delay_min_s = p.declare_double("thrust_delay_min_s", c.thrust_delay_min_s, {0.0, 0.99},
-                                          "s", "IMU sample pairs with a throttle at least this old");
-  c.thrust_delay_max_s = p.declare_double("thrust_delay_max_s", c.thrust_delay_max_s, {0.0, 0.99},
-                                          "s", "... and at most this old");
-  c.thrust.hover_throttle_initial =
-      p.declare_double("hover_throttle_initial", c.thrust.hover_throttle_initial, {0.0, 1.0}, "-",
-                       "initial guess of the hover throttle (RLS start at process start)");
-  c.thrust.hover_throttle_min = p.declare_double("hover_throttle_min", c.thrust.hover_throttle_min,
-                                                 {0.0, 1.0}, "-", "lower bound of g / k");
-  c.thrust.hover_throttle_max = p.declare_double("hover_throttle_max", c.thrust.hover_throttle_max,
-                                                 {0.0, 1.0}, "-", "upper bound of g / k");
-  c.thrust.forgetting_factor =
-      p.declare_double("rls_forgetting_factor", c.thrust.forgetting_factor, {0.5, 1.0}, "-",
-                       "RLS forgetting factor rho^2 (px4ctrl: 0.998)");
-  c.thrust.initial_covariance =
-      p.declare_double("rls_initial_covariance", c.thrust.initial_covariance, {1e-6, 1e9}, "-",
-                       "RLS covariance P at (re)start");
-  c.thrust.max_covariance = p.declare_double("rls_max_covariance", c.thrust.max_covariance,
-                                             {1e-6, 1e9}, "-", "cap on the RLS covariance");
-  c.thrust.min_throttle_for_update =
-      p.declare_double("rls_min_throttle_for_update", c.thrust.min_throttle_for_update,
-                       {0.0, 1.0}, "-", "throttles below carry no information for the RLS");
+  p.bind("max_position_error_m", c.max_position_error_m, {1e-3, 100.0}, "m", "clamp on |e_p|");
+  p.bind("max_velocity_error_mps", c.max_velocity_error_mps, {1e-3, 100.0}, "m/s",
+         "clamp on |e_v|");
+  p.bind("max_tilt_rad", c.max_tilt_rad, {0.01, 1.4}, "rad",
+         "tilt limit of the desired thrust direction");
+  p.bind("min_collective_acc_mps2", c.min_collective_acc_mps2, {0.1, 30.0}, "m/s^2",
+         "lower bound of the desired vertical and collective acceleration");
+  p.bind("attitude_gain_k_ang", c.attitude_gain_k_ang, {0.0, 100.0}, "1/s",
+         "K_ang of the attitude P law");
+  p.bind("max_feedback_rate_radps", c.max_feedback_rate_radps, {0.01, 20.0}, "rad/s",
+         "clamp on each axis of the attitude feedback rate");
+  p.bind("max_body_rate_radps", c.max_body_rate_radps, {0.01, 20.0}, "rad/s",
+         "clamp on each axis of the output body rate");
+  p.bind("throttle_min", c.throttle_min, {0.0, 1.0}, "-", "lower bound of the output throttle");
+  p.bind("throttle_max", c.throttle_max, {0.0, 1.0}, "-", "upper bound of the output throttle");
+  p.bind("thrust_delay_min_s", c.thrust_delay_min_s, {0.0, 0.99}, "s",
+         "IMU sample pairs with a throttle at least this old");
+  p.bind("thrust_delay_max_s", c.thrust_delay_max_s, {0.0, 0.99}, "s", "... and at most this old");
+  p.bind("hover_throttle_initial", c.thrust.hover_throttle_initial, {0.0, 1.0}, "-",
+         "initial guess of the hover throttle (RLS start at process start)");
+  p.bind("hover_throttle_min", c.thrust.hover_throttle_min, {0.0, 1.0}, "-",
+         "lower bound of g / k");
+  p.bind("hover_throttle_max", c.thrust.hover_throttle_max, {0.0, 1.0}, "-",
+         "upper bound of g / k");
+  p.bind("rls_forgetting_factor", c.thrust.forgetting_factor, {0.5, 1.0}, "-",
+         "RLS forgetting factor rho^2 (px4ctrl: 0.998)");
+  p.bind("rls_initial_covariance", c.thrust.initial_covariance, {1e-6, 1e9}, "-",
+         "RLS covariance P at (re)start");
+  p.bind("rls_max_covariance", c.thrust.max_covariance, {1e-6, 1e9}, "-",
+         "cap on the RLS covariance");
+  p.bind("rls_min_throttle_for_update", c.thrust.min_throttle_for_update, {0.0, 1.0}, "-",
+         "throttles below carry no information for the RLS");
   return c;
 }
 
@@ -130,22 +118,20 @@ ac::Config declare_config(rt::Parameters& p) {
 ac::LiftoffSpoolConfig declare_spool_config(rt::Parameters& p, double gravity_mps2) {
   ac::LiftoffSpoolConfig c;
   c.gravity_mps2 = gravity_mps2;
-  c.start_fraction = p.declare_double("spool_start_fraction", c.start_fraction, {0.05, 1.0}, "-",
-                                      "the lift-off spool starts at this fraction of the guess");
-  c.rate_per_s = p.declare_double("spool_rate_per_s", c.rate_per_s, {0.01, 2.0}, "1/s",
-                                  "throttle rise of the lift-off spool");
-  c.max_throttle = p.declare_double("spool_max_throttle", c.max_throttle, {0.05, 1.0}, "-",
-                                    "no lift-off by this throttle: the spool fails (zero throttle)");
-  c.climb.speed_threshold_mps =
-      p.declare_double("spool_detect_speed_mps", c.climb.speed_threshold_mps, {0.005, 1.0}, "m/s",
-                       "lift-off when the filtered vertical speed reaches this");
-  c.climb.samples = static_cast<int>(
-      p.declare_int("spool_detect_samples", c.climb.samples, {1, 100}, "-",
-                    "... on this many odometry samples in a row"));
-  c.climb.filter_tau_s = p.declare_double("spool_speed_filter_tau_s", c.climb.filter_tau_s,
-                                          {0.0, 1.0}, "s", "vertical-speed filter time constant");
-  c.latency_s = p.declare_double("spool_latency_s", c.latency_s, {0.0, 1.0}, "s",
-                                 "odometry latency + filter lag taken off the lift-off throttle");
+  p.bind("spool_start_fraction", c.start_fraction, {0.05, 1.0}, "-",
+         "the lift-off spool starts at this fraction of the guess");
+  p.bind("spool_rate_per_s", c.rate_per_s, {0.01, 2.0}, "1/s",
+         "throttle rise of the lift-off spool");
+  p.bind("spool_max_throttle", c.max_throttle, {0.05, 1.0}, "-",
+         "no lift-off by this throttle: the spool fails (zero throttle)");
+  p.bind("spool_detect_speed_mps", c.climb.speed_threshold_mps, {0.005, 1.0}, "m/s",
+         "lift-off when the filtered vertical speed reaches this");
+  p.bind("spool_detect_samples", c.climb.samples, {1, 100}, "-",
+         "... on this many odometry samples in a row");
+  p.bind("spool_speed_filter_tau_s", c.climb.filter_tau_s, {0.0, 1.0}, "s",
+         "vertical-speed filter time constant");
+  p.bind("spool_latency_s", c.latency_s, {0.0, 1.0}, "s",
+         "odometry latency + filter lag taken off the lift-off throttle");
   const std::string problem = c.validate();
   if (!problem.empty()) throw parameter_error(p, "inconsistent lift-off spool parameters: " + problem);
   return c;

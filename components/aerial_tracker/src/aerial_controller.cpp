@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/config_checks.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::aerial_tracker {
@@ -23,29 +24,28 @@ Eigen::Vector3d clamp_each(const Eigen::Vector3d& v, double limit) {
   return v.cwiseMax(-limit).cwiseMin(limit);
 }
 
-bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 }  // namespace
 
 std::string Config::validate() const {
-  if (!positive_finite(gravity_mps2)) return "gravity_mps2 must be > 0";
+  if (!is_positive_finite(gravity_mps2)) return "gravity_mps2 must be > 0";
   if (!(position_gain_kp.allFinite() && (position_gain_kp.array() >= 0.0).all())) {
     return "position_gain_kp must be finite and >= 0";
   }
   if (!(velocity_gain_kv.allFinite() && (velocity_gain_kv.array() >= 0.0).all())) {
     return "velocity_gain_kv must be finite and >= 0";
   }
-  if (!positive_finite(max_position_error_m)) return "max_position_error_m must be > 0";
-  if (!positive_finite(max_velocity_error_mps)) return "max_velocity_error_mps must be > 0";
+  if (!is_positive_finite(max_position_error_m)) return "max_position_error_m must be > 0";
+  if (!is_positive_finite(max_velocity_error_mps)) return "max_velocity_error_mps must be > 0";
   if (!(max_tilt_rad > 0.0 && max_tilt_rad <= kMaxTiltAllowedRad)) {
     return "max_tilt_rad must be in (0, 1.4]";
   }
-  if (!positive_finite(min_collective_acc_mps2)) return "min_collective_acc_mps2 must be > 0";
+  if (!is_positive_finite(min_collective_acc_mps2)) return "min_collective_acc_mps2 must be > 0";
   if (!(std::isfinite(attitude_gain_k_ang) && attitude_gain_k_ang >= 0.0)) {
     return "attitude_gain_k_ang must be finite and >= 0";
   }
-  if (!positive_finite(max_feedback_rate_radps)) return "max_feedback_rate_radps must be > 0";
-  if (!positive_finite(max_body_rate_radps)) return "max_body_rate_radps must be > 0";
+  if (!is_positive_finite(max_feedback_rate_radps)) return "max_feedback_rate_radps must be > 0";
+  if (!is_positive_finite(max_body_rate_radps)) return "max_body_rate_radps must be > 0";
   if (!(throttle_min >= 0.0 && throttle_min < throttle_max && throttle_max <= 1.0)) {
     return "need 0 <= throttle_min < throttle_max <= 1";
   }
@@ -74,8 +74,7 @@ const char* to_string(Status status) {
 AerialController::AerialController(const Config& config)
     : config_(config),
       estimator_((config.validate().empty() ? config.thrust : ThrustEstimatorConfig{})) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("aerial_tracker::Config: " + problem);
+  require_valid(config_, "aerial_tracker::Config");
 }
 
 void AerialController::reset_thrust_estimate() {

@@ -4,21 +4,22 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/config_checks.hpp"
+
 namespace hyfcq::aerial_tracker {
 
 namespace {
 constexpr double kNsPerS = 1e9;
 
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 }  // namespace
 
 std::string LiftoffSpoolConfig::validate() const {
-  if (!positive(gravity_mps2)) return "gravity_mps2 must be > 0";
-  if (!(positive(start_fraction) && start_fraction <= 1.0)) {
+  if (!is_positive_finite(gravity_mps2)) return "gravity_mps2 must be > 0";
+  if (!(is_positive_finite(start_fraction) && start_fraction <= 1.0)) {
     return "start_fraction must be in (0, 1]";
   }
-  if (!positive(rate_per_s)) return "rate_per_s must be > 0";
-  if (!(positive(max_throttle) && max_throttle <= 1.0)) return "max_throttle must be in (0, 1]";
+  if (!is_positive_finite(rate_per_s)) return "rate_per_s must be > 0";
+  if (!(is_positive_finite(max_throttle) && max_throttle <= 1.0)) return "max_throttle must be in (0, 1]";
   if (!climb.valid()) return "climb detection needs a threshold > 0, tau >= 0, samples >= 1";
   if (!(std::isfinite(latency_s) && latency_s >= 0.0)) return "latency_s must be >= 0";
   return {};
@@ -40,8 +41,7 @@ const char* to_string(SpoolPhase phase) {
 
 LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config)
     : config_(config), climb_(config.climb) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("LiftoffSpoolConfig: " + problem);
+  require_valid(config_, "LiftoffSpoolConfig");
 }
 
 void LiftoffSpool::start(double hover_guess, int64_t now_ns) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/config_checks.hpp"
+
 namespace hyfcq::aerial_tracker {
 
 std::string ThrustEstimatorConfig::validate() const {
@@ -32,8 +34,7 @@ std::string ThrustEstimatorConfig::validate() const {
 }
 
 ThrustEstimator::ThrustEstimator(const ThrustEstimatorConfig& config) : config_(config) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("ThrustEstimatorConfig: " + problem);
+  require_valid(config_, "ThrustEstimatorConfig");
   reset();
 }
 

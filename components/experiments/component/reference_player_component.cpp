@@ -41,9 +41,7 @@ class ReferencePlayer final : public rt::Component {
     active.tracker(m::TRACKER_GROUND);
     active_pub_.publish(active);
     m::GroundSetpoint sp;
-    sp.header().stamp_ns(now);
-    sp.header().frame_id("world");
-    sp.header().seq(static_cast<uint32_t>(setpoint_pub_.published()));
+    sp.header(make_header(now, static_cast<uint32_t>(setpoint_pub_.published()), "world"));
     sp.position_m(to_msg(r.position_m));
     sp.velocity_mps(to_msg(r.velocity_mps));
     sp.yaw_rad(r.yaw_rad);

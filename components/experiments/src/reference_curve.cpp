@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/config_checks.hpp"
 #include "hyfcq/common/splitmix64.hpp"
 
 namespace hyfcq::experiments {
@@ -150,8 +151,7 @@ void ReferenceCurve::local(double u, Eigen::Vector2d& p, Eigen::Vector2d& dp) co
 }
 
 ReferenceCurve::ReferenceCurve(const CurveConfig& config) : config_(config) {
-  const std::string problem = config.validate();
-  if (!problem.empty()) throw std::invalid_argument("reference curve: " + problem);
+  require_valid(config, "reference curve");
   if (config.shape == "random") make_random();
   Eigen::Vector2d p, dp, p_prev;
   local(0.0, p_prev, dp);

@@ -55,51 +55,41 @@ namespace gc = hyfcq::ground_tracker;
 /// Reads the law's Config from the component's parameters (the paper's names in the docs).
 gc::Config declare_config(rt::Parameters& p) {
   gc::Config c;
-  c.yaw_gain_k_y = p.declare_double("k_y", c.yaw_gain_k_y, {0.0, 50.0}, "1/s",
-                                    "K_y: yaw-rate gain, psi_dot = K_y (l_d e_psi_d + l_p e_psi_p)");
-  c.position_gain_k_p = p.declare_double("k_p", c.position_gain_k_p, {0.0, 50.0}, "1/s",
-                                         "K_p: position gain in V_t = |v_d + K_p p_e|");
-  c.throttle_gain_k_thr = p.declare_double("k_thr", c.throttle_gain_k_thr, {0.0, 10.0}, "-",
-                                           "K_thr: F_thr = K_thr (V_t - b) / a");
-  c.speed_per_throttle_mps = p.declare_double(
-      "speed_per_throttle_mps", c.speed_per_throttle_mps, {1e-3, 100.0}, "m/s",
-      "a of the crawl map V = a F_thr + b (paper: 6.838)");
-  c.speed_offset_mps = p.declare_double("speed_offset_mps", c.speed_offset_mps, {-1.0, 1.0}, "m/s",
-                                        "b of the crawl map V = a F_thr + b (paper: 0.0016)");
-  c.throttle_max = p.declare_double("throttle_max", c.throttle_max, {0.0, 0.2}, "-",
-                                    "cap on the crawl throttle F_thr (paper: 0.2)");
-  c.yaw_rate_max_radps = p.declare_double("yaw_rate_max_radps", c.yaw_rate_max_radps,
-                                          {0.0, 10.0}, "rad/s", "limit on |psi_dot|");
-  c.position_deadband_m = p.declare_double("position_deadband_m", c.position_deadband_m,
-                                           {0.0, 10.0}, "m", "|p_e| below: lambda_p = 0");
-  c.position_error_threshold_m =
-      p.declare_double("position_error_threshold_m", c.position_error_threshold_m, {0.0, 10.0},
-                       "m", "|p_e| above: lambda_p = lambda_p_large_error");
-  c.lambda_p_small_error = p.declare_double("lambda_p_small_error", c.lambda_p_small_error,
-                                            {0.0, 1.0}, "-", "lambda_p between deadband and threshold");
-  c.lambda_p_large_error = p.declare_double("lambda_p_large_error", c.lambda_p_large_error,
-                                            {0.0, 1.0}, "-", "lambda_p above the threshold");
-  c.weight_blend_width_m = p.declare_double("weight_blend_width_m", c.weight_blend_width_m,
-                                            {0.0, 10.0}, "m",
-                                            "linear ramp width at each weight switch; 0 = hard");
-  c.ignore_small_error_behind = p.declare_bool(
-      "ignore_small_error_behind", c.ignore_small_error_behind,
-      "small position errors behind the robot do not turn it around (not in the paper)");
-  c.setpoint_rest_speed_mps = p.declare_double("setpoint_rest_speed_mps",
-                                               c.setpoint_rest_speed_mps, {0.0, 10.0}, "m/s",
-                                               "|v_d| up to this: setpoint at rest");
-  c.behind_angle_moving_rad = p.declare_double(
-      "behind_angle_moving_rad", c.behind_angle_moving_rad, {1.5707963267948966, 3.141592653589793},
-      "rad", "|e_psi_p| above this counts as behind while the setpoint moves");
-  c.turn_throttle_full_rad = p.declare_double("turn_throttle_full_rad", c.turn_throttle_full_rad,
-                                              {0.0, 4.0}, "rad",
-                                              "heading error up to which the throttle is unscaled");
-  c.turn_throttle_zero_rad = p.declare_double("turn_throttle_zero_rad", c.turn_throttle_zero_rad,
-                                              {0.0, 4.0}, "rad",
-                                              "heading error from which the throttle is 0");
-  c.turn_min_speed_mps = p.declare_double(
-      "turn_min_speed_mps", c.turn_min_speed_mps, {0.0, 1.3}, "m/s",
-      "creep speed while turning round a large error (the crawler cannot pivot)");
+  p.bind("k_y", c.yaw_gain_k_y, {0.0, 50.0}, "1/s",
+         "K_y: yaw-rate gain, psi_dot = K_y (l_d e_psi_d + l_p e_psi_p)");
+  p.bind("k_p", c.position_gain_k_p, {0.0, 50.0}, "1/s",
+         "K_p: position gain in V_t = |v_d + K_p p_e|");
+  p.bind("k_thr", c.throttle_gain_k_thr, {0.0, 10.0}, "-", "K_thr: F_thr = K_thr (V_t - b) / a");
+  p.bind("speed_per_throttle_mps", c.speed_per_throttle_mps, {1e-3, 100.0}, "m/s",
+         "a of the crawl map V = a F_thr + b (paper: 6.838)");
+  p.bind("speed_offset_mps", c.speed_offset_mps, {-1.0, 1.0}, "m/s",
+         "b of the crawl map V = a F_thr + b (paper: 0.0016)");
+  p.bind("throttle_max", c.throttle_max, {0.0, 0.2}, "-",
+         "cap on the crawl throttle F_thr (paper: 0.2)");
+  p.bind("yaw_rate_max_radps", c.yaw_rate_max_radps, {0.0, 10.0}, "rad/s", "limit on |psi_dot|");
+  p.bind("position_deadband_m", c.position_deadband_m, {0.0, 10.0}, "m",
+         "|p_e| below: lambda_p = 0");
+  p.bind("position_error_threshold_m", c.position_error_threshold_m, {0.0, 10.0}, "m",
+         "|p_e| above: lambda_p = lambda_p_large_error");
+  p.bind("lambda_p_small_error", c.lambda_p_small_error, {0.0, 1.0}, "-",
+         "lambda_p between deadband and threshold");
+  p.bind("lambda_p_large_error", c.lambda_p_large_error, {0.0, 1.0}, "-",
+         "lambda_p above the threshold");
+  p.bind("weight_blend_width_m", c.weight_blend_width_m, {0.0, 10.0}, "m",
+         "linear ramp width at each weight switch; 0 = hard");
+  p.bind("ignore_small_error_behind", c.ignore_small_error_behind,
+         "small position errors behind the robot do not turn it around (not in the paper)");
+  p.bind("setpoint_rest_speed_mps", c.setpoint_rest_speed_mps, {0.0, 10.0}, "m/s",
+         "|v_d| up to this: setpoint at rest");
+  p.bind("behind_angle_moving_rad", c.behind_angle_moving_rad,
+         {1.5707963267948966, 3.141592653589793}, "rad",
+         "|e_psi_p| above this counts as behind while the setpoint moves");
+  p.bind("turn_throttle_full_rad", c.turn_throttle_full_rad, {0.0, 4.0}, "rad",
+         "heading error up to which the throttle is unscaled");
+  p.bind("turn_throttle_zero_rad", c.turn_throttle_zero_rad, {0.0, 4.0}, "rad",
+         "heading error from which the throttle is 0");
+  p.bind("turn_min_speed_mps", c.turn_min_speed_mps, {0.0, 1.3}, "m/s",
+         "creep speed while turning round a large error (the crawler cannot pivot)");
   return c;
 }
 
@@ -117,79 +107,69 @@ Mode declare_mode(rt::Parameters& p) {
 
 /// Reads the turn-capability governor (turn_governor.hpp) into `c`.
 void declare_turn_governor(rt::Parameters& p, const gc::Config& law, gc::ImprovedConfig& c) {
-  c.turn_governor = p.declare_bool(
-      "turn_governor", c.turn_governor,
-      "improved: identify the achievable yaw rate per direction online and slow the reference "
-      "down where it needs more (catching up where it can)");
+  p.bind("turn_governor", c.turn_governor,
+         "improved: identify the achievable yaw rate per direction online and slow the reference "
+         "down where it needs more (catching up where it can)");
   gc::TurnCapabilityConfig& t = c.turn_capability;
-  t.prior_radps = p.declare_double("turn_capability_prior_radps", t.prior_radps, {0.05, 10.0},
-                                   "rad/s",
-                                   "improved: achievable yaw rate before any is identified");
+  p.bind("turn_capability_prior_radps", t.prior_radps, {0.05, 10.0}, "rad/s",
+         "improved: achievable yaw rate before any is identified");
   // Nothing above the law's own limit is ever commanded, so nothing above it can be shown.
   t.max_radps = std::max(law.yaw_rate_max_radps, t.prior_radps);
-  t.min_radps = p.declare_double("turn_capability_min_radps", t.min_radps, {0.01, 10.0}, "rad/s",
-                                 "improved: lower bound on the identified achievable yaw rate");
-  t.saturated_fraction = p.declare_double(
+  p.bind("turn_capability_min_radps", t.min_radps, {0.01, 10.0}, "rad/s",
+         "improved: lower bound on the identified achievable yaw rate");
+  p.bind(
       "turn_capability_saturated_fraction", t.saturated_fraction, {0.05, 1.0}, "-",
       "improved: a lagged yaw-rate command from this fraction of yaw_rate_max_radps on counts as "
       "the largest the law can give (only then is the robot's turn rate its limit)");
-  t.min_speed_mps = p.declare_double("turn_capability_min_speed_mps", t.min_speed_mps,
-                                     {0.0, 5.0}, "m/s",
-                                     "improved: learn the achievable yaw rate only above this speed");
-  t.command_time_constant_s = p.declare_double(
-      "turn_capability_time_constant_s", t.command_time_constant_s, {0.0, 5.0}, "s",
-      "improved: first-order yaw-rate lag the command is compared through");
-  t.shortfall_radps = p.declare_double(
-      "turn_capability_shortfall_radps", t.shortfall_radps, {0.0, 10.0}, "rad/s",
-      "improved: the robot does not follow when |lagged command| - |measured| exceeds "
-      "max(this, fraction x |lagged command|)");
-  t.shortfall_fraction = p.declare_double("turn_capability_shortfall_fraction",
-                                          t.shortfall_fraction, {0.0, 0.99}, "-",
-                                          "improved: relative part of that test");
-  t.saturation_window_s = p.declare_double(
-      "turn_capability_window_s", t.saturation_window_s, {0.0, 5.0}, "s",
-      "improved: the shortfall must last this long before the estimate moves");
-  t.filter_time_constant_s = p.declare_double(
-      "turn_capability_filter_time_constant_s", t.filter_time_constant_s, {0.0, 10.0}, "s",
-      "improved: low-pass of the estimate towards the measured yaw rate");
-  t.measurement_time_constant_s = p.declare_double(
-      "turn_capability_measurement_time_constant_s", t.measurement_time_constant_s, {0.0, 5.0},
-      "s", "improved: low-pass of the measured yaw rate");
+  p.bind("turn_capability_min_speed_mps", t.min_speed_mps, {0.0, 5.0}, "m/s",
+         "improved: learn the achievable yaw rate only above this speed");
+  p.bind("turn_capability_time_constant_s", t.command_time_constant_s, {0.0, 5.0}, "s",
+         "improved: first-order yaw-rate lag the command is compared through");
+  p.bind("turn_capability_shortfall_radps", t.shortfall_radps, {0.0, 10.0}, "rad/s",
+         "improved: the robot does not follow when |lagged command| - |measured| exceeds "
+         "max(this, fraction x |lagged command|)");
+  p.bind("turn_capability_shortfall_fraction", t.shortfall_fraction, {0.0, 0.99}, "-",
+         "improved: relative part of that test");
+  p.bind("turn_capability_window_s", t.saturation_window_s, {0.0, 5.0}, "s",
+         "improved: the shortfall must last this long before the estimate moves");
+  p.bind("turn_capability_filter_time_constant_s", t.filter_time_constant_s, {0.0, 10.0}, "s",
+         "improved: low-pass of the estimate towards the measured yaw rate");
+  p.bind("turn_capability_measurement_time_constant_s", t.measurement_time_constant_s, {0.0, 5.0},
+         "s", "improved: low-pass of the measured yaw rate");
   gc::RetimerConfig& r = c.retimer;
   r.rest_speed_mps = law.setpoint_rest_speed_mps;
-  r.turn_margin = p.declare_double("retime_turn_margin", r.turn_margin, {0.05, 1.0}, "-",
-                                   "improved: fraction of the achievable yaw rate the retimed "
-                                   "reference may ask for (the rest is left to the feedback)");
-  r.speed_margin = p.declare_double("retime_speed_margin", r.speed_margin, {0.05, 1.0}, "-",
-                                    "improved: fraction of the speed at the throttle cap the "
-                                    "retimed reference may ask for");
-  r.max_rate = p.declare_double("retime_max_rate", r.max_rate, {1.0, 5.0}, "-",
-                                "improved: bound on d tau/dt while catching up");
-  r.min_rate = p.declare_double("retime_min_rate", r.min_rate, {0.01, 1.0}, "-",
-                                "improved: bound below on d tau/dt while the reference moves");
-  r.catch_up_time_s = p.declare_double("retime_catch_up_time_s", r.catch_up_time_s,
-                                       {0.05, 60.0}, "s",
-                                       "improved: the time lag closes with this time constant");
-  r.preview_s = p.declare_double("retime_preview_s", r.preview_s, {0.0, 10.0}, "s",
-                                 "improved: look-ahead over the known setpoints while lagging");
-  r.history_s = p.declare_double("retime_history_s", r.history_s, {0.1, 600.0}, "s",
-                                 "improved: setpoints kept (the largest possible time lag)");
-  r.max_lag_s = p.declare_double("retime_max_lag_s", r.max_lag_s, {0.0, 600.0}, "s",
-                                 "improved: bound on the time lag of the retimed reference "
-                                 "(0: never retime, only limit the speed on curves)");
-  r.max_gap_s = p.declare_double("retime_max_gap_s", r.max_gap_s, {0.001, 10.0}, "s",
-                                 "improved: a setpoint gap above this restarts the retiming");
-  r.jump_m = p.declare_double("retime_jump_m", r.jump_m, {0.0, 100.0}, "m",
-                              "improved: a setpoint position step beyond |v| dt + this (a new "
-                              "plan) restarts the retiming");
-  r.follow_gain = p.declare_double("retime_follow_gain", r.follow_gain, {0.0, 50.0}, "1/s",
-                                   "improved: pull of the retimed reference point to the robot "
-                                   "while it lags");
-  r.follow_lead_m = p.declare_double("retime_follow_lead_m", r.follow_lead_m, {0.0, 10.0}, "m",
-                                     "improved: the retimed reference point may lead the robot "
-                                     "by this along the path");
-  r.snap_lag_s = p.declare_double("retime_snap_lag_s", r.snap_lag_s, {0.0, 1.0}, "s",
-                                  "improved: a lag below this closes at once when not limited");
+  p.bind("retime_turn_margin", r.turn_margin, {0.05, 1.0}, "-",
+         "improved: fraction of the achievable yaw rate the retimed "
+         "reference may ask for (the rest is left to the feedback)");
+  p.bind("retime_speed_margin", r.speed_margin, {0.05, 1.0}, "-",
+         "improved: fraction of the speed at the throttle cap the "
+         "retimed reference may ask for");
+  p.bind("retime_max_rate", r.max_rate, {1.0, 5.0}, "-",
+         "improved: bound on d tau/dt while catching up");
+  p.bind("retime_min_rate", r.min_rate, {0.01, 1.0}, "-",
+         "improved: bound below on d tau/dt while the reference moves");
+  p.bind("retime_catch_up_time_s", r.catch_up_time_s, {0.05, 60.0}, "s",
+         "improved: the time lag closes with this time constant");
+  p.bind("retime_preview_s", r.preview_s, {0.0, 10.0}, "s",
+         "improved: look-ahead over the known setpoints while lagging");
+  p.bind("retime_history_s", r.history_s, {0.1, 600.0}, "s",
+         "improved: setpoints kept (the largest possible time lag)");
+  p.bind("retime_max_lag_s", r.max_lag_s, {0.0, 600.0}, "s",
+         "improved: bound on the time lag of the retimed reference "
+         "(0: never retime, only limit the speed on curves)");
+  p.bind("retime_max_gap_s", r.max_gap_s, {0.001, 10.0}, "s",
+         "improved: a setpoint gap above this restarts the retiming");
+  p.bind("retime_jump_m", r.jump_m, {0.0, 100.0}, "m",
+         "improved: a setpoint position step beyond |v| dt + this (a new "
+         "plan) restarts the retiming");
+  p.bind("retime_follow_gain", r.follow_gain, {0.0, 50.0}, "1/s",
+         "improved: pull of the retimed reference point to the robot "
+         "while it lags");
+  p.bind("retime_follow_lead_m", r.follow_lead_m, {0.0, 10.0}, "m",
+         "improved: the retimed reference point may lead the robot "
+         "by this along the path");
+  p.bind("retime_snap_lag_s", r.snap_lag_s, {0.0, 1.0}, "s",
+         "improved: a lag below this closes at once when not limited");
 }
 
 /// Reads the improved law's additions; the estimator's prior is the law's crawl map.
@@ -198,104 +178,74 @@ gc::ImprovedConfig declare_improved_config(rt::Parameters& p, const gc::Config& 
   gc::SpeedMapEstimatorConfig& m = c.speed_map;
   m.prior_speed_per_throttle_mps = law.speed_per_throttle_mps;
   m.speed_offset_mps = law.speed_offset_mps;
-  c.estimate_speed_map = p.declare_bool(
-      "estimate_speed_map", c.estimate_speed_map,
-      "improved: identify the slope a of V = a F + b online (prior: speed_per_throttle_mps)");
-  m.speed_per_throttle_min_mps = p.declare_double(
-      "speed_map_min_mps", m.speed_per_throttle_min_mps, {1e-3, 100.0}, "m/s",
-      "improved: lower bound on the identified a");
-  m.speed_per_throttle_max_mps = p.declare_double(
-      "speed_map_max_mps", m.speed_per_throttle_max_mps, {1e-3, 100.0}, "m/s",
-      "improved: upper bound on the identified a");
-  m.forgetting_factor = p.declare_double("speed_map_forgetting_factor", m.forgetting_factor,
-                                         {0.5, 1.0}, "-",
-                                         "improved: RLS forgetting factor per accepted sample");
-  m.initial_covariance = p.declare_double("speed_map_initial_covariance", m.initial_covariance,
-                                          {1e-6, 1e6}, "1/throttle^2",
-                                          "improved: RLS covariance at start and on reset");
-  m.max_covariance = p.declare_double("speed_map_max_covariance", m.max_covariance, {1e-6, 1e6},
-                                      "1/throttle^2", "improved: cap on the RLS covariance");
-  m.min_throttle_for_update = p.declare_double(
-      "speed_map_min_throttle", m.min_throttle_for_update, {1e-3, 0.2}, "-",
-      "improved: lagged throttle below this carries no information (no update)");
-  m.speed_time_constant_s = p.declare_double(
-      "speed_map_time_constant_s", m.speed_time_constant_s, {1e-3, 5.0}, "s",
-      "improved: crawler speed lag used to pair throttle and measured speed");
-  m.steady_window_s = p.declare_double("speed_map_steady_window_s", m.steady_window_s,
-                                       {0.0, 5.0}, "s",
-                                       "improved: throttle must have been steady this long");
-  m.steady_throttle_tolerance = p.declare_double(
-      "speed_map_steady_tolerance", m.steady_throttle_tolerance, {0.0, 10.0}, "-",
-      "improved: allowed (max - min) / lagged throttle within the steady window");
-  m.max_measurement_age_s = p.declare_double(
-      "speed_map_max_age_s", m.max_measurement_age_s, {0.01, 5.0}, "s",
-      "improved: odometry older than this (vs the newest command) is not paired");
-  m.outlier_speed_mps = p.declare_double("speed_map_outlier_mps", m.outlier_speed_mps,
-                                         {1e-3, 10.0}, "m/s",
-                                         "improved: |speed residual| above this is refused");
-  m.outlier_reset_count = static_cast<int>(p.declare_int(
-      "speed_map_outlier_reset_count", m.outlier_reset_count, {1, 100000}, "-",
-      "improved: refused outliers in a row that reset the RLS covariance"));
+  p.bind("estimate_speed_map", c.estimate_speed_map,
+         "improved: identify the slope a of V = a F + b online (prior: speed_per_throttle_mps)");
+  p.bind("speed_map_min_mps", m.speed_per_throttle_min_mps, {1e-3, 100.0}, "m/s",
+         "improved: lower bound on the identified a");
+  p.bind("speed_map_max_mps", m.speed_per_throttle_max_mps, {1e-3, 100.0}, "m/s",
+         "improved: upper bound on the identified a");
+  p.bind("speed_map_forgetting_factor", m.forgetting_factor, {0.5, 1.0}, "-",
+         "improved: RLS forgetting factor per accepted sample");
+  p.bind("speed_map_initial_covariance", m.initial_covariance, {1e-6, 1e6}, "1/throttle^2",
+         "improved: RLS covariance at start and on reset");
+  p.bind("speed_map_max_covariance", m.max_covariance, {1e-6, 1e6}, "1/throttle^2",
+         "improved: cap on the RLS covariance");
+  p.bind("speed_map_min_throttle", m.min_throttle_for_update, {1e-3, 0.2}, "-",
+         "improved: lagged throttle below this carries no information (no update)");
+  p.bind("speed_map_time_constant_s", m.speed_time_constant_s, {1e-3, 5.0}, "s",
+         "improved: crawler speed lag used to pair throttle and measured speed");
+  p.bind("speed_map_steady_window_s", m.steady_window_s, {0.0, 5.0}, "s",
+         "improved: throttle must have been steady this long");
+  p.bind("speed_map_steady_tolerance", m.steady_throttle_tolerance, {0.0, 10.0}, "-",
+         "improved: allowed (max - min) / lagged throttle within the steady window");
+  p.bind("speed_map_max_age_s", m.max_measurement_age_s, {0.01, 5.0}, "s",
+         "improved: odometry older than this (vs the newest command) is not paired");
+  p.bind("speed_map_outlier_mps", m.outlier_speed_mps, {1e-3, 10.0}, "m/s",
+         "improved: |speed residual| above this is refused");
+  p.bind("speed_map_outlier_reset_count", m.outlier_reset_count, {1, 100000}, "-",
+         "improved: refused outliers in a row that reset the RLS covariance");
   gc::YawGainEstimatorConfig& k = c.yaw_gain;
-  c.estimate_yaw_gain = p.declare_bool(
-      "yaw_gain_estimation", c.estimate_yaw_gain,
-      "improved: identify the yaw-rate effectiveness k (measured = k x commanded) online and "
-      "divide the commanded yaw rate by it (prior 1)");
-  k.gain_min = p.declare_double("yaw_gain_min", k.gain_min, {0.05, 1.0}, "-",
-                                "improved: lower bound on the identified k");
-  k.gain_max = p.declare_double("yaw_gain_max", k.gain_max, {1.0, 5.0}, "-",
-                                "improved: upper bound on the identified k");
-  k.forgetting_factor = p.declare_double("yaw_gain_forgetting_factor", k.forgetting_factor,
-                                         {0.5, 1.0}, "-",
-                                         "improved: k RLS forgetting factor per accepted sample");
-  k.initial_covariance = p.declare_double("yaw_gain_initial_covariance", k.initial_covariance,
-                                          {1e-6, 1e6}, "s^2/rad^2",
-                                          "improved: k RLS covariance at start and on reset");
-  k.max_covariance = p.declare_double("yaw_gain_max_covariance", k.max_covariance, {1e-6, 1e6},
-                                      "s^2/rad^2", "improved: cap on the k RLS covariance");
-  k.min_yaw_rate_radps = p.declare_double(
-      "yaw_gain_min_rate_radps", k.min_yaw_rate_radps, {1e-3, 10.0}, "rad/s",
-      "improved: |lagged commanded yaw rate| below this carries no information (no update)");
-  k.yaw_rate_time_constant_s = p.declare_double(
-      "yaw_gain_time_constant_s", k.yaw_rate_time_constant_s, {1e-3, 5.0}, "s",
-      "improved: yaw-rate lag used to pair commanded and measured yaw rate");
-  k.steady_window_s = p.declare_double("yaw_gain_steady_window_s", k.steady_window_s,
-                                       {0.0, 5.0}, "s",
-                                       "improved: yaw-rate command must have been steady this long");
-  k.steady_tolerance = p.declare_double(
-      "yaw_gain_steady_tolerance", k.steady_tolerance, {0.0, 10.0}, "-",
-      "improved: allowed (max - min) / |lagged yaw-rate command| within the steady window");
-  k.max_measurement_age_s = p.declare_double(
-      "yaw_gain_max_age_s", k.max_measurement_age_s, {0.01, 5.0}, "s",
-      "improved: odometry older than this (vs the newest command) is not paired for k");
-  k.outlier_radps = p.declare_double("yaw_gain_outlier_radps", k.outlier_radps, {1e-3, 10.0},
-                                     "rad/s", "improved: |yaw-rate residual| above this is refused");
-  k.outlier_reset_count = static_cast<int>(p.declare_int(
-      "yaw_gain_outlier_reset_count", k.outlier_reset_count, {1, 100000}, "-",
-      "improved: refused k outliers in a row that reset its RLS covariance"));
-  c.yaw_rate_feedforward = p.declare_bool(
-      "yaw_rate_feedforward", c.yaw_rate_feedforward,
-      "improved: add the reference yaw rate (differenced from successive setpoints)");
-  c.feedforward_time_constant_s = p.declare_double(
-      "feedforward_time_constant_s", c.feedforward_time_constant_s, {0.0, 5.0}, "s",
-      "improved: low-pass time constant on the differenced reference yaw rate and acceleration");
-  c.feedforward_max_gap_s = p.declare_double(
-      "feedforward_max_gap_s", c.feedforward_max_gap_s, {0.001, 10.0}, "s",
-      "improved: setpoint gap above this restarts the differencing");
-  c.predict_latency = p.declare_bool(
-      "predict_latency", c.predict_latency,
-      "improved: predict the odometry pose over its age with its velocity and yaw rate");
-  c.extra_prediction_s = p.declare_double("extra_prediction_s", c.extra_prediction_s,
-                                          {0.0, 1.0}, "s",
-                                          "improved: added to the odometry age in the prediction");
-  c.max_prediction_s = p.declare_double("max_prediction_s", c.max_prediction_s, {0.0, 1.0}, "s",
-                                        "improved: limit on the prediction horizon");
-  c.speed_lead_time_s = p.declare_double(
-      "speed_lead_time_s", c.speed_lead_time_s, {0.0, 2.0}, "s",
-      "improved: V_t uses the reference speed this far ahead, v_d + T (d|v_d|/dt) v_d/|v_d|");
-  c.acceleration_limit_mps2 = p.declare_double(
-      "acceleration_limit_mps2", c.acceleration_limit_mps2, {0.01, 100.0}, "m/s^2",
-      "improved: bound on the differenced reference acceleration a_d");
+  p.bind("yaw_gain_estimation", c.estimate_yaw_gain,
+         "improved: identify the yaw-rate effectiveness k (measured = k x commanded) online and "
+         "divide the commanded yaw rate by it (prior 1)");
+  p.bind("yaw_gain_min", k.gain_min, {0.05, 1.0}, "-", "improved: lower bound on the identified k");
+  p.bind("yaw_gain_max", k.gain_max, {1.0, 5.0}, "-", "improved: upper bound on the identified k");
+  p.bind("yaw_gain_forgetting_factor", k.forgetting_factor, {0.5, 1.0}, "-",
+         "improved: k RLS forgetting factor per accepted sample");
+  p.bind("yaw_gain_initial_covariance", k.initial_covariance, {1e-6, 1e6}, "s^2/rad^2",
+         "improved: k RLS covariance at start and on reset");
+  p.bind("yaw_gain_max_covariance", k.max_covariance, {1e-6, 1e6}, "s^2/rad^2",
+         "improved: cap on the k RLS covariance");
+  p.bind("yaw_gain_min_rate_radps", k.min_yaw_rate_radps, {1e-3, 10.0}, "rad/s",
+         "improved: |lagged commanded yaw rate| below this carries no information (no update)");
+  p.bind("yaw_gain_time_constant_s", k.yaw_rate_time_constant_s, {1e-3, 5.0}, "s",
+         "improved: yaw-rate lag used to pair commanded and measured yaw rate");
+  p.bind("yaw_gain_steady_window_s", k.steady_window_s, {0.0, 5.0}, "s",
+         "improved: yaw-rate command must have been steady this long");
+  p.bind("yaw_gain_steady_tolerance", k.steady_tolerance, {0.0, 10.0}, "-",
+         "improved: allowed (max - min) / |lagged yaw-rate command| within the steady window");
+  p.bind("yaw_gain_max_age_s", k.max_measurement_age_s, {0.01, 5.0}, "s",
+         "improved: odometry older than this (vs the newest command) is not paired for k");
+  p.bind("yaw_gain_outlier_radps", k.outlier_radps, {1e-3, 10.0}, "rad/s",
+         "improved: |yaw-rate residual| above this is refused");
+  p.bind("yaw_gain_outlier_reset_count", k.outlier_reset_count, {1, 100000}, "-",
+         "improved: refused k outliers in a row that reset its RLS covariance");
+  p.bind("yaw_rate_feedforward", c.yaw_rate_feedforward,
+         "improved: add the reference yaw rate (differenced from successive setpoints)");
+  p.bind("feedforward_time_constant_s", c.feedforward_time_constant_s, {0.0, 5.0}, "s",
+         "improved: low-pass time constant on the differenced reference yaw rate and acceleration");
+  p.bind("feedforward_max_gap_s", c.feedforward_max_gap_s, {0.001, 10.0}, "s",
+         "improved: setpoint gap above this restarts the differencing");
+  p.bind("predict_latency", c.predict_latency,
+         "improved: predict the odometry pose over its age with its velocity and yaw rate");
+  p.bind("extra_prediction_s", c.extra_prediction_s, {0.0, 1.0}, "s",
+         "improved: added to the odometry age in the prediction");
+  p.bind("max_prediction_s", c.max_prediction_s, {0.0, 1.0}, "s",
+         "improved: limit on the prediction horizon");
+  p.bind("speed_lead_time_s", c.speed_lead_time_s, {0.0, 2.0}, "s",
+         "improved: V_t uses the reference speed this far ahead, v_d + T (d|v_d|/dt) v_d/|v_d|");
+  p.bind("acceleration_limit_mps2", c.acceleration_limit_mps2, {0.01, 100.0}, "m/s^2",
+         "improved: bound on the differenced reference acceleration a_d");
   declare_turn_governor(p, law, c);
   return c;
 }

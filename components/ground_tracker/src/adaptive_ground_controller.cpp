@@ -5,30 +5,24 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/config_checks.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::ground_tracker {
-namespace {
-
-
-bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
-
-}  // namespace
-
 std::string ImprovedConfig::validate() const {
   if (const std::string p = speed_map.validate(); !p.empty()) return "speed_map: " + p;
   if (const std::string p = yaw_gain_estimator_config(yaw_gain).validate(); !p.empty()) {
     return "yaw_gain: " + p;
   }
-  if (!finite_nonneg(feedforward_time_constant_s)) {
+  if (!is_non_negative_finite(feedforward_time_constant_s)) {
     return "feedforward_time_constant_s must be finite and >= 0";
   }
   if (!(std::isfinite(feedforward_max_gap_s) && feedforward_max_gap_s > 0.0)) {
     return "feedforward_max_gap_s must be finite and > 0";
   }
-  if (!finite_nonneg(extra_prediction_s)) return "extra_prediction_s must be finite and >= 0";
-  if (!finite_nonneg(max_prediction_s)) return "max_prediction_s must be finite and >= 0";
-  if (!finite_nonneg(speed_lead_time_s)) return "speed_lead_time_s must be finite and >= 0";
+  if (!is_non_negative_finite(extra_prediction_s)) return "extra_prediction_s must be finite and >= 0";
+  if (!is_non_negative_finite(max_prediction_s)) return "max_prediction_s must be finite and >= 0";
+  if (!is_non_negative_finite(speed_lead_time_s)) return "speed_lead_time_s must be finite and >= 0";
   if (!(std::isfinite(acceleration_limit_mps2) && acceleration_limit_mps2 > 0.0)) {
     return "acceleration_limit_mps2 must be finite and > 0";
   }
@@ -107,8 +101,7 @@ AdaptiveGroundController::AdaptiveGroundController(const Config& law,
     : law_(law),
       config_(improved),
       speed_map_([&] {
-        const std::string problem = improved.validate();
-        if (!problem.empty()) throw std::invalid_argument("ImprovedConfig: " + problem);
+        require_valid(improved, "ImprovedConfig");
         return improved.speed_map;
       }()),
       yaw_gain_(yaw_gain_estimator_config(improved.yaw_gain)),

@@ -5,12 +5,11 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/config_checks.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
 
-bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
-bool unit_interval(double x) { return std::isfinite(x) && x >= 0.0 && x <= 1.0; }
 
 /// Linear ramp from 0 (x ≤ x0) to 1 (x ≥ x0 + width); a step at x0 when width is 0.
 double ramp(double x, double x0, double width) {
@@ -21,18 +20,18 @@ double ramp(double x, double x0, double width) {
 }  // namespace
 
 std::string Config::validate() const {
-  if (!finite_nonneg(yaw_gain_k_y)) return "yaw_gain_k_y must be finite and >= 0";
-  if (!finite_nonneg(position_gain_k_p)) return "position_gain_k_p must be finite and >= 0";
-  if (!finite_nonneg(throttle_gain_k_thr)) return "throttle_gain_k_thr must be finite and >= 0";
+  if (!is_non_negative_finite(yaw_gain_k_y)) return "yaw_gain_k_y must be finite and >= 0";
+  if (!is_non_negative_finite(position_gain_k_p)) return "position_gain_k_p must be finite and >= 0";
+  if (!is_non_negative_finite(throttle_gain_k_thr)) return "throttle_gain_k_thr must be finite and >= 0";
   if (!(std::isfinite(speed_per_throttle_mps) && speed_per_throttle_mps > 0.0)) {
     return "speed_per_throttle_mps must be finite and > 0";
   }
   if (!std::isfinite(speed_offset_mps)) return "speed_offset_mps must be finite";
-  if (!unit_interval(throttle_max)) return "throttle_max must be in [0, 1]";
-  if (!finite_nonneg(yaw_rate_max_radps)) return "yaw_rate_max_radps must be finite and >= 0";
-  if (!finite_nonneg(position_deadband_m)) return "position_deadband_m must be finite and >= 0";
-  if (!finite_nonneg(weight_blend_width_m)) return "weight_blend_width_m must be finite and >= 0";
-  if (!finite_nonneg(setpoint_rest_speed_mps)) return "setpoint_rest_speed_mps must be finite and >= 0";
+  if (!in_unit_interval(throttle_max)) return "throttle_max must be in [0, 1]";
+  if (!is_non_negative_finite(yaw_rate_max_radps)) return "yaw_rate_max_radps must be finite and >= 0";
+  if (!is_non_negative_finite(position_deadband_m)) return "position_deadband_m must be finite and >= 0";
+  if (!is_non_negative_finite(weight_blend_width_m)) return "weight_blend_width_m must be finite and >= 0";
+  if (!is_non_negative_finite(setpoint_rest_speed_mps)) return "setpoint_rest_speed_mps must be finite and >= 0";
   if (!(std::isfinite(behind_angle_moving_rad) && behind_angle_moving_rad >= kPi / 2.0 &&
         behind_angle_moving_rad <= kPi)) {
     return "behind_angle_moving_rad must be in [pi/2, pi]";
@@ -41,14 +40,14 @@ std::string Config::validate() const {
         position_error_threshold_m >= position_deadband_m + weight_blend_width_m)) {
     return "position_error_threshold_m must be >= position_deadband_m + weight_blend_width_m";
   }
-  if (!unit_interval(lambda_p_small_error)) return "lambda_p_small_error must be in [0, 1]";
-  if (!unit_interval(lambda_p_large_error)) return "lambda_p_large_error must be in [0, 1]";
-  if (!finite_nonneg(turn_throttle_full_rad) ||
+  if (!in_unit_interval(lambda_p_small_error)) return "lambda_p_small_error must be in [0, 1]";
+  if (!in_unit_interval(lambda_p_large_error)) return "lambda_p_large_error must be in [0, 1]";
+  if (!is_non_negative_finite(turn_throttle_full_rad) ||
       !(std::isfinite(turn_throttle_zero_rad) &&
         turn_throttle_zero_rad >= turn_throttle_full_rad)) {
     return "need 0 <= turn_throttle_full_rad <= turn_throttle_zero_rad (finite)";
   }
-  if (!finite_nonneg(turn_min_speed_mps)) return "turn_min_speed_mps must be finite and >= 0";
+  if (!is_non_negative_finite(turn_min_speed_mps)) return "turn_min_speed_mps must be finite and >= 0";
   return {};
 }
 
@@ -65,8 +64,7 @@ const char* to_string(Status status) {
 }
 
 GroundController::GroundController(const Config& config) : config_(config) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("ground_tracker::Config: " + problem);
+  require_valid(config_, "ground_tracker::Config");
 }
 
 double GroundController::lambda_p(double position_error_m) const {

@@ -4,19 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/config_checks.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::ground_tracker {
-namespace {
-
-
-bool positive(double x) { return std::isfinite(x) && x > 0.0; }
-bool non_negative(double x) { return std::isfinite(x) && x >= 0.0; }
-
-}  // namespace
-
 std::string SpeedMapEstimatorConfig::validate() const {
-  if (!(positive(speed_per_throttle_min_mps) &&
+  if (!(is_positive_finite(speed_per_throttle_min_mps) &&
         speed_per_throttle_min_mps <= prior_speed_per_throttle_mps &&
         prior_speed_per_throttle_mps <= speed_per_throttle_max_mps &&
         std::isfinite(speed_per_throttle_max_mps))) {
@@ -26,18 +19,18 @@ std::string SpeedMapEstimatorConfig::validate() const {
   if (!(forgetting_factor > 0.0 && forgetting_factor <= 1.0)) {
     return "forgetting_factor must be in (0, 1]";
   }
-  if (!positive(initial_covariance)) return "initial_covariance must be finite and > 0";
+  if (!is_positive_finite(initial_covariance)) return "initial_covariance must be finite and > 0";
   if (!(std::isfinite(max_covariance) && max_covariance >= initial_covariance)) {
     return "max_covariance must be finite and >= initial_covariance";
   }
-  if (!positive(min_throttle_for_update)) return "min_throttle_for_update must be > 0";
-  if (!positive(speed_time_constant_s)) return "speed_time_constant_s must be > 0";
-  if (!non_negative(steady_window_s)) return "steady_window_s must be finite and >= 0";
-  if (!non_negative(steady_throttle_tolerance)) {
+  if (!is_positive_finite(min_throttle_for_update)) return "min_throttle_for_update must be > 0";
+  if (!is_positive_finite(speed_time_constant_s)) return "speed_time_constant_s must be > 0";
+  if (!is_non_negative_finite(steady_window_s)) return "steady_window_s must be finite and >= 0";
+  if (!is_non_negative_finite(steady_throttle_tolerance)) {
     return "steady_throttle_tolerance must be finite and >= 0";
   }
-  if (!positive(max_measurement_age_s)) return "max_measurement_age_s must be > 0";
-  if (!positive(outlier_speed_mps)) return "outlier_speed_mps must be > 0";
+  if (!is_positive_finite(max_measurement_age_s)) return "max_measurement_age_s must be > 0";
+  if (!is_positive_finite(outlier_speed_mps)) return "outlier_speed_mps must be > 0";
   if (outlier_reset_count < 1) return "outlier_reset_count must be >= 1";
   return {};
 }
@@ -61,8 +54,7 @@ const char* to_string(SpeedSampleVerdict verdict) {
 }
 
 SpeedMapEstimator::SpeedMapEstimator(const SpeedMapEstimatorConfig& config) : config_(config) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("SpeedMapEstimatorConfig: " + problem);
+  require_valid(config_, "SpeedMapEstimatorConfig");
   reset();
 }
 

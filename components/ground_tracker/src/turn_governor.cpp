@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/config_checks.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
@@ -18,8 +19,6 @@ constexpr double kMaxStepS = 0.1;
 /// are too short for a stable difference).
 constexpr double kYawRateBaseS = 0.05;
 
-bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
-bool finite_nonneg(double x) { return std::isfinite(x) && x >= 0.0; }
 
 /// 1 - exp(-dt / tau), 1 for tau = 0.
 double blend(double dt_s, double tau_s) {
@@ -31,24 +30,24 @@ double blend(double dt_s, double tau_s) {
 // ------------------------------------------------------------------ TurnCapabilityEstimator
 
 std::string TurnCapabilityConfig::validate() const {
-  if (!positive_finite(min_radps)) return "min_radps must be finite and > 0";
+  if (!is_positive_finite(min_radps)) return "min_radps must be finite and > 0";
   if (!(std::isfinite(max_radps) && max_radps >= min_radps)) return "need min_radps <= max_radps";
   if (!(std::isfinite(prior_radps) && prior_radps >= min_radps && prior_radps <= max_radps)) {
     return "prior_radps must be in [min_radps, max_radps]";
   }
-  if (!positive_finite(command_limit_radps)) return "command_limit_radps must be finite and > 0";
+  if (!is_positive_finite(command_limit_radps)) return "command_limit_radps must be finite and > 0";
   if (!(std::isfinite(saturated_fraction) && saturated_fraction > 0.0 && saturated_fraction <= 1.0)) {
     return "saturated_fraction must be in (0, 1]";
   }
-  if (!finite_nonneg(min_speed_mps)) return "min_speed_mps must be finite and >= 0";
-  if (!finite_nonneg(command_time_constant_s)) return "command_time_constant_s must be finite and >= 0";
-  if (!finite_nonneg(shortfall_radps)) return "shortfall_radps must be finite and >= 0";
+  if (!is_non_negative_finite(min_speed_mps)) return "min_speed_mps must be finite and >= 0";
+  if (!is_non_negative_finite(command_time_constant_s)) return "command_time_constant_s must be finite and >= 0";
+  if (!is_non_negative_finite(shortfall_radps)) return "shortfall_radps must be finite and >= 0";
   if (!(std::isfinite(shortfall_fraction) && shortfall_fraction >= 0.0 && shortfall_fraction < 1.0)) {
     return "shortfall_fraction must be in [0, 1)";
   }
-  if (!finite_nonneg(saturation_window_s)) return "saturation_window_s must be finite and >= 0";
-  if (!finite_nonneg(filter_time_constant_s)) return "filter_time_constant_s must be finite and >= 0";
-  if (!finite_nonneg(measurement_time_constant_s)) {
+  if (!is_non_negative_finite(saturation_window_s)) return "saturation_window_s must be finite and >= 0";
+  if (!is_non_negative_finite(filter_time_constant_s)) return "filter_time_constant_s must be finite and >= 0";
+  if (!is_non_negative_finite(measurement_time_constant_s)) {
     return "measurement_time_constant_s must be finite and >= 0";
   }
   return {};
@@ -56,8 +55,7 @@ std::string TurnCapabilityConfig::validate() const {
 
 TurnCapabilityEstimator::TurnCapabilityEstimator(const TurnCapabilityConfig& config)
     : config_(config) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("TurnCapabilityConfig: " + problem);
+  require_valid(config_, "TurnCapabilityConfig");
   reset();
 }
 
@@ -145,22 +143,21 @@ std::string RetimerConfig::validate() const {
   if (!(std::isfinite(min_rate) && min_rate > 0.0 && min_rate <= 1.0)) {
     return "min_rate must be in (0, 1]";
   }
-  if (!positive_finite(catch_up_time_s)) return "catch_up_time_s must be finite and > 0";
-  if (!finite_nonneg(preview_s)) return "preview_s must be finite and >= 0";
-  if (!positive_finite(history_s)) return "history_s must be finite and > 0";
-  if (!positive_finite(max_gap_s)) return "max_gap_s must be finite and > 0";
-  if (!finite_nonneg(jump_m)) return "jump_m must be finite and >= 0";
-  if (!finite_nonneg(max_lag_s)) return "max_lag_s must be finite and >= 0";
-  if (!finite_nonneg(snap_lag_s)) return "snap_lag_s must be finite and >= 0";
-  if (!finite_nonneg(rest_speed_mps)) return "rest_speed_mps must be finite and >= 0";
-  if (!finite_nonneg(follow_gain)) return "follow_gain must be finite and >= 0";
-  if (!finite_nonneg(follow_lead_m)) return "follow_lead_m must be finite and >= 0";
+  if (!is_positive_finite(catch_up_time_s)) return "catch_up_time_s must be finite and > 0";
+  if (!is_non_negative_finite(preview_s)) return "preview_s must be finite and >= 0";
+  if (!is_positive_finite(history_s)) return "history_s must be finite and > 0";
+  if (!is_positive_finite(max_gap_s)) return "max_gap_s must be finite and > 0";
+  if (!is_non_negative_finite(jump_m)) return "jump_m must be finite and >= 0";
+  if (!is_non_negative_finite(max_lag_s)) return "max_lag_s must be finite and >= 0";
+  if (!is_non_negative_finite(snap_lag_s)) return "snap_lag_s must be finite and >= 0";
+  if (!is_non_negative_finite(rest_speed_mps)) return "rest_speed_mps must be finite and >= 0";
+  if (!is_non_negative_finite(follow_gain)) return "follow_gain must be finite and >= 0";
+  if (!is_non_negative_finite(follow_lead_m)) return "follow_lead_m must be finite and >= 0";
   return {};
 }
 
 ReferenceRetimer::ReferenceRetimer(const RetimerConfig& config) : config_(config) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("RetimerConfig: " + problem);
+  require_valid(config_, "RetimerConfig");
 }
 
 void ReferenceRetimer::reset() {

@@ -67,34 +67,31 @@ class HybridPlannerComponent final : public rt::Component {
     auto& p = node.params();
     hybrid_planner::PlannerConfig c;
     c.search.variant = variant == "tabv" ? hybrid_planner::PlannerVariant::kTabv : hybrid_planner::PlannerVariant::kHyfcq;
-    c.search.max_velocity_mps = p.declare_double("max_velocity_mps", c.search.max_velocity_mps, {0.1, 5.0}, "m/s", "v_max");
-    c.search.max_acceleration_mps2 =
-        p.declare_double("max_acceleration_mps2", c.search.max_acceleration_mps2, {0.1, 5.0}, "m/s^2", "a_max = u_max");
-    c.search.z_threshold_m = p.declare_double("z_threshold_m", c.search.z_threshold_m, {0.05, 2.0}, "m",
-                                              "ground/air height threshold (Alg. 1)");
-    c.search.input_resolution = static_cast<int>(p.declare_int("input_resolution", c.search.input_resolution, {1, 10}, "",
-                                                               "r: input discretization steps"));
-    c.search.min_forward_input_steps = static_cast<int>(
-        p.declare_int("alpha", c.search.min_forward_input_steps, {0, 10}, "", "alpha: min forward input u_x >= alpha/r u_max"));
-    c.search.air_cost = p.declare_double("air_cost", c.search.air_cost, {0.0, 1e4}, "", "g_air per airborne node");
-    c.search.min_turning_radius_m =
-        p.declare_double("min_turning_radius_m", c.search.min_turning_radius_m, {0.0, 5.0}, "m", "R_min of the crawler");
-    c.search.max_expansions = static_cast<int>(
-        p.declare_int("max_expansions", c.search.max_expansions, {100, 10000000}, "", "deterministic search budget"));
-    c.search.max_wall_time_s = p.declare_double("max_wall_time_s", c.search.max_wall_time_s, {0.0, 60.0}, "s",
-                                                "optional wall-clock search budget; 0 = off (deterministic)");
-    c.optimizer.clearance_m =
-        p.declare_double("clearance_m", c.optimizer.clearance_m, {0.0, 3.0}, "m", "optimizer clearance d0");
+    p.bind("max_velocity_mps", c.search.max_velocity_mps, {0.1, 5.0}, "m/s", "v_max");
+    p.bind("max_acceleration_mps2", c.search.max_acceleration_mps2, {0.1, 5.0}, "m/s^2",
+           "a_max = u_max");
+    p.bind("z_threshold_m", c.search.z_threshold_m, {0.05, 2.0}, "m",
+           "ground/air height threshold (Alg. 1)");
+    p.bind("input_resolution", c.search.input_resolution, {1, 10}, "",
+           "r: input discretization steps");
+    p.bind("alpha", c.search.min_forward_input_steps, {0, 10}, "",
+           "alpha: min forward input u_x >= alpha/r u_max");
+    p.bind("air_cost", c.search.air_cost, {0.0, 1e4}, "", "g_air per airborne node");
+    p.bind("min_turning_radius_m", c.search.min_turning_radius_m, {0.0, 5.0}, "m",
+           "R_min of the crawler");
+    p.bind("max_expansions", c.search.max_expansions, {100, 10000000}, "",
+           "deterministic search budget");
+    p.bind("max_wall_time_s", c.search.max_wall_time_s, {0.0, 60.0}, "s",
+           "optional wall-clock search budget; 0 = off (deterministic)");
+    p.bind("clearance_m", c.optimizer.clearance_m, {0.0, 3.0}, "m", "optimizer clearance d0");
     // Ablation switches of our additions to the paper's planner (proposed only; default on).
-    c.search.crawl_limit_check = p.declare_bool(
-        "crawl_limit_check", c.search.crawl_limit_check,
-        "R_min check of every ground primitive and shot in the search (false: alpha alone)");
-    c.optimizer.start_heading_term = p.declare_bool(
-        "start_heading_term", c.optimizer.start_heading_term,
-        "optimizer term pulling the ground start tangent onto the robot's yaw");
-    c.optimizer.curvature_retry = p.declare_bool(
-        "curvature_retry", c.optimizer.curvature_retry,
-        "reject a trajectory over the crawl curvature (1 + tolerance) / R_min, so it is re-planned");
+    p.bind("crawl_limit_check", c.search.crawl_limit_check,
+           "R_min check of every ground primitive and shot in the search (false: alpha alone)");
+    p.bind("start_heading_term", c.optimizer.start_heading_term,
+           "optimizer term pulling the ground start tangent onto the robot's yaw");
+    p.bind("curvature_retry", c.optimizer.curvature_retry,
+           "reject a trajectory over the crawl curvature (1 + tolerance) / R_min, so it is "
+           "re-planned");
     return c;
   }
 

@@ -54,31 +54,27 @@ Mapper::Mapper(rt::Node& node) : node_(node) {
   const double spacing_m = p.declare_double("scenario_point_spacing_m", 0.05, {0.005, 1.0}, "m",
                                             "surface sampling of scenario obstacles");
   map::OccupancyMapConfig cfg;
-  cfg.resolution_m = p.declare_double("resolution_m", cfg.resolution_m, {0.01, 2.0}, "m",
-                                      "leaf voxel edge (a .bt map_file sets its own)");
+  p.bind("resolution_m", cfg.resolution_m, {0.01, 2.0}, "m",
+         "leaf voxel edge (a .bt map_file sets its own)");
   const std::vector<double> bounds_min_m =
       p.declare_doubles("bounds_min_m", {}, {-1e4, 1e4}, "m",
                         "planning region min corner [x,y,z]; [] = scenario bounds or default");
   const std::vector<double> bounds_max_m =
       p.declare_doubles("bounds_max_m", {}, {-1e4, 1e4}, "m",
                         "planning region max corner [x,y,z]; [] = scenario bounds or default");
-  cfg.prob_hit = p.declare_double("prob_hit", cfg.prob_hit, {0.5, 1.0}, "",
-                                  "P(occupied | endpoint hit), in (0.5, 1)");
-  cfg.prob_miss = p.declare_double("prob_miss", cfg.prob_miss, {0.0, 0.5}, "",
-                                   "P(occupied | ray passed through), in (0, 0.5)");
-  cfg.clamp_min = p.declare_double("clamp_min", cfg.clamp_min, {0.0, 1.0}, "",
-                                   "lower clamping probability");
-  cfg.clamp_max = p.declare_double("clamp_max", cfg.clamp_max, {0.0, 1.0}, "",
-                                   "upper clamping probability");
-  cfg.occupancy_threshold = p.declare_double("occupancy_threshold", cfg.occupancy_threshold,
-                                             {0.0, 1.0}, "", "occupied when P >= this");
-  preprocess_.min_range_m = p.declare_double("min_range_m", preprocess_.min_range_m, {0.0, 100.0},
-                                             "m", "cloud points closer to the sensor are dropped");
-  preprocess_.max_range_m = p.declare_double("max_range_m", preprocess_.max_range_m, {0.1, 100.0},
-                                             "m", "cloud points farther away are dropped; rays end here");
+  p.bind("prob_hit", cfg.prob_hit, {0.5, 1.0}, "", "P(occupied | endpoint hit), in (0.5, 1)");
+  p.bind("prob_miss", cfg.prob_miss, {0.0, 0.5}, "",
+         "P(occupied | ray passed through), in (0, 0.5)");
+  p.bind("clamp_min", cfg.clamp_min, {0.0, 1.0}, "", "lower clamping probability");
+  p.bind("clamp_max", cfg.clamp_max, {0.0, 1.0}, "", "upper clamping probability");
+  p.bind("occupancy_threshold", cfg.occupancy_threshold, {0.0, 1.0}, "", "occupied when P >= this");
+  p.bind("min_range_m", preprocess_.min_range_m, {0.0, 100.0}, "m",
+         "cloud points closer to the sensor are dropped");
+  p.bind("max_range_m", preprocess_.max_range_m, {0.1, 100.0}, "m",
+         "cloud points farther away are dropped; rays end here");
   cfg.max_range_m = preprocess_.max_range_m;
-  preprocess_.leaf_size_m = p.declare_double("voxel_leaf_m", preprocess_.leaf_size_m, {0.0, 2.0},
-                                             "m", "VoxelGrid down-sampling leaf; 0 = off");
+  p.bind("voxel_leaf_m", preprocess_.leaf_size_m, {0.0, 2.0}, "m",
+         "VoxelGrid down-sampling leaf; 0 = off");
   const double publish_rate_hz = p.declare_double(
       "publish_rate_hz", 2.0, {0.01, 100.0}, "Hz", "maximum map publish rate (only on change)");
   const double max_cloud_age_s = p.declare_double(
@@ -208,9 +204,7 @@ void Mapper::maybe_publish_map() {
 
 void Mapper::publish_map() {
   m::OccupancyMap msg;
-  msg.header().stamp_ns(last_change_ns_);
-  msg.header().seq(map_seq_++);
-  msg.header().frame_id("world");
+  msg.header(make_header(last_change_ns_, map_seq_++, "world"));
   msg.version(map_.version());
   msg.resolution_m(map_.resolution_m());
   msg.bounds_min_m(to_msg(bounds_m_.min_m));
@@ -237,9 +231,7 @@ void Mapper::maybe_publish_obstacle_cloud() {
   viz_version_ = map_.version();
   const map::PointList centers = map_.occupied_voxel_centers();
   m::PointCloud msg;
-  msg.header().stamp_ns(last_change_ns_);
-  msg.header().seq(viz_seq_++);
-  msg.header().frame_id("world");
+  msg.header(make_header(last_change_ns_, viz_seq_++, "world"));
   msg.sensor_pose_valid(false);  // a map view, not a sensor scan
   msg.sensor_orientation().w(1.0);
   msg.point_count(static_cast<uint32_t>(centers.size()));
@@ -262,8 +254,7 @@ void Mapper::publish_status() {
   rejected_at_last_status_ = rejected;
 
   m::ComponentStatus status;
-  status.header().stamp_ns(node_.now_ns());
-  status.header().seq(status_seq_++);
+  status.header(make_header(node_.now_ns(), status_seq_++));
   status.component_name(node_.name());
   status.level(new_rejections ? m::COMPONENT_LEVEL_WARN : m::COMPONENT_LEVEL_OK);
   status.message("map v" + std::to_string(c.map_version) + ", " + std::to_string(c.map_bytes) +

@@ -84,172 +84,124 @@ uint8_t tracker_code(ms::ActiveTracker tracker) {
 constexpr double kRefusalLogPeriodS = 1.0;
 
 
-int int_param(rt::Parameters& p, const std::string& name, int default_value, double max,
-              const std::string& description) {
-  return static_cast<int>(p.declare_int(name, default_value, {0.0, max}, "", description));
-}
-
 /// Reads the FSM's Config from the parameters (same names as the Config fields).
 ms::Config declare_config(rt::Parameters& p) {
   ms::Config c;
   const rt::Range positive{1e-6, 1e6};
   const rt::Range non_negative{0.0, 1e6};
   // Trajectory sampling.
-  c.lookahead_step_s = p.declare_double("lookahead_step_s", c.lookahead_step_s, positive, "s",
-                                        "time from setpoint i to i+1 for the junction test");
-  c.min_speed_for_yaw_mps = p.declare_double("min_speed_for_yaw_mps", c.min_speed_for_yaw_mps,
-                                             non_negative, "m/s",
-                                             "below this setpoint speed the yaw is held");
-  c.max_yaw_rate_radps = p.declare_double("max_yaw_rate_radps", c.max_yaw_rate_radps, positive,
-                                          "rad/s", "clamp on the setpoint yaw rate");
+  p.bind("lookahead_step_s", c.lookahead_step_s, positive, "s",
+         "time from setpoint i to i+1 for the junction test");
+  p.bind("min_speed_for_yaw_mps", c.min_speed_for_yaw_mps, non_negative, "m/s",
+         "below this setpoint speed the yaw is held");
+  p.bind("max_yaw_rate_radps", c.max_yaw_rate_radps, positive, "rad/s",
+         "clamp on the setpoint yaw rate");
   // Goal.
   const rt::Range coordinate{-1e4, 1e4};
   c.bounds_min_m = declare_vector3(p, "bounds_min_m", c.bounds_min_m, coordinate, "m",
                                    "accepted goal box, min corner");
   c.bounds_max_m = declare_vector3(p, "bounds_max_m", c.bounds_max_m, coordinate, "m",
                                    "accepted goal box, max corner");
-  c.goal_tolerance_m = p.declare_double("goal_tolerance_m", c.goal_tolerance_m, positive, "m",
-                                        "x-y distance for GOAL_REACHED");
-  c.goal_height_tolerance_m = p.declare_double("goal_height_tolerance_m",
-                                               c.goal_height_tolerance_m, positive, "m",
-                                               "|dz| for GOAL_REACHED");
+  p.bind("goal_tolerance_m", c.goal_tolerance_m, positive, "m", "x-y distance for GOAL_REACHED");
+  p.bind("goal_height_tolerance_m", c.goal_height_tolerance_m, positive, "m",
+         "|dz| for GOAL_REACHED");
   // Safety.
-  c.odom_timeout_s = p.declare_double("odom_timeout_s", c.odom_timeout_s, positive, "s",
-                                      "odometry older than this -> HOLD");
-  c.plan_timeout_s = p.declare_double("plan_timeout_s", c.plan_timeout_s, positive, "s",
-                                      "planner answer deadline per request");
-  c.max_plan_retries = int_param(p, "max_plan_retries", c.max_plan_retries, 100,
-                                 "extra plan requests after the first before HOLD");
-  c.plan_retry_delay_s = p.declare_double("plan_retry_delay_s", c.plan_retry_delay_s, {0.0, 10.0},
-                                          "s", "wait after a planner failure before the retry");
-  c.max_tracking_error_ground_m =
-      p.declare_double("max_tracking_error_ground_m", c.max_tracking_error_ground_m, positive, "m",
-                       "x-y tracking error limit on the ground -> HOLD");
-  c.max_tracking_error_air_m =
-      p.declare_double("max_tracking_error_air_m", c.max_tracking_error_air_m, positive, "m",
-                       "3-D tracking error limit in the air -> HOLD");
-  c.trajectory_end_grace_s =
-      p.declare_double("trajectory_end_grace_s", c.trajectory_end_grace_s, non_negative, "s",
-                       "after the trajectory end without the goal -> replan");
-  c.hold_recover_delay_s = p.declare_double("hold_recover_delay_s", c.hold_recover_delay_s,
-                                            non_negative, "s",
-                                            "time in a recoverable HOLD before REPLAN");
-  c.max_hold_recoveries = int_param(p, "max_hold_recoveries", c.max_hold_recoveries, 100,
-                                    "automatic HOLD recoveries per goal");
-  c.hold_on_planner_lost = p.declare_bool(
+  p.bind("odom_timeout_s", c.odom_timeout_s, positive, "s", "odometry older than this -> HOLD");
+  p.bind("plan_timeout_s", c.plan_timeout_s, positive, "s", "planner answer deadline per request");
+  p.bind("max_plan_retries", c.max_plan_retries, {0, 100}, "",
+         "extra plan requests after the first before HOLD");
+  p.bind("plan_retry_delay_s", c.plan_retry_delay_s, {0.0, 10.0}, "s",
+         "wait after a planner failure before the retry");
+  p.bind("max_tracking_error_ground_m", c.max_tracking_error_ground_m, positive, "m",
+         "x-y tracking error limit on the ground -> HOLD");
+  p.bind("max_tracking_error_air_m", c.max_tracking_error_air_m, positive, "m",
+         "3-D tracking error limit in the air -> HOLD");
+  p.bind("trajectory_end_grace_s", c.trajectory_end_grace_s, non_negative, "s",
+         "after the trajectory end without the goal -> replan");
+  p.bind("hold_recover_delay_s", c.hold_recover_delay_s, non_negative, "s",
+         "time in a recoverable HOLD before REPLAN");
+  p.bind("max_hold_recoveries", c.max_hold_recoveries, {0, 100}, "",
+         "automatic HOLD recoveries per goal");
+  p.bind(
       "hold_on_planner_lost", c.hold_on_planner_lost,
       "HOLD while planner_status liveliness is lost (tracking/planning), REPLAN when it is back");
-  c.planner_probe_period_s = p.declare_double(
-      "planner_probe_period_s", c.planner_probe_period_s, positive, "s",
-      "while held for a lost planner, a probe plan request this often (its answer = alive)");
-  c.airborne_z_m = p.declare_double("airborne_z_m", c.airborne_z_m, positive, "m",
-                                    "in IDLE (after a restart): morph FLY and z above this = in the air");
+  p.bind("planner_probe_period_s", c.planner_probe_period_s, positive, "s",
+         "while held for a lost planner, a probe plan request this often (its answer = alive)");
+  p.bind("airborne_z_m", c.airborne_z_m, positive, "m",
+         "in IDLE (after a restart): morph FLY and z above this = in the air");
   // Transitions.
-  c.stop_speed_mps = p.declare_double("stop_speed_mps", c.stop_speed_mps, positive, "m/s",
-                                      "'stopped' for STOP_FOR_TAKEOFF");
-  c.stop_timeout_s = p.declare_double("stop_timeout_s", c.stop_timeout_s, positive, "s",
-                                      "STOP_FOR_TAKEOFF deadline");
-  c.morph_timeout_s = p.declare_double("morph_timeout_s", c.morph_timeout_s, positive, "s",
-                                       "servo fold/unfold deadline");
-  c.morph_command_repeat_s = p.declare_double(
-      "morph_command_repeat_s", c.morph_command_repeat_s, {0.05, 10.0}, "s",
-      "morph command repeated this often while the mechanism has not started (refused, lost)");
-  c.takeoff_height_m = p.declare_double("takeoff_height_m", c.takeoff_height_m, positive, "m",
-                                        "climb above the morph point");
-  c.takeoff_speed_mps = p.declare_double("takeoff_speed_mps", c.takeoff_speed_mps, positive,
-                                         "m/s", "take-off climb rate");
-  c.takeoff_tolerance_m = p.declare_double("takeoff_tolerance_m", c.takeoff_tolerance_m, positive,
-                                           "m", "take-off reached when z >= target - this");
-  c.takeoff_timeout_s = p.declare_double("takeoff_timeout_s", c.takeoff_timeout_s, positive, "s",
-                                         "TAKEOFF deadline");
-  c.takeoff_liftoff_height_m = p.declare_double(
-      "takeoff_liftoff_height_m", c.takeoff_liftoff_height_m, positive, "m",
-      "until z rose this far the aerial tracker spools up and the climb waits");
-  c.takeoff_ref_lead_m = p.declare_double("takeoff_ref_lead_m", c.takeoff_ref_lead_m, positive,
-                                          "m", "the climb reference leads z by at most this");
-  c.hover_duration_s = p.declare_double("hover_duration_s", c.hover_duration_s, non_negative, "s",
-                                        "HOVER before REPLAN");
-  c.land_speed_mps = p.declare_double("land_speed_mps", c.land_speed_mps, positive, "m/s",
-                                      "descent rate");
-  c.land_ref_undershoot_m = p.declare_double("land_ref_undershoot_m", c.land_ref_undershoot_m,
-                                             positive, "m",
-                                             "the descent reference stops this far below z");
-  c.touchdown_ref_gap_m = p.declare_double("touchdown_ref_gap_m", c.touchdown_ref_gap_m, positive,
-                                           "m", "touchdown needs z - z_ref >= this");
-  c.touchdown_speed_mps = p.declare_double("touchdown_speed_mps", c.touchdown_speed_mps, positive,
-                                           "m/s", "touchdown needs |v_z| < this");
-  c.touchdown_hold_s = p.declare_double("touchdown_hold_s", c.touchdown_hold_s, non_negative, "s",
-                                        "touchdown conditions held this long");
-  c.land_timeout_s = p.declare_double("land_timeout_s", c.land_timeout_s, positive, "s",
-                                      "LAND deadline");
+  p.bind("stop_speed_mps", c.stop_speed_mps, positive, "m/s", "'stopped' for STOP_FOR_TAKEOFF");
+  p.bind("stop_timeout_s", c.stop_timeout_s, positive, "s", "STOP_FOR_TAKEOFF deadline");
+  p.bind("morph_timeout_s", c.morph_timeout_s, positive, "s", "servo fold/unfold deadline");
+  p.bind("morph_command_repeat_s", c.morph_command_repeat_s, {0.05, 10.0}, "s",
+         "morph command repeated this often while the mechanism has not started (refused, lost)");
+  p.bind("takeoff_height_m", c.takeoff_height_m, positive, "m", "climb above the morph point");
+  p.bind("takeoff_speed_mps", c.takeoff_speed_mps, positive, "m/s", "take-off climb rate");
+  p.bind("takeoff_tolerance_m", c.takeoff_tolerance_m, positive, "m",
+         "take-off reached when z >= target - this");
+  p.bind("takeoff_timeout_s", c.takeoff_timeout_s, positive, "s", "TAKEOFF deadline");
+  p.bind("takeoff_liftoff_height_m", c.takeoff_liftoff_height_m, positive, "m",
+         "until z rose this far the aerial tracker spools up and the climb waits");
+  p.bind("takeoff_ref_lead_m", c.takeoff_ref_lead_m, positive, "m",
+         "the climb reference leads z by at most this");
+  p.bind("hover_duration_s", c.hover_duration_s, non_negative, "s", "HOVER before REPLAN");
+  p.bind("land_speed_mps", c.land_speed_mps, positive, "m/s", "descent rate");
+  p.bind("land_ref_undershoot_m", c.land_ref_undershoot_m, positive, "m",
+         "the descent reference stops this far below z");
+  p.bind("touchdown_ref_gap_m", c.touchdown_ref_gap_m, positive, "m",
+         "touchdown needs z - z_ref >= this");
+  p.bind("touchdown_speed_mps", c.touchdown_speed_mps, positive, "m/s",
+         "touchdown needs |v_z| < this");
+  p.bind("touchdown_hold_s", c.touchdown_hold_s, non_negative, "s",
+         "touchdown conditions held this long");
+  p.bind("land_timeout_s", c.land_timeout_s, positive, "s", "LAND deadline");
   // Braking before the descent (issue 13).
-  c.land_brake_speed_mps = p.declare_double("land_brake_speed_mps", c.land_brake_speed_mps,
-                                            {0.01, 5.0}, "m/s",
-                                            "STOP_FOR_LANDING: braked below this horizontal speed");
-  c.land_brake_tolerance_m = p.declare_double(
-      "land_brake_tolerance_m", c.land_brake_tolerance_m, {0.01, 5.0}, "m",
-      "STOP_FOR_LANDING: ... within this x-y distance of the junction point");
-  c.land_brake_timeout_s = p.declare_double("land_brake_timeout_s", c.land_brake_timeout_s,
-                                            {0.1, 60.0}, "s",
-                                            "STOP_FOR_LANDING: descend anyway after this");
+  p.bind("land_brake_speed_mps", c.land_brake_speed_mps, {0.01, 5.0}, "m/s",
+         "STOP_FOR_LANDING: braked below this horizontal speed");
+  p.bind("land_brake_tolerance_m", c.land_brake_tolerance_m, {0.01, 5.0}, "m",
+         "STOP_FOR_LANDING: ... within this x-y distance of the junction point");
+  p.bind("land_brake_timeout_s", c.land_brake_timeout_s, {0.1, 60.0}, "s",
+         "STOP_FOR_LANDING: descend anyway after this");
   // Turn-around (issue 13).
-  c.turn_around_enabled = p.declare_bool(
-      "turn_around_enabled", c.turn_around_enabled,
-      "crawl a forward loop when a ground goal is behind the robot within its turning radius");
-  c.turn_around_radius_m = p.declare_double("turn_around_radius_m", c.turn_around_radius_m,
-                                            {0.05, 5.0}, "m",
-                                            "loop radius (= hybrid_planner min_turning_radius_m)");
-  c.turn_around_goal_distance_m = p.declare_double(
-      "turn_around_goal_distance_m", c.turn_around_goal_distance_m, {0.1, 10.0}, "m",
-      "after the loop the goal is straight ahead at least this far");
-  c.turn_around_trigger_m = p.declare_double(
-      "turn_around_trigger_m", c.turn_around_trigger_m, {0.1, 20.0}, "m",
-      "a ground goal behind the robot within this is approached with a turn-around first");
-  c.turn_around_speed_mps = p.declare_double("turn_around_speed_mps", c.turn_around_speed_mps,
-                                             {0.01, 2.0}, "m/s", "loop speed");
-  c.turn_around_acceleration_mps2 =
-      p.declare_double("turn_around_acceleration_mps2", c.turn_around_acceleration_mps2,
-                       {0.01, 5.0}, "m/s^2", "loop speed ramp");
-  c.turn_around_check_spacing_m =
-      p.declare_double("turn_around_check_spacing_m", c.turn_around_check_spacing_m, {0.01, 1.0},
-                       "m", "map checks along the loop this often");
-  c.max_turn_arounds = int_param(p, "max_turn_arounds", c.max_turn_arounds, 10,
-                                 "turn-arounds per goal before GOAL_FAILED");
-  c.touchdown_needs_autopilot_landed = p.declare_bool(
-      "touchdown_needs_autopilot_landed", c.touchdown_needs_autopilot_landed,
-      "LAND: touchdown also needs autopilot_state.landed while it is fresh");
-  c.autopilot_state_timeout_s = p.declare_double(
-      "autopilot_state_timeout_s", c.autopilot_state_timeout_s, {0.1, 60.0}, "s",
-      "autopilot_state older than this counts as unknown (does not block the touchdown)");
-  c.final_approach_max_m = p.declare_double(
-      "final_approach_max_m", c.final_approach_max_m, {0.0, 5.0}, "m",
-      "planner failed for a ground goal ahead within this: crawl the final arc to it (0 = off)");
+  p.bind("turn_around_enabled", c.turn_around_enabled,
+         "crawl a forward loop when a ground goal is behind the robot within its turning radius");
+  p.bind("turn_around_radius_m", c.turn_around_radius_m, {0.05, 5.0}, "m",
+         "loop radius (= hybrid_planner min_turning_radius_m)");
+  p.bind("turn_around_goal_distance_m", c.turn_around_goal_distance_m, {0.1, 10.0}, "m",
+         "after the loop the goal is straight ahead at least this far");
+  p.bind("turn_around_trigger_m", c.turn_around_trigger_m, {0.1, 20.0}, "m",
+         "a ground goal behind the robot within this is approached with a turn-around first");
+  p.bind("turn_around_speed_mps", c.turn_around_speed_mps, {0.01, 2.0}, "m/s", "loop speed");
+  p.bind("turn_around_acceleration_mps2", c.turn_around_acceleration_mps2, {0.01, 5.0}, "m/s^2",
+         "loop speed ramp");
+  p.bind("turn_around_check_spacing_m", c.turn_around_check_spacing_m, {0.01, 1.0}, "m",
+         "map checks along the loop this often");
+  p.bind("max_turn_arounds", c.max_turn_arounds, {0, 10}, "",
+         "turn-arounds per goal before GOAL_FAILED");
+  p.bind("touchdown_needs_autopilot_landed", c.touchdown_needs_autopilot_landed,
+         "LAND: touchdown also needs autopilot_state.landed while it is fresh");
+  p.bind("autopilot_state_timeout_s", c.autopilot_state_timeout_s, {0.1, 60.0}, "s",
+         "autopilot_state older than this counts as unknown (does not block the touchdown)");
+  p.bind("final_approach_max_m", c.final_approach_max_m, {0.0, 5.0}, "m",
+         "planner failed for a ground goal ahead within this: crawl the final arc to it (0 = off)");
   // Air HOLD timeout and safe landing (issue 20).
-  c.air_hold_timeout_s = p.declare_double(
-      "air_hold_timeout_s", c.air_hold_timeout_s, {1.0, 600.0}, "s",
-      "every HOLD in the air ends in a safe landing (in place or back along the flown path)");
-  c.landing_column_step_m = p.declare_double("landing_column_step_m", c.landing_column_step_m,
-                                             {0.02, 1.0}, "m",
-                                             "map checks below the vehicle this often");
-  c.breadcrumb_spacing_m = p.declare_double("breadcrumb_spacing_m", c.breadcrumb_spacing_m,
-                                            {0.05, 5.0}, "m",
-                                            "the flown path is recorded every this");
-  c.max_breadcrumbs = static_cast<size_t>(p.declare_int(
-      "max_breadcrumbs", static_cast<int64_t>(c.max_breadcrumbs), {1, 10000}, "",
-      "recorded points of the flown path (oldest dropped)"));
-  c.return_speed_mps = p.declare_double("return_speed_mps", c.return_speed_mps, {0.05, 2.0},
-                                        "m/s", "flight back to the landing spot");
-  c.return_acceleration_mps2 =
-      p.declare_double("return_acceleration_mps2", c.return_acceleration_mps2, {0.05, 5.0},
-                       "m/s^2", "flight back speed ramp");
-  c.return_tolerance_m = p.declare_double("return_tolerance_m", c.return_tolerance_m,
-                                          {0.02, 2.0}, "m", "arrived at the landing spot");
-  c.return_timeout_margin_s =
-      p.declare_double("return_timeout_margin_s", c.return_timeout_margin_s, {0.0, 600.0}, "s",
-                       "flight back deadline = its profile duration + this");
-  c.max_transition_log = static_cast<size_t>(
-      p.declare_int("max_transition_log", static_cast<int64_t>(c.max_transition_log), {1, 1e6}, "",
-                    "transitions kept in memory"));
+  p.bind("air_hold_timeout_s", c.air_hold_timeout_s, {1.0, 600.0}, "s",
+         "every HOLD in the air ends in a safe landing (in place or back along the flown path)");
+  p.bind("landing_column_step_m", c.landing_column_step_m, {0.02, 1.0}, "m",
+         "map checks below the vehicle this often");
+  p.bind("breadcrumb_spacing_m", c.breadcrumb_spacing_m, {0.05, 5.0}, "m",
+         "the flown path is recorded every this");
+  p.bind("max_breadcrumbs", c.max_breadcrumbs, {1, 10000}, "",
+         "recorded points of the flown path (oldest dropped)");
+  p.bind("return_speed_mps", c.return_speed_mps, {0.05, 2.0}, "m/s",
+         "flight back to the landing spot");
+  p.bind("return_acceleration_mps2", c.return_acceleration_mps2, {0.05, 5.0}, "m/s^2",
+         "flight back speed ramp");
+  p.bind("return_tolerance_m", c.return_tolerance_m, {0.02, 2.0}, "m",
+         "arrived at the landing spot");
+  p.bind("return_timeout_margin_s", c.return_timeout_margin_s, {0.0, 600.0}, "s",
+         "flight back deadline = its profile duration + this");
+  p.bind("max_transition_log", c.max_transition_log, {1, 1e6}, "", "transitions kept in memory");
   const std::string problem = c.validate();
   if (!problem.empty()) {
     throw parameter_error(p, "inconsistent mission parameters: " + problem);
@@ -699,9 +651,7 @@ class ModeManager final : public rt::Component {
     const bool hold = is_hold_state(out.status.state);
     if (out.active_tracker == ms::ActiveTracker::kGround) {
       msg::GroundSetpoint sp;
-      sp.header().stamp_ns(now);
-      sp.header().seq(ground_seq_++);
-      sp.header().frame_id("world");
+      sp.header(make_header(now, ground_seq_++, "world"));
       sp.position_m(to_msg(out.ground.position_m));
       sp.velocity_mps(to_msg(out.ground.velocity_mps));
       sp.yaw_rad(out.ground.yaw_rad);
@@ -709,9 +659,7 @@ class ModeManager final : public rt::Component {
       ground_pub_.publish(std::move(sp));
     } else if (out.active_tracker == ms::ActiveTracker::kAerial) {
       msg::AerialSetpoint sp;
-      sp.header().stamp_ns(now);
-      sp.header().seq(aerial_seq_++);
-      sp.header().frame_id("world");
+      sp.header(make_header(now, aerial_seq_++, "world"));
       sp.position_m(to_msg(out.aerial.position_m));
       sp.velocity_mps(to_msg(out.aerial.velocity_mps));
       sp.acceleration_mps2(to_msg(out.aerial.acceleration_mps2));
@@ -726,8 +674,7 @@ class ModeManager final : public rt::Component {
 
   void publish_active_tracker() {
     msg::ActiveTracker m;
-    m.header().stamp_ns(node_.now_ns());
-    m.header().seq(active_seq_++);
+    m.header(make_header(node_.now_ns(), active_seq_++));
     m.tracker(tracker_code(active_tracker_));
     active_pub_.publish(std::move(m));
   }
@@ -744,8 +691,7 @@ class ModeManager final : public rt::Component {
     last_morph_command_ = command;
     last_morph_issue_ = issue;
     msg::MorphCommand m;
-    m.header().stamp_ns(now);
-    m.header().seq(morph_seq_++);
+    m.header(make_header(now, morph_seq_++));
     m.target(command == ms::MorphCommand::kFly ? msg::MORPH_TARGET_FLY : msg::MORPH_TARGET_CRAWL);
     morph_pub_.publish(std::move(m));
     node_.logger().info("morph command: {}{}", ms::to_string(command),
@@ -754,9 +700,7 @@ class ModeManager final : public rt::Component {
 
   void publish_plan_request(const ms::PlanRequest& r) {
     msg::PlanRequest m;
-    m.header().stamp_ns(r.stamp_ns);
-    m.header().seq(plan_seq_++);
-    m.header().frame_id("world");
+    m.header(make_header(r.stamp_ns, plan_seq_++, "world"));
     m.request_id(static_cast<uint32_t>(r.request_id));
     m.start_position_m(to_msg(r.start_position_m));
     m.start_velocity_mps(to_msg(r.start_velocity_mps));
@@ -773,9 +717,7 @@ class ModeManager final : public rt::Component {
   void publish_status() {
     const ms::Status& s = last_status_;
     msg::MissionStatus m;
-    m.header().stamp_ns(node_.now_ns());
-    m.header().seq(status_seq_++);
-    m.header().frame_id("world");
+    m.header(make_header(node_.now_ns(), status_seq_++, "world"));
     set_mission_state(m, s.state);
     m.goal_id(goal_id_);
     m.goal_m(to_msg(s.goal_m));

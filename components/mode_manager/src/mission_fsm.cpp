@@ -8,6 +8,7 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/attitude.hpp"
+#include "hyfcq/common/config_checks.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::mode_manager {
@@ -22,7 +23,6 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   return buf;
 }
 
-bool positive_finite(double x) { return std::isfinite(x) && x > 0.0; }
 
 /// A number for a reason string: fixed 2 decimals for ordinary magnitudes, %.3g beyond (a goal
 /// at 1e308 must not print as a 309-digit number).
@@ -155,11 +155,11 @@ const char* to_string(HoldCause c) {
 // ---- Config ----------------------------------------------------------------------------------
 
 std::string Config::validate() const {
-  if (!positive_finite(lookahead_step_s)) return "lookahead_step_s must be > 0";
+  if (!is_positive_finite(lookahead_step_s)) return "lookahead_step_s must be > 0";
   if (!(std::isfinite(min_speed_for_yaw_mps) && min_speed_for_yaw_mps >= 0.0)) {
     return "min_speed_for_yaw_mps must be >= 0";
   }
-  if (!positive_finite(max_yaw_rate_radps)) return "max_yaw_rate_radps must be > 0";
+  if (!is_positive_finite(max_yaw_rate_radps)) return "max_yaw_rate_radps must be > 0";
   if (!(bounds_min_m.allFinite() && bounds_max_m.allFinite() &&
         (bounds_min_m.array() < bounds_max_m.array()).all())) {
     return "bounds_min_m must be finite and below bounds_max_m on every axis";
@@ -176,7 +176,7 @@ std::string Config::validate() const {
                    air_hold_timeout_s, landing_column_step_m, breadcrumb_spacing_m,
                    return_speed_mps, return_acceleration_mps2, return_tolerance_m,
                    autopilot_state_timeout_s}) {
-    if (!positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
+    if (!is_positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
   }
   for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s,
                    touchdown_hold_s, return_timeout_margin_s, final_approach_max_m}) {
@@ -207,8 +207,7 @@ TrajectorySample sample(const HybridTrajectory& trajectory, double t_s) {
 
 MissionFsm::MissionFsm(const Config& config, OccupancyCheck occupied)
     : config_(config), occupied_(std::move(occupied)) {
-  const std::string problem = config_.validate();
-  if (!problem.empty()) throw std::invalid_argument("mode_manager::Config: " + problem);
+  require_valid(config_, "mode_manager::Config");
   log_.reserve(std::min<size_t>(config_.max_transition_log, 64));
 }
 

@@ -65,134 +65,103 @@ void declare_effects(Params& p, VehicleSimConfig& c);
 template <class Params>
 VehicleSimConfig declare_config(Params& p) {
   VehicleSimConfig c;
-  const VehicleSimConfig d;
-  c.seed = static_cast<uint64_t>(
-      p.declare_int("seed", static_cast<int64_t>(d.seed), {0, 9.0e15}, "",
-                    "seeds every noise source (same seed => same run)"));
-  c.dynamics_rate_hz = p.declare_double("dynamics_rate_hz", d.dynamics_rate_hz, {500, 100000},
-                                        "Hz", "fixed RK4 step rate; also the component's timer");
+  p.bind("seed", c.seed, {0, 9.0e15}, "", "seeds every noise source (same seed => same run)");
+  p.bind("dynamics_rate_hz", c.dynamics_rate_hz, {500, 100000}, "Hz",
+         "fixed RK4 step rate; also the component's timer");
   // Flight model.
   auto& f = c.flight;
-  f.mass_kg = p.declare_double("mass_kg", d.flight.mass_kg, {0.1, 50}, "kg", "vehicle mass");
-  f.hover_throttle = p.declare_double("hover_throttle", d.flight.hover_throttle, {0.05, 0.95}, "",
-                                      "normalized throttle that hovers the vehicle");
-  f.thrust_curve_k3 = p.declare_double("thrust_curve_k3", d.flight.thrust_curve_k3, {0, 1}, "",
-                                       "thrust curve factor (like PX4 THR_MDL_FAC)");
-  f.rate_time_constant_s = p.declare_double("rate_time_constant_s", d.flight.rate_time_constant_s,
-                                            {0.001, 1}, "s", "PX4 rate loop first-order lag");
-  f.motor_time_constant_s =
-      p.declare_double("motor_time_constant_s", d.flight.motor_time_constant_s, {0.001, 1}, "s",
-                       "motor (collective thrust) first-order lag");
-  f.max_body_rate_radps = p.declare_double("max_body_rate_radps", d.flight.max_body_rate_radps,
-                                           {0.1, 50}, "rad/s", "rate setpoint clamp per axis");
-  const auto drag = p.declare_doubles(
-      "linear_drag_per_s",
-      {d.flight.linear_drag_per_s.x(), d.flight.linear_drag_per_s.y(),
-       d.flight.linear_drag_per_s.z()},
-      {0, 10}, "1/s", "linear drag per unit mass, body FLU x, y, z");
+  p.bind("mass_kg", f.mass_kg, {0.1, 50}, "kg", "vehicle mass");
+  p.bind("hover_throttle", f.hover_throttle, {0.05, 0.95}, "",
+         "normalized throttle that hovers the vehicle");
+  p.bind("thrust_curve_k3", f.thrust_curve_k3, {0, 1}, "",
+         "thrust curve factor (like PX4 THR_MDL_FAC)");
+  p.bind("rate_time_constant_s", f.rate_time_constant_s, {0.001, 1}, "s",
+         "PX4 rate loop first-order lag");
+  p.bind("motor_time_constant_s", f.motor_time_constant_s, {0.001, 1}, "s",
+         "motor (collective thrust) first-order lag");
+  p.bind("max_body_rate_radps", f.max_body_rate_radps, {0.1, 50}, "rad/s",
+         "rate setpoint clamp per axis");
+  const auto drag =
+      p.declare_doubles("linear_drag_per_s",
+                        {f.linear_drag_per_s.x(), f.linear_drag_per_s.y(), f.linear_drag_per_s.z()},
+                        {0, 10}, "1/s", "linear drag per unit mass, body FLU x, y, z");
   if (drag.size() != 3) {
     throw rt::ParameterError(p.owner() + ": linear_drag_per_s needs 3 values (x, y, z)");
   }
   f.linear_drag_per_s = Eigen::Vector3d(drag[0], drag[1], drag[2]);
   // Crawler model.
   auto& k = c.crawl;
-  k.speed_gain_mps = p.declare_double("crawl_speed_gain_mps", d.crawl.speed_gain_mps, {0, 50},
-                                      "m/s", "V = gain * F + offset (paper: 6.838)");
-  k.speed_offset_mps = p.declare_double("crawl_speed_offset_mps", d.crawl.speed_offset_mps,
-                                        {-1, 1}, "m/s", "V = gain * F + offset (paper: 0.0016)");
-  k.linear_throttle_limit =
-      p.declare_double("crawl_linear_throttle_limit", d.crawl.linear_throttle_limit, {0.01, 1},
-                       "", "throttle above which the speed saturates (paper: 0.28)");
-  k.max_speed_mps = p.declare_double("crawl_max_speed_mps", d.crawl.max_speed_mps, {0.1, 20},
-                                     "m/s", "saturation speed");
-  k.speed_time_constant_s = p.declare_double(
-      "crawl_speed_time_constant_s", d.crawl.speed_time_constant_s, {0.001, 5}, "s",
-      "forward speed first-order lag");
-  k.yaw_rate_time_constant_s = p.declare_double(
-      "crawl_yaw_rate_time_constant_s", d.crawl.yaw_rate_time_constant_s, {0.001, 5}, "s",
-      "yaw rate first-order lag");
-  k.max_yaw_rate_radps = p.declare_double("crawl_max_yaw_rate_radps", d.crawl.max_yaw_rate_radps,
-                                          {0.01, 20}, "rad/s", "crawl yaw-rate limit");
-  k.min_turn_radius_m = p.declare_double("crawl_min_turn_radius_m", d.crawl.min_turn_radius_m,
-                                         {0, 10}, "m", "|yaw rate| <= |speed| / radius");
-  k.slip_speed_factor = p.declare_double("crawl_slip_speed_factor", d.crawl.slip_speed_factor,
-                                         {0, 1}, "", "wheel slip as a speed factor (1 = none)");
-  k.lateral_drift_mps_per_throttle = p.declare_double(
-      "crawl_lateral_drift_mps_per_throttle", d.crawl.lateral_drift_mps_per_throttle, {-5, 5},
-      "m/s", "lateral drift along body +y per unit throttle");
+  p.bind("crawl_speed_gain_mps", k.speed_gain_mps, {0, 50}, "m/s",
+         "V = gain * F + offset (paper: 6.838)");
+  p.bind("crawl_speed_offset_mps", k.speed_offset_mps, {-1, 1}, "m/s",
+         "V = gain * F + offset (paper: 0.0016)");
+  p.bind("crawl_linear_throttle_limit", k.linear_throttle_limit, {0.01, 1}, "",
+         "throttle above which the speed saturates (paper: 0.28)");
+  p.bind("crawl_max_speed_mps", k.max_speed_mps, {0.1, 20}, "m/s", "saturation speed");
+  p.bind("crawl_speed_time_constant_s", k.speed_time_constant_s, {0.001, 5}, "s",
+         "forward speed first-order lag");
+  p.bind("crawl_yaw_rate_time_constant_s", k.yaw_rate_time_constant_s, {0.001, 5}, "s",
+         "yaw rate first-order lag");
+  p.bind("crawl_max_yaw_rate_radps", k.max_yaw_rate_radps, {0.01, 20}, "rad/s",
+         "crawl yaw-rate limit");
+  p.bind("crawl_min_turn_radius_m", k.min_turn_radius_m, {0, 10}, "m",
+         "|yaw rate| <= |speed| / radius");
+  p.bind("crawl_slip_speed_factor", k.slip_speed_factor, {0, 1}, "",
+         "wheel slip as a speed factor (1 = none)");
+  p.bind("crawl_lateral_drift_mps_per_throttle", k.lateral_drift_mps_per_throttle, {-5, 5}, "m/s",
+         "lateral drift along body +y per unit throttle");
   // Morphing.
-  c.morph.travel_time_s = p.declare_double("morph_travel_time_s", d.morph.travel_time_s,
-                                           {0.01, 30}, "s", "servo full travel time");
+  p.bind("morph_travel_time_s", c.morph.travel_time_s, {0.01, 30}, "s", "servo full travel time");
   c.morph.initial = p.declare_string("initial_morph", "crawl", "arm configuration at start",
                                      {"crawl", "fly"}) == "fly"
                         ? MorphConfiguration::kFly
                         : MorphConfiguration::kCrawl;
   // PX4 emulation.
-  c.px4.offboard_warmup_s = p.declare_double("offboard_warmup_s", d.px4.offboard_warmup_s,
-                                             {0, 10}, "s", "stream time before OFFBOARD accepted");
-  c.px4.offboard_loss_timeout_s =
-      p.declare_double("offboard_loss_timeout_s", d.px4.offboard_loss_timeout_s, {0.1, 10}, "s",
-                       "COM_OF_LOSS_T: offboard loss -> failsafe hold");
-  c.px4.global_position_valid = p.declare_bool(
-      "global_position_valid", d.px4.global_position_valid,
-      "EKF2 global position / origin set (false = indoor: PX4 refuses Hold)");
-  c.px4.rc_available = p.declare_bool("rc_available", d.px4.rc_available,
-                                      "an RC link is present (position-mode fallbacks)");
-  c.px4.offboard_loss_action = static_cast<int>(p.declare_int(
-      "offboard_loss_action", d.px4.offboard_loss_action, {0, 7}, "",
-      "COM_OBL_RC_ACT: 0 Position, 1 Altitude, 2 Stabilized, 3 Return, 4 Land, 5 Hold, "
-      "6 Terminate, 7 Disarm"));
-  c.px4.disarm_land_s = p.declare_double("disarm_land_s", d.px4.disarm_land_s, {-1, 60}, "s",
-                                         "COM_DISARM_LAND: auto-disarm after landing; <= 0 off");
-  c.px4.disarm_preflight_s =
-      p.declare_double("disarm_preflight_s", d.px4.disarm_preflight_s, {-1, 60}, "s",
-                       "COM_DISARM_PRFLT: auto-disarm without take-off; <= 0 off");
+  p.bind("offboard_warmup_s", c.px4.offboard_warmup_s, {0, 10}, "s",
+         "stream time before OFFBOARD accepted");
+  p.bind("offboard_loss_timeout_s", c.px4.offboard_loss_timeout_s, {0.1, 10}, "s",
+         "COM_OF_LOSS_T: offboard loss -> failsafe hold");
+  p.bind("global_position_valid", c.px4.global_position_valid,
+         "EKF2 global position / origin set (false = indoor: PX4 refuses Hold)");
+  p.bind("rc_available", c.px4.rc_available, "an RC link is present (position-mode fallbacks)");
+  p.bind("offboard_loss_action", c.px4.offboard_loss_action, {0, 7}, "",
+         "COM_OBL_RC_ACT: 0 Position, 1 Altitude, 2 Stabilized, 3 Return, 4 Land, 5 Hold, "
+         "6 Terminate, 7 Disarm");
+  p.bind("disarm_land_s", c.px4.disarm_land_s, {-1, 60}, "s",
+         "COM_DISARM_LAND: auto-disarm after landing; <= 0 off");
+  p.bind("disarm_preflight_s", c.px4.disarm_preflight_s, {-1, 60}, "s",
+         "COM_DISARM_PRFLT: auto-disarm without take-off; <= 0 off");
   // Odometry.
   auto& o = c.odometry;
-  o.rate_hz = p.declare_double("odometry_rate_hz", d.odometry.rate_hz, {1, 1000}, "Hz",
-                               "vehicle_odometry rate (PX4 limit 100 Hz)");
-  o.latency_s = p.declare_double("odometry_latency_s", d.odometry.latency_s, {0, 1}, "s",
-                                 "odometry latency");
-  o.sigma_position_m = p.declare_double("odometry_sigma_position_m", d.odometry.sigma_position_m,
-                                        {0, 10}, "m", "position noise sigma");
-  o.sigma_velocity_mps = p.declare_double("odometry_sigma_velocity_mps",
-                                          d.odometry.sigma_velocity_mps, {0, 10}, "m/s",
-                                          "velocity noise sigma");
-  o.sigma_yaw_rad = p.declare_double("odometry_sigma_yaw_rad", d.odometry.sigma_yaw_rad, {0, 1},
-                                     "rad", "yaw noise sigma");
-  o.sigma_tilt_rad = p.declare_double("odometry_sigma_tilt_rad", d.odometry.sigma_tilt_rad,
-                                      {0, 1}, "rad", "roll / pitch noise sigma");
-  o.sigma_rate_radps = p.declare_double("odometry_sigma_rate_radps", d.odometry.sigma_rate_radps,
-                                        {0, 10}, "rad/s", "body rate noise sigma");
+  p.bind("odometry_rate_hz", o.rate_hz, {1, 1000}, "Hz",
+         "vehicle_odometry rate (PX4 limit 100 Hz)");
+  p.bind("odometry_latency_s", o.latency_s, {0, 1}, "s", "odometry latency");
+  p.bind("odometry_sigma_position_m", o.sigma_position_m, {0, 10}, "m", "position noise sigma");
+  p.bind("odometry_sigma_velocity_mps", o.sigma_velocity_mps, {0, 10}, "m/s",
+         "velocity noise sigma");
+  p.bind("odometry_sigma_yaw_rad", o.sigma_yaw_rad, {0, 1}, "rad", "yaw noise sigma");
+  p.bind("odometry_sigma_tilt_rad", o.sigma_tilt_rad, {0, 1}, "rad", "roll / pitch noise sigma");
+  p.bind("odometry_sigma_rate_radps", o.sigma_rate_radps, {0, 10}, "rad/s",
+         "body rate noise sigma");
   // IMU.
-  c.imu.rate_hz = p.declare_double("imu_rate_hz", d.imu.rate_hz, {1, 2000}, "Hz",
-                                   "sensor_combined rate");
-  c.imu.sigma_accel_mps2 = p.declare_double("imu_sigma_accel_mps2", d.imu.sigma_accel_mps2,
-                                            {0, 10}, "m/s^2", "accelerometer noise sigma");
-  c.imu.sigma_gyro_radps = p.declare_double("imu_sigma_gyro_radps", d.imu.sigma_gyro_radps,
-                                            {0, 10}, "rad/s", "gyro noise sigma");
+  p.bind("imu_rate_hz", c.imu.rate_hz, {1, 2000}, "Hz", "sensor_combined rate");
+  p.bind("imu_sigma_accel_mps2", c.imu.sigma_accel_mps2, {0, 10}, "m/s^2",
+         "accelerometer noise sigma");
+  p.bind("imu_sigma_gyro_radps", c.imu.sigma_gyro_radps, {0, 10}, "rad/s", "gyro noise sigma");
   // Depth camera.
   auto& cam = c.camera;
-  cam.enabled = p.declare_bool("camera_enabled", false,
-                               "simulate the D435i depth camera and publish depth_points");
-  cam.rate_hz = p.declare_double("camera_rate_hz", d.camera.rate_hz, {0.1, 120}, "Hz",
-                                 "depth frame rate");
-  cam.width_px = static_cast<int>(p.declare_int("camera_width_px", d.camera.width_px, {2, 1920},
-                                                "px", "depth image width"));
-  cam.height_px = static_cast<int>(p.declare_int("camera_height_px", d.camera.height_px,
-                                                 {2, 1080}, "px", "depth image height"));
-  cam.min_depth_m = p.declare_double("camera_min_depth_m", d.camera.min_depth_m, {0, 100}, "m",
-                                     "nearest valid return");
-  cam.max_depth_m = p.declare_double("camera_max_depth_m", d.camera.max_depth_m, {0.1, 100}, "m",
-                                     "farthest valid return");
-  cam.noise_coeff_per_m = p.declare_double("camera_noise_coeff_per_m", d.camera.noise_coeff_per_m,
-                                           {0, 1}, "1/m", "depth sigma = coeff * z^2");
-  cam.mount_pitch_rad = p.declare_double("camera_mount_pitch_rad", d.camera.mount_pitch_rad,
-                                         {-kPi / 2, kPi / 2}, "rad",
-                                         "camera pitch on the body (positive = down)");
+  p.bind("camera_enabled", cam.enabled, "simulate the D435i depth camera and publish depth_points");
+  p.bind("camera_rate_hz", cam.rate_hz, {0.1, 120}, "Hz", "depth frame rate");
+  p.bind("camera_width_px", cam.width_px, {2, 1920}, "px", "depth image width");
+  p.bind("camera_height_px", cam.height_px, {2, 1080}, "px", "depth image height");
+  p.bind("camera_min_depth_m", cam.min_depth_m, {0, 100}, "m", "nearest valid return");
+  p.bind("camera_max_depth_m", cam.max_depth_m, {0.1, 100}, "m", "farthest valid return");
+  p.bind("camera_noise_coeff_per_m", cam.noise_coeff_per_m, {0, 1}, "1/m",
+         "depth sigma = coeff * z^2");
+  p.bind("camera_mount_pitch_rad", cam.mount_pitch_rad, {-kPi / 2, kPi / 2}, "rad",
+         "camera pitch on the body (positive = down)");
   // Collisions.
-  c.collision.radius_m = p.declare_double("collision_radius_m", d.collision.radius_m, {0, 2}, "m",
-                                          "collision sphere radius");
+  p.bind("collision_radius_m", c.collision.radius_m, {0, 2}, "m", "collision sphere radius");
   declare_effects(p, c);
   return c;
 }
@@ -200,85 +169,68 @@ VehicleSimConfig declare_config(Params& p) {
 /// The realism effects (defaults = off, i.e. today's model); config/profiles/ switch them on.
 template <class Params>
 void declare_effects(Params& p, VehicleSimConfig& c) {
-  const VehicleSimConfig d;
   auto& f = c.flight;
-  f.battery_end_thrust_fraction = p.declare_double(
-      "battery_end_thrust_fraction", d.flight.battery_end_thrust_fraction, {0.3, 1}, "",
-      "battery sag: thrust fraction left at battery_sag_duration_s (1 = off)");
-  f.battery_sag_duration_s = p.declare_double("battery_sag_duration_s",
-                                              d.flight.battery_sag_duration_s, {1, 1e5}, "s",
-                                              "time over which the thrust falls linearly");
-  f.ground_effect_rotor_radius_m = p.declare_double(
-      "ground_effect_rotor_radius_m", d.flight.ground_effect_rotor_radius_m, {0, 1}, "m",
-      "Cheeseman-Bennett ground effect rotor radius (0 = off)");
-  f.ground_effect_rotor_height_m = p.declare_double(
-      "ground_effect_rotor_height_m", d.flight.ground_effect_rotor_height_m, {-0.5, 0.5}, "m",
-      "rotor plane above the vehicle reference point");
-  f.motor_thrust_gain_spread = p.declare_double(
-      "motor_thrust_gain_spread", d.flight.motor_thrust_gain_spread, {0, 0.5}, "",
-      "per-motor thrust gain drawn in 1 +- spread (0 = off)");
-  f.motor_imbalance_rate_bias_radps = p.declare_double(
-      "motor_imbalance_rate_bias_radps", d.flight.motor_imbalance_rate_bias_radps, {0, 20},
-      "rad/s", "body-rate bias per unit torque imbalance of the motor gains");
-  c.wind.mean_speed_mps = p.declare_double("wind_mean_speed_mps", d.wind.mean_speed_mps, {0, 30},
-                                           "m/s", "mean wind speed (0 = none)");
-  c.wind.mean_direction_rad =
-      p.declare_double("wind_mean_direction_rad", d.wind.mean_direction_rad, {-2 * kPi, 2 * kPi},
-                       "rad", "direction the mean wind blows towards (world)");
-  c.wind.gust_sigma_mps = p.declare_double("wind_gust_sigma_mps", d.wind.gust_sigma_mps, {0, 10},
-                                           "m/s", "Dryden horizontal gust sigma (0 = none)");
+  p.bind("battery_end_thrust_fraction", f.battery_end_thrust_fraction, {0.3, 1}, "",
+         "battery sag: thrust fraction left at battery_sag_duration_s (1 = off)");
+  p.bind("battery_sag_duration_s", f.battery_sag_duration_s, {1, 1e5}, "s",
+         "time over which the thrust falls linearly");
+  p.bind("ground_effect_rotor_radius_m", f.ground_effect_rotor_radius_m, {0, 1}, "m",
+         "Cheeseman-Bennett ground effect rotor radius (0 = off)");
+  p.bind("ground_effect_rotor_height_m", f.ground_effect_rotor_height_m, {-0.5, 0.5}, "m",
+         "rotor plane above the vehicle reference point");
+  p.bind("motor_thrust_gain_spread", f.motor_thrust_gain_spread, {0, 0.5}, "",
+         "per-motor thrust gain drawn in 1 +- spread (0 = off)");
+  p.bind("motor_imbalance_rate_bias_radps", f.motor_imbalance_rate_bias_radps, {0, 20}, "rad/s",
+         "body-rate bias per unit torque imbalance of the motor gains");
+  p.bind("wind_mean_speed_mps", c.wind.mean_speed_mps, {0, 30}, "m/s",
+         "mean wind speed (0 = none)");
+  p.bind("wind_mean_direction_rad", c.wind.mean_direction_rad, {-2 * kPi, 2 * kPi}, "rad",
+         "direction the mean wind blows towards (world)");
+  p.bind("wind_gust_sigma_mps", c.wind.gust_sigma_mps, {0, 10}, "m/s",
+         "Dryden horizontal gust sigma (0 = none)");
   auto& k = c.crawl;
-  k.track_width_m = p.declare_double("crawl_track_width_m", d.crawl.track_width_m, {0.05, 2}, "m",
-                                     "nominal track width of the ICR model");
-  k.icr_expansion = p.declare_double("crawl_icr_expansion", d.crawl.icr_expansion, {0.5, 3}, "",
-                                     "track ICR spread / half track (1 = no slip)");
-  k.icr_longitudinal_offset_m = p.declare_double(
-      "crawl_icr_longitudinal_offset_m", d.crawl.icr_longitudinal_offset_m, {-1, 1}, "m",
-      "ICR offset along body x: lateral slip v_y = -offset * yaw rate");
-  k.track_efficiency = p.declare_double("crawl_track_efficiency", d.crawl.track_efficiency,
-                                        {0.1, 1.5}, "", "track speed efficiency (1 = no slip)");
-  k.track_efficiency_loss_per_radps = p.declare_double(
-      "crawl_track_efficiency_loss_per_radps", d.crawl.track_efficiency_loss_per_radps, {0, 1},
-      "s/rad", "efficiency lost per rad/s of commanded turn");
-  k.track_asymmetry = p.declare_double("crawl_track_asymmetry", d.crawl.track_asymmetry,
-                                       {-0.5, 0.5}, "", "right/left efficiency asymmetry");
-  k.breakaway_throttle = p.declare_double("crawl_breakaway_throttle", d.crawl.breakaway_throttle,
-                                          {0, 0.5}, "", "stiction: throttle to start from rest");
-  k.deadband_throttle = p.declare_double("crawl_deadband_throttle", d.crawl.deadband_throttle,
-                                         {0, 0.5}, "", "a moving robot stops at or below this");
+  p.bind("crawl_track_width_m", k.track_width_m, {0.05, 2}, "m",
+         "nominal track width of the ICR model");
+  p.bind("crawl_icr_expansion", k.icr_expansion, {0.5, 3}, "",
+         "track ICR spread / half track (1 = no slip)");
+  p.bind("crawl_icr_longitudinal_offset_m", k.icr_longitudinal_offset_m, {-1, 1}, "m",
+         "ICR offset along body x: lateral slip v_y = -offset * yaw rate");
+  p.bind("crawl_track_efficiency", k.track_efficiency, {0.1, 1.5}, "",
+         "track speed efficiency (1 = no slip)");
+  p.bind("crawl_track_efficiency_loss_per_radps", k.track_efficiency_loss_per_radps, {0, 1},
+         "s/rad", "efficiency lost per rad/s of commanded turn");
+  p.bind("crawl_track_asymmetry", k.track_asymmetry, {-0.5, 0.5}, "",
+         "right/left efficiency asymmetry");
+  p.bind("crawl_breakaway_throttle", k.breakaway_throttle, {0, 0.5}, "",
+         "stiction: throttle to start from rest");
+  p.bind("crawl_deadband_throttle", k.deadband_throttle, {0, 0.5}, "",
+         "a moving robot stops at or below this");
   auto& o = c.odometry;
-  o.latency_jitter_s = p.declare_double("odometry_latency_jitter_s", d.odometry.latency_jitter_s,
-                                        {0, 1}, "s", "latency = latency + U[0, jitter], in order");
-  o.drift_position_m_per_sqrt_s = p.declare_double(
-      "odometry_drift_position_m_per_sqrt_s", d.odometry.drift_position_m_per_sqrt_s, {0, 1},
-      "m/sqrt(s)", "position random-walk drift");
-  o.drift_yaw_rad_per_sqrt_s =
-      p.declare_double("odometry_drift_yaw_rad_per_sqrt_s", d.odometry.drift_yaw_rad_per_sqrt_s,
-                       {0, 1}, "rad/sqrt(s)", "yaw random-walk drift");
-  o.scale_error = p.declare_double("odometry_scale_error", d.odometry.scale_error, {-0.5, 0.5},
-                                   "", "estimated displacement = (1 + e) true displacement");
-  o.dropout_rate_hz = p.declare_double("odometry_dropout_rate_hz", d.odometry.dropout_rate_hz,
-                                       {0, 100}, "Hz", "dropout bursts per second (0 = none)");
-  o.dropout_duration_s =
-      p.declare_double("odometry_dropout_duration_s", d.odometry.dropout_duration_s, {0.001, 60},
-                       "s", "mean dropout burst length (exponential)");
-  o.outlier_probability =
-      p.declare_double("odometry_outlier_probability", d.odometry.outlier_probability, {0, 1}, "",
-                       "per-sample probability of a position jump");
-  o.outlier_magnitude_m = p.declare_double(
-      "odometry_outlier_magnitude_m", d.odometry.outlier_magnitude_m, {0, 10}, "m",
-      "size of an outlier jump");
+  p.bind("odometry_latency_jitter_s", o.latency_jitter_s, {0, 1}, "s",
+         "latency = latency + U[0, jitter], in order");
+  p.bind("odometry_drift_position_m_per_sqrt_s", o.drift_position_m_per_sqrt_s, {0, 1}, "m/sqrt(s)",
+         "position random-walk drift");
+  p.bind("odometry_drift_yaw_rad_per_sqrt_s", o.drift_yaw_rad_per_sqrt_s, {0, 1}, "rad/sqrt(s)",
+         "yaw random-walk drift");
+  p.bind("odometry_scale_error", o.scale_error, {-0.5, 0.5}, "",
+         "estimated displacement = (1 + e) true displacement");
+  p.bind("odometry_dropout_rate_hz", o.dropout_rate_hz, {0, 100}, "Hz",
+         "dropout bursts per second (0 = none)");
+  p.bind("odometry_dropout_duration_s", o.dropout_duration_s, {0.001, 60}, "s",
+         "mean dropout burst length (exponential)");
+  p.bind("odometry_outlier_probability", o.outlier_probability, {0, 1}, "",
+         "per-sample probability of a position jump");
+  p.bind("odometry_outlier_magnitude_m", o.outlier_magnitude_m, {0, 10}, "m",
+         "size of an outlier jump");
   auto& i = c.imu;
-  i.accel_bias_mps2 = p.declare_double("imu_accel_bias_mps2", d.imu.accel_bias_mps2, {0, 5},
-                                       "m/s^2", "constant accel bias, per axis U[-v, v]");
-  i.gyro_bias_radps = p.declare_double("imu_gyro_bias_radps", d.imu.gyro_bias_radps, {0, 1},
-                                       "rad/s", "constant gyro bias, per axis U[-v, v]");
-  i.accel_bias_walk_mps2_per_sqrt_s = p.declare_double(
-      "imu_accel_bias_walk_mps2_per_sqrt_s", d.imu.accel_bias_walk_mps2_per_sqrt_s, {0, 1},
-      "m/s^2/sqrt(s)", "accel bias random walk");
-  i.gyro_bias_walk_radps_per_sqrt_s = p.declare_double(
-      "imu_gyro_bias_walk_radps_per_sqrt_s", d.imu.gyro_bias_walk_radps_per_sqrt_s, {0, 1},
-      "rad/s/sqrt(s)", "gyro bias random walk");
+  p.bind("imu_accel_bias_mps2", i.accel_bias_mps2, {0, 5}, "m/s^2",
+         "constant accel bias, per axis U[-v, v]");
+  p.bind("imu_gyro_bias_radps", i.gyro_bias_radps, {0, 1}, "rad/s",
+         "constant gyro bias, per axis U[-v, v]");
+  p.bind("imu_accel_bias_walk_mps2_per_sqrt_s", i.accel_bias_walk_mps2_per_sqrt_s, {0, 1},
+         "m/s^2/sqrt(s)", "accel bias random walk");
+  p.bind("imu_gyro_bias_walk_radps_per_sqrt_s", i.gyro_bias_walk_radps_per_sqrt_s, {0, 1},
+         "rad/s/sqrt(s)", "gyro bias random walk");
 }
 
 /// Where a named profile may live: the working directory's config/profiles (the repository
@@ -307,7 +259,7 @@ struct ProfileSetup {
 /// (file value, range check, describe), then a drawn value of the same name replaces the value.
 /// `seed` is declared first and draws the profile. Afterwards check() rejects keys that no
 /// numeric declaration matched and ranges outside the declared ones.
-class ProfiledParameters {
+class ProfiledParameters : public rt::ParameterBinding<ProfiledParameters> {
  public:
   ProfiledParameters(rt::Parameters& params, const ProfileRanges* ranges, ProfileSetup& setup)
       : p_(params), ranges_(ranges), setup_(setup) {}
@@ -625,9 +577,7 @@ class VehicleSimComponent final : public rt::Component {
     const TruthState& truth = sim_->truth();
     const SimStatus status = sim_->status();
     m::SimStatus msg;
-    msg.header().stamp_ns(truth.timestamp_ns);
-    msg.header().seq(sim_status_seq_++);
-    msg.header().frame_id("world");
+    msg.header(make_header(truth.timestamp_ns, sim_status_seq_++, "world"));
     msg.true_position_m(to_msg(truth.position_m));
     msg.true_orientation(to_msg(truth.attitude));
     msg.true_velocity_mps(to_msg(truth.velocity_mps));
@@ -645,9 +595,7 @@ class VehicleSimComponent final : public rt::Component {
 
   void publish_depth(DepthFrame& f) {
     m::PointCloud msg;
-    msg.header().stamp_ns(f.timestamp_ns);
-    msg.header().seq(depth_seq_++);
-    msg.header().frame_id("world");
+    msg.header(make_header(f.timestamp_ns, depth_seq_++, "world"));
     msg.sensor_pose_valid(true);
     msg.sensor_position_m(to_msg(f.sensor_position_m));
     msg.sensor_orientation(to_msg(f.sensor_attitude));

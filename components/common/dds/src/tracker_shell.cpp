@@ -87,9 +87,7 @@ bool TrackerShell::record(TrackerOutput output) {
 void TrackerShell::publish_command(int64_t stamp_ns, double throttle,
                                    const Eigen::Vector3d& body_rates_radps) {
   msg::ActuatorCommand command;
-  command.header().stamp_ns(stamp_ns);
-  command.header().seq(static_cast<uint32_t>(command_pub_.published()));
-  command.header().frame_id("body");
+  command.header(make_header(stamp_ns, static_cast<uint32_t>(command_pub_.published()), "body"));
   command.source(spec_.tracker_id);
   command.throttle(throttle);
   command.body_rates_radps(to_msg(body_rates_radps));
@@ -98,8 +96,7 @@ void TrackerShell::publish_command(int64_t stamp_ns, double throttle,
 
 void TrackerShell::report() {
   msg::ComponentStatus status;
-  status.header().stamp_ns(node_.now_ns());
-  status.header().seq(static_cast<uint32_t>(status_pub_.published()));
+  status.header(make_header(node_.now_ns(), static_cast<uint32_t>(status_pub_.published())));
   status.component_name(node_.name());
   const Status line = output_ == TrackerOutput::kNone ? Status{msg::COMPONENT_LEVEL_OK, "inactive"}
                                                       : callbacks_.status();

@@ -11,6 +11,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace hyfcq::runtime {
@@ -38,7 +39,50 @@ struct ParameterDescriptor {
   std::string description;
 };
 
-class Parameters {
+/// `bind` for any class with the declare_* calls of Parameters (CRTP): binds a parameter to
+/// a config field. The field's value is the default and receives the value read, so each
+/// field is named once: `p.bind("k_y", cfg.yaw_gain_k_y, {0, 50}, "1/s", "K_y: ...")`.
+template <class Derived>
+class ParameterBinding {
+ public:
+  void bind(const std::string& name, double& field, Range range, const std::string& unit,
+            const std::string& description) {
+    field = self().declare_double(name, field, range, unit, description);
+  }
+  void bind(const std::string& name, bool& field, const std::string& description) {
+    field = self().declare_bool(name, field, description);
+  }
+  void bind(const std::string& name, std::string& field, const std::string& description,
+            const std::vector<std::string>& allowed = {}) {
+    field = self().declare_string(name, field, description, allowed);
+  }
+  /// Integer fields of any width; the range is checked before the narrowing cast.
+  template <typename Integer, typename = std::enable_if_t<std::is_integral_v<Integer> &&
+                                                          !std::is_same_v<Integer, bool>>>
+  void bind(const std::string& name, Integer& field, Range range, const std::string& unit,
+            const std::string& description) {
+    const int64_t value =
+        self().declare_int(name, static_cast<int64_t>(field), range, unit, description);
+    bool fits = value >= 0 || std::is_signed_v<Integer>;
+    if constexpr (std::is_signed_v<Integer>) {
+      fits = value >= static_cast<int64_t>(std::numeric_limits<Integer>::min()) &&
+             value <= static_cast<int64_t>(std::numeric_limits<Integer>::max());
+    } else if (fits) {
+      fits = static_cast<uint64_t>(value) <= std::numeric_limits<Integer>::max();
+    }
+    if (!fits) {
+      throw ParameterError(self().owner() + ": parameter '" + name +
+                           "' = " + std::to_string(value) + " does not fit the field's type");
+    }
+    field = static_cast<Integer>(value);
+  }
+
+ private:
+  Derived& self() { return static_cast<Derived&>(*this); }
+};
+
+/// The parameters of one component instance.
+class Parameters : public ParameterBinding<Parameters> {
  public:
   /// @param owner component instance name, for messages.
   /// @param values YAML map of this component's parameters (may be null/undefined).

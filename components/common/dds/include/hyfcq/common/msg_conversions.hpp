@@ -4,8 +4,9 @@
 /// include it.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-
+#include <cstdint>
 #include <optional>
+#include <string>
 
 #include "hyfcq/common/bspline.hpp"
 #include "hyfcq/common/mission_state.hpp"
@@ -33,6 +34,16 @@ inline hyfcq_msgs::msg::Quaternion to_msg(const Eigen::Quaterniond& q) {
   m.y(q.y());
   m.z(q.z());
   return m;
+}
+/// A message header: the time the data refers to [ns], the publisher's sequence number and
+/// the frame ("world", "body"; empty where the message has none).
+inline hyfcq_msgs::msg::Header make_header(int64_t stamp_ns, uint32_t seq,
+                                           const std::string& frame_id = {}) {
+  hyfcq_msgs::msg::Header h;
+  h.stamp_ns(stamp_ns);
+  h.seq(seq);
+  h.frame_id(frame_id);
+  return h;
 }
 inline bool is_finite(const hyfcq_msgs::msg::Vector3& v) {
   return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());

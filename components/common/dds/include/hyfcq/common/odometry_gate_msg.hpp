@@ -45,16 +45,14 @@ inline void append_gate_counters(const OdometryGate& gate, std::vector<std::stri
 inline OdometryGateConfig declare_odometry_gate(runtime::Parameters& p, double max_future_s) {
   OdometryGateConfig c;
   c.max_future_s = max_future_s;
-  c.max_speed_mps = p.declare_double("odometry_gate_max_speed_mps", c.max_speed_mps, {0.1, 100.0},
-                                     "m/s", "odometry speed bound; also bounds position steps");
-  c.jump_margin_m = p.declare_double("odometry_gate_jump_margin_m", c.jump_margin_m, {0.0, 100.0},
-                                     "m", "position step allowed beyond max speed x dt");
-  c.quaternion_norm_tolerance =
-      p.declare_double("odometry_gate_quaternion_tolerance", c.quaternion_norm_tolerance,
-                       {1e-6, 0.5}, "-", "allowed | |q| - 1 | of the odometry orientation");
-  c.reanchor_after = static_cast<int>(p.declare_int(
-      "odometry_gate_reanchor_after", c.reanchor_after, {1, 1000}, "-",
-      "consecutive mutually consistent jumps that re-anchor the gate (a relocated estimate)"));
+  p.bind("odometry_gate_max_speed_mps", c.max_speed_mps, {0.1, 100.0}, "m/s",
+         "odometry speed bound; also bounds position steps");
+  p.bind("odometry_gate_jump_margin_m", c.jump_margin_m, {0.0, 100.0}, "m",
+         "position step allowed beyond max speed x dt");
+  p.bind("odometry_gate_quaternion_tolerance", c.quaternion_norm_tolerance, {1e-6, 0.5}, "-",
+         "allowed | |q| - 1 | of the odometry orientation");
+  p.bind("odometry_gate_reanchor_after", c.reanchor_after, {1, 1000}, "-",
+         "consecutive mutually consistent jumps that re-anchor the gate (a relocated estimate)");
   return c;
 }
 
