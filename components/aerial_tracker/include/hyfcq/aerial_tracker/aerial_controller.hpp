@@ -26,6 +26,7 @@
 
 #include "hyfcq/aerial_tracker/thrust_estimator.hpp"
 #include "hyfcq/common/attitude.hpp"
+#include "hyfcq/common/references.hpp"
 
 namespace hyfcq::aerial_tracker {
 
@@ -53,14 +54,7 @@ struct Config {
 };
 
 /// Reference from the mode manager (px4ctrl's PositionCommand), world frame.
-struct Setpoint {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};
-  double yaw_rad{0.0};
-  double yaw_rate_radps{0.0};
-};
+using Setpoint = AerialReference;
 
 /// Estimated state, world frame; orientation body (FLU) → world.
 struct State {

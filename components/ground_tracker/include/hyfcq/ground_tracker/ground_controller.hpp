@@ -52,6 +52,8 @@
 #include <limits>
 #include <string>
 
+#include "hyfcq/common/references.hpp"
+
 namespace hyfcq::ground_tracker {
 
 /// Parameters of the terrestrial law. Defaults: the paper's map and cap; gains and weights are
@@ -89,11 +91,7 @@ struct Config {
 };
 
 /// Desired ground state, world frame (ENU-like, z up). Only x-y of p and v are used.
-struct Setpoint {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
-  double yaw_rad{0.0};
-};
+using Setpoint = GroundReference;
 
 /// Estimated ground state, world frame. Only x-y of p and v are used (v̂ is not used by the law
 /// but is validated so a broken estimator is caught).

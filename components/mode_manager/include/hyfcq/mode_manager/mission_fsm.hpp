@@ -61,6 +61,7 @@
 #include "hyfcq/common/bspline.hpp"
 #include "hyfcq/common/climb_detector.hpp"
 #include "hyfcq/common/mission_state.hpp"
+#include "hyfcq/common/references.hpp"
 #include "hyfcq/mode_manager/manoeuvres.hpp"
 
 namespace hyfcq::mode_manager {
@@ -247,20 +248,10 @@ struct Inputs {
 // ---- Outputs ---------------------------------------------------------------------------------
 
 /// For the ground tracker (paper: p_d, v_d, ψ_d).
-struct GroundSetpoint {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
-  double yaw_rad{0.0};
-};
+using GroundSetpoint = GroundReference;
 
-/// For the aerial tracker (px4ctrl's PositionCommand).
-struct AerialSetpoint {
-  Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d velocity_mps{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d acceleration_mps2{Eigen::Vector3d::Zero()};
-  Eigen::Vector3d jerk_mps3{Eigen::Vector3d::Zero()};
-  double yaw_rad{0.0};
-  double yaw_rate_radps{0.0};
+/// For the aerial tracker (px4ctrl's PositionCommand), with the take-off flag.
+struct AerialSetpoint : AerialReference {
   /// On the ground at the start of a take-off: the tracker spools up to lift-off.
   bool liftoff_spool{false};
 };
