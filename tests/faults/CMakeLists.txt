@@ -3,6 +3,7 @@
 # config/faults/ci.yaml.
 hyfcq_add_gtest(NAME fault_test NETNS TIMEOUT 600 SOURCES fault_test.cpp LIBS hyfcq_topics
                 hyfcq_common)
+target_include_directories(fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
 
 # Process faults through the launcher (issue 8, behaviours 1-5 and 9): `hyfcq faults run` on

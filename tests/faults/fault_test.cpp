@@ -23,6 +23,7 @@
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq {
 namespace {
@@ -65,97 +66,57 @@ rt::Container* g_container = nullptr;
 
 /// Records mission_status, sim_status, bridge_status, component_status and the PX4 rates
 /// setpoints that reach vehicle_sim. Never faulted.
-class Judge final : public rt::Component {
+class Judge final : public testing::BusComponent {
  public:
-  explicit Judge(rt::Node& node)
-      : node_(node),
-        status_sub_(node.create_subscription(rt::topics::kMissionStatus,
-                                             [this](const m::MissionStatus& s) {
-                                               g_obs.status.push_back({ns_to_seconds(node_.now_ns()), s});
-                                             })),
-        sim_sub_(node.create_subscription(rt::topics::kSimStatus,
-                                          [this](const m::SimStatus& s) {
-                                            g_obs.sim.push_back({ns_to_seconds(node_.now_ns()), s});
-                                          })),
-        bridge_sub_(node.create_subscription(rt::topics::kBridgeStatus,
-                                             [](const m::BridgeStatus& s) { g_obs.bridge = s; })),
-        component_sub_(node.create_subscription(
-            rt::topics::kComponentStatus,
-            [](const m::ComponentStatus& s) { g_obs.components[s.component_name()] = s; })),
-        rates_sub_(node.create_subscription(rt::topics::kPx4RatesSetpoint,
-                                            [](const px4m::VehicleRatesSetpoint& r) {
-                                              ++g_obs.rates_setpoints;
-                                              bool finite = std::isfinite(r.roll()) &&
-                                                            std::isfinite(r.pitch()) &&
-                                                            std::isfinite(r.yaw());
-                                              for (float t : r.thrust_body()) {
-                                                finite = finite && std::isfinite(t);
-                                                if (std::isfinite(t)) {
-                                                  g_obs.max_abs_thrust = std::max(
-                                                      g_obs.max_abs_thrust,
-                                                      static_cast<double>(std::abs(t)));
-                                                  if (std::abs(t) > 1.0f) ++g_obs.rates_out_of_range;
-                                                }
-                                              }
-                                              if (!finite) ++g_obs.rates_non_finite;
-                                            })) {}
-
- private:
-  rt::Node& node_;
-  rt::SubscriptionPtr<m::MissionStatus> status_sub_;
-  rt::SubscriptionPtr<m::SimStatus> sim_sub_;
-  rt::SubscriptionPtr<m::BridgeStatus> bridge_sub_;
-  rt::SubscriptionPtr<m::ComponentStatus> component_sub_;
-  rt::SubscriptionPtr<px4m::VehicleRatesSetpoint> rates_sub_;
+  explicit Judge(rt::Node& node) : BusComponent(node) {
+    subscribe(rt::topics::kMissionStatus, [this](const m::MissionStatus& s) {
+      g_obs.status.push_back({ns_to_seconds(now_ns()), s});
+    });
+    subscribe(rt::topics::kSimStatus, [this](const m::SimStatus& s) {
+      g_obs.sim.push_back({ns_to_seconds(now_ns()), s});
+    });
+    subscribe(rt::topics::kBridgeStatus, [](const m::BridgeStatus& s) { g_obs.bridge = s; });
+    subscribe(rt::topics::kComponentStatus,
+              [](const m::ComponentStatus& s) { g_obs.components[s.component_name()] = s; });
+    subscribe(rt::topics::kPx4RatesSetpoint, [](const px4m::VehicleRatesSetpoint& r) {
+      ++g_obs.rates_setpoints;
+      bool finite = std::isfinite(r.roll()) && std::isfinite(r.pitch()) && std::isfinite(r.yaw());
+      for (float t : r.thrust_body()) {
+        finite = finite && std::isfinite(t);
+        if (std::isfinite(t)) {
+          g_obs.max_abs_thrust = std::max(g_obs.max_abs_thrust, static_cast<double>(std::abs(t)));
+          if (std::abs(t) > 1.0f) ++g_obs.rates_out_of_range;
+        }
+      }
+      if (!finite) ++g_obs.rates_non_finite;
+    });
+  }
 };
 HYFCQ_REGISTER_COMPONENT(Judge, "test_fault_judge")
 
 /// Subscribes to the stack's main topics under the same corruption fault as the stack (the
 /// system file gives it a spec), so the test can count corrupted and rejected samples
 /// (per-subscription statistics are private to each component).
-class CorruptionProbe final : public rt::Component {
+class CorruptionProbe final : public testing::BusComponent {
  public:
-  explicit CorruptionProbe(rt::Node& node)
-      : odometry_(node.create_subscription(rt::topics::kOdometry, [](const m::Odometry&) {})),
-        status_(node.create_subscription(rt::topics::kMissionStatus, [](const m::MissionStatus&) {})),
-        trajectory_(node.create_subscription(rt::topics::kTrajectory, [](const m::Trajectory&) {})),
-        ground_sp_(node.create_subscription(rt::topics::kGroundSetpoint,
-                                            [](const m::GroundSetpoint&) {})),
-        aerial_sp_(node.create_subscription(rt::topics::kAerialSetpoint,
-                                            [](const m::AerialSetpoint&) {})),
-        ground_cmd_(node.create_subscription(rt::topics::kGroundCommand,
-                                             [](const m::ActuatorCommand&) {})),
-        aerial_cmd_(node.create_subscription(rt::topics::kAerialCommand,
-                                             [](const m::ActuatorCommand&) {})),
-        px4_odom_(node.create_subscription(rt::topics::kPx4Odometry,
-                                           [](const px4m::VehicleOdometry&) {})) {}
+  explicit CorruptionProbe(rt::Node& node) : BusComponent(node) {
+    subscribe(rt::topics::kOdometry, [](const m::Odometry&) {});
+    subscribe(rt::topics::kMissionStatus, [](const m::MissionStatus&) {});
+    subscribe(rt::topics::kTrajectory, [](const m::Trajectory&) {});
+    subscribe(rt::topics::kGroundSetpoint, [](const m::GroundSetpoint&) {});
+    subscribe(rt::topics::kAerialSetpoint, [](const m::AerialSetpoint&) {});
+    subscribe(rt::topics::kGroundCommand, [](const m::ActuatorCommand&) {});
+    subscribe(rt::topics::kAerialCommand, [](const m::ActuatorCommand&) {});
+    subscribe(rt::topics::kPx4Odometry, [](const px4m::VehicleOdometry&) {});
+  }
   ~CorruptionProbe() override {
-    add(*odometry_);
-    add(*status_);
-    add(*trajectory_);
-    add(*ground_sp_);
-    add(*aerial_sp_);
-    add(*ground_cmd_);
-    add(*aerial_cmd_);
-    add(*px4_odom_);
+    for_each_subscription(
+        [](const rt::SubscriptionStats& stats, const rt::FaultInjector* fault_injector) {
+          g_obs.probe_received += stats.received_local + stats.received_dds;
+          g_obs.probe_corrupt_rejected += stats.corrupt_rejected;
+          if (fault_injector) g_obs.probe_corrupted += fault_injector->corrupted();
+        });
   }
-
- private:
-  template <typename S>
-  static void add(const S& sub) {
-    g_obs.probe_received += sub.stats().received_local + sub.stats().received_dds;
-    g_obs.probe_corrupt_rejected += sub.stats().corrupt_rejected;
-    if (sub.fault_injector()) g_obs.probe_corrupted += sub.fault_injector()->corrupted();
-  }
-
-  rt::SubscriptionPtr<m::Odometry> odometry_;
-  rt::SubscriptionPtr<m::MissionStatus> status_;
-  rt::SubscriptionPtr<m::Trajectory> trajectory_;
-  rt::SubscriptionPtr<m::GroundSetpoint> ground_sp_;
-  rt::SubscriptionPtr<m::AerialSetpoint> aerial_sp_;
-  rt::SubscriptionPtr<m::ActuatorCommand> ground_cmd_;
-  rt::SubscriptionPtr<m::ActuatorCommand> aerial_cmd_;
-  rt::SubscriptionPtr<px4m::VehicleOdometry> px4_odom_;
 };
 HYFCQ_REGISTER_COMPONENT(CorruptionProbe, "test_fault_probe")
 
@@ -170,44 +131,40 @@ struct Action {
 };
 std::vector<Action> g_actions;
 
-class Saboteur final : public rt::Component {
+class Saboteur final : public testing::BusComponent {
  public:
-  explicit Saboteur(rt::Node& node)
-      : node_(node),
-        goal_pub_(node.create_publisher(rt::topics::kGoal)),
-        trajectory_pub_(node.create_publisher(rt::topics::kTrajectory)),
-        ground_cmd_pub_(node.create_publisher(rt::topics::kGroundCommand)),
-        aerial_cmd_pub_(node.create_publisher(rt::topics::kAerialCommand)),
-        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
-        odometry_sub_(node.create_subscription(
-            rt::topics::kOdometry, [this](const m::Odometry& o) {
-              if (!last_odometry_ || o.header().stamp_ns() > last_odometry_->header().stamp_ns()) {
-                last_odometry_ = o;
-              }
-            })) {
-    timer_ = node.create_timer(rt::kNsPerMs, [this] { tick(); });
+  explicit Saboteur(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kGoal, rt::topics::kTrajectory, rt::topics::kGroundCommand,
+              rt::topics::kAerialCommand, rt::topics::kOdometry);
+    subscribe(rt::topics::kOdometry, [this](const m::Odometry& o) {
+      if (!last_odometry_ || o.header().stamp_ns() > last_odometry_->header().stamp_ns()) {
+        last_odometry_ = o;
+      }
+    });
+    every(rt::kNsPerMs, [this] { tick(); });
   }
 
-  int64_t now_ns() const { return node_.now_ns(); }
+  using BusComponent::now_ns;
   void goal(uint32_t id, double x, double y, double z) {
     m::Goal g;
-    g.header().stamp_ns(node_.now_ns());
+    g.header().stamp_ns(now_ns());
     g.goal_id(id);
     g.position_m().x(x);
     g.position_m().y(y);
     g.position_m().z(z);
-    goal_pub_.publish(g);
+    publish(rt::topics::kGoal, g);
   }
-  void trajectory(const m::Trajectory& t) { trajectory_pub_.publish(t); }
+  void trajectory(const m::Trajectory& t) { publish(rt::topics::kTrajectory, t); }
   void command(uint8_t source, double throttle, double rate) {
     m::ActuatorCommand c;
-    c.header().stamp_ns(node_.now_ns());
+    c.header().stamp_ns(now_ns());
     c.source(source);
     c.throttle(throttle);
     c.body_rates_radps().x(rate);
     c.body_rates_radps().y(rate);
     c.body_rates_radps().z(rate);
-    (source == m::TRACKER_AERIAL ? aerial_cmd_pub_ : ground_cmd_pub_).publish(c);
+    publish(source == m::TRACKER_AERIAL ? rt::topics::kAerialCommand : rt::topics::kGroundCommand,
+            c);
   }
   /// Publishes a copy of the latest real odometry, stamped 1 ms after it (so it is not a
   /// duplicate), changed by `edit`: finite garbage such as a position jump.
@@ -216,7 +173,7 @@ class Saboteur final : public rt::Component {
     m::Odometry o = *last_odometry_;
     o.header().stamp_ns(o.header().stamp_ns() + rt::kNsPerMs);
     edit(o);
-    odometry_pub_.publish(o);
+    publish(rt::topics::kOdometry, o);
   }
   static void freeze(const std::string& component, bool frozen) {
     rt::Node* n = g_container ? g_container->node(component) : nullptr;
@@ -226,7 +183,7 @@ class Saboteur final : public rt::Component {
 
  private:
   void tick() {
-    const double t = ns_to_seconds(node_.now_ns());
+    const double t = ns_to_seconds(now_ns());
     for (Action& a : g_actions) {
       if (!a.done && t >= a.at_s) {
         a.done = true;
@@ -236,15 +193,7 @@ class Saboteur final : public rt::Component {
     }
   }
 
-  rt::Node& node_;
-  rt::Publisher<m::Goal> goal_pub_;
-  rt::Publisher<m::Trajectory> trajectory_pub_;
-  rt::Publisher<m::ActuatorCommand> ground_cmd_pub_;
-  rt::Publisher<m::ActuatorCommand> aerial_cmd_pub_;
-  rt::Publisher<m::Odometry> odometry_pub_;
   std::optional<m::Odometry> last_odometry_;
-  rt::SubscriptionPtr<m::Odometry> odometry_sub_;
-  rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(Saboteur, "test_fault_saboteur")
 

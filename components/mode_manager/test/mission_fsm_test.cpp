@@ -211,8 +211,35 @@ std::optional<TrajectoryUpdate> straight_planner(const PlanRequest& r, int) {
                           make_trajectory({r.start_position_m, r.goal_m}, r.stamp_ns)};
 }
 
+/// Gives `w` the straight planner and sends it `goal_m`.
+void start_straight(World& w, const Eigen::Vector3d& goal_m) {
+  w.planner = straight_planner;
+  w.send_goal(goal_m);
+}
+
 bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
+}
+
+/// How a test brings the FSM into a tracking state: planner, goal, state, longest wait.
+struct Approach {
+  World::PlannerFn planner;
+  Eigen::Vector3d goal_m;
+  MissionState tracking;
+  double max_wait_s;
+};
+
+/// Straight ground lines to a goal 4 m ahead: CRAWL_TRACKING within 1 s.
+const Approach kCrawlApproach{straight_planner, {4.0, 0.0, 0.0}, MissionState::kCrawlTracking, 1.0};
+
+/// Gives `w` the planner and goal of `approach`, steps until its tracking state (at most
+/// max_wait_s), then `tracked_s` more; false if the tracking did not start.
+bool reach_tracking(World& w, const Approach& approach, double tracked_s = 0.0) {
+  w.planner = approach.planner;
+  w.send_goal(approach.goal_m);
+  if (!w.run_until_state(approach.tracking, approach.max_wait_s)) return false;
+  w.run_for(tracked_s);
+  return true;
 }
 
 // ---- Config and goals ------------------------------------------------------------------------
@@ -278,8 +305,7 @@ TEST(MissionFsm, GoalWithoutOdometryIsRefused) {
 
 TEST(MissionFsm, GroundOnlyRunReachesGoal) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+  start_straight(w, Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_EQ(w.out.status.state, MissionState::kPlanning);
   ASSERT_TRUE(w.out.plan_request.has_value());
   const PlanRequest req = *w.out.plan_request;
@@ -323,6 +349,9 @@ std::optional<TrajectoryUpdate> hybrid_planner(const PlanRequest& r, int index) 
   }
   return TrajectoryUpdate{r.request_id, make_trajectory(pts, r.stamp_ns)};
 }
+
+/// The route over the wall to x = 6 m: FLY_TRACKING within 30 s.
+const Approach kFlightApproach{hybrid_planner, {6.0, 0.0, 0.0}, MissionState::kFlyTracking, 30.0};
 
 TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
   World w;
@@ -391,10 +420,7 @@ TEST(MissionFsm, GroundAirGroundRunPassesEveryState) {
 
 TEST(MissionFsm, TrackerFollowsSetpointHeightDuringFlight) {
   World w;
-  w.planner = hybrid_planner;
-  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
-  w.run_for(0.5);
+  ASSERT_TRUE(reach_tracking(w, kFlightApproach, 0.5));
   ASSERT_EQ(w.fsm.state(), MissionState::kFlyTracking);
   EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
   EXPECT_GE(w.out.aerial.position_m.z(), kZThreshold);
@@ -405,10 +431,7 @@ TEST(MissionFsm, TrackerFollowsSetpointHeightDuringFlight) {
 
 TEST(MissionFsm, StaleOdometryHoldsThenRecovers) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
-  w.run_for(1.0);
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 1.0));
   w.publish_odometry = false;
   const Eigen::Vector3d last_position = w.last_published.position_m;
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 1.0));
@@ -429,10 +452,7 @@ TEST(MissionFsm, StaleOdometryHoldsThenRecovers) {
 
 TEST(MissionFsm, StaleOdometryInAirHovers) {
   World w;
-  w.planner = hybrid_planner;
-  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
-  w.run_for(0.3);
+  ASSERT_TRUE(reach_tracking(w, kFlightApproach, 0.3));
   w.publish_odometry = false;
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 1.0));
   EXPECT_EQ(w.out.active_tracker, ActiveTracker::kAerial);
@@ -442,10 +462,7 @@ TEST(MissionFsm, StaleOdometryInAirHovers) {
 
 TEST(MissionFsm, PlannerLostWhileCrawlingStopsThenReplansWhenAlive) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
-  w.run_for(1.0);
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 1.0));
   const double x_lost = w.robot.position_m.x();
   w.planner_alive = false;
   w.step();
@@ -471,10 +488,7 @@ TEST(MissionFsm, PlannerLostWhileCrawlingStopsThenReplansWhenAlive) {
 
 TEST(MissionFsm, PlannerLostInFlightHovers) {
   World w;
-  w.planner = hybrid_planner;
-  w.send_goal(Eigen::Vector3d(6.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kFlyTracking, 30.0));
-  w.run_for(0.3);
+  ASSERT_TRUE(reach_tracking(w, kFlightApproach, 0.3));
   w.planner_alive = false;
   w.step();
   ASSERT_EQ(w.out.status.state, MissionState::kHold);
@@ -490,9 +504,7 @@ TEST(MissionFsm, PlannerLostInFlightHovers) {
 
 TEST(MissionFsm, PlannerLostHoldProbesAndWaitsForTheRestartedPlanner) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach));
   w.planner_alive = false;
   w.step();
   ASSERT_EQ(w.fsm.state(), MissionState::kHold);
@@ -513,8 +525,7 @@ TEST(MissionFsm, PlannerLostIsIgnoredWhenConfiguredSo) {
   Config c;
   c.hold_on_planner_lost = false;
   World w(c);
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+  start_straight(w, Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
   w.planner_alive = false;
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 20.0));
@@ -796,10 +807,7 @@ TEST(MissionFsm, MorphUnderWayIsNotCommandedAgain) {
 
 TEST(MissionFsm, LargeTrackingErrorHoldsThenReplans) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
-  w.run_for(1.0);
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 1.0));
   w.robot.position_m.y() += 0.8;  // pushed sideways
   w.step();
   ASSERT_EQ(w.fsm.state(), MissionState::kHold);
@@ -815,8 +823,7 @@ TEST(MissionFsm, RecoveriesAreBounded) {
   Config c;
   c.max_hold_recoveries = 1;
   World w(c);
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
+  start_straight(w, Eigen::Vector3d(4.0, 0.0, 0.0));
   for (int round = 0; round < 2; ++round) {
     ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 3.0));
     w.run_for(0.5);
@@ -832,10 +839,7 @@ TEST(MissionFsm, RecoveriesAreBounded) {
 
 TEST(MissionFsm, NewGoalDuringTrackingReplans) {
   World w;
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
-  w.run_for(1.0);
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 1.0));
   w.step(Eigen::Vector3d(1.0, 2.0, 0.0));
   EXPECT_EQ(w.fsm.state(), MissionState::kPlanning);
   ASSERT_TRUE(w.out.plan_request.has_value());
@@ -848,8 +852,7 @@ TEST(MissionFsm, TransitionLogIsBounded) {
   Config c;
   c.max_transition_log = 2;
   World w(c);
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  start_straight(w, Eigen::Vector3d(1.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 10.0));
   ASSERT_EQ(w.fsm.transitions().size(), 2u);
   EXPECT_EQ(w.fsm.transitions().back().to, MissionState::kGoalReached);
@@ -1196,9 +1199,7 @@ TEST(MissionFsm, RefusalInAnExhaustedHoldIsNotRewrittenByTheHold) {
   Config c;
   c.max_hold_recoveries = 0;
   World w(c);
-  w.planner = straight_planner;
-  w.send_goal(Eigen::Vector3d(4.0, 0.0, 0.0));
-  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlTracking, 1.0));
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach));
   w.robot.position_m.y() += 0.8;
   w.step();
   ASSERT_EQ(w.fsm.state(), MissionState::kHold);

@@ -7,6 +7,7 @@
 
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq::runtime {
 namespace {
@@ -30,43 +31,25 @@ struct Received {
 };
 Received g_received;
 
-class PingRecorder final : public Component {
- public:
-  explicit PingRecorder(Node& node)
-      : node_(node),
-        sub_(node.create_subscription(
-            topics::kPing,
-            [this](const m::Ping& p) {
-              std::lock_guard<std::mutex> lock(g_received.mutex);
-              g_received.samples.emplace_back(node_.now_ns(), p.seq());
-              ++g_received.count;
-            },
-            SubscriptionOptions{[](uint64_t total) { g_received.deadline_missed = total; },
-                                50 * kNsPerMs, {}})) {}
+const ComponentRegistrar kPingRecorder = testing::register_listener(
+    "test_ping_recorder", topics::kPing,
+    [](Node& node, const m::Ping& p) {
+      std::lock_guard<std::mutex> lock(g_received.mutex);
+      g_received.samples.emplace_back(node.now_ns(), p.seq());
+      ++g_received.count;
+    },
+    SubscriptionOptions{
+        [](uint64_t total) { g_received.deadline_missed = total; }, 50 * kNsPerMs, {}});
 
- private:
-  Node& node_;
-  SubscriptionPtr<m::Ping> sub_;
-};
-HYFCQ_REGISTER_COMPONENT(PingRecorder, "test_ping_recorder")
-
-class LivelinessWatcher final : public Component {
- public:
-  explicit LivelinessWatcher(Node& node)
-      : sub_(node.create_subscription(
-            topics::kPlannerStatus, [](const m::PlannerStatus&) {},
-            SubscriptionOptions{{}, 0, [](bool alive) {
-                                  if (alive) {
-                                    ++g_received.liveliness_gained;
-                                  } else {
-                                    ++g_received.liveliness_lost;
-                                  }
-                                }})) {}
-
- private:
-  SubscriptionPtr<m::PlannerStatus> sub_;
-};
-HYFCQ_REGISTER_COMPONENT(LivelinessWatcher, "test_liveliness_watcher")
+const ComponentRegistrar kLivelinessWatcher = testing::register_listener(
+    "test_liveliness_watcher", topics::kPlannerStatus, [](Node&, const m::PlannerStatus&) {},
+    SubscriptionOptions{{}, 0, [](bool alive) {
+                          if (alive) {
+                            ++g_received.liveliness_gained;
+                          } else {
+                            ++g_received.liveliness_lost;
+                          }
+                        }});
 
 SystemConfig system_of(const std::string& yaml) {
   return parse_system(YAML::Load(yaml), "bus_test", ".");
@@ -120,18 +103,20 @@ TEST(Bus, TwoParticipantsDiscoverEachOtherAndExchangeOverDds) {
   }
 }
 
+/// Runs the talker (given `talker_params`) and the ping recorder in a lockstep container for
+/// `duration_s` (as YAML), with the top-level keys `extra` (e.g. faults); returns the end time.
+int64_t run_talker_lockstep_ns(const std::string& duration_s, const std::string& talker_params,
+                               const std::string& extra = "") {
+  Container c(system_of("executor: lockstep\nduration_s: " + duration_s + "\n" + extra +
+                        "\ncomponents:\n  - {plugin: talker, params: " + talker_params +
+                        "}\n  - {plugin: test_ping_recorder}\n"));
+  c.run();
+  return c.lockstep()->now_ns();
+}
+
 std::vector<std::pair<int64_t, uint64_t>> lockstep_run(const std::string& faults) {
   g_received.clear();
-  Container c(system_of(R"(
-executor: lockstep
-duration_s: 2.0
-)" + faults + R"(
-components:
-  - {plugin: talker, params: {rate_hz: 100}}
-  - {plugin: test_ping_recorder}
-)"));
-  c.run();
-  EXPECT_EQ(c.lockstep()->now_ns(), 2 * kNsPerS);
+  EXPECT_EQ(run_talker_lockstep_ns("2.0", "{rate_hz: 100}", faults), 2 * kNsPerS);
   std::lock_guard<std::mutex> lock(g_received.mutex);
   return g_received.samples;
 }
@@ -162,14 +147,7 @@ TEST(Bus, LockstepFaultsAreSeededAndReproducible) {
 TEST(Bus, DeadlineMissedFiresWhenThePublisherStops) {
   g_received.clear();
   g_received.deadline_missed = 0;
-  Container c(system_of(R"(
-executor: lockstep
-duration_s: 1.0
-components:
-  - {plugin: talker, params: {rate_hz: 100, count: 20}}
-  - {plugin: test_ping_recorder}
-)"));
-  c.run();
+  run_talker_lockstep_ns("1.0", "{rate_hz: 100, count: 20}");
   EXPECT_EQ(g_received.count.load(), 20);
   // Talker stops at 200 ms; deadline 50 ms checked every 50 ms until 1 s.
   EXPECT_GE(g_received.deadline_missed.load(), 12u);
@@ -178,15 +156,8 @@ components:
 
 TEST(Bus, CorruptedPayloadsAreRejectedOrDeliveredButNeverCrash) {
   g_received.clear();
-  Container c(system_of(R"(
-executor: lockstep
-duration_s: 2.0
-faults: [{topic: ping, corrupt: 1.0, seed: 3}]
-components:
-  - {plugin: talker, params: {rate_hz: 100, payload_bytes: 64}}
-  - {plugin: test_ping_recorder}
-)"));
-  c.run();
+  run_talker_lockstep_ns("2.0", "{rate_hz: 100, payload_bytes: 64}",
+                         "faults: [{topic: ping, corrupt: 1.0, seed: 3}]");
   EXPECT_LE(g_received.count.load(), 200);
 }
 

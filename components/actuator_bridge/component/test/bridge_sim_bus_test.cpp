@@ -21,6 +21,7 @@
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq {
 namespace {
@@ -53,51 +54,40 @@ struct Script {
 };
 Script g;
 
-class ScriptedTracker final : public rt::Component {
+class ScriptedTracker final : public testing::BusComponent {
  public:
-  explicit ScriptedTracker(rt::Node& node)
-      : node_(node),
-        active_pub_(node.create_publisher(rt::topics::kActiveTracker)),
-        ground_pub_(node.create_publisher(rt::topics::kGroundCommand)),
-        aerial_pub_(node.create_publisher(rt::topics::kAerialCommand)),
-        morph_pub_(node.create_publisher(rt::topics::kMorphCommand)),
-        sim_sub_(node.create_subscription(rt::topics::kSimStatus,
-                                          [](const m::SimStatus& s) { g.sim.push_back(s); })),
-        odom_sub_(node.create_subscription(
-            rt::topics::kOdometry, [](const m::Odometry& o) { g.odometry.push_back(o); })),
-        bridge_sub_(node.create_subscription(rt::topics::kBridgeStatus,
-                                             [](const m::BridgeStatus& b) { g.bridge = b; })),
-        autopilot_sub_(node.create_subscription(
-            rt::topics::kAutopilotState, [](const m::AutopilotState& a) { g.autopilot = a; })),
-        morph_sub_(node.create_subscription(rt::topics::kMorphState,
-                                            [](const m::MorphState& s) { g.morph = s; })),
-        imu_sub_(node.create_subscription(rt::topics::kImu, [](const m::Imu& i) {
-          ++g.imu_count;
-          g.imu = i;
-        })),
-        command_sub_(node.create_subscription(
-            rt::topics::kPx4VehicleCommand,
-            [this](const px4_msgs::msg::VehicleCommand& c) {
-              g.vehicle_commands_s.push_back(node_.now_ns() * 1e-9);
-              g.vehicle_commands.push_back(c);
-            })),
-        status_sub_(node.create_subscription(
-            rt::topics::kPx4Status,
-            [](const px4_msgs::msg::VehicleStatus&) { ++g.px4_status_count; })) {
-    timer_ = node.create_timer(20 * rt::kNsPerMs, [this] { tick(); });
+  explicit ScriptedTracker(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kActiveTracker, rt::topics::kGroundCommand, rt::topics::kAerialCommand,
+              rt::topics::kMorphCommand);
+    subscribe(rt::topics::kSimStatus, [](const m::SimStatus& s) { g.sim.push_back(s); });
+    subscribe(rt::topics::kOdometry, [](const m::Odometry& o) { g.odometry.push_back(o); });
+    subscribe(rt::topics::kBridgeStatus, [](const m::BridgeStatus& b) { g.bridge = b; });
+    subscribe(rt::topics::kAutopilotState, [](const m::AutopilotState& a) { g.autopilot = a; });
+    subscribe(rt::topics::kMorphState, [](const m::MorphState& s) { g.morph = s; });
+    subscribe(rt::topics::kImu, [](const m::Imu& i) {
+      ++g.imu_count;
+      g.imu = i;
+    });
+    subscribe(rt::topics::kPx4VehicleCommand, [this](const px4_msgs::msg::VehicleCommand& c) {
+      g.vehicle_commands_s.push_back(now_ns() * 1e-9);
+      g.vehicle_commands.push_back(c);
+    });
+    subscribe(rt::topics::kPx4Status,
+              [](const px4_msgs::msg::VehicleStatus&) { ++g.px4_status_count; });
+    every(20 * rt::kNsPerMs, [this] { tick(); });
   }
 
  private:
   void tick() {
     m::ActiveTracker a;
-    a.header().stamp_ns(node_.now_ns());
+    a.header().stamp_ns(now_ns());
     a.tracker(g.active_tracker);
-    active_pub_.publish(a);
+    publish(rt::topics::kActiveTracker, a);
     if (g.morph_target && g.morph_target != sent_morph_) {
       m::MorphCommand mc;
-      mc.header().stamp_ns(node_.now_ns());
+      mc.header().stamp_ns(now_ns());
       mc.target(*g.morph_target);
-      morph_pub_.publish(mc);
+      publish(rt::topics::kMorphCommand, mc);
       sent_morph_ = g.morph_target;
     }
     if (!g.send) return;
@@ -108,27 +98,13 @@ class ScriptedTracker final : public rt::Component {
       throttle = std::clamp(0.45 + 0.25 * e - 0.25 * s.true_velocity_mps().z(), 0.2, 0.7);
     }
     m::ActuatorCommand c;
-    c.header().stamp_ns(node_.now_ns());
+    c.header().stamp_ns(now_ns());
     c.source(g.aerial ? m::TRACKER_AERIAL : m::TRACKER_GROUND);
     c.throttle(throttle);
     c.body_rates_radps(to_msg(g.rates_flu_radps));
-    (g.aerial ? aerial_pub_ : ground_pub_).publish(c);
+    publish(g.aerial ? rt::topics::kAerialCommand : rt::topics::kGroundCommand, c);
   }
 
-  rt::Node& node_;
-  rt::Publisher<m::ActiveTracker> active_pub_;
-  rt::Publisher<m::ActuatorCommand> ground_pub_;
-  rt::Publisher<m::ActuatorCommand> aerial_pub_;
-  rt::Publisher<m::MorphCommand> morph_pub_;
-  rt::SubscriptionPtr<m::SimStatus> sim_sub_;
-  rt::SubscriptionPtr<m::Odometry> odom_sub_;
-  rt::SubscriptionPtr<m::BridgeStatus> bridge_sub_;
-  rt::SubscriptionPtr<m::AutopilotState> autopilot_sub_;
-  rt::SubscriptionPtr<m::MorphState> morph_sub_;
-  rt::SubscriptionPtr<m::Imu> imu_sub_;
-  rt::SubscriptionPtr<px4_msgs::msg::VehicleCommand> command_sub_;
-  rt::SubscriptionPtr<px4_msgs::msg::VehicleStatus> status_sub_;
-  rt::TimerHandle timer_;
   std::optional<uint8_t> sent_morph_;
 };
 HYFCQ_REGISTER_COMPONENT(ScriptedTracker, "test_scripted_tracker")
@@ -218,6 +194,18 @@ class Rig {
     return false;
   }
 
+  /// Waits for offboard (wait_for_offboard), then has the tracker send ground commands of
+  /// `throttle` and `rates_flu_radps` for `seconds`; false if offboard never came.
+  bool crawl_after_offboard(double throttle, double seconds,
+                            const Eigen::Vector3d& rates_flu_radps = Eigen::Vector3d::Zero()) {
+    if (!wait_for_offboard()) return false;
+    g.send = true;
+    g.throttle = throttle;
+    g.rates_flu_radps = rates_flu_radps;
+    run_for(seconds);
+    return true;
+  }
+
  private:
   std::unique_ptr<rt::Container> container_;
 };
@@ -270,10 +258,7 @@ TEST(BridgeSim, ArmsAndEntersOffboardWithinThreeSeconds) {
 
 TEST(BridgeSim, WatchdogZeroesThrottleWhenCommandsStop) {
   Rig rig;
-  ASSERT_TRUE(rig.wait_for_offboard());
-  g.send = true;
-  g.throttle = 0.15;
-  rig.run_for(2.0);
+  ASSERT_TRUE(rig.crawl_after_offboard(0.15, 2.0));
   EXPECT_GT(forward_speed(last_sim()), 0.8);  // 6.838 * 0.15 = 1.03 m/s
   ASSERT_TRUE(g.bridge);
   EXPECT_FALSE(g.bridge->watchdog_active());
@@ -325,10 +310,7 @@ TEST(BridgeSim, NonFiniteCommandsAreRejectedAndNeverReachTheSim) {
 
 TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
   Rig rig;
-  ASSERT_TRUE(rig.wait_for_offboard());
-  g.send = true;
-  g.throttle = 0.15;
-  rig.run_for(1.0);
+  ASSERT_TRUE(rig.crawl_after_offboard(0.15, 1.0));
   EXPECT_GT(forward_speed(last_sim()), 0.5);
   rig.node("actuator_bridge").callback_group().set_frozen(true);  // stream and setpoints stop
   rig.run_for(0.3);
@@ -344,10 +326,8 @@ TEST(BridgeSim, OffboardLossFailsafeWhenTheBridgeFreezes) {
 
 TEST(BridgeSim, CrawlThrottleIsClampedToPointTwo) {
   Rig rig;
-  ASSERT_TRUE(rig.wait_for_offboard());
-  g.send = true;
-  g.throttle = 0.5;  // unclamped: beyond the linear range, ~2.5 m/s saturation (3.4 linear)
-  rig.run_for(3.0);
+  // Unclamped, 0.5 is beyond the linear range, ~2.5 m/s saturation (3.4 linear).
+  ASSERT_TRUE(rig.crawl_after_offboard(0.5, 3.0));
   const size_t from = g.sim.size();
   rig.run_for(1.0);
   ASSERT_GT(g.sim.size(), from + 10);
@@ -361,11 +341,8 @@ TEST(BridgeSim, CrawlThrottleIsClampedToPointTwo) {
 
 TEST(BridgeSim, OdometryInEnuMatchesGroundTruth) {
   Rig rig;
-  ASSERT_TRUE(rig.wait_for_offboard());
-  g.send = true;
-  g.throttle = 0.15;
-  g.rates_flu_radps = {0.0, 0.0, 0.5};  // turn left (counter-clockwise seen from above)
-  rig.run_for(3.0);
+  // Turning left (counter-clockwise seen from above).
+  ASSERT_TRUE(rig.crawl_after_offboard(0.15, 3.0, {0.0, 0.0, 0.5}));
   // Really moved left and turned: a frame mistake (NED vs ENU, FRD vs FLU) cannot pass below.
   EXPECT_GT(last_sim().true_position_m().y(), 0.3);
   EXPECT_GT(yaw_of(last_sim().true_orientation()), 0.5);

@@ -10,6 +10,7 @@
 #include "hyfcq/common/msg_conversions.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq {
 namespace {
@@ -24,16 +25,15 @@ struct Seen {
 Seen g_seen;
 
 /// Sends scripted plan requests once the map is there, records the answers.
-class Requester final : public rt::Component {
+class Requester final : public testing::BusComponent {
  public:
-  explicit Requester(rt::Node& node)
-      : node_(node),
-        pub_(node.create_publisher(rt::topics::kPlanRequest)),
-        status_sub_(node.create_subscription(rt::topics::kPlannerStatus,
-                                             [](const m::PlannerStatus& s) { g_seen.status[s.request_id()] = s; })),
-        traj_sub_(node.create_subscription(rt::topics::kTrajectory,
-                                           [](const m::Trajectory& t) { g_seen.trajectories[t.request_id()] = t; })) {
-    timer_ = node.create_timer(500 * rt::kNsPerMs, [this] { tick(); });
+  explicit Requester(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kPlanRequest);
+    subscribe(rt::topics::kPlannerStatus,
+              [](const m::PlannerStatus& s) { g_seen.status[s.request_id()] = s; });
+    subscribe(rt::topics::kTrajectory,
+              [](const m::Trajectory& t) { g_seen.trajectories[t.request_id()] = t; });
+    every(500 * rt::kNsPerMs, [this] { tick(); });
   }
 
  private:
@@ -42,8 +42,8 @@ class Requester final : public rt::Component {
     r.request_id(id);
     r.start_position_m(to_msg(Eigen::Vector3d(start_x, 0.0, 0.0)));
     r.goal_position_m(to_msg(goal));
-    r.start_time_ns(node_.now_ns());
-    pub_.publish(r);
+    r.start_time_ns(now_ns());
+    publish(rt::topics::kPlanRequest, r);
   }
   void tick() {
     switch (++ticks_) {
@@ -55,12 +55,7 @@ class Requester final : public rt::Component {
       default: break;
     }
   }
-  rt::Node& node_;
   int ticks_{0};
-  rt::Publisher<m::PlanRequest> pub_;
-  rt::SubscriptionPtr<m::PlannerStatus> status_sub_;
-  rt::SubscriptionPtr<m::Trajectory> traj_sub_;
-  rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(Requester, "test_plan_requester")
 

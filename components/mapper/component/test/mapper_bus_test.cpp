@@ -23,13 +23,13 @@
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
 #include "mapper_component.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq::mapper {
 namespace {
 
 namespace fs = std::filesystem;
 namespace m = hyfcq_msgs::msg;
-using runtime::Component;
 using runtime::Container;
 using runtime::kNsPerMs;
 using runtime::kNsPerS;
@@ -69,59 +69,44 @@ int64_t wall_now_ns() {
 
 // ---- test components, registered in this executable
 
-/// Records every map it receives.
-class MapRecorder final : public Component {
- public:
-  explicit MapRecorder(Node& node)
-      : node_(node),
-        sub_(node.create_subscription(runtime::topics::kMap, [this](const m::OccupancyMap& map) {
-          MapReceipt r{node_.name(), wall_now_ns(), node_.now_ns(), map};
-          std::lock_guard<std::mutex> lock(g_shared.mutex);
-          g_shared.maps.push_back(std::move(r));
-        })) {}
+/// A handler that appends every message `keep` accepts (all without it) to `out`, under
+/// g_shared.mutex.
+template <typename M>
+typename testing::Listener<M>::Handler append_locked(std::vector<M>& out,
+                                                     std::function<bool(const M&)> keep = nullptr) {
+  return [&out, keep = std::move(keep)](Node&, const M& message) {
+    if (keep && !keep(message)) return;
+    std::lock_guard<std::mutex> lock(g_shared.mutex);
+    out.push_back(message);
+  };
+}
 
- private:
-  Node& node_;
-  runtime::SubscriptionPtr<m::OccupancyMap> sub_;
-};
-HYFCQ_REGISTER_COMPONENT(MapRecorder, "test_map_recorder")
+/// Records every map it receives.
+const runtime::ComponentRegistrar kMapRecorder = testing::register_listener(
+    "test_map_recorder", runtime::topics::kMap, [](Node& node, const m::OccupancyMap& map) {
+      MapReceipt r{node.name(), wall_now_ns(), node.now_ns(), map};
+      std::lock_guard<std::mutex> lock(g_shared.mutex);
+      g_shared.maps.push_back(std::move(r));
+    });
 
 /// Records the mapper's status messages.
-class StatusRecorder final : public Component {
- public:
-  explicit StatusRecorder(Node& node)
-      : sub_(node.create_subscription(runtime::topics::kComponentStatus,
-                                      [](const m::ComponentStatus& s) {
-                                        if (s.component_name() != "mapper") return;
-                                        std::lock_guard<std::mutex> lock(g_shared.mutex);
-                                        g_shared.statuses.push_back(s);
-                                      })) {}
-
- private:
-  runtime::SubscriptionPtr<m::ComponentStatus> sub_;
-};
-HYFCQ_REGISTER_COMPONENT(StatusRecorder, "test_status_recorder")
+const runtime::ComponentRegistrar kStatusRecorder = testing::register_listener(
+    "test_status_recorder", runtime::topics::kComponentStatus,
+    append_locked<m::ComponentStatus>(g_shared.statuses, [](const m::ComponentStatus& s) {
+      return s.component_name() == "mapper";
+    }));
 
 /// Records the mapper's obstacle clouds.
-class ObstacleCloudRecorder final : public Component {
- public:
-  explicit ObstacleCloudRecorder(Node& node)
-      : sub_(node.create_subscription(runtime::topics::kObstacleCloud, [](const m::PointCloud& c) {
-          std::lock_guard<std::mutex> lock(g_shared.mutex);
-          g_shared.obstacle_clouds.push_back(c);
-        })) {}
-
- private:
-  runtime::SubscriptionPtr<m::PointCloud> sub_;
-};
-HYFCQ_REGISTER_COMPONENT(ObstacleCloudRecorder, "test_obstacle_cloud_recorder")
+const runtime::ComponentRegistrar kObstacleCloudRecorder =
+    testing::register_listener("test_obstacle_cloud_recorder", runtime::topics::kObstacleCloud,
+                               append_locked(g_shared.obstacle_clouds));
 
 /// Publishes queued clouds on depth_points, one per 10 ms tick.
-class CloudSource final : public Component {
+class CloudSource final : public testing::BusComponent {
  public:
-  explicit CloudSource(Node& node)
-      : node_(node), pub_(node.create_publisher(runtime::topics::kDepthPoints)) {
-    timer_ = node.create_timer(10 * kNsPerMs, [this] { tick(); });
+  explicit CloudSource(Node& node) : BusComponent(node) {
+    advertise(runtime::topics::kDepthPoints);
+    every(10 * kNsPerMs, [this] { tick(); });
   }
 
  private:
@@ -133,13 +118,9 @@ class CloudSource final : public Component {
       next = std::move(g_shared.clouds_to_send.front());
       g_shared.clouds_to_send.pop_front();
     }
-    next->first.header().stamp_ns(node_.now_ns() + next->second);
-    pub_.publish(std::move(next->first));
+    next->first.header().stamp_ns(now_ns() + next->second);
+    publish(runtime::topics::kDepthPoints, next->first);
   }
-
-  Node& node_;
-  runtime::Publisher<m::PointCloud> pub_;
-  runtime::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(CloudSource, "test_cloud_source")
 

@@ -23,6 +23,7 @@
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq::mode_manager {
 namespace {
@@ -103,20 +104,17 @@ void reset_world() {
 // ---- test components
 
 /// Odometry at 100 Hz that follows the active tracker's setpoint exactly; sends scripted goals.
-class FakeVehicle final : public rt::Component {
+class FakeVehicle final : public testing::BusComponent {
  public:
-  explicit FakeVehicle(rt::Node& node)
-      : node_(node),
-        odometry_pub_(node.create_publisher(rt::topics::kOdometry)),
-        goal_pub_(node.create_publisher(rt::topics::kGoal)),
-        ground_sub_(node.create_subscription(
-            rt::topics::kGroundSetpoint, [](const m::GroundSetpoint& s) { g_vehicle.ground = s; })),
-        aerial_sub_(node.create_subscription(
-            rt::topics::kAerialSetpoint, [](const m::AerialSetpoint& s) { g_vehicle.aerial = s; })),
-        tracker_sub_(node.create_subscription(
-            rt::topics::kActiveTracker,
-            [](const m::ActiveTracker& a) { g_vehicle.tracker = a.tracker(); })) {
-    timer_ = node.create_timer(10 * kMs, [this] { tick(); });
+  explicit FakeVehicle(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kOdometry, rt::topics::kGoal);
+    subscribe(rt::topics::kGroundSetpoint,
+              [](const m::GroundSetpoint& s) { g_vehicle.ground = s; });
+    subscribe(rt::topics::kAerialSetpoint,
+              [](const m::AerialSetpoint& s) { g_vehicle.aerial = s; });
+    subscribe(rt::topics::kActiveTracker,
+              [](const m::ActiveTracker& a) { g_vehicle.tracker = a.tracker(); });
+    every(10 * kMs, [this] { tick(); });
   }
 
  private:
@@ -139,70 +137,55 @@ class FakeVehicle final : public rt::Component {
     }
     if (v.goal_to_send) {
       m::Goal g = *v.goal_to_send;
-      g.header().stamp_ns(node_.now_ns());
-      goal_pub_.publish(g);
+      g.header().stamp_ns(now_ns());
+      publish(rt::topics::kGoal, g);
       v.goal_to_send.reset();
     }
     if (!v.publish_odometry) return;
     m::Odometry o;
-    o.header().stamp_ns(node_.now_ns());
+    o.header().stamp_ns(now_ns());
     o.header().frame_id("world");
     o.position_m(to_msg(v.position_m));
     if (v.nan_odometry) o.position_m().x(kNaN);
     o.velocity_mps(to_msg(v.velocity_mps));
     o.orientation(to_msg(Eigen::Quaterniond(Eigen::AngleAxisd(v.yaw_rad, Eigen::Vector3d::UnitZ()))));
-    odometry_pub_.publish(o);
+    publish(rt::topics::kOdometry, o);
   }
-
-  rt::Node& node_;
-  rt::Publisher<m::Odometry> odometry_pub_;
-  rt::Publisher<m::Goal> goal_pub_;
-  rt::SubscriptionPtr<m::GroundSetpoint> ground_sub_;
-  rt::SubscriptionPtr<m::AerialSetpoint> aerial_sub_;
-  rt::SubscriptionPtr<m::ActiveTracker> tracker_sub_;
-  rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(FakeVehicle, "test_mm_vehicle")
 
 /// Morph state at 50 Hz; a MorphCommand starts a morph that ends after morph_duration_s.
-class FakeMorph final : public rt::Component {
+class FakeMorph final : public testing::BusComponent {
  public:
-  explicit FakeMorph(rt::Node& node)
-      : node_(node),
-        state_pub_(node.create_publisher(rt::topics::kMorphState)),
-        command_sub_(node.create_subscription(rt::topics::kMorphCommand,
-                                              [this](const m::MorphCommand& c) {
-                                                g_morph.commands.push_back(c);
-                                                if (g_morph.refuse_commands > 0) {
-                                                  --g_morph.refuse_commands;
-                                                  return;
-                                                }
-                                                g_morph.target = c.target();
-                                                g_morph.state = m::MORPH_STATE_MORPHING;
-                                                g_morph.morph_started_ns = node_.now_ns();
-                                              })) {
-    timer_ = node.create_timer(20 * kMs, [this] { tick(); });
+  explicit FakeMorph(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kMorphState);
+    subscribe(rt::topics::kMorphCommand, [this](const m::MorphCommand& c) {
+      g_morph.commands.push_back(c);
+      if (g_morph.refuse_commands > 0) {
+        --g_morph.refuse_commands;
+        return;
+      }
+      g_morph.target = c.target();
+      g_morph.state = m::MORPH_STATE_MORPHING;
+      g_morph.morph_started_ns = now_ns();
+    });
+    every(20 * kMs, [this] { tick(); });
   }
 
  private:
   void tick() {
     MorphScript& s = g_morph;
-    const double elapsed_s = static_cast<double>(node_.now_ns() - s.morph_started_ns) / 1e9;
+    const double elapsed_s = static_cast<double>(now_ns() - s.morph_started_ns) / 1e9;
     if (s.state == m::MORPH_STATE_MORPHING && elapsed_s >= s.morph_duration_s) {
       s.state = s.target == m::MORPH_TARGET_FLY ? m::MORPH_STATE_FLY : m::MORPH_STATE_CRAWL;
     }
     m::MorphState msg;
-    msg.header().stamp_ns(node_.now_ns());
+    msg.header().stamp_ns(now_ns());
     msg.state(s.state);
     msg.target(s.target);
     msg.progress(s.state == m::MORPH_STATE_MORPHING ? std::min(1.0, elapsed_s / s.morph_duration_s) : 0.0);
-    state_pub_.publish(msg);
+    publish(rt::topics::kMorphState, msg);
   }
-
-  rt::Node& node_;
-  rt::Publisher<m::MorphState> state_pub_;
-  rt::SubscriptionPtr<m::MorphCommand> command_sub_;
-  rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(FakeMorph, "test_mm_morph")
 
@@ -237,7 +220,7 @@ HybridTrajectory plan_trajectory(const Eigen::Vector3d& start, const Eigen::Vect
 }
 
 /// Answers every PlanRequest at once (PlannerStatus + Trajectory), as g_planner.mode says.
-class FakePlanner final : public rt::Component {
+class FakePlanner final : public testing::BusComponent {
   static bool goal_behind(const m::PlanRequest& r) {
     const Eigen::Vector3d d = to_eigen(r.goal_position_m()) - to_eigen(r.start_position_m());
     const double forward = std::cos(r.start_yaw_rad()) * d.x() + std::sin(r.start_yaw_rad()) * d.y();
@@ -245,12 +228,10 @@ class FakePlanner final : public rt::Component {
   }
 
  public:
-  explicit FakePlanner(rt::Node& node)
-      : node_(node),
-        status_pub_(node.create_publisher(rt::topics::kPlannerStatus)),
-        trajectory_pub_(node.create_publisher(rt::topics::kTrajectory)),
-        request_sub_(node.create_subscription(
-            rt::topics::kPlanRequest, [this](const m::PlanRequest& r) { answer(r); })) {}
+  explicit FakePlanner(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kPlannerStatus, rt::topics::kTrajectory);
+    subscribe(rt::topics::kPlanRequest, [this](const m::PlanRequest& r) { answer(r); });
+  }
 
  private:
   void answer(const m::PlanRequest& r) {
@@ -277,78 +258,62 @@ class FakePlanner final : public rt::Component {
                                               to_eigen(r.goal_position_m()), start_ns,
                                               g_planner.speed_mps));
     }
-    msg.header().stamp_ns(node_.now_ns());
+    msg.header().stamp_ns(now_ns());
     msg.request_id(r.request_id());
     msg.trajectory_id(++g_planner.trajectories_sent);
     msg.goal_position_m(r.goal_position_m());
     publish_status(r.request_id(), m::PLANNER_STATUS_SOLVED, "solved");
-    trajectory_pub_.publish(msg);
+    publish(rt::topics::kTrajectory, msg);
   }
 
   void publish_status(uint32_t request_id, uint8_t code, const std::string& reason) {
     m::PlannerStatus status;
-    status.header().stamp_ns(node_.now_ns());
+    status.header().stamp_ns(now_ns());
     status.request_id(request_id);
     status.status(code);
     status.reason(reason);
-    status_pub_.publish(status);
+    publish(rt::topics::kPlannerStatus, status);
   }
-
-  rt::Node& node_;
-  rt::Publisher<m::PlannerStatus> status_pub_;
-  rt::Publisher<m::Trajectory> trajectory_pub_;
-  rt::SubscriptionPtr<m::PlanRequest> request_sub_;
 };
 HYFCQ_REGISTER_COMPONENT(FakePlanner, "test_mm_planner")
 
 /// Records the mode manager's outputs.
-class Recorder final : public rt::Component {
+class Recorder final : public testing::BusComponent {
  public:
-  explicit Recorder(rt::Node& node)
-      : status_sub_(node.create_subscription(rt::topics::kMissionStatus,
-                                             [](const m::MissionStatus& s) {
-                                               g_recorded.statuses.push_back(s);
-                                             })),
-        ground_sub_(node.create_subscription(
-            rt::topics::kGroundSetpoint,
-            [](const m::GroundSetpoint& s) { g_recorded.ground.push_back(s); })),
-        aerial_sub_(node.create_subscription(
-            rt::topics::kAerialSetpoint,
-            [](const m::AerialSetpoint& s) { g_recorded.aerial.push_back(s); })),
-        tracker_sub_(node.create_subscription(
-            rt::topics::kActiveTracker,
-            [](const m::ActiveTracker& a) { g_recorded.trackers.push_back(a.tracker()); })) {}
-
- private:
-  rt::SubscriptionPtr<m::MissionStatus> status_sub_;
-  rt::SubscriptionPtr<m::GroundSetpoint> ground_sub_;
-  rt::SubscriptionPtr<m::AerialSetpoint> aerial_sub_;
-  rt::SubscriptionPtr<m::ActiveTracker> tracker_sub_;
+  explicit Recorder(rt::Node& node) : BusComponent(node) {
+    subscribe(rt::topics::kMissionStatus,
+              [](const m::MissionStatus& s) { g_recorded.statuses.push_back(s); });
+    subscribe(rt::topics::kGroundSetpoint,
+              [](const m::GroundSetpoint& s) { g_recorded.ground.push_back(s); });
+    subscribe(rt::topics::kAerialSetpoint,
+              [](const m::AerialSetpoint& s) { g_recorded.aerial.push_back(s); });
+    subscribe(rt::topics::kActiveTracker,
+              [](const m::ActiveTracker& a) { g_recorded.trackers.push_back(a.tracker()); });
+  }
 };
 HYFCQ_REGISTER_COMPONENT(Recorder, "test_mm_recorder")
 
 /// Watches mission_status for the multi-container test (thread-safe flags only).
-class StatusWatcher final : public rt::Component {
+class StatusWatcher final : public testing::BusComponent {
  public:
-  explicit StatusWatcher(rt::Node& node)
-      : sub_(node.create_subscription(rt::topics::kMissionStatus, [](const m::MissionStatus& s) {
-          if (s.state_name() == "PLANNING") g_planning_seen = true;
-          if (s.state_name() == "HOLD" && s.reason().find("planner lost") != std::string::npos) {
-            g_planner_lost_hold = true;
-          }
-          std::lock_guard<std::mutex> lock(g_reason_mutex);
-          g_last_reason = s.state_name() + ": " + s.reason();
-        })) {}
-
- private:
-  rt::SubscriptionPtr<m::MissionStatus> sub_;
+  explicit StatusWatcher(rt::Node& node) : BusComponent(node) {
+    subscribe(rt::topics::kMissionStatus, [](const m::MissionStatus& s) {
+      if (s.state_name() == "PLANNING") g_planning_seen = true;
+      if (s.state_name() == "HOLD" && s.reason().find("planner lost") != std::string::npos) {
+        g_planner_lost_hold = true;
+      }
+      std::lock_guard<std::mutex> lock(g_reason_mutex);
+      g_last_reason = s.state_name() + ": " + s.reason();
+    });
+  }
 };
 HYFCQ_REGISTER_COMPONENT(StatusWatcher, "test_mm_status_watcher")
 
 /// Publishes one OccupancyMap (a 0.4 m cube of obstacle around (2, 0, 0.2)) at start.
-class FakeMapper final : public rt::Component {
+class FakeMapper final : public testing::BusComponent {
  public:
-  explicit FakeMapper(rt::Node& node) : pub_(node.create_publisher(rt::topics::kMap)) {
+  explicit FakeMapper(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kMap);
     map::OccupancyMap grid;
     map::PointList obstacle;
     for (double x = 1.8; x <= 2.2; x += 0.05) {
@@ -365,23 +330,23 @@ class FakeMapper final : public rt::Component {
     msg.bounds_max_m(to_msg(Eigen::Vector3d(5.0, 5.0, 3.0)));
     msg.occupied_leaf_count(static_cast<uint32_t>(grid.occupied_leaf_count()));
     msg.octomap_binary().assign(bytes.begin(), bytes.end());
-    pub_.publish(msg);
+    publish(rt::topics::kMap, msg);
   }
-
- private:
-  rt::Publisher<m::OccupancyMap> pub_;
 };
 HYFCQ_REGISTER_COMPONENT(FakeMapper, "test_mm_mapper")
 
 // ---- helpers
 
-std::unique_ptr<rt::Container> make_container(const std::string& mode_manager_params = "{}",
-                                              const std::string& extra = "") {
+/// The lockstep system of the tests: the fakes around the real mode manager (given
+/// `mode_manager_params`), with the top-level keys `extra`; `with_map`: the fake mapper first.
+std::unique_ptr<rt::Container> make_lockstep_container(const std::string& mode_manager_params,
+                                                       const std::string& extra, bool with_map) {
+  const std::string mapper = with_map ? "  - {name: mapper, plugin: test_mm_mapper}\n" : "";
   return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
 executor: lockstep
 )" + extra + R"(
 components:
-  - {name: vehicle, plugin: test_mm_vehicle}
+)" + mapper + R"(  - {name: vehicle, plugin: test_mm_vehicle}
   - {name: morph, plugin: test_mm_morph}
   - {name: planner, plugin: test_mm_planner}
   - {name: mode_manager, plugin: mode_manager, params: )" + mode_manager_params + R"(}
@@ -390,18 +355,13 @@ components:
                                                           "mode_manager_bus_test", "."));
 }
 
+std::unique_ptr<rt::Container> make_container(const std::string& mode_manager_params = "{}",
+                                              const std::string& extra = "") {
+  return make_lockstep_container(mode_manager_params, extra, false);
+}
+
 std::unique_ptr<rt::Container> make_container_with_map(const std::string& mode_manager_params = "{}") {
-  return std::make_unique<rt::Container>(rt::parse_system(YAML::Load(R"(
-executor: lockstep
-components:
-  - {name: mapper, plugin: test_mm_mapper}
-  - {name: vehicle, plugin: test_mm_vehicle}
-  - {name: morph, plugin: test_mm_morph}
-  - {name: planner, plugin: test_mm_planner}
-  - {name: mode_manager, plugin: mode_manager, params: )" + mode_manager_params + R"(}
-  - {name: recorder, plugin: test_mm_recorder}
-)"),
-                                                          "mode_manager_bus_test", "."));
+  return make_lockstep_container(mode_manager_params, "", true);
 }
 
 void run_until_s(rt::Container& c, double t_s) {
@@ -413,6 +373,15 @@ void send_goal(const Eigen::Vector3d& p, uint32_t id = 7) {
   g.goal_id(id);
   g.position_m(to_msg(p));
   g_vehicle.goal_to_send = g;
+}
+
+/// A container of make_container(mode_manager_params), run to 0.2 s, then sent `goal` (id 7).
+std::unique_ptr<rt::Container> started_with_goal(const Eigen::Vector3d& goal,
+                                                 const std::string& mode_manager_params = "{}") {
+  auto c = make_container(mode_manager_params);
+  run_until_s(*c, 0.2);
+  send_goal(goal);
+  return c;
 }
 
 const m::MissionStatus& last_status() {
@@ -532,9 +501,7 @@ TEST(ModeManagerBus, MissionTimeoutStopsTheContainerWithCode3) {
 
 TEST(ModeManagerBus, NonFiniteGoalIsRefusedWithAReason) {
   reset_world();
-  auto c = make_container();
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(kNaN, 1.0, 0.0));
+  auto c = started_with_goal(Eigen::Vector3d(kNaN, 1.0, 0.0));
   run_until_s(*c, 1.0);
   EXPECT_TRUE(g_planner.requests.empty());
   const m::MissionStatus& s = last_status();
@@ -596,9 +563,7 @@ TEST(ModeManagerBus, NonFiniteOdometryIsRefusedAndCounted) {
 TEST(ModeManagerBus, StaleOdometryHoldsAndRecovers) {
   reset_world();
   g_planner.speed_mps = 0.2;  // a long trajectory
-  auto c = make_container();
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+  auto c = started_with_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   run_until_s(*c, 3.0);
   ASSERT_EQ(last_status().state_name(), "CRAWL_TRACKING") << join(state_sequence());
 
@@ -624,9 +589,7 @@ TEST(ModeManagerBus, StaleOdometryHoldsAndRecovers) {
 TEST(ModeManagerBus, TrajectoryWithTwoControlPointsIsRefused) {
   reset_world();
   g_planner.mode = PlannerMode::kTwoControlPoints;
-  auto c = make_container("{max_plan_retries: 2}");
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  auto c = started_with_goal(Eigen::Vector3d(1.0, 0.0, 0.0), "{max_plan_retries: 2}");
   run_until_s(*c, 0.35);
   // Refused at the boundary with the converter's reason; the FSM retries.
   bool refusal_seen = false;
@@ -649,9 +612,7 @@ TEST(ModeManagerBus, TrajectoryWithTwoControlPointsIsRefused) {
 TEST(ModeManagerBus, TrajectoryStartingFarInThePastIsRefused) {
   reset_world();
   g_planner.mode = PlannerMode::kStartInThePast;
-  auto c = make_container("{trajectory_start_tolerance_s: 5.0}");
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(1.0, 0.0, 0.0));
+  auto c = started_with_goal(Eigen::Vector3d(1.0, 0.0, 0.0), "{trajectory_start_tolerance_s: 5.0}");
   run_until_s(*c, 3.0);
   const m::MissionStatus& s = last_status();
   EXPECT_EQ(s.state_name(), "HOLD");
@@ -699,9 +660,7 @@ TEST(ModeManagerBus, AirSegmentMorphsTakesOffAndFliesToTheGoal) {
 TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
   reset_world();
   g_morph.morph_duration_s = 1e9;  // never finishes
-  auto c = make_container("{morph_timeout_s: 2.0}");
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  auto c = started_with_goal(Eigen::Vector3d(3.0, 0.0, 1.0), "{morph_timeout_s: 2.0}");
   run_until_s(*c, 20.0);
   EXPECT_TRUE(contains_in_order(state_sequence(), {"CRAWL_TRACKING", "CRAWL_TO_FLY", "HOLD"}))
       << join(state_sequence());
@@ -716,9 +675,7 @@ TEST(ModeManagerBus, AirSegmentWithoutMorphFeedbackHoldsAfterTheMorphTimeout) {
 TEST(ModeManagerBus, RefusedMorphCommandIsPublishedAgainAndTheMissionGoesOn) {
   reset_world();
   g_morph.refuse_commands = 1;
-  auto c = make_container();
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  auto c = started_with_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
   run_until_s(*c, 40.0);
   const auto seq = state_sequence();
   EXPECT_TRUE(contains_in_order(seq, {"CRAWL_TO_FLY", "TAKEOFF", "FLY_TRACKING", "GOAL_REACHED"}))
@@ -743,9 +700,7 @@ TEST(ModeManagerBus, GoalJustBehindTheCrawlerIsReachedWithATurnAroundLoop) {
   reset_world();
   g_planner.mode = PlannerMode::kForwardOnly;
   g_vehicle.position_m = {9.27, 0.0, 0.0};  // issue 13: touched down 0.27 m past the goal
-  auto c = make_container();
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(9.0, 0.0, 0.0));
+  auto c = started_with_goal(Eigen::Vector3d(9.0, 0.0, 0.0));
   ASSERT_GT(run_until_state_s(*c, "GOAL_REACHED", 40.0), 0.0) << join(state_sequence());
   EXPECT_TRUE(contains_in_order(state_sequence(),
                                 {"IDLE", "TURN_AROUND", "REPLAN", "CRAWL_TRACKING", "GOAL_REACHED"}))
@@ -774,9 +729,7 @@ TEST(ModeManagerBus, GoalJustBehindTheCrawlerIsReachedWithATurnAroundLoop) {
 
 TEST(ModeManagerBus, PlannerFailureInFlightLandsAndEndsInGoalFailed) {
   reset_world();
-  auto c = make_container("{air_hold_timeout_s: 10.0}");
-  run_until_s(*c, 0.2);
-  send_goal(Eigen::Vector3d(3.0, 0.0, 1.0));
+  auto c = started_with_goal(Eigen::Vector3d(3.0, 0.0, 1.0), "{air_hold_timeout_s: 10.0}");
   ASSERT_GT(run_until_state_s(*c, "FLY_TRACKING", 40.0), 0.0) << join(state_sequence());
   g_planner.mode = PlannerMode::kFail;
   send_goal(Eigen::Vector3d(3.0, 1.5, 1.0), 8);
@@ -861,22 +814,17 @@ bool wait_for(const std::function<bool()>& condition, int timeout_ms) {
 }
 
 /// A planner in another participant that publishes planner_status heartbeats and never answers.
-class HeartbeatPlanner final : public rt::Component {
+class HeartbeatPlanner final : public testing::BusComponent {
  public:
-  explicit HeartbeatPlanner(rt::Node& node)
-      : node_(node), pub_(node.create_publisher(rt::topics::kPlannerStatus)) {
-    timer_ = node.create_timer(100 * kMs, [this] {
+  explicit HeartbeatPlanner(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kPlannerStatus);
+    every(100 * kMs, [this] {
       m::PlannerStatus s;
-      s.header().stamp_ns(node_.now_ns());
+      s.header().stamp_ns(now_ns());
       s.reason("heartbeat");
-      pub_.publish(s);
+      publish(rt::topics::kPlannerStatus, s);
     });
   }
-
- private:
-  rt::Node& node_;
-  rt::Publisher<m::PlannerStatus> pub_;
-  rt::TimerHandle timer_;
 };
 HYFCQ_REGISTER_COMPONENT(HeartbeatPlanner, "test_mm_heartbeat_planner")
 

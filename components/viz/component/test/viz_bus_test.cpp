@@ -20,6 +20,7 @@
 #include "hyfcq/map/occupancy_map.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "hyfcq/topics/topics.hpp"
+#include "support/bus_component.hpp"
 
 namespace hyfcq {
 namespace {
@@ -46,19 +47,16 @@ map::PointList obstacle_points() {
 }
 
 /// Publishes a map (once, latched), a trajectory (once) and odometry at 50 Hz.
-class Feeder final : public rt::Component {
+class Feeder final : public testing::BusComponent {
  public:
-  explicit Feeder(rt::Node& node)
-      : node_(node),
-        map_pub_(node.create_publisher(rt::topics::kMap)),
-        traj_pub_(node.create_publisher(rt::topics::kTrajectory)),
-        odom_pub_(node.create_publisher(rt::topics::kOdometry)) {
-    timer_ = node.create_timer(20 * rt::kNsPerMs, [this] { tick(); });
+  explicit Feeder(rt::Node& node) : BusComponent(node) {
+    advertise(rt::topics::kMap, rt::topics::kTrajectory, rt::topics::kOdometry);
+    every(20 * rt::kNsPerMs, [this] { tick(); });
   }
 
  private:
   void tick() {
-    const int64_t now = node_.now_ns();
+    const int64_t now = now_ns();
     if (!sent_) {
       map::OccupancyMapConfig cfg;
       cfg.resolution_m = 0.1;
@@ -71,7 +69,7 @@ class Feeder final : public rt::Component {
       msg.resolution_m(0.1);
       msg.occupied_leaf_count(static_cast<uint32_t>(occ.occupied_leaf_count()));
       msg.octomap_binary(occ.serialize());
-      map_pub_.publish(msg);
+      publish(rt::topics::kMap, msg);
 
       HybridTrajectory traj;
       traj.start_time_ns = now;
@@ -84,7 +82,7 @@ class Feeder final : public rt::Component {
       t.header().stamp_ns(now);
       t.header().frame_id("world");
       t.trajectory_id(1);
-      traj_pub_.publish(t);
+      publish(rt::topics::kTrajectory, t);
       sent_ = true;
     }
     m::Odometry o;
@@ -93,35 +91,22 @@ class Feeder final : public rt::Component {
     const double s = now * 1e-9;
     o.position_m(to_msg(Eigen::Vector3d(0.1 * s, 0.0, 0.05)));
     o.orientation(to_msg(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()))));
-    odom_pub_.publish(o);
+    publish(rt::topics::kOdometry, o);
   }
 
-  rt::Node& node_;
-  rt::Publisher<m::OccupancyMap> map_pub_;
-  rt::Publisher<m::Trajectory> traj_pub_;
-  rt::Publisher<m::Odometry> odom_pub_;
-  rt::TimerHandle timer_;
   bool sent_{false};
 };
 HYFCQ_REGISTER_COMPONENT(Feeder, "test_viz_feeder")
 
-class Collector final : public rt::Component {
+class Collector final : public testing::BusComponent {
  public:
-  explicit Collector(rt::Node& node)
-      : scene_(node.create_subscription(rt::topics::kFoxgloveScene,
-                                        [](const fg::SceneUpdate& s) { g.scenes.push_back(s); })),
-        cloud_(node.create_subscription(rt::topics::kFoxgloveMapCloud,
-                                        [](const fg::PointCloud& c) { g.clouds.push_back(c); })),
-        pose_(node.create_subscription(rt::topics::kFoxglovePose,
-                                       [](const fg::PoseInFrame& p) { g.poses.push_back(p); })),
-        tf_(node.create_subscription(rt::topics::kFoxgloveTf,
-                                     [](const fg::FrameTransform& t) { g.tfs.push_back(t); })) {}
-
- private:
-  rt::SubscriptionPtr<fg::SceneUpdate> scene_;
-  rt::SubscriptionPtr<fg::PointCloud> cloud_;
-  rt::SubscriptionPtr<fg::PoseInFrame> pose_;
-  rt::SubscriptionPtr<fg::FrameTransform> tf_;
+  explicit Collector(rt::Node& node) : BusComponent(node) {
+    subscribe(rt::topics::kFoxgloveScene, [](const fg::SceneUpdate& s) { g.scenes.push_back(s); });
+    subscribe(rt::topics::kFoxgloveMapCloud,
+              [](const fg::PointCloud& c) { g.clouds.push_back(c); });
+    subscribe(rt::topics::kFoxglovePose, [](const fg::PoseInFrame& p) { g.poses.push_back(p); });
+    subscribe(rt::topics::kFoxgloveTf, [](const fg::FrameTransform& t) { g.tfs.push_back(t); });
+  }
 };
 HYFCQ_REGISTER_COMPONENT(Collector, "test_viz_collector")
 
