@@ -25,7 +25,9 @@ class BusComponent : public runtime::Component {
  protected:
   explicit BusComponent(runtime::Node& node) : node_(node) {}
 
+  /// The node this component was made on.
   runtime::Node& node() const { return node_; }
+  /// The node's clock [ns] (simulated in lockstep).
   int64_t now_ns() const { return node_.now_ns(); }
 
   /// Creates a publisher on each of `topics` (in this order), owned by this component.
@@ -89,8 +91,10 @@ class BusComponent : public runtime::Component {
 template <typename M>
 class Listener final : public BusComponent {
  public:
+  /// Gets the component's node and each message.
   using Handler = std::function<void(runtime::Node&, const M&)>;
 
+  /// Subscribes `on_message` to `topic` with the subscription `options`.
   template <typename P>
   Listener(runtime::Node& node, const runtime::Topic<M, P>& topic, Handler on_message,
            runtime::SubscriptionOptions options = {})
