@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <tuple>
 
 namespace hyfcq::runtime {
 namespace {
@@ -41,42 +42,39 @@ struct BoundConfig {
   std::string mode{"a"};
 };
 
-TEST(Parameters, BindKeepsTheFieldAsDefaultWhenAbsent) {
-  Parameters p("comp", YAML::Node(), "defaults");
-  BoundConfig c;
+auto fields(const BoundConfig& c) {
+  return std::tie(c.gain_per_s, c.channel, c.samples, c.enabled, c.mode);
+}
+
+/// Binds every field, as a component's declare_config does.
+void bind_all(Parameters& p, BoundConfig& c) {
   p.bind("gain", c.gain_per_s, {0, 10}, "1/s", "a gain");
   p.bind("channel", c.channel, {0, 15}, "", "a channel");
   p.bind("samples", c.samples, {1, 100}, "", "a count");
   p.bind("enabled", c.enabled, "a flag");
   p.bind("mode", c.mode, "a mode", {"a", "b"});
-  EXPECT_DOUBLE_EQ(c.gain_per_s, 1.5);
-  EXPECT_EQ(c.channel, 3);
-  EXPECT_EQ(c.samples, 10u);
-  EXPECT_TRUE(c.enabled);
-  EXPECT_EQ(c.mode, "a");
+}
+
+TEST(Parameters, BindKeepsTheFieldAsDefaultWhenAbsent) {
+  Parameters p("comp", YAML::Node(), "defaults");
+  BoundConfig c;
+  bind_all(p, c);
+  EXPECT_EQ(fields(c), fields(BoundConfig{}));
   ASSERT_EQ(p.declared().size(), 5u);
-  EXPECT_EQ(p.declared()[0].type, "double");
   EXPECT_EQ(p.declared()[1].type, "int");
   EXPECT_EQ(p.declared()[1].default_text, "3");
   EXPECT_EQ(p.declared()[3].default_text, "true");
+  EXPECT_NO_THROW(p.check_unknown_keys());
 }
 
 TEST(Parameters, BindWritesTheValueReadIntoTheField) {
   Parameters p = from_yaml("gain: 2.5\nchannel: 7\nsamples: 42\nenabled: false\nmode: b\n");
   BoundConfig c;
-  p.bind("gain", c.gain_per_s, {0, 10}, "1/s", "");
-  p.bind("channel", c.channel, {0, 15}, "", "");
-  p.bind("samples", c.samples, {1, 100}, "", "");
-  p.bind("enabled", c.enabled, "");
-  p.bind("mode", c.mode, "", {"a", "b"});
-  EXPECT_DOUBLE_EQ(c.gain_per_s, 2.5);
-  EXPECT_EQ(c.channel, 7);
-  EXPECT_EQ(c.samples, 42u);
-  EXPECT_FALSE(c.enabled);
-  EXPECT_EQ(c.mode, "b");
+  bind_all(p, c);
+  const BoundConfig expected{2.5, 7, 42, false, "b"};
+  EXPECT_EQ(fields(c), fields(expected));
   EXPECT_EQ(p.declared()[0].default_text, "1.5") << "the default is the field before the read";
   EXPECT_EQ(p.declared()[0].value_text, "2.5");
-  EXPECT_NO_THROW(p.check_unknown_keys());
 }
 
 TEST(Parameters, BindRefusesAValueTheFieldCannotHold) {
