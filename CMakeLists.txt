@@ -1,14 +1,9 @@
 cmake_minimum_required(VERSION 3.22)
 project(hyfcq VERSION 0.1.0 LANGUAGES C CXX)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(tools/cmake/hyfcq.cmake)
+hyfcq_set_build_defaults()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 
 option(HYFCQ_WITH_DDS "Build the DDS runtime, IDL types, components and CLI" ON)
 option(HYFCQ_BUILD_TESTS "Build unit, bus and mission tests" ON)
@@ -30,7 +25,6 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
-add_compile_options(-Wall -Wextra)
 if(HYFCQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -39,8 +33,6 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-
-include(tools/cmake/hyfcq.cmake)
 
 if(HYFCQ_BUILD_TESTS)
   enable_testing()

@@ -3,14 +3,10 @@
 hyfcq_add_library(NAME hyfcq_aerial_tracker
   SOURCES src/aerial_controller.cpp src/thrust_estimator.cpp src/latency_compensation.cpp
     src/liftoff_spool.cpp
-  LIBS hyfcq_common Eigen3::Eigen)  # never DDS
-
-hyfcq_add_gtest(NAME aerial_control_test SOURCES test/aerial_control_test.cpp
-  LIBS hyfcq_aerial_tracker)
-hyfcq_add_gtest(NAME aerial_liftoff_spool_test SOURCES test/liftoff_spool_test.cpp
-  LIBS hyfcq_aerial_tracker)
-hyfcq_add_gtest(NAME aerial_latency_compensation_test SOURCES test/latency_compensation_test.cpp
-  LIBS hyfcq_aerial_tracker)
+  LIBS hyfcq_common Eigen3::Eigen  # never DDS
+  TESTS aerial_control_test test/aerial_control_test.cpp
+    aerial_liftoff_spool_test test/liftoff_spool_test.cpp
+    aerial_latency_compensation_test test/latency_compensation_test.cpp)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS)

@@ -1,12 +1,9 @@
 # hyfcq_mode_manager: the mode-manager state machine of Alg. 2 (Sect. V-C). Pure, no DDS headers.
 hyfcq_add_library(NAME hyfcq_mode_manager
   SOURCES src/mission_fsm.cpp src/manoeuvres.cpp
-  LIBS hyfcq_common Eigen3::Eigen)  # never DDS
-
-hyfcq_add_gtest(NAME mission_fsm_test SOURCES test/mission_fsm_test.cpp
-  LIBS hyfcq_mode_manager)
-hyfcq_add_gtest(NAME mission_manoeuvres_test SOURCES test/manoeuvres_test.cpp
-  LIBS hyfcq_mode_manager)
+  LIBS hyfcq_common Eigen3::Eigen  # never DDS
+  TESTS mission_fsm_test test/mission_fsm_test.cpp
+    mission_manoeuvres_test test/manoeuvres_test.cpp)
 
 # DDS glue (plugin + executable) lives in component/ and is added when the runtime is built.
 if(HYFCQ_WITH_DDS)

@@ -214,23 +214,32 @@ class Participant::Listener : public dds::DomainParticipantListener {
 
   void on_publisher_discovery(dds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override {
     using S = rtps::WriterDiscoveryInfo;
-    if (info.status == S::DISCOVERED_WRITER) {
-      report(DiscoveryEvent::Kind::kWriterDiscovered, info.info);
-    } else if (info.status == S::REMOVED_WRITER) {
-      report(DiscoveryEvent::Kind::kWriterRemoved, info.info);
-    }
+    report_endpoint(info, S::DISCOVERED_WRITER, DiscoveryEvent::Kind::kWriterDiscovered,
+                    S::REMOVED_WRITER, DiscoveryEvent::Kind::kWriterRemoved);
   }
 
   void on_subscriber_discovery(dds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override {
     using S = rtps::ReaderDiscoveryInfo;
-    if (info.status == S::DISCOVERED_READER) {
-      report(DiscoveryEvent::Kind::kReaderDiscovered, info.info);
-    } else if (info.status == S::REMOVED_READER) {
-      report(DiscoveryEvent::Kind::kReaderRemoved, info.info);
-    }
+    report_endpoint(info, S::DISCOVERED_READER, DiscoveryEvent::Kind::kReaderDiscovered,
+                    S::REMOVED_READER, DiscoveryEvent::Kind::kReaderRemoved);
   }
 
  private:
+  /// Reports a writer's or reader's arrival or removal; its other status changes (QoS changed,
+  /// ignored) are not reported.
+  template <typename DiscoveryInfo>
+  void report_endpoint(const DiscoveryInfo& info,
+                       typename DiscoveryInfo::DISCOVERY_STATUS discovered_status,
+                       DiscoveryEvent::Kind discovered_kind,
+                       typename DiscoveryInfo::DISCOVERY_STATUS removed_status,
+                       DiscoveryEvent::Kind removed_kind) {
+    if (info.status == discovered_status) {
+      report(discovered_kind, info.info);
+    } else if (info.status == removed_status) {
+      report(removed_kind, info.info);
+    }
+  }
+
   /// Writer and reader proxies share the fields we report.
   template <typename ProxyData>
   void report(DiscoveryEvent::Kind kind, const ProxyData& data) {

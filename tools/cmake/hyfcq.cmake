@@ -6,12 +6,30 @@
 #   tests also get a unique DDS domain id through HYFCQ_DOMAIN_ID.
 # hyfcq_add_benchmark(NAME name SOURCES ... [LIBS ...])
 #   Builds a Google Benchmark executable into bin/ (not a test).
-# hyfcq_add_library(NAME hyfcq_x SOURCES ... [LIBS ...] [PRIVATE_LIBS ...])
+# hyfcq_add_library(NAME hyfcq_x SOURCES ... [LIBS ...] [PRIVATE_LIBS ...]
+#                   [TESTS test_name test_source ...] [BENCHMARKS bench_name bench_source ...])
 #   Builds a component's (or the shared layer's) library: its public headers are the folder's
 #   include/ (include/hyfcq/x/*.hpp), LIBS are linked publicly, PRIVATE_LIBS privately.
+#   TESTS and BENCHMARKS take name/source pairs: each pair is one hyfcq_add_gtest (or
+#   hyfcq_add_benchmark) of that one source file, linked with the library only.
+# hyfcq_set_build_defaults()
+#   The compiler settings of every hyfcq build (the whole tree, or runtime/mcap standalone):
+#   C++17 without extensions, position-independent code, Release unless a build type is given,
+#   -Wall -Wextra. A macro, so that the settings land in the calling directory's scope.
 
 set(HYFCQ_NETNS_RUN ${CMAKE_CURRENT_LIST_DIR}/../netns-run CACHE INTERNAL "")
 set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID 10)
+
+macro(hyfcq_set_build_defaults)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  add_compile_options(-Wall -Wextra)
+endmacro()
 
 function(hyfcq_next_domain_id out_var)
   get_property(id GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID)
@@ -60,12 +78,27 @@ function(hyfcq_add_benchmark)
   target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark)
 endfunction()
 
+# Calls `adder` (hyfcq_add_gtest or hyfcq_add_benchmark) once per name/source pair of ARGN, each
+# executable built from its one source and linked with `lib`.
+function(hyfcq_add_per_source adder lib)
+  set(pairs ${ARGN})
+  while(pairs)
+    list(POP_FRONT pairs exe_name exe_source)
+    if(NOT exe_source)
+      message(FATAL_ERROR "${adder} for ${lib}: '${exe_name}' has no source file")
+    endif()
+    cmake_language(CALL ${adder} NAME ${exe_name} SOURCES ${exe_source} LIBS ${lib})
+  endwhile()
+endfunction()
+
 function(hyfcq_add_library)
-  cmake_parse_arguments(L "" "NAME" "SOURCES;LIBS;PRIVATE_LIBS" ${ARGN})
+  cmake_parse_arguments(L "" "NAME" "SOURCES;LIBS;PRIVATE_LIBS;TESTS;BENCHMARKS" ${ARGN})
   add_library(${L_NAME} ${L_SOURCES})
   target_include_directories(${L_NAME} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
   target_link_libraries(${L_NAME} PUBLIC ${L_LIBS})
   if(L_PRIVATE_LIBS)
     target_link_libraries(${L_NAME} PRIVATE ${L_PRIVATE_LIBS})
   endif()
+  hyfcq_add_per_source(hyfcq_add_gtest ${L_NAME} ${L_TESTS})
+  hyfcq_add_per_source(hyfcq_add_benchmark ${L_NAME} ${L_BENCHMARKS})
 endfunction()

@@ -12,8 +12,12 @@
 #include <limits>
 #include <map>
 
+#include "value_kind.hpp"
+
 namespace hyfcq::introspection {
 namespace {
+
+using detail::kind_with_article;
 
 constexpr bool kHostLittleEndian = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
 /// Maximum alignment of XCDR1 (64-bit types) and XCDR2 (64-bit types aligned to 4).
@@ -724,22 +728,6 @@ class Encoder {
     throw EncodeError(path_.str() + ": " + message);
   }
 
-  static const char* kind_name(Value::Kind k) {
-    switch (k) {
-      case Value::Kind::kPrimitive:
-        return "a primitive";
-      case Value::Kind::kString:
-        return "a string";
-      case Value::Kind::kStruct:
-        return "a struct";
-      case Value::Kind::kSequence:
-        return "a sequence";
-      case Value::Kind::kArray:
-        return "an array";
-    }
-    return "?";
-  }
-
   void align(std::size_t n) {
     while ((out_.size() - kEncapsulationHeaderSize) % n != 0) out_.push_back(0);
   }
@@ -757,7 +745,7 @@ class Encoder {
 
   void write_struct(const StructDef& def, const Value& v) {
     if (!v.is_struct())
-      fail(std::string("expected struct ") + def.name + ", got " + kind_name(v.kind()));
+      fail(std::string("expected struct ") + def.name + ", got " + kind_with_article(v.kind()));
     if (v.type_name() != def.name) {
       fail("expected a value of " + def.name + ", got one of " + v.type_name());
     }
@@ -782,7 +770,7 @@ class Encoder {
         if (v.kind() != Value::Kind::kPrimitive || v.primitive() != t.primitive) {
           fail("expected " + t.to_string() + ", got " +
                (v.kind() == Value::Kind::kPrimitive ? std::string(primitive_name(v.primitive()))
-                                                    : std::string(kind_name(v.kind()))));
+                                                    : kind_with_article(v.kind())));
         }
         const std::size_t n = primitive_size(t.primitive);
         align(n);
@@ -791,7 +779,7 @@ class Encoder {
       }
       case TypeSpec::Kind::kString: {
         if (v.kind() != Value::Kind::kString)
-          fail(std::string("expected a string, got ") + kind_name(v.kind()));
+          fail(std::string("expected a string, got ") + kind_with_article(v.kind()));
         const std::string& s = v.as_string();
         if (s.find('\0') != std::string::npos) fail("strings cannot contain NUL characters");
         if (t.bound != 0 && s.size() > t.bound)
@@ -809,7 +797,8 @@ class Encoder {
       case TypeSpec::Kind::kArray: {
         const bool array = t.kind == TypeSpec::Kind::kArray;
         const Value::Kind want = array ? Value::Kind::kArray : Value::Kind::kSequence;
-        if (v.kind() != want) fail("expected " + t.to_string() + ", got " + kind_name(v.kind()));
+        if (v.kind() != want)
+          fail("expected " + t.to_string() + ", got " + kind_with_article(v.kind()));
         const std::size_t n = v.size();
         if (array && n != t.bound) {
           fail("array needs " + std::to_string(t.bound) + " elements, value has " +

@@ -86,20 +86,24 @@ TypeSpec TypeSpec::make_struct(std::string scoped_name) {
   return t;
 }
 
-TypeSpec TypeSpec::make_sequence(TypeSpec element, std::uint32_t bound) {
+namespace {
+/// A sequence or array of `element`: `bound` is the sequence's bound (0 = unbounded) or the
+/// array's length.
+TypeSpec make_container(TypeSpec::Kind kind, TypeSpec element, std::uint32_t bound) {
   TypeSpec t;
-  t.kind = Kind::kSequence;
+  t.kind = kind;
   t.element = std::make_shared<const TypeSpec>(std::move(element));
   t.bound = bound;
   return t;
 }
+}  // namespace
+
+TypeSpec TypeSpec::make_sequence(TypeSpec element, std::uint32_t bound) {
+  return make_container(Kind::kSequence, std::move(element), bound);
+}
 
 TypeSpec TypeSpec::make_array(TypeSpec element, std::uint32_t length) {
-  TypeSpec t;
-  t.kind = Kind::kArray;
-  t.element = std::make_shared<const TypeSpec>(std::move(element));
-  t.bound = length;
-  return t;
+  return make_container(Kind::kArray, std::move(element), length);
 }
 
 bool operator==(const TypeSpec& a, const TypeSpec& b) {

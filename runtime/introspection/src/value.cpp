@@ -2,13 +2,15 @@
 
 #include <limits>
 #include <stdexcept>
+#include <string_view>
 #include <utility>
 
-namespace hyfcq::introspection {
-namespace {
+#include "value_kind.hpp"
 
-const char* kind_name(Value::Kind k) {
-  switch (k) {
+namespace hyfcq::introspection {
+
+const char* detail::value_kind_name(Value::Kind kind) {
+  switch (kind) {
     case Value::Kind::kPrimitive:
       return "primitive";
     case Value::Kind::kString:
@@ -23,6 +25,15 @@ const char* kind_name(Value::Kind k) {
   return "?";
 }
 
+std::string detail::kind_with_article(Value::Kind kind) {
+  const std::string name = value_kind_name(kind);
+  if (name == "?") return name;
+  const bool starts_with_vowel = std::string_view("aeiou").find(name.front()) != std::string::npos;
+  return (starts_with_vowel ? "an " : "a ") + name;
+}
+
+namespace {
+using detail::value_kind_name;
 }  // namespace
 
 Value Value::boolean(bool v) {
@@ -93,14 +104,15 @@ Value Value::list(bool array) {
 
 void Value::expect(Kind k, const char* what) const {
   if (kind_ != k) {
-    throw std::logic_error(std::string("Value::") + what + " on a " + kind_name(kind_) +
-                           " value (expected " + kind_name(k) + ")");
+    throw std::logic_error(std::string("Value::") + what + " on a " + value_kind_name(kind_) +
+                           " value (expected " + value_kind_name(k) + ")");
   }
 }
 
 Primitive Value::primitive() const {
   if (kind_ != Kind::kPrimitive && !packed()) {
-    throw std::logic_error(std::string("Value::primitive on a ") + kind_name(kind_) + " value");
+    throw std::logic_error(std::string("Value::primitive on a ") + value_kind_name(kind_) +
+                           " value");
   }
   return primitive_;
 }
@@ -198,14 +210,14 @@ Value& Value::add_field(std::string name, Value v) {
 
 std::size_t Value::size() const {
   if (!is_list()) {
-    throw std::logic_error(std::string("Value::size on a ") + kind_name(kind_) + " value");
+    throw std::logic_error(std::string("Value::size on a ") + value_kind_name(kind_) + " value");
   }
   return packed_ ? scalars_.size() : children_.size();
 }
 
 Value Value::at(std::size_t index) const {
   if (!is_list()) {
-    throw std::logic_error(std::string("Value::at on a ") + kind_name(kind_) + " value");
+    throw std::logic_error(std::string("Value::at on a ") + value_kind_name(kind_) + " value");
   }
   if (packed_) return primitive(primitive_, scalars_.at(index));
   return children_.at(index);

@@ -13,9 +13,11 @@
 #include <system_error>
 
 #include "codec.hpp"
+#include "record_fields.hpp"
 
 namespace hyfcq::mcap {
 
+using detail::decode_fields;
 using detail::Decoder;
 using detail::kRecordPrefixSize;
 
@@ -147,52 +149,56 @@ class File {
   uint64_t size_{0};
 };
 
-Schema parse_schema(Decoder& d) {
-  Schema s;
-  s.id = d.u16();
-  s.name = d.string();
-  s.encoding = d.string();
-  const uint32_t n = d.u32();
-  s.data = d.bytes(n);
-  return s;
+/// Counts one more message logged at `log_time_ns` into `count` and the [first, last] log-time
+/// range of the messages counted so far.
+void count_log_time(uint64_t log_time_ns, uint64_t* count, uint64_t* first_ns, uint64_t* last_ns) {
+  if (*count == 0) {
+    *first_ns = *last_ns = log_time_ns;
+  } else {
+    *first_ns = std::min(*first_ns, log_time_ns);
+    *last_ns = std::max(*last_ns, log_time_ns);
+  }
+  ++*count;
 }
 
-Channel parse_channel(Decoder& d) {
-  Channel c;
-  c.id = d.u16();
-  c.schema_id = d.u16();
-  c.topic = d.string();
-  c.message_encoding = d.string();
-  c.metadata = d.string_map();
-  return c;
+/// Adds `record` to `known` under its id unless that id is there already; returns false if the
+/// record there is a different one.
+template <class Record>
+bool add_or_match(std::map<uint16_t, Record>& known, Record record) {
+  const auto it = known.find(record.id);
+  if (it == known.end()) {
+    known.emplace(record.id, std::move(record));
+    return true;
+  }
+  return it->second == record;
 }
 
-Statistics parse_statistics(Decoder& d) {
-  Statistics s;
-  s.message_count = d.u64();
-  s.schema_count = d.u16();
-  s.channel_count = d.u32();
-  s.attachment_count = d.u32();
-  s.metadata_count = d.u32();
-  s.chunk_count = d.u32();
-  s.message_start_time_ns = d.u64();
-  s.message_end_time_ns = d.u64();
-  s.channel_message_counts = d.int_map<uint16_t>();
-  return s;
+/// Adds a record of the data section (`record_name`: "Schema" or "Channel", found at `offset`)
+/// to `known`; throws if an earlier one with the same id differs from it.
+template <class Record>
+void add_data_record(std::map<uint16_t, Record>& known, Record record, const char* record_name,
+                     uint64_t offset) {
+  const uint16_t id = record.id;
+  if (!add_or_match(known, std::move(record))) {
+    throw McapError(std::string(record_name) + " " + std::to_string(id) + at(offset) +
+                        " differs from an earlier " + record_name + " with the same id",
+                    offset, record_name);
+  }
 }
 
-ChunkIndex parse_chunk_index(Decoder& d) {
-  ChunkIndex c;
-  c.message_start_time_ns = d.u64();
-  c.message_end_time_ns = d.u64();
-  c.chunk_start_offset = d.u64();
-  c.chunk_length = d.u64();
-  c.message_index_offsets = d.int_map<uint16_t>();
-  c.message_index_length = d.u64();
-  c.compression = d.string();
-  c.compressed_size = d.u64();
-  c.uncompressed_size = d.u64();
-  return c;
+/// Adds the summary's records (`record_name`: "Schema" or "Channel", the summary starting at
+/// `summary_start`) to those of the data section; throws if one differs from the data's.
+template <class Record>
+void add_summary_records(const std::map<uint16_t, Record>& summary,
+                         std::map<uint16_t, Record>& data, const char* record_name,
+                         uint64_t summary_start) {
+  for (const auto& [id, record] : summary) {
+    if (!add_or_match(data, record)) {
+      throw McapError(std::string(record_name) + " " + std::to_string(id) + " in the summary" +
+                          at(summary_start) + " differs from the data section",
+                      summary_start, record_name);
+    }
+  }
 }
 
 }  // namespace
@@ -287,35 +293,28 @@ void McapReader::read_footer_and_summary() {
     Decoder d(summary.data() + pos + kRecordPrefixSize, len, file_pos, name);
     switch (static_cast<Opcode>(op)) {
       case Opcode::kSchema: {
-        Schema s = parse_schema(d);
+        Schema s = decode_fields<Schema>(d);
         if (s.id != 0) summary_schemas_[s.id] = std::move(s);
         break;
       }
       case Opcode::kChannel: {
-        Channel c = parse_channel(d);
+        Channel c = decode_fields<Channel>(d);
         summary_channels_[c.id] = std::move(c);
         break;
       }
       case Opcode::kStatistics:
         if (summary_stats_) throw McapError("second Statistics record" + at(file_pos), file_pos, name);
-        summary_stats_ = parse_statistics(d);
+        summary_stats_ = decode_fields<Statistics>(d);
         summary_statistics_offset_ = file_pos;
         break;
       case Opcode::kChunkIndex:
-        chunk_indexes_.push_back(parse_chunk_index(d));
+        chunk_indexes_.push_back(decode_fields<ChunkIndex>(d));
         break;
-      case Opcode::kMetadataIndex: {
-        MetadataIndex mi;
-        mi.offset = d.u64();
-        mi.length = d.u64();
-        mi.name = d.string();
-        metadata_indexes_.push_back(std::move(mi));
+      case Opcode::kMetadataIndex:
+        metadata_indexes_.push_back(decode_fields<MetadataIndex>(d));
         break;
-      }
       case Opcode::kSummaryOffset: {
-        const uint8_t group_op = d.u8();
-        const uint64_t group_start = d.u64();
-        const uint64_t group_length = d.u64();
+        const auto [group_op, group_start, group_length] = decode_fields<SummaryOffset>(d);
         if (group_start < summary_start_ || group_start + group_length > footer_offset ||
             (group_length > 0 && summary[group_start - summary_start_] != group_op)) {
           throw McapError("SummaryOffset" + at(file_pos) + " for " + opcode_name(group_op) +
@@ -568,33 +567,19 @@ void McapReader::Scanner::on_attachment(Decoder& d, const std::string& name) {
 }
 
 void McapReader::Scanner::on_schema(Decoder& d, uint64_t offset) {
-  Schema s = parse_schema(d);
+  Schema s = decode_fields<Schema>(d);
   if (s.id == 0) return;  // invalid per spec; ignored
-  auto it = st_->schemas.find(s.id);
-  if (it == st_->schemas.end()) {
-    st_->schemas.emplace(s.id, std::move(s));
-  } else if (!(it->second == s)) {
-    throw McapError("Schema " + std::to_string(s.id) + at(offset) +
-                        " differs from an earlier Schema with the same id",
-                    offset, "Schema");
-  }
+  add_data_record(st_->schemas, std::move(s), "Schema", offset);
 }
 
 void McapReader::Scanner::on_channel(Decoder& d, uint64_t offset) {
-  Channel c = parse_channel(d);
+  Channel c = decode_fields<Channel>(d);
   if (c.schema_id != 0 && st_->schemas.count(c.schema_id) == 0) {
     throw McapError("Channel " + std::to_string(c.id) + at(offset) +
                         " refers to unknown schema " + std::to_string(c.schema_id),
                     offset, "Channel");
   }
-  auto it = st_->channels.find(c.id);
-  if (it == st_->channels.end()) {
-    st_->channels.emplace(c.id, std::move(c));
-  } else if (!(it->second == c)) {
-    throw McapError("Channel " + std::to_string(c.id) + at(offset) +
-                        " differs from an earlier Channel with the same id",
-                    offset, "Channel");
-  }
+  add_data_record(st_->channels, std::move(c), "Channel", offset);
 }
 
 void McapReader::Scanner::on_message(Decoder& d, uint64_t offset, ChunkInfo* chunk) {
@@ -610,22 +595,10 @@ void McapReader::Scanner::on_message(Decoder& d, uint64_t offset, ChunkInfo* chu
                     offset, "Message");
   }
   Statistics& s = st_->stats;
-  if (s.message_count == 0) {
-    s.message_start_time_ns = s.message_end_time_ns = m.log_time_ns;
-  } else {
-    s.message_start_time_ns = std::min(s.message_start_time_ns, m.log_time_ns);
-    s.message_end_time_ns = std::max(s.message_end_time_ns, m.log_time_ns);
-  }
-  ++s.message_count;
+  count_log_time(m.log_time_ns, &s.message_count, &s.message_start_time_ns, &s.message_end_time_ns);
   ++s.channel_message_counts[m.channel_id];
   ChannelStats& cs = st_->channel_stats[m.channel_id];
-  if (cs.message_count == 0) {
-    cs.first_log_time_ns = cs.last_log_time_ns = m.log_time_ns;
-  } else {
-    cs.first_log_time_ns = std::min(cs.first_log_time_ns, m.log_time_ns);
-    cs.last_log_time_ns = std::max(cs.last_log_time_ns, m.log_time_ns);
-  }
-  ++cs.message_count;
+  count_log_time(m.log_time_ns, &cs.message_count, &cs.first_log_time_ns, &cs.last_log_time_ns);
   if (chunk) ++chunk->message_count;
   if (fn_) {
     m.data = d.bytes(d.remaining());
@@ -741,26 +714,8 @@ void McapReader::scan(ScanState* st, const std::function<void(const MessageView&
 
 void McapReader::check_summary_against_data() {
   if (!has_summary_) return;
-  for (const auto& [id, s] : summary_schemas_) {
-    auto it = data_.schemas.find(id);
-    if (it == data_.schemas.end()) {
-      data_.schemas.emplace(id, s);
-    } else if (!(it->second == s)) {
-      throw McapError("Schema " + std::to_string(id) + " in the summary" + at(summary_start_) +
-                          " differs from the data section",
-                      summary_start_, "Schema");
-    }
-  }
-  for (const auto& [id, c] : summary_channels_) {
-    auto it = data_.channels.find(id);
-    if (it == data_.channels.end()) {
-      data_.channels.emplace(id, c);
-    } else if (!(it->second == c)) {
-      throw McapError("Channel " + std::to_string(id) + " in the summary" + at(summary_start_) +
-                          " differs from the data section",
-                      summary_start_, "Channel");
-    }
-  }
+  add_summary_records(summary_schemas_, data_.schemas, "Schema", summary_start_);
+  add_summary_records(summary_channels_, data_.channels, "Channel", summary_start_);
   if (summary_stats_) {
     const Statistics& s = *summary_stats_;
     const Statistics& d = data_.stats;

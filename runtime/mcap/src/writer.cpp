@@ -9,9 +9,11 @@
 #include <system_error>
 
 #include "codec.hpp"
+#include "record_fields.hpp"
 
 namespace hyfcq::mcap {
 
+using detail::encode_record;
 using detail::Encoder;
 
 struct McapWriter::Impl {
@@ -67,24 +69,23 @@ struct McapWriter::Impl {
     if (!file) throw std::logic_error("McapWriter: file " + path + " is closed");
   }
 
-  static void encode_schema(Encoder& e, const Schema& s) {
-    const size_t rec = e.begin_record(Opcode::kSchema);
-    e.u16(s.id);
-    e.string(s.name);
-    e.string(s.encoding);
-    e.u32(static_cast<uint32_t>(s.data.size()));
-    e.bytes(s.data.data(), s.data.size());
-    e.end_record(rec);
-  }
-
-  static void encode_channel(Encoder& e, const Channel& c) {
-    const size_t rec = e.begin_record(Opcode::kChannel);
-    e.u16(c.id);
-    e.u16(c.schema_id);
-    e.string(c.topic);
-    e.string(c.message_encoding);
-    e.string_map(c.metadata);
-    e.end_record(rec);
+  /// Writes `record` (a Schema or Channel with its final id) into the open chunk and keeps it in
+  /// `known`; returns its id. If `known` has that id already, nothing is written: the record
+  /// there must be equal ("<kind> id N already used by '<its label>'" otherwise).
+  template <class Record>
+  uint16_t write_once(std::map<uint16_t, Record>& known, Opcode op, Record record, const char* kind,
+                      std::string Record::*label) {
+    if (auto it = known.find(record.id); it != known.end()) {
+      if (it->second == record) return record.id;
+      throw std::invalid_argument("McapWriter: " + std::string(kind) + " id " +
+                                  std::to_string(record.id) + " already used by '" +
+                                  it->second.*label + "'");
+    }
+    Encoder e(&chunk_records);
+    encode_record(e, op, record);
+    const uint16_t id = record.id;
+    known.emplace(id, std::move(record));
+    return id;
   }
 
   void flush_chunk() {
@@ -233,16 +234,8 @@ uint16_t McapWriter::add_schema(Schema schema) {
     uint16_t id = schemas.empty() ? 1 : static_cast<uint16_t>(schemas.rbegin()->first + 1);
     if (id == 0) throw std::invalid_argument("McapWriter: out of schema ids");
     schema.id = id;
-  } else if (auto it = schemas.find(schema.id); it != schemas.end()) {
-    if (it->second == schema) return schema.id;
-    throw std::invalid_argument("McapWriter: schema id " + std::to_string(schema.id) +
-                                " already used by '" + it->second.name + "'");
   }
-  Encoder e(&impl_->chunk_records);
-  Impl::encode_schema(e, schema);
-  const uint16_t id = schema.id;
-  schemas.emplace(id, std::move(schema));
-  return id;
+  return impl_->write_once(schemas, Opcode::kSchema, std::move(schema), "schema", &Schema::name);
 }
 
 uint16_t McapWriter::add_channel(uint16_t schema_id, const std::string& topic,
@@ -266,16 +259,8 @@ uint16_t McapWriter::add_channel(Channel channel) {
                                 "' refers to unknown schema id " +
                                 std::to_string(channel.schema_id));
   }
-  if (auto it = impl_->channels.find(channel.id); it != impl_->channels.end()) {
-    if (it->second == channel) return channel.id;
-    throw std::invalid_argument("McapWriter: channel id " + std::to_string(channel.id) +
-                                " already used by '" + it->second.topic + "'");
-  }
-  Encoder e(&impl_->chunk_records);
-  Impl::encode_channel(e, channel);
-  const uint16_t id = channel.id;
-  impl_->channels.emplace(id, std::move(channel));
-  return id;
+  return impl_->write_once(impl_->channels, Opcode::kChannel, std::move(channel), "channel",
+                           &Channel::topic);
 }
 
 void McapWriter::write(const Message& m) {
@@ -366,7 +351,7 @@ void McapWriter::close() {
   std::vector<uint8_t> buf;
   Encoder e(&buf);
   // DataEnd: its CRC covers everything before it.
-  size_t rec = e.begin_record(Opcode::kDataEnd);
+  const size_t rec = e.begin_record(Opcode::kDataEnd);
   e.u32(im.options.data_section_crc ? im.data_crc : 0);
   e.end_record(rec);
   im.write_out(buf);
@@ -384,75 +369,31 @@ void McapWriter::close() {
   };
 
   buf.clear();
-  for (const auto& [id, s] : im.schemas) Impl::encode_schema(e, s);
+  for (const auto& [id, s] : im.schemas) encode_record(e, Opcode::kSchema, s);
   emit_group(Opcode::kSchema, buf);
 
   buf.clear();
-  for (const auto& [id, c] : im.channels) Impl::encode_channel(e, c);
+  for (const auto& [id, c] : im.channels) encode_record(e, Opcode::kChannel, c);
   emit_group(Opcode::kChannel, buf);
 
   buf.clear();
   Statistics& st = im.stats;
   st.schema_count = static_cast<uint16_t>(im.schemas.size());
   st.channel_count = static_cast<uint32_t>(im.channels.size());
-  rec = e.begin_record(Opcode::kStatistics);
-  e.u64(st.message_count);
-  e.u16(st.schema_count);
-  e.u32(st.channel_count);
-  e.u32(st.attachment_count);
-  e.u32(st.metadata_count);
-  e.u32(st.chunk_count);
-  e.u64(st.message_start_time_ns);
-  e.u64(st.message_end_time_ns);
-  size_t map_pos = e.begin_length32();
-  for (const auto& [id, n] : st.channel_message_counts) {
-    e.u16(id);
-    e.u64(n);
-  }
-  e.end_length32(map_pos);
-  e.end_record(rec);
+  encode_record(e, Opcode::kStatistics, st);
   emit_group(Opcode::kStatistics, buf);
 
   buf.clear();
-  for (const ChunkIndex& ci : im.chunk_indexes) {
-    rec = e.begin_record(Opcode::kChunkIndex);
-    e.u64(ci.message_start_time_ns);
-    e.u64(ci.message_end_time_ns);
-    e.u64(ci.chunk_start_offset);
-    e.u64(ci.chunk_length);
-    map_pos = e.begin_length32();
-    for (const auto& [id, off] : ci.message_index_offsets) {
-      e.u16(id);
-      e.u64(off);
-    }
-    e.end_length32(map_pos);
-    e.u64(ci.message_index_length);
-    e.string(ci.compression);
-    e.u64(ci.compressed_size);
-    e.u64(ci.uncompressed_size);
-    e.end_record(rec);
-  }
+  for (const ChunkIndex& ci : im.chunk_indexes) encode_record(e, Opcode::kChunkIndex, ci);
   emit_group(Opcode::kChunkIndex, buf);
 
   buf.clear();
-  for (const MetadataIndex& mi : im.metadata_indexes) {
-    rec = e.begin_record(Opcode::kMetadataIndex);
-    e.u64(mi.offset);
-    e.u64(mi.length);
-    e.string(mi.name);
-    e.end_record(rec);
-  }
+  for (const MetadataIndex& mi : im.metadata_indexes) encode_record(e, Opcode::kMetadataIndex, mi);
   emit_group(Opcode::kMetadataIndex, buf);
 
   const uint64_t summary_offset_start = im.offset;
   buf.clear();
-  for (const SummaryOffset& so : groups) {
-    rec = e.begin_record(Opcode::kSummaryOffset);
-    e.u8(so.group_opcode);
-    e.u64(so.group_start);
-    e.u64(so.group_length);
-    e.end_record(rec);
-  }
+  for (const SummaryOffset& so : groups) encode_record(e, Opcode::kSummaryOffset, so);
   summary_crc = detail::crc32_update(summary_crc, buf.data(), buf.size());
   im.write_out(buf);
 
