@@ -72,6 +72,15 @@ class PathScope {
   FieldPath& path_;
 };
 
+/// The two's-complement value of the low `size_bytes` bytes of `raw` (1, 2, 4 or 8), as a
+/// static_cast to the signed integer of that width gives it.
+std::int64_t sign_extended(std::uint64_t raw, std::size_t size_bytes) {
+  if (size_bytes >= 8) return static_cast<std::int64_t>(raw);
+  const std::uint64_t sign_bit = std::uint64_t{1} << (8 * size_bytes - 1);
+  const std::uint64_t low_bytes = raw & ((sign_bit << 1) - 1);
+  return static_cast<std::int64_t>((low_bytes ^ sign_bit) - sign_bit);
+}
+
 /// Converts raw little/big-endian-corrected bits of `size` bytes to a Scalar.
 Scalar scalar_from_bits(Primitive p, std::uint64_t raw) {
   Scalar s{};
@@ -81,16 +90,10 @@ Scalar scalar_from_bits(Primitive p, std::uint64_t raw) {
       break;
     case Primitive::kChar:
     case Primitive::kInt8:
-      s.i = static_cast<std::int8_t>(raw);
-      break;
     case Primitive::kInt16:
-      s.i = static_cast<std::int16_t>(raw);
-      break;
     case Primitive::kInt32:
-      s.i = static_cast<std::int32_t>(raw);
-      break;
     case Primitive::kInt64:
-      s.i = static_cast<std::int64_t>(raw);
+      s.i = sign_extended(raw, primitive_size(p));
       break;
     case Primitive::kOctet:
     case Primitive::kUint8:
