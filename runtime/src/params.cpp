@@ -9,11 +9,14 @@
 
 #include "hyfcq/runtime/validate.hpp"
 
+
 namespace hyfcq::runtime {
 namespace {
 using validate::format_number;
+std::string number_text(double v) { return format_number(v); }
+std::string number_text(int64_t v) { return std::to_string(v); }
 std::string format_range(Range r) {
-  return "[" + format_number(r.min) + ", " + format_number(r.max) + "]";
+  return (r.min_exclusive ? "(" : "[") + format_number(r.min) + ", " + format_number(r.max) + "]";
 }
 
 /// `node` as a T, `fallback` when absent; nullopt when it is given but is no T.
@@ -55,33 +58,33 @@ YAML::Node Parameters::lookup(const std::string& name) {
 void Parameters::check_range(const std::string& name, double value, Range range,
                              const std::string& unit) const {
   // The shared number validation (hyfcq/runtime/validate.hpp): finite, within [min, max].
-  if (auto problem = validate::problem(value, validate::Bounds{range.min, range.max}, unit)) {
+  if (auto problem = validate::problem(value, range, unit)) {
     fail(name, "= " + *problem);
   }
 }
 
+template <typename Number>
+Number Parameters::declare_number(const std::string& name, Number default_value, Range range,
+                                  const std::string& unit, const std::string& description,
+                                  const char* type, const char* expected) {
+  const YAML::Node node = lookup(name);
+  const std::optional<Number> parsed = value_as(node, default_value);
+  if (!parsed) fail(name, std::string("must be ") + expected + ", got '" + YAML::Dump(node) + "'");
+  const Number value = *parsed;
+  check_range(name, static_cast<double>(value), range, unit);
+  declared_.push_back({name, type, number_text(default_value), number_text(value), range, unit,
+                       description});
+  return value;
+}
+
 double Parameters::declare_double(const std::string& name, double default_value, Range range,
                                   const std::string& unit, const std::string& description) {
-  const YAML::Node node = lookup(name);
-  const std::optional<double> parsed = value_as(node, default_value);
-  if (!parsed) fail(name, "must be a number, got '" + YAML::Dump(node) + "'");
-  const double value = *parsed;
-  check_range(name, value, range, unit);
-  declared_.push_back({name, "double", format_number(default_value), format_number(value), range,
-                       unit, description});
-  return value;
+  return declare_number(name, default_value, range, unit, description, "double", "a number");
 }
 
 int64_t Parameters::declare_int(const std::string& name, int64_t default_value, Range range,
                                 const std::string& unit, const std::string& description) {
-  const YAML::Node node = lookup(name);
-  const std::optional<int64_t> parsed = value_as(node, default_value);
-  if (!parsed) fail(name, "must be an integer, got '" + YAML::Dump(node) + "'");
-  const int64_t value = *parsed;
-  check_range(name, static_cast<double>(value), range, unit);
-  declared_.push_back({name, "int", std::to_string(default_value), std::to_string(value), range,
-                       unit, description});
-  return value;
+  return declare_number(name, default_value, range, unit, description, "int", "an integer");
 }
 
 bool Parameters::declare_bool(const std::string& name, bool default_value,

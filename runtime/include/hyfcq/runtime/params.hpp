@@ -14,6 +14,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "hyfcq/runtime/validate.hpp"
+
 namespace hyfcq::runtime {
 
 /// Thrown for every parameter problem; the message names component, key and source.
@@ -22,11 +24,8 @@ class ParameterError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Inclusive numeric range of a parameter.
-struct Range {
-  double min{-std::numeric_limits<double>::infinity()};
-  double max{std::numeric_limits<double>::infinity()};
-};
+/// Numeric range of a parameter: inclusive {min, max} (the shared validation bounds).
+using Range = validate::Bounds;
 
 /// What was declared (for --describe and docs).
 struct ParameterDescriptor {
@@ -115,6 +114,11 @@ class Parameters : public ParameterBinding<Parameters> {
   YAML::Node lookup(const std::string& name);
   [[noreturn]] void fail(const std::string& name, const std::string& what) const;
   void check_range(const std::string& name, double value, Range range, const std::string& unit) const;
+  /// declare_double and declare_int: `type` for describe, `expected` for the type error.
+  template <typename Number>
+  Number declare_number(const std::string& name, Number default_value, Range range,
+                        const std::string& unit, const std::string& description,
+                        const char* type, const char* expected);
 
   std::string owner_;
   YAML::Node values_;
