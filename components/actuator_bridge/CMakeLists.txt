@@ -6,7 +6,7 @@ hyfcq_add_library(NAME hyfcq_actuator_bridge
   SOURCES src/command_gate.cpp src/offboard_sequencer.cpp src/linux_i2c_bus.cpp src/pca9685.cpp
            src/morph_servo.cpp src/command_limiter.cpp src/airborne_detector.cpp
            src/px4_link_check.cpp
-  LIBS hyfcq_px4 Eigen3::Eigen)
+  LIBS hyfcq_common hyfcq_px4 Eigen3::Eigen)
 
 hyfcq_add_gtest(NAME bridge_command_gate_test SOURCES test/command_gate_test.cpp
   LIBS hyfcq_actuator_bridge)

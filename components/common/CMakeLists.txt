@@ -5,7 +5,8 @@ hyfcq_add_library(NAME hyfcq_common
   TESTS common_bspline_test test/bspline_test.cpp
     common_mission_state_test test/mission_state_test.cpp
     common_odometry_gate_test test/odometry_gate_test.cpp
-    common_scenario_test test/scenario_test.cpp)
+    common_scenario_test test/scenario_test.cpp
+    common_enum_names_test test/enum_names_test.cpp)
 
 # The shared library layer: libraries that several components use. A component includes
 # these and never another component's headers (tests/architecture/check_layers.cmake enforces it).

@@ -32,19 +32,19 @@
 #include <optional>
 #include <string>
 
-
 #include "hyfcq/actuator_bridge/airborne_detector.hpp"
 #include "hyfcq/actuator_bridge/command_gate.hpp"
 #include "hyfcq/actuator_bridge/command_limiter.hpp"
-#include "hyfcq/px4/frames.hpp"
-#include "hyfcq/px4/px4_types.hpp"
-#include "hyfcq/common/angles.hpp"
 #include "hyfcq/actuator_bridge/i2c_bus.hpp"
 #include "hyfcq/actuator_bridge/morph_servo.hpp"
 #include "hyfcq/actuator_bridge/offboard_sequencer.hpp"
 #include "hyfcq/actuator_bridge/pca9685.hpp"
+#include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/component_params.hpp"
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/px4/frames.hpp"
+#include "hyfcq/px4/px4_types.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/runtime/topic_namespace.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -148,13 +148,9 @@ px4::VehicleOdometry from_dds(const px4m::VehicleOdometry& msg) {
 }
 
 const char* to_string(px4::OdometryStatus s) {
-  switch (s) {
-    case px4::OdometryStatus::kOk: return "ok";
-    case px4::OdometryStatus::kInvalidPose: return "invalid pose (NaN or zero quaternion)";
-    case px4::OdometryStatus::kInvalidVelocity: return "invalid velocity (NaN)";
-    case px4::OdometryStatus::kUnsupportedFrame: return "unsupported frame";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"ok", "invalid pose (NaN or zero quaternion)",
+                                           "invalid velocity (NaN)", "unsupported frame"};
+  return enum_name<px4::OdometryStatus::kUnsupportedFrame>(s, kNames, "unknown");
 }
 
 }  // namespace

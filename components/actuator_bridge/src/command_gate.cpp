@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/px4/frames.hpp"
 
 namespace hyfcq::actuator_bridge {
@@ -15,25 +16,16 @@ uint64_t to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 10
 }  // namespace
 
 const char* to_string(RejectReason reason) {
-  switch (reason) {
-    case RejectReason::kNonFinite: return "non_finite";
-    case RejectReason::kThrottleOutOfRange: return "throttle_out_of_range";
-    case RejectReason::kRateOutOfRange: return "rate_out_of_range";
-    case RejectReason::kStampInFuture: return "stamp_in_future";
-    case RejectReason::kStampOutOfOrder: return "stamp_out_of_order";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"non_finite", "throttle_out_of_range",
+                                           "rate_out_of_range", "stamp_in_future",
+                                           "stamp_out_of_order"};
+  return enum_name<RejectReason::kStampOutOfOrder>(reason, kNames, "unknown");
 }
 
 const char* to_string(GateStatus status) {
-  switch (status) {
-    case GateStatus::kOk: return "ok";
-    case GateStatus::kClamped: return "clamped";
-    case GateStatus::kNoCommand: return "no_command";
-    case GateStatus::kStaleOnGround: return "stale_on_ground";
-    case GateStatus::kStaleInAir: return "stale_in_air";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"ok", "clamped", "no_command", "stale_on_ground",
+                                           "stale_in_air"};
+  return enum_name<GateStatus::kStaleInAir>(status, kNames, "unknown");
 }
 
 uint64_t CommandGateStats::rejected_total() const {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/enum_names.hpp"
+
 namespace hyfcq::actuator_bridge {
 namespace {
 
@@ -14,13 +16,8 @@ double target_position(MorphTarget target) { return target == MorphTarget::kFly 
 }  // namespace
 
 const char* to_string(MorphState state) {
-  switch (state) {
-    case MorphState::kUnknown: return "unknown";
-    case MorphState::kCrawl: return "crawl";
-    case MorphState::kMorphing: return "morphing";
-    case MorphState::kFly: return "fly";
-  }
-  return "invalid";
+  static constexpr const char* kNames[] = {"unknown", "crawl", "morphing", "fly"};
+  return enum_name<MorphState::kFly>(state, kNames, "invalid");
 }
 
 MorphServo::MorphServo(Pca9685& pwm, MorphServoConfig config) : pwm_(pwm), config_(config) {

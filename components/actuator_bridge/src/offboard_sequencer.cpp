@@ -2,20 +2,14 @@
 
 #include <stdexcept>
 
+#include "hyfcq/common/enum_names.hpp"
+
 namespace hyfcq::actuator_bridge {
 
 const char* to_string(OffboardState state) {
-  switch (state) {
-    case OffboardState::kNoStatus: return "no_status";
-    case OffboardState::kWarmup: return "warmup";
-    case OffboardState::kRequesting: return "requesting";
-    case OffboardState::kActive: return "active";
-    case OffboardState::kWaitingPilot: return "waiting_pilot";
-    case OffboardState::kPreempted: return "preempted";
-    case OffboardState::kFailed: return "failed";
-    case OffboardState::kSuspended: return "suspended";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"no_status",     "warmup",    "requesting", "active",
+                                           "waiting_pilot", "preempted", "failed",     "suspended"};
+  return enum_name<OffboardState::kSuspended>(state, kNames, "unknown");
 }
 
 OffboardSequencer::OffboardSequencer(OffboardSequencerConfig config) : config_(config) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hyfcq/common/config_checks.hpp"
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::aerial_tracker {
@@ -60,15 +61,9 @@ std::string Config::validate() const {
 }
 
 const char* to_string(Status status) {
-  switch (status) {
-    case Status::kOk:
-      return "ok";
-    case Status::kNonFiniteSetpoint:
-      return "non-finite setpoint (holding position)";
-    case Status::kInvalidState:
-      return "invalid state";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"ok", "non-finite setpoint (holding position)",
+                                           "invalid state"};
+  return enum_name<Status::kInvalidState>(status, kNames, "unknown");
 }
 
 AerialController::AerialController(const Config& config)

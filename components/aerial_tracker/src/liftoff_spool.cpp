@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hyfcq/common/config_checks.hpp"
+#include "hyfcq/common/enum_names.hpp"
 
 namespace hyfcq::aerial_tracker {
 
@@ -26,17 +27,8 @@ std::string LiftoffSpoolConfig::validate() const {
 }
 
 const char* to_string(SpoolPhase phase) {
-  switch (phase) {
-    case SpoolPhase::kIdle:
-      return "idle";
-    case SpoolPhase::kSpooling:
-      return "spooling";
-    case SpoolPhase::kLifted:
-      return "lifted";
-    case SpoolPhase::kFailed:
-      return "failed";
-  }
-  return "?";
+  static constexpr const char* kNames[] = {"idle", "spooling", "lifted", "failed"};
+  return enum_name<SpoolPhase::kFailed>(phase, kNames, "?");
 }
 
 LiftoffSpool::LiftoffSpool(const LiftoffSpoolConfig& config)

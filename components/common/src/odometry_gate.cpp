@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq {
@@ -19,29 +20,10 @@ bool all_finite(const OdometrySample& s) {
 }  // namespace
 
 const char* to_string(OdometryVerdict verdict) {
-  switch (verdict) {
-    case OdometryVerdict::kAccepted:
-      return "accepted";
-    case OdometryVerdict::kAcceptedReanchored:
-      return "reanchored";
-    case OdometryVerdict::kNonFinite:
-      return "non_finite";
-    case OdometryVerdict::kBadQuaternion:
-      return "bad_quaternion";
-    case OdometryVerdict::kFromTheFuture:
-      return "from_the_future";
-    case OdometryVerdict::kDuplicate:
-      return "duplicate";
-    case OdometryVerdict::kOutOfOrder:
-      return "out_of_order";
-    case OdometryVerdict::kTooFast:
-      return "too_fast";
-    case OdometryVerdict::kJump:
-      return "jump";
-    case OdometryVerdict::kCount:
-      break;
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"accepted",       "reanchored",      "non_finite",
+                                           "bad_quaternion", "from_the_future", "duplicate",
+                                           "out_of_order",   "too_fast",        "jump"};
+  return enum_name<OdometryVerdict::kJump>(verdict, kNames, "unknown");
 }
 
 OdometryGate::OdometryGate(const OdometryGateConfig& config) : config_(config) {}

@@ -6,6 +6,7 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/config_checks.hpp"
+#include "hyfcq/common/enum_names.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
@@ -52,15 +53,8 @@ std::string Config::validate() const {
 }
 
 const char* to_string(Status status) {
-  switch (status) {
-    case Status::kOk:
-      return "ok";
-    case Status::kNonFiniteSetpoint:
-      return "non-finite setpoint";
-    case Status::kNonFiniteState:
-      return "non-finite state";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"ok", "non-finite setpoint", "non-finite state"};
+  return enum_name<Status::kNonFiniteState>(status, kNames, "unknown");
 }
 
 GroundController::GroundController(const Config& config) : config_(config) {

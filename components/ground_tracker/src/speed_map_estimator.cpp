@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "hyfcq/common/config_checks.hpp"
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::ground_tracker {
@@ -36,21 +37,9 @@ std::string SpeedMapEstimatorConfig::validate() const {
 }
 
 const char* to_string(SpeedSampleVerdict verdict) {
-  switch (verdict) {
-    case SpeedSampleVerdict::kUsed:
-      return "used";
-    case SpeedSampleVerdict::kNonFinite:
-      return "non-finite";
-    case SpeedSampleVerdict::kNoHistory:
-      return "no throttle history";
-    case SpeedSampleVerdict::kLowThrottle:
-      return "low throttle";
-    case SpeedSampleVerdict::kNotSteady:
-      return "not steady";
-    case SpeedSampleVerdict::kOutlier:
-      return "outlier";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"used",         "non-finite", "no throttle history",
+                                           "low throttle", "not steady", "outlier"};
+  return enum_name<SpeedSampleVerdict::kOutlier>(verdict, kNames, "unknown");
 }
 
 SpeedMapEstimator::SpeedMapEstimator(const SpeedMapEstimatorConfig& config) : config_(config) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hyfcq/common/enum_names.hpp"
+
 namespace hyfcq::hybrid_planner {
 namespace {
 
@@ -31,15 +33,9 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 const char* to_string(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kStartInvalid: return "start_invalid";
-    case PlanStatus::kGoalInvalid: return "goal_invalid";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kOptimizationFailed: return "optimization_failed";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"solved",       "no_path", "start_invalid",
+                                           "goal_invalid", "timeout", "optimization_failed"};
+  return enum_name<PlanStatus::kOptimizationFailed>(status, kNames, "unknown");
 }
 
 HybridPlanner::HybridPlanner(const PlannerConfig& config)

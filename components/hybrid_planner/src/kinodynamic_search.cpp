@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/enum_names.hpp"
 
 namespace hyfcq::hybrid_planner {
 namespace {
@@ -181,14 +182,9 @@ double tan_penalty(const SearchConfig& c, const Node& n) {
 }  // namespace
 
 const char* to_string(SearchStatus status) {
-  switch (status) {
-    case SearchStatus::kSolved: return "solved";
-    case SearchStatus::kNoPath: return "no_path";
-    case SearchStatus::kStartInvalid: return "start_invalid";
-    case SearchStatus::kGoalInvalid: return "goal_invalid";
-    case SearchStatus::kTimeout: return "timeout";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"solved", "no_path", "start_invalid", "goal_invalid",
+                                           "timeout"};
+  return enum_name<SearchStatus::kTimeout>(status, kNames, "unknown");
 }
 
 double SearchPath::duration_s() const {

@@ -9,6 +9,7 @@
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/config_checks.hpp"
+#include "hyfcq/common/enum_names.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::mode_manager {
@@ -61,95 +62,47 @@ Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
 // ---- Names -----------------------------------------------------------------------------------
 
 const char* to_string(ActiveTracker t) {
-  switch (t) {
-    case ActiveTracker::kNone:
-      return "NONE";
-    case ActiveTracker::kGround:
-      return "GROUND";
-    case ActiveTracker::kAerial:
-      return "AERIAL";
-  }
-  return "UNKNOWN";
+  static constexpr const char* kNames[] = {"NONE", "GROUND", "AERIAL"};
+  return enum_name<ActiveTracker::kAerial>(t, kNames, "UNKNOWN");
 }
 
 const char* to_string(MorphCommand c) {
-  switch (c) {
-    case MorphCommand::kNone:
-      return "NONE";
-    case MorphCommand::kCrawl:
-      return "CRAWL";
-    case MorphCommand::kFly:
-      return "FLY";
-  }
-  return "UNKNOWN";
+  static constexpr const char* kNames[] = {"NONE", "CRAWL", "FLY"};
+  return enum_name<MorphCommand::kFly>(c, kNames, "UNKNOWN");
 }
 
 const char* to_string(MorphConfiguration c) {
-  switch (c) {
-    case MorphConfiguration::kUnknown:
-      return "UNKNOWN";
-    case MorphConfiguration::kCrawl:
-      return "CRAWL";
-    case MorphConfiguration::kMorphing:
-      return "MORPHING";
-    case MorphConfiguration::kFly:
-      return "FLY";
-  }
-  return "UNKNOWN";
+  static constexpr const char* kNames[] = {"UNKNOWN", "CRAWL", "MORPHING", "FLY"};
+  return enum_name<MorphConfiguration::kFly>(c, kNames, "UNKNOWN");
 }
 
 const char* to_string(GoalResult r) {
-  switch (r) {
-    case GoalResult::kNone:
-      return "none";
-    case GoalResult::kAccepted:
-      return "accepted";
-    case GoalResult::kRefusedNonFinite:
-      return "refused: non-finite";
-    case GoalResult::kRefusedOutOfBounds:
-      return "refused: out of bounds";
-    case GoalResult::kRefusedOccupied:
-      return "refused: inside an obstacle";
-    case GoalResult::kRefusedNoOdometry:
-      return "refused: no fresh odometry";
-    case GoalResult::kRefusedByCaller:
-      return "refused before the mode manager";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"none",
+                                           "accepted",
+                                           "refused: non-finite",
+                                           "refused: out of bounds",
+                                           "refused: inside an obstacle",
+                                           "refused: no fresh odometry",
+                                           "refused before the mode manager"};
+  return enum_name<GoalResult::kRefusedByCaller>(r, kNames, "unknown");
 }
 
 const char* to_string(HoldCause c) {
-  switch (c) {
-    case HoldCause::kNone:
-      return "none";
-    case HoldCause::kOdometryStale:
-      return "odometry stale";
-    case HoldCause::kPlannerTimeout:
-      return "planner timeout";
-    case HoldCause::kPlannerFailure:
-      return "planner failure";
-    case HoldCause::kInvalidTrajectory:
-      return "invalid trajectory";
-    case HoldCause::kTrackingError:
-      return "tracking error";
-    case HoldCause::kStopTimeout:
-      return "stop timeout";
-    case HoldCause::kMorphTimeout:
-      return "morph timeout";
-    case HoldCause::kTakeoffTimeout:
-      return "takeoff timeout";
-    case HoldCause::kLandTimeout:
-      return "land timeout";
-    case HoldCause::kPlannerLost:
-      return "planner lost";
-    case HoldCause::kGoalRefused:
-      return "goal refused";
-    case HoldCause::kNoLandingSpot:
-      return "no landing spot";
-    case HoldCause::kReturnTimeout:
-      return "return timeout";
-  }
-  return "unknown";
+  static constexpr const char* kNames[] = {"none",
+                                           "odometry stale",
+                                           "planner timeout",
+                                           "planner failure",
+                                           "invalid trajectory",
+                                           "tracking error",
+                                           "stop timeout",
+                                           "morph timeout",
+                                           "takeoff timeout",
+                                           "land timeout",
+                                           "planner lost",
+                                           "goal refused",
+                                           "no landing spot",
+                                           "return timeout"};
+  return enum_name<HoldCause::kReturnTimeout>(c, kNames, "unknown");
 }
 
 // ---- Config ----------------------------------------------------------------------------------
