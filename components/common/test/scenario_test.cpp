@@ -7,6 +7,7 @@
 #include <fstream>
 #include <queue>
 #include <string>
+#include <vector>
 
 namespace hyfcq {
 namespace {
@@ -246,28 +247,27 @@ start: {position_m: [0, 0, 0], yaw_rad: 0}
 }
 
 TEST(ScenarioParse, BadValuesNameTheKey) {
-  std::string msg = expect_parse_error(std::string(kMinimal) +
-                                       "cylinders:\n  - {center_xy_m: [1, 1], radius_m: -1, "
-                                       "z_max_m: 1}\n");
-  EXPECT_NE(msg.find("cylinders[0].radius_m"), std::string::npos) << msg;
-  msg = expect_parse_error(std::string(kMinimal) + "goals_m: [[1, 2]]\n");
-  EXPECT_NE(msg.find("goals_m[0]"), std::string::npos) << msg;
-  msg = expect_parse_error(std::string(kMinimal) + "goals_m: [[1, abc, 0]]\n");
-  EXPECT_NE(msg.find("goals_m[0][1]"), std::string::npos) << msg;
-  msg = expect_parse_error("name: t\nbounds: {min_m: [0,0,0], max_m: [1,1,1]}\n");
-  EXPECT_NE(msg.find("start"), std::string::npos) << msg;
-  msg =
-      expect_parse_error(std::string(kMinimal) + "boxes: [{min_m: [4, 4, 0], max_m: [6, 6, 1]}]\n");
-  EXPECT_NE(msg.find("boxes[0]"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("bounds"), std::string::npos) << msg;
-  msg = expect_parse_error(std::string(kMinimal) + "goals_m: [[9, 0, 0]]\n");
-  EXPECT_NE(msg.find("goals_m[0]"), std::string::npos) << msg;
-  msg = expect_parse_error(std::string(kMinimal) + "boxes: [{min_m: [-1,-1,0], max_m: [1,1,1]}]\n");
-  EXPECT_NE(msg.find("start.position_m"), std::string::npos) << msg;
-  msg = expect_parse_error("name: [unclosed\n");
-  EXPECT_NE(msg.find("test.yaml"), std::string::npos) << msg;
-  msg = expect_parse_error(std::string(kMinimal) + "generator: maze\n");
-  EXPECT_NE(msg.find("generator"), std::string::npos) << msg;
+  struct BadValue {
+    std::string yaml;
+    std::vector<std::string> named;  ///< what the error must mention
+  };
+  const std::string minimal(kMinimal);
+  const BadValue kBadValues[] = {
+      {minimal + "cylinders:\n  - {center_xy_m: [1, 1], radius_m: -1, z_max_m: 1}\n",
+       {"cylinders[0].radius_m"}},
+      {minimal + "goals_m: [[1, 2]]\n", {"goals_m[0]"}},
+      {minimal + "goals_m: [[1, abc, 0]]\n", {"goals_m[0][1]"}},
+      {"name: t\nbounds: {min_m: [0,0,0], max_m: [1,1,1]}\n", {"start"}},
+      {minimal + "boxes: [{min_m: [4, 4, 0], max_m: [6, 6, 1]}]\n", {"boxes[0]", "bounds"}},
+      {minimal + "goals_m: [[9, 0, 0]]\n", {"goals_m[0]"}},
+      {minimal + "boxes: [{min_m: [-1,-1,0], max_m: [1,1,1]}]\n", {"start.position_m"}},
+      {"name: [unclosed\n", {"test.yaml"}},
+      {minimal + "generator: maze\n", {"generator"}},
+  };
+  for (const BadValue& bad : kBadValues) {
+    const std::string msg = expect_parse_error(bad.yaml);
+    for (const std::string& part : bad.named) EXPECT_NE(msg.find(part), std::string::npos) << msg;
+  }
 }
 
 TEST(ScenarioParse, MissingFileNamesThePath) {

@@ -7,9 +7,13 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/ground_tracker/ground_controller.hpp"
+#include "support/config_cases.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
+
+using hyfcq::testing::config_with;
+using hyfcq::testing::expect_each_rejected;
 
 constexpr double kTol = 1e-9;
 
@@ -23,6 +27,14 @@ Config example_config() {
   c.weight_blend_width_m = 0.0;
   c.turn_min_speed_mps = 0.0;
   return c;
+}
+
+/// The controller of example_config() with the one setting `field` changed to `value`.
+template <typename Field>
+GroundController example_controller_with(Field Config::*field, Field value) {
+  Config c = example_config();
+  c.*field = value;
+  return GroundController(c);
 }
 
 Setpoint make_setpoint(double x, double y, double vx, double vy, double yaw) {
@@ -49,15 +61,11 @@ TEST(GroundController, DefaultsCarryThePaperMap) {
 }
 
 TEST(GroundController, RejectsInvalidConfig) {
-  Config c;
-  c.lambda_p_large_error = 1.5;
-  EXPECT_THROW(GroundController{c}, std::invalid_argument);
-  c = Config{};
-  c.speed_per_throttle_mps = 0.0;
-  EXPECT_THROW(GroundController{c}, std::invalid_argument);
-  c = Config{};
-  c.position_error_threshold_m = 0.01;  // below the deadband
-  EXPECT_THROW(GroundController{c}, std::invalid_argument);
+  expect_each_rejected<GroundController>({
+      config_with(&Config::lambda_p_large_error, 1.5),
+      config_with(&Config::speed_per_throttle_mps, 0.0),
+      config_with(&Config::position_error_threshold_m, 0.01),  // below the deadband
+  });
 }
 
 // Small error (in the band between deadband and threshold): λ_p = 0.3, λ_d = 0.7.
@@ -125,10 +133,9 @@ TEST(GroundController, SmallOvershootDoesNotSpinTheRobot) {
   EXPECT_NEAR(ahead.body_rates_radps.z(), 0.0, kTol);
   EXPECT_NEAR(ahead.throttle, (0.4 - 0.0016) / 6.838, kTol);
   // The paper's law without the addition turns towards the point behind.
-  Config c = example_config();
-  c.ignore_small_error_behind = false;
-  const Command paper = GroundController(c).compute(make_setpoint(0.0, 0.0, 0.0, 0.0, 0.05),
-                                                    make_state(0.1, 0.0, 0.0));
+  const Command paper =
+      example_controller_with(&Config::ignore_small_error_behind, false)
+          .compute(make_setpoint(0.0, 0.0, 0.0, 0.0, 0.05), make_state(0.1, 0.0, 0.0));
   EXPECT_NEAR(paper.lambda_p, 0.3, kTol);
   EXPECT_GT(std::abs(paper.body_rates_radps.z()), 1.0);
   // Beyond the threshold the goal-behind turn-around still applies (see GoalBehind… below).
@@ -164,9 +171,7 @@ TEST(GroundController, ThrottleCappedAtPointTwo) {
 }
 
 TEST(GroundController, YawRateLimited) {
-  Config c = example_config();
-  c.yaw_rate_max_radps = 0.5;
-  const GroundController ctrl(c);
+  const GroundController ctrl = example_controller_with(&Config::yaw_rate_max_radps, 0.5);
   const Command cmd =
       ctrl.compute(make_setpoint(0.0, 0.0, 0.0, 0.0, 1.0), make_state(0.0, 0.0, 0.0));
   EXPECT_DOUBLE_EQ(cmd.body_rates_radps.z(), 0.5);

@@ -9,17 +9,21 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <utility>
 #include <vector>
-#include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/ground_tracker/adaptive_ground_controller.hpp"
 #include "hyfcq/ground_tracker/ground_controller.hpp"
 #include "hyfcq/ground_tracker/speed_map_estimator.hpp"
+#include "support/config_cases.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
+
+using hyfcq::testing::config_with;
+using hyfcq::testing::expect_each_rejected;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int64_t kTickNs = 10'000'000;  // 100 Hz
@@ -78,15 +82,20 @@ TEST(SpeedMapEstimator, StartsAtThePaperPrior) {
 }
 
 TEST(SpeedMapEstimator, RejectsInvalidConfig) {
-  SpeedMapEstimatorConfig c;
-  c.prior_speed_per_throttle_mps = 20.0;  // above the upper bound
-  EXPECT_THROW(SpeedMapEstimator{c}, std::invalid_argument);
-  c = SpeedMapEstimatorConfig{};
-  c.forgetting_factor = 0.0;
-  EXPECT_THROW(SpeedMapEstimator{c}, std::invalid_argument);
-  c = SpeedMapEstimatorConfig{};
-  c.max_covariance = c.initial_covariance / 2.0;
-  EXPECT_THROW(SpeedMapEstimator{c}, std::invalid_argument);
+  using EstimatorConfig = SpeedMapEstimatorConfig;
+  expect_each_rejected<SpeedMapEstimator>({
+      config_with(&EstimatorConfig::prior_speed_per_throttle_mps, 20.0),  // above the upper bound
+      config_with(&EstimatorConfig::forgetting_factor, 0.0),
+      config_with(&EstimatorConfig::max_covariance, EstimatorConfig{}.initial_covariance / 2.0),
+  });
+}
+
+/// Expects an estimator fed for 30 s to have used more than 1000 quasi-steady samples (else
+/// `few_samples_why` is reported) and to be within 2 % of `truth` (`truth_name` in a failure).
+void expect_converged(const SpeedMapEstimator& est, uint64_t used, double truth,
+                      const char* few_samples_why, const char* truth_name) {
+  EXPECT_GT(used, 1000u) << few_samples_why;
+  EXPECT_NEAR(est.speed_per_throttle_mps(), truth, 0.02 * truth) << truth_name << " " << truth;
 }
 
 TEST(SpeedMapEstimator, ConvergesToTheTrueSlopeFromLaggedNoisyData) {
@@ -96,9 +105,8 @@ TEST(SpeedMapEstimator, ConvergesToTheTrueSlopeFromLaggedNoisyData) {
     crawler.slope_mps = true_slope;
     int64_t t_ns = 0;
     const uint64_t used = drive(est, crawler, 30.0, t_ns);
-    EXPECT_GT(used, 1000u) << "quasi-steady samples must be found between the throttle steps";
-    EXPECT_NEAR(est.speed_per_throttle_mps(), true_slope, 0.02 * true_slope)
-        << "true slope " << true_slope;
+    expect_converged(est, used, true_slope,
+                     "quasi-steady samples must be found between the throttle steps", "true slope");
   }
 }
 
@@ -227,9 +235,8 @@ TEST(YawGainEstimator, StartsAtOneAndConvergesFromLaggedNoisyData) {
     SpeedMapEstimator est(yaw_gain_estimator_config({}));
     int64_t t_ns = 0;
     const uint64_t used = drive_yaw(est, true_gain, 30.0, t_ns);
-    EXPECT_GT(used, 1000u) << "quasi-steady samples of both signs must be used";
-    EXPECT_NEAR(est.speed_per_throttle_mps(), true_gain, 0.02 * true_gain)
-        << "true gain " << true_gain;
+    expect_converged(est, used, true_gain, "quasi-steady samples of both signs must be used",
+                     "true gain");
   }
 }
 

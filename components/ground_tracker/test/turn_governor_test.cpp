@@ -1,5 +1,7 @@
 // Unit tests of the turn-capability governor (turn_governor.hpp): the online achievable yaw
 // rate, the reference retimer, and the speed limit it hands to the law.
+#include "hyfcq/ground_tracker/turn_governor.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,10 +12,13 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/ground_tracker/ground_controller.hpp"
-#include "hyfcq/ground_tracker/turn_governor.hpp"
+#include "support/config_cases.hpp"
 
 namespace hyfcq::ground_tracker {
 namespace {
+
+using hyfcq::testing::config_with;
+using hyfcq::testing::expect_each_rejected;
 
 constexpr int64_t kTickNs = 10'000'000;  // 100 Hz
 constexpr double kTickS = 0.01;
@@ -172,15 +177,11 @@ TEST(ReferenceRetimer, WaitsForARobotThatFallsBehindAndRestartsOnAJump) {
 }
 
 TEST(ReferenceRetimer, RejectsBadConfig) {
-  RetimerConfig bad;
-  bad.turn_margin = 0.0;
-  EXPECT_THROW(ReferenceRetimer{bad}, std::invalid_argument);
-  bad = RetimerConfig{};
-  bad.max_rate = 0.5;
-  EXPECT_THROW(ReferenceRetimer{bad}, std::invalid_argument);
-  bad = RetimerConfig{};
-  bad.max_lag_s = kNaN;
-  EXPECT_THROW(ReferenceRetimer{bad}, std::invalid_argument);
+  expect_each_rejected<ReferenceRetimer>({
+      config_with(&RetimerConfig::turn_margin, 0.0),
+      config_with(&RetimerConfig::max_rate, 0.5),
+      config_with(&RetimerConfig::max_lag_s, kNaN),
+  });
 }
 
 TEST(SpeedLimit, CapsTheSpeedTargetAndIsRefusedWhenNaNOrNegative) {

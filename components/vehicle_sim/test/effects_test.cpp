@@ -23,6 +23,13 @@ void run(const CrawlModel& model, CrawlState& s, double throttle, double yaw_rat
   for (int i = 0; i < n; ++i) model.step(s, throttle, yaw_rate, kDt_s, true);
 }
 
+/// The state of a crawler that starts at rest and runs `model` for `t_s` at a fixed command.
+CrawlState run_from_rest(const CrawlModel& model, double throttle, double yaw_rate, double t_s) {
+  CrawlState s;
+  run(model, s, throttle, yaw_rate, t_s);
+  return s;
+}
+
 CrawlConfig slipping_crawler() {
   CrawlConfig c;
   c.icr_expansion = 1.3;
@@ -38,10 +45,8 @@ TEST(CrawlEffects, IcrSlipReducesTheTurnRateAndTheSpeed) {
   const CrawlModel slipping{slipping_crawler()};
   EXPECT_FALSE(ideal.icr_active());
   EXPECT_TRUE(slipping.icr_active());
-  CrawlState a;
-  CrawlState b;
-  run(ideal, a, 0.1, 0.6, 3.0);
-  run(slipping, b, 0.1, 0.6, 3.0);
+  const CrawlState a = run_from_rest(ideal, 0.1, 0.6, 3.0);
+  const CrawlState b = run_from_rest(slipping, 0.1, 0.6, 3.0);
   EXPECT_NEAR(a.yaw_rate_radps, 0.6, 1e-3);
   // r = a (V_r - V_l) / (chi B) = 0.92 / 1.3 of the command.
   EXPECT_NEAR(b.yaw_rate_radps, 0.6 * 0.92 / 1.3, 5e-3);
@@ -54,8 +59,7 @@ TEST(CrawlEffects, LateralSlipGrowsWithTheYawRate) {
   const CrawlModel model(config);
   double previous = 0.0;
   for (const double cmd : {0.0, 0.3, 0.6, 1.0}) {
-    CrawlState s;
-    run(model, s, 0.15, cmd, 3.0);
+    const CrawlState s = run_from_rest(model, 0.15, cmd, 3.0);
     const double slip = std::abs(s.lateral_speed_mps);
     if (cmd == 0.0) {
       EXPECT_NEAR(slip, 0.0, 1e-9);
@@ -72,10 +76,8 @@ TEST(CrawlEffects, EfficiencyLossInTurnsSlowsTheRobot) {
   CrawlConfig config = slipping_crawler();
   config.track_efficiency_loss_per_radps = 0.1;
   const CrawlModel model(config);
-  CrawlState straight;
-  CrawlState turning;
-  run(model, straight, 0.1, 0.0, 3.0);
-  run(model, turning, 0.1, 0.8, 3.0);
+  const CrawlState straight = run_from_rest(model, 0.1, 0.0, 3.0);
+  const CrawlState turning = run_from_rest(model, 0.1, 0.8, 3.0);
   EXPECT_LT(turning.forward_speed_mps, straight.forward_speed_mps * (1.0 - 0.05));
 }
 
@@ -83,10 +85,8 @@ TEST(CrawlEffects, AsymmetryGivesAYawBiasProportionalToSpeed) {
   CrawlConfig config;
   config.track_asymmetry = 0.02;
   const CrawlModel model(config);
-  CrawlState slow;
-  CrawlState fast;
-  run(model, slow, 0.05, 0.0, 3.0);
-  run(model, fast, 0.15, 0.0, 3.0);
+  const CrawlState slow = run_from_rest(model, 0.05, 0.0, 3.0);
+  const CrawlState fast = run_from_rest(model, 0.15, 0.0, 3.0);
   EXPECT_GT(slow.yaw_rate_radps, 0.0);  // right track faster -> turns left
   EXPECT_NEAR(fast.yaw_rate_radps / slow.yaw_rate_radps,
               fast.forward_speed_mps / slow.forward_speed_mps, 0.02);
@@ -94,8 +94,7 @@ TEST(CrawlEffects, AsymmetryGivesAYawBiasProportionalToSpeed) {
   EXPECT_NEAR(fast.yaw_rate_radps, 2.0 * 0.02 * fast.forward_speed_mps / config.track_width_m,
               2e-3);
   config.track_asymmetry = -0.02;
-  CrawlState mirrored;
-  run(CrawlModel(config), mirrored, 0.15, 0.0, 3.0);
+  const CrawlState mirrored = run_from_rest(CrawlModel(config), 0.15, 0.0, 3.0);
   EXPECT_NEAR(mirrored.yaw_rate_radps, -fast.yaw_rate_radps, 1e-9);
 }
 
@@ -290,12 +289,25 @@ std::vector<OdometrySample> record(OdometrySensor& sensor, double duration_s,
   return out;
 }
 
+/// What a fresh sensor of `config` seeded with `seed` releases in `duration_s` (see above).
+std::vector<OdometrySample> record_fresh(const OdometryConfig& config, uint64_t seed,
+                                         double duration_s, double speed_mps = 0.0) {
+  OdometrySensor sensor(config, seed);
+  return record(sensor, duration_s, speed_mps);
+}
+
+/// The default odometry without white position noise, so that an effect shows alone.
+OdometryConfig without_position_noise() {
+  OdometryConfig config;
+  config.sigma_position_m = 0.0;
+  return config;
+}
+
 TEST(OdometryEffects, LatencyJitterStaysInRangeAndInOrder) {
   OdometryConfig config;
   config.latency_s = 0.01;
   config.latency_jitter_s = 0.05;
-  OdometrySensor sensor(config, 3);
-  const auto samples = record(sensor, 60.0);
+  const auto samples = record_fresh(config, 3, 60.0);
   ASSERT_EQ(samples.size(), 6001u);
   double min_latency = 1.0;
   double max_latency = 0.0;
@@ -316,8 +328,7 @@ TEST(OdometryEffects, LatencyJitterStaysInRangeAndInOrder) {
 }
 
 TEST(OdometryEffects, RandomWalkDriftGrows) {
-  OdometryConfig config;
-  config.sigma_position_m = 0.0;
+  OdometryConfig config = without_position_noise();
   config.drift_position_m_per_sqrt_s = 0.01;
   config.drift_yaw_rad_per_sqrt_s = 0.002;
   // E|d(t)|^2 = 3 sigma^2 t: average over sensors with different seeds.
@@ -342,19 +353,16 @@ TEST(OdometryEffects, RandomWalkDriftGrows) {
 }
 
 TEST(OdometryEffects, ScaleErrorScalesTheDisplacement) {
-  OdometryConfig config;
-  config.sigma_position_m = 0.0;
+  OdometryConfig config = without_position_noise();
   config.sigma_velocity_mps = 0.0;
   config.scale_error = 0.05;
-  OdometrySensor sensor(config, 1);
-  const auto samples = record(sensor, 10.0, 1.0);
+  const auto samples = record_fresh(config, 1, 10.0, 1.0);
   EXPECT_NEAR(samples.back().position_m.x(), 1.05 * 10.0, 1e-9);
   EXPECT_NEAR(samples.back().velocity_mps.x(), 1.05, 1e-9);
 }
 
 TEST(OdometryEffects, DropoutsAndOutliersHappenAtTheConfiguredRates) {
-  OdometryConfig config;
-  config.sigma_position_m = 0.0;
+  OdometryConfig config = without_position_noise();
   config.dropout_rate_hz = 0.5;
   config.dropout_duration_s = 0.2;
   config.outlier_probability = 0.01;
@@ -386,12 +394,9 @@ TEST(OdometryEffects, SameSeedSameSamplesOtherSeedOthers) {
   config.drift_position_m_per_sqrt_s = 0.01;
   config.dropout_rate_hz = 1.0;
   config.outlier_probability = 0.02;
-  OdometrySensor a(config, 5);
-  OdometrySensor b(config, 5);
-  OdometrySensor c(config, 6);
-  const auto sa = record(a, 20.0, 0.5);
-  const auto sb = record(b, 20.0, 0.5);
-  const auto sc = record(c, 20.0, 0.5);
+  const auto sa = record_fresh(config, 5, 20.0, 0.5);
+  const auto sb = record_fresh(config, 5, 20.0, 0.5);
+  const auto sc = record_fresh(config, 6, 20.0, 0.5);
   ASSERT_EQ(sa.size(), sb.size());
   for (size_t i = 0; i < sa.size(); ++i) {
     EXPECT_EQ(sa[i].timestamp_ns, sb[i].timestamp_ns);
@@ -406,10 +411,8 @@ TEST(OdometryEffects, EffectsUseTheirOwnStreamSoTheWhiteNoiseIsUnchanged) {
   OdometryConfig plain;
   OdometryConfig jittered = plain;
   jittered.latency_jitter_s = 0.02;
-  OdometrySensor a(plain, 9);
-  OdometrySensor b(jittered, 9);
-  const auto sa = record(a, 2.0);
-  const auto sb = record(b, 2.0);
+  const auto sa = record_fresh(plain, 9, 2.0);
+  const auto sb = record_fresh(jittered, 9, 2.0);
   ASSERT_EQ(sa.size(), sb.size());
   for (size_t i = 0; i < sa.size(); ++i) EXPECT_EQ(sa[i].position_m, sb[i].position_m);
 }

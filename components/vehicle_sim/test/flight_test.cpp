@@ -3,9 +3,13 @@
 #include <cmath>
 
 #include "hyfcq/vehicle_sim/flight_dynamics.hpp"
+#include "support/config_cases.hpp"
 
 namespace hyfcq::vehicle_sim {
 namespace {
+
+using hyfcq::testing::config_with;
+using hyfcq::testing::expect_each_rejected;
 
 constexpr double kDt_s = 0.001;
 
@@ -16,6 +20,22 @@ FlightState hovering_at(double z_m, const FlightConfig& config) {
   s.motor_throttle = config.hover_throttle;
   return s;
 }
+
+/// The default vehicle hovering at `z_m` under a hover-throttle command (no body rates).
+struct HoverRig {
+  FlightConfig config;
+  FlightDynamics dynamics{config};
+  FlightState state;
+  FlightCommand command;
+
+  explicit HoverRig(double z_m) : state(hovering_at(z_m, config)) {
+    command.throttle = config.hover_throttle;
+  }
+  /// Steps the dynamics `steps` times by kDt_s with the current command, lift-off allowed.
+  void run(int steps) {
+    for (int i = 0; i < steps; ++i) dynamics.step(state, command, kDt_s, true);
+  }
+};
 
 TEST(ThrustCurve, HoverThrottleLiftsTheMassAndInverts) {
   const FlightConfig config;
@@ -31,12 +51,9 @@ TEST(ThrustCurve, HoverThrottleLiftsTheMassAndInverts) {
 }
 
 TEST(FlightDynamics, HoverThrottleHoldsAltitudeFor10s) {
-  const FlightConfig config;
-  const FlightDynamics dynamics(config);
-  FlightState s = hovering_at(1.5, config);
-  FlightCommand c;
-  c.throttle = config.hover_throttle;
-  for (int i = 0; i < 10000; ++i) dynamics.step(s, c, kDt_s, true);
+  HoverRig rig(1.5);
+  rig.run(10000);
+  const FlightState& s = rig.state;
   EXPECT_NEAR(s.position_m.z(), 1.5, 0.005);
   EXPECT_LT(s.position_m.head<2>().norm(), 1e-6);
   EXPECT_LT(s.velocity_mps.norm(), 1e-3);
@@ -72,36 +89,29 @@ TEST(FlightDynamics, ClimbsAboveAndFallsBelowHoverThenTouchesDown) {
 }
 
 TEST(FlightDynamics, BodyRateIsFirstOrderWithTau) {
-  const FlightConfig config;
-  const FlightDynamics dynamics(config);
-  FlightState s = hovering_at(2.0, config);
-  FlightCommand c;
-  c.throttle = config.hover_throttle;
-  c.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 1.0);
-  const int steps = static_cast<int>(std::lround(config.rate_time_constant_s / kDt_s));
-  for (int i = 0; i < steps; ++i) dynamics.step(s, c, kDt_s, true);
+  HoverRig rig(2.0);
+  const FlightState& s = rig.state;
+  rig.command.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 1.0);
+  rig.run(static_cast<int>(std::lround(rig.config.rate_time_constant_s / kDt_s)));
   EXPECT_NEAR(s.body_rates_radps.z(), 1.0 - std::exp(-1.0), 1e-3);
-  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
+  rig.run(500);
   EXPECT_NEAR(s.body_rates_radps.z(), 1.0, 1e-6);
   EXPECT_GT(yaw_of(s.attitude), 0.4);  // ~0.525 - tau
   // Commanded rates are clamped.
-  c.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 100.0);
-  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
-  EXPECT_NEAR(s.body_rates_radps.z(), config.max_body_rate_radps, 1e-3);
+  rig.command.body_rates_radps = Eigen::Vector3d(0.0, 0.0, 100.0);
+  rig.run(500);
+  EXPECT_NEAR(s.body_rates_radps.z(), rig.config.max_body_rate_radps, 1e-3);
 }
 
 TEST(FlightDynamics, RollRateTiltsAndAcceleratesSideways) {
-  const FlightConfig config;
-  const FlightDynamics dynamics(config);
-  FlightState s = hovering_at(2.0, config);
-  FlightCommand c;
-  c.throttle = config.hover_throttle;
-  c.body_rates_radps = Eigen::Vector3d(0.5, 0.0, 0.0);  // roll right-side up -> thrust to -y
-  for (int i = 0; i < 300; ++i) dynamics.step(s, c, kDt_s, true);
-  c.body_rates_radps.setZero();
-  for (int i = 0; i < 500; ++i) dynamics.step(s, c, kDt_s, true);
-  EXPECT_LT(s.velocity_mps.y(), -0.1);
-  EXPECT_NEAR(s.velocity_mps.x(), 0.0, 1e-9);
+  HoverRig rig(2.0);
+  // Roll right-side up -> thrust to -y.
+  rig.command.body_rates_radps = Eigen::Vector3d(0.5, 0.0, 0.0);
+  rig.run(300);
+  rig.command.body_rates_radps.setZero();
+  rig.run(500);
+  EXPECT_LT(rig.state.velocity_mps.y(), -0.1);
+  EXPECT_NEAR(rig.state.velocity_mps.x(), 0.0, 1e-9);
 }
 
 TEST(FlightDynamics, LiftOffOnlyWhenAllowedAndAboveWeight) {
@@ -140,21 +150,16 @@ TEST(FlightDynamics, GroundFrictionStopsSliding) {
 }
 
 TEST(FlightDynamics, RejectsBadConfigAndSanitizesCommands) {
-  FlightConfig bad;
-  bad.mass_kg = 0.0;
-  EXPECT_THROW(FlightDynamics{bad}, std::invalid_argument);
-  bad = FlightConfig{};
-  bad.hover_throttle = 1.2;
-  EXPECT_THROW(FlightDynamics{bad}, std::invalid_argument);
-  const FlightConfig config;
-  const FlightDynamics dynamics(config);
-  FlightState s = hovering_at(1.0, config);
-  FlightCommand c;
-  c.throttle = std::nan("");
-  c.body_rates_radps = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
-  dynamics.step(s, c, kDt_s, true);
-  EXPECT_TRUE(s.position_m.allFinite());
-  EXPECT_TRUE(s.body_rates_radps.allFinite());
+  expect_each_rejected<FlightDynamics>({
+      config_with(&FlightConfig::mass_kg, 0.0),
+      config_with(&FlightConfig::hover_throttle, 1.2),
+  });
+  HoverRig rig(1.0);
+  rig.command.throttle = std::nan("");
+  rig.command.body_rates_radps = Eigen::Vector3d(std::nan(""), 0.0, 0.0);
+  rig.run(1);
+  EXPECT_TRUE(rig.state.position_m.allFinite());
+  EXPECT_TRUE(rig.state.body_rates_radps.allFinite());
 }
 
 }  // namespace

@@ -99,20 +99,24 @@ TEST(VehicleProfile, SameSeedSameDrawOtherSeedsDiffer) {
 }
 
 TEST(VehicleProfile, BadFilesGiveClearErrors) {
-  EXPECT_NE(error_of("a: {min: 2, max: 1}").find("bad.yaml: key 'a': min > max in [2, 1]"),
-            std::string::npos);
-  EXPECT_NE(error_of("a: {min: 1, max: x}").find("key 'a': max must be a number"),
-            std::string::npos);
-  EXPECT_NE(error_of("a: {min: 1}").find("needs either {min, max} or {value}"),
-            std::string::npos);
-  EXPECT_NE(error_of("a: {value: 1, min: 0, max: 2}").find("needs either"), std::string::npos);
-  EXPECT_NE(error_of("a: {min: 1, max: 2, sigma: 3}").find("unknown field 'sigma'"),
-            std::string::npos);
-  EXPECT_NE(error_of("a: [1, 2]").find("must be a number or a map"), std::string::npos);
-  EXPECT_NE(error_of("a: .nan").find("must be finite"), std::string::npos);
-  EXPECT_NE(error_of("- 1").find("must be a YAML map"), std::string::npos);
-  EXPECT_NE(error_of("a: {min: 1, max: 2, dist: normal}").find("dist must be 'uniform'"),
-            std::string::npos);
+  struct BadFile {
+    const char* text;
+    const char* error_part;  ///< a substring of the error it must give
+  };
+  const BadFile kBadFiles[] = {
+      {"a: {min: 2, max: 1}", "bad.yaml: key 'a': min > max in [2, 1]"},
+      {"a: {min: 1, max: x}", "key 'a': max must be a number"},
+      {"a: {min: 1}", "needs either {min, max} or {value}"},
+      {"a: {value: 1, min: 0, max: 2}", "needs either"},
+      {"a: {min: 1, max: 2, sigma: 3}", "unknown field 'sigma'"},
+      {"a: [1, 2]", "must be a number or a map"},
+      {"a: .nan", "must be finite"},
+      {"- 1", "must be a YAML map"},
+      {"a: {min: 1, max: 2, dist: normal}", "dist must be 'uniform'"},
+  };
+  for (const BadFile& bad : kBadFiles) {
+    EXPECT_NE(error_of(bad.text).find(bad.error_part), std::string::npos) << bad.text;
+  }
   try {
     load_profile("/nonexistent/profile.yaml");
     ADD_FAILURE() << "no error for a missing file";

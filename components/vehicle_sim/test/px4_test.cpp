@@ -2,11 +2,15 @@
 
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "hyfcq/vehicle_sim/px4_emulator.hpp"
+#include "support/config_cases.hpp"
 
 namespace hyfcq::vehicle_sim {
 namespace {
+
+using hyfcq::testing::config_with;
 
 constexpr int64_t kMs = 1000000;
 
@@ -358,32 +362,27 @@ TEST_F(Px4FlyingTest, OffboardLossActionsAndTheirFallbacks) {
   // Default (Position) without RC, indoor: Land.
   EXPECT_EQ(lose_stream().nav_state, NavState::kAutoLand);
   EXPECT_EQ(px4_->offboard_loss_mode(), NavState::kAutoLand);
-  // Position with RC: position mode.
-  Px4Config rc;
-  rc.rc_available = true;
-  start(rc);
-  EXPECT_EQ(lose_stream().nav_state, NavState::kPosctl);
-  // Hold without global position: Land; with it: Hold.
-  Px4Config hold_indoor;
-  hold_indoor.offboard_loss_action = 5;
-  start(hold_indoor);
-  EXPECT_EQ(lose_stream().nav_state, NavState::kAutoLand);
+  // Position with RC: position mode. Hold without global position: Land; with it: Hold.
+  const Px4Config hold_indoor = config_with(&Px4Config::offboard_loss_action, 5);
   Px4Config hold_outdoor = hold_indoor;
   hold_outdoor.global_position_valid = true;
-  start(hold_outdoor);
-  EXPECT_EQ(lose_stream().nav_state, NavState::kAutoLoiter);
+  const std::pair<Px4Config, NavState> kLossActions[] = {
+      {config_with(&Px4Config::rc_available, true), NavState::kPosctl},
+      {hold_indoor, NavState::kAutoLand},
+      {hold_outdoor, NavState::kAutoLoiter},
+  };
+  for (const auto& [config, nav_state] : kLossActions) {
+    start(config);
+    EXPECT_EQ(lose_stream().nav_state, nav_state);
+  }
   // Disarm (7): motors off.
-  Px4Config kill;
-  kill.offboard_loss_action = 7;
-  start(kill);
+  start(config_with(&Px4Config::offboard_loss_action, 7));
   const Px4Status s = lose_stream();
   EXPECT_EQ(s.arming_state, ArmingState::kStandby);
   EXPECT_TRUE(s.failsafe);
   EXPECT_FALSE(px4_->demand(air_).motors_on);
   // A shorter COM_OF_LOSS_T (0.3 s here; the robot uses 0.5 s) acts sooner.
-  Px4Config robot;
-  robot.offboard_loss_timeout_s = 0.3;
-  start(robot);
+  start(config_with(&Px4Config::offboard_loss_timeout_s, 0.3));
   px4_->update(1650 * kMs, air_);  // 0.25 s after the last message
   EXPECT_EQ(px4_->status(1650 * kMs).nav_state, NavState::kOffboard);
   px4_->update(1710 * kMs, air_);

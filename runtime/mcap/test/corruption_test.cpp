@@ -25,6 +25,25 @@ void expect_mcap_error(Fn&& fn, const std::string& needle) {
   }
 }
 
+/// Writes a sample of `messages` messages to <dir>/a.mcap and returns its path.
+std::string sample_file(const TempDir& dir, Compression compression, int messages) {
+  const std::string path = dir.file("a.mcap");
+  test::write_sample(path, options(compression), messages);
+  return path;
+}
+
+/// sample_file() after `damage(bytes, intact)` has changed its bytes (`intact` reads the file as
+/// written).
+template <typename Damage>
+std::string damaged_sample(const TempDir& dir, Compression compression, int messages,
+                           Damage&& damage) {
+  const std::string path = sample_file(dir, compression, messages);
+  std::vector<uint8_t> bytes = test::read_bytes(path);
+  damage(bytes, McapReader(path));
+  test::write_bytes(path, bytes);
+  return path;
+}
+
 class Truncation : public ::testing::TestWithParam<Compression> {};
 
 /// Cut the file at every chunk start, in the middle of every chunk, right after every chunk
@@ -121,8 +140,7 @@ class FlippedByte : public ::testing::TestWithParam<Compression> {};
 
 TEST_P(FlippedByte, InChunkIsCrcErrorNamingItsOffset) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(GetParam()), 600);
+  const std::string path = sample_file(dir, GetParam(), 600);
   const McapReader whole(path);
   std::vector<uint8_t> bytes = test::read_bytes(path);
   for (size_t k : {size_t{0}, whole.chunks().size() / 2, whole.chunks().size() - 1}) {
@@ -143,8 +161,7 @@ TEST_P(FlippedByte, InChunkIsCrcErrorNamingItsOffset) {
 
 TEST_P(FlippedByte, InChunkOfTruncatedFileIsStillAnError) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(GetParam()), 600);
+  const std::string path = sample_file(dir, GetParam(), 600);
   const McapReader whole(path);
   std::vector<uint8_t> bytes = test::read_bytes(path);
   const ChunkInfo& c = whole.chunks()[1];
@@ -160,34 +177,34 @@ INSTANTIATE_TEST_SUITE_P(Compression, FlippedByte,
 
 TEST(Corruption, FlippedByteInSummaryIsSummaryCrcError) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(Compression::kZstd), 300);
-  std::vector<uint8_t> bytes = test::read_bytes(path);
-  bytes[bytes.size() - 8 - 29 - 20] ^= 0x01;  // in the SummaryOffset records
-  test::write_bytes(path, bytes);
+  const std::string path = damaged_sample(
+      dir, Compression::kZstd, 300, [](std::vector<uint8_t>& bytes, const McapReader&) {
+        bytes[bytes.size() - 8 - 29 - 20] ^= 0x01;  // in the SummaryOffset records
+      });
   expect_mcap_error([&] { McapReader r(path); }, "CRC mismatch in summary section at offset ");
 }
 
 TEST(Corruption, FlippedByteInHeaderIsDataSectionCrcError) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(Compression::kZstd), 300);
-  std::vector<uint8_t> bytes = test::read_bytes(path);
-  // Header: magic(8) + opcode(1) + len(8) + profile len(4) "" + library len(4) "hyfcq".
-  ASSERT_EQ(bytes[8 + 9 + 4 + 4], 'h');
-  bytes[8 + 9 + 4 + 4] = 'H';
-  test::write_bytes(path, bytes);
+  const std::string path = damaged_sample(dir, Compression::kZstd, 300,
+                                          [](std::vector<uint8_t>& bytes, const McapReader&) {
+                                            // Header: magic(8) + opcode(1) + len(8) + profile
+                                            // len(4) "" + library len(4) "hyfcq".
+                                            ASSERT_EQ(bytes[8 + 9 + 4 + 4], 'h');
+                                            bytes[8 + 9 + 4 + 4] = 'H';
+                                          });
+  ASSERT_FALSE(HasFatalFailure());
   expect_mcap_error([&] { McapReader r(path); }, "CRC mismatch in data section: DataEnd at offset");
 }
 
 TEST(Corruption, ChunkLengthOverrunInCompleteFile) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(Compression::kNone), 300);
-  const uint64_t offset = McapReader(path).chunks()[0].offset;
-  std::vector<uint8_t> bytes = test::read_bytes(path);
-  bytes[offset + 6] = 0x7f;  // length becomes huge
-  test::write_bytes(path, bytes);
+  uint64_t offset = 0;
+  const std::string path = damaged_sample(
+      dir, Compression::kNone, 300, [&](std::vector<uint8_t>& bytes, const McapReader& intact) {
+        offset = intact.chunks()[0].offset;
+        bytes[offset + 6] = 0x7f;  // length becomes huge
+      });
   expect_mcap_error([&] { McapReader r(path); },
                     "Chunk at offset " + std::to_string(offset) + " overruns the data section");
 }
@@ -206,8 +223,7 @@ TEST(Corruption, NotAnMcapFile) {
 
 TEST(Corruption, ZeroFilledTailIsTruncation) {
   TempDir dir;
-  const std::string path = dir.file("a.mcap");
-  test::write_sample(path, options(Compression::kZstd), 600);
+  const std::string path = sample_file(dir, Compression::kZstd, 600);
   const McapReader whole(path);
   std::vector<uint8_t> bytes = test::read_bytes(path);
   // Keep chunks 0..2 and their indexes, then 4 KiB of zeros (delayed allocation after a crash).
