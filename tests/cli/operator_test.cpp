@@ -20,6 +20,7 @@
 #include "hyfcq/mcap/reader.hpp"
 #include "hyfcq/mcap/writer.hpp"
 #include "support/child_process.hpp"
+#include "support/work_dir.hpp"
 
 namespace {
 
@@ -28,12 +29,7 @@ namespace mc = hyfcq::mcap;
 using hyfcq::testing::bin;
 using hyfcq::testing::write_file_in;
 using hyfcq::testing::Child;
-
-/// A fresh directory for this test process.
-const fs::path& work_dir() {
-  static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_operator_test");
-  return dir;
-}
+using hyfcq::testing::work_dir;
 
 std::string source_path(const std::string& relative) {
   const char* dir = std::getenv("HYFCQ_SOURCE_DIR");

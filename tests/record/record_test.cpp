@@ -26,6 +26,7 @@
 
 #include "support/child_process.hpp"
 #include "support/raw_sink.hpp"
+#include "support/work_dir.hpp"
 #include "embedded_idl.hpp"
 #include "hyfcq/introspection/cdr_codec.hpp"
 #include "hyfcq/mcap/reader.hpp"
@@ -54,12 +55,7 @@ constexpr const char* kLateTopic = "rt/test/late";
 using hyfcq::testing::bin;
 using hyfcq::testing::write_file_in;
 using hyfcq::testing::RawSink;
-
-/// A fresh directory for this test process.
-const fs::path& work_dir() {
-  static const fs::path dir = hyfcq::testing::make_unique_temp_dir("hyfcq_record_test");
-  return dir;
-}
+using hyfcq::testing::work_dir;
 
 /// A child process with stdout+stderr captured.
 using hyfcq::testing::Child;

@@ -9,9 +9,9 @@
 #include <limits>
 #include <optional>
 #include <random>
-#include <stdexcept>
 #include <utility>
 #include <vector>
+#include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/ground_tracker/adaptive_ground_controller.hpp"

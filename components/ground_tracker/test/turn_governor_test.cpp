@@ -1,7 +1,5 @@
 // Unit tests of the turn-capability governor (turn_governor.hpp): the online achievable yaw
 // rate, the reference retimer, and the speed limit it hands to the law.
-#include "hyfcq/ground_tracker/turn_governor.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 
 #include "hyfcq/common/angles.hpp"
 #include "hyfcq/ground_tracker/ground_controller.hpp"
+#include "hyfcq/ground_tracker/turn_governor.hpp"
 #include "support/config_cases.hpp"
 
 namespace hyfcq::ground_tracker {

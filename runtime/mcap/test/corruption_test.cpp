@@ -186,13 +186,13 @@ TEST(Corruption, FlippedByteInSummaryIsSummaryCrcError) {
 
 TEST(Corruption, FlippedByteInHeaderIsDataSectionCrcError) {
   TempDir dir;
-  const std::string path = damaged_sample(dir, Compression::kZstd, 300,
-                                          [](std::vector<uint8_t>& bytes, const McapReader&) {
-                                            // Header: magic(8) + opcode(1) + len(8) + profile
-                                            // len(4) "" + library len(4) "hyfcq".
-                                            ASSERT_EQ(bytes[8 + 9 + 4 + 4], 'h');
-                                            bytes[8 + 9 + 4 + 4] = 'H';
-                                          });
+  // Header: magic(8) + opcode(1) + len(8) + profile len(4) "" + library len(4) "hyfcq".
+  constexpr size_t kLibraryNameAt = 8 + 9 + 4 + 4;
+  const auto capitalize_library_name = [](std::vector<uint8_t>& bytes, const McapReader&) {
+    ASSERT_EQ(bytes[kLibraryNameAt], 'h');
+    bytes[kLibraryNameAt] = 'H';
+  };
+  const std::string path = damaged_sample(dir, Compression::kZstd, 300, capitalize_library_name);
   ASSERT_FALSE(HasFatalFailure());
   expect_mcap_error([&] { McapReader r(path); }, "CRC mismatch in data section: DataEnd at offset");
 }
