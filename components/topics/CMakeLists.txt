@@ -9,7 +9,6 @@ if(HYFCQ_BUILD_TESTS)
   # The table itself, and the runtime's publish/subscribe on the table's generated types.
   hyfcq_add_gtest(NAME runtime_topics_test SOURCES test/topics_test.cpp LIBS hyfcq_topics)
   hyfcq_add_gtest(NAME runtime_bus_test NETNS SOURCES test/bus_test.cpp LIBS hyfcq_topics)
-  target_include_directories(runtime_bus_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 
   # The introspection codec against Fast-CDR itself: the project's generated types, and extra
   # IDL exercising layouts the project IDL does not use (multi-dim arrays, char, int16, bounded

@@ -2,6 +2,5 @@
 # run vs curve), a few cases of the held-out suite, the Table III ablation (1 run per row).
 hyfcq_add_gtest(NAME experiment_cli_test NETNS TIMEOUT 900 SOURCES experiment_cli_test.cpp
                 LIBS yaml-cpp)
-target_include_directories(experiment_cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(experiment_cli_test hyfcq ${HYFCQ_MISSION_PLUGINS}
   hyfcq_component_reference_player hyfcq_component_tracking_recorder)

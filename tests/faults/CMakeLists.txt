@@ -3,7 +3,6 @@
 # config/faults/ci.yaml.
 hyfcq_add_gtest(NAME fault_test NETNS TIMEOUT 600 SOURCES fault_test.cpp LIBS hyfcq_topics
                 hyfcq_common)
-target_include_directories(fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
 
 # Process faults through the launcher (issue 8, behaviours 1-5 and 9): `hyfcq faults run` on
@@ -11,6 +10,5 @@ add_dependencies(fault_test ${HYFCQ_MISSION_PLUGINS})
 # all). Nine processes each: do not share the two cores with other tests.
 hyfcq_add_gtest(NAME process_fault_test NETNS TIMEOUT 900 SOURCES process_fault_test.cpp
   LIBS yaml-cpp)
-target_include_directories(process_fault_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set_tests_properties(process_fault_test PROPERTIES RUN_SERIAL TRUE)
 add_dependencies(process_fault_test hyfcq ${HYFCQ_MISSION_EXECUTABLES})

@@ -3,7 +3,8 @@
 # hyfcq_add_gtest(NAME name SOURCES ... [LIBS ...] [NETNS] [TIMEOUT s] [LABELS ...])
 #   Builds a GoogleTest executable and registers it with CTest. NETNS runs it inside a
 #   private network namespace (tools/netns-run) so nothing it opens can leave loopback; such
-#   tests also get a unique DDS domain id through HYFCQ_DOMAIN_ID.
+#   tests also get a unique DDS domain id through HYFCQ_DOMAIN_ID. Every test may include the
+#   shared test helpers of tests/support/ as "support/<file>.hpp" (namespace hyfcq::testing).
 # hyfcq_add_benchmark(NAME name SOURCES ... [LIBS ...])
 #   Builds a Google Benchmark executable into bin/ (not a test).
 # hyfcq_add_library(NAME hyfcq_x SOURCES ... [LIBS ...] [PRIVATE_LIBS ...]
@@ -18,6 +19,7 @@
 #   -Wall -Wextra. A macro, so that the settings land in the calling directory's scope.
 
 set(HYFCQ_NETNS_RUN ${CMAKE_CURRENT_LIST_DIR}/../netns-run CACHE INTERNAL "")
+set(HYFCQ_TESTS_DIR ${CMAKE_CURRENT_LIST_DIR}/../../tests CACHE INTERNAL "")
 set_property(GLOBAL PROPERTY HYFCQ_NEXT_DOMAIN_ID 10)
 
 macro(hyfcq_set_build_defaults)
@@ -48,6 +50,7 @@ function(hyfcq_add_gtest)
   cmake_parse_arguments(T "NETNS" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS;ARGS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${T_NAME} PRIVATE ${HYFCQ_TESTS_DIR})
   set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   if(T_NETNS)
     add_test(NAME ${T_NAME} COMMAND ${HYFCQ_NETNS_RUN} $<TARGET_FILE:${T_NAME}> ${T_ARGS})

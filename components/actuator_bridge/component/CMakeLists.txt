@@ -14,5 +14,4 @@ if(HYFCQ_BUILD_TESTS)
     hyfcq_component_vehicle_sim hyfcq_component_px4_check)
   target_compile_definitions(bridge_sim_bus_test PRIVATE
     HYFCQ_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_include_directories(bridge_sim_bus_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()

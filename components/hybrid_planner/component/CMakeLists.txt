@@ -4,5 +4,4 @@ if(HYFCQ_BUILD_TESTS)
   hyfcq_add_gtest(NAME hybrid_planner_bus_test NETNS TIMEOUT 300
     SOURCES test/hybrid_planner_bus_test.cpp LIBS hyfcq_topics hyfcq_msg_conversions)
   add_dependencies(hybrid_planner_bus_test hyfcq_component_mapper hyfcq_component_hybrid_planner)
-  target_include_directories(hybrid_planner_bus_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()

@@ -6,4 +6,3 @@ target_include_directories(hyfcq_component_mapper PUBLIC ${CMAKE_CURRENT_SOURCE_
 # Bus tests: lockstep containers in the test process, plus two-participant tests over DDS.
 hyfcq_add_gtest(NAME mapper_bus_test NETNS SOURCES test/mapper_bus_test.cpp
   LIBS hyfcq_component_mapper hyfcq_map hyfcq_topics TIMEOUT 300)
-target_include_directories(mapper_bus_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

@@ -8,5 +8,3 @@ hyfcq_add_component(NAME mode_manager SOURCES mode_manager_component.cpp
 hyfcq_add_gtest(NAME mode_manager_bus_test NETNS SOURCES test/mode_manager_bus_test.cpp
   LIBS -Wl,--no-as-needed hyfcq_component_mode_manager -Wl,--as-needed
        hyfcq_mode_manager hyfcq_map hyfcq_msg_conversions hyfcq_topics TIMEOUT 300)
-# The bus-test component base (tests/support/bus_component.hpp).
-target_include_directories(mode_manager_bus_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
