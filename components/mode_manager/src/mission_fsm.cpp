@@ -393,13 +393,8 @@ void MissionFsm::step(int64_t now_ns) {
       // At rest on the ground: the mean height is the take-off's reference for "lifted".
       ground_z_sum_m_ += odom_->position_m.z();
       ++ground_z_samples_;
-      if (morph_.configuration == MorphConfiguration::kFly) {
+      if (morph_reached(MorphConfiguration::kFly, in_state_s, now_ns)) {
         enter(MissionState::kTakeoff, now_ns, "morphed to FLY");
-        break;
-      }
-      repeat_morph_command_if_not_followed(MorphConfiguration::kFly, now_ns);
-      if (in_state_s > config_.morph_timeout_s) {
-        hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("FLY"));
       }
       break;
     case MissionState::kTakeoff:
@@ -450,19 +445,13 @@ void MissionFsm::step(int64_t now_ns) {
       break;
     }
     case MissionState::kFlyToCrawl:
-      if (morph_.configuration == MorphConfiguration::kCrawl) {
-        if (aborting_) {
-          enter(MissionState::kGoalFailed, now_ns,
-                "landed safely at " + point(odom_->position_m) + " and morphed to CRAWL; " +
-                    abort_reason_);
-        } else {
-          request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
-        }
-        break;
-      }
-      repeat_morph_command_if_not_followed(MorphConfiguration::kCrawl, now_ns);
-      if (in_state_s > config_.morph_timeout_s) {
-        hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason("CRAWL"));
+      if (!morph_reached(MorphConfiguration::kCrawl, in_state_s, now_ns)) break;
+      if (aborting_) {
+        enter(MissionState::kGoalFailed, now_ns,
+              "landed safely at " + point(odom_->position_m) + " and morphed to CRAWL; " +
+                  abort_reason_);
+      } else {
+        request_plan(MissionState::kReplan, now_ns, "morphed to CRAWL after landing");
       }
       break;
     case MissionState::kHold:
@@ -566,6 +555,15 @@ void MissionFsm::repeat_morph_command_if_not_followed(MorphConfiguration target,
   morph_issued_ns_ = now_ns;
   set_reason(std::string("morph to ") + (target == MorphConfiguration::kFly ? "FLY" : "CRAWL") +
              " not started: command repeated");
+}
+
+bool MissionFsm::morph_reached(MorphConfiguration target, double in_state_s, int64_t now_ns) {
+  if (morph_.configuration == target) return true;
+  repeat_morph_command_if_not_followed(target, now_ns);
+  if (in_state_s > config_.morph_timeout_s) {
+    hold(HoldCause::kMorphTimeout, now_ns, morph_timeout_reason(to_string(target)));
+  }
+  return false;
 }
 
 std::string MissionFsm::morph_timeout_reason(const char* target) const {

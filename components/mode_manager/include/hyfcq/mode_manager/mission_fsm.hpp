@@ -371,6 +371,10 @@ class MissionFsm {
   std::string morph_timeout_reason(const char* target) const;
   /// In CRAWL_TO_FLY / FLY_TO_CRAWL: issues the command again if it was not followed.
   void repeat_morph_command_if_not_followed(MorphConfiguration target, int64_t now_ns);
+  /// Alg. 2's wait for the morph (CRAWL_TO_FLY, FLY_TO_CRAWL): true once the mechanism reports
+  /// `target`; until then the command is repeated if not followed, and after morph_timeout_s
+  /// the FSM holds (HoldCause::kMorphTimeout).
+  bool morph_reached(MorphConfiguration target, double in_state_s, int64_t now_ns);
   /// TAKEOFF: lift-off detection and the lead-limited climb reference.
   void step_takeoff_ramp(int64_t now_ns);
 
