@@ -101,8 +101,9 @@ const char* to_string(HoldCause c) {
                                            "planner lost",
                                            "goal refused",
                                            "no landing spot",
-                                           "return timeout"};
-  return enum_name<HoldCause::kReturnTimeout>(c, kNames, "unknown");
+                                           "return timeout",
+                                           "re-plan failed"};
+  return enum_name<HoldCause::kReplanFailed>(c, kNames, "unknown");
 }
 
 // ---- Config ----------------------------------------------------------------------------------
@@ -302,34 +303,23 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
   auto is_probe = [&](uint64_t id) {
     return last_probe_id_ != 0 && id >= first_probe_id_ && id <= last_probe_id_;
   };
+  const bool tracking =
+      state_ == MissionState::kCrawlTracking || state_ == MissionState::kFlyTracking;
   if (in.trajectory && is_probe(in.trajectory->request_id)) {
     // The answer to a liveness probe: proof of life (the caller reports it), not a plan.
+  } else if (in.trajectory && tracking && in.trajectory->request_id == tracked_request_id_) {
+    // The planner owns the re-plan when a new map makes the current trajectory collide: it
+    // answers the tracked request again, from a point on the current trajectory.
+    follow_replan(in.trajectory->trajectory, now_ns);
+    return;
   } else if (in.trajectory) {
     if (!in_cycle(in.trajectory->request_id)) {
       ++rejected_inputs_;
     } else {
-      const HybridTrajectory& traj = in.trajectory->trajectory;
-      std::string problem;
-      if (traj.spline.empty() || !(traj.spline.duration_s() > 0.0)) {
-        problem = "empty trajectory";
-      } else if (!std::isfinite(traj.z_threshold_m)) {
-        problem = "non-finite z threshold";
-      } else if (!odom_) {
-        problem = "no odometry to check the trajectory start";
-      } else {
-        const double t = ns_to_seconds(now_ns - traj.start_time_ns);
-        const Eigen::Vector3d p0 = traj.spline.position(t);
-        const double dist = (p0 - odom_->position_m).norm();
-        const double limit =
-            in_air_ ? config_.max_tracking_error_air_m : config_.max_tracking_error_ground_m;
-        if (t > traj.spline.duration_s()) {
-          problem = fmt("trajectory already ended %.2f s ago", t - traj.spline.duration_s());
-        } else if (dist > limit) {
-          problem = fmt("trajectory starts %.2f m from the robot (limit %.2f m)", dist, limit);
-        }
-      }
+      const std::string problem = trajectory_problem(in.trajectory->trajectory, now_ns);
       if (problem.empty()) {
-        accept_trajectory(traj, now_ns);
+        tracked_request_id_ = in.trajectory->request_id;
+        accept_trajectory(in.trajectory->trajectory, now_ns);
         return;  // a reply in the same batch is superseded
       }
       ++rejected_inputs_;
@@ -354,6 +344,13 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
       }
     }
     // Success without a trajectory yet: keep waiting (still bounded by plan_timeout_s).
+  }
+  if (in.planner_reply && tracking && in.planner_reply->request_id == tracked_request_id_ &&
+      !in.planner_reply->success) {
+    // The planner's re-plan found no way past what the new map shows: stop (or hover) here.
+    const std::string& why = in.planner_reply->reason;
+    hold(HoldCause::kReplanFailed, now_ns,
+         "re-plan failed: " + (why.empty() ? std::string("no reason") : why));
   }
 }
 
@@ -661,8 +658,11 @@ void MissionFsm::step_hold(int64_t now_ns) {
     }
     return;
   }
-  const bool recoverable =
-      hold_cause_ == HoldCause::kOdometryStale || hold_cause_ == HoldCause::kTrackingError;
+  // Recoverable: a cause that may be gone (odometry back, the robot where it can be planned
+  // from, a map that now shows a way): plan again from here after hold_recover_delay_s.
+  const bool recoverable = hold_cause_ == HoldCause::kOdometryStale ||
+                           hold_cause_ == HoldCause::kTrackingError ||
+                           hold_cause_ == HoldCause::kReplanFailed;
   if (!recoverable || !goal_ || !odometry_fresh(now_ns) ||
       seconds_in_state(now_ns) < config_.hold_recover_delay_s) {
     return;
@@ -952,6 +952,44 @@ void MissionFsm::retry_or_hold(HoldCause cause, int64_t now_ns, const std::strin
     return;
   }
   hold(cause, now_ns, final_what);
+}
+
+std::string MissionFsm::trajectory_problem(const HybridTrajectory& traj, int64_t now_ns) const {
+  if (traj.spline.empty() || !(traj.spline.duration_s() > 0.0)) return "empty trajectory";
+  if (!std::isfinite(traj.z_threshold_m)) return "non-finite z threshold";
+  if (!odom_) return "no odometry to check the trajectory start";
+  const double t = ns_to_seconds(now_ns - traj.start_time_ns);
+  const double dist = (traj.spline.position(t) - odom_->position_m).norm();
+  const double limit =
+      in_air_ ? config_.max_tracking_error_air_m : config_.max_tracking_error_ground_m;
+  if (t > traj.spline.duration_s()) {
+    return fmt("trajectory already ended %.2f s ago", t - traj.spline.duration_s());
+  }
+  if (dist > limit) {
+    return fmt("trajectory starts %.2f m from the robot (limit %.2f m)", dist, limit);
+  }
+  return {};
+}
+
+void MissionFsm::follow_replan(const HybridTrajectory& traj, int64_t now_ns) {
+  const std::string problem = trajectory_problem(traj, now_ns);
+  if (!problem.empty()) {
+    // Keep the current trajectory; the planner checks it again against the next map.
+    ++rejected_inputs_;
+    set_reason("re-planned trajectory refused: " + problem);
+    return;
+  }
+  ++replans_followed_;
+  const double t = trajectory_time_s(now_ns);
+  const bool was_in_air = trajectory_->spline.position(t).z() >= trajectory_->z_threshold_m;
+  const double t_new = ns_to_seconds(now_ns - traj.start_time_ns);
+  const bool new_in_air = traj.spline.position(t_new).z() >= traj.z_threshold_m;
+  if (new_in_air != was_in_air) {
+    accept_trajectory(traj, now_ns);  // the mode changes here: the transition rules apply
+    return;
+  }
+  trajectory_ = traj;  // same mode: tracking goes on, on the new route
+  set_reason(fmt("re-planned trajectory followed (%d so far)", replans_followed_));
 }
 
 void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) {

@@ -805,6 +805,86 @@ TEST(MissionFsm, MorphUnderWayIsNotCommandedAgain) {
   EXPECT_EQ(w.morph_commands_sent, 1);
 }
 
+// ---- Re-plans the planner makes while the FSM tracks (a new map, issue 15) ------------------
+
+/// While CRAWL_TRACKING toward (4, 0): the planner's re-plan of the tracked request, starting
+/// where the robot is now and detouring through `via`.
+TrajectoryUpdate replan_through(const World& w, const Eigen::Vector3d& via) {
+  const uint64_t tracked = w.requests.back().request_id;
+  return TrajectoryUpdate{tracked,
+                          make_trajectory({w.robot.position_m, via, {4.0, 0.0, 0.0}}, w.now_ns)};
+}
+
+TEST(MissionFsm, ReplanOfTheTrackedRequestIsFollowedWithoutATransition) {
+  World w;
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 0.5));
+  const size_t transitions = w.fsm.transitions().size();
+  const uint64_t rejected = w.out.status.rejected_inputs;
+  w.pending_trajectories.push_back({w.now_ns, replan_through(w, {2.0, 1.0, 0.0})});
+  w.step();
+  EXPECT_EQ(w.fsm.state(), MissionState::kCrawlTracking);
+  EXPECT_EQ(w.fsm.transitions().size(), transitions) << "a re-plan is no new state";
+  EXPECT_EQ(w.out.status.rejected_inputs, rejected);
+  EXPECT_TRUE(contains(w.out.status.reason, "re-planned trajectory followed"))
+      << w.out.status.reason;
+  // The robot now goes round through (2, 1) and still reaches the goal.
+  double max_y_m = 0.0;
+  const bool reached = w.run_until(
+      [&] {
+        max_y_m = std::max(max_y_m, w.robot.position_m.y());
+        return w.fsm.state() == MissionState::kGoalReached;
+      },
+      30.0);
+  EXPECT_TRUE(reached) << to_string(w.fsm.state()) << ": " << w.out.status.reason;
+  EXPECT_GT(max_y_m, 0.8) << "the re-planned detour was not tracked";
+}
+
+TEST(MissionFsm, ReplanThatStartsFarFromTheRobotIsRefusedAndTheTrajectoryKept) {
+  World w;
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 0.5));
+  const uint64_t rejected = w.out.status.rejected_inputs;
+  TrajectoryUpdate far = replan_through(w, {2.0, 1.0, 0.0});
+  far.trajectory = make_trajectory({{0.0, 3.0, 0.0}, {4.0, 0.0, 0.0}}, w.now_ns);
+  w.pending_trajectories.push_back({w.now_ns, far});
+  w.step();
+  EXPECT_EQ(w.fsm.state(), MissionState::kCrawlTracking);
+  EXPECT_EQ(w.out.status.rejected_inputs, rejected + 1);
+  EXPECT_TRUE(contains(w.out.status.reason, "re-planned trajectory refused"))
+      << w.out.status.reason;
+  EXPECT_LT(std::abs(w.robot.position_m.y()), 0.05) << "the straight trajectory goes on";
+}
+
+TEST(MissionFsm, ReplanOfAnotherRequestIsNotFollowed) {
+  World w;
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 0.5));
+  const uint64_t rejected = w.out.status.rejected_inputs;
+  TrajectoryUpdate other = replan_through(w, {2.0, 1.0, 0.0});
+  other.request_id += 100;
+  w.pending_trajectories.push_back({w.now_ns, other});
+  w.step();
+  EXPECT_EQ(w.out.status.rejected_inputs, rejected + 1);
+  w.run_for(1.0);
+  EXPECT_LT(std::abs(w.robot.position_m.y()), 0.05);
+}
+
+TEST(MissionFsm, FailedReplanWhileTrackingHoldsThenPlansAgainFromThere) {
+  World w;
+  ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 0.5));
+  const uint64_t tracked = w.requests.back().request_id;
+  const size_t requests = w.requests.size();
+  w.pending_replies.push_back({w.now_ns, {tracked, false, "no_path: open set exhausted"}});
+  w.step();
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kReplanFailed);
+  EXPECT_TRUE(contains(w.out.status.reason, "re-plan failed: no_path")) << w.out.status.reason;
+  EXPECT_EQ(w.out.active_tracker, ActiveTracker::kGround);
+  // A new map may show a way: after hold_recover_delay_s it plans again from where it stopped.
+  ASSERT_TRUE(w.run_until_state(MissionState::kReplan, Config{}.hold_recover_delay_s + 1.0));
+  ASSERT_GT(w.requests.size(), requests);
+  EXPECT_LT((w.requests.back().start_position_m - w.robot.position_m).norm(), 0.05);
+  EXPECT_TRUE(w.run_until_state(MissionState::kGoalReached, 30.0)) << w.out.status.reason;
+}
+
 TEST(MissionFsm, LargeTrackingErrorHoldsThenReplans) {
   World w;
   ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 1.0));

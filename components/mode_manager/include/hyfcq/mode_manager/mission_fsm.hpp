@@ -95,10 +95,11 @@ enum class HoldCause : uint8_t {
   kMorphTimeout,
   kTakeoffTimeout,
   kLandTimeout,
-  kPlannerLost,  ///< the planner process is gone (planner_status liveliness lost)
-  kGoalRefused,  ///< a new goal was refused: the old one is dropped (the latest command wins)
+  kPlannerLost,    ///< the planner process is gone (planner_status liveliness lost)
+  kGoalRefused,    ///< a new goal was refused: the old one is dropped (the latest command wins)
   kNoLandingSpot,  ///< in the air, nothing free below here or along the way back
   kReturnTimeout,  ///< the flight back to the landing spot did not arrive in time
+  kReplanFailed,   ///< while tracking, the planner's re-plan for a new map found no route
 };
 
 const char* to_string(ActiveTracker tracker);
@@ -386,6 +387,12 @@ class MissionFsm {
   PlanRequest make_request(int64_t now_ns);
   void retry_or_hold(HoldCause cause, int64_t now_ns, const std::string& what);
   void accept_trajectory(HybridTrajectory trajectory, int64_t now_ns);
+  /// Why a trajectory cannot be tracked from here (empty, ended, starts too far from the
+  /// robot), or an empty string.
+  std::string trajectory_problem(const HybridTrajectory& traj, int64_t now_ns) const;
+  /// While tracking: the planner's re-plan of the tracked request replaces the trajectory
+  /// (after the checks of trajectory_problem; refused, the current one is kept).
+  void follow_replan(const HybridTrajectory& traj, int64_t now_ns);
 
   bool odometry_fresh(int64_t now_ns) const;
   bool goal_reached() const;
@@ -438,6 +445,8 @@ class MissionFsm {
 
   // Tracking.
   std::optional<HybridTrajectory> trajectory_;
+  uint64_t tracked_request_id_{0};  ///< the request trajectory_ answers
+  int replans_followed_{0};         ///< the planner's re-plans followed while tracking
   double yaw_hold_rad_{0.0};
   double tracking_error_m_{0.0};
 
