@@ -21,8 +21,13 @@ components:
   - name: mapper
     plugin: mapper
     params: ../mapper.yaml
-    # No obstacles at start; the planning region is scene 1's bounds.
-    set: {scenario_file: "", bounds_min_m: [-1, -3, 0], bounds_max_m: [11, 3, 3]}
+    # No obstacles at start; the planning region is scene 1's bounds. occupancy_threshold 0.7
+    # instead of mapper.yaml's 0.8 (Fast-Planner's value): at 0.8 the planner routed through
+    # the 0.3 m wall at z 0.3-0.5 m (seeds 4 and 7), so part of its face was still below the
+    # threshold when the robot got there (not yet seen often enough). Chosen on seeds 1-10 of
+    # this scene (0.5: 8/10, 0.7: 10/10, 0.8: 7/10); seeds 11-20 were run afterwards (README).
+    set: {scenario_file: "", bounds_min_m: [-1, -3, 0], bounds_max_m: [11, 3, 3],
+          occupancy_threshold: 0.7}
   - name: hybrid_planner
     plugin: hybrid_planner
     params: ../hybrid_planner.yaml
