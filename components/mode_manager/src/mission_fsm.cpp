@@ -974,9 +974,9 @@ std::string MissionFsm::trajectory_problem(const HybridTrajectory& traj, int64_t
 void MissionFsm::follow_replan(const HybridTrajectory& traj, int64_t now_ns) {
   const std::string problem = trajectory_problem(traj, now_ns);
   if (!problem.empty()) {
-    // Keep the current trajectory; the planner checks it again against the next map.
+    // The current trajectory is the one the new map blocks: stop (or hover) and plan again.
     ++rejected_inputs_;
-    set_reason("re-planned trajectory refused: " + problem);
+    hold(HoldCause::kReplanFailed, now_ns, "re-planned trajectory refused: " + problem);
     return;
   }
   ++replans_followed_;

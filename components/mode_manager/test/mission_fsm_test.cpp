@@ -839,7 +839,7 @@ TEST(MissionFsm, ReplanOfTheTrackedRequestIsFollowedWithoutATransition) {
   EXPECT_GT(max_y_m, 0.8) << "the re-planned detour was not tracked";
 }
 
-TEST(MissionFsm, ReplanThatStartsFarFromTheRobotIsRefusedAndTheTrajectoryKept) {
+TEST(MissionFsm, ReplanThatStartsFarFromTheRobotIsRefusedAndTheRobotHolds) {
   World w;
   ASSERT_TRUE(reach_tracking(w, kCrawlApproach, 0.5));
   const uint64_t rejected = w.out.status.rejected_inputs;
@@ -847,11 +847,14 @@ TEST(MissionFsm, ReplanThatStartsFarFromTheRobotIsRefusedAndTheTrajectoryKept) {
   far.trajectory = make_trajectory({{0.0, 3.0, 0.0}, {4.0, 0.0, 0.0}}, w.now_ns);
   w.pending_trajectories.push_back({w.now_ns, far});
   w.step();
-  EXPECT_EQ(w.fsm.state(), MissionState::kCrawlTracking);
+  // The current trajectory is the one a new map blocks: no driving on along it.
+  ASSERT_EQ(w.fsm.state(), MissionState::kHold);
+  EXPECT_EQ(w.out.status.hold_cause, HoldCause::kReplanFailed);
   EXPECT_EQ(w.out.status.rejected_inputs, rejected + 1);
   EXPECT_TRUE(contains(w.out.status.reason, "re-planned trajectory refused"))
       << w.out.status.reason;
-  EXPECT_LT(std::abs(w.robot.position_m.y()), 0.05) << "the straight trajectory goes on";
+  EXPECT_LT(std::abs(w.robot.position_m.y()), 0.05) << "the far start was not followed";
+  EXPECT_TRUE(w.run_until_state(MissionState::kReplan, Config{}.hold_recover_delay_s + 1.0));
 }
 
 TEST(MissionFsm, ReplanOfAnotherRequestIsNotFollowed) {

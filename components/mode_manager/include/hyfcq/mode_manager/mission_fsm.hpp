@@ -99,7 +99,7 @@ enum class HoldCause : uint8_t {
   kGoalRefused,    ///< a new goal was refused: the old one is dropped (the latest command wins)
   kNoLandingSpot,  ///< in the air, nothing free below here or along the way back
   kReturnTimeout,  ///< the flight back to the landing spot did not arrive in time
-  kReplanFailed,   ///< while tracking, the planner's re-plan for a new map found no route
+  kReplanFailed,   ///< while tracking, the planner's re-plan for a new map failed or was refused
 };
 
 const char* to_string(ActiveTracker tracker);
@@ -391,7 +391,8 @@ class MissionFsm {
   /// robot), or an empty string.
   std::string trajectory_problem(const HybridTrajectory& traj, int64_t now_ns) const;
   /// While tracking: the planner's re-plan of the tracked request replaces the trajectory
-  /// (after the checks of trajectory_problem; refused, the current one is kept).
+  /// after the checks of trajectory_problem. Refused, the FSM holds (HoldCause::kReplanFailed):
+  /// the current trajectory is the one the new map blocks.
   void follow_replan(const HybridTrajectory& traj, int64_t now_ns);
 
   bool odometry_fresh(int64_t now_ns) const;
