@@ -12,22 +12,24 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <sstream>
 #include <streambuf>
 #include <vector>
 
 #include "cli.hpp"
-#include "verbs.hpp"
 #include "hyfcq/runtime/container.hpp"
+#include "verbs.hpp"
 
 namespace hyfcq::cli {
 
@@ -306,6 +308,8 @@ struct MissionSetup {
   std::vector<std::array<double, 3>> goals;    ///< empty: the scenario's goals
   std::map<std::string, YAML::Node> planner;  ///< hybrid_planner overrides
   std::map<std::string, YAML::Node> mode_manager;  ///< mode_manager overrides (experiment only)
+  std::map<std::string, YAML::Node> mapper;        ///< mapper overrides (after scenario_file)
+  std::map<std::string, YAML::Node> vehicle_sim;   ///< vehicle_sim overrides
   std::string tag;
 };
 
@@ -336,6 +340,10 @@ RunResult run_mission(const MissionSetup& setup, int seed, const Options& o) {
     if (c.plugin == "vehicle_sim") {
       p["seed"] = seed;
       apply_profile(p, o, dir / (prefix + "_profile.json"));
+      for (const auto& [k, v] : setup.vehicle_sim) p[k] = v;
+    }
+    if (c.plugin == "mapper") {
+      for (const auto& [k, v] : setup.mapper) p[k] = v;
     }
     if (c.plugin == "hybrid_planner") {
       for (const auto& [k, v] : setup.planner) p[k] = v;
@@ -702,6 +710,99 @@ int hybrid_experiment(const Options& o) {
   return s.successes == s.runs ? 0 : 2;
 }
 
+// ---- exploration (issue 15)
+
+/// Mapper occupancy threshold of the exploration runs (config/systems/explore_scene1.yaml says
+/// why it is 0.7 and not mapper.yaml's 0.8).
+constexpr double kExploreOccupancyThreshold = 0.7;
+
+/// The mission of `setup` from an empty map: the depth camera feeds the mapper, whose planning
+/// region is the scenario's bounds.
+MissionSetup exploring(MissionSetup setup) {
+  const YAML::Node scenario = YAML::LoadFile(setup.scenario);
+  setup.vehicle_sim["camera_enabled"] = YAML::Node(true);
+  setup.mapper["scenario_file"] = YAML::Node("");
+  setup.mapper["bounds_min_m"] = scenario["bounds"]["min_m"];
+  setup.mapper["bounds_max_m"] = scenario["bounds"]["max_m"];
+  setup.mapper["occupancy_threshold"] = YAML::Node(kExploreOccupancyThreshold);
+  return setup;
+}
+
+/// Time to the goal of each seed explored, divided by the same seed with the pre-built map
+/// (seeds where both succeeded).
+std::vector<double> time_ratios(const Summary& explored, const Summary& prebuilt) {
+  std::vector<double> ratios;
+  for (const RunResult& e : explored.per_run) {
+    for (const RunResult& p : prebuilt.per_run) {
+      if (p.seed == e.seed && e.success && p.success && p.time_s > 0.0) {
+        ratios.push_back(e.time_s / p.time_s);
+      }
+    }
+  }
+  return ratios;
+}
+
+int explore_experiment(const Options& o) {
+  struct Scene {
+    const char* key;
+    const char* scenario;
+  };
+  const Scene scenes[] = {{"scene1", "config/scenarios/scene1_block_wall.yaml"},
+                          {"scene2", "config/scenarios/scene2_channels.yaml"}};
+  bool all_ok = true;
+  std::ostringstream json;
+  json << "{\"occupancy_threshold\": " << jnum(kExploreOccupancyThreshold) << ", \"scenes\": [";
+  for (size_t i = 0; i < std::size(scenes); ++i) {
+    const Scene& scene = scenes[i];
+    MissionSetup prebuilt;
+    prebuilt.scenario = scene.scenario;
+    prebuilt.tag = std::string("explore/") + scene.key + "/prebuilt";
+    MissionSetup explored = exploring(prebuilt);
+    explored.tag = std::string("explore/") + scene.key + "/explore";
+    const Summary p =
+        summarize(run_mission_runs(prebuilt, o, std::string(scene.key) + ", pre-built map"));
+    const Summary e =
+        summarize(run_mission_runs(explored, o, std::string(scene.key) + ", empty map"));
+    std::vector<double> ratios = time_ratios(e, p);
+    std::sort(ratios.begin(), ratios.end());
+    double mean = kNaN, median = kNaN, worst = kNaN;
+    if (!ratios.empty()) {
+      mean =
+          std::accumulate(ratios.begin(), ratios.end(), 0.0) / static_cast<double>(ratios.size());
+      const size_t n = ratios.size();
+      median = n % 2 == 1 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
+      worst = ratios.back();
+    }
+    all_ok = all_ok && e.successes == e.runs;
+    if (o.json) {
+      json << (i ? ", " : "") << "{\"scene\": " << json_string(scene.key)
+           << ", \"time_ratio_mean\": " << jnum(mean) << ", \"time_ratio_median\": " << jnum(median)
+           << ", \"time_ratio_worst\": " << jnum(worst) << ", \"prebuilt\": {" << json_members(p, o)
+           << "}, \"explore\": {" << json_members(e, o) << "}}";
+    } else {
+      std::cout << "\n== explore " << scene.key << ": " << scene.scenario
+                << " from an empty map (depth camera), " << e.runs << " seeded runs, "
+                << profile_note(o) << "\n"
+                << "empty map       success " << e.successes << "/" << e.runs << ", collisions "
+                << e.collisions << ", time [s] (successful runs) " << num(e.time_s, 1) << ", E_ap "
+                << num(e.mean(kEap)) << " m\n"
+                << "pre-built map   success " << p.successes << "/" << p.runs << ", collisions "
+                << p.collisions << ", time [s] (successful runs) " << num(p.time_s, 1) << ", E_ap "
+                << num(p.mean(kEap)) << " m\n"
+                << "time empty / pre-built (same seed, both reached): mean " << num(mean, 2)
+                << ", median " << num(median, 2) << ", worst " << num(worst, 2) << " over "
+                << ratios.size() << " seeds\n";
+    }
+  }
+  if (o.json) {
+    std::cout << json.str() << "]}" << std::endl;
+  } else {
+    std::cout << "(issue 15 goals: success >= 19/20 per scene, 0 collisions, time <= 1.3 x the "
+                 "pre-built run)\n";
+  }
+  return all_ok ? 0 : 2;
+}
+
 // ---- held-out suite
 
 /// One case of the held-out suite: a tracking reference or a goal mission.
@@ -870,13 +971,20 @@ void configure_experiment(CLI::App* cmd, Action& action) {
       "Experiments:\n"
       "  circle        ground tracking, circle r = 1.2 m, v_max 0.8 m/s (Table II)\n"
       "  lemniscate    ground tracking, lemniscate 3.6 m x 1.4 m, v_max 1.0 m/s (Table II)\n"
-      "  lateral-goal  proposed vs tabv planner, lateral goal, v_m/a_m 1.0/0.8 and 1.2/1.0 (Table III);\n"
-      "                --ablation: tabv, alpha alone, + R_min check, + start heading, full proposed,\n"
-      "                and an alpha sweep (0/1/2, r 2), on a lateral (0, 3) and a rear (-3, 0.5) goal\n"
+      "  lateral-goal  proposed vs tabv planner, lateral goal, v_m/a_m 1.0/0.8 and 1.2/1.0 (Table "
+      "III);\n"
+      "                --ablation: tabv, alpha alone, + R_min check, + start heading, full "
+      "proposed,\n"
+      "                and an alpha sweep (0/1/2, r 2), on a lateral (0, 3) and a rear (-3, 0.5) "
+      "goal\n"
       "  wall          full hybrid mission on scene 1 (block + wall)\n"
       "  channels      full hybrid mission on scene 2 (two channels, three goals)\n"
+      "  explore       scenes 1 and 2 from an empty map (vehicle_sim's depth camera feeds the\n"
+      "                mapper; the planner re-plans as the map grows), against the same seeds\n"
+      "                with the pre-built map: success, collisions, time ratio (issue 15)\n"
       "  suite         held-out suite (never used for tuning; fixed suite seed 20261213): circles\n"
-      "                r 0.8/1.6/2.0 m, lemniscates 2.4/4.8 m, random curves, rear goals, goal series;\n"
+      "                r 0.8/1.6/2.0 m, lemniscates 2.4/4.8 m, random curves, rear goals, goal "
+      "series;\n"
       "                plus the paper's circle as the reference of the ratio suite / circle\n"
       "Each run composes the components in this process on simulated time (vehicle_sim seed =\n"
       "run index, vehicle_sim profile = --profile), so runs are fast and reproducible; errors are\n"
@@ -884,23 +992,31 @@ void configure_experiment(CLI::App* cmd, Action& action) {
       "every DDS program, inside a private network namespace:\n"
       "  tools/netns-run build/bin/hyfcq experiment circle --runs 20\n"
       "Metrics: E_ap, E_mp [m] (mean / max x-y position error), E_ay, E_my [rad] (mean / max yaw\n"
-      "error) of the WHOLE run (tracking: from the reference's start from rest to the end of the run\n"
+      "error) of the WHOLE run (tracking: from the reference's start from rest to the end of the "
+      "run\n"
       "after it stopped, lead-in/out included; missions: the whole mission); tracking also gives\n"
-      "E_*_curve, the curve proper only (the paper's Table II cut). Each is the mean over runs, with\n"
+      "E_*_curve, the curve proper only (the paper's Table II cut). Each is the mean over runs, "
+      "with\n"
       "*_p90 (nearest rank over runs) and *_worst (max over runs).\n"
       "--json keys (one JSON object): circle/lemniscate/wall/channels: runs, successes, success,\n"
       "  collisions, profile, E_ap E_mp E_ay E_my [E_*_curve] each with _p90 and _worst, time_s,\n"
       "  per_run [{seed, success, collisions, E_..., time_s, profile_drawn}] (profile_drawn: the\n"
-      "  values vehicle_sim drew, from OUT/NAME/seedN_profile.json). lateral-goal: {proposed|tabv:\n"
-      "  {v1.0_a0.8|v1.2_a1.0: summary}}; --ablation: {limits, rows: [{variant, goal, goal_m, alpha,\n"
-      "  input_resolution, crawl_limit_check, start_heading_term, curvature_retry, tabv_ratio_E_ap,\n"
-      "  summary...}]}. suite: {suite_seed, cases: [{name, kind, what, summary...}], suite_mean_E_ap,\n"
+      "  values vehicle_sim drew, from OUT/NAME/seedN_profile.json). lateral-goal: "
+      "{proposed|tabv:\n"
+      "  {v1.0_a0.8|v1.2_a1.0: summary}}; --ablation: {limits, rows: [{variant, goal, goal_m, "
+      "alpha,\n"
+      "  input_resolution, crawl_limit_check, start_heading_term, curvature_retry, "
+      "tabv_ratio_E_ap,\n"
+      "  summary...}]}. explore: {occupancy_threshold, scenes: [{scene, time_ratio_mean, _median,\n"
+      "  _worst, prebuilt: summary, explore: summary}]}. suite: {suite_seed, cases: [{name, kind,\n"
+      "  what, summary...}], suite_mean_E_ap,\n"
       "  circle: summary, ratio_suite_to_circle_E_ap, success}.\n"
       "Exit code 0 when every run succeeded, 2 otherwise.");
   auto o = std::make_shared<Options>();
   cmd->add_option("name", o->name, "experiment")
       ->required()
-      ->check(CLI::IsMember({"circle", "lemniscate", "lateral-goal", "wall", "channels", "suite"}));
+      ->check(CLI::IsMember(
+          {"circle", "lemniscate", "lateral-goal", "wall", "channels", "explore", "suite"}));
   cmd->add_option("--runs", o->runs, "seeded runs (per cell / row / case; default 20)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--first-seed", o->first_seed, "seed of the first run (then +1 per run; default 1)");
@@ -930,6 +1046,7 @@ void configure_experiment(CLI::App* cmd, Action& action) {
       if (o->name == "circle" || o->name == "lemniscate") return tracking_experiment(*o);
       if (o->name == "lateral-goal") return o->ablation ? ablation_experiment(*o) : lateral_goal_experiment(*o);
       if (o->name == "suite") return suite_experiment(*o);
+      if (o->name == "explore") return explore_experiment(*o);
       return hybrid_experiment(*o);
     };
   });

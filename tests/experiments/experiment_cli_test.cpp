@@ -152,6 +152,37 @@ TEST(ExperimentCli, HeldOutSuiteCompletesEveryCase) {
   EXPECT_EQ(code, 0) << output;
 }
 
+TEST(ExperimentCli, ExploreRunsBothScenesFromAnEmptyMapAndThePrebuiltOne) {
+  ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
+  const fs::path out = out_dir("explore");
+  YAML::Node m;
+  std::string output;
+  run_experiment({"explore", "--runs", "1", "--no-plots"}, out, m, output);
+  const bool explore_csv = fs::exists(out / "explore" / "scene1" / "explore" / "seed1.csv");
+  const bool prebuilt_csv = fs::exists(out / "explore" / "scene1" / "prebuilt" / "seed1.csv");
+  fs::remove_all(out);
+  ASSERT_TRUE(m.IsMap()) << output;
+  EXPECT_DOUBLE_EQ(m["occupancy_threshold"].as<double>(), 0.7);
+  ASSERT_EQ(m["scenes"].size(), 2u) << output;
+  EXPECT_EQ(m["scenes"][0]["scene"].as<std::string>(), "scene1");
+  EXPECT_EQ(m["scenes"][1]["scene"].as<std::string>(), "scene2");
+  for (const auto& scene : m["scenes"]) {
+    EXPECT_EQ(scene["explore"]["runs"].as<int>(), 1);
+    EXPECT_EQ(scene["prebuilt"]["runs"].as<int>(), 1);
+    EXPECT_TRUE(scene["prebuilt"]["success"].as<bool>()) << scene["scene"] << " in " << output;
+  }
+  // Scene 1 from an empty map (profile ideal, seed 1): the robot sees the block and the wall in
+  // time and reaches the goal (measured 51.4 s against 36.6 s with the map given).
+  const YAML::Node scene1 = m["scenes"][0];
+  EXPECT_TRUE(scene1["explore"]["success"].as<bool>()) << output;
+  EXPECT_EQ(scene1["explore"]["collisions"].as<int>(), 0) << output;
+  const double ratio = finite_or_nan(scene1["time_ratio_mean"]);
+  EXPECT_GT(ratio, 0.5) << output;
+  EXPECT_LT(ratio, 3.0) << output;
+  EXPECT_TRUE(explore_csv);
+  EXPECT_TRUE(prebuilt_csv);
+}
+
 TEST(ExperimentCli, AblationGivesEveryRowOnLateralAndRearGoals) {
   ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   const fs::path out = out_dir("ablation");
