@@ -13,3 +13,4 @@ clearance_m: 0.45            # optimizer clearance d0 [m]
 robot_radius_m: 0.2          # ESDF inflation [m]
 esdf_max_distance_m: 2.0     # ESDF truncation [m]
 replan_check_period_s: 0.5   # check the current trajectory against new maps [s]
+extend_obstacles_upward_m: 0.0  # exploration: unknown space up to this above a seen obstacle is occupied [m]; 0 = off (README, exploring)

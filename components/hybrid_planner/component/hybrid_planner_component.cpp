@@ -54,6 +54,10 @@ class HybridPlannerComponent final : public rt::Component {
                                                           "ESDF truncation")),
         replan_check_period_s_(node.params().declare_double("replan_check_period_s", 0.5, {0.05, 10.0}, "s",
                                                             "how often the current trajectory is checked against the map")),
+        extend_obstacles_upward_m_(node.params().declare_double(
+            "extend_obstacles_upward_m", 0.0, {0.0, 5.0}, "m",
+            "exploration: unknown space up to this above a seen obstacle counts as occupied, until a "
+            "ray shows it free (0 = off: unknown is free)")),
         traj_pub_(node.create_publisher(rt::topics::kTrajectory)),
         status_pub_(node.create_publisher(rt::topics::kPlannerStatus)),
         request_sub_(node.create_subscription(rt::topics::kPlanRequest,
@@ -122,6 +126,7 @@ class HybridPlannerComponent final : public rt::Component {
       map::OccupancyMap occupancy(oc);
       occupancy.deserialize(std::vector<uint8_t>(msg.octomap_binary().begin(), msg.octomap_binary().end()),
                             "map version " + std::to_string(msg.version()));
+      occupancy.extend_obstacles_upward(extend_obstacles_upward_m_);
       map::EsdfConfig ec;
       ec.origin_m = to_eigen(msg.bounds_min_m());
       ec.size_m = to_eigen(msg.bounds_max_m()) - ec.origin_m;
@@ -229,6 +234,7 @@ class HybridPlannerComponent final : public rt::Component {
   double robot_radius_m_;
   double esdf_max_distance_m_;
   double replan_check_period_s_;
+  double extend_obstacles_upward_m_;  ///< see the parameter (0 = off)
   std::shared_ptr<const map::EsdfMap> esdf_;
   uint64_t map_version_{0};
   uint64_t rejected_maps_{0};

@@ -97,6 +97,25 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   bump(touched);
 }
 
+size_t OccupancyMap::extend_obstacles_upward(double height_m) {
+  if (!(height_m > 0.0)) return 0;
+  const double step_m = resolution_m();
+  PointList added;
+  for (const Eigen::Vector3f& c : occupied_voxel_centers()) {
+    for (double dz = step_m; dz <= height_m + 1e-9; dz += step_m) {
+      const Eigen::Vector3d above(c.x(), c.y(), c.z() + dz);
+      const Occupancy o = query(above);
+      if (o == Occupancy::kOccupied) continue;
+      // Below even odds a ray has passed: the obstacle ends here. Unknown, or hit but not yet
+      // above the threshold: taken as part of the obstacle.
+      if (o == Occupancy::kFree && probability(above) < 0.5) break;
+      added.push_back(above.cast<float>());
+    }
+  }
+  insert_obstacles(added);
+  return added.size();
+}
+
 void OccupancyMap::insert_obstacles(const PointList& points_m) {
   const float hit_log_odds = tree_->getClampingThresMaxLog();
   Aabb touched;

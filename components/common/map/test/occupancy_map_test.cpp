@@ -93,6 +93,30 @@ TEST(OccupancyMap, RayInsertionClearsFreeSpaceAndMarksEndpoints) {
   EXPECT_EQ(map.query({3.35, 0.05, 1.05}), Occupancy::kUnknown);
 }
 
+TEST(OccupancyMap, ObstaclesExtendUpwardUntilARayShowsFreeSpace) {
+  OccupancyMap map;
+  map.insert_obstacles({Eigen::Vector3f(1.05f, 0.05f, 0.05f), Eigen::Vector3f(2.05f, 0.05f, 0.05f)});
+  // A ray along z = 0.35 m over the second column: free there after a few passes.
+  const Eigen::Vector3d sensor(1.75, 0.05, 0.35);
+  for (int i = 0; i < 3; ++i) map.insert_cloud({Eigen::Vector3f(2.95f, 0.05f, 0.35f)}, sensor);
+  ASSERT_LT(map.probability({2.05, 0.05, 0.35}), 0.5);
+  const size_t marked = map.extend_obstacles_upward(0.5);
+  // First column: 0.15 .. 0.55 m, all unknown before.
+  for (double z : {0.15, 0.25, 0.35, 0.45, 0.55}) {
+    EXPECT_TRUE(map.is_occupied({1.05, 0.05, z})) << z;
+  }
+  EXPECT_FALSE(map.is_occupied({1.05, 0.05, 0.65}));
+  // Second column: up to the free voxel the ray crossed, not beyond.
+  EXPECT_TRUE(map.is_occupied({2.05, 0.05, 0.15}));
+  EXPECT_TRUE(map.is_occupied({2.05, 0.05, 0.25}));
+  EXPECT_FALSE(map.is_occupied({2.05, 0.05, 0.35}));
+  EXPECT_FALSE(map.is_occupied({2.05, 0.05, 0.45}));
+  // The ray's endpoint (2.95, 0.05, 0.35) is a seen obstacle too: 0.45 .. 0.85 m above it.
+  EXPECT_TRUE(map.is_occupied({2.95, 0.05, 0.85}));
+  EXPECT_EQ(marked, 5u + 2u + 5u);
+  EXPECT_EQ(map.extend_obstacles_upward(0.0), 0u);
+}
+
 TEST(OccupancyMap, LongRaysAreTruncatedAtMaxRange) {
   OccupancyMap map;  // max range 4.5 m
   map.insert_cloud({Eigen::Vector3f(6.05f, 0.05f, 1.05f)}, {0.05, 0.05, 1.05});

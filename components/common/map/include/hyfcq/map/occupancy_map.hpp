@@ -96,6 +96,10 @@ class OccupancyMap {
   void for_each_occupied_leaf(const std::function<void(const Eigen::Vector3d&, double)>& fn) const;
   /// Centers of all occupied voxels at full resolution (pruned leaves expanded).
   PointList occupied_voxel_centers() const;
+  /// For exploration: the voxels up to `height_m` above an occupied voxel become occupied until
+  /// one below even odds (a ray passed there), so an obstacle seen from the side or from below
+  /// is taken to go on upward until the sensor shows it does not. Returns how many it marked.
+  size_t extend_obstacles_upward(double height_m);
 
   /// Number of occupied leaves (pruned leaves count once).
   std::size_t occupied_leaf_count() const;
