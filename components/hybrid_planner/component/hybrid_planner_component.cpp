@@ -54,10 +54,7 @@ class HybridPlannerComponent final : public rt::Component {
                                                           "ESDF truncation")),
         replan_check_period_s_(node.params().declare_double("replan_check_period_s", 0.5, {0.05, 10.0}, "s",
                                                             "how often the current trajectory is checked against the map")),
-        extend_obstacles_upward_m_(node.params().declare_double(
-            "extend_obstacles_upward_m", 0.0, {0.0, 5.0}, "m",
-            "exploration: unknown space up to this above a seen obstacle counts as occupied, until a "
-            "ray shows it free (0 = off: unknown is free)")),
+        extend_obstacles_upward_m_(declare_obstacle_extension(node.params())),
         traj_pub_(node.create_publisher(rt::topics::kTrajectory)),
         status_pub_(node.create_publisher(rt::topics::kPlannerStatus)),
         request_sub_(node.create_subscription(rt::topics::kPlanRequest,
@@ -67,6 +64,14 @@ class HybridPlannerComponent final : public rt::Component {
   }
 
  private:
+  /// extend_obstacles_upward_m (see OccupancyMap::extend_obstacles_upward).
+  static double declare_obstacle_extension(rt::Parameters& p) {
+    double height_m = 0.0;
+    p.bind("extend_obstacles_upward_m", height_m, {0.0, 5.0}, "m",
+           "exploration: unknown space up to this above a seen obstacle counts as occupied, until "
+           "a ray shows it free (0 = off: unknown is free)");
+    return height_m;
+  }
   static hybrid_planner::PlannerConfig make_config(rt::Node& node, const std::string& variant) {
     auto& p = node.params();
     hybrid_planner::PlannerConfig c;
