@@ -148,8 +148,8 @@ px4::VehicleOdometry from_dds(const px4m::VehicleOdometry& msg) {
 }
 
 const char* to_string(px4::OdometryStatus s) {
-  static constexpr const char* kNames[] = {"ok", "invalid pose (NaN or zero quaternion)",
-                                           "invalid velocity (NaN)", "unsupported frame"};
+  static constexpr std::array kNames{"ok", "invalid pose (NaN or zero quaternion)",
+                                     "invalid velocity (NaN)", "unsupported frame"};
   return enum_name<px4::OdometryStatus::kUnsupportedFrame>(s, kNames, "unknown");
 }
 

@@ -16,15 +16,14 @@ uint64_t to_us(int64_t t_ns) { return t_ns > 0 ? static_cast<uint64_t>(t_ns / 10
 }  // namespace
 
 const char* to_string(RejectReason reason) {
-  static constexpr const char* kNames[] = {"non_finite", "throttle_out_of_range",
-                                           "rate_out_of_range", "stamp_in_future",
-                                           "stamp_out_of_order"};
+  static constexpr std::array kNames{"non_finite", "throttle_out_of_range", "rate_out_of_range",
+                                     "stamp_in_future", "stamp_out_of_order"};
   return enum_name<RejectReason::kStampOutOfOrder>(reason, kNames, "unknown");
 }
 
 const char* to_string(GateStatus status) {
-  static constexpr const char* kNames[] = {"ok", "clamped", "no_command", "stale_on_ground",
-                                           "stale_in_air"};
+  static constexpr std::array kNames{"ok", "clamped", "no_command", "stale_on_ground",
+                                     "stale_in_air"};
   return enum_name<GateStatus::kStaleInAir>(status, kNames, "unknown");
 }
 

@@ -16,7 +16,7 @@ double target_position(MorphTarget target) { return target == MorphTarget::kFly 
 }  // namespace
 
 const char* to_string(MorphState state) {
-  static constexpr const char* kNames[] = {"unknown", "crawl", "morphing", "fly"};
+  static constexpr std::array kNames{"unknown", "crawl", "morphing", "fly"};
   return enum_name<MorphState::kFly>(state, kNames, "invalid");
 }
 

@@ -7,8 +7,8 @@
 namespace hyfcq::actuator_bridge {
 
 const char* to_string(OffboardState state) {
-  static constexpr const char* kNames[] = {"no_status",     "warmup",    "requesting", "active",
-                                           "waiting_pilot", "preempted", "failed",     "suspended"};
+  static constexpr std::array kNames{"no_status",     "warmup",    "requesting", "active",
+                                     "waiting_pilot", "preempted", "failed",     "suspended"};
   return enum_name<OffboardState::kSuspended>(state, kNames, "unknown");
 }
 

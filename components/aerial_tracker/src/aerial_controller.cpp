@@ -61,8 +61,8 @@ std::string Config::validate() const {
 }
 
 const char* to_string(Status status) {
-  static constexpr const char* kNames[] = {"ok", "non-finite setpoint (holding position)",
-                                           "invalid state"};
+  static constexpr std::array kNames{"ok", "non-finite setpoint (holding position)",
+                                     "invalid state"};
   return enum_name<Status::kInvalidState>(status, kNames, "unknown");
 }
 

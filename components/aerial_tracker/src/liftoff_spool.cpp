@@ -27,7 +27,7 @@ std::string LiftoffSpoolConfig::validate() const {
 }
 
 const char* to_string(SpoolPhase phase) {
-  static constexpr const char* kNames[] = {"idle", "spooling", "lifted", "failed"};
+  static constexpr std::array kNames{"idle", "spooling", "lifted", "failed"};
   return enum_name<SpoolPhase::kFailed>(phase, kNames, "?");
 }
 

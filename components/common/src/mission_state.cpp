@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "hyfcq/common/enum_names.hpp"
+
 namespace hyfcq {
 
 namespace {
@@ -13,8 +15,7 @@ constexpr std::array<const char*, kMissionStateCount> kNames = {
 }  // namespace
 
 const char* to_string(MissionState state) {
-  const auto i = static_cast<size_t>(state);
-  return i < kNames.size() ? kNames[i] : "UNKNOWN";
+  return enum_name<MissionState::kGoalFailed>(state, kNames, "UNKNOWN");
 }
 
 std::optional<MissionState> parse_mission_state(std::string_view name) {

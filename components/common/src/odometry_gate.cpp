@@ -20,9 +20,9 @@ bool all_finite(const OdometrySample& s) {
 }  // namespace
 
 const char* to_string(OdometryVerdict verdict) {
-  static constexpr const char* kNames[] = {"accepted",       "reanchored",      "non_finite",
-                                           "bad_quaternion", "from_the_future", "duplicate",
-                                           "out_of_order",   "too_fast",        "jump"};
+  static constexpr std::array kNames{"accepted",       "reanchored",      "non_finite",
+                                     "bad_quaternion", "from_the_future", "duplicate",
+                                     "out_of_order",   "too_fast",        "jump"};
   return enum_name<OdometryVerdict::kJump>(verdict, kNames, "unknown");
 }
 

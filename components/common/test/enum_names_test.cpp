@@ -11,7 +11,7 @@ namespace {
 enum class Phase : uint8_t { kIdle = 0, kRunning, kDone };
 
 const char* to_string(Phase phase) {
-  static constexpr const char* kNames[] = {"idle", "running", "done"};
+  static constexpr std::array kNames{"idle", "running", "done"};
   return enum_name<Phase::kDone>(phase, kNames, "?");
 }
 
@@ -27,7 +27,7 @@ TEST(EnumNames, AValueOutsideTheTableGetsTheFallback) {
 }
 
 TEST(EnumNames, WorksInConstantExpressions) {
-  static constexpr const char* kNames[] = {"idle", "running", "done"};
+  static constexpr std::array kNames{"idle", "running", "done"};
   constexpr const char* kName = enum_name<Phase::kDone>(Phase::kRunning, kNames, "?");
   EXPECT_STREQ(kName, "running");
 }

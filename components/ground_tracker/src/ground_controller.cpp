@@ -53,7 +53,7 @@ std::string Config::validate() const {
 }
 
 const char* to_string(Status status) {
-  static constexpr const char* kNames[] = {"ok", "non-finite setpoint", "non-finite state"};
+  static constexpr std::array kNames{"ok", "non-finite setpoint", "non-finite state"};
   return enum_name<Status::kNonFiniteState>(status, kNames, "unknown");
 }
 

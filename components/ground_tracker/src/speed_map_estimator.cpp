@@ -37,8 +37,8 @@ std::string SpeedMapEstimatorConfig::validate() const {
 }
 
 const char* to_string(SpeedSampleVerdict verdict) {
-  static constexpr const char* kNames[] = {"used",         "non-finite", "no throttle history",
-                                           "low throttle", "not steady", "outlier"};
+  static constexpr std::array kNames{"used",         "non-finite", "no throttle history",
+                                     "low throttle", "not steady", "outlier"};
   return enum_name<SpeedSampleVerdict::kOutlier>(verdict, kNames, "unknown");
 }
 

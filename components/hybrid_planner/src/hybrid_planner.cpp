@@ -33,8 +33,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 const char* to_string(PlanStatus status) {
-  static constexpr const char* kNames[] = {"solved",       "no_path", "start_invalid",
-                                           "goal_invalid", "timeout", "optimization_failed"};
+  static constexpr std::array kNames{"solved",       "no_path", "start_invalid",
+                                     "goal_invalid", "timeout", "optimization_failed"};
   return enum_name<PlanStatus::kOptimizationFailed>(status, kNames, "unknown");
 }
 

@@ -182,8 +182,8 @@ double tan_penalty(const SearchConfig& c, const Node& n) {
 }  // namespace
 
 const char* to_string(SearchStatus status) {
-  static constexpr const char* kNames[] = {"solved", "no_path", "start_invalid", "goal_invalid",
-                                           "timeout"};
+  static constexpr std::array kNames{"solved", "no_path", "start_invalid", "goal_invalid",
+                                     "timeout"};
   return enum_name<SearchStatus::kTimeout>(status, kNames, "unknown");
 }
 

@@ -62,47 +62,47 @@ Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
 // ---- Names -----------------------------------------------------------------------------------
 
 const char* to_string(ActiveTracker t) {
-  static constexpr const char* kNames[] = {"NONE", "GROUND", "AERIAL"};
+  static constexpr std::array kNames{"NONE", "GROUND", "AERIAL"};
   return enum_name<ActiveTracker::kAerial>(t, kNames, "UNKNOWN");
 }
 
 const char* to_string(MorphCommand c) {
-  static constexpr const char* kNames[] = {"NONE", "CRAWL", "FLY"};
+  static constexpr std::array kNames{"NONE", "CRAWL", "FLY"};
   return enum_name<MorphCommand::kFly>(c, kNames, "UNKNOWN");
 }
 
 const char* to_string(MorphConfiguration c) {
-  static constexpr const char* kNames[] = {"UNKNOWN", "CRAWL", "MORPHING", "FLY"};
+  static constexpr std::array kNames{"UNKNOWN", "CRAWL", "MORPHING", "FLY"};
   return enum_name<MorphConfiguration::kFly>(c, kNames, "UNKNOWN");
 }
 
 const char* to_string(GoalResult r) {
-  static constexpr const char* kNames[] = {"none",
-                                           "accepted",
-                                           "refused: non-finite",
-                                           "refused: out of bounds",
-                                           "refused: inside an obstacle",
-                                           "refused: no fresh odometry",
-                                           "refused before the mode manager"};
+  static constexpr std::array kNames{"none",
+                                     "accepted",
+                                     "refused: non-finite",
+                                     "refused: out of bounds",
+                                     "refused: inside an obstacle",
+                                     "refused: no fresh odometry",
+                                     "refused before the mode manager"};
   return enum_name<GoalResult::kRefusedByCaller>(r, kNames, "unknown");
 }
 
 const char* to_string(HoldCause c) {
-  static constexpr const char* kNames[] = {"none",
-                                           "odometry stale",
-                                           "planner timeout",
-                                           "planner failure",
-                                           "invalid trajectory",
-                                           "tracking error",
-                                           "stop timeout",
-                                           "morph timeout",
-                                           "takeoff timeout",
-                                           "land timeout",
-                                           "planner lost",
-                                           "goal refused",
-                                           "no landing spot",
-                                           "return timeout",
-                                           "re-plan failed"};
+  static constexpr std::array kNames{"none",
+                                     "odometry stale",
+                                     "planner timeout",
+                                     "planner failure",
+                                     "invalid trajectory",
+                                     "tracking error",
+                                     "stop timeout",
+                                     "morph timeout",
+                                     "takeoff timeout",
+                                     "land timeout",
+                                     "planner lost",
+                                     "goal refused",
+                                     "no landing spot",
+                                     "return timeout",
+                                     "re-plan failed"};
   return enum_name<HoldCause::kReplanFailed>(c, kNames, "unknown");
 }
 
@@ -550,8 +550,7 @@ void MissionFsm::repeat_morph_command_if_not_followed(MorphConfiguration target,
   if (ns_to_seconds(now_ns - morph_issued_ns_) < config_.morph_command_repeat_s) return;
   ++morph_issue_;
   morph_issued_ns_ = now_ns;
-  set_reason(std::string("morph to ") + (target == MorphConfiguration::kFly ? "FLY" : "CRAWL") +
-             " not started: command repeated");
+  set_reason(std::string("morph to ") + to_string(target) + " not started: command repeated");
 }
 
 bool MissionFsm::morph_reached(MorphConfiguration target, double in_state_s, int64_t now_ns) {

@@ -62,12 +62,12 @@ class ParameterBinding {
             const std::string& description) {
     const int64_t value =
         self().declare_int(name, static_cast<int64_t>(field), range, unit, description);
-    bool fits = value >= 0 || std::is_signed_v<Integer>;
+    bool fits = false;
     if constexpr (std::is_signed_v<Integer>) {
       fits = value >= static_cast<int64_t>(std::numeric_limits<Integer>::min()) &&
              value <= static_cast<int64_t>(std::numeric_limits<Integer>::max());
-    } else if (fits) {
-      fits = static_cast<uint64_t>(value) <= std::numeric_limits<Integer>::max();
+    } else {
+      fits = value >= 0 && static_cast<uint64_t>(value) <= std::numeric_limits<Integer>::max();
     }
     if (!fits) {
       throw ParameterError(self().owner() + ": parameter '" + name +
