@@ -24,6 +24,11 @@ occupancy_threshold: 0.80
 min_range_m: 0.5                 # closer points dropped (body, propellers) [m]
 max_range_m: 4.5                 # farther points dropped; rays end here [m]
 voxel_leaf_m: 0.1                # VoxelGrid down-sampling leaf [m]; 0 = off
+# Floor returns (world z <= floor_height_m) clear space along their ray but mark no obstacle: the
+# world frame's z = 0 is the floor the robot starts on. 0.1 m = one voxel; it covers 3 sigma of
+# the floor's vertical depth noise at the camera's 3 m range seen from flight height (sigma =
+# 0.01 z^2, vehicle_sim's D435i model). -1e4 = every return is an obstacle.
+floor_height_m: 0.1
 max_cloud_age_s: 0.5             # older clouds (stamp vs the node clock) are rejected [s]
 
 # Output.

@@ -75,6 +75,11 @@ Mapper::Mapper(rt::Node& node) : node_(node) {
   cfg.max_range_m = preprocess_.max_range_m;
   p.bind("voxel_leaf_m", preprocess_.leaf_size_m, {0.0, 2.0}, "m",
          "VoxelGrid down-sampling leaf; 0 = off");
+  // The world frame's z = 0 is the floor the robot starts on (the planner never treats it as an
+  // obstacle). Returns from it are not obstacles; their rays still clear the space above it.
+  p.bind("floor_height_m", floor_height_m_, {-1e4, 1e4}, "m",
+         "points at or below this height (world z) are floor returns: their rays clear space, "
+         "they mark no obstacle; below the map (e.g. -1e4) = every return is an obstacle");
   const double publish_rate_hz = p.declare_double(
       "publish_rate_hz", 2.0, {0.01, 100.0}, "Hz", "maximum map publish rate (only on change)");
   const double max_cloud_age_s = p.declare_double(
@@ -100,7 +105,7 @@ Mapper::Mapper(rt::Node& node) : node_(node) {
   map_ = map::OccupancyMap(cfg);
 
   load_initial_map(map_file, scenario_file, spacing_m, bounds_min_m, bounds_max_m);
-  last_change_ns_ = node.now_ns();
+  map_stamp_ns_ = node.now_ns();
 
   map_pub_ = node.create_publisher(rt::topics::kMap);
   obstacle_pub_ = node.create_publisher(rt::topics::kObstacleCloud);
@@ -191,11 +196,24 @@ void Mapper::on_cloud(const m::PointCloud& cloud) {
   const map::PreprocessResult kept = map::preprocess_cloud(points, origin_m, preprocess_);
   counters_.points_dropped_nan += kept.non_finite_count;
   counters_.points_dropped_range += kept.too_close_count + kept.too_far_count;
+  map::PointList obstacle_points_m;
+  map::PointList floor_points_m;
+  obstacle_points_m.reserve(kept.points_m.size());
+  for (const Eigen::Vector3f& q : kept.points_m) {
+    (q.z() <= floor_height_m_ ? floor_points_m : obstacle_points_m).push_back(q);
+  }
   const uint64_t version_before = map_.version();
-  map_.insert_cloud(kept.points_m, origin_m);
+  map_.clear_rays(floor_points_m, origin_m);
+  map_.insert_cloud(obstacle_points_m, origin_m);
   ++counters_.clouds_inserted;
-  counters_.points_inserted += kept.points_m.size();
-  if (map_.version() != version_before) last_change_ns_ = node_.now_ns();
+  counters_.points_inserted += obstacle_points_m.size();
+  counters_.floor_points += floor_points_m.size();
+  // The map's stamp is the oldest frame not yet in a published map: now - stamp is the longest
+  // any observation in the next map message has waited.
+  if (map_.version() != version_before && !unpublished_change_) {
+    map_stamp_ns_ = cloud.header().stamp_ns();
+    unpublished_change_ = true;
+  }
 }
 
 void Mapper::maybe_publish_map() {
@@ -204,7 +222,7 @@ void Mapper::maybe_publish_map() {
 
 void Mapper::publish_map() {
   m::OccupancyMap msg;
-  msg.header(make_header(last_change_ns_, map_seq_++, "world"));
+  msg.header(make_header(map_stamp_ns_, map_seq_++, "world"));
   msg.version(map_.version());
   msg.resolution_m(map_.resolution_m());
   msg.bounds_min_m(to_msg(bounds_m_.min_m));
@@ -216,6 +234,7 @@ void Mapper::publish_map() {
   counters_.last_map_serialize_ns = rt::steady_now_ns() - t0;
 
   published_version_ = map_.version();
+  unpublished_change_ = false;
   counters_.map_version = published_version_;
   counters_.map_bytes = msg.octomap_binary().size();
   counters_.occupied_leaves = msg.occupied_leaf_count();
@@ -231,7 +250,7 @@ void Mapper::maybe_publish_obstacle_cloud() {
   viz_version_ = map_.version();
   const map::PointList centers = map_.occupied_voxel_centers();
   m::PointCloud msg;
-  msg.header(make_header(last_change_ns_, viz_seq_++, "world"));
+  msg.header(make_header(map_stamp_ns_, viz_seq_++, "world"));
   msg.sensor_pose_valid(false);  // a map view, not a sensor scan
   msg.sensor_orientation().w(1.0);
   msg.point_count(static_cast<uint32_t>(centers.size()));
@@ -263,12 +282,12 @@ void Mapper::publish_status() {
                  (new_rejections ? " (new rejections since the last status)" : ""));
   status.counter_names({"clouds_received", "clouds_inserted", "clouds_rejected_stale",
                         "clouds_rejected_pose", "clouds_rejected_malformed", "points_dropped_nan",
-                        "points_dropped_range", "points_inserted", "map_version", "map_bytes",
-                        "map_publishes", "occupied_leaves"});
+                        "points_dropped_range", "points_inserted", "floor_points", "map_version",
+                        "map_bytes", "map_publishes", "occupied_leaves"});
   status.counter_values({c.clouds_received, c.clouds_inserted, c.clouds_rejected_stale,
                          c.clouds_rejected_pose, c.clouds_rejected_malformed, c.points_dropped_nan,
-                         c.points_dropped_range, c.points_inserted, c.map_version, c.map_bytes,
-                         c.map_publishes, c.occupied_leaves});
+                         c.points_dropped_range, c.points_inserted, c.floor_points, c.map_version,
+                         c.map_bytes, c.map_publishes, c.occupied_leaves});
   status_pub_.publish(std::move(status));
 }
 

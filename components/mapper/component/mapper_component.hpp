@@ -30,7 +30,8 @@ struct MapperCounters {
   uint64_t clouds_rejected_malformed{0};  ///< points_xyz_m size != 3 * point_count
   uint64_t points_dropped_nan{0};         ///< NaN / inf points dropped by preprocessing
   uint64_t points_dropped_range{0};       ///< points outside [min_range_m, max_range_m]
-  uint64_t points_inserted{0};            ///< points ray-cast after down-sampling
+  uint64_t points_inserted{0};            ///< obstacle points ray-cast after down-sampling
+  uint64_t floor_points{0};               ///< points at or below floor_height_m (rays clear only)
   uint64_t map_version{0};                ///< version of the last published map
   uint64_t map_bytes{0};                  ///< OctoMap binary size of the last published map [B]
   uint64_t occupied_leaves{0};            ///< occupied leaves of the last published map
@@ -43,7 +44,7 @@ struct MapperCounters {
 /// Component "mapper". Parameters (ranges and units: `hyfcq component describe mapper`):
 /// map_file, scenario_file, scenario_point_spacing_m, resolution_m, bounds_min_m, bounds_max_m,
 /// prob_hit, prob_miss, clamp_min, clamp_max, occupancy_threshold, min_range_m, max_range_m,
-/// voxel_leaf_m, publish_rate_hz, max_cloud_age_s, viz_period_s, status_period_s.
+/// voxel_leaf_m, floor_height_m, publish_rate_hz, max_cloud_age_s, viz_period_s, status_period_s.
 /// Relative file paths are relative to the process's working directory.
 class Mapper final : public runtime::Component {
  public:
@@ -69,9 +70,13 @@ class Mapper final : public runtime::Component {
   runtime::Node& node_;
   map::OccupancyMap map_;
   map::PreprocessConfig preprocess_;
+  double floor_height_m_{0.1};  ///< see the parameter
   map::Aabb bounds_m_;
   int64_t max_cloud_age_ns_{0};
-  int64_t last_change_ns_{0};
+  /// Map header stamp: the oldest depth frame that changed it since the last publish (at start:
+  /// the node clock).
+  int64_t map_stamp_ns_{0};
+  bool unpublished_change_{false};  ///< a frame changed the map since the last publish
   uint64_t published_version_{std::numeric_limits<uint64_t>::max()};
   uint64_t viz_version_{std::numeric_limits<uint64_t>::max()};
   uint32_t map_seq_{0};

@@ -97,6 +97,32 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   bump(touched);
 }
 
+void OccupancyMap::clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d& sensor_origin_m) {
+  if (!sensor_origin_m.allFinite()) {
+    throw std::invalid_argument("OccupancyMap::clear_rays: sensor origin is not finite");
+  }
+  const octomap::point3d origin = to_octo(sensor_origin_m);
+  octomap::KeySet crossed;
+  octomap::KeyRay ray;
+  Aabb touched;
+  for (const auto& p : ray_ends_m) {
+    if (!p.allFinite()) continue;
+    Eigen::Vector3d end = p.cast<double>();
+    const Eigen::Vector3d along = end - sensor_origin_m;
+    const double length_m = along.norm();
+    if (length_m > config_.max_range_m)
+      end = sensor_origin_m + along * (config_.max_range_m / length_m);
+    if (!tree_->computeRayKeys(origin, to_octo(end), ray)) continue;  // leaves the tree's range
+    crossed.insert(ray.begin(), ray.end());
+    touched.extend(end);
+  }
+  if (crossed.empty()) return;
+  for (const octomap::OcTreeKey& key : crossed) tree_->updateNode(key, false, /*lazy_eval=*/true);
+  tree_->updateInnerOccupancy();
+  touched.extend(sensor_origin_m);
+  bump(touched);
+}
+
 size_t OccupancyMap::extend_obstacles_upward(double height_m) {
   if (!(height_m > 0.0)) return 0;
   const double step_m = resolution_m();

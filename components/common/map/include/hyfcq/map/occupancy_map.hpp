@@ -56,6 +56,13 @@ class OccupancyMap {
   /// @throws std::invalid_argument if the sensor origin is not finite.
   void insert_cloud(const PointList& points_m, const Eigen::Vector3d& sensor_origin_m);
 
+  /// Free-space-only insertion: every voxel a ray from the sensor to one of `ray_ends_m` passes
+  /// through gets a miss; the voxel of the end itself is not updated. For returns that are known
+  /// not to be obstacles (the floor). Rays are truncated at `max_range_m`; non-finite ends are
+  /// skipped; a voxel crossed by several rays gets one miss.
+  /// @throws std::invalid_argument if the sensor origin is not finite.
+  void clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d& sensor_origin_m);
+
   /// Marks the voxels containing the points as occupied with full confidence (clamp_max),
   /// without ray casting: for pre-built obstacle maps. Non-finite points are skipped.
   void insert_obstacles(const PointList& points_m);
