@@ -371,6 +371,15 @@ class KinodynamicHybridSearch::Run {
   std::vector<Node> candidates_;  // generated children of n_c, in input order
   std::vector<int32_t> order_;
   std::vector<int32_t> survivors_;
+  /// Why children were dropped, for the reason of a search that finds no path.
+  struct Rejections {
+    int alpha{0};        ///< forward displacement below the alpha minimum (eq. 16)
+    int limits{0};       ///< over v_max or below the ground
+    int outside{0};      ///< outside the search grid, or the parent's voxel
+    int collision{0};    ///< a sample blocked (inflated obstacle, clearance margin, map bounds)
+    int crawl_limit{0};  ///< ground part tighter than R_min
+    int visited{0};      ///< key already closed
+  } rejected_;
 };
 
 SearchResult KinodynamicHybridSearch::search(const StartState& start, const Eigen::Vector3d& goal,
@@ -505,14 +514,26 @@ bool KinodynamicHybridSearch::Run::pop() {
     current_ = current_ref;
     return true;
   }
-  return fail(SearchStatus::kNoPath, "open set exhausted after " +
-                                         std::to_string(result_.expansions) + " expansions");
+  const Rejections& r = rejected_;
+  return fail(SearchStatus::kNoPath,
+              "open set exhausted after " + std::to_string(result_.expansions) +
+                  " expansions (children dropped: " + std::to_string(r.collision) + " blocked, " +
+                  std::to_string(r.crawl_limit) + " crawl limit, " + std::to_string(r.alpha) +
+                  " alpha, " + std::to_string(r.limits) + " v_max/ground, " +
+                  std::to_string(r.outside) + " outside grid, " + std::to_string(r.visited) +
+                  " visited)");
 }
 
 bool KinodynamicHybridSearch::Run::check_feasible(const Node& parent, Node& child) {
   const auto& c = c_;
-  if (child.velocity_mps.norm() > v_limit_) return false;
-  if (child.position_m.z() < -kGroundToleranceM || blocked(child.position_m)) return false;
+  if (child.velocity_mps.norm() > v_limit_ || child.position_m.z() < -kGroundToleranceM) {
+    ++rejected_.limits;
+    return false;
+  }
+  if (blocked(child.position_m)) {
+    ++rejected_.collision;
+    return false;
+  }
   const double length_bound = parent.velocity_mps.norm() * child.duration_s +
                               0.5 * child.input_mps2.norm() * child.duration_s * child.duration_s;
   const int n = std::max(2, static_cast<int>(std::ceil(length_bound / c.collision_step_m)));
@@ -522,13 +543,17 @@ bool KinodynamicHybridSearch::Run::check_feasible(const Node& parent, Node& chil
     const double t = child.duration_s * k / n;
     const Eigen::Vector3d q =
         parent.position_m + parent.velocity_mps * t + 0.5 * child.input_mps2 * t * t;
-    if (q.z() < -kGroundToleranceM || blocked(q)) return false;
+    if (q.z() < -kGroundToleranceM || blocked(q)) {
+      ++(q.z() < -kGroundToleranceM ? rejected_.limits : rejected_.collision);
+      return false;
+    }
     samples_.push_back(q);
   }
   samples_.push_back(child.position_m);
   if (hyfcq_ && !(parent.airborne && child.airborne)) {
     std::optional<double> heading = parent.airborne ? std::nullopt : parent.heading_rad;
     if (c.crawl_limit_check && !crawl_limit_ok(samples_, c.z_threshold_m, c.min_turning_radius_m, heading)) {
+      ++rejected_.crawl_limit;
       return false;
     }
     const Eigen::Vector2d vxy = child.velocity_mps.head<2>();
@@ -630,6 +655,7 @@ void KinodynamicHybridSearch::Run::expand() {
     if (body_frame) {
       if (!c.literal_forward_inputs &&
           forward_speed * tau + 0.5 * u_in.x() * tau * tau < min_forward_m - 1e-12) {
+        ++rejected_.alpha;
         continue;  // body-frame forward displacement below the alpha minimum
       }
       u = Eigen::Vector3d(cy * u_in.x() - sy * u_in.y(), sy * u_in.x() + cy * u_in.y(), u_in.z());
@@ -641,13 +667,18 @@ void KinodynamicHybridSearch::Run::expand() {
     n.velocity_mps = current.velocity_mps + u * tau;
     // Children no choice could make feasible (over v_max, end below the ground) are dropped
     // here, before Prune(), so they cannot shadow a feasible sibling in the same key.
-    if (n.velocity_mps.norm() > v_limit_ || n.position_m.z() < -kGroundToleranceM) continue;
+    if (n.velocity_mps.norm() > v_limit_ || n.position_m.z() < -kGroundToleranceM) {
+      ++rejected_.limits;
+      continue;
+    }
     n.airborne = n.position_m.z() >= c.z_threshold_m;
     const Eigen::Vector2d disp = (n.position_m - current.position_m).head<2>();
     n.yaw_rad = disp.norm() > kYawFromDisplacementM ? std::atan2(disp.y(), disp.x())
                                                     : current.yaw_rad;  // eq. 16D
-    if (!key_of(n.position_m, n.airborne, n.yaw_rad, &n.key)) continue;
-    if (n.key == current.key) continue;  // same voxel as the parent
+    if (!key_of(n.position_m, n.airborne, n.yaw_rad, &n.key) || n.key == current.key) {
+      ++rejected_.outside;  // outside the grid, or the same voxel as the parent
+      continue;
+    }
     const double edge = (u.squaredNorm() + c.time_weight) * tau;
     if (hyfcq_) {
       n.g_air = n.airborne ? c.air_cost : 0.0;
@@ -686,7 +717,10 @@ void KinodynamicHybridSearch::Run::add_feasible_children() {
   for (const int32_t survivor : survivors_) {
     Node& n = candidates_[survivor];
     const auto it = table_.find(n.key);
-    if (it != table_.end() && nodes_[it->second].closed) continue;  // C.contain(n_i)
+    if (it != table_.end() && nodes_[it->second].closed) {  // C.contain(n_i)
+      ++rejected_.visited;
+      continue;
+    }
     if (!check_feasible(current_, n)) continue;
     if (it == table_.end()) {  // P.add(n_i)
       nodes_.push_back(n);
