@@ -88,6 +88,7 @@ turn_around_acceleration_mps2: 0.5 # [m/s^2] loop speed ramp, [0.01, 5]
 turn_around_check_spacing_m: 0.1   # [m] map checks along the loop, [0.01, 1]
 max_turn_arounds: 2                # [-] per goal, then GOAL_FAILED, [0, 10]
 final_approach_max_m: 0.5          # [m] planner failed for a ground goal ahead within this -> crawl the final arc, [0, 5]
+max_takeoff_recoveries: 1          # [-] ground planning failed after its retries -> take off in place (column above free), plan from the air; per goal, [0, 10]
 
 # --- every HOLD in the air ends in a safe landing (then GOAL_FAILED with the reason)
 air_hold_timeout_s: 15.0           # [s] [1, 600]

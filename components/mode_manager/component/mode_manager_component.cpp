@@ -184,6 +184,9 @@ ms::Config declare_config(rt::Parameters& p) {
          "autopilot_state older than this counts as unknown (does not block the touchdown)");
   p.bind("final_approach_max_m", c.final_approach_max_m, {0.0, 5.0}, "m",
          "planner failed for a ground goal ahead within this: crawl the final arc to it (0 = off)");
+  p.bind("max_takeoff_recoveries", c.max_takeoff_recoveries, {0, 10}, "",
+         "ground planning failed after its retries: take off in place (column above free) and "
+         "plan from the air, at most this often per goal (0 = off)");
   // Air HOLD timeout and safe landing (issue 20).
   p.bind("air_hold_timeout_s", c.air_hold_timeout_s, {1.0, 600.0}, "s",
          "every HOLD in the air ends in a safe landing (in place or back along the flown path)");

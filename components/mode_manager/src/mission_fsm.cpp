@@ -142,7 +142,8 @@ std::string Config::validate() const {
   if (!(plan_retry_delay_s >= 0.0) || !std::isfinite(plan_retry_delay_s)) {
     return "plan_retry_delay_s must be finite and >= 0";
   }
-  if (max_plan_retries < 0 || max_hold_recoveries < 0 || max_turn_arounds < 0) {
+  if (max_plan_retries < 0 || max_hold_recoveries < 0 || max_turn_arounds < 0 ||
+      max_takeoff_recoveries < 0) {
     return "retry counts must be >= 0";
   }
   if (max_breadcrumbs == 0) return "max_breadcrumbs must be > 0";
@@ -252,6 +253,7 @@ void MissionFsm::handle_goal(const Eigen::Vector3d& goal, int64_t now_ns) {
   last_goal_result_ = GoalResult::kAccepted;
   hold_recoveries_ = 0;
   turn_arounds_ = 0;
+  takeoff_recoveries_ = 0;
   goal_refused_pending_ = false;
   aborting_ = false;
   if (state_ == MissionState::kStopForTakeoff || finishes_first(state_)) {
@@ -768,6 +770,24 @@ bool MissionFsm::maybe_final_approach(int64_t now_ns, const std::string& why) {
   return true;
 }
 
+bool MissionFsm::maybe_take_off_to_replan(int64_t now_ns, const std::string& why) {
+  if (in_air_ || !goal_ || !odom_ || !odometry_fresh(now_ns) ||
+      takeoff_recoveries_ >= config_.max_takeoff_recoveries ||
+      morph_.configuration == MorphConfiguration::kMorphing) {
+    return false;
+  }
+  const Eigen::Vector3d top =
+      odom_->position_m + Eigen::Vector3d(0.0, 0.0, config_.takeoff_height_m);
+  if (!column_free(top)) return false;
+  ++takeoff_recoveries_;
+  enter(MissionState::kStopForTakeoff, now_ns,
+        why + "; taking off here to plan from the air (take-off recovery " +
+            std::to_string(takeoff_recoveries_) + " of " +
+            std::to_string(config_.max_takeoff_recoveries) + ", column above free to " +
+            num(top.z()) + " m)");
+  return true;
+}
+
 bool MissionFsm::maybe_turn_around(int64_t now_ns, double trigger_m, const std::string& why) {
   turn_around_note_.clear();
   if (!crawl_manoeuvre_possible(now_ns)) return false;
@@ -950,6 +970,7 @@ void MissionFsm::retry_or_hold(HoldCause cause, int64_t now_ns, const std::strin
               " turn-around(s): " + final_what);
     return;
   }
+  if (cause == HoldCause::kPlannerFailure && maybe_take_off_to_replan(now_ns, final_what)) return;
   hold(cause, now_ns, final_what);
 }
 

@@ -572,10 +572,17 @@ TEST(MissionFsm, AGroundGoalIsReachedOnTheGroundNotInFlight) {
   EXPECT_EQ(w.morph.configuration, MorphConfiguration::kCrawl);
 }
 
+/// A config without the take-off recovery, for the tests of the plain retry-then-HOLD path.
+Config without_takeoff_recovery() {
+  Config c;
+  c.max_takeoff_recoveries = 0;
+  return c;
+}
+
 TEST(MissionFsm, PlannerFailureAnswersAreRetriedAfterTheRetryDelay) {
   // A planner that fails at once (a restarted planner without its map) must not use up every
   // retry before its map can arrive: retries go out plan_retry_delay_s after each failure.
-  World w;
+  World w(without_takeoff_recovery());
   w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>(); };
   w.planner_delay_s = 0.01;
   w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
@@ -619,13 +626,70 @@ TEST(MissionFsm, PlannerTimeoutRetriesThenHolds) {
 }
 
 TEST(MissionFsm, PlannerFailureRetriesThenHoldsWithReason) {
-  World w;
+  World w(without_takeoff_recovery());
   w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
   w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0));
   EXPECT_EQ(w.requests.size(), 3u);
   EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
   EXPECT_TRUE(contains(w.out.status.reason, "no path found"));
+}
+
+/// Fails every request from the ground; from the air: climb-free route to the goal (fly to
+/// above it, descend), as the real planner answers a boxed-in crawler once it is hovering.
+std::optional<TrajectoryUpdate> air_only_planner(const PlanRequest& r, int) {
+  if (!r.start_in_air) return std::nullopt;
+  const Eigen::Vector3d above_goal(r.goal_m.x(), r.goal_m.y(), r.start_position_m.z());
+  return TrajectoryUpdate{r.request_id,
+                          make_trajectory({r.start_position_m, above_goal, r.goal_m}, r.stamp_ns)};
+}
+
+TEST(MissionFsm, GroundPlannerFailureTakesOffInPlaceAndPlansFromTheAir) {
+  World w;
+  w.planner = air_only_planner;
+  w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+  ASSERT_TRUE(w.run_until_state(MissionState::kCrawlToFly, 5.0)) << w.out.status.reason;
+  const Config& c = w.fsm.config();
+  EXPECT_EQ(w.requests.size(), static_cast<size_t>(1 + c.max_plan_retries))
+      << "the retries come first";
+  const Transition& stop = w.fsm.transitions().at(w.fsm.transitions().size() - 2);
+  EXPECT_EQ(stop.to, MissionState::kStopForTakeoff);
+  EXPECT_TRUE(contains(stop.reason, "no path found")) << stop.reason;
+  EXPECT_TRUE(contains(stop.reason, "take-off recovery 1 of 1")) << stop.reason;
+  EXPECT_LT(w.robot.position_m.head<2>().norm(), 1e-9) << "it takes off where it stands";
+  ASSERT_TRUE(w.run_until_state(MissionState::kGoalReached, 60.0)) << w.out.status.reason;
+  const std::vector<MissionState> v = w.visited();
+  for (MissionState s : {MissionState::kCrawlToFly, MissionState::kTakeoff, MissionState::kHover,
+                         MissionState::kFlyTracking, MissionState::kLand}) {
+    EXPECT_NE(std::find(v.begin(), v.end(), s), v.end()) << to_string(s);
+  }
+  EXPECT_TRUE(w.requests.back().start_in_air);
+}
+
+TEST(MissionFsm, TakeoffRecoveryNeedsAFreeColumnAndHappensOncePerGoal) {
+  {  // something above the robot: HOLD as without the recovery
+    World w;
+    w.planner = air_only_planner;
+    w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {
+      return p.head<2>().norm() < 0.3 && p.z() > 0.6 && p.z() < 0.8;
+    });
+    w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+    ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0)) << w.out.status.reason;
+    EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+    w.run_for(3.0);
+    EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  }
+  {  // the planner fails from the air too: one take-off, then HOLD in the air (no second one)
+    World w;
+    w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
+    w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+    ASSERT_TRUE(w.run_until_state(MissionState::kHover, 20.0)) << w.out.status.reason;
+    ASSERT_TRUE(w.run_until_state(MissionState::kHold, 10.0)) << w.out.status.reason;
+    EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+    EXPECT_GT(w.robot.position_m.z(), 0.5) << "held in the air, not a second take-off";
+    const std::vector<MissionState> v = w.visited();
+    EXPECT_EQ(std::count(v.begin(), v.end(), MissionState::kTakeoff), 1);
+  }
 }
 
 TEST(MissionFsm, PlannerFailureThenSuccessTracks) {
@@ -1117,7 +1181,7 @@ TEST(MissionFsm, PlannerFailureForAGoalJustAheadCrawlsTheFinalArc) {
 }
 
 TEST(MissionFsm, WithoutTheFinalApproachAGoalJustAheadHolds) {
-  Config cfg;
+  Config cfg = without_takeoff_recovery();
   cfg.final_approach_max_m = 0.0;
   World w = landed_short_of_the_goal(cfg);
   ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0)) << w.out.status.reason;
@@ -1144,7 +1208,7 @@ TEST(MissionFsm, TurnAroundsAreBoundedThenTheGoalFails) {
 }
 
 TEST(MissionFsm, TurnAroundBlockedByTheMapIsNotDriven) {
-  World w;
+  World w(without_takeoff_recovery());
   w.planner = forward_only_planner;
   // Obstacles close ahead and on both sides: neither loop fits.
   w.fsm.set_occupancy_check([](const Eigen::Vector3d& p) {

@@ -26,6 +26,12 @@
 /// (a B-spline over a few centimetres breaks the crawl limit; seen after a landing 0.16 m short
 /// of the goal), the FSM crawls the one forward arc of radius ≥ turn_around_radius_m that ends
 /// on the goal, in the TURN_AROUND state, and counts it as one of the goal's turn-arounds.
+/// Take-off recovery (issue 15): when the planner still fails on the ground after its retries
+/// (a crawler boxed in by what a new map shows, facing a wall it cannot turn away from), and the
+/// column above the robot is free up to takeoff_height_m (the occupancy check, with its
+/// clearance), the FSM takes off in place (STOP_FOR_TAKEOFF ... HOVER) and plans from the air,
+/// where the search is not bound to the crawler's heading; at most max_takeoff_recoveries per
+/// goal, then HOLD as before.
 ///
 /// Failsafes → HOLD (ground: ground setpoint at the held position with zero velocity; air: aerial
 /// setpoint at the held position; while morphing: no tracker). HOLD carries a cause and a reason:
@@ -187,6 +193,9 @@ struct Config {
   /// Planner failed for a ground goal ahead within this: crawl the final arc to it [m] (est.:
   /// the planner fitted every goal of 0.3 m and more in a heading sweep; 0 = off).
   double final_approach_max_m{0.5};
+  /// Ground planning failed after its retries: take off in place and plan from the air, at
+  /// most this often per goal (0 = off) [-].
+  int max_takeoff_recoveries{1};
   // Air HOLD timeout and safe landing (issue 20).
   double air_hold_timeout_s{15.0};      ///< every HOLD in the air ends in a safe landing [s]
   double landing_column_step_m{0.1};    ///< occupancy checks below the vehicle [m]
@@ -357,6 +366,9 @@ class MissionFsm {
   /// Starts the final approach arc if the goal is a short way ahead and the arc is free; true
   /// if started.
   bool maybe_final_approach(int64_t now_ns, const std::string& why);
+  /// Takes off in place (STOP_FOR_TAKEOFF) to plan from the air if the robot is on the ground
+  /// and the column above it is free; true if started.
+  bool maybe_take_off_to_replan(int64_t now_ns, const std::string& why);
   /// On the ground, in CRAWL, with fresh odometry and a ground goal: a crawl manoeuvre may start.
   bool crawl_manoeuvre_possible(int64_t now_ns) const;
   /// The path is clear of the occupancy check every turn_around_check_spacing_m.
@@ -430,6 +442,7 @@ class MissionFsm {
   std::optional<Eigen::Vector3d> goal_;
   int hold_recoveries_{0};
   int turn_arounds_{0};
+  int takeoff_recoveries_{0};
   bool goal_refused_pending_{false};  ///< refused during a transition: HOLD at its end
   bool aborting_{false};              ///< landing to end the mission (→ GOAL_FAILED)
   std::string abort_reason_;
