@@ -315,6 +315,11 @@ void validate(const Reader& r, const Scenario& s) {
       r.fail(indexed("cylinders", i), "lies outside the map bounds");
     }
   }
+  for (size_t i = 0; i < s.appearing_boxes.size(); ++i) {
+    if (!box_inside(s.appearing_boxes[i].box, s.bounds_min_m, s.bounds_max_m)) {
+      r.fail(indexed("appearing_boxes", i), "lies outside the map bounds");
+    }
+  }
   if (!s.inside_bounds(s.start.position_m)) r.fail("start.position_m", "lies outside the bounds");
   if (s.obstacle_distance(s.start.position_m) <= 0.0) {
     r.fail("start.position_m", "lies inside an obstacle");
@@ -475,7 +480,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
   if (!root || root.IsNull()) r.fail_general("empty scenario");
   r.check_keys(root, "",
                {"name", "description", "bounds", "start", "goals_m", "boxes", "cylinders",
-                "generator", "random_field"});
+                "appearing_boxes", "generator", "random_field"});
 
   Scenario s;
   // Generated base first: explicit keys below override or extend it.
@@ -538,8 +543,35 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
       s.cylinders.push_back(parse_cylinder(r, cylinders[i], indexed("cylinders", i)));
     }
   }
+  if (const YAML::Node appearing = root["appearing_boxes"]) {
+    if (!appearing.IsSequence()) r.fail("appearing_boxes", "must be a sequence");
+    for (size_t i = 0; i < appearing.size(); ++i) {
+      const std::string path = indexed("appearing_boxes", i);
+      YAML::Node shape = YAML::Clone(appearing[i]);
+      if (!shape.IsMap() || !shape["at_s"]) r.fail(path, "needs at_s (when it appears) and a box");
+      AppearingBox a;
+      a.at_s = r.number(shape["at_s"], path + ".at_s");
+      if (!(a.at_s >= 0.0)) r.fail(path + ".at_s", "must be >= 0 (simulated seconds)");
+      shape.remove("at_s");
+      a.box = parse_box(r, shape, path);
+      s.appearing_boxes.push_back(a);
+    }
+  }
   validate(r, s);
   return s;
+}
+
+Scenario Scenario::at_time(double t_s) const {
+  Scenario now = *this;
+  now.appearing_boxes.clear();
+  for (const AppearingBox& a : appearing_boxes) {
+    if (a.at_s <= t_s) {
+      now.boxes.push_back(a.box);
+    } else {
+      now.appearing_boxes.push_back(a);
+    }
+  }
+  return now;
 }
 
 Scenario load_scenario(const std::string& path) {

@@ -216,9 +216,20 @@ void VehicleSim::step_once() {
   }
 
   now_ns_ += step_ns_;
+  update_appearing_boxes();
   check_collision(previous_position);
   update_truth((flight_state_.velocity_mps - previous_velocity) / step_s_, locomotion);
   sample_sensors();
+}
+
+void VehicleSim::update_appearing_boxes() {
+  const double t_s = static_cast<double>(now_ns_ - start_time_ns_) / kNsPerS;
+  for (const AppearingBox& a : scenario_.appearing_boxes) {
+    if (a.at_s <= t_s) {
+      scenario_ = scenario_.at_time(t_s);
+      return;
+    }
+  }
 }
 
 void VehicleSim::check_collision(const Eigen::Vector3d& previous_position_m) {

@@ -24,6 +24,14 @@ struct CylinderObstacle {
   double z_max_m{1.0};
 };
 
+/// A box that is not there at the start and appears at `at_s` (simulated seconds since the
+/// simulation started): a door that closes, a box dropped on the path. A pre-built map of the
+/// scenario does not hold it.
+struct AppearingBox {
+  double at_s{0.0};
+  BoxObstacle box;
+};
+
 /// Planar start pose on the ground.
 struct StartPose {
   Eigen::Vector3d position_m{Eigen::Vector3d::Zero()};
@@ -40,6 +48,10 @@ struct Scenario {
   std::vector<CylinderObstacle> cylinders;
   StartPose start;
   std::vector<Eigen::Vector3d> goals_m;  ///< visited in order
+  std::vector<AppearingBox> appearing_boxes;  ///< not in `boxes` until they appear (at_s)
+
+  /// The obstacles present at `t_s`: `boxes` plus every appearing box with at_s <= t_s.
+  Scenario at_time(double t_s) const;
 
   /// Signed distance [m] from p to the nearest obstacle surface (negative inside). The ground
   /// plane is not an obstacle. +inf when there are no obstacles.

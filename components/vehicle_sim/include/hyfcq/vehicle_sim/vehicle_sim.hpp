@@ -56,6 +56,7 @@ class VehicleSim {
   std::vector<TouchdownEvent> take_touchdowns();
   std::vector<VehicleCommandAck> take_command_acks();
 
+  /// The world as it is now: the scenario's appearing boxes join its boxes at their at_s.
   const Scenario& scenario() const { return scenario_; }
   const VehicleSimConfig& config() const { return config_; }
 
@@ -77,6 +78,8 @@ class VehicleSim {
   void sync_flight_from_crawl(double dt_s, double throttle);
   void update_truth(const Eigen::Vector3d& acceleration_mps2, Locomotion locomotion);
   void check_collision(const Eigen::Vector3d& previous_position_m);
+  /// Moves the appearing boxes whose time has come into the scenario's boxes.
+  void update_appearing_boxes();
   void sample_sensors();
 
   VehicleSimConfig config_;
