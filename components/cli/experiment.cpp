@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "hyfcq/common/scenario.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "verbs.hpp"
 
@@ -59,6 +60,9 @@ struct RunResult {
   std::array<double, kMetricCount> e{kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN, kNaN};
   double time_s{kNaN};
   std::string profile_json{"null"};  ///< vehicle_sim's drawn profile values (JSON), if reported
+  double path_length_m{kNaN};        ///< missions: the true path (mission_monitor)
+  int map_replans{0};                ///< missions: the planner's re-plans after a map change
+  std::vector<double> map_replan_latency_ms;  ///< depth frame stamp -> re-plan answer
 };
 
 /// Mean, p90 (nearest rank: the ceil(0.9 n)-th smallest) and worst (max) over runs.
@@ -369,6 +373,11 @@ RunResult run_mission(const MissionSetup& setup, int seed, const Options& o) {
   r.e[kEmp] = get(m, "E_mp");
   r.collisions = m["collisions"] ? m["collisions"].as<int>() : 0;
   r.time_s = get(m, "time_s");
+  r.path_length_m = get(m, "path_length_m");
+  r.map_replans = m["map_replans"] ? m["map_replans"].as<int>() : 0;
+  if (m["map_replan_latency_ms"]) {
+    r.map_replan_latency_ms = m["map_replan_latency_ms"].as<std::vector<double>>();
+  }
   const int goals = setup.goals.empty() ? 1 : static_cast<int>(setup.goals.size());
   r.success = code == 0 && m["success"] && m["success"].as<bool>() && r.collisions == 0 &&
               m["goals_reached"] && m["goals_reached"].as<int>() >= goals;
@@ -715,70 +724,150 @@ int hybrid_experiment(const Options& o) {
 /// Mapper occupancy threshold of the exploration runs (config/systems/explore_scene1.yaml says
 /// why it is 0.7 and not mapper.yaml's 0.8).
 constexpr double kExploreOccupancyThreshold = 0.7;
+/// Map messages at the camera's rate, so a new obstacle waits at most one frame for the planner.
+constexpr double kExploreMapRateHz = 30.0;
+/// Planner: unknown space up to this above a seen obstacle counts as occupied (README,
+/// "Exploring a scene without a map": chosen on seeds 1-10 of scenes 1 and 2).
+constexpr double kExploreObstacleExtensionM = 0.5;
 
 /// The mission of `setup` from an empty map: the depth camera feeds the mapper, whose planning
-/// region is the scenario's bounds.
+/// region is the scenario's bounds. A pre-built map of the scenario (none here) never holds its
+/// appearing boxes.
 MissionSetup exploring(MissionSetup setup) {
-  const YAML::Node scenario = YAML::LoadFile(setup.scenario);
+  const Scenario scenario = load_scenario(setup.scenario);
+  auto vec = [](const Eigen::Vector3d& v) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    for (int i = 0; i < 3; ++i) n.push_back(v[i]);
+    return n;
+  };
   setup.vehicle_sim["camera_enabled"] = YAML::Node(true);
   setup.mapper["scenario_file"] = YAML::Node("");
-  setup.mapper["bounds_min_m"] = scenario["bounds"]["min_m"];
-  setup.mapper["bounds_max_m"] = scenario["bounds"]["max_m"];
+  setup.mapper["bounds_min_m"] = vec(scenario.bounds_min_m);
+  setup.mapper["bounds_max_m"] = vec(scenario.bounds_max_m);
   setup.mapper["occupancy_threshold"] = YAML::Node(kExploreOccupancyThreshold);
+  setup.mapper["publish_rate_hz"] = YAML::Node(kExploreMapRateHz);
+  setup.planner["extend_obstacles_upward_m"] = YAML::Node(kExploreObstacleExtensionM);
   return setup;
 }
 
-/// Time to the goal of each seed explored, divided by the same seed with the pre-built map
-/// (seeds where both succeeded).
-std::vector<double> time_ratios(const Summary& explored, const Summary& prebuilt) {
+/// `explored[seed] / prebuilt[seed]` of a per-run value, over the seeds where both succeeded.
+std::vector<double> seed_ratios(const Summary& explored, const Summary& prebuilt,
+                                double RunResult::*value) {
   std::vector<double> ratios;
   for (const RunResult& e : explored.per_run) {
     for (const RunResult& p : prebuilt.per_run) {
-      if (p.seed == e.seed && e.success && p.success && p.time_s > 0.0) {
-        ratios.push_back(e.time_s / p.time_s);
+      if (p.seed == e.seed && e.success && p.success && p.*value > 0.0) {
+        ratios.push_back(e.*value / p.*value);
       }
     }
   }
+  std::sort(ratios.begin(), ratios.end());
   return ratios;
+}
+
+/// Mean, median and worst (max) of sorted values; NaN when empty.
+struct Spread {
+  double mean{kNaN}, median{kNaN}, worst{kNaN};
+  size_t n{0};
+};
+Spread spread_of(const std::vector<double>& sorted) {
+  Spread s;
+  s.n = sorted.size();
+  if (sorted.empty()) return s;
+  s.mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(s.n);
+  s.median = s.n % 2 == 1 ? sorted[s.n / 2] : 0.5 * (sorted[s.n / 2 - 1] + sorted[s.n / 2]);
+  s.worst = sorted.back();
+  return s;
+}
+
+/// Re-plans per run (mean) and the pooled depth-frame-to-trajectory latency (p95, max).
+struct ReplanStats {
+  double replans_mean{kNaN};
+  double latency_p95_ms{kNaN}, latency_max_ms{kNaN};
+  size_t latency_samples{0};
+};
+ReplanStats replan_stats(const Summary& s) {
+  ReplanStats r;
+  std::vector<double> pooled;
+  double replans = 0.0;
+  for (const RunResult& run : s.per_run) {
+    replans += run.map_replans;
+    pooled.insert(pooled.end(), run.map_replan_latency_ms.begin(), run.map_replan_latency_ms.end());
+  }
+  if (!s.per_run.empty()) r.replans_mean = replans / static_cast<double>(s.per_run.size());
+  std::sort(pooled.begin(), pooled.end());
+  r.latency_samples = pooled.size();
+  if (!pooled.empty()) {
+    r.latency_p95_ms = pooled[static_cast<size_t>(std::ceil(0.95 * pooled.size())) - 1];
+    r.latency_max_ms = pooled.back();
+  }
+  return r;
+}
+
+/// The scenario with its appearing boxes there from the start (the pre-built-map baseline of a
+/// scene where an obstacle appears), written next to the runs.
+std::string with_boxes_from_the_start(const std::string& scenario_path, const fs::path& dir) {
+  YAML::Node scenario = YAML::LoadFile(scenario_path);
+  if (!scenario["appearing_boxes"]) return scenario_path;
+  YAML::Node boxes = scenario["boxes"] ? scenario["boxes"] : YAML::Node(YAML::NodeType::Sequence);
+  for (YAML::Node a : scenario["appearing_boxes"]) {
+    YAML::Node box = YAML::Clone(a);
+    box.remove("at_s");
+    boxes.push_back(box);
+  }
+  scenario["boxes"] = boxes;
+  scenario.remove("appearing_boxes");
+  fs::create_directories(dir);
+  const fs::path out = dir / "scenario_boxes_from_start.yaml";
+  std::ofstream(out) << scenario << "\n";
+  return out.string();
 }
 
 int explore_experiment(const Options& o) {
   struct Scene {
     const char* key;
     const char* scenario;
+    bool time_goal;  ///< the issue's time goal (<= 1.3 x the pre-built run) applies
   };
-  const Scene scenes[] = {{"scene1", "config/scenarios/scene1_block_wall.yaml"},
-                          {"scene2", "config/scenarios/scene2_channels.yaml"}};
+  const Scene scenes[] = {{"scene1", "config/scenarios/scene1_block_wall.yaml", true},
+                          {"scene2", "config/scenarios/scene2_channels.yaml", true},
+                          {"random_field", "config/scenarios/random_field.yaml", false},
+                          {"appearing_box", "config/scenarios/appearing_box.yaml", false}};
   bool all_ok = true;
   std::ostringstream json;
-  json << "{\"occupancy_threshold\": " << jnum(kExploreOccupancyThreshold) << ", \"scenes\": [";
+  json << "{\"occupancy_threshold\": " << jnum(kExploreOccupancyThreshold)
+       << ", \"map_rate_hz\": " << jnum(kExploreMapRateHz)
+       << ", \"extend_obstacles_upward_m\": " << jnum(kExploreObstacleExtensionM)
+       << ", \"scenes\": [";
   for (size_t i = 0; i < std::size(scenes); ++i) {
     const Scene& scene = scenes[i];
-    MissionSetup prebuilt;
-    prebuilt.scenario = scene.scenario;
-    prebuilt.tag = std::string("explore/") + scene.key + "/prebuilt";
-    MissionSetup explored = exploring(prebuilt);
+    MissionSetup explored;
+    explored.scenario = scene.scenario;
+    explored = exploring(explored);
     explored.tag = std::string("explore/") + scene.key + "/explore";
+    MissionSetup prebuilt;
+    prebuilt.tag = std::string("explore/") + scene.key + "/prebuilt";
+    prebuilt.scenario = with_boxes_from_the_start(scene.scenario, fs::path(o.out) / prebuilt.tag);
     const Summary p =
         summarize(run_mission_runs(prebuilt, o, std::string(scene.key) + ", pre-built map"));
     const Summary e =
         summarize(run_mission_runs(explored, o, std::string(scene.key) + ", empty map"));
-    std::vector<double> ratios = time_ratios(e, p);
-    std::sort(ratios.begin(), ratios.end());
-    double mean = kNaN, median = kNaN, worst = kNaN;
-    if (!ratios.empty()) {
-      mean =
-          std::accumulate(ratios.begin(), ratios.end(), 0.0) / static_cast<double>(ratios.size());
-      const size_t n = ratios.size();
-      median = n % 2 == 1 ? ratios[n / 2] : 0.5 * (ratios[n / 2 - 1] + ratios[n / 2]);
-      worst = ratios.back();
-    }
+    const Spread time = spread_of(seed_ratios(e, p, &RunResult::time_s));
+    const Spread path = spread_of(seed_ratios(e, p, &RunResult::path_length_m));
+    const ReplanStats replans = replan_stats(e);
     all_ok = all_ok && e.successes == e.runs;
     if (o.json) {
       json << (i ? ", " : "") << "{\"scene\": " << json_string(scene.key)
-           << ", \"time_ratio_mean\": " << jnum(mean) << ", \"time_ratio_median\": " << jnum(median)
-           << ", \"time_ratio_worst\": " << jnum(worst) << ", \"prebuilt\": {" << json_members(p, o)
-           << "}, \"explore\": {" << json_members(e, o) << "}}";
+           << ", \"time_ratio_mean\": " << jnum(time.mean)
+           << ", \"time_ratio_median\": " << jnum(time.median)
+           << ", \"time_ratio_worst\": " << jnum(time.worst)
+           << ", \"path_ratio_mean\": " << jnum(path.mean)
+           << ", \"path_ratio_worst\": " << jnum(path.worst)
+           << ", \"map_replans_mean\": " << jnum(replans.replans_mean)
+           << ", \"map_replan_latency_p95_ms\": " << jnum(replans.latency_p95_ms)
+           << ", \"map_replan_latency_max_ms\": " << jnum(replans.latency_max_ms)
+           << ", \"prebuilt\": {" << json_members(p, o) << "}, \"explore\": {" << json_members(e, o)
+           << "}}";
     } else {
       std::cout << "\n== explore " << scene.key << ": " << scene.scenario
                 << " from an empty map (depth camera), " << e.runs << " seeded runs, "
@@ -789,16 +878,21 @@ int explore_experiment(const Options& o) {
                 << "pre-built map   success " << p.successes << "/" << p.runs << ", collisions "
                 << p.collisions << ", time [s] (successful runs) " << num(p.time_s, 1) << ", E_ap "
                 << num(p.mean(kEap)) << " m\n"
-                << "time empty / pre-built (same seed, both reached): mean " << num(mean, 2)
-                << ", median " << num(median, 2) << ", worst " << num(worst, 2) << " over "
-                << ratios.size() << " seeds\n";
+                << "empty / pre-built, same seed, both reached (" << time.n << " seeds): time mean "
+                << num(time.mean, 2) << ", median " << num(time.median, 2) << ", worst "
+                << num(time.worst, 2) << "; path mean " << num(path.mean, 2) << ", worst "
+                << num(path.worst, 2) << "\n"
+                << "map re-plans    " << num(replans.replans_mean, 1)
+                << " per run; depth frame -> trajectory (lockstep time, " << replans.latency_samples
+                << " re-plans): p95 " << num(replans.latency_p95_ms, 1) << " ms, max "
+                << num(replans.latency_max_ms, 1) << " ms\n";
     }
   }
   if (o.json) {
     std::cout << json.str() << "]}" << std::endl;
   } else {
     std::cout << "(issue 15 goals: success >= 19/20 per scene, 0 collisions, time <= 1.3 x the "
-                 "pre-built run)\n";
+                 "pre-built run on scenes 1 and 2, depth frame -> trajectory p95 <= 100 ms)\n";
   }
   return all_ok ? 0 : 2;
 }
@@ -979,9 +1073,11 @@ void configure_experiment(CLI::App* cmd, Action& action) {
       "goal\n"
       "  wall          full hybrid mission on scene 1 (block + wall)\n"
       "  channels      full hybrid mission on scene 2 (two channels, three goals)\n"
-      "  explore       scenes 1 and 2 from an empty map (vehicle_sim's depth camera feeds the\n"
-      "                mapper; the planner re-plans as the map grows), against the same seeds\n"
-      "                with the pre-built map: success, collisions, time ratio (issue 15)\n"
+      "  explore       scenes 1 and 2, the random field and a box that appears on the path, from\n"
+      "                an empty map (vehicle_sim's depth camera feeds the mapper; the planner\n"
+      "                re-plans as the map grows), against the same seeds with the pre-built map:\n"
+      "                success, collisions, time and path ratios, re-plans, depth frame ->\n"
+      "                trajectory latency (issue 15)\n"
       "  suite         held-out suite (never used for tuning; fixed suite seed 20261213): circles\n"
       "                r 0.8/1.6/2.0 m, lemniscates 2.4/4.8 m, random curves, rear goals, goal "
       "series;\n"
@@ -1007,8 +1103,10 @@ void configure_experiment(CLI::App* cmd, Action& action) {
       "alpha,\n"
       "  input_resolution, crawl_limit_check, start_heading_term, curvature_retry, "
       "tabv_ratio_E_ap,\n"
-      "  summary...}]}. explore: {occupancy_threshold, scenes: [{scene, time_ratio_mean, _median,\n"
-      "  _worst, prebuilt: summary, explore: summary}]}. suite: {suite_seed, cases: [{name, kind,\n"
+      "  summary...}]}. explore: {occupancy_threshold, map_rate_hz, extend_obstacles_upward_m,\n"
+      "  scenes: [{scene, time_ratio_mean, _median, _worst, path_ratio_mean, _worst,\n"
+      "  map_replans_mean, map_replan_latency_p95_ms, _max_ms, prebuilt: summary, explore:\n"
+      "  summary}]}. suite: {suite_seed, cases: [{name, kind,\n"
       "  what, summary...}], suite_mean_E_ap,\n"
       "  circle: summary, ratio_suite_to_circle_E_ap, success}.\n"
       "Exit code 0 when every run succeeded, 2 otherwise.");

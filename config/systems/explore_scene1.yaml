@@ -26,11 +26,16 @@ components:
     # the 0.3 m wall at z 0.3-0.5 m (seeds 4 and 7), so part of its face was still below the
     # threshold when the robot got there (not yet seen often enough). Chosen on seeds 1-10 of
     # this scene (0.5: 8/10, 0.7: 10/10, 0.8: 7/10); seeds 11-20 were run afterwards (README).
+    # publish_rate_hz 30 (mapper.yaml: 2): a map message per camera frame, so a new obstacle
+    # waits at most one frame (33 ms) for the planner.
     set: {scenario_file: "", bounds_min_m: [-1, -3, 0], bounds_max_m: [11, 3, 3],
-          occupancy_threshold: 0.7}
+          occupancy_threshold: 0.7, publish_rate_hz: 30}
   - name: hybrid_planner
     plugin: hybrid_planner
     params: ../hybrid_planner.yaml
+    # Unknown space up to 0.5 m above a seen obstacle counts as occupied: a wall whose top the
+    # camera has not seen yet is not flown through (README, "Exploring a scene without a map").
+    set: {extend_obstacles_upward_m: 0.5}
   - name: mode_manager
     plugin: mode_manager
     params: ../mode_manager.yaml

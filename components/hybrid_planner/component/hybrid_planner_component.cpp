@@ -114,6 +114,8 @@ class HybridPlannerComponent final : public rt::Component {
     s.search_time_ms(search_ms);
     s.optimization_time_ms(opt_ms);
     s.map_version(map_version_);
+    s.map_stamp_ns(map_stamp_ns_);
+    s.map_replan(map_replan_);
     status_pub_.publish(s);
     if (code != m::PLANNER_STATUS_SOLVED) node_.logger().warn("request {}: {}", request_id, reason);
   }
@@ -142,6 +144,7 @@ class HybridPlannerComponent final : public rt::Component {
       esdf->build(occupancy);
       esdf_ = std::move(esdf);
       map_version_ = msg.version();
+      map_stamp_ns_ = msg.header().stamp_ns();
       node_.logger().info("map version {} ({} occupied leaves, {} bytes)", msg.version(), msg.occupied_leaf_count(),
                           msg.octomap_binary().size());
       check_current();
@@ -227,7 +230,9 @@ class HybridPlannerComponent final : public rt::Component {
         const Eigen::Vector3d v = current_->spline.velocity(ts);
         if (v.head<2>().norm() > 0.05) r.start_yaw_rad(std::atan2(v.y(), v.x()));
         current_.reset();
+        map_replan_ = true;
         plan(r, node_.now_ns() + static_cast<int64_t>(lead_s * 1e9));
+        map_replan_ = false;
         return;
       }
     }
@@ -240,6 +245,8 @@ class HybridPlannerComponent final : public rt::Component {
   double esdf_max_distance_m_;
   double replan_check_period_s_;
   double extend_obstacles_upward_m_;  ///< see the parameter (0 = off)
+  int64_t map_stamp_ns_{0};           ///< header stamp of the map in esdf_
+  bool map_replan_{false};            ///< true while check_current() re-plans
   std::shared_ptr<const map::EsdfMap> esdf_;
   uint64_t map_version_{0};
   uint64_t rejected_maps_{0};

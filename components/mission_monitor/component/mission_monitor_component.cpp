@@ -4,6 +4,7 @@
 // Errors are measured against vehicle_sim's ground truth (SimStatus), not the odometry,
 // and only while a tracker follows the trajectory (CRAWL_TRACKING / FLY_TRACKING).
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -107,10 +108,19 @@ class MissionMonitor final : public rt::Component {
     if (s.reason() == "heartbeat") return;
     planning_ms_.push_back(s.search_time_ms() + s.optimization_time_ms());
     if (s.status() != m::PLANNER_STATUS_SOLVED) ++planner_failures_;
+    if (s.map_replan()) {
+      ++map_replans_;
+      // The depth frame behind the map (its stamp) to the re-plan's answer, on the node clock.
+      if (s.status() == m::PLANNER_STATUS_SOLVED && s.map_stamp_ns() > 0) {
+        map_replan_latency_ms_.push_back((s.header().stamp_ns() - s.map_stamp_ns()) / 1e6);
+      }
+    }
   }
 
   void on_sim(const m::SimStatus& s) {
     const Eigen::Vector3d p = to_eigen(s.true_position_m());
+    if (has_position_) path_length_m_ += (p - position_).norm();
+    has_position_ = true;
     position_ = p;
     collisions_ = s.collision_count();
     Row row{t_s(node_.now_ns()), state_name(), p, Eigen::Vector3d::Constant(std::nan("")),
@@ -158,6 +168,11 @@ class MissionMonitor final : public rt::Component {
     for (const auto& t : transitions_) std::cout << "  " << t << "\n";
     std::cout << "planning         " << planning_ms_.size() << " plan(s), mean " << fmt(plan_mean, 1)
               << " ms, max " << fmt(plan_max, 1) << " ms\n";
+    const LatencySummary latency = summarize(map_replan_latency_ms_);
+    std::cout << "path             " << fmt(path_length_m_, 2) << " m\n"
+              << "map re-plans     " << map_replans_ << " (depth frame -> trajectory: mean "
+              << fmt(latency.mean_ms, 1) << " ms, p95 " << fmt(latency.p95_ms, 1) << " ms, max "
+              << fmt(latency.max_ms, 1) << " ms)\n";
     if (unknown_states_ > 0) {
       std::cout << "ignored          " << unknown_states_
                 << " mission_status sample(s) with a state code that is no mission state\n";
@@ -175,17 +190,40 @@ class MissionMonitor final : public rt::Component {
     }
     const std::string json_path = out_dir_ + "/" + prefix_ + "_metrics.json";
     std::ofstream json(json_path);
-    json << "{\"success\": " << (success ? "true" : "false") << ", \"final_state\": \"" << state_name()
-         << "\", \"goals_reached\": " << goals_reached_ << ", \"time_s\": " << fmt(goal_time_s_ > 0 ? goal_time_s_ : total_s, 3)
-         << ", \"E_ap\": " << fmt(metrics_.e_ap_m(), 4) << ", \"E_mp\": " << fmt(metrics_.e_mp_m(), 4)
-         << ", \"samples\": " << metrics_.samples() << ", \"collisions\": " << collisions_
-         << ", \"transitions\": " << transitions_.size() << ", \"trajectories\": " << trajectories_
-         << ", \"planner_failures\": " << planner_failures_ << ", \"planning_ms_mean\": " << fmt(plan_mean, 2)
-         << ", \"planning_ms_max\": " << fmt(plan_max, 2) << "}\n";
+    json << "{\"success\": " << (success ? "true" : "false") << ", \"final_state\": \""
+         << state_name() << "\", \"goals_reached\": " << goals_reached_
+         << ", \"time_s\": " << fmt(goal_time_s_ > 0 ? goal_time_s_ : total_s, 3)
+         << ", \"E_ap\": " << fmt(metrics_.e_ap_m(), 4)
+         << ", \"E_mp\": " << fmt(metrics_.e_mp_m(), 4) << ", \"samples\": " << metrics_.samples()
+         << ", \"collisions\": " << collisions_ << ", \"transitions\": " << transitions_.size()
+         << ", \"trajectories\": " << trajectories_
+         << ", \"planner_failures\": " << planner_failures_
+         << ", \"planning_ms_mean\": " << fmt(plan_mean, 2)
+         << ", \"planning_ms_max\": " << fmt(plan_max, 2)
+         << ", \"path_length_m\": " << fmt(path_length_m_, 3)
+         << ", \"map_replans\": " << map_replans_ << ", \"map_replan_latency_ms\": [";
+    for (size_t i = 0; i < map_replan_latency_ms_.size(); ++i) {
+      json << (i ? ", " : "") << fmt(map_replan_latency_ms_[i], 1);
+    }
+    json << "]}\n";
     std::cout << "wrote " << csv_path << " and " << json_path << std::endl;
   }
 
   static constexpr size_t kMaxRows = 200000;
+
+  struct LatencySummary {
+    double mean_ms{0.0}, p95_ms{0.0}, max_ms{0.0};
+  };
+  /// Mean, p95 (nearest rank) and max; zeros for no samples.
+  static LatencySummary summarize(std::vector<double> v) {
+    LatencySummary s;
+    if (v.empty()) return s;
+    std::sort(v.begin(), v.end());
+    for (double x : v) s.mean_ms += x / static_cast<double>(v.size());
+    s.p95_ms = v[static_cast<size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
+    s.max_ms = v.back();
+    return s;
+  }
 
   rt::Node& node_;
   std::string out_dir_;
@@ -204,6 +242,10 @@ class MissionMonitor final : public rt::Component {
   int trajectories_{0};
   int planner_failures_{0};
   Eigen::Vector3d position_{Eigen::Vector3d::Zero()};
+  bool has_position_{false};
+  double path_length_m_{0.0};                  ///< true path, summed over the sim_status samples
+  int map_replans_{0};                         ///< the planner's own re-plans after a map change
+  std::vector<double> map_replan_latency_ms_;  ///< depth frame stamp -> re-plan answer
   std::optional<HybridTrajectory> trajectory_;
   std::vector<std::string> transitions_;
   std::vector<double> planning_ms_;
