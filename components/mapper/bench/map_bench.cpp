@@ -1,5 +1,6 @@
 // Map library benchmarks: D435i-size cloud insertion, full ESDF over 20 × 20 × 5 m at 0.1 m,
-// distance + gradient queries, and map serialization size.
+// the whole per-frame path (preprocess + insert + incremental ESDF), distance + gradient queries,
+// and map serialization size.
 #include <benchmark/benchmark.h>
 #include <octomap/OcTree.h>
 
@@ -164,19 +165,46 @@ void BM_EsdfFull20x20x5(benchmark::State& state) {
 }
 BENCHMARK(BM_EsdfFull20x20x5)->Unit(benchmark::kMillisecond);
 
-void BM_EsdfIncrementalAfterD435iCloud(benchmark::State& state) {
+/// A live map of the random field and the ESDF built from it, for the per-frame benchmarks.
+struct LiveField {
   OccupancyMap map;
-  map.insert_obstacles(random_field_points());
-  EsdfMap esdf(field_region());
-  esdf.build(map);
+  EsdfMap esdf{field_region()};
+  LiveField() {
+    map.insert_obstacles(random_field_points());
+    esdf.build(map);
+  }
+};
+
+void BM_EsdfIncrementalAfterD435iCloud(benchmark::State& state) {
+  LiveField field;
   const Eigen::Vector3d origin(0.0, 0.0, 1.0);
   const PreprocessResult r = preprocess_cloud(d435i_cloud(origin), origin, {});
   for (auto _ : state) {
-    map.insert_cloud(r.points_m, origin);
-    esdf.update(map);
+    field.map.insert_cloud(r.points_m, origin);
+    field.esdf.update(field.map);
   }
 }
 BENCHMARK(BM_EsdfIncrementalAfterD435iCloud)->Unit(benchmark::kMillisecond);
+
+/// The whole per-frame path of one 640 × 480 depth frame, as the mapper runs it (preprocess with
+/// its default 0.5–4.5 m range and 0.1 m leaf, ray-cast insertion) followed by the incremental
+/// ESDF update a planner holding the live map would run, on the random field.
+void BM_FramePipelineD435i(benchmark::State& state) {
+  LiveField field;
+  const Eigen::Vector3d origin(0.0, 0.0, 1.0);
+  const PointList cloud = d435i_cloud(origin);
+  const PreprocessConfig preprocess_config;
+  std::size_t kept = 0;
+  for (auto _ : state) {
+    const PreprocessResult r = preprocess_cloud(cloud, origin, preprocess_config);
+    field.map.insert_cloud(r.points_m, origin);
+    field.esdf.update(field.map);
+    kept = r.points_m.size();
+  }
+  state.counters["input_points"] = static_cast<double>(cloud.size());
+  state.counters["inserted_points"] = static_cast<double>(kept);
+}
+BENCHMARK(BM_FramePipelineD435i)->Unit(benchmark::kMillisecond);
 
 void BM_DistanceAndGradientQuery(benchmark::State& state) {
   static const EsdfMap esdf = [] {
