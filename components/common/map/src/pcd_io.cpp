@@ -1,4 +1,4 @@
-// One of the two translation units that include PCL (the other is preprocess.cpp).
+// The one translation unit that includes PCL.
 #include "hyfcq/map/pcd_io.hpp"
 
 #include <pcl/PCLPointCloud2.h>

@@ -1,15 +1,123 @@
-// One of the two translation units that include PCL (the other is pcd_io.cpp).
+// Range filter and voxel-grid down-sampling in one pass over the cloud. The voxel grid is a hash
+// grid of leaf sums: each point costs one key computation and, unless it falls in the same leaf
+// as the point before it, one hash probe.
 #include "hyfcq/map/preprocess.hpp"
 
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <vector>
 
 namespace hyfcq::map {
+namespace {
+
+/// Integer leaf coordinates of a point.
+struct LeafKey {
+  int32_t x;
+  int32_t y;
+  int32_t z;
+  bool operator==(const LeafKey& other) const {
+    return x == other.x && y == other.y && z == other.z;
+  }
+};
+
+/// ⌊coordinate · inverse_leaf⌋, the product taken in float like PCL's VoxelGrid (so a point on a
+/// leaf border lands in the same leaf as there); clamped so that absurd coordinates stay an int32.
+int32_t leaf_index(float coordinate_m, float inverse_leaf_per_m) {
+  constexpr float kIndexLimit = 1 << 30;
+  const float u = std::clamp(coordinate_m * inverse_leaf_per_m, -kIndexLimit, kIndexLimit);
+  // Truncation, minus one below zero unless already integral: ⌊u⌋ without a libm call (floats
+  // beyond 2^24 are integral, so the comparison is exact over the whole range).
+  const auto truncated = static_cast<int32_t>(u);
+  return truncated - (u < static_cast<float>(truncated) ? 1 : 0);
+}
+
+/// Sums the points of each voxel-grid leaf and gives their centroids.
+class LeafAccumulator {
+ public:
+  explicit LeafAccumulator(double leaf_size_m)
+      : inverse_leaf_per_m_(1.0f / static_cast<float>(leaf_size_m)) {
+    slots_.assign(std::size_t{1} << slot_bits_, kEmptySlot);
+  }
+
+  /// The leaf of a finite point.
+  LeafKey key_of(const Eigen::Vector3f& p_m) const {
+    return {leaf_index(p_m.x(), inverse_leaf_per_m_), leaf_index(p_m.y(), inverse_leaf_per_m_),
+            leaf_index(p_m.z(), inverse_leaf_per_m_)};
+  }
+
+  /// Adds `count` points of leaf `key` whose coordinates sum to `sum_m`.
+  void add(LeafKey key, Eigen::Vector3d sum_m, uint32_t count) {
+    Leaf& leaf = leaves_[find_or_add(key)];
+    leaf.sum_m += sum_m;
+    leaf.count += count;
+  }
+
+  /// One point per leaf, the centroid of its points, ordered by leaf (z, then y, then x; the
+  /// order of PCL's VoxelGrid output).
+  PointList centroids() {
+    std::sort(leaves_.begin(), leaves_.end(), [](const Leaf& a, const Leaf& b) {
+      return std::tie(a.key.z, a.key.y, a.key.x) < std::tie(b.key.z, b.key.y, b.key.x);
+    });
+    PointList out;
+    out.reserve(leaves_.size());
+    for (const Leaf& leaf : leaves_) out.push_back((leaf.sum_m / leaf.count).cast<float>());
+    return out;
+  }
+
+ private:
+  struct Leaf {
+    LeafKey key;
+    uint32_t count{0};
+    Eigen::Vector3d sum_m{Eigen::Vector3d::Zero()};
+  };
+  static constexpr uint32_t kEmptySlot = UINT32_MAX;
+
+  std::size_t slot_of(const LeafKey& key) const {
+    const uint64_t h = static_cast<uint64_t>(static_cast<uint32_t>(key.x)) * 0x9E3779B97F4A7C15ULL ^
+                       static_cast<uint64_t>(static_cast<uint32_t>(key.y)) * 0xC2B2AE3D27D4EB4FULL ^
+                       static_cast<uint64_t>(static_cast<uint32_t>(key.z)) * 0x165667B19E3779F9ULL;
+    return static_cast<std::size_t>(h >> (64 - slot_bits_));
+  }
+
+  /// Index of the leaf with `key` in leaves_, added if new (linear probing; the table is kept
+  /// at most half full).
+  uint32_t find_or_add(const LeafKey& key) {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t s = slot_of(key);; s = (s + 1) & mask) {
+      const uint32_t index = slots_[s];
+      if (index == kEmptySlot) break;
+      if (leaves_[index].key == key) return index;
+    }
+    const auto index = static_cast<uint32_t>(leaves_.size());
+    leaves_.push_back(Leaf{key});
+    if (2 * leaves_.size() > slots_.size()) {
+      ++slot_bits_;
+      slots_.assign(std::size_t{1} << slot_bits_, kEmptySlot);
+      for (uint32_t i = 0; i < leaves_.size(); ++i) place(i);
+    } else {
+      place(index);
+    }
+    return index;
+  }
+
+  void place(uint32_t index) {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t s = slot_of(leaves_[index].key);
+    while (slots_[s] != kEmptySlot) s = (s + 1) & mask;
+    slots_[s] = index;
+  }
+
+  float inverse_leaf_per_m_;
+  int slot_bits_{12};
+  std::vector<uint32_t> slots_;
+  std::vector<Leaf> leaves_;
+};
+
+}  // namespace
 
 void validate(const PreprocessConfig& c) {
   auto bad = [](const std::string& what) {
@@ -33,9 +141,21 @@ PreprocessResult preprocess_cloud(const PointList& points_m, const Eigen::Vector
   const Eigen::Vector3f origin = sensor_origin_m.cast<float>();
   const double min_sq = config.min_range_m * config.min_range_m;
   const double max_sq = config.max_range_m * config.max_range_m;
+  const bool down_sample = config.leaf_size_m > 0.0;
+  LeafAccumulator leaves(down_sample ? config.leaf_size_m : 1.0);
+  if (!down_sample) result.points_m.reserve(points_m.size());
 
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(points_m.size());
+  // Points of the two most recently seen leaves are summed here, in registers, and go to the hash
+  // grid only when a third leaf evicts one of them: along a depth image's rows consecutive points
+  // mostly share a leaf or alternate between two (a surface on a leaf border).
+  constexpr int32_t kNoLeaf = INT32_MIN;  // leaf_index never returns it
+  LeafKey key_a{kNoLeaf, 0, 0};
+  LeafKey key_b{kNoLeaf, 0, 0};
+  Eigen::Vector3d sum_a_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_b_m = Eigen::Vector3d::Zero();
+  uint32_t count_a = 0;
+  uint32_t count_b = 0;
+  bool a_is_newer = true;
   for (const auto& p : points_m) {
     if (!p.allFinite()) {
       ++result.non_finite_count;
@@ -50,23 +170,38 @@ PreprocessResult preprocess_cloud(const PointList& points_m, const Eigen::Vector
       ++result.too_far_count;
       continue;
     }
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    ++result.in_range_count;
+    if (!down_sample) {
+      result.points_m.push_back(p);
+      continue;
+    }
+    const LeafKey key = leaves.key_of(p);
+    const Eigen::Vector3d q_m = p.cast<double>();
+    const bool in_a = key == key_a;
+    const bool in_b = key == key_b;
+    if (in_a || in_b) {  // without a branch on which one: the two alternate unpredictably
+      sum_a_m += (in_a ? 1.0 : 0.0) * q_m;
+      sum_b_m += (in_b ? 1.0 : 0.0) * q_m;
+      count_a += in_a ? 1 : 0;
+      count_b += in_b ? 1 : 0;
+      a_is_newer = in_a;
+    } else if (a_is_newer) {  // evict b
+      if (count_b > 0) leaves.add(key_b, sum_b_m, count_b);
+      key_b = key;
+      sum_b_m = q_m;
+      count_b = 1;
+      a_is_newer = false;
+    } else {
+      if (count_a > 0) leaves.add(key_a, sum_a_m, count_a);
+      key_a = key;
+      sum_a_m = q_m;
+      count_a = 1;
+      a_is_newer = true;
+    }
   }
-  result.in_range_count = cloud->size();
-
-  if (config.leaf_size_m <= 0.0 || cloud->empty()) {
-    result.points_m.reserve(cloud->size());
-    for (const auto& q : *cloud) result.points_m.emplace_back(q.x, q.y, q.z);
-    return result;
-  }
-  pcl::PointCloud<pcl::PointXYZ> filtered;
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  const auto leaf = static_cast<float>(config.leaf_size_m);
-  grid.setLeafSize(leaf, leaf, leaf);
-  grid.setInputCloud(cloud);
-  grid.filter(filtered);
-  result.points_m.reserve(filtered.size());
-  for (const auto& q : filtered) result.points_m.emplace_back(q.x, q.y, q.z);
+  if (count_a > 0) leaves.add(key_a, sum_a_m, count_a);
+  if (count_b > 0) leaves.add(key_b, sum_b_m, count_b);
+  if (down_sample) result.points_m = leaves.centroids();
   return result;
 }
 

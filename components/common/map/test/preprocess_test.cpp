@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
+#include <tuple>
 
 namespace hyfcq::map {
 namespace {
@@ -63,6 +65,55 @@ TEST(Preprocess, VoxelGridDownSamplesToOnePointPerLeaf) {
   // A coarser leaf merges everything in one 2 m cube.
   cfg.leaf_size_m = 2.0;
   EXPECT_EQ(preprocess_cloud(in, Eigen::Vector3d::Zero(), cfg).points_m.size(), 1u);
+}
+
+// The voxel grid's rule (PCL VoxelGrid's, which it replaced): a point belongs to the leaf
+// ⌊coordinate · (1 / leaf)⌋ computed in float; each leaf gives the centroid of its points; the
+// output is ordered by leaf z, then y, then x. Checked against a direct implementation of that
+// rule on clouds with negative coordinates, points exactly on leaf borders and a far origin.
+TEST(Preprocess, VoxelGridGivesLeafCentroidsInLeafOrder) {
+  std::mt19937 rng(11);
+  for (const double leaf_m : {0.1, 0.05, 0.37}) {
+    for (const Eigen::Vector3d& origin :
+         {Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d(-120.5, 55.1, 0.8)}) {
+      const Eigen::Vector3f o = origin.cast<float>();
+      std::uniform_real_distribution<float> offset(-3.0f, 3.0f);
+      std::uniform_int_distribution<int> border(-30, 30);
+      PointList in;
+      for (int i = 0; i < 20000; ++i)
+        in.push_back(o + Eigen::Vector3f(offset(rng), offset(rng), offset(rng)));
+      for (int i = 0; i < 2000; ++i) {  // on leaf borders
+        in.push_back(o + static_cast<float>(leaf_m) *
+                             Eigen::Vector3f(border(rng), border(rng), border(rng)));
+      }
+      PreprocessConfig cfg;
+      cfg.leaf_size_m = leaf_m;
+      const PreprocessResult r = preprocess_cloud(in, origin, cfg);
+
+      const float inverse_leaf = 1.0f / static_cast<float>(leaf_m);
+      std::map<std::tuple<int, int, int>, std::pair<Eigen::Vector3d, int>> leaves;  // (z, y, x)
+      for (const Eigen::Vector3f& p : in) {
+        const double range_sq = (p - o).cast<double>().squaredNorm();
+        if (range_sq < cfg.min_range_m * cfg.min_range_m ||
+            range_sq > cfg.max_range_m * cfg.max_range_m) {
+          continue;
+        }
+        auto key = std::make_tuple(static_cast<int>(std::floor(p.z() * inverse_leaf)),
+                                   static_cast<int>(std::floor(p.y() * inverse_leaf)),
+                                   static_cast<int>(std::floor(p.x() * inverse_leaf)));
+        auto& sum = leaves.try_emplace(key, Eigen::Vector3d::Zero(), 0).first->second;
+        sum.first += p.cast<double>();
+        ++sum.second;
+      }
+      ASSERT_EQ(r.points_m.size(), leaves.size()) << "leaf " << leaf_m;
+      std::size_t i = 0;
+      for (const auto& [key, sum] : leaves) {
+        const Eigen::Vector3d centroid = sum.first / sum.second;
+        EXPECT_LT((r.points_m[i++].cast<double>() - centroid).cwiseAbs().maxCoeff(), 1e-4)
+            << "leaf " << leaf_m << " index " << i - 1;
+      }
+    }
+  }
 }
 
 TEST(Preprocess, RejectsBadConfigAndOrigin) {

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Point-cloud preprocessing before insertion: drop non-finite points, range filter around
-/// the sensor, voxel-grid down-sampling (PCL VoxelGrid, hidden in the .cpp).
+/// the sensor, voxel-grid down-sampling (the rule of PCL's VoxelGrid, implemented as a hash grid).
 #include <Eigen/Core>
 #include <cstddef>
 
@@ -12,8 +12,9 @@ namespace hyfcq::map {
 struct PreprocessConfig {
   double min_range_m{0.5};  ///< points closer to the sensor are dropped (body, propellers)
   double max_range_m{4.5};  ///< points farther away are dropped
-  /// Voxel-grid leaf edge [m]; each occupied leaf is replaced by the centroid of its points.
-  /// 0 disables down-sampling.
+  /// Voxel-grid leaf edge [m]; each occupied leaf is replaced by the centroid of its points. A
+  /// point is in leaf ⌊coordinate · (1 / leaf)⌋ per axis (product in float); the output is
+  /// ordered by leaf z, then y, then x. 0 disables down-sampling.
   double leaf_size_m{0.1};
 };
 
