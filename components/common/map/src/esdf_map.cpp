@@ -191,13 +191,19 @@ class SquaredEdt {
 };
 
 /// Runs the 3-D transform of `box` (within the grid `dims`) in `grid` (box-local, x fastest)
-/// and calls row_done(y, z, row) for every finished x row (grid coordinates; `row` starts at
-/// box.lo.x()). Passes x and y run slice by slice and z plane by plane, so each slice or plane is
-/// still in cache for the next pass and for `row_done`.
+/// and calls row_done(y, z, row) for every finished x row of `out` (a sub-box of `box` whose
+/// values are wanted; grid coordinates; `row` starts at box.lo.x() and holds final values over
+/// out's x range). Only the x pass covers all of `box`: the y pass runs on out's x columns and
+/// the z pass on out's x-y columns, since a value depends only on the earlier passes' values in
+/// its own column. Passes x and y run slice by slice and z plane by plane, so each slice or
+/// plane is still in cache for the next pass and for `row_done`.
 template <typename T, typename W, typename RowDone>
 void squared_edt(const std::vector<uint8_t>& obstacle, const VoxelIndex& dims, const Box& box,
-                 bool site_is_obstacle, T cap, T* grid, RowDone&& row_done) {
+                 const Box& out, bool site_is_obstacle, T cap, T* grid, RowDone&& row_done) {
+  if (out.empty()) return;
   const VoxelIndex s = box.size();
+  const VoxelIndex out_lo = out.lo - box.lo;  // box-local
+  const int out_nx = out.hi.x() - out.lo.x();
   SquaredEdt<T, W> edt(cap, s.maxCoeff());
   const std::size_t sy = static_cast<std::size_t>(s.x());
   const std::size_t sz = sy * static_cast<std::size_t>(s.y());
@@ -211,11 +217,11 @@ void squared_edt(const std::vector<uint8_t>& obstacle, const VoxelIndex& dims, c
                             gz * static_cast<std::size_t>(box.lo.z() + z);
       edt.row(obstacle.data() + g, slice + sy * y, s.x(), site_is_obstacle);
     }
-    edt.lines(slice, sy, s.y(), s.x());
+    edt.lines(slice + out_lo.x(), sy, s.y(), out_nx);
   }
-  for (int y = 0; y < s.y(); ++y) {
-    edt.lines(grid + sy * y, sz, s.z(), s.x());
-    for (int z = 0; z < s.z(); ++z) {
+  for (int y = out_lo.y(); y < out.hi.y() - box.lo.y(); ++y) {
+    edt.lines(grid + sy * y + out_lo.x(), sz, s.z(), out_nx);
+    for (int z = out_lo.z(); z < out.hi.z() - box.lo.z(); ++z) {
       row_done(box.lo.y() + y, box.lo.z() + z, static_cast<const T*>(grid + sz * z + sy * y));
     }
   }
@@ -456,26 +462,27 @@ class EsdfMap::FieldUpdate {
     if (full) lut.back() = static_cast<float>(sign * max_d_);
     return lut;
   }
-  /// Runs the squared EDT of `box`, handing each finished row to `row_done` (a generic lambda
-  /// over the storage type: 16 bits when the cap allows, else 32 or 64).
+  /// Runs the squared EDT of `box`, handing each finished row of `out` (⊆ box) to `row_done` (a
+  /// generic lambda over the storage type: 16 bits when the cap allows, else 32 or 64).
   template <typename RowDone>
-  void transform(const Box& box, bool site_is_obstacle, std::int64_t cap, RowDone&& row_done) {
+  void transform(const Box& box, const Box& out, bool site_is_obstacle, std::int64_t cap,
+                 RowDone&& row_done) {
     const VoxelIndex s = box.size();
     const std::size_t n = static_cast<std::size_t>(s.x()) * s.y() * s.z();
     const bool short_lines = s.maxCoeff() <= (1 << 20);
     if (short_lines && cap < std::numeric_limits<uint16_t>::max()) {
       if (map_.scratch16_.size() < n) map_.scratch16_.resize(n);
-      squared_edt<uint16_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+      squared_edt<uint16_t, std::int64_t>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle,
                                           static_cast<uint16_t>(cap), map_.scratch16_.data(),
                                           row_done);
     } else if (short_lines && cap < std::numeric_limits<int32_t>::max()) {
       if (map_.scratch32_.size() < n) map_.scratch32_.resize(n);
-      squared_edt<int32_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+      squared_edt<int32_t, std::int64_t>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle,
                                          static_cast<int32_t>(cap), map_.scratch32_.data(),
                                          row_done);
     } else {
       std::vector<std::int64_t> wide(n);
-      squared_edt<std::int64_t, Int128>(map_.obstacle_, map_.dims_, box, site_is_obstacle, cap,
+      squared_edt<std::int64_t, Int128>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle, cap,
                                         wide.data(), row_done);
     }
   }
@@ -547,8 +554,8 @@ void EsdfMap::FieldUpdate::free_space() {
       }
     }
   }
-  transform(pos_box, true, pos_cap, [&](int y, int z, const auto* grid_row) {
-    if (y < write.lo.y() || y >= write.hi.y() || z < write.lo.z() || z >= write.hi.z()) return;
+  const Box pos_out{pos_box.lo.cwiseMax(write.lo), pos_box.hi.cwiseMin(write.hi)};
+  transform(pos_box, pos_out, true, pos_cap, [&](int y, int z, const auto* grid_row) {
     const std::size_t row = map_.linear(VoxelIndex(write.lo.x(), y, z));
     const int x0 = std::clamp(pos_box.lo.x(), write.lo.x(), write.hi.x());
     const int x1 = std::clamp(pos_box.hi.x(), x0, write.hi.x());
@@ -587,8 +594,7 @@ void EsdfMap::FieldUpdate::inside_obstacles() {
                     (obst_.hi + VoxelIndex::Ones()).cwiseMin(hi_)};
   const Box inner{obst_.lo.cwiseMax(write_.lo), obst_.hi.cwiseMin(write_.hi)};
   if (inner.empty()) return;
-  transform(neg_box, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
-    if (y < inner.lo.y() || y >= inner.hi.y() || z < inner.lo.z() || z >= inner.hi.z()) return;
+  transform(neg_box, inner, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
     const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
     const int n = inner.hi.x() - inner.lo.x();
     if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;

@@ -1,6 +1,6 @@
 // Range filter and voxel-grid down-sampling in one pass over the cloud. The voxel grid is a hash
-// grid of leaf sums: each point costs one key computation and, unless it falls in the same leaf
-// as the point before it, one hash probe.
+// grid of leaf sums: each point costs one key computation and, unless it falls in one of the two
+// leaves seen last, one hash probe.
 #include "hyfcq/map/preprocess.hpp"
 
 #include <algorithm>

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -322,6 +323,37 @@ TEST(EsdfMap, IncrementalUpdateEqualsFullRecompute) {
   EXPECT_EQ(count_differences(incremental, full), 0u);
   // The updates did change the field.
   EXPECT_GT(count_differences(initial, incremental), 100u);
+}
+
+// Incremental updates (which transform only around the changed box and write only its padded
+// part) equal a full rebuild exactly, over seeded random scenes, truncation distances and scans
+// from sensors inside, at the edge of and outside the region.
+TEST(EsdfMap, IncrementalUpdateEqualsFullRecomputeOnRandomScenes) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    EsdfConfig cfg;
+    cfg.origin_m = Eigen::Vector3d(-3.0 - 0.1 * (seed % 3), -3.0, -0.5);
+    cfg.size_m = Eigen::Vector3d(6.0, 5.0 + 0.1 * seed, 3.0);
+    cfg.max_distance_m = std::array<double, 3>{0.5, 0.8, 1.5}[seed % 3];
+    cfg.robot_radius_m = std::min(0.3, cfg.max_distance_m);
+    OccupancyMap occ;
+    occ.insert_obstacles(random_points(rng, 1500, {-3.5f, -3.5f, 0.0f}, {3.5f, 3.5f, 2.5f}));
+    EsdfMap incremental(cfg);
+    incremental.build(occ);
+    for (int scan_index = 0; scan_index < 5; ++scan_index) {
+      const Eigen::Vector3d sensor(-4.0 + 8.0 * u(rng), -4.0 + 8.0 * u(rng), 0.3 + 1.5 * u(rng));
+      const Eigen::Vector3f s = sensor.cast<float>();
+      const PointList scan = random_points(rng, 300, s - Eigen::Vector3f(2.5f, 2.5f, 1.5f),
+                                           s + Eigen::Vector3f(2.5f, 2.5f, 1.5f));
+      occ.insert_cloud(scan, sensor);
+      incremental.update(occ);
+      EsdfMap full(cfg);
+      full.build(occ);
+      ASSERT_EQ(count_differences(incremental, full), 0u)
+          << "seed " << seed << " scan " << scan_index;
+    }
+  }
 }
 
 TEST(EsdfMap, QueriesAreConstAndConsistent) {
