@@ -444,6 +444,32 @@ class EsdfMap::FieldUpdate {
   double neg_metres(std::int64_t v) const {
     return (std::sqrt(static_cast<double>(v)) - 1.0) * res_;
   }
+  /// Stored (negative) distance of an obstacle voxel at squared distance v from free space.
+  float inside_value(std::int64_t v) const {
+    return lookup(neg_lut_, neg_cap_, v, -max_f_, [&](std::int64_t w) {
+      return static_cast<float>(std::clamp(-neg_metres(w), -max_d_, max_d_));
+    });
+  }
+  /// reach − 1, reach the smallest r with r² ≥ cap: a voxel farther than this from every site
+  /// along some axis reads truncated.
+  int reach_margin(std::int64_t cap) const {
+    std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(cap)));
+    while (reach * reach < cap) ++reach;
+    while (reach > 0 && (reach - 1) * (reach - 1) >= cap) --reach;
+    return static_cast<int>(
+        std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0), map_.dims_.maxCoeff()));
+  }
+  /// True if obstacle voxel `v` (inside [lo, hi)) has a free 6-neighbour inside [lo, hi).
+  bool touches_free_space(const VoxelIndex& v) const {
+    for (int a = 0; a < 3; ++a) {
+      for (const int step : {-1, 1}) {
+        VoxelIndex n = v;
+        n[a] += step;
+        if (n[a] >= lo_[a] && n[a] < hi_[a] && map_.obstacle_[map_.linear(n)] == 0) return true;
+      }
+    }
+    return false;
+  }
   void fill_free(std::size_t g, int n) {
     if (n <= 0) return;
     std::fill_n(map_.distance_.begin() + static_cast<std::ptrdiff_t>(g), n, max_f_);
@@ -539,11 +565,7 @@ void EsdfMap::FieldUpdate::free_space() {
   // obstacle box along any axis reads truncated (and is not inflated: pos_cap > radius²), so the
   // transform runs only over the obstacle box grown by reach − 1.
   const std::int64_t pos_cap = pos_cap_;
-  std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(pos_cap)));
-  while (reach * reach < pos_cap) ++reach;
-  while (reach > 0 && (reach - 1) * (reach - 1) >= pos_cap) --reach;
-  const int grow = static_cast<int>(std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0),
-                                                           map_.dims_.maxCoeff()));
+  const int grow = reach_margin(pos_cap);
   const Box pos_box{(obst_.lo - VoxelIndex::Constant(grow)).cwiseMax(lo_),
                     (obst_.hi + VoxelIndex::Constant(grow)).cwiseMin(hi_)};
   const Box& write = write_;
@@ -594,19 +616,44 @@ void EsdfMap::FieldUpdate::inside_obstacles() {
                     (obst_.hi + VoxelIndex::Ones()).cwiseMin(hi_)};
   const Box inner{obst_.lo.cwiseMax(write_.lo), obst_.hi.cwiseMin(write_.hi)};
   if (inner.empty()) return;
-  transform(neg_box, inner, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
-    const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
-    const int n = inner.hi.x() - inner.lo.x();
-    if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;
-    const auto* src = grid_row + (inner.lo.x() - neg_box.lo.x());
-    for (int k = 0; k < n; ++k) {
+  // An obstacle voxel with a free 6-neighbour is at squared distance 1 from free space (the
+  // least there is). Only the others, the interior voxels, need the transform, and only over
+  // their box grown by the reach of the cap (farther free voxels give truncated values).
+  const float surface_value = inside_value(1);
+  Box interior{inner.hi, inner.lo};
+  const int n = inner.hi.x() - inner.lo.x();
+  for (int z = inner.lo.z(); z < inner.hi.z(); ++z) {
+    for (int y = inner.lo.y(); y < inner.hi.y(); ++y) {
+      const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
+      if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) {
+        continue;
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::size_t g = g0 + static_cast<std::size_t>(k);
+        if (map_.obstacle_[g] == 0) continue;
+        map_.inflated_[g] = 1;
+        const VoxelIndex v(inner.lo.x() + k, y, z);
+        if (touches_free_space(v)) {
+          map_.distance_[g] = surface_value;
+        } else {
+          interior.lo = interior.lo.cwiseMin(v);
+          interior.hi = interior.hi.cwiseMax(v + VoxelIndex::Ones());
+        }
+      }
+    }
+  }
+  if (interior.empty()) return;
+  const VoxelIndex grow = VoxelIndex::Constant(reach_margin(neg_cap_));
+  const Box neg_sub{(interior.lo - grow).cwiseMax(neg_box.lo),
+                    (interior.hi + grow).cwiseMin(neg_box.hi)};
+  // Surface voxels inside `interior` get the transform's value too, which is the same.
+  transform(neg_sub, interior, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
+    const std::size_t g0 = map_.linear(VoxelIndex(interior.lo.x(), y, z));
+    const int m = interior.hi.x() - interior.lo.x();
+    const auto* src = grid_row + (interior.lo.x() - neg_sub.lo.x());
+    for (int k = 0; k < m; ++k) {
       const std::size_t g = g0 + static_cast<std::size_t>(k);
-      if (map_.obstacle_[g] == 0) continue;
-      const std::int64_t v = src[k];
-      map_.distance_[g] = lookup(neg_lut_, neg_cap_, v, -max_f_, [&](std::int64_t w) {
-        return static_cast<float>(std::clamp(-neg_metres(w), -max_d_, max_d_));
-      });
-      map_.inflated_[g] = 1;
+      if (map_.obstacle_[g] != 0) map_.distance_[g] = inside_value(src[k]);
     }
   });
 }

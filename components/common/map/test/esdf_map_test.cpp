@@ -140,6 +140,58 @@ TEST(EsdfMap, NegativeInsideObstacles) {
   EXPECT_GT(esdf.distance({0.8, 0.0, 1.0}), 0.2);
 }
 
+// Inside obstacles the field is −(distance to the nearest free voxel center − one voxel), truncated
+// at −max_distance_m: checked voxel by voxel against brute force on overlapping solid boxes, some
+// cut by the region border, with a truncation shorter and one longer than their half-widths.
+TEST(EsdfMap, InsideDistancesMatchBruteForce) {
+  for (const double max_distance_m : {0.15, 3.0}) {
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<int> corner(-12, 8);
+    std::uniform_int_distribution<int> extent(3, 10);
+    PointList pts;
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Vector3d lo =
+          kRes * Eigen::Vector3d(corner(rng), corner(rng), 0.5 * corner(rng) + 10);
+      const Eigen::Vector3d hi = lo + kRes * Eigen::Vector3d(extent(rng), extent(rng), extent(rng));
+      const PointList box = solid_box(lo, hi);
+      pts.insert(pts.end(), box.begin(), box.end());
+    }
+    EsdfConfig cfg = small_region(max_distance_m);
+    cfg.robot_radius_m = std::min(cfg.robot_radius_m, max_distance_m);
+    cfg.origin_m = Eigen::Vector3d(-1.0, -1.0, 0.5);
+    cfg.size_m = Eigen::Vector3d(1.8, 1.8, 1.2);
+    EsdfMap esdf(cfg);
+    esdf.build(pts);
+    std::vector<Eigen::Vector3d> free_centers;
+    const VoxelIndex d = esdf.dims();
+    for (int z = 0; z < d.z(); ++z)
+      for (int y = 0; y < d.y(); ++y)
+        for (int x = 0; x < d.x(); ++x)
+          if (!esdf.is_obstacle_voxel({x, y, z}))
+            free_centers.push_back(esdf.voxel_center({x, y, z}));
+    std::size_t interior = 0;
+    std::size_t truncated = 0;
+    for (int z = 0; z < d.z(); ++z) {
+      for (int y = 0; y < d.y(); ++y) {
+        for (int x = 0; x < d.x(); ++x) {
+          const VoxelIndex v(x, y, z);
+          if (!esdf.is_obstacle_voxel(v)) continue;
+          const double to_free_m = nearest(esdf.voxel_center(v), free_centers);
+          if (to_free_m > 1.5 * kRes) ++interior;
+          const double expected = std::max(-(to_free_m - kRes), -max_distance_m);
+          if (expected == -max_distance_m) ++truncated;
+          EXPECT_NEAR(esdf.voxel_distance(v), expected, 1e-5) << v.transpose();
+          EXPECT_TRUE(esdf.is_inflated_voxel(v));
+        }
+      }
+    }
+    EXPECT_GT(interior, 100u);  // the boxes have insides
+    if (max_distance_m < 1.0) {
+      EXPECT_GT(truncated, 0u);
+    }
+  }
+}
+
 TEST(EsdfMap, GradientPointsAwayFromObstacleAndMatchesFiniteDifferences) {
   EsdfMap esdf(small_region());
   esdf.build(solid_box({-0.2, -0.2, 0.8}, {0.2, 0.2, 1.2}));
@@ -326,8 +378,8 @@ TEST(EsdfMap, IncrementalUpdateEqualsFullRecompute) {
 }
 
 // Incremental updates (which transform only around the changed box and write only its padded
-// part) equal a full rebuild exactly, over seeded random scenes, truncation distances and scans
-// from sensors inside, at the edge of and outside the region.
+// part) equal a full rebuild exactly, over seeded random scenes with solid boxes, truncation
+// distances and scans from sensors inside, at the edge of and outside the region.
 TEST(EsdfMap, IncrementalUpdateEqualsFullRecomputeOnRandomScenes) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     std::mt19937 rng(seed);
@@ -339,6 +391,11 @@ TEST(EsdfMap, IncrementalUpdateEqualsFullRecomputeOnRandomScenes) {
     cfg.robot_radius_m = std::min(0.3, cfg.max_distance_m);
     OccupancyMap occ;
     occ.insert_obstacles(random_points(rng, 1500, {-3.5f, -3.5f, 0.0f}, {3.5f, 3.5f, 2.5f}));
+    for (int i = 0; i < 3; ++i) {  // solid boxes: voxels inside obstacles
+      const Eigen::Vector3d lo =
+          kRes * Eigen::Vector3d(std::floor(-35 + 60 * u(rng)), std::floor(-35 + 60 * u(rng)), 2.0);
+      occ.insert_obstacles(solid_box(lo, lo + Eigen::Vector3d(1.0, 0.8, 1.2)));
+    }
     EsdfMap incremental(cfg);
     incremental.build(occ);
     for (int scan_index = 0; scan_index < 5; ++scan_index) {
