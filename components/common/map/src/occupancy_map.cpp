@@ -32,7 +32,77 @@ Aabb voxel_aligned(const Aabb& box, double res_m) {
   return out;
 }
 
+/// Set of octree keys that remembers the insertion order: open addressing on the packed key, with
+/// clear() costing O(size) so that one set serves every scan.
+class OrderedKeySet {
+ public:
+  OrderedKeySet() : slots_(std::size_t{1} << slot_bits_, kEmptySlot) {}
+
+  /// Adds `key`; false if it was already there.
+  bool insert(const octomap::OcTreeKey& key) {
+    const uint64_t packed = pack(key);
+    std::size_t s = find(packed);
+    if (slots_[s] == packed) return false;
+    if (2 * (keys_.size() + 1) > slots_.size()) {
+      grow();
+      s = find(packed);
+    }
+    slots_[s] = packed;
+    used_slots_.push_back(s);
+    keys_.push_back(key);
+    return true;
+  }
+  bool contains(const octomap::OcTreeKey& key) const {
+    const uint64_t packed = pack(key);
+    return slots_[find(packed)] == packed;
+  }
+  /// The keys in insertion order.
+  const std::vector<octomap::OcTreeKey>& keys() const { return keys_; }
+  void clear() {
+    for (const std::size_t s : used_slots_) slots_[s] = kEmptySlot;
+    used_slots_.clear();
+    keys_.clear();
+  }
+
+ private:
+  static constexpr uint64_t kEmptySlot = ~uint64_t{0};  // packed keys use 48 bits
+  static uint64_t pack(const octomap::OcTreeKey& key) {
+    return static_cast<uint64_t>(key[0]) | static_cast<uint64_t>(key[1]) << 16 |
+           static_cast<uint64_t>(key[2]) << 32;
+  }
+  /// The slot holding `packed`, or the empty slot where it would go (linear probing).
+  std::size_t find(uint64_t packed) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t s = static_cast<std::size_t>((packed * 0x9E3779B97F4A7C15ULL) >> (64 - slot_bits_));
+    while (slots_[s] != kEmptySlot && slots_[s] != packed) s = (s + 1) & mask;
+    return s;
+  }
+  void grow() {
+    ++slot_bits_;
+    slots_.assign(std::size_t{1} << slot_bits_, kEmptySlot);
+    used_slots_.clear();
+    for (const octomap::OcTreeKey& key : keys_) {
+      const std::size_t s = find(pack(key));
+      slots_[s] = pack(key);
+      used_slots_.push_back(s);
+    }
+  }
+
+  int slot_bits_{12};
+  std::vector<uint64_t> slots_;
+  std::vector<std::size_t> used_slots_;
+  std::vector<octomap::OcTreeKey> keys_;
+};
+
 }  // namespace
+
+/// Reused by insert_cloud: octomap's KeyRay allocates and fills 100 000 keys when constructed.
+struct OccupancyMap::InsertBuffers {
+  OrderedKeySet endpoints;
+  OrderedKeySet free_cells;
+  OrderedKeySet occupied_cells;
+  octomap::KeyRay ray;
+};
 
 void validate(const OccupancyMapConfig& c) {
   auto bad = [](const std::string& what) {
@@ -78,22 +148,52 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   if (!sensor_origin_m.allFinite()) {
     throw std::invalid_argument("OccupancyMap::insert_cloud: sensor origin is not finite");
   }
-  octomap::Pointcloud cloud;
-  cloud.reserve(points_m.size());
+  if (!insert_buffers_) insert_buffers_ = std::make_unique<InsertBuffers>();
+  InsertBuffers& buffers = *insert_buffers_;
+  buffers.endpoints.clear();
+  buffers.free_cells.clear();
+  buffers.occupied_cells.clear();
+  // The updates of octomap's insertPointCloud(discretize = true): the points are reduced to the
+  // centers of their voxels (first occurrence of each); a center within max_range_m is a hit and
+  // its ray's voxels are misses; a farther one gives the misses of its ray cut at max_range_m;
+  // a voxel that is both is a hit. Each voxel gets one update, non-lazy (inner nodes and pruning
+  // current), so the order of the updates does not change the tree.
   Aabb touched;
   touched.extend(sensor_origin_m);
+  bool any_finite = false;
   for (const auto& p : points_m) {
     if (!p.allFinite()) continue;
-    cloud.push_back(p.x(), p.y(), p.z());
+    any_finite = true;
     Eigen::Vector3d end = p.cast<double>();
     const Eigen::Vector3d ray = end - sensor_origin_m;
     const double length_m = ray.norm();
     if (length_m > config_.max_range_m) end = sensor_origin_m + ray * (config_.max_range_m / length_m);
     touched.extend(end);
+    octomap::OcTreeKey key;
+    if (tree_->coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) {
+      buffers.endpoints.insert(key);
+    }
   }
-  if (cloud.size() == 0) return;
-  tree_->insertPointCloud(cloud, to_octo(sensor_origin_m), config_.max_range_m,
-                          /*lazy_eval=*/false, /*discretize=*/true);
+  if (!any_finite) return;
+  const octomap::point3d origin = to_octo(sensor_origin_m);
+  const double max_range_m = config_.max_range_m;
+  for (const octomap::OcTreeKey& endpoint : buffers.endpoints.keys()) {
+    const octomap::point3d p = tree_->keyToCoord(endpoint);
+    octomap::point3d ray_end = p;
+    const bool hit = (p - origin).norm() <= max_range_m;
+    if (!hit) ray_end = origin + (p - origin).normalized() * static_cast<float>(max_range_m);
+    if (tree_->computeRayKeys(origin, ray_end, buffers.ray)) {
+      for (const octomap::OcTreeKey& k : buffers.ray) buffers.free_cells.insert(k);
+    }
+    octomap::OcTreeKey key;
+    if (hit && tree_->coordToKeyChecked(p, key)) buffers.occupied_cells.insert(key);
+  }
+  for (const octomap::OcTreeKey& k : buffers.free_cells.keys()) {
+    if (!buffers.occupied_cells.contains(k)) tree_->updateNode(k, false, /*lazy_eval=*/false);
+  }
+  for (const octomap::OcTreeKey& k : buffers.occupied_cells.keys()) {
+    tree_->updateNode(k, true, /*lazy_eval=*/false);
+  }
   bump(touched);
 }
 

@@ -93,6 +93,59 @@ TEST(OccupancyMap, RayInsertionClearsFreeSpaceAndMarksEndpoints) {
   EXPECT_EQ(map.query({3.35, 0.05, 1.05}), Occupancy::kUnknown);
 }
 
+// insert_cloud gives the tree octomap's own insertPointCloud(discretize = true, non-lazy) gives:
+// same nodes, same log-odds, leaf by leaf, after several scans with duplicates, non-finite points,
+// points beyond max_range_m and points on the sensor, on top of pre-inserted obstacles.
+TEST(OccupancyMap, CloudInsertionEqualsOctomapsDiscretizedInsertion) {
+  const OccupancyMapConfig cfg;
+  OccupancyMap map(cfg);
+  octomap::OcTree reference(cfg.resolution_m);
+  reference.setProbHit(cfg.prob_hit);
+  reference.setProbMiss(cfg.prob_miss);
+  reference.setClampingThresMin(cfg.clamp_min);
+  reference.setClampingThresMax(cfg.clamp_max);
+  reference.setOccupancyThres(cfg.occupancy_threshold);
+  const PointList obstacles = random_points(3, 400);
+  map.insert_obstacles(obstacles);
+  for (const Eigen::Vector3f& p : obstacles) {
+    reference.setNodeValue(octomap::point3d(p.x(), p.y(), p.z()),
+                           reference.getClampingThresMaxLog(), /*lazy_eval=*/true);
+  }
+  reference.updateInnerOccupancy();
+  reference.prune();
+
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<float> u(-7.0f, 7.0f);
+  for (int scan_index = 0; scan_index < 6; ++scan_index) {
+    const Eigen::Vector3d sensor(0.5 * scan_index - 1.0, 0.3 * scan_index, 1.0);
+    PointList scan;
+    for (int i = 0; i < 1500; ++i) scan.emplace_back(u(rng), u(rng), 0.5f * u(rng) + 1.0f);
+    for (int i = 0; i < 100; ++i) scan.push_back(scan[i]);  // duplicates
+    scan.emplace_back(std::nanf(""), 0.0f, 0.0f);
+    scan.push_back(sensor.cast<float>());
+    map.insert_cloud(scan, sensor);
+
+    octomap::Pointcloud cloud;
+    for (const Eigen::Vector3f& p : scan) {
+      if (p.allFinite()) cloud.push_back(p.x(), p.y(), p.z());
+    }
+    reference.insertPointCloud(cloud, octomap::point3d(sensor.x(), sensor.y(), sensor.z()),
+                               cfg.max_range_m, /*lazy_eval=*/false, /*discretize=*/true);
+
+    const octomap::OcTree& tree = map.octree();
+    ASSERT_EQ(tree.size(), reference.size()) << "scan " << scan_index;
+    auto it = tree.begin_leafs();
+    auto ref = reference.begin_leafs();
+    for (; ref != reference.end_leafs(); ++it, ++ref) {
+      ASSERT_TRUE(it != tree.end_leafs());
+      ASSERT_EQ(it.getKey(), ref.getKey());
+      ASSERT_EQ(it.getDepth(), ref.getDepth());
+      ASSERT_EQ(it->getLogOdds(), ref->getLogOdds()) << "scan " << scan_index;
+    }
+    EXPECT_TRUE(it == tree.end_leafs());
+  }
+}
+
 TEST(OccupancyMap, ObstaclesExtendUpwardUntilARayShowsFreeSpace) {
   OccupancyMap map;
   map.insert_obstacles({Eigen::Vector3f(1.05f, 0.05f, 0.05f), Eigen::Vector3f(2.05f, 0.05f, 0.05f)});

@@ -51,8 +51,10 @@ class OccupancyMap {
 
   /// Ray-cast insertion of a sensor scan: every voxel a ray passes through gets a miss, every
   /// endpoint within `max_range_m` gets a hit (a voxel that is both is treated as a hit). Rays
-  /// longer than `max_range_m` are truncated and only clear space. Non-finite points are
-  /// skipped. An empty cloud changes nothing.
+  /// longer than `max_range_m` are truncated and only clear space. As in octomap's discretized
+  /// insertion, rays run to the centers of the endpoints' voxels and each voxel is updated once
+  /// per scan. Non-finite points and points outside the octree's key range are skipped. An empty
+  /// cloud changes nothing.
   /// @throws std::invalid_argument if the sensor origin is not finite.
   void insert_cloud(const PointList& points_m, const Eigen::Vector3d& sensor_origin_m);
 
@@ -126,6 +128,8 @@ class OccupancyMap {
 
   OccupancyMapConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
+  struct InsertBuffers;  ///< key sets and ray buffer of insert_cloud, reused (occupancy_map.cpp)
+  std::unique_ptr<InsertBuffers> insert_buffers_;
   uint64_t version_{0};
   Aabb last_update_box_;
 };
