@@ -191,13 +191,19 @@ class SquaredEdt {
 };
 
 /// Runs the 3-D transform of `box` (within the grid `dims`) in `grid` (box-local, x fastest)
-/// and calls row_done(y, z, row) for every finished x row (grid coordinates; `row` starts at
-/// box.lo.x()). Passes x and y run slice by slice and z plane by plane, so each slice or plane is
-/// still in cache for the next pass and for `row_done`.
+/// and calls row_done(y, z, row) for every finished x row of `out` (a sub-box of `box` whose
+/// values are wanted; grid coordinates; `row` starts at box.lo.x() and holds final values over
+/// out's x range). Only the x pass covers all of `box`: the y pass runs on out's x columns and
+/// the z pass on out's x-y columns, since a value depends only on the earlier passes' values in
+/// its own column. Passes x and y run slice by slice and z plane by plane, so each slice or
+/// plane is still in cache for the next pass and for `row_done`.
 template <typename T, typename W, typename RowDone>
 void squared_edt(const std::vector<uint8_t>& obstacle, const VoxelIndex& dims, const Box& box,
-                 bool site_is_obstacle, T cap, T* grid, RowDone&& row_done) {
+                 const Box& out, bool site_is_obstacle, T cap, T* grid, RowDone&& row_done) {
+  if (out.empty()) return;
   const VoxelIndex s = box.size();
+  const VoxelIndex out_lo = out.lo - box.lo;  // box-local
+  const int out_nx = out.hi.x() - out.lo.x();
   SquaredEdt<T, W> edt(cap, s.maxCoeff());
   const std::size_t sy = static_cast<std::size_t>(s.x());
   const std::size_t sz = sy * static_cast<std::size_t>(s.y());
@@ -211,11 +217,11 @@ void squared_edt(const std::vector<uint8_t>& obstacle, const VoxelIndex& dims, c
                             gz * static_cast<std::size_t>(box.lo.z() + z);
       edt.row(obstacle.data() + g, slice + sy * y, s.x(), site_is_obstacle);
     }
-    edt.lines(slice, sy, s.y(), s.x());
+    edt.lines(slice + out_lo.x(), sy, s.y(), out_nx);
   }
-  for (int y = 0; y < s.y(); ++y) {
-    edt.lines(grid + sy * y, sz, s.z(), s.x());
-    for (int z = 0; z < s.z(); ++z) {
+  for (int y = out_lo.y(); y < out.hi.y() - box.lo.y(); ++y) {
+    edt.lines(grid + sy * y + out_lo.x(), sz, s.z(), out_nx);
+    for (int z = out_lo.z(); z < out.hi.z() - box.lo.z(); ++z) {
       row_done(box.lo.y() + y, box.lo.z() + z, static_cast<const T*>(grid + sz * z + sy * y));
     }
   }
@@ -438,6 +444,32 @@ class EsdfMap::FieldUpdate {
   double neg_metres(std::int64_t v) const {
     return (std::sqrt(static_cast<double>(v)) - 1.0) * res_;
   }
+  /// Stored (negative) distance of an obstacle voxel at squared distance v from free space.
+  float inside_value(std::int64_t v) const {
+    return lookup(neg_lut_, neg_cap_, v, -max_f_, [&](std::int64_t w) {
+      return static_cast<float>(std::clamp(-neg_metres(w), -max_d_, max_d_));
+    });
+  }
+  /// reach − 1, reach the smallest r with r² ≥ cap: a voxel farther than this from every site
+  /// along some axis reads truncated.
+  int reach_margin(std::int64_t cap) const {
+    std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(cap)));
+    while (reach * reach < cap) ++reach;
+    while (reach > 0 && (reach - 1) * (reach - 1) >= cap) --reach;
+    return static_cast<int>(
+        std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0), map_.dims_.maxCoeff()));
+  }
+  /// True if obstacle voxel `v` (inside [lo, hi)) has a free 6-neighbour inside [lo, hi).
+  bool touches_free_space(const VoxelIndex& v) const {
+    for (int a = 0; a < 3; ++a) {
+      for (const int step : {-1, 1}) {
+        VoxelIndex n = v;
+        n[a] += step;
+        if (n[a] >= lo_[a] && n[a] < hi_[a] && map_.obstacle_[map_.linear(n)] == 0) return true;
+      }
+    }
+    return false;
+  }
   void fill_free(std::size_t g, int n) {
     if (n <= 0) return;
     std::fill_n(map_.distance_.begin() + static_cast<std::ptrdiff_t>(g), n, max_f_);
@@ -456,26 +488,27 @@ class EsdfMap::FieldUpdate {
     if (full) lut.back() = static_cast<float>(sign * max_d_);
     return lut;
   }
-  /// Runs the squared EDT of `box`, handing each finished row to `row_done` (a generic lambda
-  /// over the storage type: 16 bits when the cap allows, else 32 or 64).
+  /// Runs the squared EDT of `box`, handing each finished row of `out` (⊆ box) to `row_done` (a
+  /// generic lambda over the storage type: 16 bits when the cap allows, else 32 or 64).
   template <typename RowDone>
-  void transform(const Box& box, bool site_is_obstacle, std::int64_t cap, RowDone&& row_done) {
+  void transform(const Box& box, const Box& out, bool site_is_obstacle, std::int64_t cap,
+                 RowDone&& row_done) {
     const VoxelIndex s = box.size();
     const std::size_t n = static_cast<std::size_t>(s.x()) * s.y() * s.z();
     const bool short_lines = s.maxCoeff() <= (1 << 20);
     if (short_lines && cap < std::numeric_limits<uint16_t>::max()) {
       if (map_.scratch16_.size() < n) map_.scratch16_.resize(n);
-      squared_edt<uint16_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+      squared_edt<uint16_t, std::int64_t>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle,
                                           static_cast<uint16_t>(cap), map_.scratch16_.data(),
                                           row_done);
     } else if (short_lines && cap < std::numeric_limits<int32_t>::max()) {
       if (map_.scratch32_.size() < n) map_.scratch32_.resize(n);
-      squared_edt<int32_t, std::int64_t>(map_.obstacle_, map_.dims_, box, site_is_obstacle,
+      squared_edt<int32_t, std::int64_t>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle,
                                          static_cast<int32_t>(cap), map_.scratch32_.data(),
                                          row_done);
     } else {
       std::vector<std::int64_t> wide(n);
-      squared_edt<std::int64_t, Int128>(map_.obstacle_, map_.dims_, box, site_is_obstacle, cap,
+      squared_edt<std::int64_t, Int128>(map_.obstacle_, map_.dims_, box, out, site_is_obstacle, cap,
                                         wide.data(), row_done);
     }
   }
@@ -532,11 +565,7 @@ void EsdfMap::FieldUpdate::free_space() {
   // obstacle box along any axis reads truncated (and is not inflated: pos_cap > radius²), so the
   // transform runs only over the obstacle box grown by reach − 1.
   const std::int64_t pos_cap = pos_cap_;
-  std::int64_t reach = static_cast<std::int64_t>(std::sqrt(static_cast<double>(pos_cap)));
-  while (reach * reach < pos_cap) ++reach;
-  while (reach > 0 && (reach - 1) * (reach - 1) >= pos_cap) --reach;
-  const int grow = static_cast<int>(std::min<std::int64_t>(std::max<std::int64_t>(reach - 1, 0),
-                                                           map_.dims_.maxCoeff()));
+  const int grow = reach_margin(pos_cap);
   const Box pos_box{(obst_.lo - VoxelIndex::Constant(grow)).cwiseMax(lo_),
                     (obst_.hi + VoxelIndex::Constant(grow)).cwiseMin(hi_)};
   const Box& write = write_;
@@ -547,8 +576,8 @@ void EsdfMap::FieldUpdate::free_space() {
       }
     }
   }
-  transform(pos_box, true, pos_cap, [&](int y, int z, const auto* grid_row) {
-    if (y < write.lo.y() || y >= write.hi.y() || z < write.lo.z() || z >= write.hi.z()) return;
+  const Box pos_out{pos_box.lo.cwiseMax(write.lo), pos_box.hi.cwiseMin(write.hi)};
+  transform(pos_box, pos_out, true, pos_cap, [&](int y, int z, const auto* grid_row) {
     const std::size_t row = map_.linear(VoxelIndex(write.lo.x(), y, z));
     const int x0 = std::clamp(pos_box.lo.x(), write.lo.x(), write.hi.x());
     const int x1 = std::clamp(pos_box.hi.x(), x0, write.hi.x());
@@ -587,20 +616,44 @@ void EsdfMap::FieldUpdate::inside_obstacles() {
                     (obst_.hi + VoxelIndex::Ones()).cwiseMin(hi_)};
   const Box inner{obst_.lo.cwiseMax(write_.lo), obst_.hi.cwiseMin(write_.hi)};
   if (inner.empty()) return;
-  transform(neg_box, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
-    if (y < inner.lo.y() || y >= inner.hi.y() || z < inner.lo.z() || z >= inner.hi.z()) return;
-    const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
-    const int n = inner.hi.x() - inner.lo.x();
-    if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) return;
-    const auto* src = grid_row + (inner.lo.x() - neg_box.lo.x());
-    for (int k = 0; k < n; ++k) {
+  // An obstacle voxel with a free 6-neighbour is at squared distance 1 from free space (the
+  // least there is). Only the others, the interior voxels, need the transform, and only over
+  // their box grown by the reach of the cap (farther free voxels give truncated values).
+  const float surface_value = inside_value(1);
+  Box interior{inner.hi, inner.lo};
+  const int n = inner.hi.x() - inner.lo.x();
+  for (int z = inner.lo.z(); z < inner.hi.z(); ++z) {
+    for (int y = inner.lo.y(); y < inner.hi.y(); ++y) {
+      const std::size_t g0 = map_.linear(VoxelIndex(inner.lo.x(), y, z));
+      if (std::memchr(map_.obstacle_.data() + g0, 1, static_cast<std::size_t>(n)) == nullptr) {
+        continue;
+      }
+      for (int k = 0; k < n; ++k) {
+        const std::size_t g = g0 + static_cast<std::size_t>(k);
+        if (map_.obstacle_[g] == 0) continue;
+        map_.inflated_[g] = 1;
+        const VoxelIndex v(inner.lo.x() + k, y, z);
+        if (touches_free_space(v)) {
+          map_.distance_[g] = surface_value;
+        } else {
+          interior.lo = interior.lo.cwiseMin(v);
+          interior.hi = interior.hi.cwiseMax(v + VoxelIndex::Ones());
+        }
+      }
+    }
+  }
+  if (interior.empty()) return;
+  const VoxelIndex grow = VoxelIndex::Constant(reach_margin(neg_cap_));
+  const Box neg_sub{(interior.lo - grow).cwiseMax(neg_box.lo),
+                    (interior.hi + grow).cwiseMin(neg_box.hi)};
+  // Surface voxels inside `interior` get the transform's value too, which is the same.
+  transform(neg_sub, interior, false, neg_cap_, [&](int y, int z, const auto* grid_row) {
+    const std::size_t g0 = map_.linear(VoxelIndex(interior.lo.x(), y, z));
+    const int m = interior.hi.x() - interior.lo.x();
+    const auto* src = grid_row + (interior.lo.x() - neg_sub.lo.x());
+    for (int k = 0; k < m; ++k) {
       const std::size_t g = g0 + static_cast<std::size_t>(k);
-      if (map_.obstacle_[g] == 0) continue;
-      const std::int64_t v = src[k];
-      map_.distance_[g] = lookup(neg_lut_, neg_cap_, v, -max_f_, [&](std::int64_t w) {
-        return static_cast<float>(std::clamp(-neg_metres(w), -max_d_, max_d_));
-      });
-      map_.inflated_[g] = 1;
+      if (map_.obstacle_[g] != 0) map_.distance_[g] = inside_value(src[k]);
     }
   });
 }
