@@ -262,17 +262,11 @@ void DepthCamera::sensor_pose(const TruthState& truth, Eigen::Vector3d& position
   attitude = (truth.attitude * mount_attitude_).normalized();
 }
 
-DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& truth, int64_t t_ns) {
-  DepthFrame frame;
-  frame.timestamp_ns = t_ns;
-  frame.width_px = config_.width_px;
-  frame.height_px = config_.height_px;
-  sensor_pose(truth, frame.sensor_position_m, frame.sensor_attitude);
-  const Eigen::Vector3d origin = frame.sensor_position_m;
-
+template <typename OnHit>
+void DepthCamera::cast_rays(const Scenario& scenario, const Eigen::Vector3d& origin,
+                            const Eigen::Matrix3d& R, OnHit&& on_hit) {
   // Only obstacles within reach and inside the view frustum can be hit: cast against a culled
   // copy of the scene (bounding spheres against the four side planes and the image plane).
-  const Eigen::Matrix3d R = frame.sensor_attitude.toRotationMatrix();
   std::array<Eigen::Vector3d, 5> inward;  // world-frame inward normals of planes through origin
   for (size_t i = 0; i < frustum_normals_sensor_.size(); ++i) {
     inward[i] = R * frustum_normals_sensor_[i];
@@ -302,8 +296,8 @@ DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& trut
     }
   }
 
-  frame.points_world_m.reserve(rays_sensor_.size() / 2);
-  for (const Eigen::Vector3d& ray : rays_sensor_) {
+  for (size_t i = 0; i < rays_sensor_.size(); ++i) {
+    const Eigen::Vector3d& ray = rays_sensor_[i];
     const Eigen::Vector3d dir = R * ray;
     const double reach = config_.max_depth_m / ray.x();
     const auto range = local.ray_cast(origin, dir, reach);
@@ -312,12 +306,41 @@ DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& trut
     if (!config_.include_ground_points && hit.z() <= 1e-6 && local.obstacle_distance(hit) > 1e-6) {
       continue;
     }
-    const double depth = *range * ray.x();
-    const double noisy = depth + noise_.gaussian(config_.noise_coeff_per_m * depth * depth);
-    if (noisy < config_.min_depth_m || noisy > config_.max_depth_m) continue;
-    frame.points_world_m.push_back((origin + (noisy / ray.x()) * dir).cast<float>());
+    on_hit(static_cast<int>(i), *range, dir);
   }
+}
+
+DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& truth, int64_t t_ns) {
+  DepthFrame frame;
+  frame.timestamp_ns = t_ns;
+  frame.width_px = config_.width_px;
+  frame.height_px = config_.height_px;
+  sensor_pose(truth, frame.sensor_position_m, frame.sensor_attitude);
+  const Eigen::Vector3d origin = frame.sensor_position_m;
+  frame.points_world_m.reserve(rays_sensor_.size() / 2);
+  cast_rays(scenario, origin, frame.sensor_attitude.toRotationMatrix(),
+            [&](int pixel_index, double range_m, const Eigen::Vector3d& dir) {
+              const double axis_cos = rays_sensor_[pixel_index].x();
+              const double depth = range_m * axis_cos;
+              const double noisy =
+                  depth + noise_.gaussian(config_.noise_coeff_per_m * depth * depth);
+              if (noisy < config_.min_depth_m || noisy > config_.max_depth_m) return;
+              frame.points_world_m.push_back((origin + (noisy / axis_cos) * dir).cast<float>());
+            });
   return frame;
+}
+
+std::vector<DepthCamera::PixelDepth> DepthCamera::noise_free_depths(const Scenario& scenario,
+                                                                    const TruthState& truth) {
+  Eigen::Vector3d origin;
+  Eigen::Quaterniond attitude;
+  sensor_pose(truth, origin, attitude);
+  std::vector<PixelDepth> depths;
+  cast_rays(scenario, origin, attitude.toRotationMatrix(),
+            [&](int pixel_index, double range_m, const Eigen::Vector3d&) {
+              depths.push_back({pixel_index, range_m * rays_sensor_[pixel_index].x()});
+            });
+  return depths;
 }
 
 }  // namespace hyfcq::vehicle_sim

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
 
 #include "hyfcq/vehicle_sim/flight_dynamics.hpp"
 
@@ -135,6 +136,105 @@ TEST(DepthCamera, FollowsVehicleYawAndOcclusionByNearObstacle) {
     }
   }
   EXPECT_GT(on_pillar, 100);
+}
+
+/// Straightforward reference renderer: every pixel's ray against the whole scene with
+/// Scenario::ray_cast (no culling), the ground filter against every obstacle.
+std::vector<DepthCamera::PixelDepth> reference_depths(const DepthCameraConfig& config,
+                                                      const DepthCamera& camera,
+                                                      const Scenario& scene,
+                                                      const TruthState& truth) {
+  Eigen::Vector3d origin;
+  Eigen::Quaterniond attitude;
+  camera.sensor_pose(truth, origin, attitude);
+  const Eigen::Matrix3d rotation = attitude.toRotationMatrix();
+  const double focal_u_px = 0.5 * config.width_px / std::tan(0.5 * config.horizontal_fov_rad);
+  const double focal_v_px = 0.5 * config.height_px / std::tan(0.5 * config.vertical_fov_rad);
+  std::vector<DepthCamera::PixelDepth> depths;
+  for (int v = 0; v < config.height_px; ++v) {
+    for (int u = 0; u < config.width_px; ++u) {
+      const Eigen::Vector3d ray =
+          Eigen::Vector3d(1.0, -(u + 0.5 - 0.5 * config.width_px) / focal_u_px,
+                          -(v + 0.5 - 0.5 * config.height_px) / focal_v_px)
+              .normalized();
+      const Eigen::Vector3d dir = rotation * ray;
+      const auto range = scene.ray_cast(origin, dir, config.max_depth_m / ray.x());
+      if (!range) continue;
+      const Eigen::Vector3d hit = origin + *range * dir;
+      if (!config.include_ground_points && hit.z() <= 1e-6 && scene.obstacle_distance(hit) > 1e-6) {
+        continue;
+      }
+      depths.push_back({v * config.width_px + u, *range * ray.x()});
+    }
+  }
+  return depths;
+}
+
+/// Random boxes (some wall-like, some on the ground) and cylinders around the origin.
+Scenario random_scene(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto between = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  Scenario s;
+  const int box_count = static_cast<int>(between(0.0, 25.0));
+  for (int i = 0; i < box_count; ++i) {
+    BoxObstacle b;
+    const Eigen::Vector3d center(between(-4.0, 4.0), between(-4.0, 4.0), between(-0.5, 2.5));
+    Eigen::Vector3d size(between(0.05, 2.0), between(0.05, 2.0), between(0.05, 2.0));
+    if (unit(rng) < 0.2) size[static_cast<int>(between(0.0, 2.0))] = between(4.0, 14.0);
+    b.min_corner_m = center - 0.5 * size;
+    b.max_corner_m = center + 0.5 * size;
+    if (unit(rng) < 0.3) b.min_corner_m.z() = 0.0;
+    s.boxes.push_back(b);
+  }
+  const int cylinder_count = static_cast<int>(between(0.0, 10.0));
+  for (int i = 0; i < cylinder_count; ++i) {
+    CylinderObstacle c;
+    c.center_xy_m = Eigen::Vector2d(between(-4.0, 4.0), between(-4.0, 4.0));
+    c.radius_m = between(0.02, 1.0);
+    c.z_min_m = unit(rng) < 0.5 ? 0.0 : between(-0.5, 2.0);
+    c.z_max_m = c.z_min_m + between(0.05, 3.0);
+    s.cylinders.push_back(c);
+  }
+  return s;
+}
+
+TEST(DepthCamera, MatchesBruteForceReferenceOnRandomScenesAndPoses) {
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto between = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  size_t compared_pixels = 0;
+  for (int scene_index = 0; scene_index < 40; ++scene_index) {
+    const Scenario scene = random_scene(rng);
+    DepthCameraConfig config;
+    config.enabled = true;
+    config.noise_coeff_per_m = 0.0;
+    config.width_px = scene_index % 4 == 0 ? 160 : 64 + static_cast<int>(between(0.0, 40.0));
+    config.height_px = scene_index % 4 == 0 ? 120 : 48 + static_cast<int>(between(0.0, 30.0));
+    config.horizontal_fov_rad = between(0.3, 2.8);
+    config.vertical_fov_rad = between(0.3, 2.5);
+    config.max_depth_m = between(1.0, 6.0);
+    config.mount_pitch_rad = between(-0.8, 0.8);
+    config.include_ground_points = unit(rng) < 0.5;
+    DepthCamera camera(config, 1);
+    for (int pose_index = 0; pose_index < 6; ++pose_index) {
+      TruthState truth;
+      truth.position_m =
+          Eigen::Vector3d(between(-3.0, 3.0), between(-3.0, 3.0), between(-0.2, 2.5));
+      truth.attitude = pose_index < 2 ? level_attitude(between(-3.2, 3.2))
+                                      : Eigen::Quaterniond(between(-1, 1), between(-1, 1),
+                                                           between(-1, 1), between(-1, 1))
+                                            .normalized();
+      const auto fast = camera.noise_free_depths(scene, truth);
+      const auto reference = reference_depths(config, camera, scene, truth);
+      ASSERT_EQ(fast.size(), reference.size()) << "scene " << scene_index << " pose " << pose_index;
+      for (size_t i = 0; i < fast.size(); ++i) {
+        ASSERT_EQ(fast[i].pixel_index, reference[i].pixel_index) << "scene " << scene_index;
+        ASSERT_NEAR(fast[i].depth_m, reference[i].depth_m, 1e-9) << "scene " << scene_index;
+      }
+      compared_pixels += fast.size();
+    }
+  }
+  EXPECT_GT(compared_pixels, 100000u);  // the scenes are not empty
 }
 
 TEST(OdometrySensor, LatencyAndNoise) {

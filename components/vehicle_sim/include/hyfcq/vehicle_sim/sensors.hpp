@@ -113,7 +113,23 @@ class DepthCamera {
   void sensor_pose(const TruthState& truth, Eigen::Vector3d& position_m,
                    Eigen::Quaterniond& attitude) const;
 
+  /// A pixel whose ray hits within range: row-major pixel index and noise-free depth [m].
+  struct PixelDepth {
+    int pixel_index{0};
+    double depth_m{0.0};
+  };
+  /// Noise-free depth of every pixel capture() draws noise for (same rays, occlusion and
+  /// ground filter; before the noise and the [min, max] depth clip), in pixel order.
+  std::vector<PixelDepth> noise_free_depths(const Scenario& scenario, const TruthState& truth);
+
  private:
+  /// Casts every pixel's ray from the sensor pose and calls on_hit(pixel_index, range_m,
+  /// direction_world) in pixel order for the rays that hit within range and pass the ground
+  /// filter.
+  template <typename OnHit>
+  void cast_rays(const Scenario& scenario, const Eigen::Vector3d& origin_m,
+                 const Eigen::Matrix3d& rotation, OnHit&& on_hit);
+
   DepthCameraConfig config_;
   int64_t period_ns_;
   NoiseSource noise_;
