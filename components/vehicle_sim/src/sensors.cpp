@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
@@ -13,6 +14,7 @@ namespace hyfcq::vehicle_sim {
 namespace {
 
 constexpr uint64_t kTwoTo53 = uint64_t{1} << 53;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 /// Sub-stream ids (derive_seed of the sensor's own seed) of the optional effects.
 constexpr uint64_t kVioEffectsStream = 1001;
 constexpr uint64_t kImuBiasStream = 1002;
@@ -226,32 +228,22 @@ DepthCamera::DepthCamera(const DepthCameraConfig& config, uint64_t seed)
       !(config.noise_coeff_per_m >= 0.0)) {
     throw std::invalid_argument("DepthCameraConfig: need 0 <= min_depth < max_depth, coeff >= 0");
   }
-  const double fx = 0.5 * config.width_px / std::tan(0.5 * config.horizontal_fov_rad);
-  const double fy = 0.5 * config.height_px / std::tan(0.5 * config.vertical_fov_rad);
+  focal_u_px_ = 0.5 * config.width_px / std::tan(0.5 * config.horizontal_fov_rad);
+  focal_v_px_ = 0.5 * config.height_px / std::tan(0.5 * config.vertical_fov_rad);
   const double cx = 0.5 * config.width_px;
   const double cy = 0.5 * config.height_px;
   rays_sensor_.reserve(static_cast<size_t>(config.width_px) * config.height_px);
-  double min_axis_cos = 1.0;
   for (int v = 0; v < config.height_px; ++v) {
     for (int u = 0; u < config.width_px; ++u) {
       // Image u to the right = sensor -y; image v down = sensor -z.
       const Eigen::Vector3d d =
-          Eigen::Vector3d(1.0, -(u + 0.5 - cx) / fx, -(v + 0.5 - cy) / fy).normalized();
+          Eigen::Vector3d(1.0, -(u + 0.5 - cx) / focal_u_px_, -(v + 0.5 - cy) / focal_v_px_)
+              .normalized();
       rays_sensor_.push_back(d);
-      min_axis_cos = std::min(min_axis_cos, d.x());
+      min_axis_cos_ = std::min(min_axis_cos_, d.x());
     }
   }
-  max_ray_length_m_ = config.max_depth_m / min_axis_cos;
-  // Inward normals (sensor frame) of the frustum side planes, slightly widened, and the plane
-  // through the optical centre facing forward.
-  constexpr double kCullMargin_rad = 0.02;
-  const double a = 0.5 * config.horizontal_fov_rad + kCullMargin_rad;
-  const double b = 0.5 * config.vertical_fov_rad + kCullMargin_rad;
-  frustum_normals_sensor_ = {Eigen::Vector3d(std::sin(a), -std::cos(a), 0.0),
-                             Eigen::Vector3d(std::sin(a), std::cos(a), 0.0),
-                             Eigen::Vector3d(std::sin(b), 0.0, -std::cos(b)),
-                             Eigen::Vector3d(std::sin(b), 0.0, std::cos(b)),
-                             Eigen::Vector3d(1.0, 0.0, 0.0)};
+  max_ray_length_m_ = config.max_depth_m / min_axis_cos_;
   mount_attitude_ =
       Eigen::Quaterniond(Eigen::AngleAxisd(config.mount_pitch_rad, Eigen::Vector3d::UnitY()));
 }
@@ -262,51 +254,231 @@ void DepthCamera::sensor_pose(const TruthState& truth, Eigen::Vector3d& position
   attitude = (truth.attitude * mount_attitude_).normalized();
 }
 
+namespace {
+
+/// Margin [m] of the reach tests of the culling (well above the rounding of the distances).
+constexpr double kCullMargin_m = 1e-6;
+/// Relative margin of the far depth plane of the footprint.
+constexpr double kFarPlaneMargin = 1e-6;
+/// Ray direction components below this are parallel to a box slab (as in Scenario::ray_cast).
+constexpr double kParallelEps = 1e-12;
+/// The ground-return filter's tolerances (a hit at z <= this with no obstacle within it).
+constexpr double kGroundTolerance_m = 1e-6;
+
+/// Entry distance of the ray (from the sensor origin, direction dir, inv_dir = 1 / dir) into
+/// the box [min_rel, max_rel] given relative to the origin, if <= max_range_m (0 when the origin
+/// is inside); +inf otherwise. The arithmetic of Scenario::ray_cast's slab test.
+double ray_box_entry(const Eigen::Vector3d& min_rel, const Eigen::Vector3d& max_rel,
+                     const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
+                     double max_range_m) {
+  double t_near = 0.0;
+  double t_far = max_range_m;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(dir[i]) < kParallelEps) {
+      if (min_rel[i] > 0.0 || max_rel[i] < 0.0) return kInfinity;
+      continue;
+    }
+    double t1 = min_rel[i] * inv_dir[i];
+    double t2 = max_rel[i] * inv_dir[i];
+    if (t1 > t2) std::swap(t1, t2);
+    t_near = std::max(t_near, t1);
+    t_far = std::min(t_far, t2);
+    if (t_near > t_far) return kInfinity;
+  }
+  return t_near;
+}
+
+}  // namespace
+
+DepthCamera::PixelRect DepthCamera::footprint(const Eigen::Vector3d& min_rel_m,
+                                              const Eigen::Vector3d& max_rel_m,
+                                              const Eigen::Matrix3d& rotation) const {
+  const PixelRect whole_image{0, config_.width_px - 1, 0, config_.height_px - 1};
+  const double distance_m = min_rel_m.cwiseMax(0.0).cwiseMin(max_rel_m).norm();
+  if (distance_m > max_ray_length_m_ + kCullMargin_m) return PixelRect{};
+  if (distance_m < kCullMargin_m) return whole_image;
+  // A hit at range t has depth >= t * min_axis_cos >= distance * min_axis_cos, and <= max depth:
+  // clip the box to the slab between those depth planes and project the clipped polytope's
+  // vertices (its corners inside the slab and its edges' crossings of the two planes).
+  const double near_depth_m = 0.5 * distance_m * min_axis_cos_;
+  const double far_depth_m = config_.max_depth_m * (1.0 + kFarPlaneMargin) + kCullMargin_m;
+  std::array<Eigen::Vector3d, 8> corners;  // sensor frame
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner_rel((k & 1) ? max_rel_m.x() : min_rel_m.x(),
+                                     (k & 2) ? max_rel_m.y() : min_rel_m.y(),
+                                     (k & 4) ? max_rel_m.z() : min_rel_m.z());
+    corners[k] = rotation.transpose() * corner_rel;
+  }
+  double u_lo = kInfinity;
+  double u_hi = -kInfinity;
+  double v_lo = kInfinity;
+  double v_hi = -kInfinity;
+  const auto add_vertex = [&](const Eigen::Vector3d& p) {
+    // Pixel u's ray passes through image coordinate u + 0.5 = cx - fx * y / x.
+    const double u = 0.5 * config_.width_px - focal_u_px_ * p.y() / p.x();
+    const double v = 0.5 * config_.height_px - focal_v_px_ * p.z() / p.x();
+    u_lo = std::min(u_lo, u);
+    u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v);
+    v_hi = std::max(v_hi, v);
+  };
+  for (int k = 0; k < 8; ++k) {
+    const double depth = corners[k].x();
+    if (depth >= near_depth_m && depth <= far_depth_m) add_vertex(corners[k]);
+    for (int axis_bit = 1; axis_bit < 8; axis_bit <<= 1) {
+      if (k & axis_bit) continue;  // each edge once, from its lower corner
+      const Eigen::Vector3d& a = corners[k];
+      const Eigen::Vector3d& b = corners[k | axis_bit];
+      for (const double plane : {near_depth_m, far_depth_m}) {
+        if ((a.x() - plane) * (b.x() - plane) < 0.0) {
+          add_vertex(a + ((plane - a.x()) / (b.x() - a.x())) * (b - a));
+        }
+      }
+    }
+  }
+  if (!(u_lo <= u_hi) || !(v_lo <= v_hi)) return PixelRect{};  // nothing between the planes
+  // Pixel centres u + 0.5 in [u_lo, u_hi], one pixel of margin, clamped to the image.
+  const auto to_pixels = [](double lo, double hi, int size) {
+    const double first = std::max(0.0, std::floor(lo - 0.5) - 1.0);
+    const double last = std::min(size - 1.0, std::ceil(hi - 0.5) + 1.0);
+    return first <= last ? std::pair<int, int>(static_cast<int>(first), static_cast<int>(last))
+                         : std::pair<int, int>(0, -1);
+  };
+  const auto [u_min, u_max] = to_pixels(u_lo, u_hi, config_.width_px);
+  const auto [v_min, v_max] = to_pixels(v_lo, v_hi, config_.height_px);
+  return PixelRect{u_min, u_max, v_min, v_max};
+}
+
+void DepthCamera::cull(const Scenario& scenario, const Eigen::Vector3d& origin,
+                       const Eigen::Matrix3d& rotation) {
+  frame_boxes_.clear();
+  frame_cylinders_.clear();
+  near_scene_.boxes.clear();
+  near_scene_.cylinders.clear();
+  const auto distance_to = [](const Eigen::Vector3d& min_rel, const Eigen::Vector3d& max_rel) {
+    return min_rel.cwiseMax(0.0).cwiseMin(max_rel).norm();
+  };
+  for (const auto& box : scenario.boxes) {
+    FrameBox b{box.min_corner_m - origin, box.max_corner_m - origin, {}, 0.0};
+    b.distance_m = distance_to(b.min_rel_m, b.max_rel_m);
+    if (b.distance_m > max_ray_length_m_ + kCullMargin_m) continue;
+    near_scene_.boxes.push_back(box);
+    b.pixels = footprint(b.min_rel_m, b.max_rel_m, rotation);
+    if (!b.pixels.empty()) frame_boxes_.push_back(b);
+  }
+  for (const auto& cylinder : scenario.cylinders) {
+    // Culled by its bounding box.
+    const Eigen::Vector3d bound_min(cylinder.center_xy_m.x() - cylinder.radius_m,
+                                    cylinder.center_xy_m.y() - cylinder.radius_m, cylinder.z_min_m);
+    const Eigen::Vector3d bound_max(cylinder.center_xy_m.x() + cylinder.radius_m,
+                                    cylinder.center_xy_m.y() + cylinder.radius_m, cylinder.z_max_m);
+    FrameCylinder c;
+    c.distance_m = distance_to(bound_min - origin, bound_max - origin);
+    if (c.distance_m > max_ray_length_m_ + kCullMargin_m) continue;
+    near_scene_.cylinders.push_back(cylinder);
+    c.pixels = footprint(bound_min - origin, bound_max - origin, rotation);
+    if (c.pixels.empty()) continue;
+    c.axis_offset_m = origin.head<2>() - cylinder.center_xy_m;
+    c.radius_sq_m2 = cylinder.radius_m * cylinder.radius_m;
+    c.offset_sq_minus_radius_sq_m2 = c.axis_offset_m.squaredNorm() - c.radius_sq_m2;
+    c.z_min_m = cylinder.z_min_m;
+    c.z_max_m = cylinder.z_max_m;
+    c.contains_origin = c.offset_sq_minus_radius_sq_m2 <= 0.0 && origin.z() >= cylinder.z_min_m &&
+                        origin.z() <= cylinder.z_max_m;
+    frame_cylinders_.push_back(c);
+  }
+  const auto nearer = [](const auto& a, const auto& b) { return a.distance_m < b.distance_m; };
+  std::sort(frame_boxes_.begin(), frame_boxes_.end(), nearer);
+  std::sort(frame_cylinders_.begin(), frame_cylinders_.end(), nearer);
+}
+
+// The arithmetic of Scenario::ray_cast's cylinder test.
+double DepthCamera::ray_cylinder_entry(const FrameCylinder& c, double origin_z_m,
+                                       const Eigen::Vector3d& dir, double max_range_m) {
+  if (c.contains_origin) return 0.0;
+  const Eigen::Vector2d& m = c.axis_offset_m;
+  double best = kInfinity;
+  // Side surface: |m + t d_xy|^2 = r^2; the first root within the height is the nearer one.
+  const double a = dir.x() * dir.x() + dir.y() * dir.y();
+  if (a > kParallelEps) {
+    const double b = m.x() * dir.x() + m.y() * dir.y();
+    const double disc = b * b - a * c.offset_sq_minus_radius_sq_m2;
+    if (disc >= 0.0) {
+      const double sq = std::sqrt(disc);
+      for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
+        if (t < 0.0 || t > max_range_m) continue;
+        const double z = origin_z_m + t * dir.z();
+        if (z >= c.z_min_m && z <= c.z_max_m) {
+          best = t;
+          break;
+        }
+      }
+    }
+  }
+  // Caps.
+  if (std::abs(dir.z()) > kParallelEps) {
+    for (const double z_cap : {c.z_min_m, c.z_max_m}) {
+      const double t = (z_cap - origin_z_m) / dir.z();
+      if (t < 0.0 || t > max_range_m || t >= best) continue;
+      const Eigen::Vector2d xy = m + t * dir.head<2>();
+      if (xy.squaredNorm() <= c.radius_sq_m2) best = t;
+    }
+  }
+  return best;
+}
+
 template <typename OnHit>
 void DepthCamera::cast_rays(const Scenario& scenario, const Eigen::Vector3d& origin,
                             const Eigen::Matrix3d& R, OnHit&& on_hit) {
-  // Only obstacles within reach and inside the view frustum can be hit: cast against a culled
-  // copy of the scene (bounding spheres against the four side planes and the image plane).
-  std::array<Eigen::Vector3d, 5> inward;  // world-frame inward normals of planes through origin
-  for (size_t i = 0; i < frustum_normals_sensor_.size(); ++i) {
-    inward[i] = R * frustum_normals_sensor_[i];
-  }
-  const auto visible = [&](const Eigen::Vector3d& center, double radius, double distance) {
-    if (distance > max_ray_length_m_) return false;
-    const Eigen::Vector3d rel = center - origin;
-    for (const auto& n : inward) {
-      if (n.dot(rel) < -radius) return false;
+  if (!origin.allFinite() || !R.allFinite()) return;
+  // Per frame: the obstacles within reach whose projection meets the image, each with the
+  // pixel rectangle it covers; per row, the ones covering it. A ray is tested against the
+  // ground plane and the obstacles of its row whose rectangle holds its pixel.
+  cull(scenario, origin, R);
+  const int width = config_.width_px;
+  for (int v = 0; v < config_.height_px; ++v) {
+    row_boxes_.clear();
+    row_cylinders_.clear();
+    for (const auto& b : frame_boxes_) {
+      if (v >= b.pixels.v_min && v <= b.pixels.v_max) row_boxes_.push_back(&b);
     }
-    return true;
-  };
-  Scenario local;
-  for (const auto& b : scenario.boxes) {
-    const Eigen::Vector3d nearest = origin.cwiseMax(b.min_corner_m).cwiseMin(b.max_corner_m);
-    const Eigen::Vector3d center = 0.5 * (b.min_corner_m + b.max_corner_m);
-    const double radius = 0.5 * (b.max_corner_m - b.min_corner_m).norm();
-    if (visible(center, radius, (origin - nearest).norm())) local.boxes.push_back(b);
-  }
-  for (const auto& c : scenario.cylinders) {
-    const double dr = std::max(0.0, (origin.head<2>() - c.center_xy_m).norm() - c.radius_m);
-    const double dz = std::max({0.0, c.z_min_m - origin.z(), origin.z() - c.z_max_m});
-    const double half_h = 0.5 * (c.z_max_m - c.z_min_m);
-    const Eigen::Vector3d center(c.center_xy_m.x(), c.center_xy_m.y(), c.z_min_m + half_h);
-    if (visible(center, std::hypot(c.radius_m, half_h), std::hypot(dr, dz))) {
-      local.cylinders.push_back(c);
+    for (const auto& c : frame_cylinders_) {
+      if (v >= c.pixels.v_min && v <= c.pixels.v_max) row_cylinders_.push_back(&c);
     }
-  }
-
-  for (size_t i = 0; i < rays_sensor_.size(); ++i) {
-    const Eigen::Vector3d& ray = rays_sensor_[i];
-    const Eigen::Vector3d dir = R * ray;
-    const double reach = config_.max_depth_m / ray.x();
-    const auto range = local.ray_cast(origin, dir, reach);
-    if (!range) continue;
-    const Eigen::Vector3d hit = origin + *range * dir;
-    if (!config_.include_ground_points && hit.z() <= 1e-6 && local.obstacle_distance(hit) > 1e-6) {
-      continue;
+    for (int u = 0; u < width; ++u) {
+      const int pixel_index = v * width + u;
+      const Eigen::Vector3d& ray = rays_sensor_[pixel_index];
+      const Eigen::Vector3d dir = R * ray;
+      const double reach_m = config_.max_depth_m / ray.x();
+      // Ground plane z = 0 (solid below).
+      double best = kInfinity;
+      if (origin.z() < 0.0) {
+        best = 0.0;
+      } else if (dir.z() < -kParallelEps) {
+        best = -origin.z() / dir.z();
+      }
+      if (!row_boxes_.empty()) {
+        const Eigen::Vector3d inv_dir = dir.cwiseInverse();
+        for (const FrameBox* b : row_boxes_) {
+          if (u < b->pixels.u_min || u > b->pixels.u_max) continue;
+          best = std::min(best, ray_box_entry(b->min_rel_m, b->max_rel_m, dir, inv_dir,
+                                              std::min(best, reach_m)));
+        }
+      }
+      for (const FrameCylinder* c : row_cylinders_) {
+        if (u < c->pixels.u_min || u > c->pixels.u_max) continue;
+        best = std::min(best, ray_cylinder_entry(*c, origin.z(), dir, std::min(best, reach_m)));
+      }
+      if (!(best <= reach_m)) continue;
+      if (!config_.include_ground_points) {
+        const Eigen::Vector3d hit = origin + best * dir;
+        if (hit.z() <= kGroundTolerance_m &&
+            near_scene_.obstacle_distance(hit) > kGroundTolerance_m) {
+          continue;
+        }
+      }
+      on_hit(pixel_index, best, dir);
     }
-    on_hit(static_cast<int>(i), *range, dir);
   }
 }
 

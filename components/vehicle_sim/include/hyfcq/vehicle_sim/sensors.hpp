@@ -130,13 +130,61 @@ class DepthCamera {
   void cast_rays(const Scenario& scenario, const Eigen::Vector3d& origin_m,
                  const Eigen::Matrix3d& rotation, OnHit&& on_hit);
 
+  /// Inclusive pixel bounds of the part of the image an obstacle's rays can pass through.
+  struct PixelRect {
+    int u_min{0};
+    int u_max{-1};
+    int v_min{0};
+    int v_max{-1};
+    bool empty() const { return u_min > u_max || v_min > v_max; }
+  };
+  /// A box the rays of this frame may hit: corners relative to the sensor origin.
+  struct FrameBox {
+    Eigen::Vector3d min_rel_m;
+    Eigen::Vector3d max_rel_m;
+    PixelRect pixels;
+    double distance_m{0.0};  ///< from the sensor origin (near ones first: earlier ray cut-off)
+  };
+  /// A cylinder the rays of this frame may hit, with the per-frame terms of its ray test.
+  struct FrameCylinder {
+    Eigen::Vector2d axis_offset_m;  ///< sensor origin xy minus the axis xy
+    double radius_sq_m2{0.0};
+    double offset_sq_minus_radius_sq_m2{0.0};  ///< |axis_offset|^2 - r^2 (<= 0: origin over it)
+    double z_min_m{0.0};
+    double z_max_m{0.0};
+    bool contains_origin{false};
+    PixelRect pixels;
+    double distance_m{0.0};
+  };
+
+  /// Pixels whose rays can reach the box [min_rel, max_rel] (relative to the sensor origin,
+  /// world axes): the projection of its part between the near and far depth planes, with one
+  /// pixel of margin; the whole image when the origin is on the box; empty when out of reach.
+  PixelRect footprint(const Eigen::Vector3d& min_rel_m, const Eigen::Vector3d& max_rel_m,
+                      const Eigen::Matrix3d& rotation) const;
+  /// Range along the ray (from the sensor origin at height origin_z_m, unit direction dir) to
+  /// the cylinder if <= max_range_m (0 when the origin is inside), +inf otherwise.
+  static double ray_cylinder_entry(const FrameCylinder& cylinder, double origin_z_m,
+                                   const Eigen::Vector3d& dir, double max_range_m);
+  /// Fills frame_boxes_, frame_cylinders_ (and near_scene_ for the ground filter).
+  void cull(const Scenario& scenario, const Eigen::Vector3d& origin_m,
+            const Eigen::Matrix3d& rotation);
+
   DepthCameraConfig config_;
   int64_t period_ns_;
   NoiseSource noise_;
   std::vector<Eigen::Vector3d> rays_sensor_;  ///< unit directions, sensor frame, row-major
+  double focal_u_px_{0.0};
+  double focal_v_px_{0.0};
+  double min_axis_cos_{1.0};  ///< smallest optical-axis component of a pixel ray
   double max_ray_length_m_{0.0};
-  std::array<Eigen::Vector3d, 5> frustum_normals_sensor_;  ///< inward, for obstacle culling
   Eigen::Quaterniond mount_attitude_;
+  // Per-frame work space (kept to avoid allocations).
+  std::vector<FrameBox> frame_boxes_;
+  std::vector<FrameCylinder> frame_cylinders_;
+  std::vector<const FrameBox*> row_boxes_;
+  std::vector<const FrameCylinder*> row_cylinders_;
+  Scenario near_scene_;  ///< obstacles within reach, for the ground-return filter
 };
 
 }  // namespace hyfcq::vehicle_sim
