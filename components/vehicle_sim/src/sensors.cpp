@@ -66,6 +66,75 @@ double NoiseSource::gaussian(double sigma) {
   return sigma * r * std::cos(a);
 }
 
+namespace {
+
+/// Layers of the ziggurat of the unnormalised normal density exp(-x^2 / 2) (Marsaglia and
+/// Tsang, "The ziggurat method for generating random variables", 2000): equal-area layers,
+/// layer 0 being the base strip below the density at the tail start plus the tail beyond it.
+constexpr int kZigguratLayers = 256;
+/// Where the tail starts for 256 layers (the value closing the top layer at the density's peak).
+constexpr double kZigguratTailStart = 3.6541528853610088;
+
+double unnormalised_normal_density(double x) { return std::exp(-0.5 * x * x); }
+
+/// Layer edges x_0 > x_1 = tail start > ... > x_256 = 0 and the density at each edge; layer i
+/// is the rectangle [0, x_i] x [density_i, density_{i+1}] (layer 0: [0, x_0] x [0, density_1],
+/// its part beyond x_1 standing for the tail).
+struct Ziggurat {
+  std::array<double, kZigguratLayers + 1> edge{};
+  std::array<double, kZigguratLayers + 1> density{};
+};
+
+const Ziggurat& ziggurat() {
+  static const Ziggurat table = [] {
+    Ziggurat z;
+    const double r = kZigguratTailStart;
+    const double tail_area = std::sqrt(0.5 * kPi) * std::erfc(r / std::sqrt(2.0));
+    const double layer_area = r * unnormalised_normal_density(r) + tail_area;
+    z.edge[0] = layer_area / unnormalised_normal_density(r);
+    z.edge[1] = r;
+    for (int i = 1; i + 1 < kZigguratLayers; ++i) {
+      const double next_density = unnormalised_normal_density(z.edge[i]) + layer_area / z.edge[i];
+      z.edge[i + 1] = std::sqrt(-2.0 * std::log(next_density));
+    }
+    z.edge[kZigguratLayers] = 0.0;
+    for (int i = 0; i <= kZigguratLayers; ++i) {
+      z.density[i] = unnormalised_normal_density(z.edge[i]);
+    }
+    return z;
+  }();
+  return table;
+}
+
+}  // namespace
+
+double NoiseSource::fast_gaussian(double sigma) {
+  if (sigma == 0.0) return 0.0;
+  const Ziggurat& z = ziggurat();
+  for (;;) {
+    // One draw: bits 0-7 pick the layer, bit 8 the sign, the top 53 bits the abscissa.
+    const uint64_t bits = engine_();
+    const int layer = static_cast<int>(bits & 0xFF);
+    const double sign = (bits & 0x100) != 0 ? -sigma : sigma;
+    const double x = z.edge[layer] * (static_cast<double>(bits >> 11) / kTwoTo53);
+    if (x < z.edge[layer + 1]) return sign * x;  // under the density for the whole layer
+    if (layer == 0) {
+      // Tail beyond r (Marsaglia 1964): r + e1 / r with e1, e2 exponential, 2 e2 > (e1 / r)^2.
+      const double r = z.edge[1];
+      double excess = 0.0;
+      double exponential = 0.0;
+      do {
+        excess = -std::log(1.0 - uniform01()) / r;
+        exponential = -std::log(1.0 - uniform01());
+      } while (2.0 * exponential < excess * excess);
+      return sign * (r + excess);
+    }
+    // Wedge between the layer's inner edge and its outer edge: accept under the density.
+    const double y = z.density[layer] + uniform01() * (z.density[layer + 1] - z.density[layer]);
+    if (y < unnormalised_normal_density(x)) return sign * x;
+  }
+}
+
 // ------------------------------------------------------------------------------- odometry
 
 OdometrySensor::OdometrySensor(const OdometryConfig& config, uint64_t seed)
@@ -495,7 +564,7 @@ DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& trut
               const double axis_cos = rays_sensor_[pixel_index].x();
               const double depth = range_m * axis_cos;
               const double noisy =
-                  depth + noise_.gaussian(config_.noise_coeff_per_m * depth * depth);
+                  depth + noise_.fast_gaussian(config_.noise_coeff_per_m * depth * depth);
               if (noisy < config_.min_depth_m || noisy > config_.max_depth_m) return;
               frame.points_world_m.push_back((origin + (noisy / axis_cos) * dir).cast<float>());
             });

@@ -62,6 +62,99 @@ TEST(NoiseSource, SeededMomentsAndReproducible) {
   EXPECT_NE(derive_seed(1, 1), derive_seed(2, 1));
 }
 
+double standard_normal_cdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
+/// Kolmogorov-Smirnov distance between the samples' empirical CDF and `cdf`.
+template <typename Cdf>
+double ks_distance_to(std::vector<double> xs, Cdf&& cdf) {
+  std::sort(xs.begin(), xs.end());
+  const double n = static_cast<double>(xs.size());
+  double d = 0.0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    const double p = cdf(xs[i]);
+    d = std::max({d, (i + 1) / n - p, p - i / n});
+  }
+  return d;
+}
+
+/// Two-sample Kolmogorov-Smirnov distance.
+double ks_distance(std::vector<double> a, std::vector<double> b) {
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  double d = 0.0;
+  size_t i = 0;
+  size_t j = 0;
+  while (i < a.size() && j < b.size()) {
+    const double x = std::min(a[i], b[j]);
+    while (i < a.size() && a[i] <= x) ++i;
+    while (j < b.size() && b[j] <= x) ++j;
+    d = std::max(d,
+                 std::abs(static_cast<double>(i) / a.size() - static_cast<double>(j) / b.size()));
+  }
+  return d;
+}
+
+TEST(NoiseSource, FastGaussianIsTheSameNormalDistribution) {
+  constexpr int kSamples = 400000;
+  constexpr double kSigma = 0.7;
+  NoiseSource a(9);
+  NoiseSource b(9);
+  NoiseSource box_muller(10);
+  std::vector<double> fast;
+  std::vector<double> reference;
+  for (int i = 0; i < kSamples; ++i) {
+    fast.push_back(a.fast_gaussian(kSigma));
+    EXPECT_EQ(fast.back(), b.fast_gaussian(kSigma));  // seeded
+    reference.push_back(box_muller.gaussian(kSigma));
+  }
+  EXPECT_EQ(a.fast_gaussian(0.0), 0.0);
+  // Moments: mean, variance, skewness, excess kurtosis within 5 standard errors.
+  const double n = kSamples;
+  double m1 = 0.0, m2 = 0.0, m3 = 0.0, m4 = 0.0;
+  for (double x : fast) {
+    const double z = x / kSigma;
+    m1 += z;
+    m2 += z * z;
+    m3 += z * z * z;
+    m4 += z * z * z * z;
+  }
+  m1 /= n;
+  m2 /= n;
+  m3 /= n;
+  m4 /= n;
+  EXPECT_NEAR(m1, 0.0, 5.0 * std::sqrt(1.0 / n));
+  EXPECT_NEAR(m2, 1.0, 5.0 * std::sqrt(2.0 / n));
+  EXPECT_NEAR(m3, 0.0, 5.0 * std::sqrt(15.0 / n));
+  EXPECT_NEAR(m4, 3.0, 5.0 * std::sqrt(96.0 / n));
+  // Tail frequencies (the ziggurat's tail starts at 3.654 sigma) within 5 binomial sigmas.
+  for (const double k : {1.0, 2.0, 3.0, 3.654, 4.0}) {
+    const double p = 2.0 * standard_normal_cdf(-k);
+    const double beyond =
+        std::count_if(fast.begin(), fast.end(), [&](double x) { return std::abs(x) > k * kSigma; });
+    EXPECT_NEAR(beyond / n, p, 5.0 * std::sqrt(p * (1.0 - p) / n) + 1.0 / n) << k << " sigma";
+  }
+  // Kolmogorov-Smirnov against the normal CDF and against Box-Muller samples (1.95 / sqrt(n):
+  // the 0.1 % critical value).
+  const auto normal_cdf = [&](double x) { return standard_normal_cdf(x / kSigma); };
+  EXPECT_LT(ks_distance_to(fast, normal_cdf), 1.95 / std::sqrt(n));
+  EXPECT_LT(ks_distance_to(reference, normal_cdf), 1.95 / std::sqrt(n));
+  EXPECT_LT(ks_distance(fast, reference), 1.95 * std::sqrt(2.0 / n));
+  // The tail beyond the ziggurat's base layer (|x| > 3.654 sigma, its own sampler): KS of the
+  // samples there against the normal CDF conditioned on the tail, from 8 million draws.
+  constexpr double kTailStart = 3.6541528853610088;
+  std::vector<double> tail;
+  for (int i = 0; i < 8000000; ++i) {
+    const double z = std::abs(a.fast_gaussian(1.0));
+    if (z > kTailStart) tail.push_back(z);
+  }
+  const double tail_probability = 2.0 * standard_normal_cdf(-kTailStart);
+  EXPECT_NEAR(tail.size() / 8e6, tail_probability, 5.0 * std::sqrt(tail_probability / 8e6));
+  const double tail_ks = ks_distance_to(tail, [&](double z) {
+    return 1.0 - standard_normal_cdf(-z) / standard_normal_cdf(-kTailStart);
+  });
+  EXPECT_LT(tail_ks, 1.95 / std::sqrt(static_cast<double>(tail.size())));
+}
+
 TEST(DepthCamera, SeesTheWallAtTheRightDistanceAndNothingBehindIt) {
   DepthCameraConfig config;
   config.enabled = true;

@@ -25,6 +25,10 @@ class NoiseSource {
   double uniform01();
   /// Zero-mean normal with standard deviation sigma (0 => exactly 0, no draw).
   double gaussian(double sigma);
+  /// Zero-mean normal with standard deviation sigma by the ziggurat method: almost always one
+  /// engine draw per sample, several times cheaper than gaussian(), same distribution, another
+  /// sequence (0 => exactly 0, no draw).
+  double fast_gaussian(double sigma);
   Eigen::Vector3d gaussian3(double sigma) {
     return {gaussian(sigma), gaussian(sigma), gaussian(sigma)};
   }
@@ -101,7 +105,8 @@ class ImuSensor {
 
 /// Pinhole depth camera: one ray per pixel against the scenario (boxes, cylinders and the
 /// ground plane), so occlusion is exact. Depth = distance along the optical axis, clipped to
-/// [min, max], noise sigma = coeff * depth^2. Points are returned in the world frame.
+/// [min, max], noise sigma = coeff * depth^2 (NoiseSource::fast_gaussian, in pixel order).
+/// Points are returned in the world frame.
 class DepthCamera {
  public:
   /// @throws std::invalid_argument on a bad resolution, FOV, range or rate.
