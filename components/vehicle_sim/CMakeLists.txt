@@ -11,6 +11,7 @@ hyfcq_add_library(NAME hyfcq_vehicle_sim
     sim_vehicle_test test/vehicle_sim_test.cpp
     sim_profile_test test/profile_test.cpp
     sim_effects_test test/effects_test.cpp
+    sim_xoshiro_test test/xoshiro_test.cpp
   BENCHMARKS sim_bench bench/sim_bench.cpp)
 
 if(HYFCQ_WITH_DDS)
