@@ -46,9 +46,17 @@ uint64_t derive_seed(uint64_t master_seed, uint64_t stream_id) {
   return splitmix64_mix(master_seed + kSplitmix64Gamma * (stream_id + 1));
 }
 
-double NoiseSource::uniform01() {
-  return static_cast<double>(engine_() >> 11) / static_cast<double>(kTwoTo53);
+namespace {
+
+/// Uniform in [0, 1) from the top 53 bits of one engine draw.
+template <typename Engine>
+double uniform01_from(Engine& engine) {
+  return static_cast<double>(engine() >> 11) / static_cast<double>(kTwoTo53);
 }
+
+}  // namespace
+
+double NoiseSource::uniform01() { return uniform01_from(engine_); }
 
 double NoiseSource::gaussian(double sigma) {
   if (sigma == 0.0) return 0.0;
@@ -83,6 +91,8 @@ double unnormalised_normal_density(double x) { return std::exp(-0.5 * x * x); }
 struct Ziggurat {
   std::array<double, kZigguratLayers + 1> edge{};
   std::array<double, kZigguratLayers + 1> density{};
+  /// edge / 2^53 (exact): a 53-bit integer times it is the abscissa edge * uniform01.
+  std::array<double, kZigguratLayers + 1> edge_per_ulp{};
 };
 
 const Ziggurat& ziggurat() {
@@ -100,39 +110,60 @@ const Ziggurat& ziggurat() {
     z.edge[kZigguratLayers] = 0.0;
     for (int i = 0; i <= kZigguratLayers; ++i) {
       z.density[i] = unnormalised_normal_density(z.edge[i]);
+      z.edge_per_ulp[i] = z.edge[i] / static_cast<double>(kTwoTo53);
     }
     return z;
   }();
   return table;
 }
 
+/// The rare part of a ziggurat draw whose abscissa x lies beyond the inner edge of its layer:
+/// the tail sample (layer 0) or the wedge test. True with the magnitude in `accepted`; false
+/// when the draw is rejected (the caller starts again).
+template <typename Engine>
+bool ziggurat_outer_draw(const Ziggurat& z, Engine& engine, int layer, double x, double& accepted) {
+  if (layer == 0) {
+    // Tail beyond r (Marsaglia 1964): r + e1 / r with e1, e2 exponential, 2 e2 > (e1 / r)^2.
+    const double r = z.edge[1];
+    double excess = 0.0;
+    double exponential = 0.0;
+    do {
+      excess = -std::log(1.0 - uniform01_from(engine)) / r;
+      exponential = -std::log(1.0 - uniform01_from(engine));
+    } while (2.0 * exponential < excess * excess);
+    accepted = r + excess;
+    return true;
+  }
+  // Wedge between the layer's inner edge and its outer edge: accept under the density.
+  const double y =
+      z.density[layer] + uniform01_from(engine) * (z.density[layer + 1] - z.density[layer]);
+  accepted = x;
+  return y < unnormalised_normal_density(x);
+}
+
+/// Zero-mean normal with standard deviation sigma (!= 0) by the ziggurat: one draw of `engine`
+/// (bits 0-7 the layer, bit 8 the sign, the top 53 bits the abscissa), more in ~1 % of cases.
+template <typename Engine>
+double ziggurat_gaussian(const Ziggurat& z, Engine& engine, double sigma) {
+  for (;;) {
+    const uint64_t bits = engine();
+    const int layer = static_cast<int>(bits & 0xFF);
+    const double sign = (bits & 0x100) != 0 ? -sigma : sigma;
+    const double x = z.edge_per_ulp[layer] * static_cast<double>(bits >> 11);
+    if (x < z.edge[layer + 1]) return sign * x;  // under the density for the whole layer
+    double accepted = 0.0;
+    if (ziggurat_outer_draw(z, engine, layer, x, accepted)) return sign * accepted;
+  }
+}
+
 }  // namespace
 
 double NoiseSource::fast_gaussian(double sigma) {
-  if (sigma == 0.0) return 0.0;
-  const Ziggurat& z = ziggurat();
-  for (;;) {
-    // One draw: bits 0-7 pick the layer, bit 8 the sign, the top 53 bits the abscissa.
-    const uint64_t bits = engine_();
-    const int layer = static_cast<int>(bits & 0xFF);
-    const double sign = (bits & 0x100) != 0 ? -sigma : sigma;
-    const double x = z.edge[layer] * (static_cast<double>(bits >> 11) / kTwoTo53);
-    if (x < z.edge[layer + 1]) return sign * x;  // under the density for the whole layer
-    if (layer == 0) {
-      // Tail beyond r (Marsaglia 1964): r + e1 / r with e1, e2 exponential, 2 e2 > (e1 / r)^2.
-      const double r = z.edge[1];
-      double excess = 0.0;
-      double exponential = 0.0;
-      do {
-        excess = -std::log(1.0 - uniform01()) / r;
-        exponential = -std::log(1.0 - uniform01());
-      } while (2.0 * exponential < excess * excess);
-      return sign * (r + excess);
-    }
-    // Wedge between the layer's inner edge and its outer edge: accept under the density.
-    const double y = z.density[layer] + uniform01() * (z.density[layer + 1] - z.density[layer]);
-    if (y < unnormalised_normal_density(x)) return sign * x;
-  }
+  return sigma == 0.0 ? 0.0 : ziggurat_gaussian(ziggurat(), engine_, sigma);
+}
+
+double DepthNoiseSource::gaussian(double sigma) {
+  return sigma == 0.0 ? 0.0 : ziggurat_gaussian(ziggurat(), engine_, sigma);
 }
 
 // ------------------------------------------------------------------------------- odometry
@@ -564,7 +595,7 @@ DepthFrame DepthCamera::capture(const Scenario& scenario, const TruthState& trut
               const double axis_cos = rays_sensor_[pixel_index].x();
               const double depth = range_m * axis_cos;
               const double noisy =
-                  depth + noise_.fast_gaussian(config_.noise_coeff_per_m * depth * depth);
+                  depth + noise_.gaussian(config_.noise_coeff_per_m * depth * depth);
               if (noisy < config_.min_depth_m || noisy > config_.max_depth_m) return;
               frame.points_world_m.push_back((origin + (noisy / axis_cos) * dir).cast<float>());
             });

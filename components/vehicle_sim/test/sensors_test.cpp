@@ -155,6 +155,36 @@ TEST(NoiseSource, FastGaussianIsTheSameNormalDistribution) {
   EXPECT_LT(tail_ks, 1.95 / std::sqrt(static_cast<double>(tail.size())));
 }
 
+TEST(DepthNoiseSource, SeededNormalDistributionOnItsOwnEngine) {
+  constexpr int kSamples = 400000;
+  constexpr double kSigma = 0.3;
+  constexpr uint64_t kSeed = 11;
+  DepthNoiseSource a(kSeed), b(kSeed);
+  NoiseSource same_seed_mt(kSeed);  // fast_gaussian: the same ziggurat on std::mt19937_64
+  std::vector<double> zs;
+  zs.reserve(kSamples);
+  bool differs_from_mt = false;
+  while (zs.size() < kSamples) {
+    const double x = a.gaussian(kSigma);
+    EXPECT_EQ(x, b.gaussian(kSigma));
+    differs_from_mt = differs_from_mt || x != same_seed_mt.fast_gaussian(kSigma);
+    zs.push_back(x / kSigma);
+  }
+  EXPECT_TRUE(differs_from_mt);  // another engine, another sequence
+  EXPECT_EQ(a.gaussian(0.0), 0.0);
+  const double n = kSamples;
+  const double mean = std::accumulate(zs.begin(), zs.end(), 0.0) / n;
+  EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(1.0 / n));
+  EXPECT_NEAR(stddev(zs), 1.0, 5.0 * std::sqrt(0.5 / n));
+  for (const double k : {1.0, 2.0, 3.0, 4.0}) {
+    const double p = 2.0 * standard_normal_cdf(-k);
+    const double beyond =
+        std::count_if(zs.begin(), zs.end(), [&](double z) { return std::abs(z) > k; });
+    EXPECT_NEAR(beyond / n, p, 5.0 * std::sqrt(p * (1.0 - p) / n) + 1.0 / n) << k << " sigma";
+  }
+  EXPECT_LT(ks_distance_to(zs, standard_normal_cdf), 1.95 / std::sqrt(n));
+}
+
 TEST(DepthCamera, SeesTheWallAtTheRightDistanceAndNothingBehindIt) {
   DepthCameraConfig config;
   config.enabled = true;

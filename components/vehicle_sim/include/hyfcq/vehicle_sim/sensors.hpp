@@ -1,7 +1,8 @@
 #pragma once
 /// @file Simulated sensors: odometry (noise + latency), IMU (specific force + gyro with noise)
-/// and a D435i-like depth camera ray-cast against the Scenario. Every noise source owns a
-/// std::mt19937_64 seeded from the simulator seed: same seed => same samples.
+/// and a D435i-like depth camera ray-cast against the Scenario. Every noise source owns an engine
+/// seeded from the simulator seed (std::mt19937_64; xoshiro256++ for the depth camera): same
+/// seed => same samples.
 #include <array>
 #include <cstdint>
 #include <deque>
@@ -11,6 +12,7 @@
 #include "hyfcq/common/scenario.hpp"
 #include "hyfcq/vehicle_sim/sim_types.hpp"
 #include "hyfcq/vehicle_sim/vehicle_config.hpp"
+#include "hyfcq/vehicle_sim/xoshiro256.hpp"
 
 namespace hyfcq::vehicle_sim {
 
@@ -37,6 +39,18 @@ class NoiseSource {
   std::mt19937_64 engine_;
   bool has_spare_{false};
   double spare_{0.0};
+};
+
+/// The depth camera's noise: the ziggurat of NoiseSource::fast_gaussian on a xoshiro256++ engine
+/// (a few times cheaper per draw than std::mt19937_64); seeded and portable.
+class DepthNoiseSource {
+ public:
+  explicit DepthNoiseSource(uint64_t seed) : engine_(seed) {}
+  /// Zero-mean normal with standard deviation sigma (0 => exactly 0, no draw).
+  double gaussian(double sigma);
+
+ private:
+  Xoshiro256PlusPlus engine_;
 };
 
 /// Odometry with white noise and a fixed latency; optionally VIO-like: latency jitter (order
@@ -105,7 +119,7 @@ class ImuSensor {
 
 /// Pinhole depth camera: one ray per pixel against the scenario (boxes, cylinders and the
 /// ground plane), so occlusion is exact. Depth = distance along the optical axis, clipped to
-/// [min, max], noise sigma = coeff * depth^2 (NoiseSource::fast_gaussian, in pixel order).
+/// [min, max], noise sigma = coeff * depth^2 (DepthNoiseSource, in pixel order).
 /// Points are returned in the world frame.
 class DepthCamera {
  public:
@@ -177,7 +191,7 @@ class DepthCamera {
 
   DepthCameraConfig config_;
   int64_t period_ns_;
-  NoiseSource noise_;
+  DepthNoiseSource noise_;
   std::vector<Eigen::Vector3d> rays_sensor_;  ///< unit directions, sensor frame, row-major
   double focal_u_px_{0.0};
   double focal_v_px_{0.0};
