@@ -121,7 +121,8 @@ const Ziggurat& ziggurat() {
 /// the tail sample (layer 0) or the wedge test. True with the magnitude in `accepted`; false
 /// when the draw is rejected (the caller starts again).
 template <typename Engine>
-bool ziggurat_outer_draw(const Ziggurat& z, Engine& engine, int layer, double x, double& accepted) {
+[[gnu::noinline]] bool ziggurat_outer_draw(const Ziggurat& z, Engine& engine, int layer, double x,
+                                           double& accepted) {
   if (layer == 0) {
     // Tail beyond r (Marsaglia 1964): r + e1 / r with e1, e2 exponential, 2 e2 > (e1 / r)^2.
     const double r = z.edge[1];
@@ -145,10 +146,11 @@ bool ziggurat_outer_draw(const Ziggurat& z, Engine& engine, int layer, double x,
 /// (bits 0-7 the layer, bit 8 the sign, the top 53 bits the abscissa), more in ~1 % of cases.
 template <typename Engine>
 double ziggurat_gaussian(const Ziggurat& z, Engine& engine, double sigma) {
+  constexpr std::array<double, 2> kSigns{1.0, -1.0};  // a load, not a 50 % mispredicted branch
   for (;;) {
     const uint64_t bits = engine();
     const int layer = static_cast<int>(bits & 0xFF);
-    const double sign = (bits & 0x100) != 0 ? -sigma : sigma;
+    const double sign = kSigns[(bits >> 8) & 1] * sigma;
     const double x = z.edge_per_ulp[layer] * static_cast<double>(bits >> 11);
     if (x < z.edge[layer + 1]) return sign * x;  // under the density for the whole layer
     double accepted = 0.0;
