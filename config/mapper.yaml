@@ -29,6 +29,13 @@ voxel_leaf_m: 0.1                # VoxelGrid down-sampling leaf [m]; 0 = off
 # the floor's vertical depth noise at the camera's 3 m range seen from flight height (sigma =
 # 0.01 z^2, vehicle_sim's D435i model). -1e4 = every return is an obstacle.
 floor_height_m: 0.1
+# A return's ray clears space only up to free_space_margin_m short of it (octomap: up to the
+# return's voxel). A ray that meets a surface at a slant runs beside it for res / (2 sin angle)
+# before its end: 0.29 m at 10 deg. Without it, the rays that grazed scene 2's 0.3 m thick
+# dividing wall cleared most of its face voxels at 0.3-0.5 m height as the robot turned along it,
+# and the planner flew through the wall. 0.3 m was chosen on scene 2, seeds 1-10 (0.2: the face
+# still eroded; 0.3: 9/10 reached; 0.4: 6/10, thicker noise shells narrowed the gaps).
+free_space_margin_m: 0.3
 max_cloud_age_s: 0.5             # older clouds (stamp vs the node clock) are rejected [s]
 
 # Output.

@@ -73,6 +73,10 @@ Mapper::Mapper(rt::Node& node) : node_(node) {
   p.bind("max_range_m", preprocess_.max_range_m, {0.1, 100.0}, "m",
          "cloud points farther away are dropped; rays end here");
   cfg.max_range_m = preprocess_.max_range_m;
+  cfg.free_space_margin_m = 0.3;
+  p.bind("free_space_margin_m", cfg.free_space_margin_m, {0.0, 10.0}, "m",
+         "a return's ray clears space only up to this short of it, so rays grazing a surface do "
+         "not erode it; 0 = octomap's rule");
   p.bind("voxel_leaf_m", preprocess_.leaf_size_m, {0.0, 2.0}, "m",
          "VoxelGrid down-sampling leaf; 0 = off");
   // The world frame's z = 0 is the floor the robot starts on (the planner never treats it as an

@@ -44,8 +44,9 @@ struct MapperCounters {
 /// Component "mapper". Parameters (ranges and units: `hyfcq component describe mapper`):
 /// map_file, scenario_file, scenario_point_spacing_m, resolution_m, bounds_min_m, bounds_max_m,
 /// prob_hit, prob_miss, clamp_min, clamp_max, occupancy_threshold, min_range_m, max_range_m,
-/// voxel_leaf_m, floor_height_m, publish_rate_hz, max_cloud_age_s, viz_period_s, status_period_s.
-/// Relative file paths are relative to the process's working directory.
+/// voxel_leaf_m, floor_height_m, free_space_margin_m, publish_rate_hz, max_cloud_age_s,
+/// viz_period_s, status_period_s. Relative file paths are relative to the process's working
+/// directory.
 class Mapper final : public runtime::Component {
  public:
   /// @throws std::runtime_error naming the file if a map or scenario file is missing, empty

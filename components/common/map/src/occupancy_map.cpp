@@ -119,6 +119,9 @@ void validate(const OccupancyMapConfig& c) {
     bad("clamp_max must be in (occupancy_threshold, 1)");
   }
   if (!std::isfinite(c.max_range_m) || c.max_range_m <= 0.0) bad("max_range_m must be > 0");
+  if (!std::isfinite(c.free_space_margin_m) || c.free_space_margin_m < 0.0) {
+    bad("free_space_margin_m must be >= 0");
+  }
 }
 
 OccupancyMap::OccupancyMap(const OccupancyMapConfig& config) : config_(config) {
@@ -180,9 +183,16 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   for (const octomap::OcTreeKey& endpoint : buffers.endpoints.keys()) {
     const octomap::point3d p = tree_->keyToCoord(endpoint);
     octomap::point3d ray_end = p;
-    const bool hit = (p - origin).norm() <= max_range_m;
+    const double length_m = (p - origin).norm();
+    const bool hit = length_m <= max_range_m;
     if (!hit) ray_end = origin + (p - origin).normalized() * static_cast<float>(max_range_m);
-    if (tree_->computeRayKeys(origin, ray_end, buffers.ray)) {
+    const double margin_m = config_.free_space_margin_m;
+    bool clears = true;
+    if (hit && margin_m > 0.0) {
+      clears = length_m > margin_m;  // otherwise all of the ray is near the hit
+      ray_end = origin + (p - origin) * static_cast<float>((length_m - margin_m) / length_m);
+    }
+    if (clears && tree_->computeRayKeys(origin, ray_end, buffers.ray)) {
       for (const octomap::OcTreeKey& k : buffers.ray) buffers.free_cells.insert(k);
     }
     octomap::OcTreeKey key;
@@ -210,8 +220,9 @@ void OccupancyMap::clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d
     Eigen::Vector3d end = p.cast<double>();
     const Eigen::Vector3d along = end - sensor_origin_m;
     const double length_m = along.norm();
-    if (length_m > config_.max_range_m)
-      end = sensor_origin_m + along * (config_.max_range_m / length_m);
+    const double free_m = std::min(length_m, config_.max_range_m) - config_.free_space_margin_m;
+    if (!(free_m > 0.0)) continue;
+    end = sensor_origin_m + along * (free_m / length_m);
     if (!tree_->computeRayKeys(origin, to_octo(end), ray)) continue;  // leaves the tree's range
     crossed.insert(ray.begin(), ray.end());
     touched.extend(end);

@@ -170,6 +170,36 @@ TEST(OccupancyMap, ObstaclesExtendUpwardUntilARayShowsFreeSpace) {
   EXPECT_EQ(map.extend_obstacles_upward(0.0), 0u);
 }
 
+/// A wall face at y = 0.15 seen square-on (scan A, x 2.0-3.0), then at a 15 degree slant from
+/// further back (scan B, x 3.0-3.5): B's rays run beside the face for 0.05 / sin 15 = 0.19 m
+/// before they end. Whether the face voxels at x 2.8-3.0 survive B.
+bool slanted_rays_keep_the_face(double free_space_margin_m) {
+  OccupancyMapConfig config;
+  config.free_space_margin_m = free_space_margin_m;
+  OccupancyMap map(config);
+  constexpr double kFaceY = 0.15;
+  constexpr double kZ = 0.55;
+  PointList a;
+  for (double x = 2.0; x < 3.0; x += 0.05) a.emplace_back(x, kFaceY, kZ);
+  PointList b;
+  for (double x = 3.0; x <= 3.5; x += 0.05) b.emplace_back(x, kFaceY, kZ);
+  const Eigen::Vector3d sensor_a(2.5, 1.5, kZ);
+  const Eigen::Vector3d sensor_b(0.0, kFaceY + 3.0 * std::tan(15.0 * M_PI / 180.0), kZ);
+  for (int i = 0; i < 3; ++i) map.insert_cloud(a, sensor_a);
+  EXPECT_TRUE(map.is_occupied({2.85, kFaceY, kZ}));
+  EXPECT_TRUE(map.is_occupied({2.95, kFaceY, kZ}));
+  for (int i = 0; i < 3; ++i) map.insert_cloud(b, sensor_b);
+  EXPECT_TRUE(map.is_occupied({3.25, kFaceY, kZ})) << "B's own returns";
+  const Eigen::Vector3d halfway = 0.5 * (sensor_b + Eigen::Vector3d(3.0, kFaceY, kZ));
+  EXPECT_EQ(map.query(halfway), Occupancy::kFree) << "B still clears its open space";
+  return map.is_occupied({2.85, kFaceY, kZ}) && map.is_occupied({2.95, kFaceY, kZ});
+}
+
+TEST(OccupancyMap, FreeSpaceMarginKeepsAFaceThatRaysGraze) {
+  EXPECT_FALSE(slanted_rays_keep_the_face(0.0)) << "octomap's rule erodes the face";
+  EXPECT_TRUE(slanted_rays_keep_the_face(0.3));
+}
+
 TEST(OccupancyMap, LongRaysAreTruncatedAtMaxRange) {
   OccupancyMap map;  // max range 4.5 m
   map.insert_cloud({Eigen::Vector3f(6.05f, 0.05f, 1.05f)}, {0.05, 0.05, 1.05});

@@ -26,6 +26,10 @@ struct OccupancyMapConfig {
   double clamp_max{0.90};            ///< upper clamping probability, in (occupancy_threshold, 1)
   double occupancy_threshold{0.80};  ///< a voxel is occupied when P ≥ this
   double max_range_m{4.5};           ///< rays are truncated here (free up to it, no endpoint)
+  /// A hit's ray clears space only up to this short of its end [m], >= 0: a ray that grazes a
+  /// surface does not clear the surface voxels beside the one it ends in (a thin wall seen at a
+  /// slant was eroded to nothing). 0 = octomap's rule (free up to the end voxel).
+  double free_space_margin_m{0.0};
 };
 
 /// @throws std::invalid_argument naming the first bad field.
@@ -51,7 +55,8 @@ class OccupancyMap {
 
   /// Ray-cast insertion of a sensor scan: every voxel a ray passes through gets a miss, every
   /// endpoint within `max_range_m` gets a hit (a voxel that is both is treated as a hit). Rays
-  /// longer than `max_range_m` are truncated and only clear space. As in octomap's discretized
+  /// longer than `max_range_m` are truncated and only clear space; a hit's ray clears only up to
+  /// `free_space_margin_m` short of its end. As in octomap's discretized
   /// insertion, rays run to the centers of the endpoints' voxels and each voxel is updated once
   /// per scan. Non-finite points and points outside the octree's key range are skipped. An empty
   /// cloud changes nothing.
@@ -60,8 +65,9 @@ class OccupancyMap {
 
   /// Free-space-only insertion: every voxel a ray from the sensor to one of `ray_ends_m` passes
   /// through gets a miss; the voxel of the end itself is not updated. For returns that are known
-  /// not to be obstacles (the floor). Rays are truncated at `max_range_m`; non-finite ends are
-  /// skipped; a voxel crossed by several rays gets one miss.
+  /// not to be obstacles (the floor). Rays are truncated at `max_range_m` and stop
+  /// `free_space_margin_m` short of their end; non-finite ends are skipped; a voxel crossed by
+  /// several rays gets one miss.
   /// @throws std::invalid_argument if the sensor origin is not finite.
   void clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d& sensor_origin_m);
 
