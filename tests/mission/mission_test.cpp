@@ -240,6 +240,38 @@ TEST(Mission, OpenFloorGoalIsReachedOnTheGround) {
   EXPECT_LT(r.metrics["E_ap"].as<double>(), 0.15);
 }
 
+/// Issue 15: the map starts empty, the depth camera feeds the mapper, and a box appears across
+/// the straight path at t = 7 s, about 3 m ahead of the robot
+/// (config/scenarios/appearing_box.yaml). The robot must see it in time: the planner re-plans on
+/// the map that shows it, and the robot goes around or over it to the goal without touching it.
+TEST(Mission, ObstacleThatAppearsOnThePathIsSeenAndAvoided) {
+  const MissionResult r = run_mission(
+      "config/scenarios/appearing_box.yaml", "appearing_box", [](rt::SystemConfig& sys) {
+        for (auto& c : sys.components) {
+          if (c.plugin == "vehicle_sim") c.params["camera_enabled"] = true;
+          if (c.plugin == "mapper") {
+            c.params["scenario_file"] = "";                        // nothing known at the start
+            c.params["bounds_min_m"] = YAML::Load("[-1, -3, 0]");  // the scenario's bounds
+            c.params["bounds_max_m"] = YAML::Load("[11, 3, 3]");
+            c.params["occupancy_threshold"] = 0.7;
+            c.params["publish_rate_hz"] = 30.0;
+          }
+          if (c.plugin == "hybrid_planner") c.params["extend_obstacles_upward_m"] = 0.5;
+        }
+      });
+  EXPECT_EQ(r.exit_code, 0);
+  ASSERT_TRUE(r.metrics);
+  EXPECT_TRUE(r.metrics["success"].as<bool>());
+  EXPECT_EQ(r.metrics["collisions"].as<int>(), 0);
+  EXPECT_GE(r.metrics["map_replans"].as<int>(), 1) << "the planner re-planned on a new map";
+  const auto latency = r.metrics["map_replan_latency_ms"].as<std::vector<double>>();
+  ASSERT_FALSE(latency.empty());
+  // Lockstep time: a map message per camera frame (33 ms), planning takes no simulated time.
+  for (double ms : latency) EXPECT_LE(ms, 100.0);
+  // 10 m straight ahead: a detour around (or a hop over) the 1.6 m wide box is longer.
+  EXPECT_GT(r.metrics["path_length_m"].as<double>(), 10.2);
+}
+
 /// The goal sequencer's exit_delay_s keeps the run going after the last goal (fault campaigns:
 /// a restart or SIGCONT after an early goal is still seen); the exit code stays 0.
 TEST(Mission, GoalSequencerEndsTheRunExitDelayAfterTheLastGoal) {

@@ -402,6 +402,7 @@ class ModeManager final : public rt::Component {
     ms::PlannerReply r;
     r.request_id = m.request_id();
     r.success = m.status() == msg::PLANNER_STATUS_SOLVED;
+    r.no_way = m.status() == msg::PLANNER_STATUS_NO_PATH;
     r.reason = m.reason().empty() && !r.success ? fmt::format("status {}", m.status()) : m.reason();
     // A refusal of this request's trajectory (injected below) takes precedence.
     if (!pending_reply_ || pending_reply_->success) pending_reply_ = r;

@@ -336,6 +336,7 @@ void MissionFsm::handle_planner(const Inputs& in, int64_t now_ns) {
     } else if (!in_cycle(r.request_id)) {
       ++rejected_inputs_;
     } else if (!r.success) {
+      last_failure_no_way_ = r.no_way;
       const std::string what =
           "planner failed: " + (r.reason.empty() ? std::string("no reason") : r.reason);
       // A ground goal a short way ahead: crawl the final arc; behind a robot that cannot
@@ -771,7 +772,7 @@ bool MissionFsm::maybe_final_approach(int64_t now_ns, const std::string& why) {
 }
 
 bool MissionFsm::maybe_take_off_to_replan(int64_t now_ns, const std::string& why) {
-  if (in_air_ || !goal_ || !odom_ || !odometry_fresh(now_ns) ||
+  if (in_air_ || !goal_ || !odom_ || !odometry_fresh(now_ns) || !last_failure_no_way_ ||
       takeoff_recoveries_ >= config_.max_takeoff_recoveries ||
       morph_.configuration == MorphConfiguration::kMorphing) {
     return false;

@@ -65,6 +65,7 @@ struct World {
   uint32_t last_sent_issue{0};
   PlannerFn planner;
   double planner_delay_s{0.2};
+  std::string failure_reason{"no path found"};  ///< of a failed plan ("no path found": no_way)
   std::optional<bool> planner_alive;  ///< sent (once) with the next step
   std::optional<bool> autopilot_landed;  ///< the bridge's "landed", sent with every step if set
   std::deque<std::pair<int64_t, TrajectoryUpdate>> pending_trajectories;
@@ -170,7 +171,9 @@ struct World {
           pending_replies.push_back({due, {o.plan_request->request_id, true, ""}});
           pending_trajectories.push_back({due, std::move(*traj)});
         } else {
-          pending_replies.push_back({due, {o.plan_request->request_id, false, "no path found"}});
+          pending_replies.push_back({due,
+                                     {o.plan_request->request_id, false, failure_reason,
+                                      failure_reason == "no path found"}});
         }
       }
     }
@@ -678,6 +681,15 @@ TEST(MissionFsm, TakeoffRecoveryNeedsAFreeColumnAndHappensOncePerGoal) {
     EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
     w.run_for(3.0);
     EXPECT_EQ(w.fsm.state(), MissionState::kHold);
+  }
+  {  // a failure flying cannot mend (the goal outside the map): HOLD on the ground
+    World w;
+    w.planner = [](const PlanRequest&, int) { return std::optional<TrajectoryUpdate>{}; };
+    w.failure_reason = "goal_invalid: goal outside the map";
+    w.send_goal(Eigen::Vector3d(3.0, 0.0, 0.0));
+    ASSERT_TRUE(w.run_until_state(MissionState::kHold, 5.0)) << w.out.status.reason;
+    EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
+    for (const Transition& t : w.fsm.transitions()) EXPECT_NE(t.to, MissionState::kStopForTakeoff);
   }
   {  // the planner fails from the air too: one take-off, then HOLD in the air (no second one)
     World w;

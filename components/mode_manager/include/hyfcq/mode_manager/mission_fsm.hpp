@@ -230,6 +230,9 @@ struct PlannerReply {
   uint64_t request_id{0};
   bool success{false};
   std::string reason;
+  /// A failure because the planner found no way from this start (not a bad goal, a bad start
+  /// or a timeout): a plan from the air may still find one (take-off recovery).
+  bool no_way{false};
 };
 
 /// A trajectory published by the planner for a PlanRequest.
@@ -443,6 +446,7 @@ class MissionFsm {
   int hold_recoveries_{0};
   int turn_arounds_{0};
   int takeoff_recoveries_{0};
+  bool last_failure_no_way_{false};   ///< the last planner failure was PlannerReply::no_way
   bool goal_refused_pending_{false};  ///< refused during a transition: HOLD at its end
   bool aborting_{false};              ///< landing to end the mission (→ GOAL_FAILED)
   std::string abort_reason_;
