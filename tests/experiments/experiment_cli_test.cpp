@@ -152,7 +152,7 @@ TEST(ExperimentCli, HeldOutSuiteCompletesEveryCase) {
   EXPECT_EQ(code, 0) << output;
 }
 
-TEST(ExperimentCli, ExploreRunsBothScenesFromAnEmptyMapAndThePrebuiltOne) {
+TEST(ExperimentCli, ExploreRunsEverySceneFromAnEmptyMapAndThePrebuiltOne) {
   ASSERT_TRUE(hyfcq::testing::enter_source_dir()) << "HYFCQ_SOURCE_DIR unset or missing";
   const fs::path out = out_dir("explore");
   YAML::Node m;
@@ -160,27 +160,42 @@ TEST(ExperimentCli, ExploreRunsBothScenesFromAnEmptyMapAndThePrebuiltOne) {
   run_experiment({"explore", "--runs", "1", "--no-plots"}, out, m, output);
   const bool explore_csv = fs::exists(out / "explore" / "scene1" / "explore" / "seed1.csv");
   const bool prebuilt_csv = fs::exists(out / "explore" / "scene1" / "prebuilt" / "seed1.csv");
+  const bool box_from_start =
+      fs::exists(out / "explore" / "appearing_box" / "prebuilt" / "scenario_boxes_from_start.yaml");
   fs::remove_all(out);
   ASSERT_TRUE(m.IsMap()) << output;
   EXPECT_DOUBLE_EQ(m["occupancy_threshold"].as<double>(), 0.7);
-  ASSERT_EQ(m["scenes"].size(), 2u) << output;
-  EXPECT_EQ(m["scenes"][0]["scene"].as<std::string>(), "scene1");
-  EXPECT_EQ(m["scenes"][1]["scene"].as<std::string>(), "scene2");
-  for (const auto& scene : m["scenes"]) {
+  EXPECT_DOUBLE_EQ(m["map_rate_hz"].as<double>(), 30.0);
+  EXPECT_DOUBLE_EQ(m["extend_obstacles_upward_m"].as<double>(), 0.5);
+  ASSERT_EQ(m["scenes"].size(), 4u) << output;
+  const std::vector<std::string> names = {"scene1", "scene2", "random_field", "appearing_box"};
+  for (size_t i = 0; i < names.size(); ++i) {
+    const YAML::Node scene = m["scenes"][i];
+    EXPECT_EQ(scene["scene"].as<std::string>(), names[i]);
     EXPECT_EQ(scene["explore"]["runs"].as<int>(), 1);
     EXPECT_EQ(scene["prebuilt"]["runs"].as<int>(), 1);
-    EXPECT_TRUE(scene["prebuilt"]["success"].as<bool>()) << scene["scene"] << " in " << output;
+    EXPECT_TRUE(scene["prebuilt"]["success"].as<bool>()) << names[i] << " in " << output;
   }
   // Scene 1 from an empty map (profile ideal, seed 1): the robot sees the block and the wall in
-  // time and reaches the goal (measured 51.4 s against 36.6 s with the map given).
+  // time and reaches the goal.
   const YAML::Node scene1 = m["scenes"][0];
   EXPECT_TRUE(scene1["explore"]["success"].as<bool>()) << output;
   EXPECT_EQ(scene1["explore"]["collisions"].as<int>(), 0) << output;
   const double ratio = finite_or_nan(scene1["time_ratio_mean"]);
   EXPECT_GT(ratio, 0.5) << output;
   EXPECT_LT(ratio, 3.0) << output;
+  const double path = finite_or_nan(scene1["path_ratio_mean"]);
+  EXPECT_GT(path, 0.5) << output;
+  EXPECT_LT(path, 3.0) << output;
+  // The box that appears: the planner re-plans on the map that shows it, within 100 ms of the
+  // depth frame (lockstep time), and the robot gets around it.
+  const YAML::Node box = m["scenes"][3];
+  EXPECT_TRUE(box["explore"]["success"].as<bool>()) << output;
+  EXPECT_GE(finite_or_nan(box["map_replans_mean"]), 1.0) << output;
+  EXPECT_LE(finite_or_nan(box["map_replan_latency_max_ms"]), 100.0) << output;
   EXPECT_TRUE(explore_csv);
   EXPECT_TRUE(prebuilt_csv);
+  EXPECT_TRUE(box_from_start);
 }
 
 TEST(ExperimentCli, AblationGivesEveryRowOnLateralAndRearGoals) {
