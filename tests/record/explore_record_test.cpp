@@ -26,6 +26,7 @@
 #include "hyfcq/topics/topics.hpp"
 #include "record_util.hpp"
 #include "support/child_process.hpp"
+#include "support/recorder.hpp"
 #include "support/work_dir.hpp"
 
 namespace {
@@ -120,10 +121,9 @@ const Recorded& recorded() {
                "HYFCQ_WAIT_FOR_REMOTE_READERS_MIN=1", bin("hyfcq"), "run", system});
     out.mission_code = run.wait_exit(240000);
     out.mission_output = run.output;
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // last samples in flight
-    recorder.signal(SIGINT);
-    out.recorder_code = recorder.wait_exit(60000);
-    out.recorder_output = recorder.output;
+    const hyfcq::testing::RecorderExit stopped = hyfcq::testing::stop_recorder(recorder);
+    out.recorder_code = stopped.code;
+    out.recorder_output = stopped.output;
     if (!fs::exists(file)) return out;
     const mc::McapReader reader(file);
     reader.for_each_message([&](const mc::MessageView& v) {

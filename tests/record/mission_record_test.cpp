@@ -39,6 +39,7 @@
 #include "hyfcq/topics/topics.hpp"
 #include "record_util.hpp"
 #include "support/child_process.hpp"
+#include "support/recorder.hpp"
 #include "support/raw_sink.hpp"
 
 namespace {
@@ -196,10 +197,9 @@ const MissionRun& mission() {
     out.mission_output = run.output;
     out.killed_code = killed.wait_exit(20000);
     out.killed_output = killed.output;
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // last samples in flight
-    recorder.signal(SIGINT);
-    out.recorder_code = recorder.wait_exit(60000);
-    out.recorder_output = recorder.output;
+    const hyfcq::testing::RecorderExit stopped = hyfcq::testing::stop_recorder(recorder);
+    out.recorder_code = stopped.code;
+    out.recorder_output = stopped.output;
     out.sink = sink.received();
     if (fs::exists(report)) out.report = YAML::LoadFile(report);
 
