@@ -220,9 +220,9 @@ void OccupancyMap::clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d
     Eigen::Vector3d end = p.cast<double>();
     const Eigen::Vector3d along = end - sensor_origin_m;
     const double length_m = along.norm();
-    const double free_m = std::min(length_m, config_.max_range_m) - config_.free_space_margin_m;
-    if (!(free_m > 0.0)) continue;
-    end = sensor_origin_m + along * (free_m / length_m);
+    if (length_m > config_.max_range_m) {
+      end = sensor_origin_m + along * (config_.max_range_m / length_m);
+    }
     if (!tree_->computeRayKeys(origin, to_octo(end), ray)) continue;  // leaves the tree's range
     crossed.insert(ray.begin(), ray.end());
     touched.extend(end);

@@ -200,6 +200,31 @@ TEST(OccupancyMap, FreeSpaceMarginKeepsAFaceThatRaysGraze) {
   EXPECT_TRUE(slanted_rays_keep_the_face(0.3));
 }
 
+TEST(OccupancyMap, FloorRaysClearSpaceButMarkNoObstacle) {
+  OccupancyMapConfig config;
+  config.free_space_margin_m = 0.3;  // as the mapper: the floor rays run to their end anyway
+  OccupancyMap map(config);
+  const Eigen::Vector3d sensor(0.0, 0.0, 1.0);
+  // A noise return just above the floor, hit twice: occupied.
+  const PointList noise{{2.05f, 0.05f, 0.15f}};
+  map.insert_cloud(noise, sensor);
+  map.insert_cloud(noise, sensor);
+  map.insert_cloud(noise, sensor);
+  ASSERT_TRUE(map.is_occupied({2.05, 0.05, 0.15}));
+  // Floor returns just behind it: their rays pass through its voxel and clear it, and the
+  // voxel a floor ray ends in gets no update from it (the farthest one, crossed by no other
+  // ray, stays unknown: never occupied).
+  const PointList floor{{2.45f, 0.05f, 0.0f}, {2.35f, 0.05f, 0.0f}, {2.55f, 0.05f, 0.0f}};
+  for (int i = 0; i < 6; ++i) map.clear_rays(floor, sensor);
+  EXPECT_EQ(map.query({2.05, 0.05, 0.15}), Occupancy::kFree);
+  EXPECT_EQ(map.query({2.55, 0.05, 0.0}), Occupancy::kUnknown);
+  EXPECT_EQ(map.query({1.0, 0.02, 0.6}), Occupancy::kFree) << "the open space on the way";
+  const uint64_t version = map.version();
+  map.clear_rays({}, sensor);
+  EXPECT_EQ(map.version(), version) << "nothing to clear changes nothing";
+  EXPECT_THROW(map.clear_rays(floor, Eigen::Vector3d(NAN, 0.0, 1.0)), std::invalid_argument);
+}
+
 TEST(OccupancyMap, LongRaysAreTruncatedAtMaxRange) {
   OccupancyMap map;  // max range 4.5 m
   map.insert_cloud({Eigen::Vector3f(6.05f, 0.05f, 1.05f)}, {0.05, 0.05, 1.05});

@@ -65,8 +65,9 @@ class OccupancyMap {
 
   /// Free-space-only insertion: every voxel a ray from the sensor to one of `ray_ends_m` passes
   /// through gets a miss; the voxel of the end itself is not updated. For returns that are known
-  /// not to be obstacles (the floor). Rays are truncated at `max_range_m` and stop
-  /// `free_space_margin_m` short of their end; non-finite ends are skipped; a voxel crossed by
+  /// not to be obstacles (the floor). Rays are truncated at `max_range_m`; they run to their end
+  /// (no `free_space_margin_m`: they clear the noise returns of the floor just above it, which
+  /// the margin keeps from the hits' rays); non-finite ends are skipped; a voxel crossed by
   /// several rays gets one miss.
   /// @throws std::invalid_argument if the sensor origin is not finite.
   void clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d& sensor_origin_m);
