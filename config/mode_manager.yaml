@@ -77,6 +77,8 @@ autopilot_state_timeout_s: 1.5     # [s] older = unknown (PX4 status at 2 Hz), [
 land_brake_speed_mps: 0.1          # [m/s] braked below this horizontal speed ..., [0.01, 5]
 land_brake_tolerance_m: 0.15       # [m] ... within this x-y distance of the junction point, [0.01, 5]
 land_brake_timeout_s: 4.0          # [s] then descend anyway, [0.1, 60]
+land_facing_ground_route_m: 0.0    # [m] > 0: also turn to the ground route's heading (first point this far) before descending; exploration files: 0.5, [0, 10]
+land_yaw_tolerance_rad: 0.15       # [rad] ... facing it within this, [0.01, 3.2]
 
 # --- turn-around on the ground (TURN_AROUND): the crawler cannot pivot
 turn_around_enabled: true

@@ -729,6 +729,9 @@ constexpr double kExploreMapRateHz = 30.0;
 /// Planner: unknown space up to this above a seen obstacle counts as occupied (README,
 /// "Exploring a scene without a map": chosen on seeds 1-10 of scenes 1 and 2).
 constexpr double kExploreObstacleExtensionM = 0.5;
+/// Mode manager: before the touchdown, turn to the ground route (its point 0.5 m on), so the
+/// camera sees where the crawler goes next (scene 2: block corners beside the landing spot).
+constexpr double kExploreLandFacingRouteM = 0.5;
 
 /// The mission of `setup` from an empty map: the depth camera feeds the mapper, whose planning
 /// region is the scenario's bounds. A pre-built map of the scenario (none here) never holds its
@@ -747,6 +750,7 @@ MissionSetup exploring(MissionSetup setup) {
   setup.mapper["occupancy_threshold"] = YAML::Node(kExploreOccupancyThreshold);
   setup.mapper["publish_rate_hz"] = YAML::Node(kExploreMapRateHz);
   setup.planner["extend_obstacles_upward_m"] = YAML::Node(kExploreObstacleExtensionM);
+  setup.mode_manager["land_facing_ground_route_m"] = YAML::Node(kExploreLandFacingRouteM);
   return setup;
 }
 

@@ -39,6 +39,8 @@ components:
   - name: mode_manager
     plugin: mode_manager
     params: ../mode_manager.yaml
+    # Before the touchdown, turn to the ground route: the camera sees where the crawler goes.
+    set: {land_facing_ground_route_m: 0.5}
   - name: ground_tracker
     plugin: ground_tracker
     params: ../ground_tracker.yaml

@@ -257,6 +257,7 @@ TEST(Mission, ObstacleThatAppearsOnThePathIsSeenAndAvoided) {
             c.params["publish_rate_hz"] = 30.0;
           }
           if (c.plugin == "hybrid_planner") c.params["extend_obstacles_upward_m"] = 0.5;
+          if (c.plugin == "mode_manager") c.params["land_facing_ground_route_m"] = 0.5;
         }
       });
   EXPECT_EQ(r.exit_code, 0);

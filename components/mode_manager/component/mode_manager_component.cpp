@@ -162,6 +162,11 @@ ms::Config declare_config(rt::Parameters& p) {
          "STOP_FOR_LANDING: ... within this x-y distance of the junction point");
   p.bind("land_brake_timeout_s", c.land_brake_timeout_s, {0.1, 60.0}, "s",
          "STOP_FOR_LANDING: descend anyway after this");
+  p.bind("land_facing_ground_route_m", c.land_facing_ground_route_m, {0.0, 10.0}, "m",
+         "STOP_FOR_LANDING also turns to the heading of the trajectory's first ground point this "
+         "far away, so the camera sees the route after the touchdown (0 = off: yaw held)");
+  p.bind("land_yaw_tolerance_rad", c.land_yaw_tolerance_rad, {0.01, 3.2}, "rad",
+         "STOP_FOR_LANDING with land_facing_ground_route_m: descend once facing within this");
   // Turn-around (issue 13).
   p.bind("turn_around_enabled", c.turn_around_enabled,
          "crawl a forward loop when a ground goal is behind the robot within its turning radius");

@@ -136,6 +136,10 @@ std::string Config::validate() const {
                    touchdown_hold_s, return_timeout_margin_s, final_approach_max_m}) {
     if (!(std::isfinite(v) && v >= 0.0)) return "durations must be finite and >= 0";
   }
+  if (!(std::isfinite(land_facing_ground_route_m) && land_facing_ground_route_m >= 0.0) ||
+      !is_positive_finite(land_yaw_tolerance_rad)) {
+    return "land_facing_ground_route_m must be finite and >= 0, land_yaw_tolerance_rad > 0";
+  }
   if (touchdown_ref_gap_m > land_ref_undershoot_m) {
     return "touchdown_ref_gap_m must not exceed land_ref_undershoot_m";
   }
@@ -460,14 +464,18 @@ void MissionFsm::step(int64_t now_ns) {
     case MissionState::kStopForLanding: {
       const double speed = odom_->velocity_mps.head<2>().norm();
       const double offset = (odom_->position_m - hold_position_m_).head<2>().norm();
-      if (speed < config_.land_brake_speed_mps && offset < config_.land_brake_tolerance_m) {
+      const bool facing = std::abs(wrap_angle(yaw_of(odom_->orientation) - hold_yaw_rad_)) <=
+                          config_.land_yaw_tolerance_rad;
+      if (speed < config_.land_brake_speed_mps && offset < config_.land_brake_tolerance_m &&
+          (facing || !(config_.land_facing_ground_route_m > 0.0))) {
         enter(MissionState::kLand, now_ns,
               "braked at the air-ground junction (speed " + num(speed) + " m/s, " + num(offset) +
                   " m from it)");
       } else if (in_state_s > config_.land_brake_timeout_s) {
         enter(MissionState::kLand, now_ns,
-              "not braked within " + num(config_.land_brake_timeout_s) + " s (speed " +
-                  num(speed) + " m/s, " + num(offset) + " m from the junction): descending anyway");
+              "not braked within " + num(config_.land_brake_timeout_s) + " s (speed " + num(speed) +
+                  " m/s, " + num(offset) + " m from the junction" +
+                  (facing ? "" : ", not yet facing the ground route") + "): descending anyway");
       }
       break;
     }
@@ -610,7 +618,7 @@ void MissionFsm::step_tracking(int64_t now_ns) {
   }
   if (!ground && z_next < z_thr) {
     hold_position_m_ = s.position_m;  // brake to a hover at the junction point, then descend
-    hold_yaw_rad_ = yaw_hold_rad_;
+    hold_yaw_rad_ = ground_route_heading(traj, t).value_or(yaw_hold_rad_);
     enter(MissionState::kStopForLanding, now_ns,
           fmt("air-ground junction: z_i %.2f m, z_i+1 %.2f m, threshold %.2f m", s.position_m.z(),
               z_next, z_thr));
@@ -1049,6 +1057,21 @@ bool MissionFsm::goal_reached() const {
 
 double MissionFsm::seconds_in_state(int64_t now_ns) const {
   return ns_to_seconds(now_ns - state_entered_ns_);
+}
+
+std::optional<double> MissionFsm::ground_route_heading(const HybridTrajectory& traj,
+                                                       double t_s) const {
+  const double reach_m = config_.land_facing_ground_route_m;
+  if (!(reach_m > 0.0)) return std::nullopt;
+  const Eigen::Vector3d junction = traj.spline.position(t_s);
+  constexpr double kStepS = 0.05;
+  for (double u = t_s; u <= traj.spline.duration_s(); u += kStepS) {
+    const Eigen::Vector3d p = traj.spline.position(u);
+    if (p.z() >= traj.z_threshold_m) continue;  // still the descent
+    const Eigen::Vector2d d = (p - junction).head<2>();
+    if (d.norm() >= reach_m) return std::atan2(d.y(), d.x());
+  }
+  return std::nullopt;  // the ground part ends within reach_m: keep the yaw
 }
 
 double MissionFsm::trajectory_time_s(int64_t now_ns) const {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/units.hpp"
 
 namespace hyfcq::mode_manager {
@@ -636,6 +637,40 @@ TEST(MissionFsm, PlannerFailureRetriesThenHoldsWithReason) {
   EXPECT_EQ(w.requests.size(), 3u);
   EXPECT_EQ(w.out.status.hold_cause, HoldCause::kPlannerFailure);
   EXPECT_TRUE(contains(w.out.status.reason, "no path found"));
+}
+
+/// Flies over a wall along +x, lands at x = 4.5 and crawls on to the left (+y).
+std::optional<TrajectoryUpdate> landing_then_left_planner(const PlanRequest& r, int index) {
+  const Eigen::Vector3d s = r.start_position_m;
+  std::vector<Eigen::Vector3d> pts{s};
+  if (index == 0 || r.start_in_air) {
+    if (!r.start_in_air) pts.push_back({1.0, 0.0, 0.0});
+    pts.insert(pts.end(), {{1.5, 0.0, 1.0}, {4.0, 0.0, 1.0}, {4.5, 0.0, 0.0}});
+  }
+  pts.insert(pts.end(), {{4.5, 1.5, 0.0}, r.goal_m});
+  return TrajectoryUpdate{r.request_id, make_trajectory(pts, r.stamp_ns)};
+}
+
+/// The yaw of the robot when LAND starts, and the reason of that transition.
+std::pair<double, std::string> yaw_at_landing(Config cfg) {
+  World w(cfg);
+  w.planner = landing_then_left_planner;
+  w.send_goal(Eigen::Vector3d(4.5, 3.0, 0.0));
+  if (!w.run_until_state(MissionState::kLand, 60.0)) return {std::nan(""), w.out.status.reason};
+  return {yaw_of(w.robot.orientation), w.out.status.reason};
+}
+
+TEST(MissionFsm, LandingCanFaceTheGroundRouteFirst) {
+  Config facing;
+  facing.land_facing_ground_route_m = 0.5;
+  const auto [yaw, reason] = yaw_at_landing(facing);
+  // Facing the route to the left: the heading from the junction to the ground point 0.5 m on
+  // (the B-spline cuts the corner: about 77 deg), not the flight's +x.
+  EXPECT_GT(yaw, 1.0) << reason;
+  EXPECT_LT(yaw, kPi / 2.0 + facing.land_yaw_tolerance_rad) << reason;
+  EXPECT_TRUE(contains(reason, "braked at the air-ground junction")) << reason;
+  const auto [held_yaw, held_reason] = yaw_at_landing(Config{});
+  EXPECT_NEAR(held_yaw, 0.0, 0.2) << "off by default: the flight's yaw is held; " << held_reason;
 }
 
 /// Fails every request from the ground; from the air: climb-free route to the goal (fly to

@@ -181,6 +181,12 @@ struct Config {
   double land_brake_speed_mps{0.1};     ///< "braked": horizontal speed below this ... [m/s] (est.)
   double land_brake_tolerance_m{0.15};  ///< ... within this x-y distance of the junction [m] (est.)
   double land_brake_timeout_s{4.0};     ///< then descend anyway [s] (est.: px4ctrl settles in ~2 s)
+  /// STOP_FOR_LANDING also turns the vehicle to the heading of the trajectory's ground part
+  /// (its first point this far from the junction) and descends once within
+  /// land_yaw_tolerance_rad (or at land_brake_timeout_s): a forward camera then sees the route
+  /// the crawler takes after the touchdown (exploration). 0 = off: the yaw is held [m].
+  double land_facing_ground_route_m{0.0};
+  double land_yaw_tolerance_rad{0.15};  ///< [rad] (est.)
   // Turn-around on the ground (issue 13).
   bool turn_around_enabled{true};
   double turn_around_radius_m{0.5};  ///< loop radius; = hybrid_planner min_turning_radius_m [m]
@@ -372,6 +378,9 @@ class MissionFsm {
   /// Takes off in place (STOP_FOR_TAKEOFF) to plan from the air if the robot is on the ground
   /// and the column above it is free; true if started.
   bool maybe_take_off_to_replan(int64_t now_ns, const std::string& why);
+  /// Heading from the trajectory point at t_s to its first ground point land_facing_ground_route_m
+  /// away in x-y; none when off or the ground part is shorter.
+  std::optional<double> ground_route_heading(const HybridTrajectory& traj, double t_s) const;
   /// On the ground, in CRAWL, with fresh odometry and a ground goal: a crawl manoeuvre may start.
   bool crawl_manoeuvre_possible(int64_t now_ns) const;
   /// The path is clear of the occupancy check every turn_around_check_spacing_m.
