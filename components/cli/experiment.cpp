@@ -730,7 +730,7 @@ constexpr double kExploreMapRateHz = 30.0;
 /// "Exploring a scene without a map": chosen on seeds 1-10 of scenes 1 and 2).
 constexpr double kExploreObstacleExtensionM = 0.5;
 /// Mode manager: before the touchdown, turn to the ground route (its point 0.5 m on), so the
-/// camera sees where the crawler goes next (scene 2: block corners beside the landing spot).
+/// camera sees where the crawler goes next (no run of the four scenes changed with it: README).
 constexpr double kExploreLandFacingRouteM = 0.5;
 
 /// The mission of `setup` from an empty map: the depth camera feeds the mapper, whose planning
