@@ -1,8 +1,9 @@
-# Scene 1 without a pre-built map (issue 15, first step): the demo (config/systems/demo.yaml),
+# Scene 1 without a pre-built map (issue 15): the demo (config/systems/demo.yaml),
 # but the mapper starts empty and vehicle_sim's depth camera (D435i-like, 0.3-3 m, 160 x 120 at
 # 30 Hz) feeds it while the robot moves. Unknown space counts as free; when a new map makes the
 # current trajectory collide, the planner re-plans the same request from a point on it and the
-# mode manager follows the new route while tracking (a failed re-plan holds, then plans again).
+# mode manager follows the new route while tracking (a failed re-plan holds, then plans again;
+# a crawler the planner finds boxed in takes off in place and plans from the air).
 #   tools/netns-run build/bin/hyfcq run config/systems/explore_scene1.yaml
 # Results per seed are in the README ("Exploring a scene without a map").
 name: hyfcq_explore_scene1
