@@ -29,6 +29,7 @@
 
 #include "cli.hpp"
 #include "hyfcq/common/scenario.hpp"
+#include "hyfcq/metrics/sample_summary.hpp"
 #include "hyfcq/runtime/container.hpp"
 #include "verbs.hpp"
 
@@ -80,16 +81,8 @@ struct Summary {
 };
 
 Stat stat_of(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-  Stat s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  s.p90 = v[static_cast<size_t>(std::ceil(0.9 * v.size())) - 1];
-  s.worst = v.back();
-  return s;
+  const metrics::SampleSummary s = metrics::summarize_samples(std::move(v));
+  return {s.mean, s.p90, s.max};
 }
 
 Summary summarize(const std::vector<RunResult>& runs) {
@@ -765,23 +758,7 @@ std::vector<double> seed_ratios(const Summary& explored, const Summary& prebuilt
       }
     }
   }
-  std::sort(ratios.begin(), ratios.end());
   return ratios;
-}
-
-/// Mean, median and worst (max) of sorted values; NaN when empty.
-struct Spread {
-  double mean{kNaN}, median{kNaN}, worst{kNaN};
-  size_t n{0};
-};
-Spread spread_of(const std::vector<double>& sorted) {
-  Spread s;
-  s.n = sorted.size();
-  if (sorted.empty()) return s;
-  s.mean = std::accumulate(sorted.begin(), sorted.end(), 0.0) / static_cast<double>(s.n);
-  s.median = s.n % 2 == 1 ? sorted[s.n / 2] : 0.5 * (sorted[s.n / 2 - 1] + sorted[s.n / 2]);
-  s.worst = sorted.back();
-  return s;
 }
 
 /// Re-plans per run (mean) and the pooled depth-frame-to-trajectory latency (p95, max).
@@ -799,12 +776,10 @@ ReplanStats replan_stats(const Summary& s) {
     pooled.insert(pooled.end(), run.map_replan_latency_ms.begin(), run.map_replan_latency_ms.end());
   }
   if (!s.per_run.empty()) r.replans_mean = replans / static_cast<double>(s.per_run.size());
-  std::sort(pooled.begin(), pooled.end());
-  r.latency_samples = pooled.size();
-  if (!pooled.empty()) {
-    r.latency_p95_ms = pooled[static_cast<size_t>(std::ceil(0.95 * pooled.size())) - 1];
-    r.latency_max_ms = pooled.back();
-  }
+  const metrics::SampleSummary latency = metrics::summarize_samples(std::move(pooled));
+  r.latency_samples = latency.n;
+  r.latency_p95_ms = latency.p95;
+  r.latency_max_ms = latency.max;
   return r;
 }
 
@@ -856,17 +831,19 @@ int explore_experiment(const Options& o) {
         summarize(run_mission_runs(prebuilt, o, std::string(scene.key) + ", pre-built map"));
     const Summary e =
         summarize(run_mission_runs(explored, o, std::string(scene.key) + ", empty map"));
-    const Spread time = spread_of(seed_ratios(e, p, &RunResult::time_s));
-    const Spread path = spread_of(seed_ratios(e, p, &RunResult::path_length_m));
+    const metrics::SampleSummary time =
+        metrics::summarize_samples(seed_ratios(e, p, &RunResult::time_s));
+    const metrics::SampleSummary path =
+        metrics::summarize_samples(seed_ratios(e, p, &RunResult::path_length_m));
     const ReplanStats replans = replan_stats(e);
     all_ok = all_ok && e.successes == e.runs;
     if (o.json) {
       json << (i ? ", " : "") << "{\"scene\": " << json_string(scene.key)
            << ", \"time_ratio_mean\": " << jnum(time.mean)
            << ", \"time_ratio_median\": " << jnum(time.median)
-           << ", \"time_ratio_worst\": " << jnum(time.worst)
+           << ", \"time_ratio_worst\": " << jnum(time.max)
            << ", \"path_ratio_mean\": " << jnum(path.mean)
-           << ", \"path_ratio_worst\": " << jnum(path.worst)
+           << ", \"path_ratio_worst\": " << jnum(path.max)
            << ", \"map_replans_mean\": " << jnum(replans.replans_mean)
            << ", \"map_replan_latency_p95_ms\": " << jnum(replans.latency_p95_ms)
            << ", \"map_replan_latency_max_ms\": " << jnum(replans.latency_max_ms)
@@ -884,8 +861,8 @@ int explore_experiment(const Options& o) {
                 << num(p.mean(kEap)) << " m\n"
                 << "empty / pre-built, same seed, both reached (" << time.n << " seeds): time mean "
                 << num(time.mean, 2) << ", median " << num(time.median, 2) << ", worst "
-                << num(time.worst, 2) << "; path mean " << num(path.mean, 2) << ", worst "
-                << num(path.worst, 2) << "\n"
+                << num(time.max, 2) << "; path mean " << num(path.mean, 2) << ", worst "
+                << num(path.max, 2) << "\n"
                 << "map re-plans    " << num(replans.replans_mean, 1)
                 << " per run; depth frame -> trajectory (lockstep time, " << replans.latency_samples
                 << " re-plans): p95 " << num(replans.latency_p95_ms, 1) << " ms, max "

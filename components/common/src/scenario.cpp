@@ -13,13 +13,12 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/ray_primitives.hpp"
 
 namespace hyfcq {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// Directions with |component| below this are treated as parallel to a slab / cap plane.
-constexpr double kParallelEps = 1e-12;
 /// Tolerance when checking that obstacles, start and goals lie inside the map bounds [m].
 constexpr double kBoundsTolerance_m = 1e-9;
 
@@ -48,63 +47,20 @@ double cylinder_signed_distance(const CylinderObstacle& cyl, const Eigen::Vector
   return outside + inside;
 }
 
-/// Slab-method ray/box intersection with the precomputed inverse direction (inf on parallel
-/// axes). Returns the entry distance in [0, max_range] (0 when the origin is inside), or +inf.
+/// Ray/box entry distance (ray_primitives.hpp; 0 when the origin is inside, +inf on a miss).
 double ray_box(const BoxObstacle& box, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                const Eigen::Vector3d& inv_d, double max_range) {
-  double t_near = 0.0;
-  double t_far = max_range;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(d[i]) < kParallelEps) {
-      if (o[i] < box.min_corner_m[i] || o[i] > box.max_corner_m[i]) return kInf;
-      continue;
-    }
-    double t1 = (box.min_corner_m[i] - o[i]) * inv_d[i];
-    double t2 = (box.max_corner_m[i] - o[i]) * inv_d[i];
-    if (t1 > t2) std::swap(t1, t2);
-    t_near = std::max(t_near, t1);
-    t_far = std::min(t_far, t2);
-    if (t_near > t_far) return kInf;
-  }
-  return t_near;
+  return ray_box_entry(box.min_corner_m - o, box.max_corner_m - o, d, inv_d, max_range);
 }
 
-/// Analytic ray/finite-cylinder intersection (side surface and both caps). Same convention as
-/// ray_box.
+/// Ray/finite-cylinder entry distance (side surface and both caps). Same convention as ray_box.
 double ray_cylinder(const CylinderObstacle& cyl, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
                     double max_range) {
   const Eigen::Vector2d m = o.head<2>() - cyl.center_xy_m;
   const double r2 = cyl.radius_m * cyl.radius_m;
   const double c = m.squaredNorm() - r2;
   if (c <= 0.0 && o.z() >= cyl.z_min_m && o.z() <= cyl.z_max_m) return 0.0;  // inside
-  double best = kInf;
-  // Side surface: |m + t d_xy|^2 = r^2.
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a > kParallelEps) {
-    const double b = m.x() * d.x() + m.y() * d.y();  // half of the linear coefficient
-    const double disc = b * b - a * c;
-    if (disc >= 0.0) {
-      const double sq = std::sqrt(disc);
-      for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
-        if (t < 0.0 || t > max_range) continue;
-        const double z = o.z() + t * d.z();
-        if (z >= cyl.z_min_m && z <= cyl.z_max_m) {
-          best = std::min(best, t);
-          break;  // the first root is the nearer one
-        }
-      }
-    }
-  }
-  // Caps.
-  if (std::abs(d.z()) > kParallelEps) {
-    for (const double z_cap : {cyl.z_min_m, cyl.z_max_m}) {
-      const double t = (z_cap - o.z()) / d.z();
-      if (t < 0.0 || t > max_range || t >= best) continue;
-      const Eigen::Vector2d xy = m + t * d.head<2>();
-      if (xy.squaredNorm() <= r2) best = t;
-    }
-  }
-  return best;
+  return ray_cylinder_entry(m, r2, c, cyl.z_min_m, cyl.z_max_m, o.z(), d, max_range);
 }
 
 /// Portable uniform double in [0, 1) from the raw 64-bit engine output (std distributions are
@@ -363,7 +319,7 @@ std::optional<double> Scenario::ray_cast(const Eigen::Vector3d& origin_m,
   // Ground plane z = 0 (solid below).
   if (origin_m.z() < 0.0) {
     best = 0.0;
-  } else if (unit_dir.z() < -kParallelEps) {
+  } else if (unit_dir.z() < -kRayParallelEps) {
     best = -origin_m.z() / unit_dir.z();
   }
   const Eigen::Vector3d inv_dir = unit_dir.cwiseInverse();

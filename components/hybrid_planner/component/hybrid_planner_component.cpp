@@ -104,8 +104,12 @@ class HybridPlannerComponent final : public rt::Component {
     return c;
   }
 
-  void publish_status(uint32_t request_id, uint8_t code, const std::string& reason, double search_ms = 0,
-                      double opt_ms = 0) {
+  /// Why a plan is made: an answer to a request, or the planner's own re-plan on a new map.
+  enum class PlanCause { kRequest, kMapReplan };
+
+  void publish_status(uint32_t request_id, uint8_t code, const std::string& reason,
+                      double search_ms = 0, double opt_ms = 0,
+                      PlanCause cause = PlanCause::kRequest) {
     m::PlannerStatus s;
     s.header().stamp_ns(node_.now_ns());
     s.request_id(request_id);
@@ -115,7 +119,7 @@ class HybridPlannerComponent final : public rt::Component {
     s.optimization_time_ms(opt_ms);
     s.map_version(map_version_);
     s.map_stamp_ns(map_stamp_ns_);
-    s.map_replan(map_replan_);
+    s.map_replan(cause == PlanCause::kMapReplan);
     status_pub_.publish(s);
     if (code != m::PLANNER_STATUS_SOLVED) node_.logger().warn("request {}: {}", request_id, reason);
   }
@@ -172,7 +176,7 @@ class HybridPlannerComponent final : public rt::Component {
     plan(r, r.start_time_ns());
   }
 
-  void plan(const m::PlanRequest& r, int64_t start_time_ns) {
+  void plan(const m::PlanRequest& r, int64_t start_time_ns, PlanCause cause = PlanCause::kRequest) {
     hybrid_planner::StartState start;
     start.position_m = to_eigen(r.start_position_m());
     start.velocity_mps = to_eigen(r.start_velocity_mps());
@@ -189,8 +193,9 @@ class HybridPlannerComponent final : public rt::Component {
         case hybrid_planner::PlanStatus::kTimeout: code = m::PLANNER_STATUS_TIMEOUT; break;
         default: code = m::PLANNER_STATUS_NO_PATH; break;
       }
-      publish_status(r.request_id(), code, std::string(hybrid_planner::to_string(result.status)) + ": " + result.reason,
-                     result.search_time_ms, result.optimize_time_ms);
+      publish_status(r.request_id(), code,
+                     std::string(hybrid_planner::to_string(result.status)) + ": " + result.reason,
+                     result.search_time_ms, result.optimize_time_ms, cause);
       return;
     }
     m::Trajectory msg = trajectory_to_msg(result.trajectory);
@@ -203,7 +208,8 @@ class HybridPlannerComponent final : public rt::Component {
     msg.optimization_time_ms(result.optimize_time_ms);
     current_ = result.trajectory;
     traj_pub_.publish(msg);
-    publish_status(r.request_id(), m::PLANNER_STATUS_SOLVED, "solved", result.search_time_ms, result.optimize_time_ms);
+    publish_status(r.request_id(), m::PLANNER_STATUS_SOLVED, "solved", result.search_time_ms,
+                   result.optimize_time_ms, cause);
     node_.logger().info("request {}: trajectory {} ({:.1f} s, {} segments), search {:.1f} ms, optimization {:.1f} ms",
                         r.request_id(), trajectory_id_, result.trajectory.spline.duration_s(),
                         result.trajectory.spline.segment_count(), result.search_time_ms, result.optimize_time_ms);
@@ -230,9 +236,7 @@ class HybridPlannerComponent final : public rt::Component {
         const Eigen::Vector3d v = current_->spline.velocity(ts);
         if (v.head<2>().norm() > 0.05) r.start_yaw_rad(std::atan2(v.y(), v.x()));
         current_.reset();
-        map_replan_ = true;
-        plan(r, node_.now_ns() + static_cast<int64_t>(lead_s * 1e9));
-        map_replan_ = false;
+        plan(r, node_.now_ns() + static_cast<int64_t>(lead_s * 1e9), PlanCause::kMapReplan);
         return;
       }
     }
@@ -246,7 +250,6 @@ class HybridPlannerComponent final : public rt::Component {
   double replan_check_period_s_;
   double extend_obstacles_upward_m_;  ///< see the parameter (0 = off)
   int64_t map_stamp_ns_{0};           ///< header stamp of the map in esdf_
-  bool map_replan_{false};            ///< true while check_current() re-plans
   std::shared_ptr<const map::EsdfMap> esdf_;
   uint64_t map_version_{0};
   uint64_t rejected_maps_{0};

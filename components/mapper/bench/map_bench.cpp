@@ -186,9 +186,10 @@ void BM_EsdfIncrementalAfterD435iCloud(benchmark::State& state) {
 }
 BENCHMARK(BM_EsdfIncrementalAfterD435iCloud)->Unit(benchmark::kMillisecond);
 
-/// The whole per-frame path of one 640 × 480 depth frame, as the mapper runs it (preprocess with
-/// its default 0.5–4.5 m range and 0.1 m leaf, ray-cast insertion) followed by the incremental
-/// ESDF update a planner holding the live map would run, on the random field.
+/// The whole per-frame path of one 640 × 480 depth frame (preprocess with the library's default
+/// 0.5–4.5 m range and 0.1 m leaf, ray-cast insertion) followed by the incremental ESDF update a
+/// planner holding the live map would run, on the random field. Unlike the mapper (floor_height_m
+/// 0.1), no floor is split off: the frame's floor returns are inserted as hits.
 void BM_FramePipelineD435i(benchmark::State& state) {
   LiveField field;
   const Eigen::Vector3d origin(0.0, 0.0, 1.0);

@@ -81,7 +81,8 @@ Mapper::Mapper(rt::Node& node) : node_(node) {
          "VoxelGrid down-sampling leaf; 0 = off");
   // The world frame's z = 0 is the floor the robot starts on (the planner never treats it as an
   // obstacle). Returns from it are not obstacles; their rays still clear the space above it.
-  p.bind("floor_height_m", floor_height_m_, {-1e4, 1e4}, "m",
+  preprocess_.floor_height_m = 0.1;
+  p.bind("floor_height_m", preprocess_.floor_height_m, {-1e4, 1e4}, "m",
          "points at or below this height (world z) are floor returns: their rays clear space, "
          "they mark no obstacle; below the map (e.g. -1e4) = every return is an obstacle");
   const double publish_rate_hz = p.declare_double(
@@ -200,23 +201,16 @@ void Mapper::on_cloud(const m::PointCloud& cloud) {
   const map::PreprocessResult kept = map::preprocess_cloud(points, origin_m, preprocess_);
   counters_.points_dropped_nan += kept.non_finite_count;
   counters_.points_dropped_range += kept.too_close_count + kept.too_far_count;
-  map::PointList obstacle_points_m;
-  map::PointList floor_points_m;
-  obstacle_points_m.reserve(kept.points_m.size());
-  for (const Eigen::Vector3f& q : kept.points_m) {
-    (q.z() <= floor_height_m_ ? floor_points_m : obstacle_points_m).push_back(q);
-  }
   const uint64_t version_before = map_.version();
-  map_.clear_rays(floor_points_m, origin_m);
-  map_.insert_cloud(obstacle_points_m, origin_m);
+  map_.clear_rays(kept.floor_points_m, origin_m);
+  map_.insert_cloud(kept.points_m, origin_m);
   ++counters_.clouds_inserted;
-  counters_.points_inserted += obstacle_points_m.size();
-  counters_.floor_points += floor_points_m.size();
-  // The map's stamp is the oldest frame not yet in a published map: now - stamp is the longest
-  // any observation in the next map message has waited.
-  if (map_.version() != version_before && !unpublished_change_) {
+  counters_.points_inserted += kept.points_m.size();
+  counters_.floor_points += kept.floor_points_m.size();
+  // The map's stamp is the oldest frame not yet in a published map (the first change since the
+  // last publish): now - stamp is the longest any observation in the next map message waited.
+  if (map_.version() != version_before && version_before == published_version_) {
     map_stamp_ns_ = cloud.header().stamp_ns();
-    unpublished_change_ = true;
   }
 }
 
@@ -238,7 +232,6 @@ void Mapper::publish_map() {
   counters_.last_map_serialize_ns = rt::steady_now_ns() - t0;
 
   published_version_ = map_.version();
-  unpublished_change_ = false;
   counters_.map_version = published_version_;
   counters_.map_bytes = msg.octomap_binary().size();
   counters_.occupied_leaves = msg.occupied_leaf_count();

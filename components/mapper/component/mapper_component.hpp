@@ -71,13 +71,11 @@ class Mapper final : public runtime::Component {
   runtime::Node& node_;
   map::OccupancyMap map_;
   map::PreprocessConfig preprocess_;
-  double floor_height_m_{0.1};  ///< see the parameter
   map::Aabb bounds_m_;
   int64_t max_cloud_age_ns_{0};
   /// Map header stamp: the oldest depth frame that changed it since the last publish (at start:
   /// the node clock).
   int64_t map_stamp_ns_{0};
-  bool unpublished_change_{false};  ///< a frame changed the map since the last publish
   uint64_t published_version_{std::numeric_limits<uint64_t>::max()};
   uint64_t viz_version_{std::numeric_limits<uint64_t>::max()};
   uint32_t map_seq_{0};

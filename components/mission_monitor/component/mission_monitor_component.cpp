@@ -16,6 +16,7 @@
 
 #include "hyfcq/common/attitude.hpp"
 #include "hyfcq/common/msg_conversions.hpp"
+#include "hyfcq/metrics/sample_summary.hpp"
 #include "hyfcq/metrics/tracking_metrics.hpp"
 #include "hyfcq/runtime/component.hpp"
 #include "hyfcq/topics/topics.hpp"
@@ -168,11 +169,12 @@ class MissionMonitor final : public rt::Component {
     for (const auto& t : transitions_) std::cout << "  " << t << "\n";
     std::cout << "planning         " << planning_ms_.size() << " plan(s), mean " << fmt(plan_mean, 1)
               << " ms, max " << fmt(plan_max, 1) << " ms\n";
-    const LatencySummary latency = summarize(map_replan_latency_ms_);
+    const metrics::SampleSummary latency = metrics::summarize_samples(map_replan_latency_ms_);
+    const auto ms = [&latency](double v) { return fmt(latency.n > 0 ? v : 0.0, 1); };
     std::cout << "path             " << fmt(path_length_m_, 2) << " m\n"
               << "map re-plans     " << map_replans_ << " (depth frame -> trajectory: mean "
-              << fmt(latency.mean_ms, 1) << " ms, p95 " << fmt(latency.p95_ms, 1) << " ms, max "
-              << fmt(latency.max_ms, 1) << " ms)\n";
+              << ms(latency.mean) << " ms, p95 " << ms(latency.p95) << " ms, max "
+              << ms(latency.max) << " ms)\n";
     if (unknown_states_ > 0) {
       std::cout << "ignored          " << unknown_states_
                 << " mission_status sample(s) with a state code that is no mission state\n";
@@ -210,20 +212,6 @@ class MissionMonitor final : public rt::Component {
   }
 
   static constexpr size_t kMaxRows = 200000;
-
-  struct LatencySummary {
-    double mean_ms{0.0}, p95_ms{0.0}, max_ms{0.0};
-  };
-  /// Mean, p95 (nearest rank) and max; zeros for no samples.
-  static LatencySummary summarize(std::vector<double> v) {
-    LatencySummary s;
-    if (v.empty()) return s;
-    std::sort(v.begin(), v.end());
-    for (double x : v) s.mean_ms += x / static_cast<double>(v.size());
-    s.p95_ms = v[static_cast<size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1];
-    s.max_ms = v.back();
-    return s;
-  }
 
   rt::Node& node_;
   std::string out_dir_;

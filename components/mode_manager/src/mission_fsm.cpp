@@ -57,6 +57,11 @@ Eigen::Vector2d rotate_to_body(const Eigen::Vector2d& v, double yaw_rad) {
   return {c * v.x() + s * v.y(), -s * v.x() + c * v.y()};
 }
 
+/// Whether the setpoint of `traj` at `now_ns` is airborne (at or above its z threshold).
+bool setpoint_in_air(const HybridTrajectory& traj, int64_t now_ns) {
+  return traj.spline.position(ns_to_seconds(now_ns - traj.start_time_ns)).z() >= traj.z_threshold_m;
+}
+
 }  // namespace
 
 // ---- Names -----------------------------------------------------------------------------------
@@ -118,27 +123,49 @@ std::string Config::validate() const {
         (bounds_min_m.array() < bounds_max_m.array()).all())) {
     return "bounds_min_m must be finite and below bounds_max_m on every axis";
   }
-  for (double v : {goal_tolerance_m, goal_height_tolerance_m, odom_timeout_s, plan_timeout_s,
-                   max_tracking_error_ground_m, max_tracking_error_air_m, stop_speed_mps,
-                   stop_timeout_s, morph_timeout_s, morph_command_repeat_s, takeoff_height_m, takeoff_speed_mps,
-                   takeoff_tolerance_m, takeoff_timeout_s, takeoff_liftoff_height_m,
-                   takeoff_ref_lead_m, land_speed_mps, land_ref_undershoot_m,
-                   touchdown_ref_gap_m, touchdown_speed_mps, land_timeout_s, land_brake_speed_mps,
-                   land_brake_tolerance_m, land_brake_timeout_s, turn_around_radius_m,
-                   turn_around_goal_distance_m, turn_around_trigger_m, turn_around_speed_mps,
-                   turn_around_acceleration_mps2, turn_around_check_spacing_m,
-                   air_hold_timeout_s, landing_column_step_m, breadcrumb_spacing_m,
-                   return_speed_mps, return_acceleration_mps2, return_tolerance_m,
-                   autopilot_state_timeout_s}) {
+  for (double v : {goal_tolerance_m,
+                   goal_height_tolerance_m,
+                   odom_timeout_s,
+                   plan_timeout_s,
+                   max_tracking_error_ground_m,
+                   max_tracking_error_air_m,
+                   stop_speed_mps,
+                   stop_timeout_s,
+                   morph_timeout_s,
+                   morph_command_repeat_s,
+                   takeoff_height_m,
+                   takeoff_speed_mps,
+                   takeoff_tolerance_m,
+                   takeoff_timeout_s,
+                   takeoff_liftoff_height_m,
+                   takeoff_ref_lead_m,
+                   land_speed_mps,
+                   land_ref_undershoot_m,
+                   touchdown_ref_gap_m,
+                   touchdown_speed_mps,
+                   land_timeout_s,
+                   land_brake_speed_mps,
+                   land_brake_tolerance_m,
+                   land_brake_timeout_s,
+                   turn_around_radius_m,
+                   turn_around_goal_distance_m,
+                   turn_around_trigger_m,
+                   turn_around_speed_mps,
+                   turn_around_acceleration_mps2,
+                   turn_around_check_spacing_m,
+                   air_hold_timeout_s,
+                   landing_column_step_m,
+                   breadcrumb_spacing_m,
+                   return_speed_mps,
+                   return_acceleration_mps2,
+                   return_tolerance_m,
+                   autopilot_state_timeout_s,
+                   land_yaw_tolerance_rad}) {
     if (!is_positive_finite(v)) return "all tolerances, timeouts, speeds and heights must be > 0";
   }
-  for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s,
-                   touchdown_hold_s, return_timeout_margin_s, final_approach_max_m}) {
+  for (double v : {trajectory_end_grace_s, hold_recover_delay_s, hover_duration_s, touchdown_hold_s,
+                   return_timeout_margin_s, final_approach_max_m, land_facing_ground_route_m}) {
     if (!(std::isfinite(v) && v >= 0.0)) return "durations must be finite and >= 0";
-  }
-  if (!(std::isfinite(land_facing_ground_route_m) && land_facing_ground_route_m >= 0.0) ||
-      !is_positive_finite(land_yaw_tolerance_rad)) {
-    return "land_facing_ground_route_m must be finite and >= 0, land_yaw_tolerance_rad > 0";
   }
   if (touchdown_ref_gap_m > land_ref_undershoot_m) {
     return "touchdown_ref_gap_m must not exceed land_ref_undershoot_m";
@@ -1009,11 +1036,7 @@ void MissionFsm::follow_replan(const HybridTrajectory& traj, int64_t now_ns) {
     return;
   }
   ++replans_followed_;
-  const double t = trajectory_time_s(now_ns);
-  const bool was_in_air = trajectory_->spline.position(t).z() >= trajectory_->z_threshold_m;
-  const double t_new = ns_to_seconds(now_ns - traj.start_time_ns);
-  const bool new_in_air = traj.spline.position(t_new).z() >= traj.z_threshold_m;
-  if (new_in_air != was_in_air) {
+  if (setpoint_in_air(traj, now_ns) != setpoint_in_air(*trajectory_, now_ns)) {
     accept_trajectory(traj, now_ns);  // the mode changes here: the transition rules apply
     return;
   }
@@ -1024,9 +1047,7 @@ void MissionFsm::follow_replan(const HybridTrajectory& traj, int64_t now_ns) {
 void MissionFsm::accept_trajectory(HybridTrajectory trajectory, int64_t now_ns) {
   trajectory_ = std::move(trajectory);
   yaw_hold_rad_ = yaw_of(odom_->orientation);
-  const double t = trajectory_time_s(now_ns);
-  const bool setpoint_in_air = trajectory_->spline.position(t).z() >= trajectory_->z_threshold_m;
-  if (setpoint_in_air) {
+  if (setpoint_in_air(*trajectory_, now_ns)) {
     if (in_air_) {
       enter(MissionState::kFlyTracking, now_ns, "trajectory accepted (air)");
     } else {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "hyfcq/common/angles.hpp"
+#include "hyfcq/common/ray_primitives.hpp"
 #include "hyfcq/common/splitmix64.hpp"
 #include "hyfcq/common/units.hpp"
 
@@ -362,42 +363,15 @@ namespace {
 constexpr double kCullMargin_m = 1e-6;
 /// Relative margin of the far depth plane of the footprint.
 constexpr double kFarPlaneMargin = 1e-6;
-/// Ray direction components below this are parallel to a box slab (as in Scenario::ray_cast).
-constexpr double kParallelEps = 1e-12;
 /// The ground-return filter's tolerances (a hit at z <= this with no obstacle within it).
 constexpr double kGroundTolerance_m = 1e-6;
-
-/// Entry distance of the ray (from the sensor origin, direction dir, inv_dir = 1 / dir) into
-/// the box [min_rel, max_rel] given relative to the origin, if <= max_range_m (0 when the origin
-/// is inside); +inf otherwise. The arithmetic of Scenario::ray_cast's slab test.
-double ray_box_entry(const Eigen::Vector3d& min_rel, const Eigen::Vector3d& max_rel,
-                     const Eigen::Vector3d& dir, const Eigen::Vector3d& inv_dir,
-                     double max_range_m) {
-  double t_near = 0.0;
-  double t_far = max_range_m;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(dir[i]) < kParallelEps) {
-      if (min_rel[i] > 0.0 || max_rel[i] < 0.0) return kInfinity;
-      continue;
-    }
-    double t1 = min_rel[i] * inv_dir[i];
-    double t2 = max_rel[i] * inv_dir[i];
-    if (t1 > t2) std::swap(t1, t2);
-    t_near = std::max(t_near, t1);
-    t_far = std::min(t_far, t2);
-    if (t_near > t_far) return kInfinity;
-  }
-  return t_near;
-}
 
 }  // namespace
 
 DepthCamera::PixelRect DepthCamera::footprint(const Eigen::Vector3d& min_rel_m,
-                                              const Eigen::Vector3d& max_rel_m,
+                                              const Eigen::Vector3d& max_rel_m, double distance_m,
                                               const Eigen::Matrix3d& rotation) const {
   const PixelRect whole_image{0, config_.width_px - 1, 0, config_.height_px - 1};
-  const double distance_m = min_rel_m.cwiseMax(0.0).cwiseMin(max_rel_m).norm();
-  if (distance_m > max_ray_length_m_ + kCullMargin_m) return PixelRect{};
   if (distance_m < kCullMargin_m) return whole_image;
   // A hit at range t has depth >= t * min_axis_cos >= distance * min_axis_cos, and <= max depth:
   // clip the box to the slab between those depth planes and project the clipped polytope's
@@ -464,8 +438,8 @@ void DepthCamera::cull(const Scenario& scenario, const Eigen::Vector3d& origin,
     FrameBox b{box.min_corner_m - origin, box.max_corner_m - origin, {}, 0.0};
     b.distance_m = distance_to(b.min_rel_m, b.max_rel_m);
     if (b.distance_m > max_ray_length_m_ + kCullMargin_m) continue;
-    near_scene_.boxes.push_back(box);
-    b.pixels = footprint(b.min_rel_m, b.max_rel_m, rotation);
+    if (!config_.include_ground_points) near_scene_.boxes.push_back(box);
+    b.pixels = footprint(b.min_rel_m, b.max_rel_m, b.distance_m, rotation);
     if (!b.pixels.empty()) frame_boxes_.push_back(b);
   }
   for (const auto& cylinder : scenario.cylinders) {
@@ -474,11 +448,13 @@ void DepthCamera::cull(const Scenario& scenario, const Eigen::Vector3d& origin,
                                     cylinder.center_xy_m.y() - cylinder.radius_m, cylinder.z_min_m);
     const Eigen::Vector3d bound_max(cylinder.center_xy_m.x() + cylinder.radius_m,
                                     cylinder.center_xy_m.y() + cylinder.radius_m, cylinder.z_max_m);
+    const Eigen::Vector3d min_rel = bound_min - origin;
+    const Eigen::Vector3d max_rel = bound_max - origin;
     FrameCylinder c;
-    c.distance_m = distance_to(bound_min - origin, bound_max - origin);
+    c.distance_m = distance_to(min_rel, max_rel);
     if (c.distance_m > max_ray_length_m_ + kCullMargin_m) continue;
-    near_scene_.cylinders.push_back(cylinder);
-    c.pixels = footprint(bound_min - origin, bound_max - origin, rotation);
+    if (!config_.include_ground_points) near_scene_.cylinders.push_back(cylinder);
+    c.pixels = footprint(min_rel, max_rel, c.distance_m, rotation);
     if (c.pixels.empty()) continue;
     c.axis_offset_m = origin.head<2>() - cylinder.center_xy_m;
     c.radius_sq_m2 = cylinder.radius_m * cylinder.radius_m;
@@ -494,39 +470,11 @@ void DepthCamera::cull(const Scenario& scenario, const Eigen::Vector3d& origin,
   std::sort(frame_cylinders_.begin(), frame_cylinders_.end(), nearer);
 }
 
-// The arithmetic of Scenario::ray_cast's cylinder test.
 double DepthCamera::ray_cylinder_entry(const FrameCylinder& c, double origin_z_m,
                                        const Eigen::Vector3d& dir, double max_range_m) {
   if (c.contains_origin) return 0.0;
-  const Eigen::Vector2d& m = c.axis_offset_m;
-  double best = kInfinity;
-  // Side surface: |m + t d_xy|^2 = r^2; the first root within the height is the nearer one.
-  const double a = dir.x() * dir.x() + dir.y() * dir.y();
-  if (a > kParallelEps) {
-    const double b = m.x() * dir.x() + m.y() * dir.y();
-    const double disc = b * b - a * c.offset_sq_minus_radius_sq_m2;
-    if (disc >= 0.0) {
-      const double sq = std::sqrt(disc);
-      for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
-        if (t < 0.0 || t > max_range_m) continue;
-        const double z = origin_z_m + t * dir.z();
-        if (z >= c.z_min_m && z <= c.z_max_m) {
-          best = t;
-          break;
-        }
-      }
-    }
-  }
-  // Caps.
-  if (std::abs(dir.z()) > kParallelEps) {
-    for (const double z_cap : {c.z_min_m, c.z_max_m}) {
-      const double t = (z_cap - origin_z_m) / dir.z();
-      if (t < 0.0 || t > max_range_m || t >= best) continue;
-      const Eigen::Vector2d xy = m + t * dir.head<2>();
-      if (xy.squaredNorm() <= c.radius_sq_m2) best = t;
-    }
-  }
-  return best;
+  return hyfcq::ray_cylinder_entry(c.axis_offset_m, c.radius_sq_m2, c.offset_sq_minus_radius_sq_m2,
+                                   c.z_min_m, c.z_max_m, origin_z_m, dir, max_range_m);
 }
 
 template <typename OnHit>
@@ -556,7 +504,7 @@ void DepthCamera::cast_rays(const Scenario& scenario, const Eigen::Vector3d& ori
       double best = kInfinity;
       if (origin.z() < 0.0) {
         best = 0.0;
-      } else if (dir.z() < -kParallelEps) {
+      } else if (dir.z() < -kRayParallelEps) {
         best = -origin.z() / dir.z();
       }
       if (!row_boxes_.empty()) {

@@ -569,14 +569,18 @@ void EsdfMap::FieldUpdate::free_space() {
   const Box pos_box{(obst_.lo - VoxelIndex::Constant(grow)).cwiseMax(lo_),
                     (obst_.hi + VoxelIndex::Constant(grow)).cwiseMin(hi_)};
   const Box& write = write_;
-  for (int z = write.lo.z(); z < write.hi.z(); ++z) {  // rows the transform does not reach
+  const Box pos_out{pos_box.lo.cwiseMax(write.lo), pos_box.hi.cwiseMin(write.hi)};
+  // Rows the transform does not reach: outside pos_box in y or z, or every row when pos_box
+  // misses the written region along x (then the transform writes nothing).
+  const bool transform_writes = !pos_out.empty();
+  for (int z = write.lo.z(); z < write.hi.z(); ++z) {
     for (int y = write.lo.y(); y < write.hi.y(); ++y) {
-      if (y < pos_box.lo.y() || y >= pos_box.hi.y() || z < pos_box.lo.z() || z >= pos_box.hi.z()) {
+      if (!transform_writes || y < pos_box.lo.y() || y >= pos_box.hi.y() || z < pos_box.lo.z() ||
+          z >= pos_box.hi.z()) {
         fill_free(map_.linear(VoxelIndex(write.lo.x(), y, z)), write.hi.x() - write.lo.x());
       }
     }
   }
-  const Box pos_out{pos_box.lo.cwiseMax(write.lo), pos_box.hi.cwiseMin(write.hi)};
   transform(pos_box, pos_out, true, pos_cap, [&](int y, int z, const auto* grid_row) {
     const std::size_t row = map_.linear(VoxelIndex(write.lo.x(), y, z));
     const int x0 = std::clamp(pos_box.lo.x(), write.lo.x(), write.hi.x());

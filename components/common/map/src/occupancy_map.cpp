@@ -19,6 +19,14 @@ bool in_open_unit(double p) { return std::isfinite(p) && p > 0.0 && p < 1.0; }
 octomap::point3d to_octo(const Eigen::Vector3d& p) {
   return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
 }
+/// `end_m`, or the point max_range_m along the ray towards it when it lies farther.
+Eigen::Vector3d truncated_end(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& end_m,
+                              double max_range_m) {
+  const Eigen::Vector3d ray = end_m - origin_m;
+  const double length_m = ray.norm();
+  return length_m > max_range_m ? Eigen::Vector3d(origin_m + ray * (max_range_m / length_m))
+                                : end_m;
+}
 Eigen::Vector3d from_octo(const octomap::point3d& p) { return {p.x(), p.y(), p.z()}; }
 
 // Rounds a box outward to voxel boundaries (OctoMap voxels are [k·res, (k+1)·res)).
@@ -104,6 +112,11 @@ struct OccupancyMap::InsertBuffers {
   octomap::KeyRay ray;
 };
 
+OccupancyMap::InsertBuffers& OccupancyMap::reused_buffers() {
+  if (!insert_buffers_) insert_buffers_ = std::make_unique<InsertBuffers>();
+  return *insert_buffers_;
+}
+
 void validate(const OccupancyMapConfig& c) {
   auto bad = [](const std::string& what) {
     throw std::invalid_argument("OccupancyMapConfig: " + what);
@@ -151,8 +164,7 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   if (!sensor_origin_m.allFinite()) {
     throw std::invalid_argument("OccupancyMap::insert_cloud: sensor origin is not finite");
   }
-  if (!insert_buffers_) insert_buffers_ = std::make_unique<InsertBuffers>();
-  InsertBuffers& buffers = *insert_buffers_;
+  InsertBuffers& buffers = reused_buffers();
   buffers.endpoints.clear();
   buffers.free_cells.clear();
   buffers.occupied_cells.clear();
@@ -167,11 +179,7 @@ void OccupancyMap::insert_cloud(const PointList& points_m, const Eigen::Vector3d
   for (const auto& p : points_m) {
     if (!p.allFinite()) continue;
     any_finite = true;
-    Eigen::Vector3d end = p.cast<double>();
-    const Eigen::Vector3d ray = end - sensor_origin_m;
-    const double length_m = ray.norm();
-    if (length_m > config_.max_range_m) end = sensor_origin_m + ray * (config_.max_range_m / length_m);
-    touched.extend(end);
+    touched.extend(truncated_end(sensor_origin_m, p.cast<double>(), config_.max_range_m));
     octomap::OcTreeKey key;
     if (tree_->coordToKeyChecked(octomap::point3d(p.x(), p.y(), p.z()), key)) {
       buffers.endpoints.insert(key);
@@ -212,23 +220,22 @@ void OccupancyMap::clear_rays(const PointList& ray_ends_m, const Eigen::Vector3d
     throw std::invalid_argument("OccupancyMap::clear_rays: sensor origin is not finite");
   }
   const octomap::point3d origin = to_octo(sensor_origin_m);
-  octomap::KeySet crossed;
-  octomap::KeyRay ray;
+  InsertBuffers& buffers = reused_buffers();
+  OrderedKeySet& crossed = buffers.free_cells;
+  crossed.clear();
   Aabb touched;
   for (const auto& p : ray_ends_m) {
     if (!p.allFinite()) continue;
-    Eigen::Vector3d end = p.cast<double>();
-    const Eigen::Vector3d along = end - sensor_origin_m;
-    const double length_m = along.norm();
-    if (length_m > config_.max_range_m) {
-      end = sensor_origin_m + along * (config_.max_range_m / length_m);
-    }
-    if (!tree_->computeRayKeys(origin, to_octo(end), ray)) continue;  // leaves the tree's range
-    crossed.insert(ray.begin(), ray.end());
+    const Eigen::Vector3d end =
+        truncated_end(sensor_origin_m, p.cast<double>(), config_.max_range_m);
+    if (!tree_->computeRayKeys(origin, to_octo(end), buffers.ray)) continue;  // leaves the tree
+    for (const octomap::OcTreeKey& k : buffers.ray) crossed.insert(k);
     touched.extend(end);
   }
-  if (crossed.empty()) return;
-  for (const octomap::OcTreeKey& key : crossed) tree_->updateNode(key, false, /*lazy_eval=*/true);
+  if (crossed.keys().empty()) return;
+  for (const octomap::OcTreeKey& key : crossed.keys()) {
+    tree_->updateNode(key, false, /*lazy_eval=*/true);
+  }
   tree_->updateInnerOccupancy();
   touched.extend(sensor_origin_m);
   bump(touched);

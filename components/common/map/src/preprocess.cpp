@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace hyfcq::map {
@@ -128,6 +130,7 @@ void validate(const PreprocessConfig& c) {
     bad("max_range_m must be > min_range_m");
   }
   if (!std::isfinite(c.leaf_size_m) || c.leaf_size_m < 0.0) bad("leaf_size_m must be ≥ 0");
+  if (std::isnan(c.floor_height_m)) bad("floor_height_m must be a number (-inf = no floor)");
 }
 
 PreprocessResult preprocess_cloud(const PointList& points_m, const Eigen::Vector3d& sensor_origin_m,
@@ -202,6 +205,14 @@ PreprocessResult preprocess_cloud(const PointList& points_m, const Eigen::Vector
   if (count_a > 0) leaves.add(key_a, sum_a_m, count_a);
   if (count_b > 0) leaves.add(key_b, sum_b_m, count_b);
   if (down_sample) result.points_m = leaves.centroids();
+  if (config.floor_height_m > -std::numeric_limits<double>::infinity()) {
+    PointList above_m;
+    above_m.reserve(result.points_m.size());
+    for (const Eigen::Vector3f& q : result.points_m) {
+      (q.z() <= config.floor_height_m ? result.floor_points_m : above_m).push_back(q);
+    }
+    result.points_m = std::move(above_m);
+  }
   return result;
 }
 

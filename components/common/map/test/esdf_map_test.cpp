@@ -413,6 +413,36 @@ TEST(EsdfMap, IncrementalUpdateEqualsFullRecomputeOnRandomScenes) {
   }
 }
 
+/// An obstacle voxel cleared while the only other obstacle lies at `separation_m` along x: the
+/// rows of the update's region beside it are written even when the transform's box misses them.
+TEST(EsdfMap, IncrementalUpdateEqualsFullRecomputeWhenTheOtherObstacleIsFarAlongX) {
+  for (const double direction : {1.0, -1.0}) {
+    for (int step = 4; step <= 30; ++step) {
+      const double separation_m = direction * kRes * step;
+      EsdfConfig cfg;
+      cfg.origin_m = Eigen::Vector3d(-3.0, -1.0, 0.0);
+      cfg.size_m = Eigen::Vector3d(6.0, 2.0, 2.0);
+      cfg.max_distance_m = 0.5;
+      cfg.robot_radius_m = 0.2;
+      OccupancyMap occ;
+      occ.insert_obstacles(
+          {{0.05f, 0.05f, 1.05f}, {static_cast<float>(0.05 + separation_m), 0.05f, 1.05f}});
+      EsdfMap incremental(cfg);
+      incremental.build(occ);
+      // Rays through the first voxel (from below it, ending above it) clear it.
+      const PointList ends{{0.05f, 0.05f, 1.6f}};
+      for (int i = 0; i < 4; ++i) {  // one update per map version (the incremental path)
+        occ.clear_rays(ends, Eigen::Vector3d(0.05, 0.05, 0.45));
+        incremental.update(occ);
+      }
+      ASSERT_FALSE(occ.is_occupied({0.05, 0.05, 1.05}));
+      EsdfMap full(cfg);
+      full.build(occ);
+      ASSERT_EQ(count_differences(incremental, full), 0u) << "separation " << separation_m << " m";
+    }
+  }
+}
+
 TEST(EsdfMap, QueriesAreConstAndConsistent) {
   EsdfMap esdf(small_region());
   esdf.build(solid_box({-0.2, -0.2, 0.8}, {0.2, 0.2, 1.2}));

@@ -116,6 +116,31 @@ TEST(Preprocess, VoxelGridGivesLeafCentroidsInLeafOrder) {
   }
 }
 
+TEST(Preprocess, FloorReturnsAreSplitOffInOrder) {
+  PreprocessConfig config;
+  config.leaf_size_m = 0.0;
+  const PointList cloud{{1.0f, 0.0f, 0.0f},
+                        {1.2f, 0.0f, 0.5f},
+                        {1.4f, 0.0f, 0.05f},
+                        {1.6f, 0.0f, 0.11f},
+                        {1.8f, 0.0f, -0.02f}};
+  const Eigen::Vector3d origin(0.0, 0.0, 0.3);
+  const PreprocessResult none = preprocess_cloud(cloud, origin, config);
+  EXPECT_EQ(none.points_m.size(), 5u) << "no floor by default";
+  EXPECT_TRUE(none.floor_points_m.empty());
+  config.floor_height_m = 0.1;
+  const PreprocessResult r = preprocess_cloud(cloud, origin, config);
+  ASSERT_EQ(r.floor_points_m.size(), 3u);
+  EXPECT_FLOAT_EQ(r.floor_points_m[0].x(), 1.0f);
+  EXPECT_FLOAT_EQ(r.floor_points_m[1].x(), 1.4f);
+  EXPECT_FLOAT_EQ(r.floor_points_m[2].x(), 1.8f);
+  ASSERT_EQ(r.points_m.size(), 2u);
+  EXPECT_FLOAT_EQ(r.points_m[0].x(), 1.2f);
+  EXPECT_FLOAT_EQ(r.points_m[1].x(), 1.6f);
+  config.floor_height_m = std::nan("");
+  EXPECT_THROW(preprocess_cloud(cloud, origin, config), std::invalid_argument);
+}
+
 TEST(Preprocess, RejectsBadConfigAndOrigin) {
   PreprocessConfig cfg;
   cfg.max_range_m = 0.2;  // below min range

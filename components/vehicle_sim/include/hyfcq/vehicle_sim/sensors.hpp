@@ -3,7 +3,6 @@
 /// and a D435i-like depth camera ray-cast against the Scenario. Every noise source owns an engine
 /// seeded from the simulator seed (std::mt19937_64; xoshiro256++ for the depth camera): same
 /// seed => same samples.
-#include <array>
 #include <cstdint>
 #include <deque>
 #include <random>
@@ -177,15 +176,16 @@ class DepthCamera {
   };
 
   /// Pixels whose rays can reach the box [min_rel, max_rel] (relative to the sensor origin,
-  /// world axes): the projection of its part between the near and far depth planes, with one
-  /// pixel of margin; the whole image when the origin is on the box; empty when out of reach.
+  /// world axes) at `distance_m` from it, within reach (cull() dropped the others): the
+  /// projection of its part between the near and far depth planes, with one pixel of margin;
+  /// the whole image when the origin is on the box.
   PixelRect footprint(const Eigen::Vector3d& min_rel_m, const Eigen::Vector3d& max_rel_m,
-                      const Eigen::Matrix3d& rotation) const;
+                      double distance_m, const Eigen::Matrix3d& rotation) const;
   /// Range along the ray (from the sensor origin at height origin_z_m, unit direction dir) to
   /// the cylinder if <= max_range_m (0 when the origin is inside), +inf otherwise.
   static double ray_cylinder_entry(const FrameCylinder& cylinder, double origin_z_m,
                                    const Eigen::Vector3d& dir, double max_range_m);
-  /// Fills frame_boxes_, frame_cylinders_ (and near_scene_ for the ground filter).
+  /// Fills frame_boxes_, frame_cylinders_ (and near_scene_ when the ground filter needs it).
   void cull(const Scenario& scenario, const Eigen::Vector3d& origin_m,
             const Eigen::Matrix3d& rotation);
 

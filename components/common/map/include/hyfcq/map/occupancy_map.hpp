@@ -142,7 +142,9 @@ class OccupancyMap {
 
   OccupancyMapConfig config_;
   std::unique_ptr<octomap::OcTree> tree_;
-  struct InsertBuffers;  ///< key sets and ray buffer of insert_cloud, reused (occupancy_map.cpp)
+  struct InsertBuffers;             ///< key sets and ray buffer of the ray insertions, reused
+                                    ///< (occupancy_map.cpp)
+  InsertBuffers& reused_buffers();  ///< made on first use
   std::unique_ptr<InsertBuffers> insert_buffers_;
   uint64_t version_{0};
   Aabb last_update_box_;

@@ -3,6 +3,7 @@
 /// the sensor, voxel-grid down-sampling (the rule of PCL's VoxelGrid, implemented as a hash grid).
 #include <Eigen/Core>
 #include <cstddef>
+#include <limits>
 
 #include "hyfcq/map/types.hpp"
 
@@ -16,6 +17,9 @@ struct PreprocessConfig {
   /// point is in leaf ⌊coordinate · (1 / leaf)⌋ per axis (product in float); the output is
   /// ordered by leaf z, then y, then x. 0 disables down-sampling.
   double leaf_size_m{0.1};
+  /// Kept points at or below this height (world z) are floor returns: they go to
+  /// PreprocessResult::floor_points_m, not points_m. -inf (default) = no floor.
+  double floor_height_m{-std::numeric_limits<double>::infinity()};
 };
 
 /// @throws std::invalid_argument naming the first bad field.
@@ -23,7 +27,8 @@ void validate(const PreprocessConfig& config);
 
 /// Output of `preprocess_cloud` with what was dropped.
 struct PreprocessResult {
-  PointList points_m;            ///< the kept (down-sampled) points
+  PointList points_m;            ///< the kept (down-sampled) points above the floor
+  PointList floor_points_m;      ///< the kept points at or below floor_height_m, in order
   std::size_t input_count{0};    ///< points given
   std::size_t non_finite_count{0};  ///< NaN / inf points dropped
   std::size_t too_close_count{0};   ///< dropped by min_range_m
